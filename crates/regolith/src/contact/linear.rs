@@ -1,0 +1,37 @@
+//! `linear`: the visco-elastic spring-dashpot law of the seed (Eq. 2.6-2.11), no tension:
+//! F_n = max(0, K_n d_n + C_n d_n'), tangential spring K_t with damping C_t.
+
+use super::{ContactLaw, Damping, NormalResponse};
+
+/// Linear spring-dashpot contact.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Linear {
+    /// Normal stiffness K_n [N/m].
+    pub kn: f64,
+    /// Tangential stiffness K_t [N/m].
+    pub kt: f64,
+    /// Damping.
+    pub damping: Damping,
+}
+
+impl ContactLaw for Linear {
+    const NAME: &'static str = "linear";
+
+    #[inline(always)]
+    fn normal(&self, overlap: f64, vn: f64, meff: f64, _reff: f64) -> NormalResponse {
+        let d = &self.damping;
+        let cn = Damping::coefficient(d.cn, d.two_xi_n, meff, self.kn);
+        let ct = Damping::coefficient(d.ct, d.two_xi_t, meff, self.kt);
+        // d_n' = -vn: approaching grains (vn < 0) add damping force.
+        let f = self.kn * overlap - cn * vn;
+        NormalResponse {
+            force: if f > 0.0 { f } else { 0.0 },
+            kt: self.kt,
+            ct,
+        }
+    }
+
+    fn stiffness_for_dt(&self, _reff: f64) -> f64 {
+        self.kn
+    }
+}

@@ -1,0 +1,484 @@
+//! The world and its step pipeline (seed section 2, DESIGN "Data flow of one run"):
+//! pre-force integration -> neighbour update -> contact forces -> sum onto grains and bodies ->
+//! drives -> post-force integration -> bodies and their circles -> time and events.
+//! State lives in the sets (`grains`, `bodies`, `walls`, `neighbors`); `step` is a list of
+//! stage calls.
+
+use crate::bodies::{Body, BodyId};
+use crate::contact::{self, ContactKinematics, ContactLaw, Friction, Model, Rolling};
+use crate::grains::{ElementClass, Grain, Grains};
+use crate::integrate::Integrator;
+use crate::neighbor::Neighbors;
+use crate::walls::Wall;
+use rayon::prelude::*;
+
+/// Contact material shared by all elements (Table 3.2: wall and wheel elements share the
+/// grains' stiffness and damping; only friction differs per pair of classes).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Material {
+    /// Contact law.
+    pub model: Model,
+    /// Friction per pair of classes.
+    pub friction: Friction,
+    /// Rolling resistance.
+    pub rolling: Rolling,
+}
+
+/// Something that sets body inputs once per step, after forces and before integration
+/// (wheel controllers, torque drives).
+pub trait Drive: Send {
+    /// Sets `applied_force`/`applied_torque` or motion of the bodies for the step ending at
+    /// `t + dt`.
+    fn apply(&mut self, t: f64, dt: f64, bodies: &mut [Body]);
+}
+
+/// Why a run stopped.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SimError {
+    /// Step at which it was detected.
+    pub step: u64,
+    /// Simulated time [s].
+    pub time: f64,
+    /// Original id of the grain at fault, if one is.
+    pub grain: Option<u32>,
+    /// What happened.
+    pub what: String,
+    /// Largest time step the contact stiffness allows (Eq. 2.37) [s].
+    pub stable_dt: f64,
+}
+
+impl std::fmt::Display for SimError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(
+            f,
+            "simulation failed at step {} (t = {:.6} s)",
+            self.step, self.time
+        )?;
+        if let Some(g) = self.grain {
+            write!(f, ", grain {g}")?;
+        }
+        write!(
+            f,
+            ": {}; the critical time step is {:.3e} s, try dt <= {:.3e} s",
+            self.what,
+            self.stable_dt,
+            0.1 * self.stable_dt
+        )
+    }
+}
+
+impl std::error::Error for SimError {}
+
+/// Everything needed to build a world.
+#[derive(Clone, Debug)]
+pub struct WorldConfig {
+    /// Time step [s].
+    pub dt: f64,
+    /// Gravity [m/s^2].
+    pub gravity: [f64; 2],
+    /// Contact material.
+    pub material: Material,
+    /// Integrator.
+    pub integrator: Integrator,
+    /// Neighbour skin [m]; `None`: half the smallest grain radius.
+    pub skin: Option<f64>,
+}
+
+/// A simulated 2D granular system.
+pub struct World {
+    /// Elements: free grains then body circles.
+    pub grains: Grains,
+    /// Rigid bodies.
+    pub bodies: Vec<Body>,
+    /// Analytic walls.
+    pub walls: Vec<Wall>,
+    /// Contact material.
+    pub material: Material,
+    /// Gravity [m/s^2].
+    pub gravity: [f64; 2],
+    /// Time step [s].
+    pub dt: f64,
+    /// Simulated time [s].
+    pub time: f64,
+    /// Steps taken.
+    pub steps: u64,
+    /// Integrator of the free grains.
+    pub integrator: Integrator,
+    /// Neighbour search and contact history.
+    pub neighbors: Neighbors,
+    drives: Vec<Box<dyn Drive>>,
+    domain: [f64; 4],
+    built: bool,
+}
+
+impl World {
+    /// An empty world.
+    pub fn new(config: WorldConfig) -> Self {
+        World {
+            grains: Grains::default(),
+            bodies: Vec::new(),
+            walls: Vec::new(),
+            material: config.material,
+            gravity: config.gravity,
+            dt: config.dt,
+            time: 0.0,
+            steps: 0,
+            integrator: config.integrator,
+            neighbors: Neighbors::new(config.skin.unwrap_or(-1.0)),
+            drives: Vec::new(),
+            domain: [0.0; 4],
+            built: false,
+        }
+    }
+
+    /// Adds a free grain of mass `mass` (inertia m r^2 / 2 of a disk). Grains must be added
+    /// before bodies.
+    pub fn add_grain(&mut self, g: Grain) {
+        assert!(self.bodies.is_empty(), "grains must be added before bodies");
+        let inertia = 0.5 * g.mass * g.radius * g.radius;
+        self.grains.push(
+            g.pos,
+            g.vel,
+            g.omega,
+            g.radius,
+            g.mass,
+            1.0 / g.mass,
+            1.0 / inertia,
+            ElementClass::Grain,
+        );
+    }
+
+    /// Adds an analytic wall.
+    pub fn add_wall(&mut self, w: Wall) {
+        self.walls.push(w);
+    }
+
+    /// Adds a rigid body; its circles become elements.
+    pub fn add_body(&mut self, mut b: Body) -> BodyId {
+        b.first_element = self.grains.len();
+        let kinematic = b.is_kinematic();
+        let im = if kinematic { 0.0 } else { 1.0 / b.mass };
+        for k in 0..b.circles.len() {
+            let p = b.circle_world(k);
+            self.grains.push(
+                p,
+                [0.0; 2],
+                0.0,
+                b.circles[k].radius,
+                b.mass,
+                im,
+                0.0,
+                b.class,
+            );
+        }
+        self.bodies.push(b);
+        self.place_body_circles();
+        BodyId(self.bodies.len() - 1)
+    }
+
+    /// Registers a drive, applied every step in registration order.
+    pub fn add_drive(&mut self, d: Box<dyn Drive>) {
+        self.drives.push(d);
+    }
+
+    /// Critical time step of seed Eq. 2.37: min over grains of sqrt(m_i / K_n) [s].
+    pub fn critical_dt(&self) -> f64 {
+        let g = &self.grains;
+        (0..g.n_free)
+            .map(|i| (g.mass[i] / self.material.model.stiffness_for_dt(0.5 * g.radius[i])).sqrt())
+            .fold(f64::INFINITY, f64::min)
+    }
+
+    /// Number of free grains.
+    pub fn grain_count(&self) -> usize {
+        self.grains.n_free
+    }
+
+    fn prepare(&mut self) {
+        if self.built {
+            return;
+        }
+        if self.neighbors.skin < 0.0 {
+            let rmin = self
+                .grains
+                .radius
+                .iter()
+                .cloned()
+                .fold(f64::INFINITY, f64::min);
+            self.neighbors.skin = if rmin.is_finite() { 0.5 * rmin } else { 1e-3 };
+        }
+        let (mut x0, mut y0, mut x1, mut y1) = (
+            f64::INFINITY,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+            f64::NEG_INFINITY,
+        );
+        let g = &self.grains;
+        let pts = (0..g.len()).map(|k| [g.x[k], g.y[k]]);
+        let wall_pts = self.walls.iter().flat_map(|w| [w.a, w.b]);
+        for p in pts.chain(wall_pts) {
+            x0 = x0.min(p[0]);
+            x1 = x1.max(p[0]);
+            y0 = y0.min(p[1]);
+            y1 = y1.max(p[1]);
+        }
+        let span = (x1 - x0).max(y1 - y0).max(0.1);
+        self.domain = [
+            x0 - 2.0 * span,
+            x1 + 2.0 * span,
+            y0 - 2.0 * span,
+            y1 + 2.0 * span,
+        ];
+        self.built = true;
+    }
+
+    fn fail(&self, grain_index: Option<usize>, what: String) -> SimError {
+        SimError {
+            step: self.steps,
+            time: self.time,
+            grain: grain_index.map(|k| self.grains.id.get(k).copied().unwrap_or(k as u32)),
+            what,
+            stable_dt: self.critical_dt(),
+        }
+    }
+
+    /// Advances the world by one time step.
+    pub fn step(&mut self) -> Result<(), SimError> {
+        self.prepare();
+        let dt = self.dt;
+        self.integrator
+            .pre_force(&mut self.grains, self.gravity, dt);
+        self.update_neighbors()?;
+        self.compute_forces();
+        for d in self.drives.iter_mut() {
+            d.apply(self.time, dt, &mut self.bodies);
+        }
+        self.integrator
+            .post_force(&mut self.grains, self.gravity, dt);
+        let t_end = self.time + dt;
+        for b in self.bodies.iter_mut() {
+            b.advance(t_end, dt, self.gravity);
+        }
+        self.place_body_circles();
+        self.steps += 1;
+        self.time = self.steps as f64 * dt;
+        self.apply_events();
+        Ok(())
+    }
+
+    /// Runs `n` steps.
+    pub fn run(&mut self, n: u64) -> Result<(), SimError> {
+        for _ in 0..n {
+            self.step()?;
+        }
+        Ok(())
+    }
+
+    fn update_neighbors(&mut self) -> Result<(), SimError> {
+        let (d2, bad) = self.neighbors.max_displacement2(&self.grains);
+        if d2.is_nan() || bad.is_some() {
+            return Err(self.fail(
+                bad,
+                "a grain position became NaN (the system is unstable)".into(),
+            ));
+        }
+        let half = 0.5 * self.neighbors.skin;
+        if d2 < half * half {
+            return Ok(());
+        }
+        let g = &self.grains;
+        let [x0, x1, y0, y1] = self.domain;
+        if let Some(k) =
+            (0..g.n_free).find(|&k| !(g.x[k] > x0 && g.x[k] < x1 && g.y[k] > y0 && g.y[k] < y1))
+        {
+            return Err(self.fail(
+                Some(k),
+                format!(
+                    "grain left the domain far beyond its walls (at x = {:.4e}, y = {:.4e} m)",
+                    g.x[k], g.y[k]
+                ),
+            ));
+        }
+        if let Some(order) =
+            self.neighbors
+                .rebuild(&mut self.grains, &self.walls, &self.material.friction)
+        {
+            self.integrator.permute(&order);
+        }
+        Ok(())
+    }
+
+    /// Contact forces on every element and body (the force stage), without moving anything.
+    pub fn compute_forces(&mut self) {
+        self.prepare();
+        if self.neighbors.pairs.slot_start.len() != self.grains.len() + 1 {
+            self.neighbors
+                .rebuild(&mut self.grains, &self.walls, &self.material.friction);
+        }
+        let rolling = self.material.rolling;
+        match (self.material.model, rolling.enabled()) {
+            (Model::Linear(l), false) => self.forces_with::<_, false>(l),
+            (Model::Linear(l), true) => self.forces_with::<_, true>(l),
+            (Model::HertzMindlin(h), false) => self.forces_with::<_, false>(h),
+            (Model::HertzMindlin(h), true) => self.forces_with::<_, true>(h),
+        }
+    }
+
+    fn forces_with<L: ContactLaw, const ROLL: bool>(&mut self, law: L) {
+        let dt = self.dt;
+        let rolling = self.material.rolling;
+        crate::kernel::pair_forces::<L, ROLL>(
+            &law,
+            &rolling,
+            dt,
+            &self.grains,
+            &mut self.neighbors.pairs,
+        );
+        crate::kernel::reduce_pair_forces(&mut self.grains, &self.neighbors.pairs);
+        self.wall_forces::<L, ROLL>(&law, &rolling);
+        self.sum_body_forces();
+    }
+
+    fn wall_forces<L: ContactLaw, const ROLL: bool>(&mut self, law: &L, rolling: &Rolling) {
+        for w in self.walls.iter_mut() {
+            w.load = [0.0; 2];
+        }
+        let g = &mut self.grains;
+        let wc = &mut self.neighbors.walls;
+        let mu = self.material.friction.wall;
+        for k in 0..wc.grain.len() {
+            let i = wc.grain[k] as usize;
+            let wall = &mut self.walls[wc.wall[k] as usize];
+            if !wall.active {
+                wc.normal[k] = 0.0;
+                continue;
+            }
+            let p = [g.x[i], g.y[i]];
+            let c = wall.closest_point(p);
+            let (dx, dy) = (p[0] - c[0], p[1] - c[1]);
+            let dist = (dx * dx + dy * dy).sqrt().max(1e-300);
+            let overlap = g.radius[i] - dist;
+            if overlap <= 0.0 {
+                wc.spring_t[k] = 0.0;
+                wc.spring_r[k] = 0.0;
+                wc.normal[k] = 0.0;
+                continue;
+            }
+            let kin = ContactKinematics {
+                n_hat: [dx / dist, dy / dist],
+                overlap,
+                dv: [g.vx[i], g.vy[i]],
+                spin: g.omega[i] * g.radius[i],
+                roll_rate: g.omega[i],
+                meff: g.mass[i],
+                reff: g.radius[i],
+                r_i: g.radius[i],
+                r_j: 0.0,
+                mu,
+            };
+            let f = contact::contact_force::<L, ROLL>(
+                law,
+                rolling,
+                &kin,
+                self.dt,
+                &mut wc.spring_t[k],
+                &mut wc.spring_r[k],
+            );
+            g.fx[i] += f.force[0];
+            g.fy[i] += f.force[1];
+            g.torque[i] += f.torque_i;
+            wall.load[0] -= f.force[0];
+            wall.load[1] -= f.force[1];
+            wc.normal[k] = f.normal;
+        }
+    }
+
+    /// Sums circle forces onto their bodies (Eq. 3.1-3.3), torques about the centre of mass.
+    fn sum_body_forces(&mut self) {
+        let g = &self.grains;
+        let p = &self.neighbors.pairs;
+        for b in self.bodies.iter_mut() {
+            let (mut fx, mut fy, mut tq, mut fx_pos) = (0.0, 0.0, 0.0, 0.0);
+            for e in b.elements() {
+                let (rx, ry) = (g.x[e] - b.pos[0], g.y[e] - b.pos[1]);
+                fx += g.fx[e];
+                fy += g.fy[e];
+                tq += rx * g.fy[e] - ry * g.fx[e] + g.torque[e];
+                let (s, t) = (p.slot_start[e] as usize, p.slot_start[e + 1] as usize);
+                for &slot in &p.slots[s..t] {
+                    let k = (slot >> 1) as usize;
+                    let f = if slot & 1 == 0 { p.fx[k] } else { -p.fx[k] };
+                    fx_pos += f.max(0.0);
+                }
+            }
+            b.contact_force = [fx, fy];
+            b.contact_torque = tq;
+            b.contact_force_x_positive = fx_pos;
+        }
+    }
+
+    /// Places every body's circles from its pose and gives them the body's rigid velocity.
+    fn place_body_circles(&mut self) {
+        let g = &mut self.grains;
+        for b in &self.bodies {
+            for (k, e) in b.elements().enumerate() {
+                let p = b.circle_world(k);
+                let (rx, ry) = (p[0] - b.pos[0], p[1] - b.pos[1]);
+                g.x[e] = p[0];
+                g.y[e] = p[1];
+                g.vx[e] = b.vel[0] - b.omega * ry;
+                g.vy[e] = b.vel[1] + b.omega * rx;
+                g.omega[e] = b.omega;
+            }
+        }
+    }
+
+    fn apply_events(&mut self) {
+        let t = self.time + 1e-12;
+        for w in self.walls.iter_mut() {
+            if w.active && w.remove_at.is_some_and(|r| t >= r) {
+                w.active = false;
+            }
+        }
+    }
+
+    /// Contacts currently touching (grain pairs with a positive normal force, and grain-wall).
+    pub fn contact_count(&self) -> usize {
+        let p = &self.neighbors.pairs;
+        p.normal.iter().filter(|&&f| f > 0.0).count()
+            + self
+                .neighbors
+                .walls
+                .normal
+                .iter()
+                .filter(|&&f| f > 0.0)
+                .count()
+    }
+
+    /// Largest magnitude of a single contact force (normal and tangential) [N].
+    pub fn max_contact_force(&self) -> f64 {
+        let p = &self.neighbors.pairs;
+        let pair_max =
+            p.fx.iter()
+                .zip(&p.fy)
+                .map(|(a, b)| a * a + b * b)
+                .fold(0.0f64, f64::max)
+                .sqrt();
+        let wall_max = self
+            .neighbors
+            .walls
+            .normal
+            .iter()
+            .cloned()
+            .fold(0.0f64, f64::max);
+        pair_max.max(wall_max)
+    }
+
+    /// Per free grain, the magnitude of the resultant of its contact forces [N], by index.
+    pub fn contact_force_magnitudes(&self) -> Vec<f64> {
+        let g = &self.grains;
+        (0..g.n_free)
+            .map(|i| (g.fx[i] * g.fx[i] + g.fy[i] * g.fy[i]).sqrt())
+            .collect()
+    }
+}
