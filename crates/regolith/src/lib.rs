@@ -12,6 +12,7 @@ pub mod integrate;
 mod kernel;
 pub mod neighbor;
 pub mod shapes;
+pub mod validate;
 pub mod walls;
 pub mod world;
 
