@@ -25,10 +25,9 @@ pub struct PairList {
     pub fx: Vec<f64>,
     /// Force on i, y [N].
     pub fy: Vec<f64>,
-    /// Torque on i [N m].
-    pub ti: Vec<f64>,
-    /// Torque on j [N m].
-    pub tj: Vec<f64>,
+    /// Torques, interleaved: `torque[2k]` on i, `torque[2k + 1]` on j of pair k [N m], so a
+    /// slot entry indexes its element's torque directly.
+    pub torque: Vec<f64>,
     /// Normal force magnitude [N] (0 when not touching).
     pub normal: Vec<f64>,
     /// Per element, the start of its entries in `slots` (len = elements + 1).
@@ -396,8 +395,7 @@ fn carry_pairs(old: &PairList, new: Vec<(u32, u32, f64)>, n_elements: usize) -> 
         spring_r: Vec::with_capacity(m),
         fx: vec![0.0; m],
         fy: vec![0.0; m],
-        ti: vec![0.0; m],
-        tj: vec![0.0; m],
+        torque: vec![0.0; 2 * m],
         normal: vec![0.0; m],
         slot_start: vec![0; n_elements + 1],
         slots: vec![0; 2 * m],

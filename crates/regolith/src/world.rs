@@ -316,30 +316,38 @@ impl World {
                 .rebuild(&mut self.grains, &self.walls, &self.material.friction);
         }
         let rolling = self.material.rolling;
-        match (self.material.model, rolling.enabled()) {
-            (Model::Linear(l), false) => self.forces_with::<_, false>(l),
-            (Model::Linear(l), true) => self.forces_with::<_, true>(l),
-            (Model::HertzMindlin(h), false) => self.forces_with::<_, false>(h),
-            (Model::HertzMindlin(h), true) => self.forces_with::<_, true>(h),
+        match self.material.model {
+            Model::Linear(l) => self.forces_for_law(l, rolling.enabled()),
+            Model::HertzMindlin(h) => self.forces_for_law(h, rolling.enabled()),
         }
     }
 
-    fn forces_with<L: ContactLaw, const ROLL: bool>(&mut self, law: L) {
+    /// Picks the kernel specialised for rolling on/off and damping kind, so that unused terms
+    /// cost nothing in the hot loop.
+    fn forces_for_law<L: ContactLaw>(&mut self, law: L, roll: bool) {
+        match (roll, law.relative_damping()) {
+            (false, false) => self.forces_with::<L, false, false>(law),
+            (false, true) => self.forces_with::<L, false, true>(law),
+            (true, false) => self.forces_with::<L, true, false>(law),
+            (true, true) => self.forces_with::<L, true, true>(law),
+        }
+    }
+
+    fn forces_with<L: ContactLaw, const ROLL: bool, const REL: bool>(&mut self, law: L) {
         let dt = self.dt;
         let rolling = self.material.rolling;
-        crate::kernel::pair_forces::<L, ROLL>(
-            &law,
-            &rolling,
-            dt,
-            &self.grains,
-            &mut self.neighbors.pairs,
-        );
+        let pairs = &mut self.neighbors.pairs;
+        crate::kernel::pair_forces::<L, ROLL, REL>(&law, &rolling, dt, &self.grains, pairs);
         crate::kernel::reduce_pair_forces(&mut self.grains, &self.neighbors.pairs);
-        self.wall_forces::<L, ROLL>(&law, &rolling);
+        self.wall_forces::<L, ROLL, REL>(&law, &rolling);
         self.sum_body_forces();
     }
 
-    fn wall_forces<L: ContactLaw, const ROLL: bool>(&mut self, law: &L, rolling: &Rolling) {
+    fn wall_forces<L: ContactLaw, const ROLL: bool, const REL: bool>(
+        &mut self,
+        law: &L,
+        rolling: &Rolling,
+    ) {
         for w in self.walls.iter_mut() {
             w.load = [0.0; 2];
         }
@@ -376,7 +384,7 @@ impl World {
                 r_j: 0.0,
                 mu,
             };
-            let f = contact::contact_force::<L, ROLL>(
+            let f = contact::contact_force::<L, ROLL, REL>(
                 law,
                 rolling,
                 &kin,

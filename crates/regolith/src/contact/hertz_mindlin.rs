@@ -29,17 +29,27 @@ impl HertzMindlin {
 }
 
 impl ContactLaw for HertzMindlin {
+    fn relative_damping(&self) -> bool {
+        self.damping.is_relative()
+    }
+
     const NAME: &'static str = "hertz_mindlin";
 
     #[inline(always)]
-    fn normal(&self, overlap: f64, vn: f64, meff: f64, reff: f64) -> NormalResponse {
+    fn normal<const REL: bool>(
+        &self,
+        overlap: f64,
+        vn: f64,
+        meff: f64,
+        reff: f64,
+    ) -> NormalResponse {
         let d = if overlap > 0.0 { overlap } else { 0.0 };
         let a = (reff * d).sqrt();
         let kn = 2.0 * self.e_eff * a;
         let kt = 8.0 * self.g_eff * a;
         let dmp = &self.damping;
-        let cn = Damping::coefficient(dmp.cn, dmp.two_xi_n, meff, kn);
-        let ct = Damping::coefficient(dmp.ct, dmp.two_xi_t, meff, kt);
+        let cn = Damping::coefficient::<REL>(dmp.cn, dmp.two_xi_n, meff, kn);
+        let ct = Damping::coefficient::<REL>(dmp.ct, dmp.two_xi_t, meff, kt);
         let f = (4.0 / 3.0) * self.e_eff * a * d - cn * vn;
         NormalResponse {
             force: if f > 0.0 && overlap > 0.0 { f } else { 0.0 },

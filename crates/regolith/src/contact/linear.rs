@@ -15,13 +15,23 @@ pub struct Linear {
 }
 
 impl ContactLaw for Linear {
+    fn relative_damping(&self) -> bool {
+        self.damping.is_relative()
+    }
+
     const NAME: &'static str = "linear";
 
     #[inline(always)]
-    fn normal(&self, overlap: f64, vn: f64, meff: f64, _reff: f64) -> NormalResponse {
+    fn normal<const REL: bool>(
+        &self,
+        overlap: f64,
+        vn: f64,
+        meff: f64,
+        _reff: f64,
+    ) -> NormalResponse {
         let d = &self.damping;
-        let cn = Damping::coefficient(d.cn, d.two_xi_n, meff, self.kn);
-        let ct = Damping::coefficient(d.ct, d.two_xi_t, meff, self.kt);
+        let cn = Damping::coefficient::<REL>(d.cn, d.two_xi_n, meff, self.kn);
+        let ct = Damping::coefficient::<REL>(d.ct, d.two_xi_t, meff, self.kt);
         // d_n' = -vn: approaching grains (vn < 0) add damping force.
         let f = self.kn * overlap - cn * vn;
         NormalResponse {

@@ -26,7 +26,18 @@ pub trait ContactLaw: Sync + Send + Copy {
     ///
     /// `overlap` [m] (>= 0 inside a contact), `vn` = (v_i - v_j) . n_hat [m/s] (positive when
     /// separating), `meff` effective mass [kg], `reff` effective radius [m].
-    fn normal(&self, overlap: f64, vn: f64, meff: f64, reff: f64) -> NormalResponse;
+    ///
+    /// `REL` says whether the damping has a restitution-derived part (`two_xi != 0`); without
+    /// it the effective mass is never needed and the kernel skips computing it.
+    fn normal<const REL: bool>(
+        &self,
+        overlap: f64,
+        vn: f64,
+        meff: f64,
+        reff: f64,
+    ) -> NormalResponse;
+    /// Whether the damping has a part scaled by sqrt(m_eff K).
+    fn relative_damping(&self) -> bool;
     /// Normal stiffness used for the critical time step at a typical overlap [N/m].
     fn stiffness_for_dt(&self, reff: f64) -> f64;
 }
@@ -81,8 +92,17 @@ impl Damping {
     }
 
     #[inline(always)]
-    pub(crate) fn coefficient(abs: f64, two_xi: f64, meff: f64, k: f64) -> f64 {
-        abs + two_xi * (meff * k).sqrt()
+    pub(crate) fn coefficient<const REL: bool>(abs: f64, two_xi: f64, meff: f64, k: f64) -> f64 {
+        if REL {
+            abs + two_xi * (meff * k).sqrt()
+        } else {
+            abs
+        }
+    }
+
+    /// Whether a part scales with sqrt(m_eff K).
+    pub fn is_relative(&self) -> bool {
+        self.two_xi_n != 0.0 || self.two_xi_t != 0.0
     }
 }
 
@@ -151,7 +171,7 @@ pub struct ContactForce {
 /// tangent: in 2D the spring rotates with the contact, so it needs no re-projection) and its
 /// rolling angle `spring_r`. Branch-free (selects only) so that the pair loop vectorises.
 #[inline(always)]
-pub fn contact_force<L: ContactLaw, const ROLL: bool>(
+pub fn contact_force<L: ContactLaw, const ROLL: bool, const REL: bool>(
     law: &L,
     rolling: &Rolling,
     k: &ContactKinematics,
@@ -163,7 +183,7 @@ pub fn contact_force<L: ContactLaw, const ROLL: bool>(
     let vn = k.dv[0] * nx + k.dv[1] * ny;
     // Sliding velocity of the contact point of i relative to j, along t_hat = (-ny, nx).
     let vt = -k.dv[0] * ny + k.dv[1] * nx - k.spin;
-    let nr = law.normal(k.overlap, vn, k.meff, k.reff);
+    let nr = law.normal::<REL>(k.overlap, vn, k.meff, k.reff);
     let fn_ = nr.force;
 
     // Tangential spring (Eq. 2.7-2.8) with Coulomb cap; at the cap the spring is reset to the
