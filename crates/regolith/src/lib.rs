@@ -11,6 +11,8 @@ pub mod grains;
 pub mod integrate;
 mod kernel;
 pub mod neighbor;
+pub mod output;
+pub mod scenario;
 pub mod shapes;
 pub mod validate;
 pub mod walls;

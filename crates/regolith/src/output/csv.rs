@@ -1,0 +1,79 @@
+//! CSV tables: the time series (one row per sample) and per-frame grain tables.
+
+use crate::world::World;
+use std::fs::File;
+use std::io::{self, BufWriter, Write};
+use std::path::Path;
+
+/// Columns of a grain frame table, in original-id order.
+pub const FRAME_COLUMNS: [&str; 10] = [
+    "id",
+    "x",
+    "y",
+    "vx",
+    "vy",
+    "omega",
+    "radius",
+    "fx",
+    "fy",
+    "contact_force",
+];
+
+/// A CSV file written row by row.
+pub struct CsvWriter {
+    out: BufWriter<File>,
+    columns: usize,
+}
+
+impl CsvWriter {
+    /// Creates `path` and writes the header.
+    pub fn create(path: &Path, columns: &[&str]) -> io::Result<Self> {
+        let mut out = BufWriter::new(File::create(path)?);
+        writeln!(out, "{}", columns.join(","))?;
+        Ok(CsvWriter {
+            out,
+            columns: columns.len(),
+        })
+    }
+
+    /// Writes one row of numbers (integral values print without a fraction).
+    pub fn row(&mut self, values: &[f64]) -> io::Result<()> {
+        debug_assert_eq!(values.len(), self.columns);
+        let mut line = String::with_capacity(24 * values.len());
+        for (k, v) in values.iter().enumerate() {
+            if k > 0 {
+                line.push(',');
+            }
+            push_number(&mut line, *v);
+        }
+        line.push('\n');
+        self.out.write_all(line.as_bytes())
+    }
+
+    /// Flushes and closes the file.
+    pub fn finish(mut self) -> io::Result<()> {
+        self.out.flush()?;
+        self.out.get_ref().sync_all()
+    }
+}
+
+/// Appends `v` in shortest round-trip form.
+pub fn push_number(s: &mut String, v: f64) {
+    use std::fmt::Write as _;
+    let _ = write!(s, "{v}");
+}
+
+/// Writes the free grains of `world` in original-id order: `id,x,y,vx,vy,omega,radius,fx,fy,
+/// contact_force` (force columns: the contact force of the last force evaluation [N]).
+pub fn write_frame_csv(path: &Path, world: &World) -> io::Result<()> {
+    let g = &world.grains;
+    let mut w = CsvWriter::create(path, &FRAME_COLUMNS)?;
+    let mag = world.contact_force_magnitudes();
+    for (id, &i) in g.index_by_id().iter().enumerate() {
+        w.row(&[
+            id as f64, g.x[i], g.y[i], g.vx[i], g.vy[i], g.omega[i], g.radius[i], g.fx[i],
+            g.fy[i], mag[i],
+        ])?;
+    }
+    w.out.flush()
+}

@@ -1,0 +1,13 @@
+//! Writers of a run directory (sampling stage and end of run): CSV tables, JSON summaries and
+//! the atomic-write helpers that make sure an interrupted or failed run leaves no half file.
+//!
+//! Numbers are written with Rust's shortest round-trip formatting, so equal values give equal
+//! bytes (runs with different thread counts compare byte for byte).
+
+pub mod csv;
+pub mod json;
+pub mod rundir;
+
+pub use csv::{write_frame_csv, CsvWriter, FRAME_COLUMNS};
+pub use json::write_json;
+pub use rundir::{atomic_write, RunDir};

@@ -1,0 +1,242 @@
+//! The key schema of scenario files, used before deserialisation to reject unknown keys with
+//! their full path and the closest valid key, and to apply `--set KEY=VALUE` overrides.
+
+use super::ScenarioError;
+use toml::Value;
+
+/// Valid keys of each table of a scenario file. `[]` marks the entries of an array of tables.
+/// Keep in step with the serde structs in [`super::schema`] (a unit test checks that every key
+/// a resolved scenario writes is listed here).
+pub const TABLES: &[(&str, &[&str])] = &[
+    (
+        "",
+        &[
+            "scenario",
+            "dt",
+            "duration",
+            "settle_time",
+            "thickness",
+            "gravity",
+            "integrator",
+            "skin",
+            "output",
+            "material",
+            "bed",
+            "walls",
+            "grains",
+            "bodies",
+        ],
+    ),
+    ("output", &["interval", "frames", "frame_formats"]),
+    (
+        "material",
+        &[
+            "density",
+            "model",
+            "kn",
+            "kt",
+            "cn",
+            "ct",
+            "restitution",
+            "young",
+            "poisson",
+            "friction",
+            "wall_friction",
+            "body_friction",
+            "rolling_friction",
+        ],
+    ),
+    (
+        "bed",
+        &[
+            "length",
+            "depth",
+            "radius",
+            "radius_min",
+            "radius_max",
+            "packing",
+            "seed",
+            "gap",
+        ],
+    ),
+    ("walls", &["friction", "kind", "height"]),
+    ("walls[]", &["from", "to", "remove_at"]),
+    ("grains[]", &["x", "y", "vx", "vy", "omega", "radius"]),
+    (
+        "bodies[]",
+        &[
+            "name", "circles", "mass", "inertia", "motion", "velocity", "omega", "gravity", "class",
+        ],
+    ),
+    ("bodies[].motion", &["vx", "vy", "omega"]),
+];
+
+fn keys_of(table: &str) -> Option<&'static [&'static str]> {
+    TABLES.iter().find(|(t, _)| *t == table).map(|(_, k)| *k)
+}
+
+/// Levenshtein edit distance between two strings.
+pub fn levenshtein(a: &str, b: &str) -> usize {
+    let b: Vec<char> = b.chars().collect();
+    let mut prev: Vec<usize> = (0..=b.len()).collect();
+    let mut cur = vec![0usize; b.len() + 1];
+    for (i, ca) in a.chars().enumerate() {
+        cur[0] = i + 1;
+        for (j, &cb) in b.iter().enumerate() {
+            let sub = prev[j] + usize::from(ca != cb);
+            cur[j + 1] = sub.min(prev[j + 1] + 1).min(cur[j] + 1);
+        }
+        std::mem::swap(&mut prev, &mut cur);
+    }
+    prev[b.len()]
+}
+
+fn join(prefix: &str, key: &str) -> String {
+    if prefix.is_empty() {
+        key.to_string()
+    } else {
+        format!("{prefix}.{key}")
+    }
+}
+
+/// The hint for an unknown key: the closest key of the same table, or the full path of a table
+/// elsewhere that has this exact key.
+fn suggestion(table: &str, key: &str) -> String {
+    let valid = keys_of(table).unwrap_or(&[]);
+    let best = valid
+        .iter()
+        .map(|k| (levenshtein(key, k), *k))
+        .min_by_key(|(d, _)| *d);
+    if let Some((d, k)) = best {
+        if d <= (key.chars().count() / 3).max(2) {
+            return format!("did you mean `{}`?", k);
+        }
+    }
+    for (t, ks) in TABLES {
+        if *t != table && ks.contains(&key) {
+            return format!("did you mean `{}`?", join(&t.replace("[]", "[i]"), key));
+        }
+    }
+    format!("valid keys here: {}", valid.join(", "))
+}
+
+/// Checks every key of `root` against [`TABLES`]; returns one error per unknown key.
+pub fn check_unknown(root: &toml::Table) -> Vec<ScenarioError> {
+    let mut errs = Vec::new();
+    walk(root, "", "", &mut errs);
+    errs
+}
+
+fn walk(t: &toml::Table, schema: &str, path: &str, errs: &mut Vec<ScenarioError>) {
+    let valid = keys_of(schema).unwrap_or(&[]);
+    for (k, v) in t {
+        let p = join(path, k);
+        if !valid.contains(&k.as_str()) {
+            errs.push(ScenarioError::new(
+                &p,
+                format!("unknown key; {}", suggestion(schema, k)),
+            ));
+            continue;
+        }
+        let sub = join(schema, k);
+        match v {
+            Value::Table(inner) if keys_of(&sub).is_some() => walk(inner, &sub, &p, errs),
+            Value::Array(items) if keys_of(&format!("{sub}[]")).is_some() => {
+                for (i, item) in items.iter().enumerate() {
+                    if let Value::Table(inner) = item {
+                        walk(inner, &format!("{sub}[]"), &format!("{p}[{i}]"), errs);
+                    }
+                }
+            }
+            _ => {}
+        }
+    }
+}
+
+/// Parses one `KEY=VALUE` override: the value is read as a TOML value (number, string, array,
+/// boolean, inline table) and taken as a plain string when it is not valid TOML.
+pub fn parse_set(arg: &str) -> Result<(String, Value), ScenarioError> {
+    let Some((key, raw)) = arg.split_once('=') else {
+        return Err(ScenarioError::new(
+            arg,
+            "--set expects KEY=VALUE (e.g. --set bed.length=0.2)".into(),
+        ));
+    };
+    let key = key.trim().to_string();
+    if key.is_empty() || key.split('.').any(|s| s.is_empty()) {
+        return Err(ScenarioError::new(
+            &key,
+            format!("--set `{arg}`: the key must be a dotted path such as material.kn"),
+        ));
+    }
+    let raw = raw.trim();
+    let value = match toml::from_str::<toml::Table>(&format!("v = {raw}")) {
+        Ok(mut t) => t.remove("v").unwrap_or_else(|| Value::String(raw.into())),
+        Err(_) => Value::String(raw.to_string()),
+    };
+    Ok((key, value))
+}
+
+/// Sets `key` (dotted) to `value` in `root`, creating tables on the way.
+pub fn apply_set(root: &mut toml::Table, key: &str, value: Value) -> Result<(), ScenarioError> {
+    let parts: Vec<&str> = key.split('.').collect();
+    let mut t = root;
+    for (n, part) in parts[..parts.len() - 1].iter().enumerate() {
+        let entry = t
+            .entry(part.to_string())
+            .or_insert_with(|| Value::Table(toml::Table::new()));
+        match entry {
+            Value::Table(inner) => t = inner,
+            _ => {
+                return Err(ScenarioError::new(
+                    key,
+                    format!(
+                        "--set cannot go inside `{}`, which is not a table",
+                        parts[..=n].join(".")
+                    ),
+                ))
+            }
+        }
+    }
+    t.insert(parts[parts.len() - 1].to_string(), value);
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn levenshtein_basics() {
+        assert_eq!(levenshtein("radus", "radius"), 1);
+        assert_eq!(levenshtein("", "abc"), 3);
+        assert_eq!(levenshtein("kitten", "sitting"), 3);
+    }
+
+    #[test]
+    fn unknown_keys_get_paths_and_suggestions() {
+        let t: toml::Table =
+            toml::from_str("scenario = 'bed'\n[bed]\nradus = 1\n[[grains]]\nxx = 1\n").unwrap();
+        let e = check_unknown(&t);
+        assert_eq!(e.len(), 2);
+        assert_eq!(e[0].key, "bed.radus");
+        assert!(e[0].message.contains("`radius`"), "{}", e[0].message);
+        assert_eq!(e[1].key, "grains[0].xx");
+        let t: toml::Table = toml::from_str("scenario = 'bed'\npacking = 'hcp'\n").unwrap();
+        let e = check_unknown(&t);
+        assert!(e[0].message.contains("bed.packing"), "{}", e[0].message);
+    }
+
+    #[test]
+    fn set_parses_toml_or_string() {
+        let (k, v) = parse_set("material.kn=2e4").unwrap();
+        assert_eq!(k, "material.kn");
+        assert_eq!(v.as_float(), Some(2e4));
+        let (_, v) = parse_set("bed.packing=square").unwrap();
+        assert_eq!(v.as_str(), Some("square"));
+        let mut t = toml::Table::new();
+        apply_set(&mut t, "bed.seed", Value::Integer(3)).unwrap();
+        assert_eq!(t["bed"]["seed"].as_integer(), Some(3));
+        assert!(apply_set(&mut t, "bed.seed.x", Value::Integer(3)).is_err());
+    }
+}

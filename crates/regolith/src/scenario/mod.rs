@@ -1,0 +1,507 @@
+//! Scenario files (DESIGN "User-facing contract"): the serde schema, validation with key paths,
+//! and the world builders. This module serves the set-up before the first step.
+//!
+//! Pipeline: TOML text (file or built-in) -> `toml::Table` (syntax errors with line and column)
+//! -> `--set` overrides -> unknown-key check (full path and the closest valid key) -> serde
+//! structs ([`schema`]) -> [`Scenario::resolve`] (every default made explicit, every range
+//! checked) -> [`Scenario::build`] (the world, refused when dt exceeds the critical step).
+//!
+//! Adding a scenario kind: add it to [`Kind`] and [`KIND_NAMES`], give its section to
+//! [`schema::ScenarioFile`] and [`keys::TABLES`], resolve it in `resolve_kind`, build it in
+//! `build`, and give it a [`Probe`].
+
+pub mod builtin;
+pub mod keys;
+mod probe;
+pub mod schema;
+mod validate;
+
+pub use probe::{Probe, SoilProbe};
+pub use schema::ScenarioFile;
+
+use crate::bodies::{Body, BodyCircle, Dof, Schedule};
+use crate::contact::{Damping, Friction, HertzMindlin, Linear, Model, Rolling};
+use crate::grains::{ElementClass, Grain};
+use crate::integrate::Integrator;
+use crate::shapes::{self, BedSpec, Packing};
+use crate::walls::{self, Wall};
+use crate::world::{Material, World, WorldConfig};
+use schema::{DofSpec, MotionSpec};
+
+/// Scenario kinds, named by the first key of a file (`scenario = "bed"`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Kind {
+    /// A settling bed in a walled box.
+    Bed,
+    /// Grains, walls and bodies listed explicitly.
+    Custom,
+}
+
+/// Keywords of the kinds.
+pub const KIND_NAMES: [&str; 2] = ["bed", "custom"];
+
+/// Contact-law keywords of `material.model`.
+pub const MODEL_NAMES: [&str; 2] = ["linear", "hertz_mindlin"];
+
+/// `walls.kind` keywords.
+pub const WALL_KIND_NAMES: [&str; 2] = ["segments", "circles"];
+
+/// `output.frame_formats` keywords.
+pub const FRAME_FORMAT_NAMES: [&str; 1] = ["csv"];
+
+impl Kind {
+    /// Kind by keyword.
+    pub fn from_name(s: &str) -> Option<Kind> {
+        match s {
+            "bed" => Some(Kind::Bed),
+            "custom" => Some(Kind::Custom),
+            _ => None,
+        }
+    }
+    /// Keyword.
+    pub fn name(self) -> &'static str {
+        match self {
+            Kind::Bed => "bed",
+            Kind::Custom => "custom",
+        }
+    }
+}
+
+/// A bad input: the key path (`bed.radius`, `grains[3].x`; empty for whole-file problems)
+/// and what is wrong, with the value and the allowed range.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ScenarioError {
+    /// Dotted key path.
+    pub key: String,
+    /// What is wrong.
+    pub message: String,
+}
+
+impl ScenarioError {
+    /// An error about `key`.
+    pub fn new(key: &str, message: String) -> Self {
+        ScenarioError {
+            key: key.to_string(),
+            message,
+        }
+    }
+}
+
+impl std::fmt::Display for ScenarioError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        if self.key.is_empty() {
+            write!(f, "{}", self.message)
+        } else {
+            write!(f, "{}: {}", self.key, self.message)
+        }
+    }
+}
+
+/// All the errors of one scenario.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ScenarioErrors(pub Vec<ScenarioError>);
+
+impl std::fmt::Display for ScenarioErrors {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        for (k, e) in self.0.iter().enumerate() {
+            if k > 0 {
+                writeln!(f)?;
+            }
+            write!(f, "{e}")?;
+        }
+        Ok(())
+    }
+}
+
+impl std::error::Error for ScenarioErrors {}
+
+impl From<ScenarioError> for ScenarioErrors {
+    fn from(e: ScenarioError) -> Self {
+        ScenarioErrors(vec![e])
+    }
+}
+
+/// A validated scenario with every default made explicit.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Scenario {
+    /// Its kind.
+    pub kind: Kind,
+    /// The resolved keys: serialising them gives a file that reproduces the run.
+    pub spec: ScenarioFile,
+}
+
+/// A world ready to run, with what the run loop needs to sample it.
+pub struct Built {
+    /// The world at t = 0.
+    pub world: World,
+    /// The observer whose rows go to `timeseries.csv`.
+    pub probe: Box<dyn Probe>,
+    /// Steps to take (settle phase and drive phase).
+    pub total_steps: u64,
+    /// Steps between time-series rows.
+    pub sample_every: u64,
+    /// Steps between frames, when frames are written.
+    pub frame_every: Option<u64>,
+    /// Critical time step of the world (seed Eq. 2.37) [s].
+    pub critical_dt: f64,
+    /// Non-fatal remarks (dt close to the stable bound).
+    pub warnings: Vec<String>,
+}
+
+impl Scenario {
+    /// Parses, overrides (`KEY=VALUE` strings) and resolves a scenario text. `origin` names the
+    /// file in syntax errors.
+    pub fn from_toml(text: &str, origin: &str, sets: &[String]) -> Result<Scenario, ScenarioErrors> {
+        let mut table: toml::Table = toml::from_str(text).map_err(|e| {
+            ScenarioError::new(
+                "",
+                format!("{origin}: TOML syntax error: {}", e.to_string().trim_end()),
+            )
+        })?;
+        for s in sets {
+            let (k, v) = keys::parse_set(s)?;
+            keys::apply_set(&mut table, &k, v)?;
+        }
+        let unknown = keys::check_unknown(&table);
+        if !unknown.is_empty() {
+            return Err(ScenarioErrors(unknown));
+        }
+        if !table.contains_key("scenario") {
+            return Err(ScenarioError::new(
+                "scenario",
+                format!(
+                    "missing; a scenario file names its kind in its first key, e.g. \
+                     scenario = \"bed\" (one of: {})",
+                    KIND_NAMES.join(", ")
+                ),
+            )
+            .into());
+        }
+        if let Some(w @ toml::Value::Array(_)) = table.remove("walls") {
+            table.insert("wall_segments".into(), w);
+        }
+        let file: ScenarioFile = serde_path_to_error::deserialize(toml::Value::Table(table))
+            .map_err(|e| {
+                let path = e.path().to_string().replace("wall_segments", "walls");
+                let msg = e.inner().to_string();
+                let msg = msg.trim_end();
+                let msg = if msg.contains("untagged enum DofSpec") {
+                    "expected \"free\", \"fixed\" or a velocity table [[t, v], ...]".to_string()
+                } else if msg.contains("untagged enum MotionSpec") {
+                    "expected \"free\", \"fixed\" or a table { vx = ..., vy = ..., omega = ... } \
+                     whose entries are \"free\", \"fixed\" or [[t, v], ...]"
+                        .to_string()
+                } else {
+                    msg.to_string()
+                };
+                ScenarioError::new(if path == "." { "" } else { &path }, msg)
+            })?;
+        Scenario::resolve(file)
+    }
+
+    /// A built-in scenario by name, with overrides.
+    pub fn builtin(name: &str, sets: &[String]) -> Result<Scenario, ScenarioErrors> {
+        let text = builtin::text(name).ok_or_else(|| {
+            ScenarioError::new(
+                "",
+                format!(
+                    "no built-in scenario `{name}`; built-ins: {}",
+                    builtin::names().join(", ")
+                ),
+            )
+        })?;
+        Scenario::from_toml(text, name, sets)
+    }
+
+    /// Validates `file` and fills in every default.
+    pub fn resolve(file: ScenarioFile) -> Result<Scenario, ScenarioErrors> {
+        validate::resolve(file)
+    }
+
+    /// The resolved scenario as TOML (every key explicit).
+    pub fn to_toml(&self) -> String {
+        let mut v = toml::Value::try_from(&self.spec).expect("scenario serialises");
+        if let toml::Value::Table(t) = &mut v {
+            if let Some(w) = t.remove("wall_segments") {
+                t.insert("walls".into(), w);
+            }
+        }
+        let body = toml::to_string(&v).expect("scenario serialises");
+        // The kind first, as the contract asks.
+        let (first, rest): (Vec<&str>, Vec<&str>) =
+            body.lines().partition(|l| l.starts_with("scenario = "));
+        let mut out = String::from(
+            "# Resolved by regolith: every key is explicit; `regolith run` on this file \
+             reproduces the run.\n",
+        );
+        for l in first.iter().chain(rest.iter()) {
+            out.push_str(l);
+            out.push('\n');
+        }
+        out
+    }
+
+    /// The contact material.
+    pub fn material(&self) -> Material {
+        let m = &self.spec.material;
+        let damping = match m.restitution {
+            Some(e) => Damping::from_restitution(e),
+            None => Damping::absolute(m.cn.unwrap_or(0.0), m.ct.unwrap_or(0.0)),
+        };
+        let model = if m.model == "hertz_mindlin" {
+            Model::HertzMindlin(HertzMindlin::from_material(m.young, m.poisson, damping))
+        } else {
+            Model::Linear(Linear {
+                kn: m.kn,
+                kt: m.kt,
+                damping,
+            })
+        };
+        let wall = match (&self.spec.walls, m.wall_friction) {
+            (Some(w), _) => w.friction,
+            (None, Some(f)) => f,
+            (None, None) => schema::MaterialSection::DEFAULT_WALL_FRICTION,
+        };
+        Material {
+            model,
+            friction: Friction {
+                grain: m.friction,
+                wall,
+                body: m.body_friction,
+            },
+            rolling: if m.rolling_friction > 0.0 {
+                Rolling::with_default_stiffness(m.rolling_friction, m.kn)
+            } else {
+                Rolling::NONE
+            },
+        }
+    }
+
+    /// Mass of a grain of radius `r`: density * pi r^2 * thickness [kg].
+    pub fn grain_mass(&self, r: f64) -> f64 {
+        self.spec.material.density * std::f64::consts::PI * r * r * self.spec.thickness
+    }
+
+    /// Centres and radii of the grains the scenario starts with, in id order.
+    pub fn grain_list(&self) -> Vec<([f64; 2], f64, [f64; 2], f64)> {
+        match self.kind {
+            Kind::Bed => {
+                let spec = self.bed_spec();
+                shapes::bed(&spec)
+                    .into_iter()
+                    .map(|(p, r)| (p, r, [0.0; 2], 0.0))
+                    .collect()
+            }
+            Kind::Custom => self
+                .spec
+                .grains
+                .iter()
+                .map(|g| ([g.x, g.y], g.radius, [g.vx, g.vy], g.omega))
+                .collect(),
+        }
+    }
+
+    fn bed_spec(&self) -> BedSpec {
+        let b = self.spec.bed.as_ref().expect("resolved bed");
+        BedSpec {
+            length: b.length,
+            depth: b.depth,
+            radius_min: b.radius_min.expect("resolved"),
+            radius_max: b.radius_max.expect("resolved"),
+            packing: Packing::from_name(&b.packing).expect("resolved"),
+            gap: b.gap,
+            seed: b.seed,
+        }
+    }
+
+    /// Builds the world; refuses a dt above the critical step (seed Eq. 2.37).
+    pub fn build(&self) -> Result<Built, ScenarioErrors> {
+        let s = &self.spec;
+        let mut world = World::new(WorldConfig {
+            dt: s.dt,
+            gravity: s.gravity,
+            material: self.material(),
+            integrator: Integrator::from_name(&s.integrator).expect("resolved"),
+            skin: s.skin,
+        });
+        for (pos, radius, vel, omega) in self.grain_list() {
+            world.add_grain(Grain {
+                pos,
+                vel,
+                omega,
+                radius,
+                mass: self.grain_mass(radius),
+            });
+        }
+        match self.kind {
+            Kind::Bed => self.add_box(&mut world),
+            Kind::Custom => {
+                for w in &s.wall_segments {
+                    let mut wall = Wall::new(w.from, w.to);
+                    wall.remove_at = w.remove_at;
+                    world.add_wall(wall);
+                }
+                for (k, b) in s.bodies.iter().enumerate() {
+                    world.add_body(self.custom_body(k, b));
+                }
+            }
+        }
+        let critical_dt = world.critical_dt();
+        let mut warnings = Vec::new();
+        if s.dt > critical_dt {
+            return Err(ScenarioError::new(
+                "dt",
+                format!(
+                    "{} s exceeds the critical time step sqrt(m/K_n) = {:.4e} s (seed Eq. 2.37) \
+                     of the lightest grain; allowed: dt <= {:.4e} s, recommended dt <= {:.4e} s",
+                    s.dt,
+                    critical_dt,
+                    critical_dt,
+                    0.2 * critical_dt
+                ),
+            )
+            .into());
+        }
+        if s.dt > 0.2 * critical_dt {
+            warnings.push(format!(
+                "dt = {} s is more than 0.2 of the critical time step {:.4e} s; results may be \
+                 inaccurate (recommended dt <= {:.4e} s)",
+                s.dt,
+                critical_dt,
+                0.2 * critical_dt
+            ));
+        }
+        let total = s.settle_time.unwrap_or(0.0) + s.duration.unwrap_or(0.0);
+        let total_steps = (total / s.dt).round() as u64;
+        let sample_every = ((s.output.interval / s.dt).round() as u64).max(1);
+        let frame_every = (s.output.frames > 0.0 && !s.output.frame_formats.is_empty())
+            .then(|| ((s.output.frames / s.dt).round() as u64).max(1));
+        Ok(Built {
+            world,
+            probe: Box::new(SoilProbe),
+            total_steps,
+            sample_every,
+            frame_every,
+            critical_dt,
+            warnings,
+        })
+    }
+
+    /// The open box around a bed: analytic segments or fixed circles of the largest grain
+    /// radius, overlapping by half a radius so that no grain slips between them.
+    fn add_box(&self, world: &mut World) {
+        let b = self.spec.bed.as_ref().expect("resolved bed");
+        let w = self.spec.walls.as_ref().expect("resolved walls");
+        let height = w.height.expect("resolved");
+        if w.kind == "segments" {
+            for wall in walls::open_box(0.0, b.length, 0.0, height) {
+                world.add_wall(wall);
+            }
+            return;
+        }
+        let r = b.radius_max.expect("resolved");
+        let step = r;
+        let line = |a: [f64; 2], c: [f64; 2]| -> Vec<[f64; 2]> {
+            let len = ((c[0] - a[0]).powi(2) + (c[1] - a[1]).powi(2)).sqrt();
+            let n = (len / step).ceil() as usize;
+            (0..=n)
+                .map(|k| {
+                    let s = k as f64 / n.max(1) as f64;
+                    [a[0] + s * (c[0] - a[0]), a[1] + s * (c[1] - a[1])]
+                })
+                .collect()
+        };
+        let sides = [
+            ("floor", line([-r, -r], [b.length + r, -r])),
+            ("left_wall", line([-r, 0.0], [-r, height])),
+            ("right_wall", line([b.length + r, 0.0], [b.length + r, height])),
+        ];
+        for (name, pts) in sides {
+            let n = pts.len() as f64;
+            let c = [
+                pts.iter().map(|p| p[0]).sum::<f64>() / n,
+                pts.iter().map(|p| p[1]).sum::<f64>() / n,
+            ];
+            let circles = pts
+                .iter()
+                .map(|p| BodyCircle {
+                    local: [p[0] - c[0], p[1] - c[1]],
+                    radius: r,
+                })
+                .collect();
+            let mass = self.grain_mass(r) * n;
+            let mut body = Body::new(name, c, mass, mass * r * r, circles).fixed();
+            body.class = ElementClass::Wall;
+            body.gravity = false;
+            world.add_body(body);
+        }
+    }
+
+    fn custom_body(&self, k: usize, b: &schema::BodySpec) -> Body {
+        let (com, mass, inertia) =
+            body_mass_properties(self.spec.material.density, self.spec.thickness, b);
+        let circles = b
+            .circles
+            .iter()
+            .map(|c| BodyCircle {
+                local: [c[0] - com[0], c[1] - com[1]],
+                radius: c[2],
+            })
+            .collect();
+        let name = b.name.clone().unwrap_or_else(|| format!("body{k}"));
+        let mut body = Body::new(&name, com, mass, inertia, circles);
+        let dof = |d: &DofSpec| match d {
+            DofSpec::Name(n) if n == "free" => Dof::Free,
+            DofSpec::Name(_) => Dof::fixed(),
+            DofSpec::Table(p) => Dof::Prescribed(Schedule {
+                points: p.iter().map(|q| (q[0], q[1])).collect(),
+            }),
+        };
+        body.motion = match &b.motion {
+            MotionSpec::Name(n) if n == "free" => [Dof::Free, Dof::Free, Dof::Free],
+            MotionSpec::Name(_) => [Dof::fixed(), Dof::fixed(), Dof::fixed()],
+            MotionSpec::Table(t) => [dof(&t.vx), dof(&t.vy), dof(&t.omega)],
+        };
+        body.vel = b.velocity;
+        body.omega = b.omega;
+        body.gravity = b.gravity;
+        if b.class == "wall" {
+            body.class = ElementClass::Wall;
+        }
+        body
+    }
+}
+
+/// Centre of mass (area-weighted centre of the circles), mass and inertia of a custom body:
+/// the given values, else density * area * thickness and the sum of the disks' inertias about
+/// the centre (overlaps counted twice: give `mass`/`inertia` for exact values).
+pub fn body_mass_properties(
+    density: f64,
+    thickness: f64,
+    b: &schema::BodySpec,
+) -> ([f64; 2], f64, f64) {
+    let disk = |r: f64| density * std::f64::consts::PI * r * r * thickness;
+    let areas: Vec<f64> = b.circles.iter().map(|c| c[2] * c[2]).collect();
+    let total: f64 = areas.iter().sum::<f64>().max(f64::MIN_POSITIVE);
+    let com = [
+        b.circles.iter().zip(&areas).map(|(c, a)| c[0] * a).sum::<f64>() / total,
+        b.circles.iter().zip(&areas).map(|(c, a)| c[1] * a).sum::<f64>() / total,
+    ];
+    let mass = b
+        .mass
+        .unwrap_or_else(|| b.circles.iter().map(|c| disk(c[2])).sum());
+    let inertia = b.inertia.unwrap_or_else(|| {
+        let m_of = |c: &[f64; 3]| mass * c[2] * c[2] / total;
+        b.circles
+            .iter()
+            .map(|c| {
+                let d2 = (c[0] - com[0]).powi(2) + (c[1] - com[1]).powi(2);
+                m_of(c) * (0.5 * c[2] * c[2] + d2)
+            })
+            .sum::<f64>()
+    });
+    (com, mass, inertia)
+}
+
+#[cfg(test)]
+mod tests;

@@ -1,0 +1,179 @@
+use super::*;
+
+fn key_paths(v: &toml::Value, prefix: &str, out: &mut Vec<String>) {
+    match v {
+        toml::Value::Table(t) => {
+            for (k, x) in t {
+                let p = if prefix.is_empty() {
+                    k.clone()
+                } else {
+                    format!("{prefix}.{k}")
+                };
+                out.push(p.clone());
+                key_paths(x, &p, out);
+            }
+        }
+        toml::Value::Array(a) => {
+            for x in a {
+                if x.is_table() {
+                    key_paths(x, &format!("{prefix}[]"), out);
+                }
+            }
+        }
+        _ => {}
+    }
+}
+
+fn paths(text: &str) -> Vec<String> {
+    let v: toml::Value = toml::from_str(text).unwrap();
+    let mut out = Vec::new();
+    key_paths(&v, "", &mut out);
+    out.sort();
+    out.dedup();
+    out
+}
+
+#[test]
+fn builtins_are_complete_and_round_trip() {
+    for name in builtin::names() {
+        let text = builtin::text(name).unwrap();
+        let s = Scenario::builtin(name, &[]).unwrap_or_else(|e| panic!("{name}: {e}"));
+        let resolved = s.to_toml();
+        assert_eq!(paths(text), paths(&resolved), "{name}: built-in text is not complete");
+        let again = Scenario::from_toml(&resolved, "resolved", &[]).unwrap();
+        assert_eq!(again, s, "{name}");
+        assert!(resolved.lines().nth(1).unwrap().starts_with("scenario = "));
+        s.build().unwrap();
+    }
+}
+
+#[test]
+fn every_resolved_key_is_in_the_schema() {
+    let sets = vec![
+        Scenario::builtin("bed", &[]).unwrap(),
+        Scenario::builtin("custom", &[]).unwrap(),
+        Scenario::from_toml(
+            "scenario = \"bed\"\n[material]\nrestitution = 0.5\n",
+            "t",
+            &[],
+        )
+        .unwrap(),
+        Scenario::from_toml(
+            "scenario = \"custom\"\n[[bodies]]\ncircles = [[0.0, 0.0, 0.01]]\nmotion = { vx = [[0.0, 1.0]] }\n",
+            "t",
+            &[],
+        )
+        .unwrap(),
+    ];
+    for s in sets {
+        for p in paths(&s.to_toml()) {
+            let (table, key) = match p.rsplit_once('.') {
+                Some((t, k)) => (t.to_string(), k.to_string()),
+                None => (String::new(), p.clone()),
+            };
+            let ok = keys::TABLES
+                .iter()
+                .any(|(t, ks)| *t == table && ks.contains(&key.as_str()));
+            assert!(ok, "{p} is not in keys::TABLES");
+        }
+    }
+}
+
+fn err_of(text: &str, sets: &[&str]) -> String {
+    let sets: Vec<String> = sets.iter().map(|s| s.to_string()).collect();
+    match Scenario::from_toml(text, "test.toml", &sets).and_then(|s| s.build().map(|_| s)) {
+        Ok(_) => panic!("accepted: {text} {sets:?}"),
+        Err(e) => e.to_string(),
+    }
+}
+
+#[test]
+fn errors_name_key_value_and_range() {
+    let bed = "scenario = \"bed\"\n";
+    let e = err_of(bed, &["bed.radius=-0.002"]);
+    assert!(e.contains("bed.radius") && e.contains("-0.002") && e.contains("> 0"), "{e}");
+    let e = err_of(bed, &["material.restitution=1.5"]);
+    assert!(e.contains("material.restitution") && e.contains("(0, 1]"), "{e}");
+    let e = err_of(
+        "scenario = \"bed\"\n[material]\nrestitution = 0.5\ncn = 1.0\n",
+        &[],
+    );
+    assert!(e.contains("material.cn"), "{e}");
+    let e = err_of(bed, &["integrator=leapfrog"]);
+    assert!(e.contains("integrator") && e.contains("velocity_verlet"), "{e}");
+    let e = err_of(bed, &["bed.packing=cubic"]);
+    assert!(e.contains("bed.packing") && e.contains("hcp"), "{e}");
+    let e = err_of(bed, &["material.model=hooke"]);
+    assert!(e.contains("material.model") && e.contains("hertz_mindlin"), "{e}");
+    let e = err_of("scenario = \"wheels\"\n", &[]);
+    assert!(e.contains("scenario") && e.contains("custom"), "{e}");
+    let e = err_of(bed, &["material.friction=-1"]);
+    assert!(e.contains("material.friction"), "{e}");
+    let e = err_of(bed, &["dt=0.01"]);
+    assert!(e.starts_with("dt:") && e.contains("critical"), "{e}");
+    let e = err_of(bed, &["bed.length=\"long\""]);
+    assert!(e.contains("bed.length"), "{e}");
+    let e = err_of("scenario = \"bed\"\ndt = [1.0\n", &[]);
+    assert!(e.contains("line 2"), "{e}");
+    let e = err_of("dt = 1e-4\n", &[]);
+    assert!(e.starts_with("scenario:"), "{e}");
+}
+
+#[test]
+fn custom_overlaps_are_refused() {
+    let t = "scenario = \"custom\"\n[[grains]]\nx = 0.0\ny = 0.0\n[[grains]]\nx = 0.003\ny = 0.0\n";
+    let e = err_of(t, &[]);
+    assert!(e.contains("grains[1]") && e.contains("grains[0]"), "{e}");
+    let t = "scenario = \"custom\"\n[[grains]]\nx = 0.0\ny = 0.001\n[[walls]]\nfrom = [-1.0, 0.0]\nto = [1.0, 0.0]\n";
+    let e = err_of(t, &[]);
+    assert!(e.contains("grains[0]") && e.contains("walls[0]"), "{e}");
+    // Touching within the tolerance is fine.
+    let t = "scenario = \"custom\"\n[[grains]]\nx = 0.0\ny = 0.002\n[[walls]]\nfrom = [-1.0, 0.0]\nto = [1.0, 0.0]\n";
+    Scenario::from_toml(t, "t", &[]).unwrap().build().unwrap();
+}
+
+#[test]
+fn restitution_and_hertz_build() {
+    let s = Scenario::builtin(
+        "bed",
+        &[
+            "material.restitution=0.5".into(),
+            "material.model=hertz_mindlin".into(),
+            "bed.radius=0.003".into(),
+        ],
+    );
+    // cn/ct come from the built-in text: restitution must then be refused.
+    assert!(s.is_err());
+    let s = Scenario::from_toml(
+        "scenario = \"bed\"\n[material]\nrestitution = 0.5\nmodel = \"hertz_mindlin\"\n[bed]\nradius = 0.003\n",
+        "t",
+        &[],
+    )
+    .unwrap();
+    assert_eq!(s.spec.bed.as_ref().unwrap().radius_min, Some(0.003));
+    let again = Scenario::from_toml(&s.to_toml(), "t", &[]).unwrap();
+    assert_eq!(again, s);
+    assert!(matches!(s.material().model, Model::HertzMindlin(_)));
+    s.build().unwrap();
+}
+
+#[test]
+fn custom_bodies_resolve_mass_and_motion() {
+    let t = r#"scenario = "custom"
+[[bodies]]
+circles = [[0.0, 0.0, 0.01], [0.02, 0.0, 0.01]]
+motion = { vx = [[0.0, 0.1], [1.0, 0.2]], vy = "free" }
+"#;
+    let s = Scenario::from_toml(t, "t", &[]).unwrap();
+    let b = &s.spec.bodies[0];
+    assert!(b.mass.unwrap() > 0.0 && b.inertia.unwrap() > 0.0);
+    assert_eq!(Scenario::from_toml(&s.to_toml(), "t", &[]).unwrap(), s);
+    let w = s.build().unwrap().world;
+    assert_eq!(w.bodies.len(), 1);
+    assert!(matches!(w.bodies[0].motion[1], Dof::Free));
+    let e = err_of(
+        "scenario = \"custom\"\n[[bodies]]\ncircles = [[0.0, 0.0, 0.01]]\nmotion = { vx = \"slow\" }\n",
+        &[],
+    );
+    assert!(e.contains("bodies[0].motion.vx"), "{e}");
+}
