@@ -1,8 +1,14 @@
 //! Contact detection (neighbour stage): a uniform cell grid filled by counting sort (O(N)),
 //! a half pair list with a skin, and the per-pair history (tangential spring, rolling angle)
-//! carried across rebuilds by matching the old and new sorted lists. The list is rebuilt only
-//! when some element moved more than half the skin since the last build.
+//! carried across rebuilds. The list is rebuilt only when some element moved more than half
+//! the skin since the last build.
+//!
+//! Every part of a rebuild runs per element in parallel: each element finds its full sorted
+//! neighbour list; the half list (i < j) is the upper part of those lists; an element's slot
+//! list (the pairs it sums in the reduction) is its full list mapped to pair indices; history
+//! is looked up in the old list of the same element. So nothing depends on thread count.
 
+use crate::contact::Friction;
 use crate::grains::{ElementClass, Grains};
 use crate::walls::Wall;
 use rayon::prelude::*;
@@ -15,6 +21,8 @@ pub struct PairList {
     pub i: Vec<u32>,
     /// Second element of each pair (j > i).
     pub j: Vec<u32>,
+    /// Per element e, the first pair whose `i` is e (len = elements + 1).
+    pub pair_start: Vec<u32>,
     /// Friction coefficient of each pair.
     pub mu: Vec<f64>,
     /// Tangential spring along the current tangent [m] (symmetric in i and j).
@@ -32,8 +40,8 @@ pub struct PairList {
     pub normal: Vec<f64>,
     /// Per element, the start of its entries in `slots` (len = elements + 1).
     pub slot_start: Vec<u32>,
-    /// Entries `pair << 1 | role` (role 0: element is i, 1: element is j), in pair order, so
-    /// each element sums its pair forces in a fixed order whatever the thread count.
+    /// Entries `pair << 1 | role` (role 0: element is i, 1: element is j), ordered by partner
+    /// index, so each element sums its pair forces in a fixed order.
     pub slots: Vec<u32>,
 }
 
@@ -67,90 +75,29 @@ pub struct Neighbors {
     pub walls: WallContacts,
     x_ref: Vec<f64>,
     y_ref: Vec<f64>,
-    cell_of: Vec<u32>,
+    grid: Grid,
+}
+
+/// Elements binned into square cells by counting sort.
+#[derive(Clone, Debug, Default)]
+struct Grid {
+    xmin: f64,
+    ymin: f64,
+    inv_cell: f64,
+    ncx: usize,
+    ncy: usize,
     cell_start: Vec<u32>,
     cell_elems: Vec<u32>,
 }
 
+/// Below this many items a loop runs on the calling thread (same result, no scheduling cost).
 const SERIAL_BELOW: usize = 4096;
+/// Elements per parallel task in the rebuild.
+const TASK: usize = 2048;
 
-impl Neighbors {
-    /// Empty state with skin `skin` [m].
-    pub fn new(skin: f64) -> Self {
-        Neighbors {
-            skin,
-            reorder_every: 16,
-            rebuilds: 0,
-            pairs: PairList::default(),
-            walls: WallContacts::default(),
-            x_ref: Vec::new(),
-            y_ref: Vec::new(),
-            cell_of: Vec::new(),
-            cell_start: Vec::new(),
-            cell_elems: Vec::new(),
-        }
-    }
-
-    /// Largest squared displacement of any element since the last build; NaN if any position
-    /// is not finite (returned with its index).
-    pub fn max_displacement2(&self, g: &Grains) -> (f64, Option<usize>) {
-        if self.x_ref.len() != g.len() {
-            return (f64::INFINITY, None);
-        }
+impl Grid {
+    fn build(g: &Grains, cell: f64) -> Grid {
         let n = g.len();
-        let d2 = |k: usize| {
-            let dx = g.x[k] - self.x_ref[k];
-            let dy = g.y[k] - self.y_ref[k];
-            dx * dx + dy * dy
-        };
-        let m = if n < SERIAL_BELOW {
-            (0..n)
-                .map(d2)
-                .fold(0.0f64, |a, b| if b > a || b.is_nan() { b } else { a })
-        } else {
-            (0..n).into_par_iter().with_min_len(4096).map(d2).reduce(
-                || 0.0f64,
-                |a, b| {
-                    if b > a || b.is_nan() || a.is_nan() {
-                        if a.is_nan() {
-                            a
-                        } else {
-                            b
-                        }
-                    } else {
-                        a
-                    }
-                },
-            )
-        };
-        if m.is_finite() {
-            (m, None)
-        } else {
-            let bad =
-                (0..n).find(|&k| !g.x[k].is_finite() || !g.y[k].is_finite() || !d2(k).is_finite());
-            (m, bad)
-        }
-    }
-
-    /// True when the list must be rebuilt.
-    pub fn needs_rebuild(&self, g: &Grains) -> bool {
-        let (d2, _) = self.max_displacement2(g);
-        let half = 0.5 * self.skin;
-        !(d2 < half * half)
-    }
-
-    /// Rebuilds the pair and wall lists, carrying history. May reorder free grains by cell; the
-    /// returned order (`order[k]` = old index of new grain k) must then be applied to any
-    /// per-grain state held elsewhere.
-    pub fn rebuild(
-        &mut self,
-        g: &mut Grains,
-        walls: &[Wall],
-        mu: &crate::contact::Friction,
-    ) -> Option<Vec<u32>> {
-        let n = g.len();
-        let rmax = g.radius.iter().cloned().fold(0.0f64, f64::max);
-        let cell = (2.0 * rmax + self.skin).max(1e-12);
         let (mut xmin, mut ymin, mut xmax, mut ymax) = (
             f64::INFINITY,
             f64::INFINITY,
@@ -166,40 +113,147 @@ impl Neighbors {
         if n == 0 {
             (xmin, ymin, xmax, ymax) = (0.0, 0.0, 0.0, 0.0);
         }
-        let ncx = ((xmax - xmin) / cell) as usize + 1;
-        let ncy = ((ymax - ymin) / cell) as usize + 1;
-        let ncells = ncx * ncy;
-        self.bin(g, xmin, ymin, cell, ncx, ncells);
+        let inv_cell = 1.0 / cell;
+        let ncx = ((xmax - xmin) * inv_cell) as usize + 1;
+        let ncy = ((ymax - ymin) * inv_cell) as usize + 1;
+        let mut grid = Grid {
+            xmin,
+            ymin,
+            inv_cell,
+            ncx,
+            ncy,
+            cell_start: vec![0; ncx * ncy + 1],
+            cell_elems: vec![0; n],
+        };
+        let cell_of: Vec<u32> = (0..n).map(|k| grid.cell(g.x[k], g.y[k]).2 as u32).collect();
+        for &c in &cell_of {
+            grid.cell_start[c as usize + 1] += 1;
+        }
+        for c in 0..ncx * ncy {
+            grid.cell_start[c + 1] += grid.cell_start[c];
+        }
+        let mut fill = grid.cell_start.clone();
+        for (k, &c) in cell_of.iter().enumerate() {
+            let slot = &mut fill[c as usize];
+            grid.cell_elems[*slot as usize] = k as u32;
+            *slot += 1;
+        }
+        grid
+    }
+
+    #[inline]
+    fn cell(&self, x: f64, y: f64) -> (usize, usize, usize) {
+        let cx = (((x - self.xmin) * self.inv_cell) as usize).min(self.ncx - 1);
+        let cy = (((y - self.ymin) * self.inv_cell) as usize).min(self.ncy - 1);
+        (cx, cy, cy * self.ncx + cx)
+    }
+}
+
+/// Runs `f` on consecutive ranges of `0..n`, in parallel for large `n`, and returns the
+/// per-range results in order.
+fn map_ranges<T: Send>(n: usize, f: impl Fn(std::ops::Range<usize>) -> T + Sync) -> Vec<T> {
+    if n < SERIAL_BELOW {
+        vec![f(0..n)]
+    } else {
+        (0..n.div_ceil(TASK))
+            .into_par_iter()
+            .map(|c| f(c * TASK..((c + 1) * TASK).min(n)))
+            .collect()
+    }
+}
+
+/// Exclusive prefix sum of `counts`, as u32 offsets of length `counts.len() + 1`.
+fn offsets(counts: impl Iterator<Item = usize>) -> Vec<u32> {
+    let mut out = vec![0u32];
+    let mut acc = 0usize;
+    for c in counts {
+        acc += c;
+        out.push(acc as u32);
+    }
+    out
+}
+
+impl Neighbors {
+    /// Empty state with skin `skin` [m].
+    pub fn new(skin: f64) -> Self {
+        Neighbors {
+            skin,
+            reorder_every: 16,
+            rebuilds: 0,
+            pairs: PairList::default(),
+            walls: WallContacts::default(),
+            x_ref: Vec::new(),
+            y_ref: Vec::new(),
+            grid: Grid::default(),
+        }
+    }
+
+    /// Largest squared displacement of any element since the last build (infinite before the
+    /// first build), and the index of an element whose position is not finite, if any.
+    pub fn max_displacement2(&self, g: &Grains) -> (f64, Option<usize>) {
+        let n = g.len();
+        if self.x_ref.len() != n {
+            return (f64::INFINITY, None);
+        }
+        let d2 = |k: usize| {
+            let dx = g.x[k] - self.x_ref[k];
+            let dy = g.y[k] - self.y_ref[k];
+            dx * dx + dy * dy
+        };
+        // `max` of a NaN would drop it: track non-finite values through the sum as well.
+        let range_max = |r: std::ops::Range<usize>| {
+            let (mut m, mut s) = (0.0f64, 0.0f64);
+            for k in r {
+                let v = d2(k);
+                m = m.max(v);
+                s += v;
+            }
+            (m, s)
+        };
+        let parts = map_ranges(n, range_max);
+        let m = parts.iter().map(|p| p.0).fold(0.0, f64::max);
+        let finite = parts.iter().all(|p| p.1.is_finite());
+        if finite {
+            (m, None)
+        } else {
+            let bad = (0..n).find(|&k| !d2(k).is_finite());
+            (f64::NAN, bad)
+        }
+    }
+
+    /// Rebuilds the pair and wall lists, carrying history. May reorder free grains by cell; the
+    /// returned order (`order[k]` = old index of new grain k) must then be applied to any
+    /// per-grain state held elsewhere.
+    pub fn rebuild(&mut self, g: &mut Grains, walls: &[Wall], mu: &Friction) -> Option<Vec<u32>> {
+        let n = g.len();
+        let rmax = g.radius.iter().cloned().fold(0.0f64, f64::max);
+        let cell = (2.0 * rmax + self.skin).max(1e-12);
+        self.grid = Grid::build(g, cell);
 
         let mut order_out = None;
-        let reorder =
-            self.reorder_every > 0 && self.rebuilds % self.reorder_every == 0 && g.n_free > 1;
-        if reorder {
+        let due = self.reorder_every > 0 && self.rebuilds % self.reorder_every == 0;
+        if due && g.n_free > 1 {
             // Free grains in cell order; body circles stay where they are, at the end.
             let order: Vec<u32> = self
+                .grid
                 .cell_elems
                 .iter()
                 .cloned()
                 .filter(|&e| (e as usize) < g.n_free)
                 .collect();
-            let is_identity = order.iter().enumerate().all(|(k, &o)| k as u32 == o);
-            if !is_identity {
-                let mut new_of_old = vec![0u32; n];
+            if order.iter().enumerate().any(|(k, &o)| k as u32 != o) {
+                let mut new_of_old: Vec<u32> = (0..n as u32).collect();
                 for (k, &o) in order.iter().enumerate() {
                     new_of_old[o as usize] = k as u32;
                 }
-                for k in g.n_free..n {
-                    new_of_old[k] = k as u32;
-                }
                 g.permute_free(&order);
-                self.remap_history(&new_of_old);
-                self.bin(g, xmin, ymin, cell, ncx, ncells);
+                self.remap_history(&new_of_old, n);
+                self.grid = Grid::build(g, cell);
                 order_out = Some(order);
             }
         }
 
-        let new_pairs = self.find_pairs(g, cell, xmin, ymin, ncx, ncy, mu);
-        self.pairs = carry_pairs(&self.pairs, new_pairs, n);
+        self.pairs = self.build_pairs(g, mu);
         self.walls = self.find_wall_contacts(g, walls);
         self.x_ref.clear();
         self.x_ref.extend_from_slice(&g.x);
@@ -209,36 +263,119 @@ impl Neighbors {
         order_out
     }
 
-    /// Counting sort of elements into cells.
-    fn bin(&mut self, g: &Grains, xmin: f64, ymin: f64, cell: f64, ncx: usize, ncells: usize) {
+    /// Full sorted neighbour list of every element, as CSR (start offsets, partners).
+    fn neighbor_lists(&self, g: &Grains) -> (Vec<u32>, Vec<u32>) {
+        let grid = &self.grid;
+        let skin = self.skin;
+        let scan = |range: std::ops::Range<usize>| {
+            let mut partners: Vec<u32> = Vec::with_capacity(range.len() * 8);
+            let mut counts: Vec<u32> = Vec::with_capacity(range.len());
+            for i in range {
+                let (cx, cy, _) = grid.cell(g.x[i], g.y[i]);
+                let grain_i = g.class[i] == ElementClass::Grain;
+                let start = partners.len();
+                for yy in cy.saturating_sub(1)..(cy + 2).min(grid.ncy) {
+                    let row = yy * grid.ncx;
+                    let (c0, c1) = (row + cx.saturating_sub(1), row + (cx + 2).min(grid.ncx));
+                    let (s, e) = (grid.cell_start[c0] as usize, grid.cell_start[c1] as usize);
+                    for &j in &grid.cell_elems[s..e] {
+                        let ju = j as usize;
+                        // Body and wall circles do not touch each other, nor themselves.
+                        if ju == i || (!grain_i && g.class[ju] != ElementClass::Grain) {
+                            continue;
+                        }
+                        let dx = g.x[i] - g.x[ju];
+                        let dy = g.y[i] - g.y[ju];
+                        let reach = g.radius[i] + g.radius[ju] + skin;
+                        if dx * dx + dy * dy < reach * reach {
+                            partners.push(j);
+                        }
+                    }
+                }
+                partners[start..].sort_unstable();
+                counts.push((partners.len() - start) as u32);
+            }
+            (counts, partners)
+        };
+        let parts = map_ranges(g.len(), scan);
+        let start = offsets(parts.iter().flat_map(|p| p.0.iter().map(|&c| c as usize)));
+        let mut all = Vec::with_capacity(*start.last().unwrap_or(&0) as usize);
+        for p in parts {
+            all.extend_from_slice(&p.1);
+        }
+        (start, all)
+    }
+
+    /// Half pair list, slot lists and carried history from the full neighbour lists.
+    fn build_pairs(&self, g: &Grains, mu: &Friction) -> PairList {
         let n = g.len();
-        let inv = 1.0 / cell;
-        self.cell_of.clear();
-        self.cell_of.extend((0..n).map(|k| {
-            let cx = ((g.x[k] - xmin) * inv) as usize;
-            let cy = ((g.y[k] - ymin) * inv) as usize;
-            (cy * ncx + cx) as u32
-        }));
-        self.cell_start.clear();
-        self.cell_start.resize(ncells + 1, 0);
-        for &c in &self.cell_of {
-            self.cell_start[c as usize + 1] += 1;
+        let (nbr_start, nbr) = self.neighbor_lists(g);
+        let list = |e: usize| &nbr[nbr_start[e] as usize..nbr_start[e + 1] as usize];
+        // Partners above e form the suffix of e's sorted list: those are e's pairs as i.
+        let below = |e: usize| list(e).partition_point(|&b| (b as usize) < e);
+        let pair_start = offsets((0..n).map(|e| list(e).len() - below(e)));
+        let m = pair_start[n] as usize;
+        let old = &self.pairs;
+        let old_has = old.pair_start.len() == n + 1;
+
+        let fill = |range: std::ops::Range<usize>| {
+            let mut rows: Vec<(u32, f64, f64, f64)> = Vec::new();
+            let mut slots: Vec<u32> = Vec::with_capacity(range.len() * 8);
+            for e in range {
+                let lo = below(e);
+                for (k, &b) in list(e).iter().enumerate() {
+                    let bu = b as usize;
+                    if k >= lo {
+                        let pair = pair_start[e] as usize + (k - lo);
+                        slots.push((pair as u32) << 1);
+                        let (st, sr) = if old_has {
+                            old.history(e, bu)
+                        } else {
+                            (0.0, 0.0)
+                        };
+                        rows.push((b, mu.between(g.class[e], g.class[bu]), st, sr));
+                    } else {
+                        let rank = list(bu)[below(bu)..].partition_point(|&x| (x as usize) < e);
+                        let pair = pair_start[bu] as usize + rank;
+                        slots.push(((pair as u32) << 1) | 1);
+                    }
+                }
+            }
+            (rows, slots)
+        };
+        let parts = map_ranges(n, fill);
+        let mut p = PairList {
+            i: Vec::with_capacity(m),
+            j: Vec::with_capacity(m),
+            pair_start,
+            mu: Vec::with_capacity(m),
+            spring_t: Vec::with_capacity(m),
+            spring_r: Vec::with_capacity(m),
+            fx: vec![0.0; m],
+            fy: vec![0.0; m],
+            torque: vec![0.0; 2 * m],
+            normal: vec![0.0; m],
+            slot_start: nbr_start,
+            slots: Vec::with_capacity(nbr.len()),
+        };
+        for (rows, slots) in parts {
+            for (b, mu, st, sr) in rows {
+                p.j.push(b);
+                p.mu.push(mu);
+                p.spring_t.push(st);
+                p.spring_r.push(sr);
+            }
+            p.slots.extend_from_slice(&slots);
         }
-        for c in 0..ncells {
-            self.cell_start[c + 1] += self.cell_start[c];
+        for e in 0..n {
+            let c = (p.pair_start[e + 1] - p.pair_start[e]) as usize;
+            p.i.extend(std::iter::repeat_n(e as u32, c));
         }
-        let mut fill = self.cell_start.clone();
-        self.cell_elems.clear();
-        self.cell_elems.resize(n, 0);
-        for (k, &c) in self.cell_of.iter().enumerate() {
-            let slot = &mut fill[c as usize];
-            self.cell_elems[*slot as usize] = k as u32;
-            *slot += 1;
-        }
+        p
     }
 
     /// Renames the elements of the stored history after a reorder and re-sorts it.
-    fn remap_history(&mut self, new_of_old: &[u32]) {
+    fn remap_history(&mut self, new_of_old: &[u32], n: usize) {
         let p = &self.pairs;
         let mut rows: Vec<(u32, u32, f64, f64)> = (0..p.i.len())
             .map(|k| {
@@ -252,182 +389,88 @@ impl Neighbors {
             })
             .collect();
         rows.sort_unstable_by_key(|r| (r.0, r.1));
-        let mut q = PairList::default();
+        let mut q = PairList {
+            pair_start: vec![0; n + 1],
+            ..PairList::default()
+        };
         for r in rows {
+            q.pair_start[r.0 as usize + 1] += 1;
             q.i.push(r.0);
             q.j.push(r.1);
             q.spring_t.push(r.2);
             q.spring_r.push(r.3);
         }
+        for e in 0..n {
+            q.pair_start[e + 1] += q.pair_start[e];
+        }
         self.pairs = q;
         let w = &self.walls;
         let mut rows: Vec<(u32, u32, f64, f64)> = (0..w.grain.len())
             .map(|k| {
-                (
-                    new_of_old[w.grain[k] as usize],
-                    w.wall[k],
-                    w.spring_t[k],
-                    w.spring_r[k],
-                )
+                let grain = new_of_old[w.grain[k] as usize];
+                (grain, w.wall[k], w.spring_t[k], w.spring_r[k])
             })
             .collect();
         rows.sort_unstable_by_key(|r| (r.0, r.1));
-        let mut q = WallContacts::default();
-        for r in rows {
-            q.grain.push(r.0);
-            q.wall.push(r.1);
-            q.spring_t.push(r.2);
-            q.spring_r.push(r.3);
-        }
-        self.walls = q;
-    }
-
-    #[allow(clippy::too_many_arguments)]
-    fn find_pairs(
-        &self,
-        g: &Grains,
-        cell: f64,
-        xmin: f64,
-        ymin: f64,
-        ncx: usize,
-        ncy: usize,
-        mu: &crate::contact::Friction,
-    ) -> Vec<(u32, u32, f64)> {
-        let n = g.len();
-        let inv = 1.0 / cell;
-        let skin = self.skin;
-        let scan = |range: std::ops::Range<usize>| {
-            let mut out: Vec<(u32, u32, f64)> = Vec::with_capacity(range.len() * 4);
-            let mut mine: Vec<u32> = Vec::with_capacity(32);
-            for i in range {
-                let cx = ((g.x[i] - xmin) * inv) as usize;
-                let cy = ((g.y[i] - ymin) * inv) as usize;
-                let ci = g.class[i];
-                mine.clear();
-                for yy in cy.saturating_sub(1)..(cy + 2).min(ncy) {
-                    let row = yy * ncx;
-                    for xx in cx.saturating_sub(1)..(cx + 2).min(ncx) {
-                        let c = row + xx;
-                        let (s, e) = (self.cell_start[c] as usize, self.cell_start[c + 1] as usize);
-                        for &j in &self.cell_elems[s..e] {
-                            let ju = j as usize;
-                            if ju <= i {
-                                continue;
-                            }
-                            if ci != ElementClass::Grain && g.class[ju] != ElementClass::Grain {
-                                continue;
-                            }
-                            let dx = g.x[i] - g.x[ju];
-                            let dy = g.y[i] - g.y[ju];
-                            let reach = g.radius[i] + g.radius[ju] + skin;
-                            if dx * dx + dy * dy < reach * reach {
-                                mine.push(j);
-                            }
-                        }
-                    }
-                }
-                mine.sort_unstable();
-                for &j in &mine {
-                    out.push((i as u32, j, mu.between(ci, g.class[j as usize])));
-                }
-            }
-            out
+        self.walls = WallContacts {
+            grain: rows.iter().map(|r| r.0).collect(),
+            wall: rows.iter().map(|r| r.1).collect(),
+            spring_t: rows.iter().map(|r| r.2).collect(),
+            spring_r: rows.iter().map(|r| r.3).collect(),
+            normal: Vec::new(),
         };
-        if n < SERIAL_BELOW {
-            scan(0..n)
-        } else {
-            let chunk = 2048;
-            let parts: Vec<Vec<(u32, u32, f64)>> = (0..n.div_ceil(chunk))
-                .into_par_iter()
-                .map(|c| scan(c * chunk..((c + 1) * chunk).min(n)))
-                .collect();
-            let mut all = Vec::with_capacity(parts.iter().map(|p| p.len()).sum());
-            for p in parts {
-                all.extend(p);
-            }
-            all
-        }
     }
 
     fn find_wall_contacts(&self, g: &Grains, walls: &[Wall]) -> WallContacts {
         let old = &self.walls;
-        let mut out = WallContacts::default();
-        let mut cursor = 0usize;
-        for i in 0..g.n_free {
-            for (w, wall) in walls.iter().enumerate() {
-                if !wall.active {
-                    continue;
-                }
-                let d = wall.distance([g.x[i], g.y[i]]);
-                if d < g.radius[i] + self.skin {
-                    let key = (i as u32, w as u32);
-                    while cursor < old.grain.len() && (old.grain[cursor], old.wall[cursor]) < key {
-                        cursor += 1;
+        let skin = self.skin;
+        let scan = |range: std::ops::Range<usize>| {
+            let mut rows: Vec<(u32, u32, f64, f64)> = Vec::new();
+            for i in range {
+                for (w, wall) in walls.iter().enumerate() {
+                    if wall.active && wall.distance([g.x[i], g.y[i]]) < g.radius[i] + skin {
+                        let key = (i as u32, w as u32);
+                        let (mut at, mut hi) = (0usize, old.grain.len());
+                        while at < hi {
+                            let mid = (at + hi) / 2;
+                            if (old.grain[mid], old.wall[mid]) < key {
+                                at = mid + 1;
+                            } else {
+                                hi = mid;
+                            }
+                        }
+                        let hit = at < old.grain.len() && (old.grain[at], old.wall[at]) == key;
+                        let (st, sr) = if hit {
+                            (old.spring_t[at], old.spring_r[at])
+                        } else {
+                            (0.0, 0.0)
+                        };
+                        rows.push((key.0, key.1, st, sr));
                     }
-                    let (st, sr) = if cursor < old.grain.len()
-                        && (old.grain[cursor], old.wall[cursor]) == key
-                    {
-                        (old.spring_t[cursor], old.spring_r[cursor])
-                    } else {
-                        (0.0, 0.0)
-                    };
-                    out.grain.push(key.0);
-                    out.wall.push(key.1);
-                    out.spring_t.push(st);
-                    out.spring_r.push(sr);
                 }
             }
+            rows
+        };
+        let rows: Vec<(u32, u32, f64, f64)> =
+            map_ranges(g.n_free, scan).into_iter().flatten().collect();
+        WallContacts {
+            grain: rows.iter().map(|r| r.0).collect(),
+            wall: rows.iter().map(|r| r.1).collect(),
+            spring_t: rows.iter().map(|r| r.2).collect(),
+            spring_r: rows.iter().map(|r| r.3).collect(),
+            normal: vec![0.0; rows.len()],
         }
-        out.normal = vec![0.0; out.grain.len()];
-        out
     }
 }
 
-/// Builds the new pair list, taking the history of pairs present in the old (sorted) list by a
-/// linear merge, and the per-element slot lists.
-fn carry_pairs(old: &PairList, new: Vec<(u32, u32, f64)>, n_elements: usize) -> PairList {
-    let m = new.len();
-    let mut p = PairList {
-        i: Vec::with_capacity(m),
-        j: Vec::with_capacity(m),
-        mu: Vec::with_capacity(m),
-        spring_t: Vec::with_capacity(m),
-        spring_r: Vec::with_capacity(m),
-        fx: vec![0.0; m],
-        fy: vec![0.0; m],
-        torque: vec![0.0; 2 * m],
-        normal: vec![0.0; m],
-        slot_start: vec![0; n_elements + 1],
-        slots: vec![0; 2 * m],
-    };
-    let mut cursor = 0usize;
-    for &(i, j, mu) in &new {
-        while cursor < old.i.len() && (old.i[cursor], old.j[cursor]) < (i, j) {
-            cursor += 1;
+impl PairList {
+    /// History of pair (a, b), a < b, or zeros when it was not in the list.
+    fn history(&self, a: usize, b: usize) -> (f64, f64) {
+        let (s, e) = (self.pair_start[a] as usize, self.pair_start[a + 1] as usize);
+        let js = &self.j[s..e];
+        match js.binary_search(&(b as u32)) {
+            Ok(k) => (self.spring_t[s + k], self.spring_r[s + k]),
+            Err(_) => (0.0, 0.0),
         }
-        let hit = cursor < old.i.len() && old.i[cursor] == i && old.j[cursor] == j;
-        p.i.push(i);
-        p.j.push(j);
-        p.mu.push(mu);
-        p.spring_t
-            .push(if hit { old.spring_t[cursor] } else { 0.0 });
-        p.spring_r
-            .push(if hit { old.spring_r[cursor] } else { 0.0 });
     }
-    for k in 0..m {
-        p.slot_start[p.i[k] as usize + 1] += 1;
-        p.slot_start[p.j[k] as usize + 1] += 1;
-    }
-    for e in 0..n_elements {
-        p.slot_start[e + 1] += p.slot_start[e];
-    }
-    let mut fill: Vec<u32> = p.slot_start[..n_elements].to_vec();
-    for k in 0..m {
-        let (i, j) = (p.i[k] as usize, p.j[k] as usize);
-        p.slots[fill[i] as usize] = (k as u32) << 1;
-        fill[i] += 1;
-        p.slots[fill[j] as usize] = ((k as u32) << 1) | 1;
-        fill[j] += 1;
-    }
-    p
 }

@@ -10,7 +10,6 @@ use crate::grains::{ElementClass, Grain, Grains};
 use crate::integrate::Integrator;
 use crate::neighbor::Neighbors;
 use crate::walls::Wall;
-use rayon::prelude::*;
 
 /// Contact material shared by all elements (Table 3.2: wall and wheel elements share the
 /// grains' stiffness and damping; only friction differs per pair of classes).
