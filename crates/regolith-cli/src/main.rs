@@ -1,1 +1,320 @@
-fn main() {}
+//! The `regolith` command-line tool (DESIGN "User-facing contract"). It owns files, progress
+//! and exit codes: 0 success, 2 bad input (the message names the key), 1 runtime failure.
+
+mod progress;
+mod run;
+
+use clap::{Parser, Subcommand};
+use regolith::scenario::{builtin, Scenario};
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+use std::time::Instant;
+
+/// regolith: 2D Discrete Element Method simulator for robot appendages in granular media.
+#[derive(Parser, Debug)]
+#[command(name = "regolith", version, about, long_about = None)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand, Debug)]
+enum Command {
+    /// Run a scenario (a TOML file or a built-in name) and write its run directory.
+    Run {
+        /// Scenario file or built-in name (see `regolith scenario list`).
+        #[arg(default_value = "bed")]
+        scenario: String,
+        /// Run directory (default: runs/<scenario name>).
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Worker threads (default: all cores). Results are identical for any count.
+        #[arg(long)]
+        threads: Option<usize>,
+        /// Override a scenario key, e.g. --set bed.length=0.2 (value read as TOML).
+        #[arg(long = "set", value_name = "KEY=VALUE")]
+        sets: Vec<String>,
+        /// No progress output.
+        #[arg(long, short)]
+        quiet: bool,
+    },
+    /// List or print the built-in scenarios.
+    Scenario {
+        #[command(subcommand)]
+        action: ScenarioAction,
+    },
+    /// Time the peer benchmark bed (DESIGN "Performance").
+    Bench {
+        /// Number of grains (a sqrt(N) x sqrt(N) hexagonal bed).
+        #[arg(long, default_value_t = 10_000)]
+        grains: usize,
+        /// Steps to time.
+        #[arg(long, default_value_t = 2000)]
+        steps: u64,
+        /// Worker threads (default: all cores).
+        #[arg(long)]
+        threads: Option<usize>,
+        /// Integrator.
+        #[arg(long, default_value = "symplectic_euler")]
+        integrator: String,
+        /// Print one JSON object instead of key=value lines.
+        #[arg(long)]
+        json: bool,
+    },
+    /// Run the analytic verification suite (all cases or one).
+    Validate {
+        /// Case group (default: all).
+        case: Option<String>,
+        /// Worker threads (default: all cores).
+        #[arg(long)]
+        threads: Option<usize>,
+    },
+}
+
+#[derive(Subcommand, Debug)]
+enum ScenarioAction {
+    /// Names of the built-in scenarios.
+    List,
+    /// A built-in scenario as a complete, commented TOML file.
+    Print {
+        /// Built-in name.
+        name: String,
+    },
+}
+
+/// Why a command failed, which decides the exit code.
+#[derive(Debug)]
+pub enum CliError {
+    /// Bad input (exit 2).
+    Input(String),
+    /// Runtime failure (exit 1).
+    Runtime(String),
+}
+
+fn main() -> ExitCode {
+    std::panic::set_hook(Box::new(|info| {
+        eprintln!("error: internal error: {info}");
+    }));
+    let cli = Cli::parse();
+    let result = std::panic::catch_unwind(move || dispatch(cli));
+    match result {
+        Ok(Ok(())) => ExitCode::SUCCESS,
+        Ok(Err(CliError::Input(m))) => {
+            eprintln!("error: {}", m.replace('\n', "\nerror: "));
+            ExitCode::from(2)
+        }
+        Ok(Err(CliError::Runtime(m))) => {
+            eprintln!("error: {m}");
+            ExitCode::from(1)
+        }
+        Err(_) => ExitCode::from(1),
+    }
+}
+
+fn pool(threads: Option<usize>) -> Result<rayon::ThreadPool, CliError> {
+    rayon::ThreadPoolBuilder::new()
+        .num_threads(threads.unwrap_or(0))
+        .build()
+        .map_err(|e| CliError::Runtime(format!("cannot start the thread pool: {e}")))
+}
+
+fn dispatch(cli: Cli) -> Result<(), CliError> {
+    match cli.command {
+        Command::Run {
+            scenario,
+            out,
+            threads,
+            sets,
+            quiet,
+        } => cmd_run(&scenario, out, threads, &sets, quiet),
+        Command::Scenario { action } => cmd_scenario(action),
+        Command::Bench {
+            grains,
+            steps,
+            threads,
+            integrator,
+            json,
+        } => cmd_bench(grains, steps, threads, &integrator, json),
+        Command::Validate { case, threads } => cmd_validate(case.as_deref(), threads),
+    }
+}
+
+/// Loads a scenario file or built-in; returns it with its name.
+fn load(arg: &str, sets: &[String]) -> Result<(Scenario, String), CliError> {
+    let path = Path::new(arg);
+    let looks_like_file = path.exists() || arg.ends_with(".toml") || arg.contains('/');
+    if looks_like_file {
+        let text = std::fs::read_to_string(path)
+            .map_err(|e| CliError::Input(format!("cannot read scenario file {arg}: {e}")))?;
+        let name = path
+            .file_stem()
+            .map(|s| s.to_string_lossy().into_owned())
+            .unwrap_or_else(|| "scenario".into());
+        let s =
+            Scenario::from_toml(&text, arg, sets).map_err(|e| CliError::Input(e.to_string()))?;
+        Ok((s, name))
+    } else if builtin::text(arg).is_some() {
+        let s = Scenario::builtin(arg, sets).map_err(|e| CliError::Input(e.to_string()))?;
+        Ok((s, arg.to_string()))
+    } else {
+        Err(CliError::Input(format!(
+            "`{arg}` is neither a scenario file nor a built-in scenario (built-ins: {})",
+            builtin::names().join(", ")
+        )))
+    }
+}
+
+fn cmd_run(
+    arg: &str,
+    out: Option<PathBuf>,
+    threads: Option<usize>,
+    sets: &[String],
+    quiet: bool,
+) -> Result<(), CliError> {
+    let (scenario, name) = load(arg, sets)?;
+    let out = out.unwrap_or_else(|| Path::new("runs").join(&name));
+    let pool = pool(threads)?;
+    let n = pool.current_num_threads();
+    let report = pool.install(|| run::execute(&scenario, &name, &out, n, quiet))?;
+    let get = |k: &str| {
+        report
+            .summary
+            .get(k)
+            .and_then(|v| v.as_f64())
+            .unwrap_or(0.0)
+    };
+    println!(
+        "{name}: {} grains, {} steps, {} s simulated in {} ({:.3e} grain-steps/s on {n} \
+         threads); final kinetic energy {:.4e} J",
+        get("grains"),
+        get("steps"),
+        get("sim_time"),
+        progress::clock(get("wall_seconds")),
+        get("grain_steps_per_second"),
+        get("kinetic_energy"),
+    );
+    println!("wrote {}", report.dir.display());
+    Ok(())
+}
+
+fn cmd_scenario(action: ScenarioAction) -> Result<(), CliError> {
+    match action {
+        ScenarioAction::List => {
+            for (name, what) in builtin::descriptions() {
+                println!("{name:<10} {what}");
+            }
+            Ok(())
+        }
+        ScenarioAction::Print { name } => match builtin::text(&name) {
+            Some(t) => {
+                print!("{t}");
+                Ok(())
+            }
+            None => Err(CliError::Input(format!(
+                "no built-in scenario `{name}`; built-ins: {}",
+                builtin::names().join(", ")
+            ))),
+        },
+    }
+}
+
+fn cmd_bench(
+    grains: usize,
+    steps: u64,
+    threads: Option<usize>,
+    integrator: &str,
+    json: bool,
+) -> Result<(), CliError> {
+    if grains == 0 || grains > 100_000_000 {
+        return Err(CliError::Input(format!(
+            "--grains = {grains}: allowed range [1, 1e8]"
+        )));
+    }
+    let Some(integ) = regolith::Integrator::from_name(integrator) else {
+        return Err(CliError::Input(format!(
+            "--integrator = \"{integrator}\" is not known; valid: {}",
+            regolith::integrate::INTEGRATOR_NAMES.join(", ")
+        )));
+    };
+    let side = ((grains as f64).sqrt().round() as usize).max(1);
+    let pool = pool(threads)?;
+    let n_threads = pool.current_num_threads();
+    let (state, seconds) = pool.install(|| -> Result<_, CliError> {
+        let mut world = regolith::bench::peer_bed(side, side, integ);
+        let t0 = Instant::now();
+        world
+            .run(steps)
+            .map_err(|e| CliError::Runtime(e.to_string()))?;
+        let seconds = t0.elapsed().as_secs_f64();
+        Ok((regolith::bench::bed_state(&world), seconds))
+    })?;
+    let n = side * side;
+    let rate = n as f64 * steps as f64 / seconds.max(1e-12);
+    if json {
+        let v = serde_json::json!({
+            "grains": n,
+            "steps": steps,
+            "threads": n_threads,
+            "integrator": integrator,
+            "seconds": seconds,
+            "kinetic_energy": state.kinetic_energy,
+            "ymax": state.ymax,
+            "ymean": state.ymean,
+            "grain_steps_per_second": rate,
+        });
+        println!("{v}");
+    } else {
+        println!("grains={n} ({side} x {side})");
+        println!("steps={steps}");
+        println!("threads={n_threads}");
+        println!("integrator={integrator}");
+        println!("seconds={seconds:.6}");
+        println!("kinetic_energy={:e}", state.kinetic_energy);
+        println!("ymax={:e}", state.ymax);
+        println!("ymean={:e}", state.ymean);
+        println!("grain_steps_per_second={rate:.6e}");
+    }
+    Ok(())
+}
+
+fn cmd_validate(case: Option<&str>, threads: Option<usize>) -> Result<(), CliError> {
+    let pool = pool(threads)?;
+    let Some(checks) = pool.install(|| regolith::validate::run(case)) else {
+        return Err(CliError::Input(format!(
+            "unknown validation case `{}`; cases: {}",
+            case.unwrap_or(""),
+            regolith::validate::case_names().join(", ")
+        )));
+    };
+    let w = checks
+        .iter()
+        .map(|c| c.case.len())
+        .max()
+        .unwrap_or(4)
+        .max(4);
+    println!(
+        "{:<w$}  {:>12}  {:>12}  {:>10}  {:>10}  {:<4}  note",
+        "case", "expected", "measured", "error", "tolerance", "ok"
+    );
+    for c in &checks {
+        println!(
+            "{:<w$}  {:>12.5e}  {:>12.5e}  {:>10.3e}  {:>10.3e}  {:<4}  {}",
+            c.case,
+            c.expected,
+            c.measured,
+            c.error,
+            c.tolerance,
+            if c.ok { "ok" } else { "FAIL" },
+            c.note
+        );
+    }
+    let failed = checks.iter().filter(|c| !c.ok).count();
+    println!("{} checks, {} failed", checks.len(), failed);
+    if failed > 0 {
+        return Err(CliError::Runtime(format!(
+            "{failed} of {} validation checks failed",
+            checks.len()
+        )));
+    }
+    Ok(())
+}

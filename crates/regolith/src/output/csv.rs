@@ -57,10 +57,16 @@ impl CsvWriter {
     }
 }
 
-/// Appends `v` in shortest round-trip form.
+/// Appends `v` in shortest round-trip form: plain for magnitudes in [1e-4, 1e15) and zero,
+/// scientific otherwise (`3.49e-8`), so small energies stay short.
 pub fn push_number(s: &mut String, v: f64) {
     use std::fmt::Write as _;
-    let _ = write!(s, "{v}");
+    let a = v.abs();
+    if a == 0.0 || (1e-4..1e15).contains(&a) || !a.is_finite() {
+        let _ = write!(s, "{v}");
+    } else {
+        let _ = write!(s, "{v:e}");
+    }
 }
 
 /// Writes the free grains of `world` in original-id order: `id,x,y,vx,vy,omega,radius,fx,fy,
@@ -71,8 +77,16 @@ pub fn write_frame_csv(path: &Path, world: &World) -> io::Result<()> {
     let mag = world.contact_force_magnitudes();
     for (id, &i) in g.index_by_id().iter().enumerate() {
         w.row(&[
-            id as f64, g.x[i], g.y[i], g.vx[i], g.vy[i], g.omega[i], g.radius[i], g.fx[i],
-            g.fy[i], mag[i],
+            id as f64,
+            g.x[i],
+            g.y[i],
+            g.vx[i],
+            g.vy[i],
+            g.omega[i],
+            g.radius[i],
+            g.fx[i],
+            g.fy[i],
+            mag[i],
         ])?;
     }
     w.out.flush()

@@ -151,7 +151,11 @@ pub struct Built {
 impl Scenario {
     /// Parses, overrides (`KEY=VALUE` strings) and resolves a scenario text. `origin` names the
     /// file in syntax errors.
-    pub fn from_toml(text: &str, origin: &str, sets: &[String]) -> Result<Scenario, ScenarioErrors> {
+    pub fn from_toml(
+        text: &str,
+        origin: &str,
+        sets: &[String],
+    ) -> Result<Scenario, ScenarioErrors> {
         let mut table: toml::Table = toml::from_str(text).map_err(|e| {
             ScenarioError::new(
                 "",
@@ -414,7 +418,10 @@ impl Scenario {
         let sides = [
             ("floor", line([-r, -r], [b.length + r, -r])),
             ("left_wall", line([-r, 0.0], [-r, height])),
-            ("right_wall", line([b.length + r, 0.0], [b.length + r, height])),
+            (
+                "right_wall",
+                line([b.length + r, 0.0], [b.length + r, height]),
+            ),
         ];
         for (name, pts) in sides {
             let n = pts.len() as f64;
@@ -484,8 +491,18 @@ pub fn body_mass_properties(
     let areas: Vec<f64> = b.circles.iter().map(|c| c[2] * c[2]).collect();
     let total: f64 = areas.iter().sum::<f64>().max(f64::MIN_POSITIVE);
     let com = [
-        b.circles.iter().zip(&areas).map(|(c, a)| c[0] * a).sum::<f64>() / total,
-        b.circles.iter().zip(&areas).map(|(c, a)| c[1] * a).sum::<f64>() / total,
+        b.circles
+            .iter()
+            .zip(&areas)
+            .map(|(c, a)| c[0] * a)
+            .sum::<f64>()
+            / total,
+        b.circles
+            .iter()
+            .zip(&areas)
+            .map(|(c, a)| c[1] * a)
+            .sum::<f64>()
+            / total,
     ];
     let mass = b
         .mass

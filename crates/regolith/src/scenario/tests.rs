@@ -39,7 +39,11 @@ fn builtins_are_complete_and_round_trip() {
         let text = builtin::text(name).unwrap();
         let s = Scenario::builtin(name, &[]).unwrap_or_else(|e| panic!("{name}: {e}"));
         let resolved = s.to_toml();
-        assert_eq!(paths(text), paths(&resolved), "{name}: built-in text is not complete");
+        assert_eq!(
+            paths(text),
+            paths(&resolved),
+            "{name}: built-in text is not complete"
+        );
         let again = Scenario::from_toml(&resolved, "resolved", &[]).unwrap();
         assert_eq!(again, s, "{name}");
         assert!(resolved.lines().nth(1).unwrap().starts_with("scenario = "));
@@ -91,20 +95,32 @@ fn err_of(text: &str, sets: &[&str]) -> String {
 fn errors_name_key_value_and_range() {
     let bed = "scenario = \"bed\"\n";
     let e = err_of(bed, &["bed.radius=-0.002"]);
-    assert!(e.contains("bed.radius") && e.contains("-0.002") && e.contains("> 0"), "{e}");
+    assert!(
+        e.contains("bed.radius") && e.contains("-0.002") && e.contains("> 0"),
+        "{e}"
+    );
     let e = err_of(bed, &["material.restitution=1.5"]);
-    assert!(e.contains("material.restitution") && e.contains("(0, 1]"), "{e}");
+    assert!(
+        e.contains("material.restitution") && e.contains("(0, 1]"),
+        "{e}"
+    );
     let e = err_of(
         "scenario = \"bed\"\n[material]\nrestitution = 0.5\ncn = 1.0\n",
         &[],
     );
     assert!(e.contains("material.cn"), "{e}");
     let e = err_of(bed, &["integrator=leapfrog"]);
-    assert!(e.contains("integrator") && e.contains("velocity_verlet"), "{e}");
+    assert!(
+        e.contains("integrator") && e.contains("velocity_verlet"),
+        "{e}"
+    );
     let e = err_of(bed, &["bed.packing=cubic"]);
     assert!(e.contains("bed.packing") && e.contains("hcp"), "{e}");
     let e = err_of(bed, &["material.model=hooke"]);
-    assert!(e.contains("material.model") && e.contains("hertz_mindlin"), "{e}");
+    assert!(
+        e.contains("material.model") && e.contains("hertz_mindlin"),
+        "{e}"
+    );
     let e = err_of("scenario = \"wheels\"\n", &[]);
     assert!(e.contains("scenario") && e.contains("custom"), "{e}");
     let e = err_of(bed, &["material.friction=-1"]);

@@ -35,12 +35,18 @@ impl Checker {
     }
     fn positive(&mut self, key: &str, v: f64, unit: &str) {
         if self.finite(key, v) && v <= 0.0 {
-            self.err(key, format!("= {v}: must be > 0 {unit} (allowed: (0, inf))"));
+            self.err(
+                key,
+                format!("= {v}: must be > 0 {unit} (allowed: (0, inf))"),
+            );
         }
     }
     fn non_negative(&mut self, key: &str, v: f64, unit: &str) {
         if self.finite(key, v) && v < 0.0 {
-            self.err(key, format!("= {v}: must be >= 0 {unit} (allowed: [0, inf))"));
+            self.err(
+                key,
+                format!("= {v}: must be >= 0 {unit} (allowed: [0, inf))"),
+            );
         }
     }
     fn one_of(&mut self, key: &str, v: &str, names: &[&str]) -> bool {
@@ -182,8 +188,18 @@ fn material(c: &mut Checker, m: &mut MaterialSection) {
 /// Returns the smallest radius.
 fn resolve_bed(c: &mut Checker, f: &mut ScenarioFile) -> f64 {
     let k = Kind::Bed;
-    c.not_for_kind("grains", !f.grains.is_empty(), k, "use scenario = \"custom\"");
-    c.not_for_kind("bodies", !f.bodies.is_empty(), k, "use scenario = \"custom\"");
+    c.not_for_kind(
+        "grains",
+        !f.grains.is_empty(),
+        k,
+        "use scenario = \"custom\"",
+    );
+    c.not_for_kind(
+        "bodies",
+        !f.bodies.is_empty(),
+        k,
+        "use scenario = \"custom\"",
+    );
     c.not_for_kind(
         "walls",
         !f.wall_segments.is_empty(),
@@ -206,7 +222,10 @@ fn resolve_bed(c: &mut Checker, f: &mut ScenarioFile) -> f64 {
     c.one_of("bed.packing", &b.packing, &PACKING_NAMES);
     if let Some(r) = b.radius {
         c.positive("bed.radius", r, "m");
-        for (key, v) in [("bed.radius_min", b.radius_min), ("bed.radius_max", b.radius_max)] {
+        for (key, v) in [
+            ("bed.radius_min", b.radius_min),
+            ("bed.radius_max", b.radius_max),
+        ] {
             if v.is_some() {
                 c.err(
                     key,
@@ -220,7 +239,9 @@ fn resolve_bed(c: &mut Checker, f: &mut ScenarioFile) -> f64 {
         b.radius_min = Some(r);
         b.radius_max = Some(r);
     }
-    let rmin = *b.radius_min.get_or_insert(b.radius_max.unwrap_or(DEFAULT_RADIUS));
+    let rmin = *b
+        .radius_min
+        .get_or_insert(b.radius_max.unwrap_or(DEFAULT_RADIUS));
     let rmax = *b.radius_max.get_or_insert(rmin);
     c.positive("bed.radius_min", rmin, "m");
     c.positive("bed.radius_max", rmax, "m");
@@ -282,7 +303,13 @@ fn resolve_custom(c: &mut Checker, f: &mut ScenarioFile) -> f64 {
     let mut rmin = f64::INFINITY;
     for (i, g) in f.grains.iter().enumerate() {
         let p = format!("grains[{i}]");
-        for (n, v) in [("x", g.x), ("y", g.y), ("vx", g.vx), ("vy", g.vy), ("omega", g.omega)] {
+        for (n, v) in [
+            ("x", g.x),
+            ("y", g.y),
+            ("vx", g.vx),
+            ("vy", g.vy),
+            ("omega", g.omega),
+        ] {
             c.finite(&format!("{p}.{n}"), v);
         }
         c.positive(&format!("{p}.radius"), g.radius, "m");
@@ -472,13 +499,28 @@ fn grid_size(c: &mut Checker, s: &Scenario) {
     for b in &s.spec.bodies {
         pts.extend(b.circles.iter().map(|c| ([c[0], c[1]], c[2])));
     }
-    let mut ext = [f64::INFINITY, f64::NEG_INFINITY, f64::INFINITY, f64::NEG_INFINITY];
+    let mut ext = [
+        f64::INFINITY,
+        f64::NEG_INFINITY,
+        f64::INFINITY,
+        f64::NEG_INFINITY,
+    ];
     for (p, _) in &pts {
-        ext = [ext[0].min(p[0]), ext[1].max(p[0]), ext[2].min(p[1]), ext[3].max(p[1])];
+        ext = [
+            ext[0].min(p[0]),
+            ext[1].max(p[0]),
+            ext[2].min(p[1]),
+            ext[3].max(p[1]),
+        ];
     }
     for w in &s.spec.wall_segments {
         for p in [w.from, w.to] {
-            ext = [ext[0].min(p[0]), ext[1].max(p[0]), ext[2].min(p[1]), ext[3].max(p[1])];
+            ext = [
+                ext[0].min(p[0]),
+                ext[1].max(p[0]),
+                ext[2].min(p[1]),
+                ext[3].max(p[1]),
+            ];
         }
     }
     let rmax = pts.iter().map(|p| p.1).fold(0.0f64, f64::max);

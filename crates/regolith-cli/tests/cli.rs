@@ -1,0 +1,328 @@
+//! End-to-end tests of the `regolith` binary: exit codes, error messages naming the key, run
+//! directory contents, reproducibility and thread-count independence.
+
+use std::fs;
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+fn regolith(args: &[&str], cwd: &Path) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_regolith"))
+        .args(args)
+        .current_dir(cwd)
+        .output()
+        .expect("runs the binary")
+}
+
+/// A fresh scratch directory per test.
+fn scratch(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("regolith-cli-{name}-{}", std::process::id()));
+    let _ = fs::remove_dir_all(&d);
+    fs::create_dir_all(&d).unwrap();
+    d
+}
+
+fn stderr(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+fn stdout(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stdout).into_owned()
+}
+
+/// Runs with bad input and checks exit code 2, no panic, and that stderr names every needle.
+fn bad_input(dir: &Path, args: &[&str], needles: &[&str]) {
+    let o = regolith(args, dir);
+    let e = stderr(&o);
+    assert_eq!(o.status.code(), Some(2), "{args:?}: {e}");
+    assert!(!e.contains("panicked"), "{e}");
+    for n in needles {
+        assert!(e.contains(n), "{args:?}: `{n}` not in: {e}");
+    }
+    assert!(!dir.join("runs").exists(), "a failed run left a directory");
+}
+
+const FAST: &str = "settle_time=0.03";
+
+#[test]
+fn bad_inputs_exit_2_and_name_the_key() {
+    let d = scratch("bad");
+    fs::write(
+        d.join("typo.toml"),
+        "scenario = \"bed\"\n[bed]\nradus = 0.002\n",
+    )
+    .unwrap();
+    bad_input(
+        &d,
+        &["run", "typo.toml"],
+        &["bed.radus", "did you mean `radius`"],
+    );
+    bad_input(
+        &d,
+        &["run", "bed", "--set", "bed.radius=-0.002"],
+        &["bed.radius", "-0.002", "> 0"],
+    );
+    bad_input(
+        &d,
+        &["run", "--set", "material.restitution=1.5"],
+        &["material.restitution", "1.5", "(0, 1]"],
+    );
+    bad_input(
+        &d,
+        &["run", "--set", "dt=0.01"],
+        &["dt", "critical time step", "6.34"],
+    );
+    bad_input(
+        &d,
+        &["run", "--set", "integrator=leapfrog"],
+        &["integrator", "velocity_verlet", "gear"],
+    );
+    bad_input(&d, &["run", "--set", "bed.seed.x=1"], &["bed.seed.x"]);
+    fs::write(
+        d.join("syntax.toml"),
+        "scenario = \"bed\"\ndt = 1e-4\nduration = = 2\n",
+    )
+    .unwrap();
+    bad_input(&d, &["run", "syntax.toml"], &["syntax.toml", "line 3"]);
+    fs::write(
+        d.join("overlap.toml"),
+        "scenario = \"custom\"\n[[grains]]\nx = 0.0\ny = 0.0\n[[grains]]\nx = 0.003\ny = 0.0\n",
+    )
+    .unwrap();
+    bad_input(
+        &d,
+        &["run", "overlap.toml"],
+        &["grains[1]", "overlaps grains[0]"],
+    );
+    bad_input(&d, &["run", "no-such-scenario"], &["bed", "custom"]);
+    bad_input(&d, &["run", "missing.toml"], &["missing.toml"]);
+    bad_input(&d, &["scenario", "print", "nope"], &["nope", "bed"]);
+    bad_input(&d, &["validate", "no_such_case"], &["no_such_case"]);
+    bad_input(&d, &["bench", "--grains", "0"], &["--grains"]);
+    fs::remove_dir_all(&d).unwrap();
+}
+
+#[test]
+fn custom_run_writes_the_run_directory() {
+    let d = scratch("custom");
+    let o = regolith(
+        &[
+            "run",
+            "custom",
+            "--out",
+            "out",
+            "--set",
+            "duration=0.05",
+            "--quiet",
+        ],
+        &d,
+    );
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let out = d.join("out");
+    let ts = fs::read_to_string(out.join("timeseries.csv")).unwrap();
+    let mut lines = ts.lines();
+    assert_eq!(
+        lines.next(),
+        Some("t,kinetic_energy,rotational_energy,contacts,max_contact_force")
+    );
+    assert_eq!(ts.lines().count(), 1 + 6, "{ts}");
+    let frame = fs::read_to_string(out.join("frames/000000.csv")).unwrap();
+    assert_eq!(
+        frame.lines().next(),
+        Some("id,x,y,vx,vy,omega,radius,fx,fy,contact_force")
+    );
+    assert_eq!(frame.lines().count(), 1 + 4);
+    assert!(frame.lines().nth(1).unwrap().starts_with("0,0.02,0.03,"));
+    let summary: serde_json::Value =
+        serde_json::from_str(&fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    for k in [
+        "scenario",
+        "grains",
+        "steps",
+        "sim_time",
+        "wall_seconds",
+        "kinetic_energy",
+    ] {
+        assert!(summary.get(k).is_some(), "summary lacks {k}");
+    }
+    assert_eq!(summary["grains"], 4);
+    assert_eq!(summary["steps"], 500);
+    let resolved = fs::read_to_string(out.join("scenario.toml")).unwrap();
+    assert!(resolved.contains("duration = 0.05"), "{resolved}");
+    // Nothing else beside the run directory (the temporary one was renamed).
+    assert_eq!(fs::read_dir(&d).unwrap().count(), 1);
+    fs::remove_dir_all(&d).unwrap();
+}
+
+#[test]
+fn printed_builtin_parses_and_runs() {
+    let d = scratch("print");
+    let list = regolith(&["scenario", "list"], &d);
+    assert!(stdout(&list).contains("bed") && stdout(&list).contains("custom"));
+    let o = regolith(&["scenario", "print", "bed"], &d);
+    assert_eq!(o.status.code(), Some(0));
+    fs::write(d.join("bed.toml"), &o.stdout).unwrap();
+    let o = regolith(&["run", "bed.toml", "--set", FAST, "--quiet"], &d);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    assert!(d.join("runs/bed/summary.json").exists());
+    fs::remove_dir_all(&d).unwrap();
+}
+
+fn summary_without_timing(dir: &Path) -> serde_json::Value {
+    let mut v: serde_json::Value =
+        serde_json::from_str(&fs::read_to_string(dir.join("summary.json")).unwrap()).unwrap();
+    let m = v.as_object_mut().unwrap();
+    for k in ["wall_seconds", "grain_steps_per_second", "name", "threads"] {
+        m.remove(k);
+    }
+    v
+}
+
+#[test]
+fn resolved_scenario_reproduces_the_run() {
+    let d = scratch("rerun");
+    let sets = [
+        "--set",
+        FAST,
+        "--set",
+        "bed.packing=random",
+        "--set",
+        "bed.radius_min=0.0015",
+        "--set",
+        "material.restitution=0.4",
+        "--set",
+        "material.cn=nothing",
+    ];
+    // cn given with restitution is refused...
+    let o = regolith(
+        &[&["run", "bed", "--out", "a", "-q"][..], &sets[..]].concat(),
+        &d,
+    );
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(stderr(&o).contains("material.cn"));
+    // ...so take a file without cn/ct and override the rest.
+    fs::write(
+        d.join("poly.toml"),
+        "scenario = \"bed\"\n[material]\nrestitution = 0.4\n",
+    )
+    .unwrap();
+    let o = regolith(
+        &[
+            "run",
+            "poly.toml",
+            "--out",
+            "a",
+            "-q",
+            "--set",
+            FAST,
+            "--set",
+            "bed.packing=random",
+            "--set",
+            "bed.radius_min=0.0015",
+        ],
+        &d,
+    );
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let o = regolith(&["run", "a/scenario.toml", "--out", "b", "-q"], &d);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    assert_eq!(
+        summary_without_timing(&d.join("a")),
+        summary_without_timing(&d.join("b"))
+    );
+    assert_eq!(
+        fs::read(d.join("a/timeseries.csv")).unwrap(),
+        fs::read(d.join("b/timeseries.csv")).unwrap()
+    );
+    assert_eq!(
+        fs::read(d.join("a/scenario.toml")).unwrap(),
+        fs::read(d.join("b/scenario.toml")).unwrap()
+    );
+    fs::remove_dir_all(&d).unwrap();
+}
+
+#[test]
+fn thread_count_does_not_change_results() {
+    let d = scratch("threads");
+    for t in ["1", "2"] {
+        let o = regolith(
+            &[
+                "run",
+                "--out",
+                t,
+                "--threads",
+                t,
+                "-q",
+                "--set",
+                FAST,
+                "--set",
+                "output.frames=0.01",
+            ],
+            &d,
+        );
+        assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    }
+    assert_eq!(
+        fs::read(d.join("1/timeseries.csv")).unwrap(),
+        fs::read(d.join("2/timeseries.csv")).unwrap()
+    );
+    assert_eq!(
+        fs::read(d.join("1/frames/000003.csv")).unwrap(),
+        fs::read(d.join("2/frames/000003.csv")).unwrap()
+    );
+    fs::remove_dir_all(&d).unwrap();
+}
+
+#[test]
+fn blow_up_exits_1_and_leaves_no_run_directory() {
+    let d = scratch("blowup");
+    fs::write(
+        d.join("boom.toml"),
+        "scenario = \"custom\"\nduration = 0.1\n[[grains]]\nx = 0.0\ny = 0.01\nvx = 1e5\n\
+         [[walls]]\nfrom = [-0.1, 0.0]\nto = [0.1, 0.0]\n",
+    )
+    .unwrap();
+    let o = regolith(&["run", "boom.toml", "--out", "runs/boom"], &d);
+    let e = stderr(&o);
+    assert_eq!(o.status.code(), Some(1), "{e}");
+    assert!(e.contains("step") && e.contains("grain 0"), "{e}");
+    assert!(!e.contains("panicked"), "{e}");
+    assert!(!d.join("runs/boom").exists());
+    assert_eq!(
+        fs::read_dir(d.join("runs")).unwrap().count(),
+        0,
+        "temp dir left"
+    );
+    fs::remove_dir_all(&d).unwrap();
+}
+
+#[test]
+fn bench_prints_rate_last() {
+    let d = scratch("bench");
+    let o = regolith(
+        &[
+            "bench",
+            "--grains",
+            "100",
+            "--steps",
+            "50",
+            "--threads",
+            "1",
+        ],
+        &d,
+    );
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let out = stdout(&o);
+    for k in ["kinetic_energy=", "ymax=", "ymean="] {
+        assert!(out.contains(k), "{out}");
+    }
+    let last = out.lines().last().unwrap();
+    let rate: f64 = last
+        .strip_prefix("grain_steps_per_second=")
+        .expect("rate is the last line")
+        .parse()
+        .unwrap();
+    assert!(rate > 0.0);
+    let o = regolith(&["bench", "--grains", "100", "--steps", "10", "--json"], &d);
+    let v: serde_json::Value = serde_json::from_str(stdout(&o).trim()).unwrap();
+    assert_eq!(v["grains"], 100);
+    fs::remove_dir_all(&d).unwrap();
+}
