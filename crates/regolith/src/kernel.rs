@@ -6,7 +6,8 @@
 
 use crate::contact::{contact_force, ContactKinematics, ContactLaw, Rolling};
 use crate::grains::Grains;
-use crate::neighbor::PairList;
+use crate::neighbor::{PairList, WallContacts};
+use crate::walls::Wall;
 use rayon::prelude::*;
 
 const BLOCK: usize = 64;
@@ -200,30 +201,206 @@ fn block<L: ContactLaw, const ROLL: bool, const REL: bool>(
     }
 }
 
-/// Phase 2: each element's contact force and torque, summed over its slot list in order.
-pub fn reduce_pair_forces(g: &mut Grains, p: &PairList) {
+/// What the element phase does after summing forces.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Advance {
+    /// Integrate free grains with symplectic Euler right after their forces are known.
+    pub integrate: bool,
+    /// Gravity [m/s^2].
+    pub gravity: [f64; 2],
+}
+
+/// Per-element arrays of one range of elements, with the wall contacts those grains own.
+struct ElementChunk<'a> {
+    first: usize,
+    x: &'a mut [f64],
+    y: &'a mut [f64],
+    vx: &'a mut [f64],
+    vy: &'a mut [f64],
+    omega: &'a mut [f64],
+    fx: &'a mut [f64],
+    fy: &'a mut [f64],
+    torque: &'a mut [f64],
+    first_wall: usize,
+    w_spring_t: &'a mut [f64],
+    w_spring_r: &'a mut [f64],
+    w_normal: &'a mut [f64],
+    w_fx: &'a mut [f64],
+    w_fy: &'a mut [f64],
+}
+
+/// Splits `v` at the given increasing boundaries (first 0, last `v.len()`).
+fn split_at_bounds<'a, T>(mut v: &'a mut [T], bounds: &[usize]) -> Vec<&'a mut [T]> {
+    let mut out = Vec::with_capacity(bounds.len());
+    for w in bounds.windows(2) {
+        let (a, b) = std::mem::take(&mut v).split_at_mut(w[1] - w[0]);
+        out.push(a);
+        v = b;
+    }
+    out
+}
+
+/// Elements per task of the element phase.
+const ELEMENT_CHUNK: usize = 2048;
+
+/// Phase 2, fused with the wall contacts and (optionally) the integration of the free grains:
+/// each element sums its pair forces over its slot list in order, then each free grain adds
+/// its own wall contacts and, if asked, takes its symplectic Euler step. Returns the largest
+/// squared displacement since the last neighbour build over the free grains (NaN when a
+/// position is not finite). One parallel region per step instead of four.
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn reduce_and_advance<L: ContactLaw, const ROLL: bool, const REL: bool>(
+    law: &L,
+    rolling: &Rolling,
+    dt: f64,
+    g: &mut Grains,
+    p: &PairList,
+    wc: &mut WallContacts,
+    walls: &[Wall],
+    wall_mu: f64,
+    reference: (&[f64], &[f64]),
+    adv: Advance,
+) -> f64 {
     let n = g.len();
-    let sum = |e: usize| {
-        let (s, t) = (p.slot_start[e] as usize, p.slot_start[e + 1] as usize);
-        let (mut fx, mut fy, mut tq) = (0.0, 0.0, 0.0);
-        for &slot in &p.slots[s..t] {
-            // Role bit 0: the element is i of the pair (force +f); 1: it is j (force -f).
-            let k = (slot >> 1) as usize;
-            let sign = 1.0 - 2.0 * (slot & 1) as f64;
-            fx += sign * p.fx[k];
-            fy += sign * p.fy[k];
-            tq += p.torque[slot as usize];
-        }
-        (fx, fy, tq)
+    let n_free = g.n_free;
+    let chunk = if n < 2 * ELEMENT_CHUNK {
+        n.max(1)
+    } else {
+        ELEMENT_CHUNK
     };
-    (&mut g.fx[..n], &mut g.fy[..n], &mut g.torque[..n])
-        .into_par_iter()
-        .with_min_len(4096)
-        .enumerate()
-        .for_each(|(e, (fx, fy, tq))| {
-            let (a, b, c) = sum(e);
-            *fx = a;
-            *fy = b;
-            *tq = c;
-        });
+    let bounds: Vec<usize> = (0..n.div_ceil(chunk))
+        .map(|c| c * chunk)
+        .chain([n])
+        .collect();
+    let wall_of = |e: usize| wc.start[e.min(n_free)] as usize;
+    let wbounds: Vec<usize> = bounds.iter().map(|&e| wall_of(e)).collect();
+    let (radius, inv_mass, inv_inertia, mass) = (&g.radius, &g.inv_mass, &g.inv_inertia, &g.mass);
+    let (w_grain, w_wall, w_start) = (&wc.grain, &wc.wall, &wc.start);
+    let mut pieces: Vec<ElementChunk> = {
+        let mut xs = split_at_bounds(&mut g.x, &bounds).into_iter();
+        let mut ys = split_at_bounds(&mut g.y, &bounds).into_iter();
+        let mut vxs = split_at_bounds(&mut g.vx, &bounds).into_iter();
+        let mut vys = split_at_bounds(&mut g.vy, &bounds).into_iter();
+        let mut ws = split_at_bounds(&mut g.omega, &bounds).into_iter();
+        let mut fxs = split_at_bounds(&mut g.fx, &bounds).into_iter();
+        let mut fys = split_at_bounds(&mut g.fy, &bounds).into_iter();
+        let mut tqs = split_at_bounds(&mut g.torque, &bounds).into_iter();
+        let mut sts = split_at_bounds(&mut wc.spring_t, &wbounds).into_iter();
+        let mut srs = split_at_bounds(&mut wc.spring_r, &wbounds).into_iter();
+        let mut nms = split_at_bounds(&mut wc.normal, &wbounds).into_iter();
+        let mut wfx = split_at_bounds(&mut wc.fx, &wbounds).into_iter();
+        let mut wfy = split_at_bounds(&mut wc.fy, &wbounds).into_iter();
+        (0..bounds.len() - 1)
+            .map(|c| ElementChunk {
+                first: bounds[c],
+                x: xs.next().unwrap_or_default(),
+                y: ys.next().unwrap_or_default(),
+                vx: vxs.next().unwrap_or_default(),
+                vy: vys.next().unwrap_or_default(),
+                omega: ws.next().unwrap_or_default(),
+                fx: fxs.next().unwrap_or_default(),
+                fy: fys.next().unwrap_or_default(),
+                torque: tqs.next().unwrap_or_default(),
+                first_wall: wbounds[c],
+                w_spring_t: sts.next().unwrap_or_default(),
+                w_spring_r: srs.next().unwrap_or_default(),
+                w_normal: nms.next().unwrap_or_default(),
+                w_fx: wfx.next().unwrap_or_default(),
+                w_fy: wfy.next().unwrap_or_default(),
+            })
+            .collect()
+    };
+    let (x_ref, y_ref) = reference;
+    let process = |c: &mut ElementChunk| -> (f64, f64) {
+        let (mut max_d2, mut sum_d2) = (0.0f64, 0.0f64);
+        for local in 0..c.x.len() {
+            let e = c.first + local;
+            let (s, t) = (p.slot_start[e] as usize, p.slot_start[e + 1] as usize);
+            let (mut fx, mut fy, mut tq) = (0.0, 0.0, 0.0);
+            for &slot in &p.slots[s..t] {
+                // Role bit 0: the element is i of the pair (force +f); 1: it is j (force -f).
+                let k = (slot >> 1) as usize;
+                let sign = 1.0 - 2.0 * (slot & 1) as f64;
+                fx += sign * p.fx[k];
+                fy += sign * p.fy[k];
+                tq += p.torque[slot as usize];
+            }
+            if e < n_free {
+                for wk in w_start[e] as usize..w_start[e + 1] as usize {
+                    let lk = wk - c.first_wall;
+                    let wall = &walls[w_wall[wk] as usize];
+                    debug_assert_eq!(w_grain[wk] as usize, e);
+                    let pos = [c.x[local], c.y[local]];
+                    let cp = wall.closest_point(pos);
+                    let (dx, dy) = (pos[0] - cp[0], pos[1] - cp[1]);
+                    let dist = (dx * dx + dy * dy).sqrt().max(1e-300);
+                    let r = radius[e];
+                    let overlap = r - dist;
+                    if !wall.active || overlap <= 0.0 {
+                        c.w_spring_t[lk] = 0.0;
+                        c.w_spring_r[lk] = 0.0;
+                        c.w_normal[lk] = 0.0;
+                        c.w_fx[lk] = 0.0;
+                        c.w_fy[lk] = 0.0;
+                        continue;
+                    }
+                    let kin = ContactKinematics {
+                        n_hat: [dx / dist, dy / dist],
+                        overlap,
+                        dv: [c.vx[local], c.vy[local]],
+                        spin: c.omega[local] * r,
+                        roll_rate: c.omega[local],
+                        meff: mass[e],
+                        reff: r,
+                        r_i: r,
+                        r_j: 0.0,
+                        mu: wall_mu,
+                    };
+                    let f = contact_force::<L, ROLL, REL>(
+                        law,
+                        rolling,
+                        &kin,
+                        dt,
+                        &mut c.w_spring_t[lk],
+                        &mut c.w_spring_r[lk],
+                    );
+                    fx += f.force[0];
+                    fy += f.force[1];
+                    tq += f.torque_i;
+                    c.w_normal[lk] = f.normal;
+                    c.w_fx[lk] = f.force[0];
+                    c.w_fy[lk] = f.force[1];
+                }
+            }
+            c.fx[local] = fx;
+            c.fy[local] = fy;
+            c.torque[local] = tq;
+            if e < n_free {
+                if adv.integrate {
+                    let im = inv_mass[e];
+                    c.vx[local] += dt * (fx * im + adv.gravity[0]);
+                    c.vy[local] += dt * (fy * im + adv.gravity[1]);
+                    c.omega[local] += dt * tq * inv_inertia[e];
+                    c.x[local] += dt * c.vx[local];
+                    c.y[local] += dt * c.vy[local];
+                }
+                let (dx, dy) = (c.x[local] - x_ref[e], c.y[local] - y_ref[e]);
+                let d2 = dx * dx + dy * dy;
+                max_d2 = max_d2.max(d2);
+                sum_d2 += d2;
+            }
+        }
+        (max_d2, sum_d2)
+    };
+    let results: Vec<(f64, f64)> = if pieces.len() == 1 {
+        vec![process(&mut pieces[0])]
+    } else {
+        pieces.par_iter_mut().map(process).collect()
+    };
+    let finite = results.iter().all(|r| r.1.is_finite());
+    if finite {
+        results.iter().map(|r| r.0).fold(0.0, f64::max)
+    } else {
+        f64::NAN
+    }
 }

@@ -45,9 +45,13 @@ pub struct PairList {
     pub slots: Vec<u32>,
 }
 
-/// Grain-wall contacts within reach, sorted by (grain, wall), with their history.
+/// Grain-wall contacts within reach, sorted by (grain, wall), with their history. Each grain
+/// owns the range `start[g]..start[g + 1]`, so grains can process their wall contacts in
+/// parallel.
 #[derive(Clone, Debug, Default)]
 pub struct WallContacts {
+    /// Per free grain, the first of its contacts (len = free grains + 1).
+    pub start: Vec<u32>,
     /// Grain index.
     pub grain: Vec<u32>,
     /// Wall index.
@@ -58,6 +62,10 @@ pub struct WallContacts {
     pub spring_r: Vec<f64>,
     /// Normal force magnitude of the last evaluation [N].
     pub normal: Vec<f64>,
+    /// Force on the grain of the last evaluation, x [N].
+    pub fx: Vec<f64>,
+    /// Force on the grain of the last evaluation, y [N].
+    pub fy: Vec<f64>,
 }
 
 /// Neighbour search state.
@@ -73,8 +81,10 @@ pub struct Neighbors {
     pub pairs: PairList,
     /// Grain-wall contacts.
     pub walls: WallContacts,
-    x_ref: Vec<f64>,
-    y_ref: Vec<f64>,
+    /// Element positions at the last build (x) [m].
+    pub(crate) x_ref: Vec<f64>,
+    /// Element positions at the last build (y) [m].
+    pub(crate) y_ref: Vec<f64>,
     grid: Grid,
 }
 
@@ -417,7 +427,7 @@ impl Neighbors {
             wall: rows.iter().map(|r| r.1).collect(),
             spring_t: rows.iter().map(|r| r.2).collect(),
             spring_r: rows.iter().map(|r| r.3).collect(),
-            normal: Vec::new(),
+            ..WallContacts::default()
         };
     }
 
@@ -453,7 +463,17 @@ impl Neighbors {
         };
         let rows: Vec<(u32, u32, f64, f64)> =
             map_ranges(g.n_free, scan).into_iter().flatten().collect();
+        let mut start = vec![0u32; g.n_free + 1];
+        for r in &rows {
+            start[r.0 as usize + 1] += 1;
+        }
+        for e in 0..g.n_free {
+            start[e + 1] += start[e];
+        }
         WallContacts {
+            start,
+            fx: vec![0.0; rows.len()],
+            fy: vec![0.0; rows.len()],
             grain: rows.iter().map(|r| r.0).collect(),
             wall: rows.iter().map(|r| r.1).collect(),
             spring_t: rows.iter().map(|r| r.2).collect(),

@@ -5,9 +5,10 @@
 //! stage calls.
 
 use crate::bodies::{Body, BodyId};
-use crate::contact::{self, ContactKinematics, ContactLaw, Friction, Model, Rolling};
+use crate::contact::{ContactLaw, Friction, Model, Rolling};
 use crate::grains::{ElementClass, Grain, Grains};
 use crate::integrate::Integrator;
+use crate::kernel;
 use crate::neighbor::Neighbors;
 use crate::walls::Wall;
 
@@ -106,6 +107,9 @@ pub struct World {
     /// Neighbour search and contact history.
     pub neighbors: Neighbors,
     drives: Vec<Box<dyn Drive>>,
+    /// Largest squared displacement since the last neighbour build, measured by the last step
+    /// (NaN: a position was not finite; infinite: rebuild now).
+    pending_displacement2: f64,
     domain: [f64; 4],
     built: bool,
 }
@@ -125,6 +129,7 @@ impl World {
             integrator: config.integrator,
             neighbors: Neighbors::new(config.skin.unwrap_or(-1.0)),
             drives: Vec::new(),
+            pending_displacement2: f64::INFINITY,
             domain: [0.0; 4],
             built: false,
         }
@@ -229,6 +234,10 @@ impl World {
             y1 + 2.0 * span,
         ];
         self.built = true;
+        // Forces of the initial state (Verlet's first half kick, Gear's first acceleration) at dt = 0, so contact history does not advance.
+        let dt = std::mem::replace(&mut self.dt, 0.0);
+        self.compute_forces();
+        self.dt = dt;
     }
 
     fn fail(&self, grain_index: Option<usize>, what: String) -> SimError {
@@ -245,20 +254,36 @@ impl World {
     pub fn step(&mut self) -> Result<(), SimError> {
         self.prepare();
         let dt = self.dt;
+        // Symplectic Euler moves grains only after the forces: it is fused into the force
+        // stage, which then also measures how far grains moved for the next neighbour check.
+        let fused = matches!(self.integrator, Integrator::SymplecticEuler);
         self.integrator
             .pre_force(&mut self.grains, self.gravity, dt);
+        if !fused {
+            let d2 = self.neighbors.max_displacement2(&self.grains).0;
+            let pending = self.pending_displacement2;
+            self.pending_displacement2 = if d2.is_nan() { d2 } else { pending.max(d2) };
+        }
         self.update_neighbors()?;
-        self.compute_forces();
+        let moved = self.forces(fused);
         for d in self.drives.iter_mut() {
             d.apply(self.time, dt, &mut self.bodies);
         }
-        self.integrator
-            .post_force(&mut self.grains, self.gravity, dt);
+        if !fused {
+            self.integrator
+                .post_force(&mut self.grains, self.gravity, dt);
+        }
         let t_end = self.time + dt;
         for b in self.bodies.iter_mut() {
             b.advance(t_end, dt, self.gravity);
         }
-        self.place_body_circles();
+        let body_moved = self.place_body_circles();
+        // Without fusion the grains' displacement is measured at the start of the next step.
+        self.pending_displacement2 = match (fused, moved.is_nan()) {
+            (true, true) => f64::NAN,
+            (true, false) => moved.max(body_moved),
+            (false, _) => body_moved,
+        };
         self.steps += 1;
         self.time = self.steps as f64 * dt;
         self.apply_events();
@@ -273,9 +298,12 @@ impl World {
         Ok(())
     }
 
+    /// Rebuilds the neighbour list when some element moved more than half the skin; stops
+    /// the run when a position is not finite or a grain left the domain.
     fn update_neighbors(&mut self) -> Result<(), SimError> {
-        let (d2, bad) = self.neighbors.max_displacement2(&self.grains);
-        if d2.is_nan() || bad.is_some() {
+        let d2 = self.pending_displacement2;
+        if d2.is_nan() {
+            let (_, bad) = self.neighbors.max_displacement2(&self.grains);
             return Err(self.fail(
                 bad,
                 "a grain position became NaN (the system is unstable)".into(),
@@ -287,16 +315,14 @@ impl World {
         }
         let g = &self.grains;
         let [x0, x1, y0, y1] = self.domain;
-        if let Some(k) =
-            (0..g.n_free).find(|&k| !(g.x[k] > x0 && g.x[k] < x1 && g.y[k] > y0 && g.y[k] < y1))
-        {
-            return Err(self.fail(
-                Some(k),
-                format!(
-                    "grain left the domain far beyond its walls (at x = {:.4e}, y = {:.4e} m)",
-                    g.x[k], g.y[k]
-                ),
-            ));
+        let outside =
+            (0..g.n_free).find(|&k| !(g.x[k] > x0 && g.x[k] < x1 && g.y[k] > y0 && g.y[k] < y1));
+        if let Some(k) = outside {
+            let what = format!(
+                "grain left the domain far beyond its walls (at x = {:.4e}, y = {:.4e} m)",
+                g.x[k], g.y[k]
+            );
+            return Err(self.fail(Some(k), what));
         }
         if let Some(order) =
             self.neighbors
@@ -304,6 +330,7 @@ impl World {
         {
             self.integrator.permute(&order);
         }
+        self.pending_displacement2 = 0.0;
         Ok(())
     }
 
@@ -311,93 +338,75 @@ impl World {
     pub fn compute_forces(&mut self) {
         self.prepare();
         if self.neighbors.pairs.slot_start.len() != self.grains.len() + 1 {
-            self.neighbors
-                .rebuild(&mut self.grains, &self.walls, &self.material.friction);
+            if let Some(order) =
+                self.neighbors
+                    .rebuild(&mut self.grains, &self.walls, &self.material.friction)
+            {
+                self.integrator.permute(&order);
+            }
         }
-        let rolling = self.material.rolling;
+        self.forces(false);
+    }
+
+    /// The force stage; with `integrate` the free grains also take their symplectic Euler
+    /// step. Returns the largest squared displacement since the last build (NaN if a position
+    /// is not finite).
+    fn forces(&mut self, integrate: bool) -> f64 {
+        let roll = self.material.rolling.enabled();
         match self.material.model {
-            Model::Linear(l) => self.forces_for_law(l, rolling.enabled()),
-            Model::HertzMindlin(h) => self.forces_for_law(h, rolling.enabled()),
+            Model::Linear(l) => self.forces_for_law(l, roll, integrate),
+            Model::HertzMindlin(h) => self.forces_for_law(h, roll, integrate),
         }
     }
 
     /// Picks the kernel specialised for rolling on/off and damping kind, so that unused terms
     /// cost nothing in the hot loop.
-    fn forces_for_law<L: ContactLaw>(&mut self, law: L, roll: bool) {
+    fn forces_for_law<L: ContactLaw>(&mut self, law: L, roll: bool, integrate: bool) -> f64 {
         match (roll, law.relative_damping()) {
-            (false, false) => self.forces_with::<L, false, false>(law),
-            (false, true) => self.forces_with::<L, false, true>(law),
-            (true, false) => self.forces_with::<L, true, false>(law),
-            (true, true) => self.forces_with::<L, true, true>(law),
+            (false, false) => self.forces_with::<L, false, false>(law, integrate),
+            (false, true) => self.forces_with::<L, false, true>(law, integrate),
+            (true, false) => self.forces_with::<L, true, false>(law, integrate),
+            (true, true) => self.forces_with::<L, true, true>(law, integrate),
         }
     }
 
-    fn forces_with<L: ContactLaw, const ROLL: bool, const REL: bool>(&mut self, law: L) {
+    fn forces_with<L: ContactLaw, const ROLL: bool, const REL: bool>(
+        &mut self,
+        law: L,
+        integrate: bool,
+    ) -> f64 {
         let dt = self.dt;
         let rolling = self.material.rolling;
-        let pairs = &mut self.neighbors.pairs;
-        crate::kernel::pair_forces::<L, ROLL, REL>(&law, &rolling, dt, &self.grains, pairs);
-        crate::kernel::reduce_pair_forces(&mut self.grains, &self.neighbors.pairs);
-        self.wall_forces::<L, ROLL, REL>(&law, &rolling);
-        self.sum_body_forces();
-    }
-
-    fn wall_forces<L: ContactLaw, const ROLL: bool, const REL: bool>(
-        &mut self,
-        law: &L,
-        rolling: &Rolling,
-    ) {
+        let nb = &mut self.neighbors;
+        kernel::pair_forces::<L, ROLL, REL>(&law, &rolling, dt, &self.grains, &mut nb.pairs);
+        let adv = kernel::Advance {
+            integrate,
+            gravity: self.gravity,
+        };
+        let moved = kernel::reduce_and_advance::<L, ROLL, REL>(
+            &law,
+            &rolling,
+            dt,
+            &mut self.grains,
+            &nb.pairs,
+            &mut nb.walls,
+            &self.walls,
+            self.material.friction.wall,
+            (&nb.x_ref, &nb.y_ref),
+            adv,
+        );
+        // Wall loads: a short serial sum in contact order (deterministic).
         for w in self.walls.iter_mut() {
             w.load = [0.0; 2];
         }
-        let g = &mut self.grains;
-        let wc = &mut self.neighbors.walls;
-        let mu = self.material.friction.wall;
+        let wc = &nb.walls;
         for k in 0..wc.grain.len() {
-            let i = wc.grain[k] as usize;
-            let wall = &mut self.walls[wc.wall[k] as usize];
-            if !wall.active {
-                wc.normal[k] = 0.0;
-                continue;
-            }
-            let p = [g.x[i], g.y[i]];
-            let c = wall.closest_point(p);
-            let (dx, dy) = (p[0] - c[0], p[1] - c[1]);
-            let dist = (dx * dx + dy * dy).sqrt().max(1e-300);
-            let overlap = g.radius[i] - dist;
-            if overlap <= 0.0 {
-                wc.spring_t[k] = 0.0;
-                wc.spring_r[k] = 0.0;
-                wc.normal[k] = 0.0;
-                continue;
-            }
-            let kin = ContactKinematics {
-                n_hat: [dx / dist, dy / dist],
-                overlap,
-                dv: [g.vx[i], g.vy[i]],
-                spin: g.omega[i] * g.radius[i],
-                roll_rate: g.omega[i],
-                meff: g.mass[i],
-                reff: g.radius[i],
-                r_i: g.radius[i],
-                r_j: 0.0,
-                mu,
-            };
-            let f = contact::contact_force::<L, ROLL, REL>(
-                law,
-                rolling,
-                &kin,
-                self.dt,
-                &mut wc.spring_t[k],
-                &mut wc.spring_r[k],
-            );
-            g.fx[i] += f.force[0];
-            g.fy[i] += f.force[1];
-            g.torque[i] += f.torque_i;
-            wall.load[0] -= f.force[0];
-            wall.load[1] -= f.force[1];
-            wc.normal[k] = f.normal;
+            let w = &mut self.walls[wc.wall[k] as usize];
+            w.load[0] -= wc.fx[k];
+            w.load[1] -= wc.fy[k];
         }
+        self.sum_body_forces();
+        moved
     }
 
     /// Sums circle forces onto their bodies (Eq. 3.1-3.3), torques about the centre of mass.
@@ -424,9 +433,12 @@ impl World {
         }
     }
 
-    /// Places every body's circles from its pose and gives them the body's rigid velocity.
-    fn place_body_circles(&mut self) {
+    /// Places every body's circles from its pose and gives them the body's rigid velocity;
+    /// returns the largest squared displacement of a circle since the last neighbour build.
+    fn place_body_circles(&mut self) -> f64 {
         let g = &mut self.grains;
+        let nb = &self.neighbors;
+        let mut moved = 0.0f64;
         for b in &self.bodies {
             for (k, e) in b.elements().enumerate() {
                 let p = b.circle_world(k);
@@ -436,8 +448,14 @@ impl World {
                 g.vx[e] = b.vel[0] - b.omega * ry;
                 g.vy[e] = b.vel[1] + b.omega * rx;
                 g.omega[e] = b.omega;
+                if let (Some(xr), Some(yr)) = (nb.x_ref.get(e), nb.y_ref.get(e)) {
+                    moved = moved.max((p[0] - xr).powi(2) + (p[1] - yr).powi(2));
+                } else {
+                    moved = f64::INFINITY;
+                }
             }
         }
+        moved
     }
 
     fn apply_events(&mut self) {
@@ -445,6 +463,8 @@ impl World {
         for w in self.walls.iter_mut() {
             if w.active && w.remove_at.is_some_and(|r| t >= r) {
                 w.active = false;
+                // Its contacts must leave the list: force a rebuild.
+                self.pending_displacement2 = f64::INFINITY;
             }
         }
     }
