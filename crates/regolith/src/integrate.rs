@@ -89,7 +89,7 @@ impl Integrator {
                     });
             }
             Integrator::Gear(s) => {
-                s.ensure(n, gravity);
+                s.ensure(g, gravity);
                 let (dt2, dt3, dt4) = (dt * dt / 2.0, dt * dt * dt / 6.0, dt.powi(4) / 24.0);
                 let [ax, ay, aw] = &mut s.a;
                 let [bx, by, bw] = &mut s.b;
@@ -239,10 +239,23 @@ impl Integrator {
 }
 
 impl GearState {
-    fn ensure(&mut self, n: usize, gravity: [f64; 2]) {
+    fn ensure(&mut self, g: &Grains, gravity: [f64; 2]) {
+        let n = g.n_free;
         if self.a[0].len() != n {
-            // Start from rest accelerations (gravity) and zero higher derivatives.
-            self.a = [vec![gravity[0]; n], vec![gravity[1]; n], vec![0.0; n]];
+            // Start from the accelerations of the last force evaluation (the world evaluates
+            // the initial state before the first step) and zero higher derivatives.
+            let acc = |f: &[f64], inv: &[f64], g0: f64| -> Vec<f64> {
+                f[..n]
+                    .iter()
+                    .zip(&inv[..n])
+                    .map(|(f, i)| f * i + g0)
+                    .collect()
+            };
+            self.a = [
+                acc(&g.fx, &g.inv_mass, gravity[0]),
+                acc(&g.fy, &g.inv_mass, gravity[1]),
+                acc(&g.torque, &g.inv_inertia, 0.0),
+            ];
             self.b = [vec![0.0; n], vec![0.0; n], vec![0.0; n]];
             self.c = [vec![0.0; n], vec![0.0; n], vec![0.0; n]];
         }

@@ -181,8 +181,12 @@ pub fn contact_force<L: ContactLaw, const ROLL: bool, const REL: bool>(
 ) -> ContactForce {
     let [nx, ny] = k.n_hat;
     let vn = k.dv[0] * nx + k.dv[1] * ny;
+    // Lever arms to the contact point: l = r |x_i - x_j| / (r_i + r_j), so l_i + l_j equals the
+    // centre distance (a wall has r_j = 0: l_i is the distance to the wall). The tangential
+    // force then has no net moment and angular momentum is conserved exactly.
+    let arm = 1.0 - k.overlap / (k.r_i + k.r_j);
     // Sliding velocity of the contact point of i relative to j, along t_hat = (-ny, nx).
-    let vt = -k.dv[0] * ny + k.dv[1] * nx - k.spin;
+    let vt = -k.dv[0] * ny + k.dv[1] * nx - k.spin * arm;
     let nr = law.normal::<REL>(k.overlap, vn, k.meff, k.reff);
     let fn_ = nr.force;
 
@@ -208,8 +212,8 @@ pub fn contact_force<L: ContactLaw, const ROLL: bool, const REL: bool>(
     }
     ContactForce {
         force: [fn_ * nx - ft * ny, fn_ * ny + ft * nx],
-        torque_i: -k.r_i * ft + torque_roll,
-        torque_j: -k.r_j * ft - torque_roll,
+        torque_i: -k.r_i * arm * ft + torque_roll,
+        torque_j: -k.r_j * arm * ft - torque_roll,
         normal: fn_,
     }
 }
