@@ -30,7 +30,7 @@ impl Progress {
 
     /// Reports that `step` steps are done at simulated time `t` [s].
     pub fn update(&mut self, step: u64, t: f64) {
-        if !self.enabled || (step % 16 != 0 && step != self.total) {
+        if !self.enabled || (!step.is_multiple_of(16) && step != self.total) {
             return;
         }
         let now = Instant::now();

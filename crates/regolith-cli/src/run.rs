@@ -64,10 +64,10 @@ pub fn execute(
     let start = Instant::now();
     for step in 1..=total {
         world.step().map_err(|e| CliError::Runtime(e.to_string()))?;
-        if step % built.sample_every == 0 || step == total {
+        if step.is_multiple_of(built.sample_every) || step == total {
             ts.row(&probe.sample(world)).map_err(ts_err)?;
         }
-        if built.frame_every.is_some_and(|f| step % f == 0) {
+        if built.frame_every.is_some_and(|f| step.is_multiple_of(f)) {
             write_frame(world)?;
         }
         progress.update(step, world.time);

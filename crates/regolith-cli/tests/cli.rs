@@ -326,3 +326,17 @@ fn bench_prints_rate_last() {
     assert_eq!(v["grains"], 100);
     fs::remove_dir_all(&d).unwrap();
 }
+
+#[test]
+fn readme_example_runs() {
+    let readme = fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("../../README.md"))
+        .expect("README.md");
+    let start = readme.find("```toml\n").expect("a toml block") + "```toml\n".len();
+    let len = readme[start..].find("```").unwrap();
+    let d = scratch("readme");
+    fs::write(d.join("example.toml"), &readme[start..start + len]).unwrap();
+    let o = regolith(&["run", "example.toml", "-q", "--set", "duration=0.02"], &d);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    assert!(d.join("runs/example/frames/000000.csv").exists());
+    fs::remove_dir_all(&d).unwrap();
+}

@@ -396,7 +396,7 @@ fn dof(c: &mut Checker, key: &str, d: &DofSpec) {
             for (k, pt) in points.iter().enumerate() {
                 c.finite(&format!("{key}[{k}]"), pt[0]);
                 c.finite(&format!("{key}[{k}]"), pt[1]);
-                if k > 0 && !(pt[0] >= points[k - 1][0]) {
+                if k > 0 && pt[0] < points[k - 1][0] {
                     c.err(
                         &format!("{key}[{k}]"),
                         format!(
