@@ -169,8 +169,8 @@ impl Body {
     /// degree of freedom takes its velocity at the end of the step.
     pub(crate) fn advance(&mut self, t_end: f64, dt: f64, g: [f64; 2]) {
         let gscale = if self.gravity { 1.0 } else { 0.0 };
-        for axis in 0..2 {
-            match &self.motion[axis] {
+        for (axis, dof) in self.motion[..2].iter().enumerate() {
+            match dof {
                 Dof::Free => {
                     let f = self.contact_force[axis]
                         + self.applied_force[axis]

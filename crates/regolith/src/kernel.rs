@@ -4,7 +4,7 @@
 //! list. Neither phase depends on how rayon splits the work, so results are bit-identical for
 //! any thread count.
 
-use crate::contact::{contact_force, ContactKinematics, ContactLaw, Rolling};
+use crate::contact::{contact_force, ContactKinematics, ContactLaw, Friction, Rolling};
 use crate::grains::Grains;
 use crate::neighbor::{PairList, WallContacts};
 use crate::walls::Wall;
@@ -17,13 +17,13 @@ const CHUNK: usize = 4096;
 struct PairChunk<'a> {
     i: &'a [u32],
     j: &'a [u32],
-    mu: &'a [f64],
+    kind: &'a [u8],
     spring_t: &'a mut [f64],
     spring_r: &'a mut [f64],
     fx: &'a mut [f64],
     fy: &'a mut [f64],
-    torque: &'a mut [f64],
-    normal: &'a mut [f64],
+    lever: &'a mut [f64],
+    roll: &'a mut [f64],
 }
 
 impl<'a> PairChunk<'a> {
@@ -31,49 +31,49 @@ impl<'a> PairChunk<'a> {
         PairChunk {
             i: &p.i,
             j: &p.j,
-            mu: &p.mu,
+            kind: &p.kind,
             spring_t: &mut p.spring_t,
             spring_r: &mut p.spring_r,
             fx: &mut p.fx,
             fy: &mut p.fy,
-            torque: &mut p.torque,
-            normal: &mut p.normal,
+            lever: &mut p.lever,
+            roll: &mut p.roll,
         }
     }
 
-    /// Splits off the first `n` pairs.
+    /// Splits off the first `n` pairs (`roll` may be empty when rolling is off).
     fn split(self, n: usize) -> (Self, Self) {
         let (i0, i1) = self.i.split_at(n);
         let (j0, j1) = self.j.split_at(n);
-        let (m0, m1) = self.mu.split_at(n);
+        let (k0, k1) = self.kind.split_at(n);
         let (st0, st1) = self.spring_t.split_at_mut(n);
         let (sr0, sr1) = self.spring_r.split_at_mut(n);
         let (fx0, fx1) = self.fx.split_at_mut(n);
         let (fy0, fy1) = self.fy.split_at_mut(n);
-        let (t0, t1) = self.torque.split_at_mut(2 * n);
-        let (n0, n1) = self.normal.split_at_mut(n);
+        let (l0, l1) = self.lever.split_at_mut(n);
+        let (r0, r1) = self.roll.split_at_mut(n.min(self.roll.len()));
         (
             PairChunk {
                 i: i0,
                 j: j0,
-                mu: m0,
+                kind: k0,
                 spring_t: st0,
                 spring_r: sr0,
                 fx: fx0,
                 fy: fy0,
-                torque: t0,
-                normal: n0,
+                lever: l0,
+                roll: r0,
             },
             PairChunk {
                 i: i1,
                 j: j1,
-                mu: m1,
+                kind: k1,
                 spring_t: st1,
                 spring_r: sr1,
                 fx: fx1,
                 fy: fy1,
-                torque: t1,
-                normal: n1,
+                lever: l1,
+                roll: r1,
             },
         )
     }
@@ -96,20 +96,23 @@ impl<'a> PairChunk<'a> {
     }
 }
 
-/// Phase 1: forces of all pairs into `p.fx`, `p.fy`, `p.torque`, `p.normal`, updating the
+/// Phase 1: forces of all pairs into `p.fx`, `p.fy`, `p.lever` (and `p.roll`), updating the
 /// springs. Pairs that do not touch get zero force and their history is cleared.
 pub fn pair_forces<L: ContactLaw, const ROLL: bool, const REL: bool>(
     law: &L,
     rolling: &Rolling,
+    friction: &Friction,
     dt: f64,
     g: &Grains,
     p: &mut PairList,
 ) {
+    let m = p.i.len();
+    p.roll.resize(if ROLL { m } else { 0 }, 0.0);
     let run = |mut c: PairChunk| {
         while c.len() > 0 {
             let n = c.len().min(BLOCK);
             let (head, tail) = c.split(n);
-            block::<L, ROLL, REL>(law, rolling, dt, g, head);
+            block::<L, ROLL, REL>(law, rolling, friction, dt, g, head);
             c = tail;
         }
     };
@@ -125,6 +128,7 @@ pub fn pair_forces<L: ContactLaw, const ROLL: bool, const REL: bool>(
 fn block<L: ContactLaw, const ROLL: bool, const REL: bool>(
     law: &L,
     rolling: &Rolling,
+    friction: &Friction,
     dt: f64,
     g: &Grains,
     c: PairChunk,
@@ -161,19 +165,20 @@ fn block<L: ContactLaw, const ROLL: bool, const REL: bool>(
             }
         }
     }
-    let (st, sr, mu) = (&mut c.spring_t[..n], &mut c.spring_r[..n], &c.mu[..n]);
-    let (fx, fy, tq, fnm) = (
-        &mut c.fx[..n],
-        &mut c.fy[..n],
-        &mut c.torque[..2 * n],
-        &mut c.normal[..n],
-    );
+    let (st, sr, kind) = (&mut c.spring_t[..n], &mut c.spring_r[..n], &c.kind[..n]);
+    let (fx, fy, lever) = (&mut c.fx[..n], &mut c.fy[..n], &mut c.lever[..n]);
+    let roll = &mut c.roll[..if ROLL { n } else { 0 }];
     for q in 0..n {
         let r2 = dx[q] * dx[q] + dy[q] * dy[q];
         let dist = r2.sqrt();
         let rsum = ri[q] + rj[q];
         let touching = dist < rsum;
         let inv = 1.0 / if dist > 1e-300 { dist } else { 1e-300 };
+        let mu = match kind[q] {
+            0 => friction.grain,
+            1 => friction.wall,
+            _ => friction.body,
+        };
         let k = ContactKinematics {
             n_hat: [dx[q] * inv, dy[q] * inv],
             overlap: rsum - dist,
@@ -184,20 +189,19 @@ fn block<L: ContactLaw, const ROLL: bool, const REL: bool>(
             reff: ri[q] * rj[q] / rsum,
             r_i: ri[q],
             r_j: rj[q],
-            mu: mu[q],
+            mu,
         };
         let mut s_t = st[q];
         let mut s_r = sr[q];
         let f = contact_force::<L, ROLL, REL>(law, rolling, &k, dt, &mut s_t, &mut s_r);
         st[q] = if touching { s_t } else { 0.0 };
-        if ROLL {
-            sr[q] = if touching { s_r } else { 0.0 };
-        }
         fx[q] = if touching { f.force[0] } else { 0.0 };
         fy[q] = if touching { f.force[1] } else { 0.0 };
-        tq[2 * q] = if touching { f.torque_i } else { 0.0 };
-        tq[2 * q + 1] = if touching { f.torque_j } else { 0.0 };
-        fnm[q] = if touching { f.normal } else { 0.0 };
+        lever[q] = if touching { f.lever } else { 0.0 };
+        if ROLL {
+            sr[q] = if touching { s_r } else { 0.0 };
+            roll[q] = if touching { f.roll } else { 0.0 };
+        }
     }
 }
 
@@ -272,7 +276,7 @@ pub(crate) fn reduce_and_advance<L: ContactLaw, const ROLL: bool, const REL: boo
         .map(|c| c * chunk)
         .chain([n])
         .collect();
-    let wall_of = |e: usize| wc.start[e.min(n_free)] as usize;
+    let wall_of = |e: usize| wc.start[e] as usize;
     let wbounds: Vec<usize> = bounds.iter().map(|&e| wall_of(e)).collect();
     let (radius, inv_mass, inv_inertia, mass) = (&g.radius, &g.inv_mass, &g.inv_inertia, &g.mass);
     let (w_grain, w_wall, w_start) = (&wc.grain, &wc.wall, &wc.start);
@@ -316,16 +320,20 @@ pub(crate) fn reduce_and_advance<L: ContactLaw, const ROLL: bool, const REL: boo
         for local in 0..c.x.len() {
             let e = c.first + local;
             let (s, t) = (p.slot_start[e] as usize, p.slot_start[e + 1] as usize);
-            let (mut fx, mut fy, mut tq) = (0.0, 0.0, 0.0);
+            let (mut fx, mut fy, mut lever, mut roll) = (0.0, 0.0, 0.0, 0.0);
             for &slot in &p.slots[s..t] {
                 // Role bit 0: the element is i of the pair (force +f); 1: it is j (force -f).
                 let k = (slot >> 1) as usize;
                 let sign = 1.0 - 2.0 * (slot & 1) as f64;
                 fx += sign * p.fx[k];
                 fy += sign * p.fy[k];
-                tq += p.torque[slot as usize];
+                lever += p.lever[k];
+                if ROLL {
+                    roll += sign * p.roll[k];
+                }
             }
-            if e < n_free {
+            let mut tq = -radius[e] * lever + roll;
+            {
                 for wk in w_start[e] as usize..w_start[e + 1] as usize {
                     let lk = wk - c.first_wall;
                     let wall = &walls[w_wall[wk] as usize];
@@ -366,7 +374,7 @@ pub(crate) fn reduce_and_advance<L: ContactLaw, const ROLL: bool, const REL: boo
                     );
                     fx += f.force[0];
                     fy += f.force[1];
-                    tq += f.torque_i;
+                    tq += f.torque_i(r);
                     c.w_normal[lk] = f.normal;
                     c.w_fx[lk] = f.force[0];
                     c.w_fy[lk] = f.force[1];

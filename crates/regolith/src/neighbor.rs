@@ -23,8 +23,8 @@ pub struct PairList {
     pub j: Vec<u32>,
     /// Per element e, the first pair whose `i` is e (len = elements + 1).
     pub pair_start: Vec<u32>,
-    /// Friction coefficient of each pair.
-    pub mu: Vec<f64>,
+    /// Friction class of each pair: 0 grain-grain, 1 grain-wall, 2 grain-body.
+    pub kind: Vec<u8>,
     /// Tangential spring along the current tangent [m] (symmetric in i and j).
     pub spring_t: Vec<f64>,
     /// Rolling angle [rad] (antisymmetric in i and j).
@@ -33,11 +33,11 @@ pub struct PairList {
     pub fx: Vec<f64>,
     /// Force on i, y [N].
     pub fy: Vec<f64>,
-    /// Torques, interleaved: `torque[2k]` on i, `torque[2k + 1]` on j of pair k [N m], so a
-    /// slot entry indexes its element's torque directly.
-    pub torque: Vec<f64>,
-    /// Normal force magnitude [N] (0 when not touching).
-    pub normal: Vec<f64>,
+    /// Tangential force times the lever fraction [N]: pair k turns each of its elements by
+    /// `-r * lever[k]` (see [`crate::contact::ContactForce`]).
+    pub lever: Vec<f64>,
+    /// Rolling moment on i [N m] (empty when rolling resistance is off).
+    pub roll: Vec<f64>,
     /// Per element, the start of its entries in `slots` (len = elements + 1).
     pub slot_start: Vec<u32>,
     /// Entries `pair << 1 | role` (role 0: element is i, 1: element is j), ordered by partner
@@ -50,7 +50,8 @@ pub struct PairList {
 /// parallel.
 #[derive(Clone, Debug, Default)]
 pub struct WallContacts {
-    /// Per free grain, the first of its contacts (len = free grains + 1).
+    /// Per element, the first of its contacts (len = elements + 1). Free grains and circles
+    /// of free bodies have wall contacts.
     pub start: Vec<u32>,
     /// Grain index.
     pub grain: Vec<u32>,
@@ -234,14 +235,14 @@ impl Neighbors {
     /// Rebuilds the pair and wall lists, carrying history. May reorder free grains by cell; the
     /// returned order (`order[k]` = old index of new grain k) must then be applied to any
     /// per-grain state held elsewhere.
-    pub fn rebuild(&mut self, g: &mut Grains, walls: &[Wall], mu: &Friction) -> Option<Vec<u32>> {
+    pub fn rebuild(&mut self, g: &mut Grains, walls: &[Wall]) -> Option<Vec<u32>> {
         let n = g.len();
         let rmax = g.radius.iter().cloned().fold(0.0f64, f64::max);
         let cell = (2.0 * rmax + self.skin).max(1e-12);
         self.grid = Grid::build(g, cell);
 
         let mut order_out = None;
-        let due = self.reorder_every > 0 && self.rebuilds % self.reorder_every == 0;
+        let due = self.reorder_every > 0 && self.rebuilds.is_multiple_of(self.reorder_every);
         if due && g.n_free > 1 {
             // Free grains in cell order; body circles stay where they are, at the end.
             let order: Vec<u32> = self
@@ -263,7 +264,7 @@ impl Neighbors {
             }
         }
 
-        self.pairs = self.build_pairs(g, mu);
+        self.pairs = self.build_pairs(g);
         self.walls = self.find_wall_contacts(g, walls);
         self.x_ref.clear();
         self.x_ref.extend_from_slice(&g.x);
@@ -317,7 +318,7 @@ impl Neighbors {
     }
 
     /// Half pair list, slot lists and carried history from the full neighbour lists.
-    fn build_pairs(&self, g: &Grains, mu: &Friction) -> PairList {
+    fn build_pairs(&self, g: &Grains) -> PairList {
         let n = g.len();
         let (nbr_start, nbr) = self.neighbor_lists(g);
         let list = |e: usize| &nbr[nbr_start[e] as usize..nbr_start[e + 1] as usize];
@@ -329,7 +330,7 @@ impl Neighbors {
         let old_has = old.pair_start.len() == n + 1;
 
         let fill = |range: std::ops::Range<usize>| {
-            let mut rows: Vec<(u32, f64, f64, f64)> = Vec::new();
+            let mut rows: Vec<(u32, u8, f64, f64)> = Vec::new();
             let mut slots: Vec<u32> = Vec::with_capacity(range.len() * 8);
             for e in range {
                 let lo = below(e);
@@ -343,7 +344,7 @@ impl Neighbors {
                         } else {
                             (0.0, 0.0)
                         };
-                        rows.push((b, mu.between(g.class[e], g.class[bu]), st, sr));
+                        rows.push((b, Friction::kind(g.class[e], g.class[bu]), st, sr));
                     } else {
                         let rank = list(bu)[below(bu)..].partition_point(|&x| (x as usize) < e);
                         let pair = pair_start[bu] as usize + rank;
@@ -358,20 +359,20 @@ impl Neighbors {
             i: Vec::with_capacity(m),
             j: Vec::with_capacity(m),
             pair_start,
-            mu: Vec::with_capacity(m),
+            kind: Vec::with_capacity(m),
             spring_t: Vec::with_capacity(m),
             spring_r: Vec::with_capacity(m),
             fx: vec![0.0; m],
             fy: vec![0.0; m],
-            torque: vec![0.0; 2 * m],
-            normal: vec![0.0; m],
+            lever: vec![0.0; m],
+            roll: Vec::new(),
             slot_start: nbr_start,
             slots: Vec::with_capacity(nbr.len()),
         };
         for (rows, slots) in parts {
-            for (b, mu, st, sr) in rows {
+            for (b, kind, st, sr) in rows {
                 p.j.push(b);
-                p.mu.push(mu);
+                p.kind.push(kind);
                 p.spring_t.push(st);
                 p.spring_r.push(sr);
             }
@@ -437,6 +438,11 @@ impl Neighbors {
         let scan = |range: std::ops::Range<usize>| {
             let mut rows: Vec<(u32, u32, f64, f64)> = Vec::new();
             for i in range {
+                // Free grains and the circles of bodies that move under forces touch walls.
+                let free_body = g.class[i] == ElementClass::Body && g.inv_mass[i] > 0.0;
+                if i >= g.n_free && !free_body {
+                    continue;
+                }
                 for (w, wall) in walls.iter().enumerate() {
                     if wall.active && wall.distance([g.x[i], g.y[i]]) < g.radius[i] + skin {
                         let key = (i as u32, w as u32);
@@ -462,12 +468,12 @@ impl Neighbors {
             rows
         };
         let rows: Vec<(u32, u32, f64, f64)> =
-            map_ranges(g.n_free, scan).into_iter().flatten().collect();
-        let mut start = vec![0u32; g.n_free + 1];
+            map_ranges(g.len(), scan).into_iter().flatten().collect();
+        let mut start = vec![0u32; g.len() + 1];
         for r in &rows {
             start[r.0 as usize + 1] += 1;
         }
-        for e in 0..g.n_free {
+        for e in 0..g.len() {
             start[e + 1] += start[e];
         }
         WallContacts {

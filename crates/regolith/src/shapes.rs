@@ -214,9 +214,10 @@ mod tests {
 
     #[test]
     fn hexagonal_count_matches_lattice() {
-        // 50 per even row, 49 per odd row (shifted by r), rows sqrt(3) r apart: 7 rows.
+        // 50 per even row, 49 per odd row (shifted by r); rows sqrt(3) r apart fit 14 times
+        // in 0.05 m: r + 13 sqrt(3) r + r = 49.0 mm.
         let b = bed(&spec(Packing::Hexagonal));
-        assert_eq!(b.len(), 4 * 50 + 3 * 49);
+        assert_eq!(b.len(), 7 * 50 + 7 * 49);
     }
 
     #[test]

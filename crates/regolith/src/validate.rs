@@ -1090,8 +1090,8 @@ fn neighbor_list() -> Vec<Check> {
         }
         b.step().expect("bed run");
         if k % 50 == 0 {
-            let (g, walls, mu) = (&mut b.grains, &b.walls, &b.material.friction);
-            b.neighbors.rebuild(g, walls, mu);
+            let (g, walls) = (&mut b.grains, &b.walls);
+            b.neighbors.rebuild(g, walls);
         }
     }
     out.push(check(
@@ -1122,8 +1122,8 @@ fn neighbor_list() -> Vec<Check> {
     let loaded = before.values().filter(|v| v.0 != 0.0).count();
     a.neighbors.reorder_every = 1;
     a.neighbors.rebuilds = 0;
-    let (g, walls, mu) = (&mut a.grains, &a.walls, &a.material.friction);
-    let reordered = a.neighbors.rebuild(g, walls, mu).is_some();
+    let (g, walls) = (&mut a.grains, &a.walls);
+    let reordered = a.neighbors.rebuild(g, walls).is_some();
     let after = history(&a);
     let mut worst = 0.0f64;
     let mut lost = 0usize;

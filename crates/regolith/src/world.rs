@@ -324,10 +324,7 @@ impl World {
             );
             return Err(self.fail(Some(k), what));
         }
-        if let Some(order) =
-            self.neighbors
-                .rebuild(&mut self.grains, &self.walls, &self.material.friction)
-        {
+        if let Some(order) = self.neighbors.rebuild(&mut self.grains, &self.walls) {
             self.integrator.permute(&order);
         }
         self.pending_displacement2 = 0.0;
@@ -338,10 +335,7 @@ impl World {
     pub fn compute_forces(&mut self) {
         self.prepare();
         if self.neighbors.pairs.slot_start.len() != self.grains.len() + 1 {
-            if let Some(order) =
-                self.neighbors
-                    .rebuild(&mut self.grains, &self.walls, &self.material.friction)
-            {
+            if let Some(order) = self.neighbors.rebuild(&mut self.grains, &self.walls) {
                 self.integrator.permute(&order);
             }
         }
@@ -378,7 +372,15 @@ impl World {
         let dt = self.dt;
         let rolling = self.material.rolling;
         let nb = &mut self.neighbors;
-        kernel::pair_forces::<L, ROLL, REL>(&law, &rolling, dt, &self.grains, &mut nb.pairs);
+        let friction = self.material.friction;
+        kernel::pair_forces::<L, ROLL, REL>(
+            &law,
+            &rolling,
+            &friction,
+            dt,
+            &self.grains,
+            &mut nb.pairs,
+        );
         let adv = kernel::Advance {
             integrate,
             gravity: self.gravity,
@@ -469,10 +471,15 @@ impl World {
         }
     }
 
-    /// Contacts currently touching (grain pairs with a positive normal force, and grain-wall).
+    /// Contacts currently carrying force (grain pairs with a non-zero force, and grain-wall).
     pub fn contact_count(&self) -> usize {
         let p = &self.neighbors.pairs;
-        p.normal.iter().filter(|&&f| f > 0.0).count()
+        let pairs =
+            p.fx.iter()
+                .zip(&p.fy)
+                .filter(|(a, b)| **a != 0.0 || **b != 0.0)
+                .count();
+        pairs
             + self
                 .neighbors
                 .walls

@@ -39,8 +39,6 @@ fn incline_rolling_and_sliding() {
 }
 
 #[test]
-#[ignore = "engine bug: body circles never touch analytic walls (neighbor.rs find_wall_contacts \
-            scans free grains only); run with --ignored once fixed"]
 fn incline_clump_sticks_and_slides() {
     assert_case("incline_clump");
 }

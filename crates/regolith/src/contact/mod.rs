@@ -120,11 +120,20 @@ pub struct Friction {
 impl Friction {
     /// Coefficient for a pair of classes (the non-grain side decides).
     pub fn between(&self, a: crate::grains::ElementClass, b: crate::grains::ElementClass) -> f64 {
+        match Self::kind(a, b) {
+            0 => self.grain,
+            1 => self.wall,
+            _ => self.body,
+        }
+    }
+
+    /// Friction class of a pair: 0 grain-grain, 1 grain-wall, 2 grain-body.
+    pub fn kind(a: crate::grains::ElementClass, b: crate::grains::ElementClass) -> u8 {
         use crate::grains::ElementClass::*;
         match (a, b) {
-            (Wall, _) | (_, Wall) => self.wall,
-            (Body, _) | (_, Body) => self.body,
-            _ => self.grain,
+            (Wall, _) | (_, Wall) => 1,
+            (Body, _) | (_, Body) => 2,
+            _ => 0,
         }
     }
 }
@@ -159,12 +168,25 @@ pub struct ContactKinematics {
 pub struct ContactForce {
     /// Force on i (j gets the opposite) [N].
     pub force: [f64; 2],
-    /// Torque on i [N m].
-    pub torque_i: f64,
-    /// Torque on j [N m].
-    pub torque_j: f64,
+    /// Tangential force times the lever fraction |x_i - x_j| / (r_i + r_j) [N]: the torque on
+    /// each side is `-r * lever` (same sign on i and j), plus the rolling moment.
+    pub lever: f64,
+    /// Rolling moment on i (j gets the opposite) [N m].
+    pub roll: f64,
     /// Normal force magnitude [N].
     pub normal: f64,
+}
+
+impl ContactForce {
+    /// Torque on i, of radius `r_i` [N m].
+    pub fn torque_i(&self, r_i: f64) -> f64 {
+        -r_i * self.lever + self.roll
+    }
+
+    /// Torque on j, of radius `r_j` [N m].
+    pub fn torque_j(&self, r_j: f64) -> f64 {
+        -r_j * self.lever - self.roll
+    }
 }
 
 /// Force of one contact, updating its tangential spring `spring_t` (a scalar along the current
@@ -212,8 +234,8 @@ pub fn contact_force<L: ContactLaw, const ROLL: bool, const REL: bool>(
     }
     ContactForce {
         force: [fn_ * nx - ft * ny, fn_ * ny + ft * nx],
-        torque_i: -k.r_i * arm * ft + torque_roll,
-        torque_j: -k.r_j * arm * ft - torque_roll,
+        lever: arm * ft,
+        roll: torque_roll,
         normal: fn_,
     }
 }

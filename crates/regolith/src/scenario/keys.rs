@@ -177,8 +177,28 @@ pub fn parse_set(arg: &str) -> Result<(String, Value), ScenarioError> {
     Ok((key, value))
 }
 
-/// Sets `key` (dotted) to `value` in `root`, creating tables on the way.
+/// Keys that exclude each other: an override of the first removes the others from the file,
+/// so that `--set material.restitution=0.5` works on a file that gives `cn` and `ct`.
+pub const EXCLUSIVE: &[(&str, &[&str])] = &[
+    ("bed.radius", &["bed.radius_min", "bed.radius_max"]),
+    ("bed.radius_min", &["bed.radius"]),
+    ("bed.radius_max", &["bed.radius"]),
+    ("material.restitution", &["material.cn", "material.ct"]),
+    ("material.cn", &["material.restitution"]),
+    ("material.ct", &["material.restitution"]),
+];
+
+/// Sets `key` (dotted) to `value` in `root`, creating tables on the way, and removes the keys
+/// it excludes ([`EXCLUSIVE`]).
 pub fn apply_set(root: &mut toml::Table, key: &str, value: Value) -> Result<(), ScenarioError> {
+    if let Some((_, others)) = EXCLUSIVE.iter().find(|(k, _)| *k == key) {
+        for other in others.iter() {
+            let (table, leaf) = other.split_once('.').expect("dotted");
+            if let Some(Value::Table(t)) = root.get_mut(table) {
+                t.remove(leaf);
+            }
+        }
+    }
     let parts: Vec<&str> = key.split('.').collect();
     let mut t = root;
     for (n, part) in parts[..parts.len() - 1].iter().enumerate() {
@@ -238,5 +258,8 @@ mod tests {
         apply_set(&mut t, "bed.seed", Value::Integer(3)).unwrap();
         assert_eq!(t["bed"]["seed"].as_integer(), Some(3));
         assert!(apply_set(&mut t, "bed.seed.x", Value::Integer(3)).is_err());
+        apply_set(&mut t, "bed.radius_min", Value::Float(1e-3)).unwrap();
+        apply_set(&mut t, "bed.radius", Value::Float(2e-3)).unwrap();
+        assert!(t["bed"].get("radius_min").is_none());
     }
 }

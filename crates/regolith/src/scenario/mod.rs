@@ -91,6 +91,8 @@ impl std::fmt::Display for ScenarioError {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         if self.key.is_empty() {
             write!(f, "{}", self.message)
+        } else if self.message.starts_with("= ") {
+            write!(f, "{} {}", self.key, self.message)
         } else {
             write!(f, "{}: {}", self.key, self.message)
         }

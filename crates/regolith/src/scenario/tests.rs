@@ -158,8 +158,10 @@ fn restitution_and_hertz_build() {
             "bed.radius=0.003".into(),
         ],
     );
-    // cn/ct come from the built-in text: restitution must then be refused.
-    assert!(s.is_err());
+    // An override replaces the keys it excludes (cn/ct, radius_min/max of the built-in).
+    let s = s.unwrap();
+    assert_eq!(s.spec.material.cn, None);
+    assert_eq!(s.spec.bed.as_ref().unwrap().radius_max, Some(0.003));
     let s = Scenario::from_toml(
         "scenario = \"bed\"\n[material]\nrestitution = 0.5\nmodel = \"hertz_mindlin\"\n[bed]\nradius = 0.003\n",
         "t",

@@ -235,9 +235,11 @@ fn resolve_bed(c: &mut Checker, f: &mut ScenarioFile) -> f64 {
                 );
             }
         }
-        b.radius = None;
-        b.radius_min = Some(r);
-        b.radius_max = Some(r);
+        if b.radius_min.is_none() && b.radius_max.is_none() {
+            b.radius = None;
+            b.radius_min = Some(r);
+            b.radius_max = Some(r);
+        }
     }
     let rmin = *b
         .radius_min
@@ -254,7 +256,11 @@ fn resolve_bed(c: &mut Checker, f: &mut ScenarioFile) -> f64 {
     let d = 2.0 * rmax * (1.0 + b.gap.max(0.0));
     if b.length.is_finite() && b.depth.is_finite() && (b.length < d || b.depth < d) {
         c.err(
-            "bed.length",
+            if b.length < d {
+                "bed.length"
+            } else {
+                "bed.depth"
+            },
             format!(
                 "the box {} m x {} m holds no grain of radius {rmax} m: bed.length and \
                  bed.depth must be at least {d} m",
