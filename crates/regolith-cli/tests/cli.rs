@@ -180,35 +180,11 @@ fn summary_without_timing(dir: &Path) -> serde_json::Value {
 #[test]
 fn resolved_scenario_reproduces_the_run() {
     let d = scratch("rerun");
-    let sets = [
-        "--set",
-        FAST,
-        "--set",
-        "bed.packing=random",
-        "--set",
-        "bed.radius_min=0.0015",
-        "--set",
-        "material.restitution=0.4",
-        "--set",
-        "material.cn=nothing",
-    ];
-    // cn given with restitution is refused...
-    let o = regolith(
-        &[&["run", "bed", "--out", "a", "-q"][..], &sets[..]].concat(),
-        &d,
-    );
-    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
-    assert!(stderr(&o).contains("material.cn"));
-    // ...so take a file without cn/ct and override the rest.
-    fs::write(
-        d.join("poly.toml"),
-        "scenario = \"bed\"\n[material]\nrestitution = 0.4\n",
-    )
-    .unwrap();
+    // Overrides of keys the built-in gives in another form (cn/ct, radius_min/max).
     let o = regolith(
         &[
             "run",
-            "poly.toml",
+            "bed",
             "--out",
             "a",
             "-q",
@@ -218,10 +194,14 @@ fn resolved_scenario_reproduces_the_run() {
             "bed.packing=random",
             "--set",
             "bed.radius_min=0.0015",
+            "--set",
+            "material.restitution=0.4",
         ],
         &d,
     );
     assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let resolved = fs::read_to_string(d.join("a/scenario.toml")).unwrap();
+    assert!(resolved.contains("restitution = 0.4") && !resolved.contains("cn = "));
     let o = regolith(&["run", "a/scenario.toml", "--out", "b", "-q"], &d);
     assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
     assert_eq!(
