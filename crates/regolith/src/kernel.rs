@@ -320,18 +320,32 @@ pub(crate) fn reduce_and_advance<L: ContactLaw, const ROLL: bool, const REL: boo
         for local in 0..c.x.len() {
             let e = c.first + local;
             let (s, t) = (p.slot_start[e] as usize, p.slot_start[e + 1] as usize);
-            let (mut fx, mut fy, mut lever, mut roll) = (0.0, 0.0, 0.0, 0.0);
-            for &slot in &p.slots[s..t] {
-                // Role bit 0: the element is i of the pair (force +f); 1: it is j (force -f).
-                let k = (slot >> 1) as usize;
-                let sign = 1.0 - 2.0 * (slot & 1) as f64;
-                fx += sign * p.fx[k];
-                fy += sign * p.fy[k];
-                lever += p.lever[k];
+            // As i, the element's pairs are contiguous (pair_start); as j, they are the first
+            // entries of its slot list (partners below it come first). Two independent sums
+            // in a fixed order: deterministic, and shorter dependency chains.
+            let (ps, pe) = (p.pair_start[e] as usize, p.pair_start[e + 1] as usize);
+            let as_j = &p.slots[s..t - (pe - ps)];
+            let (mut fx_i, mut fy_i, mut lever_i, mut roll_i) = (0.0, 0.0, 0.0, 0.0);
+            for k in ps..pe {
+                fx_i += p.fx[k];
+                fy_i += p.fy[k];
+                lever_i += p.lever[k];
                 if ROLL {
-                    roll += sign * p.roll[k];
+                    roll_i += p.roll[k];
                 }
             }
+            let (mut fx_j, mut fy_j, mut lever_j, mut roll_j) = (0.0, 0.0, 0.0, 0.0);
+            for &slot in as_j {
+                let k = (slot >> 1) as usize;
+                fx_j += p.fx[k];
+                fy_j += p.fy[k];
+                lever_j += p.lever[k];
+                if ROLL {
+                    roll_j += p.roll[k];
+                }
+            }
+            let (mut fx, mut fy) = (fx_i - fx_j, fy_i - fy_j);
+            let (lever, roll) = (lever_i + lever_j, roll_i - roll_j);
             let mut tq = -radius[e] * lever + roll;
             {
                 for wk in w_start[e] as usize..w_start[e + 1] as usize {
