@@ -6,7 +6,7 @@
 
 use crate::contact::{contact_force, ContactKinematics, ContactLaw, Friction, Rolling};
 use crate::grains::Grains;
-use crate::neighbor::{PairList, WallContacts};
+use crate::neighbor::{split_at_bounds, PairList, WallContacts};
 use crate::walls::Wall;
 use rayon::prelude::*;
 
@@ -231,17 +231,6 @@ struct ElementChunk<'a> {
     w_normal: &'a mut [f64],
     w_fx: &'a mut [f64],
     w_fy: &'a mut [f64],
-}
-
-/// Splits `v` at the given increasing boundaries (first 0, last `v.len()`).
-fn split_at_bounds<'a, T>(mut v: &'a mut [T], bounds: &[usize]) -> Vec<&'a mut [T]> {
-    let mut out = Vec::with_capacity(bounds.len());
-    for w in bounds.windows(2) {
-        let (a, b) = std::mem::take(&mut v).split_at_mut(w[1] - w[0]);
-        out.push(a);
-        v = b;
-    }
-    out
 }
 
 /// Elements per task of the element phase.

@@ -173,6 +173,26 @@ fn map_ranges<T: Send>(n: usize, f: impl Fn(std::ops::Range<usize>) -> T + Sync)
     }
 }
 
+/// Boundaries of the element ranges `map_ranges` would use (first 0, last `n`).
+fn task_bounds(n: usize) -> Vec<usize> {
+    if n < SERIAL_BELOW {
+        vec![0, n]
+    } else {
+        (0..n.div_ceil(TASK)).map(|c| c * TASK).chain([n]).collect()
+    }
+}
+
+/// Splits `v` at the given increasing boundaries (first 0, last `v.len()`).
+pub(crate) fn split_at_bounds<'a, T>(mut v: &'a mut [T], bounds: &[usize]) -> Vec<&'a mut [T]> {
+    let mut out = Vec::with_capacity(bounds.len());
+    for w in bounds.windows(2) {
+        let (a, b) = std::mem::take(&mut v).split_at_mut(w[1] - w[0]);
+        out.push(a);
+        v = b;
+    }
+    out
+}
+
 /// Exclusive prefix sum of `counts`, as u32 offsets of length `counts.len() + 1`.
 fn offsets(counts: impl Iterator<Item = usize>) -> Vec<u32> {
     let mut out = vec![0u32];
@@ -284,6 +304,10 @@ impl Neighbors {
             for i in range {
                 let (cx, cy, _) = grid.cell(g.x[i], g.y[i]);
                 let grain_i = g.class[i] == ElementClass::Grain;
+                // A circle of a body that moves under forces (wheel) touches wall circles
+                // (a rigid floor made of fixed circles, seed section 3.1).
+                let moving_body_i = g.class[i] == ElementClass::Body && g.inv_mass[i] > 0.0;
+                let wall_i = g.class[i] == ElementClass::Wall;
                 let start = partners.len();
                 for yy in cy.saturating_sub(1)..(cy + 2).min(grid.ncy) {
                     let row = yy * grid.ncx;
@@ -291,8 +315,12 @@ impl Neighbors {
                     let (s, e) = (grid.cell_start[c0] as usize, grid.cell_start[c1] as usize);
                     for &j in &grid.cell_elems[s..e] {
                         let ju = j as usize;
-                        // Body and wall circles do not touch each other, nor themselves.
-                        if ju == i || (!grain_i && g.class[ju] != ElementClass::Grain) {
+                        // Body and wall circles do not touch each other, nor themselves,
+                        // except a moving body's circles and wall circles.
+                        let cj = g.class[ju];
+                        let body_wall = (moving_body_i && cj == ElementClass::Wall)
+                            || (wall_i && cj == ElementClass::Body && g.inv_mass[ju] > 0.0);
+                        if ju == i || (!grain_i && cj != ElementClass::Grain && !body_wall) {
                             continue;
                         }
                         let dx = g.x[i] - g.x[ju];
@@ -329,59 +357,82 @@ impl Neighbors {
         let old = &self.pairs;
         let old_has = old.pair_start.len() == n + 1;
 
-        let fill = |range: std::ops::Range<usize>| {
-            let mut rows: Vec<(u32, u8, f64, f64)> = Vec::new();
-            let mut slots: Vec<u32> = Vec::with_capacity(range.len() * 8);
+        let mut p = PairList {
+            i: vec![0; m],
+            j: vec![0; m],
+            kind: vec![0; m],
+            spring_t: vec![0.0; m],
+            spring_r: vec![0.0; m],
+            fx: vec![0.0; m],
+            fy: vec![0.0; m],
+            lever: vec![0.0; m],
+            roll: Vec::new(),
+            slots: vec![0; nbr.len()],
+            pair_start: Vec::new(),
+            slot_start: Vec::new(),
+        };
+        // Each task fills the pairs and slots of its own elements, in place.
+        let bounds = task_bounds(n);
+        let pair_bounds: Vec<usize> = bounds.iter().map(|&e| pair_start[e] as usize).collect();
+        let slot_bounds: Vec<usize> = bounds.iter().map(|&e| nbr_start[e] as usize).collect();
+        let tasks: Vec<_> = bounds
+            .windows(2)
+            .map(|w| w[0]..w[1])
+            .zip(split_at_bounds(&mut p.i, &pair_bounds))
+            .zip(split_at_bounds(&mut p.j, &pair_bounds))
+            .zip(split_at_bounds(&mut p.kind, &pair_bounds))
+            .zip(split_at_bounds(&mut p.spring_t, &pair_bounds))
+            .zip(split_at_bounds(&mut p.spring_r, &pair_bounds))
+            .zip(split_at_bounds(&mut p.slots, &slot_bounds))
+            .collect();
+        let fill = |((((((range, pi), pj), pk), pst), psr), slots): (
+            (
+                (
+                    (
+                        ((std::ops::Range<usize>, &mut [u32]), &mut [u32]),
+                        &mut [u8],
+                    ),
+                    &mut [f64],
+                ),
+                &mut [f64],
+            ),
+            &mut [u32],
+        )| {
+            let (mut q, mut sl) = (0usize, 0usize);
             for e in range {
                 let lo = below(e);
                 for (k, &b) in list(e).iter().enumerate() {
                     let bu = b as usize;
                     if k >= lo {
                         let pair = pair_start[e] as usize + (k - lo);
-                        slots.push((pair as u32) << 1);
+                        slots[sl] = (pair as u32) << 1;
                         let (st, sr) = if old_has {
                             old.history(e, bu)
                         } else {
                             (0.0, 0.0)
                         };
-                        rows.push((b, Friction::kind(g.class[e], g.class[bu]), st, sr));
+                        pi[q] = e as u32;
+                        pj[q] = b;
+                        pk[q] = Friction::kind(g.class[e], g.class[bu]);
+                        pst[q] = st;
+                        psr[q] = sr;
+                        q += 1;
                     } else {
                         let rank = list(bu)[below(bu)..].partition_point(|&x| (x as usize) < e);
                         let pair = pair_start[bu] as usize + rank;
-                        slots.push(((pair as u32) << 1) | 1);
+                        slots[sl] = ((pair as u32) << 1) | 1;
                     }
+                    sl += 1;
                 }
             }
-            (rows, slots)
         };
-        let parts = map_ranges(n, fill);
-        let mut p = PairList {
-            i: Vec::with_capacity(m),
-            j: Vec::with_capacity(m),
-            pair_start,
-            kind: Vec::with_capacity(m),
-            spring_t: Vec::with_capacity(m),
-            spring_r: Vec::with_capacity(m),
-            fx: vec![0.0; m],
-            fy: vec![0.0; m],
-            lever: vec![0.0; m],
-            roll: Vec::new(),
-            slot_start: nbr_start,
-            slots: Vec::with_capacity(nbr.len()),
-        };
-        for (rows, slots) in parts {
-            for (b, kind, st, sr) in rows {
-                p.j.push(b);
-                p.kind.push(kind);
-                p.spring_t.push(st);
-                p.spring_r.push(sr);
-            }
-            p.slots.extend_from_slice(&slots);
+        if tasks.len() == 1 {
+            tasks.into_iter().for_each(fill);
+        } else {
+            tasks.into_par_iter().for_each(fill);
         }
-        for e in 0..n {
-            let c = (p.pair_start[e + 1] - p.pair_start[e]) as usize;
-            p.i.extend(std::iter::repeat_n(e as u32, c));
-        }
+        p.pair_start = pair_start;
+        p.slot_start = nbr_start;
         p
     }
 
