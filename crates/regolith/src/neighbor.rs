@@ -173,6 +173,17 @@ fn map_ranges<T: Send>(n: usize, f: impl Fn(std::ops::Range<usize>) -> T + Sync)
     }
 }
 
+/// The pairs and slots one rebuild task writes: those of its range of elements.
+struct FillTask<'a> {
+    elements: std::ops::Range<usize>,
+    i: &'a mut [u32],
+    j: &'a mut [u32],
+    kind: &'a mut [u8],
+    spring_t: &'a mut [f64],
+    spring_r: &'a mut [f64],
+    slots: &'a mut [u32],
+}
+
 /// Boundaries of the element ranges `map_ranges` would use (first 0, last `n`).
 fn task_bounds(n: usize) -> Vec<usize> {
     if n < SERIAL_BELOW {
@@ -375,29 +386,34 @@ impl Neighbors {
         let bounds = task_bounds(n);
         let pair_bounds: Vec<usize> = bounds.iter().map(|&e| pair_start[e] as usize).collect();
         let slot_bounds: Vec<usize> = bounds.iter().map(|&e| nbr_start[e] as usize).collect();
-        let tasks: Vec<_> = bounds
+        let mut is = split_at_bounds(&mut p.i, &pair_bounds).into_iter();
+        let mut js = split_at_bounds(&mut p.j, &pair_bounds).into_iter();
+        let mut ks = split_at_bounds(&mut p.kind, &pair_bounds).into_iter();
+        let mut sts = split_at_bounds(&mut p.spring_t, &pair_bounds).into_iter();
+        let mut srs = split_at_bounds(&mut p.spring_r, &pair_bounds).into_iter();
+        let mut sls = split_at_bounds(&mut p.slots, &slot_bounds).into_iter();
+        let tasks: Vec<FillTask> = bounds
             .windows(2)
-            .map(|w| w[0]..w[1])
-            .zip(split_at_bounds(&mut p.i, &pair_bounds))
-            .zip(split_at_bounds(&mut p.j, &pair_bounds))
-            .zip(split_at_bounds(&mut p.kind, &pair_bounds))
-            .zip(split_at_bounds(&mut p.spring_t, &pair_bounds))
-            .zip(split_at_bounds(&mut p.spring_r, &pair_bounds))
-            .zip(split_at_bounds(&mut p.slots, &slot_bounds))
+            .map(|w| FillTask {
+                elements: w[0]..w[1],
+                i: is.next().unwrap_or_default(),
+                j: js.next().unwrap_or_default(),
+                kind: ks.next().unwrap_or_default(),
+                spring_t: sts.next().unwrap_or_default(),
+                spring_r: srs.next().unwrap_or_default(),
+                slots: sls.next().unwrap_or_default(),
+            })
             .collect();
-        let fill = |((((((range, pi), pj), pk), pst), psr), slots): (
-            (
-                (
-                    (
-                        ((std::ops::Range<usize>, &mut [u32]), &mut [u32]),
-                        &mut [u8],
-                    ),
-                    &mut [f64],
-                ),
-                &mut [f64],
-            ),
-            &mut [u32],
-        )| {
+        let fill = |t: FillTask| {
+            let FillTask {
+                elements: range,
+                i: pi,
+                j: pj,
+                kind: pk,
+                spring_t: pst,
+                spring_r: psr,
+                slots,
+            } = t;
             let (mut q, mut sl) = (0usize, 0usize);
             for e in range {
                 let lo = below(e);
