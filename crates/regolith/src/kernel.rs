@@ -11,7 +11,7 @@ use crate::walls::Wall;
 use rayon::prelude::*;
 
 const BLOCK: usize = 64;
-const CHUNK: usize = 4096;
+const CHUNK: usize = 2048;
 
 /// Mutable per-pair arrays of one chunk of pairs.
 struct PairChunk<'a> {
@@ -234,7 +234,7 @@ struct ElementChunk<'a> {
 }
 
 /// Elements per task of the element phase.
-const ELEMENT_CHUNK: usize = 2048;
+const ELEMENT_CHUNK: usize = 512;
 
 /// Phase 2, fused with the wall contacts and (optionally) the integration of the free grains:
 /// each element sums its pair forces over its slot list in order, then each free grain adds

@@ -104,7 +104,7 @@ struct Grid {
 /// Below this many items a loop runs on the calling thread (same result, no scheduling cost).
 const SERIAL_BELOW: usize = 4096;
 /// Elements per parallel task in the rebuild.
-const TASK: usize = 2048;
+const TASK: usize = 512;
 
 impl Grid {
     fn build(g: &Grains, cell: f64) -> Grid {
