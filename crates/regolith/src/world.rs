@@ -45,6 +45,8 @@ pub struct SimError {
     pub what: String,
     /// Largest time step the contact stiffness allows (Eq. 2.37) [s].
     pub stable_dt: f64,
+    /// A time step this integrator is expected to run stably with [s].
+    pub suggested_dt: f64,
 }
 
 impl std::fmt::Display for SimError {
@@ -60,9 +62,7 @@ impl std::fmt::Display for SimError {
         write!(
             f,
             ": {}; the critical time step is {:.3e} s, try dt <= {:.3e} s",
-            self.what,
-            self.stable_dt,
-            0.1 * self.stable_dt
+            self.what, self.stable_dt, self.suggested_dt
         )
     }
 }
@@ -185,12 +185,22 @@ impl World {
         self.drives.push(d);
     }
 
-    /// Critical time step of seed Eq. 2.37: min over grains of sqrt(m_i / K_n) [s].
+    /// Critical time step of seed Eq. 2.37: min over grains, and over bodies that move under
+    /// forces, of sqrt(m_i / K_n) [s].
     pub fn critical_dt(&self) -> f64 {
         let g = &self.grains;
-        (0..g.n_free)
-            .map(|i| (g.mass[i] / self.material.model.stiffness_for_dt(0.5 * g.radius[i])).sqrt())
-            .fold(f64::INFINITY, f64::min)
+        let model = &self.material.model;
+        let grains =
+            (0..g.n_free).map(|i| (g.mass[i] / model.stiffness_for_dt(0.5 * g.radius[i])).sqrt());
+        let bodies = self.bodies.iter().filter(|b| !b.is_kinematic()).map(|b| {
+            let rmin = b
+                .circles
+                .iter()
+                .map(|c| c.radius)
+                .fold(f64::INFINITY, f64::min);
+            (b.mass / model.stiffness_for_dt(0.5 * rmin)).sqrt()
+        });
+        grains.chain(bodies).fold(f64::INFINITY, f64::min)
     }
 
     /// Number of free grains.
@@ -247,6 +257,12 @@ impl World {
             grain: grain_index.map(|k| self.grains.id.get(k).copied().unwrap_or(k as u32)),
             what,
             stable_dt: self.critical_dt(),
+            // Gear's predictor-corrector needs far smaller steps with damped contacts.
+            suggested_dt: self.critical_dt()
+                * match self.integrator {
+                    Integrator::Gear(_) => 0.02,
+                    _ => 0.1,
+                },
         }
     }
 
@@ -471,22 +487,29 @@ impl World {
         }
     }
 
-    /// Contacts currently carrying force (grain pairs with a non-zero force, and grain-wall).
+    /// Contacts currently carrying force: grain pairs (including grain-body circle pairs)
+    /// plus grain-wall contacts.
     pub fn contact_count(&self) -> usize {
+        self.pair_contact_count() + self.wall_contact_count()
+    }
+
+    /// Element pairs carrying force (grain-grain, grain-wall circle, grain-body circle).
+    pub fn pair_contact_count(&self) -> usize {
         let p = &self.neighbors.pairs;
-        let pairs =
-            p.fx.iter()
-                .zip(&p.fy)
-                .filter(|(a, b)| **a != 0.0 || **b != 0.0)
-                .count();
-        pairs
-            + self
-                .neighbors
-                .walls
-                .normal
-                .iter()
-                .filter(|&&f| f > 0.0)
-                .count()
+        p.fx.iter()
+            .zip(&p.fy)
+            .filter(|(a, b)| **a != 0.0 || **b != 0.0)
+            .count()
+    }
+
+    /// Contacts with analytic walls carrying force.
+    pub fn wall_contact_count(&self) -> usize {
+        self.neighbors
+            .walls
+            .normal
+            .iter()
+            .filter(|&&f| f > 0.0)
+            .count()
     }
 
     /// Largest magnitude of a single contact force (normal and tangential) [N].

@@ -377,6 +377,20 @@ impl Scenario {
                 0.2 * critical_dt
             ));
         }
+        // Gear's predictor-corrector has a much smaller stability region than the one-step
+        // schemes when contacts are damped: measured on the peer bed (critically damped
+        // Table 3.2 contacts) it diverges at 0.16 and 0.08 dt_cr and agrees with Verlet at
+        // 0.016 dt_cr.
+        if matches!(world.integrator, crate::Integrator::Gear(_)) && s.dt > 0.02 * critical_dt {
+            warnings.push(format!(
+                "integrator = \"gear\" with dt = {} s: Gear's predictor-corrector is unstable \
+                 with damped contacts well below the critical step; use dt <= {:.4e} s \
+                 (0.02 of the critical step {:.4e} s) or another integrator",
+                s.dt,
+                0.02 * critical_dt,
+                critical_dt
+            ));
+        }
         let total = s.settle_time.unwrap_or(0.0) + s.duration.unwrap_or(0.0);
         let total_steps = (total / s.dt).round() as u64;
         let sample_every = ((s.output.interval / s.dt).round() as u64).max(1);
