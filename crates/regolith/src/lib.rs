@@ -7,15 +7,19 @@
 pub mod bench;
 pub mod bodies;
 pub mod contact;
+pub mod control;
+pub mod filter;
 pub mod grains;
 pub mod integrate;
 mod kernel;
 pub mod neighbor;
+pub mod observe;
 pub mod output;
 pub mod scenario;
 pub mod shapes;
 pub mod validate;
 pub mod walls;
+pub mod wheel;
 pub mod world;
 
 pub use bodies::{Body, BodyCircle, BodyId, Dof, Schedule};
