@@ -147,21 +147,25 @@ fn block<L: ContactLaw, const ROLL: bool, const REL: bool>(
     let len = g.x.len();
     assert!(g.y.len() == len && g.vx.len() == len && g.vy.len() == len);
     assert!(g.radius.len() == len && g.omega.len() == len && g.inv_mass.len() == len);
+    // Local slices: their pointers stay in registers instead of being reloaded from `g`.
+    let (gx, gy, gvx, gvy) = (&g.x[..len], &g.y[..len], &g.vx[..len], &g.vy[..len]);
+    let (gr, gw, gim) = (&g.radius[..len], &g.omega[..len], &g.inv_mass[..len]);
+    let (ci, cj) = (&c.i[..n], &c.j[..n]);
     for q in 0..n {
-        let (i, j) = (c.i[q] as usize, c.j[q] as usize);
+        let (i, j) = (ci[q] as usize, cj[q] as usize);
         assert!(i < len && j < len);
-        // SAFETY: i and j were checked against the element count, which every array above has.
+        // SAFETY: i and j were checked against `len`, the length of every slice above.
         unsafe {
-            dx[q] = g.x.get_unchecked(i) - g.x.get_unchecked(j);
-            dy[q] = g.y.get_unchecked(i) - g.y.get_unchecked(j);
-            dvx[q] = g.vx.get_unchecked(i) - g.vx.get_unchecked(j);
-            dvy[q] = g.vy.get_unchecked(i) - g.vy.get_unchecked(j);
-            ri[q] = *g.radius.get_unchecked(i);
-            rj[q] = *g.radius.get_unchecked(j);
-            wi[q] = *g.omega.get_unchecked(i);
-            wj[q] = *g.omega.get_unchecked(j);
+            dx[q] = gx.get_unchecked(i) - gx.get_unchecked(j);
+            dy[q] = gy.get_unchecked(i) - gy.get_unchecked(j);
+            dvx[q] = gvx.get_unchecked(i) - gvx.get_unchecked(j);
+            dvy[q] = gvy.get_unchecked(i) - gvy.get_unchecked(j);
+            ri[q] = *gr.get_unchecked(i);
+            rj[q] = *gr.get_unchecked(j);
+            wi[q] = *gw.get_unchecked(i);
+            wj[q] = *gw.get_unchecked(j);
             if REL {
-                ims[q] = g.inv_mass.get_unchecked(i) + g.inv_mass.get_unchecked(j);
+                ims[q] = gim.get_unchecked(i) + gim.get_unchecked(j);
             }
         }
     }
@@ -304,33 +308,41 @@ pub(crate) fn reduce_and_advance<L: ContactLaw, const ROLL: bool, const REL: boo
             .collect()
     };
     let (x_ref, y_ref) = reference;
+    let (p_fx, p_fy, p_lever, p_roll, p_slots) = (
+        &p.fx[..],
+        &p.fy[..],
+        &p.lever[..],
+        &p.roll[..],
+        &p.slots[..],
+    );
+    let (slot_start, pair_start) = (&p.slot_start[..], &p.pair_start[..]);
     let process = |c: &mut ElementChunk| -> (f64, f64) {
         let (mut max_d2, mut sum_d2) = (0.0f64, 0.0f64);
         for local in 0..c.x.len() {
             let e = c.first + local;
-            let (s, t) = (p.slot_start[e] as usize, p.slot_start[e + 1] as usize);
+            let (s, t) = (slot_start[e] as usize, slot_start[e + 1] as usize);
             // As i, the element's pairs are contiguous (pair_start); as j, they are the first
             // entries of its slot list (partners below it come first). Two independent sums
             // in a fixed order: deterministic, and shorter dependency chains.
-            let (ps, pe) = (p.pair_start[e] as usize, p.pair_start[e + 1] as usize);
-            let as_j = &p.slots[s..t - (pe - ps)];
+            let (ps, pe) = (pair_start[e] as usize, pair_start[e + 1] as usize);
+            let as_j = &p_slots[s..t - (pe - ps)];
             let (mut fx_i, mut fy_i, mut lever_i, mut roll_i) = (0.0, 0.0, 0.0, 0.0);
             for k in ps..pe {
-                fx_i += p.fx[k];
-                fy_i += p.fy[k];
-                lever_i += p.lever[k];
+                fx_i += p_fx[k];
+                fy_i += p_fy[k];
+                lever_i += p_lever[k];
                 if ROLL {
-                    roll_i += p.roll[k];
+                    roll_i += p_roll[k];
                 }
             }
             let (mut fx_j, mut fy_j, mut lever_j, mut roll_j) = (0.0, 0.0, 0.0, 0.0);
             for &slot in as_j {
                 let k = (slot >> 1) as usize;
-                fx_j += p.fx[k];
-                fy_j += p.fy[k];
-                lever_j += p.lever[k];
+                fx_j += p_fx[k];
+                fy_j += p_fy[k];
+                lever_j += p_lever[k];
                 if ROLL {
-                    roll_j += p.roll[k];
+                    roll_j += p_roll[k];
                 }
             }
             let (mut fx, mut fy) = (fx_i - fx_j, fy_i - fy_j);
