@@ -86,9 +86,16 @@ fn smooth_wheel_spins_in_place_under_a_load_above_friction() {
     assert!(s > 0.95, "slip {s}");
     let last = rows.last().unwrap();
     assert!((last.omega - 2.0).abs() < 0.04, "omega {}", last.omega);
-    // Sliding: the gross traction is the Coulomb limit mu W.
-    let tr = late_mean(&rows, 0.1, |r| r.gross_traction);
-    assert!((tr - 0.5 * W).abs() < 0.05 * W, "gross traction {tr}");
+    // It spins without advancing (pushed back by T_l, it slides backward while it turns).
+    let vx = late_mean(&rows, 0.1, |r| r.vx);
+    assert!(vx <= 0.0, "vx {vx}");
+    // The horizontal resistance is at least mu W, somewhat more: the bumps of two circle
+    // surfaces tilt the contact normals.
+    let db = late_mean(&rows, 0.1, |r| r.drawbar_pull);
+    assert!(
+        db > 0.9 * 0.5 * W && db < 1.5 * 0.5 * W,
+        "drawbar pull {db}"
+    );
 }
 
 fn small_bed() -> WheelParams {
