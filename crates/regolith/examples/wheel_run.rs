@@ -31,8 +31,9 @@ fn main() {
         .num_threads(threads)
         .build()
         .unwrap();
+    let mut rebuilds = 0usize;
     let run = pool
-        .install(|| run_wheel(&p, |_, _| {}))
+        .install(|| run_wheel(&p, |_, w| rebuilds = w.neighbors.rebuilds))
         .unwrap_or_else(|e| panic!("{e}"));
     let s = &run.summary;
     println!("settle: {:?}", run.settle);
@@ -59,6 +60,7 @@ fn main() {
         println!("{k} = {v:.6}");
     }
     let steps = s.steps as f64;
+    println!("neighbour rebuilds = {rebuilds}");
     println!(
         "grain_steps_per_second = {:.3e}",
         s.grains as f64 * steps / s.wall_seconds
