@@ -3,8 +3,10 @@
 
 use crate::progress::Progress;
 use crate::CliError;
+use regolith::observe::wheel::{filter_rows, COLUMNS as WHEEL_COLUMNS};
 use regolith::output::{atomic_write, write_frame_csv, write_json, CsvWriter, RunDir};
-use regolith::scenario::Scenario;
+use regolith::scenario::{Built, Prepared, Scenario, WheelBuilt};
+use regolith::World;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
@@ -28,9 +30,181 @@ pub fn execute(
     threads: usize,
     quiet: bool,
 ) -> Result<RunReport, CliError> {
-    let mut built = scenario
-        .build()
+    let prepared = scenario
+        .prepare()
         .map_err(|e| CliError::Input(e.to_string()))?;
+    match prepared {
+        Prepared::Steps(built) => execute_steps(scenario, name, out, threads, quiet, *built),
+        Prepared::Wheel(w) => execute_wheel(scenario, name, out, threads, quiet, *w),
+    }
+}
+
+/// Writes grain frames every `every` world steps and remembers the first error (the engine's
+/// per-step callbacks cannot return one).
+struct Frames {
+    dir: PathBuf,
+    every: Option<u64>,
+    next: usize,
+    error: Option<CliError>,
+}
+
+impl Frames {
+    fn new(dir: &Path, every: Option<u64>) -> Result<Self, CliError> {
+        let dir = dir.join("frames");
+        if every.is_some() {
+            std::fs::create_dir(&dir).map_err(|e| io_err("directory", &dir, e))?;
+        }
+        Ok(Frames {
+            dir,
+            every,
+            next: 0,
+            error: None,
+        })
+    }
+
+    fn write(&mut self, world: &World) {
+        if self.error.is_some() {
+            return;
+        }
+        let p = self.dir.join(format!("{:06}.csv", self.next));
+        self.next += 1;
+        if let Err(e) = write_frame_csv(&p, world) {
+            self.error = Some(io_err("frame", &p, e));
+        }
+    }
+
+    /// After a step: a frame when the world's step count is a multiple of the interval.
+    fn after_step(&mut self, world: &World) {
+        if self.every.is_some_and(|f| world.steps.is_multiple_of(f)) {
+            self.write(world);
+        }
+    }
+
+    fn check(&mut self) -> Result<(), CliError> {
+        self.error.take().map_or(Ok(()), Err)
+    }
+}
+
+/// Inserts figures into a summary, counts as integers.
+fn insert_figures(summary: &mut serde_json::Map<String, serde_json::Value>, figs: &[(&str, f64)]) {
+    for (k, v) in figs {
+        let value = if v.fract() == 0.0 && v.abs() < 1e15 {
+            (*v as i64).into()
+        } else {
+            (*v).into()
+        };
+        summary.insert((*k).into(), value);
+    }
+}
+
+/// The wheel test bed: settle phase, then drive phase; raw and filtered time series.
+fn execute_wheel(
+    scenario: &Scenario,
+    name: &str,
+    out: &Path,
+    threads: usize,
+    quiet: bool,
+    built: WheelBuilt,
+) -> Result<RunReport, CliError> {
+    for w in &built.warnings {
+        eprintln!("warning: {w}");
+    }
+    let WheelBuilt {
+        mut sim,
+        filter,
+        settle_steps,
+        drive_steps,
+        frame_every,
+        critical_dt,
+        ..
+    } = built;
+    let rd = RunDir::create(out).map_err(|e| io_err("run directory", out, e))?;
+    let dir = rd.path().to_path_buf();
+    let resolved = dir.join("scenario.toml");
+    atomic_write(&resolved, scenario.to_toml().as_bytes())
+        .map_err(|e| io_err("file", &resolved, e))?;
+    let ts_path = dir.join("timeseries.csv");
+    let ts_err = |e| io_err("file", &ts_path, e);
+    let mut ts = CsvWriter::create(&ts_path, &WHEEL_COLUMNS).map_err(ts_err)?;
+    let mut frames = Frames::new(&dir, frame_every)?;
+    if frame_every.is_some() {
+        frames.write(&sim.world);
+    }
+    let sim_err = |e: regolith::SimError| CliError::Runtime(e.to_string());
+    // Progress over the longest settle phase plus the drive phase.
+    let mut progress = Progress::new(settle_steps + drive_steps, quiet);
+    let start = Instant::now();
+    let settle = sim
+        .settle(|world| {
+            frames.after_step(world);
+            progress.update(world.steps, world.time);
+        })
+        .map_err(sim_err)?;
+    frames.check()?;
+    let drive_start = sim.world.steps;
+    let chunk = 256;
+    while !sim.finished() {
+        let rows = sim
+            .drive_steps(chunk, |world| {
+                frames.after_step(world);
+                progress.update(settle_steps + (world.steps - drive_start), world.time);
+            })
+            .map_err(sim_err)?;
+        frames.check()?;
+        for r in &rows {
+            ts.row(&r.values()).map_err(ts_err)?;
+        }
+    }
+    let wall = start.elapsed().as_secs_f64();
+    progress.finish();
+    ts.finish().map_err(ts_err)?;
+
+    let mut run = sim.finish();
+    run.summary.wall_seconds = wall;
+    let fp = dir.join("timeseries_filtered.csv");
+    let fp_err = |e| io_err("file", &fp, e);
+    let filtered = filter_rows(&run.rows, filter.window(), filter.order())
+        .map_err(|e| CliError::Input(format!("filter.window: {e}")))?;
+    let mut fw = CsvWriter::create(&fp, &WHEEL_COLUMNS).map_err(fp_err)?;
+    for r in &filtered {
+        fw.row(&r.values()).map_err(fp_err)?;
+    }
+    fw.finish().map_err(fp_err)?;
+
+    let world = &sim.world;
+    let mut summary = serde_json::Map::new();
+    summary.insert("scenario".into(), scenario.kind.name().into());
+    insert_figures(&mut summary, &run.summary.pairs());
+    summary.insert("name".into(), name.into());
+    summary.insert("threads".into(), threads.into());
+    summary.insert("dt".into(), scenario.spec.dt.into());
+    summary.insert("critical_dt".into(), critical_dt.into());
+    let rate = world.grain_count() as f64 * world.steps as f64 / wall.max(1e-12);
+    summary.insert("grain_steps_per_second".into(), rate.into());
+    summary.insert("settle_time".into(), settle.time.into());
+    summary.insert("settle_rested".into(), settle.rested.into());
+    summary.insert("surface_height".into(), settle.surface.into());
+    summary.insert("settle_wheel_force_y".into(), settle.wheel_force_y.into());
+    summary.insert("drive_time".into(), (world.time - settle.time).into());
+    summary.insert("samples".into(), run.rows.len().into());
+    summary.insert("filter_window".into(), filter.window().into());
+    summary.insert("filter_order".into(), filter.order().into());
+    let sp = dir.join("summary.json");
+    write_json(&sp, &serde_json::Value::Object(summary.clone()))
+        .map_err(|e| io_err("file", &sp, e))?;
+    let dir = rd.commit().map_err(|e| io_err("run directory", out, e))?;
+    Ok(RunReport { dir, summary })
+}
+
+/// Kinds stepped by the generic loop (`bed`, `custom`).
+fn execute_steps(
+    scenario: &Scenario,
+    name: &str,
+    out: &Path,
+    threads: usize,
+    quiet: bool,
+    mut built: Built,
+) -> Result<RunReport, CliError> {
     for w in &built.warnings {
         eprintln!("warning: {w}");
     }
@@ -89,15 +263,7 @@ pub fn execute(
     summary.insert("critical_dt".into(), built.critical_dt.into());
     let rate = world.grain_count() as f64 * world.steps as f64 / wall.max(1e-12);
     summary.insert("grain_steps_per_second".into(), rate.into());
-    for (k, v) in probe.summary(world) {
-        // Counts print as integers.
-        let value = if v.fract() == 0.0 && v.abs() < 1e15 {
-            (v as i64).into()
-        } else {
-            v.into()
-        };
-        summary.insert(k.into(), value);
-    }
+    insert_figures(&mut summary, &probe.summary(world));
     let sp = dir.join("summary.json");
     write_json(&sp, &serde_json::Value::Object(summary.clone()))
         .map_err(|e| io_err("file", &sp, e))?;

@@ -6,6 +6,7 @@
 
 pub mod bench;
 pub mod bodies;
+pub mod column;
 pub mod contact;
 pub mod control;
 pub mod filter;
@@ -15,6 +16,10 @@ mod kernel;
 pub mod neighbor;
 pub mod observe;
 pub mod output;
+pub mod params;
+pub mod pendulum;
+pub mod polygon;
+pub mod projectile;
 pub mod scenario;
 pub mod shapes;
 pub mod validate;

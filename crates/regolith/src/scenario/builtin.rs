@@ -4,6 +4,11 @@
 /// (name, one-line description, TOML text).
 const BUILTINS: &[(&str, &str, &str)] = &[
     (
+        "wheel",
+        "the lugged wheel of Table 3.3 on ~10,700 grains of Table 3.2, omega = 2 rad/s (default)",
+        WHEEL,
+    ),
+    (
         "bed",
         "a bed of ~1000 grains (Table 3.2) settling for 1 s in a walled box",
         BED,
@@ -30,9 +35,79 @@ pub fn text(name: &str) -> Option<&'static str> {
     BUILTINS.iter().find(|b| b.0 == name).map(|b| b.2)
 }
 
+const WHEEL: &str = r#"# regolith built-in scenario `wheel`: the lugged-wheel test bed of seed chapter 3.
+# A wheel of Table 3.3 settles onto a bed of Table 3.2 grains under its load W (no rotation, no
+# horizontal motion) until it rests or settle_time passes, then drives for `duration` under
+# `control.mode`. Every key is given; `regolith run FILE` on this text reproduces the default
+# run. Outputs: timeseries.csv (raw), timeseries_filtered.csv (Savitzky-Golay), summary.json.
+scenario = "wheel"          # kind: bed | custom | wheel
+dt = 0.0001                 # time step [s] (Table 3.2); must not exceed sqrt(m/K_n) (Eq. 2.37)
+settle_time = 1.0           # longest settle phase [s]; it ends once the wheel rests
+duration = 4.5              # drive phase [s]
+thickness = 0.1             # out-of-plane depth [m]: grain mass = density * pi r^2 * thickness
+gravity = [0.0, -9.81]      # [m/s^2]; acts on the grains; the wheel carries wheel.load instead
+integrator = "symplectic_euler"  # symplectic_euler | velocity_verlet | forward_euler | gear
+skin = 0.001                # neighbour-list skin [m] (default: half the smallest grain radius)
+
+[output]
+interval = 0.01             # time between rows of timeseries.csv [s]
+frames = 0.5                # time between grain frames [s]; 0: none
+frame_formats = ["csv"]     # frames/NNNNNN.csv: id,x,y,vx,vy,omega,radius,fx,fy,contact_force
+
+[material]                  # Table 3.2; wall and wheel elements share stiffness and damping
+density = 3200.0            # grain density [kg/m^3] (lunar regolith grains: m = 4.02e-3 kg)
+model = "linear"            # linear | hertz_mindlin
+kn = 10000.0                # normal stiffness K_n [N/m] (Table 3.2)
+kt = 500.0                  # tangential stiffness K_t [N/m] (Table 3.2)
+cn = 8.97                   # normal damping C_n [N s/m] (Table 3.2); or restitution = e instead
+ct = 2.01                   # tangential damping C_t [N s/m] (Table 3.2)
+young = 10000000.0          # Young's modulus [Pa] (hertz_mindlin only)
+poisson = 0.3               # Poisson ratio (hertz_mindlin only)
+friction = 0.75             # grain-grain friction mu_p (Table 3.2)
+rolling_friction = 0.0      # rolling friction mu_r (0: none)
+
+[bed]
+length = 1.0                # box length [m]
+depth = 0.15                # filled depth [m] (43 hcp rows of 2 mm grains: 10,729 grains)
+radius_min = 0.002          # smallest grain radius [m] (Table 3.2; or radius = r)
+radius_max = 0.002          # largest grain radius [m]; also the wheel's circle radius
+packing = "hcp"             # hcp | square | random
+seed = 1                    # random seed (random packing, polydisperse radii)
+
+[walls]
+friction = 0.5              # grain-wall friction mu_b (Table 3.2)
+kind = "segments"           # analytic walls at x = 0, x = bed.length and y = 0
+
+[wheel]                     # Table 3.3, wheel 1
+radius = 0.1                # rim radius R [m]
+lugs = 18                   # number of lugs L_n (0: smooth wheel)
+lug_length = 0.01           # lug length L_h, radial [m]
+lug_width = 0.005           # lug width L_w, tangential [m]
+mass = 0.5                  # wheel mass M_w [kg]
+inertia = 0.0025            # moment of inertia I_w [kg m^2] (default M_w R^2 / 2; not in the seed)
+load = 19.6                 # vertical load W [N], acting instead of M_w g (Eq. 3.2)
+friction = 0.5              # grain-wheel friction mu_w (Table 3.2)
+x0 = 0.15                   # initial hub x [m]
+
+[control]                   # seed section 3.3
+mode = "angular_velocity"   # angular_velocity | slip | torque
+omega = 2.0                 # target angular velocity omega* [rad/s] (angular_velocity, slip)
+slip = 0.2                  # set slip s* in [0, 1) (slip mode)
+traction_load = 4.9         # traction load T_l opposing travel [N] (angular_velocity, torque)
+gain = 100.0                # torque = gain (omega* - omega) [N m s/rad] (angular_velocity)
+torque = 2.0                # constant input torque [N m] (torque mode)
+
+[observe]
+high_force = 0.1            # a grain whose contact-force resultant exceeds this [N] is "high force"
+
+[filter]                    # Savitzky-Golay smoothing of timeseries_filtered.csv, same for all runs
+window = 21                 # window [samples of output.interval], odd, >= 3
+order = 3                   # polynomial order, < window
+"#;
+
 const BED: &str = r#"# regolith built-in scenario `bed`: a bed of grains settling under gravity in an open box.
 # Defaults are seed Table 3.2. Every key is given; run it with `regolith run FILE`.
-scenario = "bed"            # kind: bed | custom
+scenario = "bed"            # kind: bed | custom | wheel
 dt = 0.0001                 # time step [s]; must not exceed sqrt(m/K_n) (seed Eq. 2.37)
 settle_time = 1.0           # settle phase [s]
 duration = 0.0              # drive phase after settling [s] (a bed has nothing to drive)

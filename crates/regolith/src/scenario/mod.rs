@@ -21,12 +21,14 @@ pub use schema::ScenarioFile;
 
 use crate::bodies::{Body, BodyCircle, Dof, Schedule};
 use crate::contact::{Damping, Friction, HertzMindlin, Linear, Model, Rolling};
+use crate::filter::SavitzkyGolay;
 use crate::grains::{ElementClass, Grain};
 use crate::integrate::Integrator;
 use crate::shapes::{self, BedSpec, Packing};
 use crate::walls::{self, Wall};
+use crate::wheel::{BedParams, ControlParams, WheelMaterial, WheelParams, WheelSim, WheelSpec};
 use crate::world::{Material, World, WorldConfig};
-use schema::{DofSpec, MotionSpec};
+use schema::{DofSpec, MotionSpec, ScenarioFile as File};
 
 /// Scenario kinds, named by the first key of a file (`scenario = "bed"`).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -35,10 +37,12 @@ pub enum Kind {
     Bed,
     /// Grains, walls and bodies listed explicitly.
     Custom,
+    /// The lugged wheel test bed (seed chapter 3).
+    Wheel,
 }
 
 /// Keywords of the kinds.
-pub const KIND_NAMES: [&str; 2] = ["bed", "custom"];
+pub const KIND_NAMES: [&str; 3] = ["bed", "custom", "wheel"];
 
 /// Contact-law keywords of `material.model`.
 pub const MODEL_NAMES: [&str; 2] = ["linear", "hertz_mindlin"];
@@ -55,6 +59,7 @@ impl Kind {
         match s {
             "bed" => Some(Kind::Bed),
             "custom" => Some(Kind::Custom),
+            "wheel" => Some(Kind::Wheel),
             _ => None,
         }
     }
@@ -63,6 +68,7 @@ impl Kind {
         match self {
             Kind::Bed => "bed",
             Kind::Custom => "custom",
+            Kind::Wheel => "wheel",
         }
     }
 }
@@ -150,7 +156,146 @@ pub struct Built {
     pub warnings: Vec<String>,
 }
 
+/// A wheel run ready to go: the settle and drive phases are driven by [`WheelSim`].
+pub struct WheelBuilt {
+    /// The wheel test bed at t = 0 (material, integrator and skin of the scenario).
+    pub sim: WheelSim,
+    /// The filter of `timeseries_filtered.csv`.
+    pub filter: SavitzkyGolay,
+    /// Longest settle phase, in steps (it ends earlier once the wheel rests).
+    pub settle_steps: u64,
+    /// Steps of the drive phase.
+    pub drive_steps: u64,
+    /// World steps between frames, when frames are written.
+    pub frame_every: Option<u64>,
+    /// Critical time step of the world (seed Eq. 2.37) [s].
+    pub critical_dt: f64,
+    /// Non-fatal remarks (dt close to the stable bound).
+    pub warnings: Vec<String>,
+}
+
+/// What [`Scenario::prepare`] gives: a world stepped by a generic loop, or a kind with its own
+/// phases.
+pub enum Prepared {
+    /// `bed`, `custom`: step the world `total_steps` times, sampling its probe.
+    Steps(Box<Built>),
+    /// `wheel`: settle, then drive.
+    Wheel(Box<WheelBuilt>),
+}
+
+/// The wheel engine's parameters of a (resolved) scenario file.
+pub(crate) fn wheel_params_of(f: &File) -> WheelParams {
+    let d = WheelParams::default();
+    let m = &f.material;
+    let b = f.bed.clone().unwrap_or_default();
+    let w = f.wheel.clone().unwrap_or_default();
+    let c = f.control.clone().unwrap_or_default();
+    let rmin = b.radius_min.or(b.radius).unwrap_or(d.bed.radius);
+    let rmax = b.radius_max.or(b.radius).unwrap_or(rmin);
+    WheelParams {
+        dt: f.dt,
+        duration: f.duration.unwrap_or(d.duration),
+        settle_time: f.settle_time.unwrap_or(d.settle_time),
+        thickness: f.thickness,
+        gravity: f.gravity,
+        output_interval: f.output.interval,
+        material: WheelMaterial {
+            density: m.density,
+            kn: m.kn,
+            kt: m.kt,
+            // Restitution damping replaces these in the world's material (Scenario::material).
+            cn: m.cn.unwrap_or(0.0),
+            ct: m.ct.unwrap_or(0.0),
+            friction: m.friction,
+            wall_friction: f
+                .walls
+                .as_ref()
+                .map_or(d.material.wall_friction, |w| w.friction),
+        },
+        bed: BedParams {
+            length: b.length.unwrap_or(d.bed.length),
+            depth: b.depth.unwrap_or(d.bed.depth),
+            radius: rmin,
+            radius_min: Some(rmin),
+            radius_max: Some(rmax),
+            packing: b.packing.clone(),
+            seed: b.seed,
+        },
+        wheel: WheelSpec {
+            radius: w.radius,
+            lugs: w.lugs,
+            lug_length: w.lug_length,
+            lug_width: w.lug_width,
+            mass: w.mass,
+            inertia: w.inertia,
+            load: w.load,
+            friction: w.friction,
+            x0: w.x0,
+        },
+        control: ControlParams {
+            mode: c.mode.clone(),
+            omega: c.omega,
+            slip: c.slip,
+            traction_load: c.traction_load,
+            gain: c.gain,
+            torque: c.torque,
+        },
+        high_force: f.observe.as_ref().map_or(d.high_force, |o| o.high_force),
+    }
+}
+
 impl Scenario {
+    /// The wheel engine's parameters (`wheel` kind).
+    pub fn wheel_params(&self) -> WheelParams {
+        wheel_params_of(&self.spec)
+    }
+
+    /// Builds whatever the kind needs to run: [`Scenario::build`] for `bed` and `custom`,
+    /// a [`WheelSim`] for `wheel`.
+    pub fn prepare(&self) -> Result<Prepared, ScenarioErrors> {
+        match self.kind {
+            Kind::Wheel => self.build_wheel().map(|w| Prepared::Wheel(Box::new(w))),
+            Kind::Bed | Kind::Custom => self.build().map(|b| Prepared::Steps(Box::new(b))),
+        }
+    }
+
+    /// Builds the wheel test bed (`wheel` kind): the engine's world with the scenario's
+    /// contact material (so `material.restitution` and `hertz_mindlin` apply to the wheel
+    /// too), integrator and skin.
+    pub fn build_wheel(&self) -> Result<WheelBuilt, ScenarioErrors> {
+        let s = &self.spec;
+        let mut sim = WheelSim::new(self.wheel_params()).map_err(|e| {
+            ScenarioError::new(&e.key, format!("= {}: allowed {}", e.value, e.allowed))
+        })?;
+        sim.world.material = self.material();
+        sim.world.integrator = Integrator::from_name(&s.integrator).expect("resolved");
+        if let Some(skin) = s.skin {
+            sim.world.neighbors.skin = skin;
+        }
+        let (critical_dt, warnings) = self.check_dt(&sim.world)?;
+        let f = s.filter.clone().unwrap_or_default();
+        let filter = SavitzkyGolay::new(f.window, f.order)
+            .map_err(|e| ScenarioError::new("filter.window", e.to_string()))?;
+        let p = &sim.params;
+        let settle_steps = (p.settle_time / p.dt).round() as u64;
+        let drive_steps = (p.duration / p.dt).round() as u64;
+        Ok(WheelBuilt {
+            sim,
+            filter,
+            settle_steps,
+            drive_steps,
+            frame_every: self.frame_every(),
+            critical_dt,
+            warnings,
+        })
+    }
+
+    fn frame_every(&self) -> Option<u64> {
+        let s = &self.spec;
+        (s.output.frames > 0.0 && !s.output.frame_formats.is_empty())
+            .then(|| ((s.output.frames / s.dt).round() as u64).max(1))
+    }
+
     /// Parses, overrides (`KEY=VALUE` strings) and resolves a scenario text. `origin` names the
     /// file in syntax errors.
     pub fn from_toml(
@@ -183,8 +328,12 @@ impl Scenario {
             )
             .into());
         }
-        if let Some(w @ toml::Value::Array(_)) = table.remove("walls") {
-            table.insert("wall_segments".into(), w);
+        // `[[walls]]` (segments) and `[walls]` (a box) share a name in TOML; only the array
+        // form moves (the table form stays `walls`).
+        if matches!(table.get("walls"), Some(toml::Value::Array(_))) {
+            if let Some(w) = table.remove("walls") {
+                table.insert("wall_segments".into(), w);
+            }
         }
         let file: ScenarioFile = serde_path_to_error::deserialize(toml::Value::Table(table))
             .map_err(|e| {
@@ -268,12 +417,18 @@ impl Scenario {
             (None, Some(f)) => f,
             (None, None) => schema::MaterialSection::DEFAULT_WALL_FRICTION,
         };
+        let body = match (self.kind, &self.spec.wheel) {
+            (Kind::Wheel, Some(w)) => w.friction,
+            _ => m
+                .body_friction
+                .unwrap_or(schema::MaterialSection::DEFAULT_BODY_FRICTION),
+        };
         Material {
             model,
             friction: Friction {
                 grain: m.friction,
                 wall,
-                body: m.body_friction,
+                body,
             },
             rolling: if m.rolling_friction > 0.0 {
                 Rolling::with_default_stiffness(m.rolling_friction, m.kn)
@@ -291,7 +446,7 @@ impl Scenario {
     /// Centres and radii of the grains the scenario starts with, in id order.
     pub fn grain_list(&self) -> Vec<([f64; 2], f64, [f64; 2], f64)> {
         match self.kind {
-            Kind::Bed => {
+            Kind::Bed | Kind::Wheel => {
                 let spec = self.bed_spec();
                 shapes::bed(&spec)
                     .into_iter()
@@ -310,12 +465,12 @@ impl Scenario {
     fn bed_spec(&self) -> BedSpec {
         let b = self.spec.bed.as_ref().expect("resolved bed");
         BedSpec {
-            length: b.length,
-            depth: b.depth,
+            length: b.length.expect("resolved"),
+            depth: b.depth.expect("resolved"),
             radius_min: b.radius_min.expect("resolved"),
             radius_max: b.radius_max.expect("resolved"),
             packing: Packing::from_name(&b.packing).expect("resolved"),
-            gap: b.gap,
+            gap: b.gap.unwrap_or(schema::BedSection::DEFAULT_GAP),
             seed: b.seed,
         }
     }
@@ -323,6 +478,13 @@ impl Scenario {
     /// Builds the world; refuses a dt above the critical step (seed Eq. 2.37).
     pub fn build(&self) -> Result<Built, ScenarioErrors> {
         let s = &self.spec;
+        if self.kind == Kind::Wheel {
+            return Err(ScenarioError::new(
+                "scenario",
+                "a wheel scenario has its own phases: use Scenario::prepare".into(),
+            )
+            .into());
+        }
         let mut world = World::new(WorldConfig {
             dt: s.dt,
             gravity: s.gravity,
@@ -340,7 +502,7 @@ impl Scenario {
             });
         }
         match self.kind {
-            Kind::Bed => self.add_box(&mut world),
+            Kind::Bed | Kind::Wheel => self.add_box(&mut world),
             Kind::Custom => {
                 for w in &s.wall_segments {
                     let mut wall = Wall::new(w.from, w.to);
@@ -352,6 +514,26 @@ impl Scenario {
                 }
             }
         }
+        let (critical_dt, warnings) = self.check_dt(&world)?;
+        let total = s.settle_time.unwrap_or(0.0) + s.duration.unwrap_or(0.0);
+        let total_steps = (total / s.dt).round() as u64;
+        let sample_every = ((s.output.interval / s.dt).round() as u64).max(1);
+        let frame_every = self.frame_every();
+        Ok(Built {
+            world,
+            probe: Box::new(SoilProbe),
+            total_steps,
+            sample_every,
+            frame_every,
+            critical_dt,
+            warnings,
+        })
+    }
+
+    /// Refuses a dt above the critical step of `world`; returns the critical step and the
+    /// warnings for a dt close to it.
+    fn check_dt(&self, world: &World) -> Result<(f64, Vec<String>), ScenarioErrors> {
+        let s = &self.spec;
         let critical_dt = world.critical_dt();
         let mut warnings = Vec::new();
         if s.dt > critical_dt {
@@ -391,20 +573,7 @@ impl Scenario {
                 critical_dt
             ));
         }
-        let total = s.settle_time.unwrap_or(0.0) + s.duration.unwrap_or(0.0);
-        let total_steps = (total / s.dt).round() as u64;
-        let sample_every = ((s.output.interval / s.dt).round() as u64).max(1);
-        let frame_every = (s.output.frames > 0.0 && !s.output.frame_formats.is_empty())
-            .then(|| ((s.output.frames / s.dt).round() as u64).max(1));
-        Ok(Built {
-            world,
-            probe: Box::new(SoilProbe),
-            total_steps,
-            sample_every,
-            frame_every,
-            critical_dt,
-            warnings,
-        })
+        Ok((critical_dt, warnings))
     }
 
     /// The open box around a bed: analytic segments or fixed circles of the largest grain
@@ -413,8 +582,9 @@ impl Scenario {
         let b = self.spec.bed.as_ref().expect("resolved bed");
         let w = self.spec.walls.as_ref().expect("resolved walls");
         let height = w.height.expect("resolved");
+        let length = b.length.expect("resolved");
         if w.kind == "segments" {
-            for wall in walls::open_box(0.0, b.length, 0.0, height) {
+            for wall in walls::open_box(0.0, length, 0.0, height) {
                 world.add_wall(wall);
             }
             return;
@@ -432,12 +602,9 @@ impl Scenario {
                 .collect()
         };
         let sides = [
-            ("floor", line([-r, -r], [b.length + r, -r])),
+            ("floor", line([-r, -r], [length + r, -r])),
             ("left_wall", line([-r, 0.0], [-r, height])),
-            (
-                "right_wall",
-                line([b.length + r, 0.0], [b.length + r, height]),
-            ),
+            ("right_wall", line([length + r, 0.0], [length + r, height])),
         ];
         for (name, pts) in sides {
             let n = pts.len() as f64;

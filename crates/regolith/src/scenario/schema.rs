@@ -25,7 +25,7 @@ fn d_integrator() -> String {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct ScenarioFile {
-    /// Kind of scenario (`bed`, `custom`).
+    /// Kind of scenario (`bed`, `custom`, `wheel`).
     pub scenario: String,
     /// Time step [s].
     #[serde(default = "d_dt")]
@@ -70,6 +70,194 @@ pub struct ScenarioFile {
     /// Explicit rigid bodies (`custom` kind).
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub bodies: Vec<BodySpec>,
+    /// The lugged wheel (`wheel` kind).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub wheel: Option<WheelSection>,
+    /// The wheel's drive (`wheel` kind).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub control: Option<ControlSection>,
+    /// Soil observation thresholds (`wheel` kind).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub observe: Option<ObserveSection>,
+    /// Savitzky-Golay smoothing of `timeseries_filtered.csv` (`wheel` kind).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub filter: Option<FilterSection>,
+}
+
+/// `[wheel]`: the lugged wheel of seed Table 3.3 (defaults from [`crate::wheel::WheelSpec`]).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct WheelSection {
+    /// Nominal (rim) radius R [m].
+    #[serde(default = "WheelSection::d_radius")]
+    pub radius: f64,
+    /// Number of lugs L_n (0: smooth wheel).
+    #[serde(default = "WheelSection::d_lugs")]
+    pub lugs: i64,
+    /// Lug length L_h, radial [m].
+    #[serde(default = "WheelSection::d_lug_length")]
+    pub lug_length: f64,
+    /// Lug width L_w, tangential [m].
+    #[serde(default = "WheelSection::d_lug_width")]
+    pub lug_width: f64,
+    /// Wheel mass M_w [kg].
+    #[serde(default = "WheelSection::d_mass")]
+    pub mass: f64,
+    /// Moment of inertia I_w [kg m^2] (default M_w R^2 / 2).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub inertia: Option<f64>,
+    /// Vertical load W [N], acting instead of M_w g.
+    #[serde(default = "WheelSection::d_load")]
+    pub load: f64,
+    /// Grain-wheel friction mu_w.
+    #[serde(default = "WheelSection::d_friction")]
+    pub friction: f64,
+    /// Initial hub x [m].
+    #[serde(default = "WheelSection::d_x0")]
+    pub x0: f64,
+}
+
+impl WheelSection {
+    fn spec() -> crate::wheel::WheelSpec {
+        crate::wheel::WheelSpec::default()
+    }
+    fn d_radius() -> f64 {
+        Self::spec().radius
+    }
+    fn d_lugs() -> i64 {
+        Self::spec().lugs
+    }
+    fn d_lug_length() -> f64 {
+        Self::spec().lug_length
+    }
+    fn d_lug_width() -> f64 {
+        Self::spec().lug_width
+    }
+    fn d_mass() -> f64 {
+        Self::spec().mass
+    }
+    fn d_load() -> f64 {
+        Self::spec().load
+    }
+    fn d_friction() -> f64 {
+        Self::spec().friction
+    }
+    fn d_x0() -> f64 {
+        Self::spec().x0
+    }
+}
+
+impl Default for WheelSection {
+    fn default() -> Self {
+        toml::from_str("").expect("empty wheel table")
+    }
+}
+
+/// `[control]`: the wheel's drive (defaults from [`crate::wheel::ControlParams`]).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ControlSection {
+    /// `angular_velocity`, `slip` or `torque`.
+    #[serde(default = "ControlSection::d_mode")]
+    pub mode: String,
+    /// Target angular velocity omega* [rad/s] (`angular_velocity`, `slip`).
+    #[serde(default = "ControlSection::d_omega")]
+    pub omega: f64,
+    /// Set slip s* in [0, 1) (`slip`).
+    #[serde(default = "ControlSection::d_slip")]
+    pub slip: f64,
+    /// Traction load T_l opposing x [N] (`angular_velocity`, `torque`).
+    #[serde(default = "ControlSection::d_traction_load")]
+    pub traction_load: f64,
+    /// Gain of the angular-velocity controller [N m s/rad].
+    #[serde(default = "ControlSection::d_gain")]
+    pub gain: f64,
+    /// Input torque [N m] (`torque`).
+    #[serde(default = "ControlSection::d_torque")]
+    pub torque: f64,
+}
+
+impl ControlSection {
+    fn c() -> crate::wheel::ControlParams {
+        crate::wheel::ControlParams::default()
+    }
+    fn d_mode() -> String {
+        Self::c().mode
+    }
+    fn d_omega() -> f64 {
+        Self::c().omega
+    }
+    fn d_slip() -> f64 {
+        Self::c().slip
+    }
+    fn d_traction_load() -> f64 {
+        Self::c().traction_load
+    }
+    fn d_gain() -> f64 {
+        Self::c().gain
+    }
+    fn d_torque() -> f64 {
+        Self::c().torque
+    }
+}
+
+impl Default for ControlSection {
+    fn default() -> Self {
+        toml::from_str("").expect("empty control table")
+    }
+}
+
+/// `[observe]`: soil metrics.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ObserveSection {
+    /// Contact-force resultant above which a grain counts as highly loaded [N].
+    #[serde(default = "ObserveSection::d_high_force")]
+    pub high_force: f64,
+}
+
+impl ObserveSection {
+    fn d_high_force() -> f64 {
+        crate::wheel::WheelParams::default().high_force
+    }
+}
+
+impl Default for ObserveSection {
+    fn default() -> Self {
+        toml::from_str("").expect("empty observe table")
+    }
+}
+
+/// `[filter]`: the Savitzky-Golay filter of `timeseries_filtered.csv`, the same for every run
+/// (seed section 3.3 keeps its filter parameters constant across runs).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct FilterSection {
+    /// Window [samples of `output.interval`], odd, >= 3.
+    #[serde(default = "FilterSection::d_window")]
+    pub window: usize,
+    /// Polynomial order, < window.
+    #[serde(default = "FilterSection::d_order")]
+    pub order: usize,
+}
+
+impl FilterSection {
+    /// Default window: 21 samples (0.21 s at the default 0.01 s interval).
+    pub const DEFAULT_WINDOW: usize = 21;
+    /// Default polynomial order.
+    pub const DEFAULT_ORDER: usize = 3;
+    fn d_window() -> usize {
+        Self::DEFAULT_WINDOW
+    }
+    fn d_order() -> usize {
+        Self::DEFAULT_ORDER
+    }
+}
+
+impl Default for FilterSection {
+    fn default() -> Self {
+        toml::from_str("").expect("empty filter table")
+    }
 }
 
 /// `[output]`.
@@ -146,9 +334,9 @@ pub struct MaterialSection {
     /// Grain-wall friction mu_b (`custom` kind; a bed's box takes `walls.friction`).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub wall_friction: Option<f64>,
-    /// Grain-body friction mu_w.
-    #[serde(default = "MaterialSection::d_body_friction")]
-    pub body_friction: f64,
+    /// Grain-body friction mu_w (`bed`, `custom`; a wheel takes `wheel.friction`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub body_friction: Option<f64>,
     /// Rolling friction mu_r (0: none).
     #[serde(default)]
     pub rolling_friction: f64,
@@ -176,9 +364,8 @@ impl MaterialSection {
     fn d_friction() -> f64 {
         0.75
     }
-    fn d_body_friction() -> f64 {
-        0.5
-    }
+    /// Table 3.2 mu_w.
+    pub const DEFAULT_BODY_FRICTION: f64 = 0.5;
     /// Table 3.2 C_n [N s/m].
     pub const DEFAULT_CN: f64 = 8.97;
     /// Table 3.2 C_t [N s/m].
@@ -197,12 +384,12 @@ impl Default for MaterialSection {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct BedSection {
-    /// Box length [m].
-    #[serde(default = "BedSection::d_length")]
-    pub length: f64,
-    /// Filled depth [m].
-    #[serde(default = "BedSection::d_depth")]
-    pub depth: f64,
+    /// Box length [m] (default: 0.3, a wheel's 1.0).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub length: Option<f64>,
+    /// Filled depth [m] (default: 0.05, a wheel's 0.15).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub depth: Option<f64>,
     /// Radius of a monodisperse bed [m].
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub radius: Option<f64>,
@@ -218,26 +405,23 @@ pub struct BedSection {
     /// Random seed (random packing, polydisperse radii).
     #[serde(default = "BedSection::d_seed")]
     pub seed: u64,
-    /// Relative gap between lattice neighbours.
-    #[serde(default = "BedSection::d_gap")]
-    pub gap: f64,
+    /// Relative gap between lattice neighbours (`bed` kind; a wheel bed's is fixed at 0.001).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub gap: Option<f64>,
 }
 
 impl BedSection {
-    fn d_length() -> f64 {
-        0.3
-    }
-    fn d_depth() -> f64 {
-        0.05
-    }
+    /// Default length of a `bed` [m].
+    pub const DEFAULT_LENGTH: f64 = 0.3;
+    /// Default depth of a `bed` [m].
+    pub const DEFAULT_DEPTH: f64 = 0.05;
+    /// Default relative lattice gap.
+    pub const DEFAULT_GAP: f64 = 0.001;
     fn d_packing() -> String {
         "hcp".into()
     }
     fn d_seed() -> u64 {
         1
-    }
-    fn d_gap() -> f64 {
-        0.001
     }
 }
 

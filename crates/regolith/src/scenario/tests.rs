@@ -47,7 +47,7 @@ fn builtins_are_complete_and_round_trip() {
         let again = Scenario::from_toml(&resolved, "resolved", &[]).unwrap();
         assert_eq!(again, s, "{name}");
         assert!(resolved.lines().nth(1).unwrap().starts_with("scenario = "));
-        s.build().unwrap();
+        s.prepare().unwrap_or_else(|e| panic!("{name}: {e}"));
     }
 }
 
@@ -56,6 +56,7 @@ fn every_resolved_key_is_in_the_schema() {
     let sets = vec![
         Scenario::builtin("bed", &[]).unwrap(),
         Scenario::builtin("custom", &[]).unwrap(),
+        Scenario::from_toml("scenario = \"wheel\"\n", "t", &[]).unwrap(),
         Scenario::from_toml(
             "scenario = \"bed\"\n[material]\nrestitution = 0.5\n",
             "t",
@@ -85,7 +86,7 @@ fn every_resolved_key_is_in_the_schema() {
 
 fn err_of(text: &str, sets: &[&str]) -> String {
     let sets: Vec<String> = sets.iter().map(|s| s.to_string()).collect();
-    match Scenario::from_toml(text, "test.toml", &sets).and_then(|s| s.build().map(|_| s)) {
+    match Scenario::from_toml(text, "test.toml", &sets).and_then(|s| s.prepare().map(|_| s)) {
         Ok(_) => panic!("accepted: {text} {sets:?}"),
         Err(e) => e.to_string(),
     }
@@ -194,4 +195,91 @@ motion = { vx = [[0.0, 0.1], [1.0, 0.2]], vy = "free" }
         &[],
     );
     assert!(e.contains("bodies[0].motion.vx"), "{e}");
+}
+
+#[test]
+fn wheel_defaults_are_explicit_and_match_the_engine() {
+    // The built-in text gives the engine's defaults (I_w = M_w R^2 / 2 written as 0.0025).
+    let s = Scenario::from_toml(
+        "scenario = \"wheel\"\n",
+        "t",
+        &["wheel.inertia=0.0025".into()],
+    )
+    .unwrap();
+    let mut b = Scenario::builtin("wheel", &[]).unwrap();
+    b.spec.output.frames = s.spec.output.frames;
+    assert_eq!(s, b, "the built-in text is the resolved default");
+    let p = s.wheel_params();
+    let d = crate::wheel::WheelParams::default();
+    assert_eq!(p.wheel.radius, d.wheel.radius);
+    assert!((p.wheel.inertia() - d.wheel.inertia()).abs() < 1e-15);
+    assert_eq!(p.control, d.control);
+    assert_eq!(p.bed.length, d.bed.length);
+    assert_eq!(p.duration, d.duration);
+    assert_eq!(p.high_force, d.high_force);
+    assert_eq!(p.material, d.material);
+    let w = s.build_wheel().unwrap();
+    assert_eq!(w.sim.world.material, d.contact_material());
+    assert!((10_500..=11_000).contains(&w.sim.world.grain_count()));
+}
+
+#[test]
+fn wheel_bad_input_names_the_key() {
+    let wheel = "scenario = \"wheel\"\n";
+    for (set, key, needle) in [
+        ("wheel.lug_length=0", "wheel.lug_length", "> 0"),
+        ("wheel.lug_width=-0.001", "wheel.lug_width", "> 0"),
+        ("wheel.lugs=-1", "wheel.lugs", ">= 0"),
+        ("wheel.radius=0.6", "wheel.radius", "bed.length"),
+        ("control.slip=1.0", "control.slip", "[0, 1)"),
+        ("control.slip=-0.1", "control.slip", "[0, 1)"),
+        (
+            "control.mode=cruise",
+            "control.mode",
+            "angular_velocity, slip, torque",
+        ),
+        ("filter.window=4", "filter.window", "odd"),
+        ("filter.order=30", "filter.order", "smaller"),
+        ("walls.kind=circles", "walls.kind", "segments"),
+        ("walls.height=0.5", "walls.height", "not used"),
+        ("bed.gap=0.01", "bed.gap", "not used"),
+        (
+            "material.body_friction=0.3",
+            "material.body_friction",
+            "wheel.friction",
+        ),
+        ("wheel.radus=0.1", "wheel.radus", "`radius`"),
+    ] {
+        let e = err_of(wheel, &[set]);
+        assert!(e.contains(key) && e.contains(needle), "{set}: {e}");
+    }
+    let e = err_of("scenario = \"bed\"\n[wheel]\nradius = 0.1\n", &[]);
+    assert!(e.contains("wheel") && e.contains("not used"), "{e}");
+}
+
+#[test]
+fn box_walls_table_is_read() {
+    let s = Scenario::from_toml(
+        "scenario = \"bed\"\n[walls]\nfriction = 0.2\nheight = 0.3\n",
+        "t",
+        &[],
+    )
+    .unwrap();
+    let w = s.spec.walls.as_ref().unwrap();
+    assert_eq!((w.friction, w.height), (0.2, Some(0.3)));
+    assert_eq!(s.material().friction.wall, 0.2);
+}
+
+#[test]
+fn wheel_takes_the_scenario_material() {
+    let s = Scenario::from_toml(
+        "scenario = \"wheel\"\n[material]\nrestitution = 0.5\nmodel = \"hertz_mindlin\"\n",
+        "t",
+        &["wheel.friction=0.3".into()],
+    )
+    .unwrap();
+    let w = s.build_wheel().unwrap();
+    assert!(matches!(w.sim.world.material.model, Model::HertzMindlin(_)));
+    assert_eq!(w.sim.world.material.friction.body, 0.3);
+    assert_eq!(Scenario::from_toml(&s.to_toml(), "t", &[]).unwrap(), s);
 }

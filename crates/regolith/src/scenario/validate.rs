@@ -2,11 +2,12 @@
 //! the allowed range; all errors of a file are collected, not only the first.
 
 use super::schema::{
-    BedSection, BoxWalls, DofSpec, MaterialSection, MotionSpec, ScenarioFile, DEFAULT_RADIUS,
+    BedSection, BoxWalls, ControlSection, DofSpec, FilterSection, MaterialSection, MotionSpec,
+    ObserveSection, ScenarioFile, WheelSection, DEFAULT_RADIUS,
 };
 use super::{
-    body_mass_properties, Kind, Scenario, ScenarioError, ScenarioErrors, FRAME_FORMAT_NAMES,
-    KIND_NAMES, MODEL_NAMES, WALL_KIND_NAMES,
+    body_mass_properties, wheel_params_of, Kind, Scenario, ScenarioError, ScenarioErrors,
+    FRAME_FORMAT_NAMES, KIND_NAMES, MODEL_NAMES, WALL_KIND_NAMES,
 };
 use crate::integrate::INTEGRATOR_NAMES;
 use crate::shapes::PACKING_NAMES;
@@ -98,6 +99,10 @@ pub fn resolve(mut f: ScenarioFile) -> Result<Scenario, ScenarioErrors> {
     let (settle, duration) = match kind {
         Kind::Bed => (1.0, 0.0),
         Kind::Custom => (0.0, 1.0),
+        Kind::Wheel => {
+            let p = crate::wheel::WheelParams::default();
+            (p.settle_time, p.duration)
+        }
     };
     let settle = *f.settle_time.get_or_insert(settle);
     let duration = *f.duration.get_or_insert(duration);
@@ -113,9 +118,20 @@ pub fn resolve(mut f: ScenarioFile) -> Result<Scenario, ScenarioErrors> {
         );
     }
 
+    if kind != Kind::Wheel {
+        for (key, present) in [
+            ("wheel", f.wheel.is_some()),
+            ("control", f.control.is_some()),
+            ("observe", f.observe.is_some()),
+            ("filter", f.filter.is_some()),
+        ] {
+            c.not_for_kind(key, present, kind, "it belongs to scenario = \"wheel\"");
+        }
+    }
     let min_radius = match kind {
         Kind::Bed => resolve_bed(&mut c, &mut f),
         Kind::Custom => resolve_custom(&mut c, &mut f),
+        Kind::Wheel => resolve_wheel(&mut c, &mut f),
     };
     if f.skin.is_none() {
         f.skin = Some(if min_radius.is_finite() && min_radius > 0.0 {
@@ -152,7 +168,6 @@ fn material(c: &mut Checker, m: &mut MaterialSection) {
         );
     }
     c.non_negative("material.friction", m.friction, "");
-    c.non_negative("material.body_friction", m.body_friction, "");
     c.non_negative("material.rolling_friction", m.rolling_friction, "");
     if let Some(w) = m.wall_friction {
         c.non_negative("material.wall_friction", w, "");
@@ -213,11 +228,53 @@ fn resolve_bed(c: &mut Checker, f: &mut ScenarioFile) -> f64 {
         k,
         "a bed's box takes walls.friction",
     );
+    let bf = *f
+        .material
+        .body_friction
+        .get_or_insert(MaterialSection::DEFAULT_BODY_FRICTION);
+    c.non_negative("material.body_friction", bf, "");
+    let (rmin, depth) = bed_box(
+        c,
+        f,
+        k,
+        BedSection::DEFAULT_LENGTH,
+        BedSection::DEFAULT_DEPTH,
+    );
+    let w = f.walls.get_or_insert_with(BoxWalls::default);
+    c.non_negative("walls.friction", w.friction, "");
+    c.one_of("walls.kind", &w.kind, &WALL_KIND_NAMES);
+    let h = *w.height.get_or_insert(2.0 * depth);
+    c.positive("walls.height", h, "m");
+    rmin
+}
+
+/// The `[bed]` table of a generated bed (`bed` and `wheel` kinds): fills the defaults and
+/// checks the ranges; returns the smallest radius and the depth.
+fn bed_box(
+    c: &mut Checker,
+    f: &mut ScenarioFile,
+    kind: Kind,
+    default_length: f64,
+    default_depth: f64,
+) -> (f64, f64) {
     let b = f.bed.get_or_insert_with(BedSection::default);
-    c.positive("bed.length", b.length, "m");
-    c.positive("bed.depth", b.depth, "m");
-    if c.finite("bed.gap", b.gap) && !(b.gap >= 0.0 && b.gap < 1.0) {
-        c.err("bed.gap", format!("= {}: allowed range [0, 1)", b.gap));
+    let length = *b.length.get_or_insert(default_length);
+    let depth = *b.depth.get_or_insert(default_depth);
+    c.positive("bed.length", length, "m");
+    c.positive("bed.depth", depth, "m");
+    let gap = if kind == Kind::Wheel {
+        c.not_for_kind(
+            "bed.gap",
+            b.gap.is_some(),
+            kind,
+            "the wheel bed's lattice gap is fixed at 0.001",
+        );
+        BedSection::DEFAULT_GAP
+    } else {
+        *b.gap.get_or_insert(BedSection::DEFAULT_GAP)
+    };
+    if c.finite("bed.gap", gap) && !(0.0..1.0).contains(&gap) {
+        c.err("bed.gap", format!("= {gap}: allowed range [0, 1)"));
     }
     c.one_of("bed.packing", &b.packing, &PACKING_NAMES);
     if let Some(r) = b.radius {
@@ -253,10 +310,10 @@ fn resolve_bed(c: &mut Checker, f: &mut ScenarioFile) -> f64 {
             format!("= {rmin}: must be <= bed.radius_max = {rmax}"),
         );
     }
-    let d = 2.0 * rmax * (1.0 + b.gap.max(0.0));
-    if b.length.is_finite() && b.depth.is_finite() && (b.length < d || b.depth < d) {
+    let d = 2.0 * rmax * (1.0 + gap.max(0.0));
+    if length.is_finite() && depth.is_finite() && (length < d || depth < d) {
         c.err(
-            if b.length < d {
+            if length < d {
                 "bed.length"
             } else {
                 "bed.depth"
@@ -264,29 +321,98 @@ fn resolve_bed(c: &mut Checker, f: &mut ScenarioFile) -> f64 {
             format!(
                 "the box {} m x {} m holds no grain of radius {rmax} m: bed.length and \
                  bed.depth must be at least {d} m",
-                b.length, b.depth
+                length, depth
             ),
         );
     }
-    let cells = (b.length / rmax) * (b.depth / rmax);
+    let cells = (length / rmax) * (depth / rmax);
     if cells.is_finite() && cells > 4.0e7 {
         c.err(
             "bed.length",
             format!(
                 "a {} m x {} m bed of radius {rmax} m has about {:.1e} grains; at most 1e7 \
                  are allowed",
-                b.length,
-                b.depth,
+                length,
+                depth,
                 cells / 4.0
             ),
         );
     }
-    let depth = b.depth;
+    (rmin, depth)
+}
+
+/// Returns the smallest radius.
+fn resolve_wheel(c: &mut Checker, f: &mut ScenarioFile) -> f64 {
+    let k = Kind::Wheel;
+    for (key, present) in [
+        ("grains", !f.grains.is_empty()),
+        ("bodies", !f.bodies.is_empty()),
+    ] {
+        c.not_for_kind(
+            key,
+            present,
+            k,
+            "the wheel test bed generates its grains and its wheel; use scenario = \"custom\"",
+        );
+    }
+    c.not_for_kind(
+        "walls",
+        !f.wall_segments.is_empty(),
+        k,
+        "the wheel bed's box is the table [walls] (friction); [[walls]] segments are for \
+         scenario = \"custom\"",
+    );
+    c.not_for_kind(
+        "material.wall_friction",
+        f.material.wall_friction.is_some(),
+        k,
+        "the box takes walls.friction",
+    );
+    c.not_for_kind(
+        "material.body_friction",
+        f.material.body_friction.is_some(),
+        k,
+        "the grain-wheel friction is wheel.friction",
+    );
+    let defaults = crate::wheel::BedParams::default();
+    let (rmin, _) = bed_box(c, f, k, defaults.length, defaults.depth);
     let w = f.walls.get_or_insert_with(BoxWalls::default);
     c.non_negative("walls.friction", w.friction, "");
-    c.one_of("walls.kind", &w.kind, &WALL_KIND_NAMES);
-    let h = *w.height.get_or_insert(2.0 * depth);
-    c.positive("walls.height", h, "m");
+    if w.kind != "segments" {
+        c.err(
+            "walls.kind",
+            format!(
+                "= \"{}\": the wheel bed's box is made of analytic segments; allowed: segments",
+                w.kind
+            ),
+        );
+    }
+    c.not_for_kind(
+        "walls.height",
+        w.height.is_some(),
+        k,
+        "the box is 2 max(bed.depth, wheel.radius + wheel.lug_length) tall",
+    );
+    let wheel = f.wheel.get_or_insert_with(WheelSection::default);
+    if wheel.inertia.is_none() && wheel.mass.is_finite() && wheel.radius.is_finite() {
+        wheel.inertia = Some(0.5 * wheel.mass * wheel.radius * wheel.radius);
+    }
+    f.control.get_or_insert_with(ControlSection::default);
+    f.observe.get_or_insert_with(ObserveSection::default);
+    let filter = f.filter.get_or_insert_with(FilterSection::default);
+    if let Err(e) = crate::filter::SavitzkyGolay::new(filter.window, filter.order) {
+        let key = if filter.window < 3 || filter.window.is_multiple_of(2) {
+            "filter.window"
+        } else {
+            "filter.order"
+        };
+        c.err(key, format!("{e}"));
+    }
+    if c.errs.is_empty() {
+        if let Err(e) = wheel_params_of(f).validate() {
+            c.err(&e.key, format!("= {}: allowed {}", e.value, e.allowed));
+        }
+    }
     rmin
 }
 
@@ -306,6 +432,11 @@ fn resolve_custom(c: &mut Checker, f: &mut ScenarioFile) -> f64 {
         .wall_friction
         .get_or_insert(MaterialSection::DEFAULT_WALL_FRICTION);
     c.non_negative("material.wall_friction", wf, "");
+    let bf = *f
+        .material
+        .body_friction
+        .get_or_insert(MaterialSection::DEFAULT_BODY_FRICTION);
+    c.non_negative("material.body_friction", bf, "");
     let mut rmin = f64::INFINITY;
     for (i, g) in f.grains.iter().enumerate() {
         let p = format!("grains[{i}]");

@@ -1,0 +1,125 @@
+//! Shared pieces of the scenario builders and drivers (pendulum, projectile, column, polygon
+//! bodies): the bad-input error that names its key, and the progress report a driver hands to
+//! its per-sample callback. The engine never prints: callers see runs through these.
+
+use crate::world::{SimError, World};
+
+/// A parameter outside its allowed range: names the dotted key path (`pendulum.pivot_height`,
+/// `bodies[2].polygon`), the value given and what is allowed. The CLI exits with code 2.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ParamError {
+    /// Dotted key path.
+    pub key: String,
+    /// The value given, as text.
+    pub value: String,
+    /// What is allowed (or what is wrong with the value).
+    pub allowed: String,
+}
+
+impl ParamError {
+    /// An error about `key`.
+    pub fn new(key: &str, value: impl std::fmt::Display, allowed: impl Into<String>) -> Self {
+        ParamError {
+            key: key.to_string(),
+            value: value.to_string(),
+            allowed: allowed.into(),
+        }
+    }
+}
+
+impl std::fmt::Display for ParamError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "{} = {}: {}", self.key, self.value, self.allowed)
+    }
+}
+
+impl std::error::Error for ParamError {}
+
+/// Why a scenario run stopped: bad input (exit code 2) or a failed simulation (exit code 1).
+#[derive(Clone, Debug, PartialEq)]
+pub enum RunError {
+    /// Bad input.
+    Param(ParamError),
+    /// The simulation failed.
+    Sim(SimError),
+}
+
+impl std::fmt::Display for RunError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            RunError::Param(e) => e.fmt(f),
+            RunError::Sim(e) => e.fmt(f),
+        }
+    }
+}
+
+impl std::error::Error for RunError {}
+
+impl From<ParamError> for RunError {
+    fn from(e: ParamError) -> Self {
+        RunError::Param(e)
+    }
+}
+
+impl From<SimError> for RunError {
+    fn from(e: SimError) -> Self {
+        RunError::Sim(e)
+    }
+}
+
+/// `value` must be finite and > 0.
+pub fn positive(key: &str, value: f64) -> Result<(), ParamError> {
+    if value.is_finite() && value > 0.0 {
+        Ok(())
+    } else {
+        Err(ParamError::new(key, value, "allowed: a finite value > 0"))
+    }
+}
+
+/// `value` must be finite and >= 0.
+pub fn non_negative(key: &str, value: f64) -> Result<(), ParamError> {
+    if value.is_finite() && value >= 0.0 {
+        Ok(())
+    } else {
+        Err(ParamError::new(key, value, "allowed: a finite value >= 0"))
+    }
+}
+
+/// `value` must be finite.
+pub fn finite(key: &str, value: f64) -> Result<(), ParamError> {
+    if value.is_finite() {
+        Ok(())
+    } else {
+        Err(ParamError::new(key, value, "allowed: a finite number"))
+    }
+}
+
+/// Phase of a scenario run.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Phase {
+    /// Grains settle under gravity; the appendage waits.
+    Settle,
+    /// The measured phase (bar turning, projectile flying, column collapsing).
+    Drive,
+}
+
+/// What a driver tells its callback at every sample (settle and drive phases).
+pub struct Progress<'a> {
+    /// The world after the step just taken.
+    pub world: &'a World,
+    /// Phase of the run.
+    pub phase: Phase,
+    /// Steps taken so far (settle and drive).
+    pub step: u64,
+    /// Steps the run plans to take in all (a run that stops early, like a column at rest,
+    /// finishes before).
+    pub total_steps: u64,
+    /// The row just sampled in the drive phase (same order as the scenario's `COLUMNS`);
+    /// `None` in the settle phase.
+    pub row: Option<&'a [f64]>,
+}
+
+/// Steps of `time` at `dt` (rounded to the nearest step).
+pub(crate) fn steps_of(time: f64, dt: f64) -> u64 {
+    (time / dt).round().max(0.0) as u64
+}
