@@ -23,7 +23,7 @@ enum Command {
     /// Run a scenario (a TOML file or a built-in name) and write its run directory.
     Run {
         /// Scenario file or built-in name (see `regolith scenario list`).
-        #[arg(default_value = "bed")]
+        #[arg(default_value = "wheel")]
         scenario: String,
         /// Run directory (default: runs/<scenario name>).
         #[arg(long)]
@@ -193,8 +193,42 @@ fn cmd_run(
         get("grain_steps_per_second"),
         get("kinetic_energy"),
     );
+    if scenario.kind != regolith::scenario::Kind::Bed
+        && scenario.kind != regolith::scenario::Kind::Custom
+    {
+        print_summary_table(&report.summary);
+    }
     println!("wrote {}", report.dir.display());
     Ok(())
+}
+
+/// The kind's own figures of `summary.json` as a two-column table (bookkeeping keys left out).
+fn print_summary_table(summary: &serde_json::Map<String, serde_json::Value>) {
+    const BOOKKEEPING: [&str; 12] = [
+        "scenario",
+        "name",
+        "grains",
+        "steps",
+        "sim_time",
+        "wall_seconds",
+        "threads",
+        "dt",
+        "critical_dt",
+        "grain_steps_per_second",
+        "filter_window",
+        "filter_order",
+    ];
+    println!("{:<28} {:>14}", "metric", "value");
+    for (k, v) in summary {
+        if BOOKKEEPING.contains(&k.as_str()) {
+            continue;
+        }
+        if let Some(x) = v.as_f64() {
+            println!("{k:<28} {x:>14.6}");
+        } else if let Some(b) = v.as_bool() {
+            println!("{k:<28} {b:>14}");
+        }
+    }
 }
 
 fn cmd_scenario(action: ScenarioAction) -> Result<(), CliError> {

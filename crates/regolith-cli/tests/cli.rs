@@ -102,6 +102,91 @@ fn bad_inputs_exit_2_and_name_the_key() {
 }
 
 #[test]
+fn bad_wheel_inputs_exit_2_and_name_the_key() {
+    let d = scratch("bad_wheel");
+    let cases: [(&str, &[&str]); 6] = [
+        ("wheel.lug_length=0", &["wheel.lug_length", "> 0"]),
+        ("wheel.lug_width=-0.001", &["wheel.lug_width", "> 0"]),
+        ("wheel.lugs=-1", &["wheel.lugs", ">= 0"]),
+        ("wheel.radius=0.6", &["wheel.radius", "bed.length"]),
+        ("control.slip=1.0", &["control.slip", "[0, 1)"]),
+        (
+            "control.mode=\"crawl\"",
+            &["control.mode", "angular_velocity", "slip", "torque"],
+        ),
+    ];
+    for (set, needles) in cases {
+        bad_input(&d, &["run", "wheel", "--set", set], needles);
+    }
+    fs::remove_dir_all(&d).unwrap();
+}
+
+#[test]
+fn short_wheel_run_writes_series_filtered_series_and_summary() {
+    let d = scratch("wheel_run");
+    let o = regolith(
+        &[
+            "run",
+            "wheel",
+            "-q",
+            "--out",
+            "w",
+            "--set",
+            "bed.length=0.4",
+            "--set",
+            "bed.depth=0.04",
+            "--set",
+            "settle_time=0.3",
+            "--set",
+            "duration=0.3",
+            "--set",
+            "output.frames=0",
+        ],
+        &d,
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    let out = stdout(&o);
+    assert!(
+        out.contains("mean_slip") && out.contains("tractive_efficiency"),
+        "{out}"
+    );
+    let ts = fs::read_to_string(d.join("w/timeseries.csv")).unwrap();
+    let header = ts.lines().next().unwrap();
+    assert_eq!(
+        header,
+        "t,x,y,vx,vy,omega,slip,sinkage,gross_traction,drawbar_pull,torque_input,\
+         torque_reaction,power,max_contact_force,high_force_grains"
+    );
+    assert_eq!(
+        ts.lines().count(),
+        31,
+        "header + 30 rows at 0.01 s over 0.3 s"
+    );
+    let filtered = fs::read_to_string(d.join("w/timeseries_filtered.csv")).unwrap();
+    assert_eq!(filtered.lines().count(), ts.lines().count());
+    let summary: serde_json::Value =
+        serde_json::from_str(&fs::read_to_string(d.join("w/summary.json")).unwrap()).unwrap();
+    for k in [
+        "scenario",
+        "grains",
+        "steps",
+        "sim_time",
+        "wall_seconds",
+        "mean_slip",
+        "mean_sinkage",
+        "mean_gross_traction",
+        "mean_drawbar_pull",
+        "mean_torque",
+        "mean_power",
+        "tractive_efficiency",
+        "distance",
+    ] {
+        assert!(summary.get(k).is_some(), "summary lacks {k}");
+    }
+    fs::remove_dir_all(&d).unwrap();
+}
+
+#[test]
 fn custom_run_writes_the_run_directory() {
     let d = scratch("custom");
     let o = regolith(
