@@ -3,9 +3,11 @@
 
 use crate::progress::Progress;
 use crate::CliError;
+use regolith::column::ProfileRow;
 use regolith::observe::wheel::{filter_rows, COLUMNS as WHEEL_COLUMNS};
 use regolith::output::{atomic_write, write_frame_csv, write_json, CsvWriter, RunDir};
-use regolith::scenario::{Built, Prepared, Scenario, WheelBuilt};
+use regolith::params::RunError;
+use regolith::scenario::{Appendage, Built, Prepared, Scenario, WheelBuilt};
 use regolith::World;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
@@ -36,6 +38,7 @@ pub fn execute(
     match prepared {
         Prepared::Steps(built) => execute_steps(scenario, name, out, threads, quiet, *built),
         Prepared::Wheel(w) => execute_wheel(scenario, name, out, threads, quiet, *w),
+        Prepared::Appendage(a) => execute_appendage(scenario, name, out, threads, quiet, &a),
     }
 }
 
@@ -45,6 +48,8 @@ struct Frames {
     dir: PathBuf,
     every: Option<u64>,
     next: usize,
+    /// Step of the next frame written by [`Frames::after_sample`].
+    due: u64,
     error: Option<CliError>,
 }
 
@@ -58,6 +63,7 @@ impl Frames {
             dir,
             every,
             next: 0,
+            due: every.unwrap_or(0),
             error: None,
         })
     }
@@ -77,6 +83,17 @@ impl Frames {
     fn after_step(&mut self, world: &World) {
         if self.every.is_some_and(|f| world.steps.is_multiple_of(f)) {
             self.write(world);
+        }
+    }
+
+    /// After a sample (appendage kinds call back once per sample, not per step): a frame once
+    /// the world has reached the next frame's step.
+    fn after_sample(&mut self, world: &World) {
+        if let Some(f) = self.every {
+            if world.steps >= self.due {
+                self.write(world);
+                self.due = (world.steps / f + 1) * f;
+            }
         }
     }
 
@@ -189,6 +206,86 @@ fn execute_wheel(
     summary.insert("samples".into(), run.rows.len().into());
     summary.insert("filter_window".into(), filter.window().into());
     summary.insert("filter_order".into(), filter.order().into());
+    let sp = dir.join("summary.json");
+    write_json(&sp, &serde_json::Value::Object(summary.clone()))
+        .map_err(|e| io_err("file", &sp, e))?;
+    let dir = rd.commit().map_err(|e| io_err("run directory", out, e))?;
+    Ok(RunReport { dir, summary })
+}
+
+/// `pendulum`, `projectile`, `column`: the engine runs the phases; rows, summary (and a
+/// column's `profile.csv`) are written at the end.
+fn execute_appendage(
+    scenario: &Scenario,
+    name: &str,
+    out: &Path,
+    threads: usize,
+    quiet: bool,
+    appendage: &Appendage,
+) -> Result<RunReport, CliError> {
+    let rd = RunDir::create(out).map_err(|e| io_err("run directory", out, e))?;
+    let dir = rd.path().to_path_buf();
+    let resolved = dir.join("scenario.toml");
+    atomic_write(&resolved, scenario.to_toml().as_bytes())
+        .map_err(|e| io_err("file", &resolved, e))?;
+    let s = &scenario.spec;
+    let frame_every = (s.output.frames > 0.0 && !s.output.frame_formats.is_empty())
+        .then(|| ((s.output.frames / appendage.dt()).round() as u64).max(1));
+    let mut frames = Frames::new(&dir, frame_every)?;
+    let mut progress: Option<Progress> = None;
+    let mut grains = 0;
+    let mut steps = 0;
+    let start = Instant::now();
+    let run = appendage
+        .run(|p| {
+            if frame_every.is_some() && frames.next == 0 {
+                frames.write(p.world);
+            }
+            frames.after_sample(p.world);
+            progress
+                .get_or_insert_with(|| Progress::new(p.total_steps, quiet))
+                .update(p.step, p.world.time);
+            grains = p.world.grain_count();
+            steps = p.step;
+        })
+        .map_err(|e| match e {
+            RunError::Param(e) => CliError::Input(e.to_string()),
+            RunError::Sim(e) => CliError::Runtime(e.to_string()),
+        })?;
+    frames.check()?;
+    let wall = start.elapsed().as_secs_f64();
+    if let Some(p) = progress.as_mut() {
+        p.finish();
+    }
+    let ts_path = dir.join("timeseries.csv");
+    let ts_err = |e| io_err("file", &ts_path, e);
+    let mut ts = CsvWriter::create(&ts_path, &run.columns).map_err(ts_err)?;
+    for r in &run.rows {
+        ts.row(r).map_err(ts_err)?;
+    }
+    ts.finish().map_err(ts_err)?;
+    if let Some(profile) = &run.profile {
+        let pp = dir.join("profile.csv");
+        let pp_err = |e| io_err("file", &pp, e);
+        let mut pw = CsvWriter::create(&pp, &ProfileRow::COLUMNS).map_err(pp_err)?;
+        for r in profile {
+            pw.row(&[r.t, r.x, r.h]).map_err(pp_err)?;
+        }
+        pw.finish().map_err(pp_err)?;
+    }
+    let mut summary = serde_json::Map::new();
+    summary.insert("scenario".into(), scenario.kind.name().into());
+    summary.insert("grains".into(), grains.into());
+    summary.insert("steps".into(), steps.into());
+    summary.insert("sim_time".into(), (steps as f64 * appendage.dt()).into());
+    summary.insert("wall_seconds".into(), wall.into());
+    insert_figures(&mut summary, &run.summary);
+    summary.insert("wall_seconds".into(), wall.into());
+    summary.insert("name".into(), name.into());
+    summary.insert("threads".into(), threads.into());
+    summary.insert("dt".into(), appendage.dt().into());
+    let rate = grains as f64 * steps as f64 / wall.max(1e-12);
+    summary.insert("grain_steps_per_second".into(), rate.into());
     let sp = dir.join("summary.json");
     write_json(&sp, &serde_json::Value::Object(summary.clone()))
         .map_err(|e| io_err("file", &sp, e))?;

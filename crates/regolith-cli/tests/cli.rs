@@ -187,6 +187,149 @@ fn short_wheel_run_writes_series_filtered_series_and_summary() {
 }
 
 #[test]
+fn bad_appendage_inputs_exit_2_and_name_the_key() {
+    let d = scratch("bad_appendage");
+    let cases: [(&str, &str, &[&str]); 6] = [
+        (
+            "pendulum",
+            "pendulum.pivot_height=-0.01",
+            &["pendulum.pivot_height", "above the bed"],
+        ),
+        (
+            "pendulum",
+            "pendulum.length=0.1",
+            &["pendulum.length", "cannot reach the bed"],
+        ),
+        ("column", "column.aspect=0", &["column.aspect", "> 0"]),
+        (
+            "column",
+            "column.aspekt=2",
+            &["column.aspekt", "did you mean `column.aspect`"],
+        ),
+        (
+            "projectile",
+            "projectile.speed=-1",
+            &["projectile.speed", ">= 0"],
+        ),
+        (
+            "projectile",
+            "bed.packing=\"loose\"",
+            &["bed.packing", "square", "hcp"],
+        ),
+    ];
+    for (kind, set, needles) in cases {
+        bad_input(&d, &["run", kind, "--set", set], needles);
+    }
+    let leg = |outline: &str, vx: &str| {
+        format!(
+            "scenario = \"custom\"\nduration = 0.01\n[[grains]]\nx = 0.0\ny = 0.1\n\
+             [[bodies]]\npolygon = {outline}\nmotion = {{ vx = {vx}, vy = \"fixed\", omega = \"fixed\" }}\n"
+        )
+    };
+    let square = "[[-0.02, 0.0], [0.02, 0.0], [0.02, 0.02], [-0.02, 0.02]]";
+    let bow_tie = "[[-0.02, 0.0], [0.02, 0.02], [0.02, 0.0], [-0.02, 0.02]]";
+    fs::write(d.join("bow.toml"), leg(bow_tie, "[[0.0, 0.1]]")).unwrap();
+    bad_input(
+        &d,
+        &["run", "bow.toml"],
+        &["bodies[0].polygon", "self-intersects"],
+    );
+    fs::write(
+        d.join("order.toml"),
+        leg(square, "[[0.2, 0.1], [0.1, 0.0]]"),
+    )
+    .unwrap();
+    bad_input(
+        &d,
+        &["run", "order.toml"],
+        &["bodies[0].motion.vx[1]", "times must increase"],
+    );
+    fs::write(d.join("ok.toml"), leg(square, "[[0.0, 0.0], [0.01, 0.1]]")).unwrap();
+    let o = regolith(&["run", "ok.toml", "-q", "--out", "ok"], &d);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let resolved = fs::read_to_string(d.join("ok/scenario.toml")).unwrap();
+    assert!(
+        resolved.contains("centroid") && !resolved.contains("polygon"),
+        "{resolved}"
+    );
+    fs::remove_dir_all(&d).unwrap();
+}
+
+#[test]
+fn short_pendulum_and_column_runs_write_their_files() {
+    let d = scratch("appendage_runs");
+    let o = regolith(
+        &[
+            "run",
+            "pendulum",
+            "-q",
+            "--out",
+            "p",
+            "--set",
+            "duration=0.01",
+            "--set",
+            "settle_time=0.002",
+        ],
+        &d,
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    let ts = fs::read_to_string(d.join("p/timeseries.csv")).unwrap();
+    assert_eq!(
+        ts.lines().next().unwrap(),
+        "t,angle,omega,torque,reaction_fx,reaction_fy,power,contacts,max_contact_force,\
+         high_force_grains"
+    );
+    let summary: serde_json::Value =
+        serde_json::from_str(&fs::read_to_string(d.join("p/summary.json")).unwrap()).unwrap();
+    for k in [
+        "impact_time",
+        "peak_torque",
+        "mean_torque",
+        "mean_reaction_force",
+        "mean_power",
+    ] {
+        assert!(summary.get(k).is_some(), "pendulum summary lacks {k}");
+    }
+    // The resolved file reproduces the run.
+    let o = regolith(&["run", "p/scenario.toml", "-q", "--out", "p2"], &d);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert_eq!(
+        fs::read_to_string(d.join("p2/timeseries.csv")).unwrap(),
+        ts,
+        "rerun of the resolved pendulum differs"
+    );
+    let o = regolith(
+        &[
+            "run",
+            "column",
+            "-q",
+            "--out",
+            "c",
+            "--set",
+            "column.aspect=0.5",
+            "--set",
+            "column.width=0.05",
+        ],
+        &d,
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    let profile = fs::read_to_string(d.join("c/profile.csv")).unwrap();
+    assert_eq!(profile.lines().next().unwrap(), "t,x,h");
+    assert!(profile.lines().count() > 2);
+    let summary: serde_json::Value =
+        serde_json::from_str(&fs::read_to_string(d.join("c/summary.json")).unwrap()).unwrap();
+    for k in [
+        "aspect",
+        "runout_normalized",
+        "final_height_normalized",
+        "stop_time",
+    ] {
+        assert!(summary.get(k).is_some(), "column summary lacks {k}");
+    }
+    fs::remove_dir_all(&d).unwrap();
+}
+
+#[test]
 fn custom_run_writes_the_run_directory() {
     let d = scratch("custom");
     let o = regolith(
@@ -307,32 +450,35 @@ fn resolved_scenario_reproduces_the_run() {
 #[test]
 fn thread_count_does_not_change_results() {
     let d = scratch("threads");
-    for t in ["1", "2"] {
-        let o = regolith(
-            &[
-                "run",
-                "--out",
-                t,
-                "--threads",
-                t,
-                "-q",
-                "--set",
-                FAST,
-                "--set",
-                "output.frames=0.01",
-            ],
-            &d,
-        );
-        assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let small_wheel = [
+        "--set",
+        "bed.length=0.4",
+        "--set",
+        "bed.depth=0.04",
+        "--set",
+        "settle_time=0.2",
+        "--set",
+        "duration=0.2",
+        "--set",
+        "output.frames=0.05",
+    ];
+    let bed = ["--set", FAST, "--set", "output.frames=0.01"];
+    for (kind, sets) in [("bed", &bed[..]), ("wheel", &small_wheel[..])] {
+        for t in ["1", "2"] {
+            let out = format!("{kind}{t}");
+            let mut args = vec!["run", kind, "--out", &out, "--threads", t, "-q"];
+            args.extend_from_slice(sets);
+            let o = regolith(&args, &d);
+            assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+        }
+        for f in ["timeseries.csv", "frames/000003.csv"] {
+            assert_eq!(
+                fs::read(d.join(format!("{kind}1/{f}"))).unwrap(),
+                fs::read(d.join(format!("{kind}2/{f}"))).unwrap(),
+                "{kind}: {f} differs between 1 and 2 threads"
+            );
+        }
     }
-    assert_eq!(
-        fs::read(d.join("1/timeseries.csv")).unwrap(),
-        fs::read(d.join("2/timeseries.csv")).unwrap()
-    );
-    assert_eq!(
-        fs::read(d.join("1/frames/000003.csv")).unwrap(),
-        fs::read(d.join("2/frames/000003.csv")).unwrap()
-    );
     fs::remove_dir_all(&d).unwrap();
 }
 

@@ -25,11 +25,21 @@ impl ParamError {
             allowed: allowed.into(),
         }
     }
+
+    /// `= VALUE: allowed ...` (the part after the key), without doubling "allowed" when the
+    /// text already says it.
+    pub fn message(&self) -> String {
+        if self.allowed.contains("allowed") {
+            format!("= {}: {}", self.value, self.allowed)
+        } else {
+            format!("= {}: allowed {}", self.value, self.allowed)
+        }
+    }
 }
 
 impl std::fmt::Display for ParamError {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        write!(f, "{} = {}: {}", self.key, self.value, self.allowed)
+        write!(f, "{} {}", self.key, self.message())
     }
 }
 

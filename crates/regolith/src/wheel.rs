@@ -228,63 +228,13 @@ impl Default for WheelParams {
     }
 }
 
-/// A parameter outside its allowed range.
-#[derive(Clone, Debug, PartialEq)]
-pub struct ParamError {
-    /// Dotted key path, e.g. `wheel.lug_length`.
-    pub key: String,
-    /// The value given, as text.
-    pub value: String,
-    /// What is allowed.
-    pub allowed: String,
-}
+/// Why a wheel run stopped (bad input: exit code 2; failed simulation: exit code 1).
+pub type WheelError = crate::params::RunError;
 
-impl std::fmt::Display for ParamError {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        write!(f, "{} = {}: allowed {}", self.key, self.value, self.allowed)
-    }
-}
-
-impl std::error::Error for ParamError {}
-
-/// Why a wheel run stopped.
-#[derive(Clone, Debug, PartialEq)]
-pub enum WheelError {
-    /// Bad input (exit code 2).
-    Param(ParamError),
-    /// The simulation failed (exit code 1).
-    Sim(SimError),
-}
-
-impl std::fmt::Display for WheelError {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        match self {
-            WheelError::Param(e) => e.fmt(f),
-            WheelError::Sim(e) => e.fmt(f),
-        }
-    }
-}
-
-impl std::error::Error for WheelError {}
-
-impl From<ParamError> for WheelError {
-    fn from(e: ParamError) -> Self {
-        WheelError::Param(e)
-    }
-}
-
-impl From<SimError> for WheelError {
-    fn from(e: SimError) -> Self {
-        WheelError::Sim(e)
-    }
-}
+pub use crate::params::ParamError;
 
 fn bad(key: &str, value: impl std::fmt::Display, allowed: impl Into<String>) -> ParamError {
-    ParamError {
-        key: key.into(),
-        value: value.to_string(),
-        allowed: allowed.into(),
-    }
+    ParamError::new(key, value, allowed)
 }
 
 impl WheelParams {

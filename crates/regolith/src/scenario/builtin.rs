@@ -22,17 +22,74 @@ const BUILTINS: &[(&str, &str, &str)] = &[
 
 /// Names of the built-in scenarios.
 pub fn names() -> Vec<&'static str> {
-    BUILTINS.iter().map(|b| b.0).collect()
+    BUILTINS.iter().chain(GENERATED).map(|b| b.0).collect()
 }
 
 /// One-line description of each built-in.
 pub fn descriptions() -> Vec<(&'static str, &'static str)> {
-    BUILTINS.iter().map(|b| (b.0, b.1)).collect()
+    BUILTINS
+        .iter()
+        .chain(GENERATED)
+        .map(|b| (b.0, b.1))
+        .collect()
+}
+
+/// Built-ins generated from an appendage kind's key table (every key with its comment).
+const GENERATED: &[(&str, &str, &str)] = &[
+    (
+        "pendulum",
+        "a bar turning at 10 rad/s about a pivot through 2093 rubber disks (seed 4.3)",
+        "# regolith built-in scenario `pendulum`: the single-actuator leg of seed section 4.3.\n\
+         # An aluminium bar 160 x 15 mm turns at a constant angular speed about a pivot 132 mm\n\
+         # above a bed of polyurethane disks, sweeping 28 mm deep through it. Outputs:\n\
+         # timeseries.csv (torque, reaction force, power, contacts, forces), summary.json.\n",
+    ),
+    (
+        "projectile",
+        "a steel ball shot at 3 m/s into a packed bed of 329 nylon grains (seed 2.4.1)",
+        "# regolith built-in scenario `projectile`: the validation case of seed section 2.4.1.\n\
+         # A steel ball falls at projectile.speed into a closely packed bed of 47 x 7 nylon\n\
+         # disks. Outputs: timeseries.csv (ball position, speed, penetration, grain energy),\n\
+         # summary.json (impact_speed, final_speed, penetration).\n",
+    ),
+    (
+        "column",
+        "granular column collapse, a = 2, L0 = 0.15 m, radii 3.2-4.8 mm (seed Appendix A)",
+        "# regolith built-in scenario `column`: granular column collapse of seed Appendix A.\n\
+         # Grains settle in a box of width L0 and height a L0; the right wall is removed at\n\
+         # column.remove_at. Outputs: timeseries.csv (front, height, kinetic energy),\n\
+         # profile.csv (free surface h(x, t)), summary.json (runout_normalized,\n\
+         # final_height_normalized, stop_time).\n",
+    ),
+];
+
+fn generated(name: &str) -> Option<&'static str> {
+    use std::sync::OnceLock;
+    static TEXTS: OnceLock<Vec<String>> = OnceLock::new();
+    let texts = TEXTS.get_or_init(|| {
+        GENERATED
+            .iter()
+            .map(|(name, _, header)| {
+                let kind = super::Kind::from_name(name).expect("appendage kind");
+                let a = super::Appendage::default_of(kind);
+                format!(
+                    "{header}{}",
+                    a.to_toml(&super::FrameOutput::default(), false)
+                )
+            })
+            .collect()
+    });
+    let k = GENERATED.iter().position(|g| g.0 == name)?;
+    Some(texts[k].as_str())
 }
 
 /// The TOML text of a built-in.
 pub fn text(name: &str) -> Option<&'static str> {
-    BUILTINS.iter().find(|b| b.0 == name).map(|b| b.2)
+    BUILTINS
+        .iter()
+        .find(|b| b.0 == name)
+        .map(|b| b.2)
+        .or_else(|| generated(name))
 }
 
 const WHEEL: &str = r#"# regolith built-in scenario `wheel`: the lugged-wheel test bed of seed chapter 3.

@@ -10,12 +10,14 @@
 //! [`schema::ScenarioFile`] and [`keys::TABLES`], resolve it in `resolve_kind`, build it in
 //! `build`, and give it a [`Probe`].
 
+pub mod appendage;
 pub mod builtin;
 pub mod keys;
 mod probe;
 pub mod schema;
 mod validate;
 
+pub use appendage::{Appendage, FrameOutput};
 pub use probe::{Probe, SoilProbe};
 pub use schema::ScenarioFile;
 
@@ -39,10 +41,16 @@ pub enum Kind {
     Custom,
     /// The lugged wheel test bed (seed chapter 3).
     Wheel,
+    /// A bar turning about a pivot through a bed (seed 4.3).
+    Pendulum,
+    /// A steel ball shot into a packed bed (seed 2.4.1).
+    Projectile,
+    /// Granular column collapse (seed Appendix A).
+    Column,
 }
 
 /// Keywords of the kinds.
-pub const KIND_NAMES: [&str; 3] = ["bed", "custom", "wheel"];
+pub const KIND_NAMES: [&str; 6] = ["bed", "custom", "wheel", "pendulum", "projectile", "column"];
 
 /// Contact-law keywords of `material.model`.
 pub const MODEL_NAMES: [&str; 2] = ["linear", "hertz_mindlin"];
@@ -54,12 +62,20 @@ pub const WALL_KIND_NAMES: [&str; 2] = ["segments", "circles"];
 pub const FRAME_FORMAT_NAMES: [&str; 1] = ["csv"];
 
 impl Kind {
+    /// Whether the kind's keys are one flat engine struct ([`appendage`]).
+    pub fn is_appendage(self) -> bool {
+        matches!(self, Kind::Pendulum | Kind::Projectile | Kind::Column)
+    }
+
     /// Kind by keyword.
     pub fn from_name(s: &str) -> Option<Kind> {
         match s {
             "bed" => Some(Kind::Bed),
             "custom" => Some(Kind::Custom),
             "wheel" => Some(Kind::Wheel),
+            "pendulum" => Some(Kind::Pendulum),
+            "projectile" => Some(Kind::Projectile),
+            "column" => Some(Kind::Column),
             _ => None,
         }
     }
@@ -69,6 +85,9 @@ impl Kind {
             Kind::Bed => "bed",
             Kind::Custom => "custom",
             Kind::Wheel => "wheel",
+            Kind::Pendulum => "pendulum",
+            Kind::Projectile => "projectile",
+            Kind::Column => "column",
         }
     }
 }
@@ -134,8 +153,12 @@ impl From<ScenarioError> for ScenarioErrors {
 pub struct Scenario {
     /// Its kind.
     pub kind: Kind,
-    /// The resolved keys: serialising them gives a file that reproduces the run.
+    /// The resolved keys: serialising them gives a file that reproduces the run. For an
+    /// appendage kind only `scenario`, `dt` and `output` are meaningful; the rest is in
+    /// `appendage`.
     pub spec: ScenarioFile,
+    /// The parameters of a `pendulum`, `projectile` or `column` scenario.
+    pub appendage: Option<Appendage>,
 }
 
 /// A world ready to run, with what the run loop needs to sample it.
@@ -181,6 +204,8 @@ pub enum Prepared {
     Steps(Box<Built>),
     /// `wheel`: settle, then drive.
     Wheel(Box<WheelBuilt>),
+    /// `pendulum`, `projectile`, `column`: run by [`Appendage::run`].
+    Appendage(Box<Appendage>),
 }
 
 /// The wheel engine's parameters of a (resolved) scenario file.
@@ -256,6 +281,11 @@ impl Scenario {
         match self.kind {
             Kind::Wheel => self.build_wheel().map(|w| Prepared::Wheel(Box::new(w))),
             Kind::Bed | Kind::Custom => self.build().map(|b| Prepared::Steps(Box::new(b))),
+            Kind::Pendulum | Kind::Projectile | Kind::Column => Ok(Prepared::Appendage(Box::new(
+                self.appendage
+                    .clone()
+                    .expect("appendage kinds carry their parameters"),
+            ))),
         }
     }
 
@@ -264,9 +294,8 @@ impl Scenario {
     /// too), integrator and skin.
     pub fn build_wheel(&self) -> Result<WheelBuilt, ScenarioErrors> {
         let s = &self.spec;
-        let mut sim = WheelSim::new(self.wheel_params()).map_err(|e| {
-            ScenarioError::new(&e.key, format!("= {}: allowed {}", e.value, e.allowed))
-        })?;
+        let mut sim = WheelSim::new(self.wheel_params())
+            .map_err(|e| ScenarioError::new(&e.key, e.message()))?;
         sim.world.material = self.material();
         sim.world.integrator = Integrator::from_name(&s.integrator).expect("resolved");
         if let Some(skin) = s.skin {
@@ -313,6 +342,14 @@ impl Scenario {
             let (k, v) = keys::parse_set(s)?;
             keys::apply_set(&mut table, &k, v)?;
         }
+        if let Some(kind) = table
+            .get("scenario")
+            .and_then(|v| v.as_str())
+            .and_then(Kind::from_name)
+            .filter(|k| k.is_appendage())
+        {
+            return Scenario::from_appendage_table(kind, &table);
+        }
         let unknown = keys::check_unknown(&table);
         if !unknown.is_empty() {
             return Err(ScenarioErrors(unknown));
@@ -354,6 +391,38 @@ impl Scenario {
         Scenario::resolve(file)
     }
 
+    /// An appendage kind's scenario from its table.
+    fn from_appendage_table(kind: Kind, table: &toml::Table) -> Result<Scenario, ScenarioErrors> {
+        let (a, out) = appendage::parse(kind, table)?;
+        let mut base = toml::Table::new();
+        base.insert("scenario".into(), toml::Value::String(kind.name().into()));
+        let mut spec: ScenarioFile = toml::Value::Table(base)
+            .try_into()
+            .expect("defaults deserialise");
+        let (dt, interval) = match &a {
+            Appendage::Pendulum(p) => (p.dt, p.output_interval),
+            Appendage::Projectile(p) => (p.dt, p.output_interval),
+            Appendage::Column(p) => (p.dt, p.output_interval),
+        };
+        spec.dt = dt;
+        spec.output.interval = interval;
+        spec.output.frames = out.frames;
+        spec.output.frame_formats = out.frame_formats;
+        Ok(Scenario {
+            kind,
+            spec,
+            appendage: Some(a),
+        })
+    }
+
+    /// Frame output of the scenario.
+    pub fn frame_output(&self) -> FrameOutput {
+        FrameOutput {
+            frames: self.spec.output.frames,
+            frame_formats: self.spec.output.frame_formats.clone(),
+        }
+    }
+
     /// A built-in scenario by name, with overrides.
     pub fn builtin(name: &str, sets: &[String]) -> Result<Scenario, ScenarioErrors> {
         let text = builtin::text(name).ok_or_else(|| {
@@ -375,6 +444,13 @@ impl Scenario {
 
     /// The resolved scenario as TOML (every key explicit).
     pub fn to_toml(&self) -> String {
+        if let Some(a) = &self.appendage {
+            return format!(
+                "# Resolved by regolith: every key is explicit; `regolith run` on this file \
+                 reproduces the run.\n{}",
+                a.to_toml(&self.frame_output(), true)
+            );
+        }
         let mut v = toml::Value::try_from(&self.spec).expect("scenario serialises");
         if let toml::Value::Table(t) = &mut v {
             if let Some(w) = t.remove("wall_segments") {
@@ -446,6 +522,7 @@ impl Scenario {
     /// Centres and radii of the grains the scenario starts with, in id order.
     pub fn grain_list(&self) -> Vec<([f64; 2], f64, [f64; 2], f64)> {
         match self.kind {
+            Kind::Pendulum | Kind::Projectile | Kind::Column => Vec::new(),
             Kind::Bed | Kind::Wheel => {
                 let spec = self.bed_spec();
                 shapes::bed(&spec)
@@ -478,10 +555,10 @@ impl Scenario {
     /// Builds the world; refuses a dt above the critical step (seed Eq. 2.37).
     pub fn build(&self) -> Result<Built, ScenarioErrors> {
         let s = &self.spec;
-        if self.kind == Kind::Wheel {
+        if self.kind == Kind::Wheel || self.kind.is_appendage() {
             return Err(ScenarioError::new(
                 "scenario",
-                "a wheel scenario has its own phases: use Scenario::prepare".into(),
+                "this kind has its own phases: use Scenario::prepare".into(),
             )
             .into());
         }
@@ -502,6 +579,7 @@ impl Scenario {
             });
         }
         match self.kind {
+            Kind::Pendulum | Kind::Projectile | Kind::Column => unreachable!("refused above"),
             Kind::Bed | Kind::Wheel => self.add_box(&mut world),
             Kind::Custom => {
                 for w in &s.wall_segments {
@@ -662,7 +740,8 @@ impl Scenario {
     }
 }
 
-/// Centre of mass (area-weighted centre of the circles), mass and inertia of a custom body:
+/// Centre of mass (`centroid`, else the area-weighted centre of the circles), mass and inertia
+/// of a custom body:
 /// the given values, else density * area * thickness and the sum of the disks' inertias about
 /// the centre (overlaps counted twice: give `mass`/`inertia` for exact values).
 pub fn body_mass_properties(
@@ -673,7 +752,7 @@ pub fn body_mass_properties(
     let disk = |r: f64| density * std::f64::consts::PI * r * r * thickness;
     let areas: Vec<f64> = b.circles.iter().map(|c| c[2] * c[2]).collect();
     let total: f64 = areas.iter().sum::<f64>().max(f64::MIN_POSITIVE);
-    let com = [
+    let com = b.centroid.unwrap_or([
         b.circles
             .iter()
             .zip(&areas)
@@ -686,7 +765,7 @@ pub fn body_mass_properties(
             .map(|(c, a)| c[1] * a)
             .sum::<f64>()
             / total,
-    ];
+    ]);
     let mass = b
         .mass
         .unwrap_or_else(|| b.circles.iter().map(|c| disk(c[2])).sum());

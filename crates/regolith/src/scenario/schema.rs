@@ -548,7 +548,19 @@ pub struct BodySpec {
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub name: Option<String>,
     /// Circles `[x, y, r]` in world coordinates at t = 0 [m].
+    #[serde(default)]
     pub circles: Vec<[f64; 3]>,
+    /// A polygon outline `[[x, y], ...]` instead of circles: it is lined with circles along
+    /// its boundary and takes the polygon's area, centroid and inertia. The resolved scenario
+    /// lists the lining's circles, mass, inertia and centroid instead.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub polygon: Option<Vec<[f64; 2]>>,
+    /// Largest circle lining a `polygon` [m] (default: the smallest grain radius).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub circle_radius: Option<f64>,
+    /// Centre of mass at t = 0 [m] (default: the area-weighted centre of the circles).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub centroid: Option<[f64; 2]>,
     /// Mass [kg] (default: density * area * thickness).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub mass: Option<f64>,

@@ -39,13 +39,21 @@ fn builtins_are_complete_and_round_trip() {
         let text = builtin::text(name).unwrap();
         let s = Scenario::builtin(name, &[]).unwrap_or_else(|e| panic!("{name}: {e}"));
         let resolved = s.to_toml();
-        assert_eq!(
-            paths(text),
-            paths(&resolved),
-            "{name}: built-in text is not complete"
-        );
+        // Appendage kinds leave their computed keys commented (they follow the others).
+        if !s.kind.is_appendage() {
+            assert_eq!(
+                paths(text),
+                paths(&resolved),
+                "{name}: built-in text is not complete"
+            );
+        }
         let again = Scenario::from_toml(&resolved, "resolved", &[]).unwrap();
-        assert_eq!(again, s, "{name}");
+        if s.kind.is_appendage() {
+            // Computed defaults become explicit values: same run, same text.
+            assert_eq!(again.to_toml(), resolved, "{name}");
+        } else {
+            assert_eq!(again, s, "{name}");
+        }
         assert!(resolved.lines().nth(1).unwrap().starts_with("scenario = "));
         s.prepare().unwrap_or_else(|e| panic!("{name}: {e}"));
     }

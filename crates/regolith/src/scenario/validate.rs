@@ -77,6 +77,16 @@ pub fn resolve(mut f: ScenarioFile) -> Result<Scenario, ScenarioErrors> {
         c.one_of("scenario", &f.scenario.clone(), &KIND_NAMES);
         return Err(ScenarioErrors(c.errs));
     };
+    if kind.is_appendage() {
+        c.err(
+            "scenario",
+            format!(
+                "= \"{}\": this kind is read from its TOML text (Scenario::from_toml)",
+                kind.name()
+            ),
+        );
+        return Err(ScenarioErrors(c.errs));
+    }
     c.positive("dt", f.dt, "s");
     c.positive("thickness", f.thickness, "m");
     c.finite("gravity[0]", f.gravity[0]);
@@ -99,6 +109,7 @@ pub fn resolve(mut f: ScenarioFile) -> Result<Scenario, ScenarioErrors> {
     let (settle, duration) = match kind {
         Kind::Bed => (1.0, 0.0),
         Kind::Custom => (0.0, 1.0),
+        Kind::Pendulum | Kind::Projectile | Kind::Column => unreachable!("refused above"),
         Kind::Wheel => {
             let p = crate::wheel::WheelParams::default();
             (p.settle_time, p.duration)
@@ -132,6 +143,7 @@ pub fn resolve(mut f: ScenarioFile) -> Result<Scenario, ScenarioErrors> {
         Kind::Bed => resolve_bed(&mut c, &mut f),
         Kind::Custom => resolve_custom(&mut c, &mut f),
         Kind::Wheel => resolve_wheel(&mut c, &mut f),
+        Kind::Pendulum | Kind::Projectile | Kind::Column => unreachable!("refused above"),
     };
     if f.skin.is_none() {
         f.skin = Some(if min_radius.is_finite() && min_radius > 0.0 {
@@ -143,7 +155,11 @@ pub fn resolve(mut f: ScenarioFile) -> Result<Scenario, ScenarioErrors> {
     if !c.errs.is_empty() {
         return Err(ScenarioErrors(c.errs));
     }
-    let s = Scenario { kind, spec: f };
+    let s = Scenario {
+        kind,
+        spec: f,
+        appendage: None,
+    };
     if let Kind::Custom = s.kind {
         overlaps(&mut c, &s);
         grid_size(&mut c, &s);
@@ -410,7 +426,7 @@ fn resolve_wheel(c: &mut Checker, f: &mut ScenarioFile) -> f64 {
     }
     if c.errs.is_empty() {
         if let Err(e) = wheel_params_of(f).validate() {
-            c.err(&e.key, format!("= {}: allowed {}", e.value, e.allowed));
+            c.err(&e.key, e.message());
         }
     }
     rmin
@@ -473,12 +489,62 @@ fn resolve_custom(c: &mut Checker, f: &mut ScenarioFile) -> f64 {
         }
     }
     let (density, thickness) = (f.material.density, f.thickness);
+    let grain_rmin = f
+        .grains
+        .iter()
+        .map(|g| g.radius)
+        .fold(f64::INFINITY, f64::min);
     for (i, b) in f.bodies.iter_mut().enumerate() {
         let p = format!("bodies[{i}]");
-        if b.circles.is_empty() {
+        if let Some(outline) = b.polygon.take() {
+            let rc = b.circle_radius.take().unwrap_or(if grain_rmin.is_finite() {
+                grain_rmin
+            } else {
+                super::schema::DEFAULT_RADIUS
+            });
+            if !b.circles.is_empty() {
+                c.err(
+                    &format!("{p}.polygon"),
+                    "a body is given by circles or by a polygon, not both".into(),
+                );
+            } else if rc.is_finite() && rc > 0.0 {
+                match crate::polygon::polygon_body(
+                    &format!("{p}.polygon"),
+                    "polygon",
+                    &outline,
+                    rc,
+                    crate::polygon::DEFAULT_TOLERANCE,
+                    density,
+                    thickness,
+                ) {
+                    Ok(pb) => {
+                        let o = pb.body.pos;
+                        b.circles = pb
+                            .body
+                            .circles
+                            .iter()
+                            .map(|k| [o[0] + k.local[0], o[1] + k.local[1], k.radius])
+                            .collect();
+                        b.centroid = Some(o);
+                        b.mass.get_or_insert(pb.body.mass);
+                        b.inertia.get_or_insert(pb.body.inertia);
+                    }
+                    Err(e) => c.err(&e.key, e.message()),
+                }
+            } else {
+                c.positive(&format!("{p}.circle_radius"), rc, "m");
+            }
+        } else if let Some(r) = b.circle_radius {
+            c.err(
+                &format!("{p}.circle_radius"),
+                format!("= {r}: only a body given by a polygon takes circle_radius"),
+            );
+        }
+        if b.circles.is_empty() && c.errs.is_empty() {
             c.err(
                 &format!("{p}.circles"),
-                "is empty; a body needs at least one circle [x, y, r]".into(),
+                "is empty; a body needs at least one circle [x, y, r] or a polygon [[x, y], ...]"
+                    .into(),
             );
         }
         for (k, ci) in b.circles.iter().enumerate() {
