@@ -175,6 +175,14 @@ fn execute_wheel(
     let wall = start.elapsed().as_secs_f64();
     progress.finish();
     ts.finish().map_err(ts_err)?;
+    let reached_end = sim.reached_bed_end();
+    if reached_end && !quiet {
+        eprintln!(
+            "note: the wheel reached the end of the bed (lug tips within ten grain radii of \
+             the wall) after {:.3} s of drive; the drive phase stopped there",
+            sim.world.time - settle.time
+        );
+    }
 
     let mut run = sim.finish();
     run.summary.wall_seconds = wall;
@@ -203,6 +211,7 @@ fn execute_wheel(
     summary.insert("surface_height".into(), settle.surface.into());
     summary.insert("settle_wheel_force_y".into(), settle.wheel_force_y.into());
     summary.insert("drive_time".into(), (world.time - settle.time).into());
+    summary.insert("reached_bed_end".into(), reached_end.into());
     summary.insert("samples".into(), run.rows.len().into());
     summary.insert("filter_window".into(), filter.window().into());
     summary.insert("filter_order".into(), filter.order().into());

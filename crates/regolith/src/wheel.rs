@@ -634,10 +634,22 @@ impl WheelSim {
         self.probe().sample(&self.world, self.wheel(), t, tau)
     }
 
-    /// Whether the drive phase has run its `duration`.
+    /// Whether the drive phase has run its `duration`, or stopped early at the end of the bed
+    /// ([`WheelSim::reached_bed_end`]).
     pub fn finished(&self) -> bool {
         self.drive_start
             .is_some_and(|(s, _)| self.world.steps - s >= self.drive_steps)
+            || self.reached_bed_end()
+    }
+
+    /// Whether, in the drive phase, the lug tips have come within ten grain radii of the far
+    /// wall. There the wheel runs into the wall and stalls (measured on the default bed: slip
+    /// near 0 up to x = 0.86 m, then 1 from x = 0.89 m, where the tips touch the wall), which
+    /// would pollute the drive-phase means; the drive stops instead.
+    pub fn reached_bed_end(&self) -> bool {
+        let p = &self.params;
+        let margin = 10.0 * p.bed.radius_range().1;
+        self.drive_start.is_some() && self.wheel().pos[0] + p.wheel.reach() + margin >= p.bed.length
     }
 
     /// Runs up to `n` drive steps (settling first if that has not happened), sampling every

@@ -100,7 +100,7 @@ fn smooth_wheel_spins_in_place_under_a_load_above_friction() {
 
 fn small_bed() -> WheelParams {
     let mut p = WheelParams::default();
-    p.bed.length = 0.3;
+    p.bed.length = 0.4;
     p.bed.depth = 0.03;
     p.settle_time = 1.5;
     p.duration = 0.3;
@@ -212,4 +212,22 @@ fn bad_input_is_refused_before_running() {
         Err(WheelError::Param(e)) => assert_eq!(e.key, "wheel.radius", "{e}"),
         other => panic!("{other:?}"),
     }
+}
+
+#[test]
+fn the_drive_stops_before_the_wheel_runs_into_the_far_wall() {
+    let mut p = small_bed();
+    p.control.traction_load = 0.0;
+    p.duration = 3.0;
+    let run = run_wheel(&p, |_, _| {}).unwrap();
+    let planned = (p.duration / p.output_interval).round() as usize;
+    assert!(run.rows.len() < planned, "{} rows: never stopped", run.rows.len());
+    let last = run.rows.last().unwrap();
+    let margin = 10.0 * p.bed.radius;
+    // The last row is at most one output interval (a few mm of travel) before the stop.
+    let tip = last.x + p.wheel.reach();
+    assert!(tip + margin >= p.bed.length - 0.005, "x = {}", last.x);
+    assert!(tip < p.bed.length, "lugs in the wall: x = {}", last.x);
+    // Stopped while still rolling, not stalled against the wall.
+    assert!(run.summary.mean_slip < 0.5, "slip {}", run.summary.mean_slip);
 }

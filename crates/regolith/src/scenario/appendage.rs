@@ -37,6 +37,17 @@ pub struct FrameOutput {
     pub frame_formats: Vec<String>,
 }
 
+impl FrameOutput {
+    /// The kind's default: the projectile records its grains' motion every 5 ms (the seed
+    /// shows it at 10 ms intervals, Figure 2.9); the others write no frames unless asked.
+    pub fn default_for(kind: Kind) -> Self {
+        FrameOutput {
+            frames: if kind == Kind::Projectile { 0.005 } else { 0.0 },
+            ..Default::default()
+        }
+    }
+}
+
 impl Default for FrameOutput {
     fn default() -> Self {
         FrameOutput {
@@ -440,7 +451,7 @@ fn parse_with<P: Clone>(
     let mut flat = Vec::new();
     flatten("", table, &mut flat);
     let mut errs = Vec::new();
-    let mut out = FrameOutput::default();
+    let mut out = FrameOutput::default_for(kind);
     for (key, v) in flat {
         if key == "scenario" {
             continue;
@@ -738,7 +749,7 @@ mod tests {
     fn every_kind_round_trips_through_its_resolved_text() {
         for kind in [Kind::Pendulum, Kind::Projectile, Kind::Column] {
             let a = Appendage::default_of(kind);
-            let out = FrameOutput::default();
+            let out = FrameOutput::default_for(kind);
             for resolved in [true, false] {
                 let text = a.to_toml(&out, resolved);
                 let (b, o) = parse(kind, &table(&text)).unwrap_or_else(|e| panic!("{e}\n{text}"));

@@ -74,7 +74,7 @@ fn generated(name: &str) -> Option<&'static str> {
                 let a = super::Appendage::default_of(kind);
                 format!(
                     "{header}{}",
-                    a.to_toml(&super::FrameOutput::default(), false)
+                    a.to_toml(&super::FrameOutput::default_for(kind), false)
                 )
             })
             .collect()
