@@ -593,25 +593,10 @@ pub fn run_column(
     let p = setup.params.clone();
     let total = setup.remove_step + setup.collapse_steps;
     let every = setup.sample_every;
-    let settle = |world: &mut World, until: u64, on: &mut dyn FnMut(&Progress)| {
-        while world.steps < until {
-            world.step()?;
-            if world.steps.is_multiple_of(every) {
-                on(&Progress {
-                    world,
-                    phase: Phase::Settle,
-                    step: world.steps,
-                    total_steps: total,
-                    row: None,
-                });
-            }
-        }
-        Ok::<(), SimError>(())
-    };
-    settle(&mut setup.world, setup.settle_steps, &mut on_sample)?;
+    params::settle_until(&mut setup.world, setup.settle_steps, every, total, &mut on_sample)?;
     let remove_at = setup.remove_step as f64 * p.dt;
     let mut world = trimmed(&setup.world, &p, remove_at);
-    settle(&mut world, setup.remove_step, &mut on_sample)?;
+    params::settle_until(&mut world, setup.remove_step, every, total, &mut on_sample)?;
     // The wall went at the end of the step that reached remove_at (the world's events).
     let bin = p.bin_width();
     let start = world.steps;

@@ -133,3 +133,29 @@ pub struct Progress<'a> {
 pub(crate) fn steps_of(time: f64, dt: f64) -> u64 {
     (time / dt).round().max(0.0) as u64
 }
+
+/// The settle phase of a scenario driver: steps `world` until its step count reaches `until`,
+/// telling `on_sample` at every step that is a multiple of `every` (one progress report per
+/// output interval of the whole run, `total_steps` planned).
+pub(crate) fn settle_until(
+    world: &mut World,
+    until: u64,
+    every: u64,
+    total_steps: u64,
+    on_sample: &mut dyn FnMut(&Progress),
+) -> Result<(), SimError> {
+    while world.steps < until {
+        world.step()?;
+        if world.steps.is_multiple_of(every) {
+            on_sample(&Progress {
+                world,
+                phase: Phase::Settle,
+                step: world.steps,
+                total_steps,
+                row: None,
+            });
+        }
+    }
+    Ok(())
+}
+

@@ -656,18 +656,8 @@ pub fn run_pendulum(
     let clock = std::time::Instant::now();
     let total = setup.settle_steps + setup.drive_steps;
     let every = setup.sample_every;
-    for k in 1..=setup.settle_steps {
-        setup.world.step()?;
-        if k % every == 0 {
-            on_sample(&Progress {
-                world: &setup.world,
-                phase: Phase::Settle,
-                step: setup.world.steps,
-                total_steps: total,
-                row: None,
-            });
-        }
-    }
+    let until = setup.world.steps + setup.settle_steps;
+    params::settle_until(&mut setup.world, until, every, total, &mut on_sample)?;
     let dt = setup.params.dt;
     let start = setup.world.steps;
     let mut rows = Vec::new();
