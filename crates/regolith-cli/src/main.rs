@@ -3,6 +3,7 @@
 
 mod progress;
 mod run;
+mod sweep;
 
 use clap::{Parser, Subcommand};
 use regolith::scenario::{builtin, Scenario};
@@ -38,6 +39,8 @@ enum Command {
         #[arg(long, short)]
         quiet: bool,
     },
+    /// Run a parametric study: one case per combination of a sweep file's values.
+    Sweep(sweep::SweepArgs),
     /// List or print the built-in scenarios.
     Scenario {
         #[command(subcommand)]
@@ -127,6 +130,7 @@ fn dispatch(cli: Cli) -> Result<(), CliError> {
             sets,
             quiet,
         } => cmd_run(&scenario, out, threads, &sets, quiet),
+        Command::Sweep(args) => sweep::cmd_sweep(&args),
         Command::Scenario { action } => cmd_scenario(action),
         Command::Bench {
             grains,

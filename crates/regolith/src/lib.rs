@@ -22,6 +22,7 @@ pub mod polygon;
 pub mod projectile;
 pub mod scenario;
 pub mod shapes;
+pub mod sweep;
 pub mod validate;
 pub mod walls;
 pub mod wheel;

@@ -1,0 +1,442 @@
+//! `regolith sweep`: parametric studies. A sweep file (DESIGN "User-facing contract") names a
+//! base scenario, the keys to vary and fixed overrides; every case is a normal run directory
+//! under `cases/`, and `summary.csv` with the charts under `plots/` is rebuilt from those
+//! directories.
+//!
+//! - Parallel: `--jobs` cases at a time share the `--threads` (default: all cores), so jobs x
+//!   threads never exceeds them; a case's numbers do not depend on either.
+//! - Resume: a case is finished when its `summary.json` exists and its `scenario.toml` equals
+//!   the case's resolved scenario; finished cases are never run again. A case is written
+//!   through a hidden temporary directory renamed at the end and `summary.csv` through a
+//!   temporary file, so a killed sweep leaves no half case or row.
+//! - Clusters: `--shard I/N` runs every N-th case (plan positions I-1, I-1+N, ...) and writes
+//!   no summary; `--collect` rebuilds `summary.csv` and the plots from what the shards wrote.
+
+mod plot;
+mod summary;
+
+use crate::progress::clock;
+use crate::run;
+use crate::CliError;
+use clap::Args;
+use regolith::output::{atomic_write, RunDir};
+use regolith::scenario::{builtin, Scenario};
+use regolith::sweep::{Case, Shard, SweepSpec};
+use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::mpsc;
+use std::time::{Duration, Instant};
+use summary::Table;
+
+/// Arguments of `regolith sweep`.
+#[derive(Args, Debug)]
+pub struct SweepArgs {
+    /// Sweep file: `base`, `mode`, `[vary]` and `[set]` (see the README).
+    pub file: PathBuf,
+    /// Output directory (default: sweeps/<sweep file name>).
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+    /// Cases run at a time; they share the threads.
+    #[arg(long, default_value_t = 1)]
+    pub jobs: usize,
+    /// Threads of all jobs together (default: all cores).
+    #[arg(long)]
+    pub threads: Option<usize>,
+    /// Run only the I-th of N slices of the cases (cluster job arrays), e.g. --shard 2/8.
+    #[arg(long, value_name = "I/N")]
+    pub shard: Option<String>,
+    /// Run nothing: rebuild summary.csv and the plots from the finished cases (after shards).
+    #[arg(long, conflicts_with_all = ["shard", "list"])]
+    pub collect: bool,
+    /// Run nothing: list the cases and whether each is finished.
+    #[arg(long)]
+    pub list: bool,
+    /// No progress output.
+    #[arg(long, short)]
+    pub quiet: bool,
+}
+
+/// A case with its resolved scenario and directory.
+struct Planned {
+    case: Case,
+    scenario: Scenario,
+    /// `scenario.to_toml()`: what a finished case's `scenario.toml` holds.
+    resolved: String,
+    dir: PathBuf,
+}
+
+impl Planned {
+    /// Whether the case directory holds a finished run of this very scenario.
+    fn finished(&self) -> bool {
+        self.dir.join("summary.json").is_file()
+            && std::fs::read_to_string(self.dir.join("scenario.toml"))
+                .is_ok_and(|t| t == self.resolved)
+    }
+
+    /// The case's `summary.json`, when it is finished.
+    fn summary(&self) -> Option<serde_json::Map<String, serde_json::Value>> {
+        if !self.finished() {
+            return None;
+        }
+        let text = std::fs::read_to_string(self.dir.join("summary.json")).ok()?;
+        match serde_json::from_str(&text).ok()? {
+            serde_json::Value::Object(m) => Some(m),
+            _ => None,
+        }
+    }
+}
+
+fn input(e: impl std::fmt::Display) -> CliError {
+    CliError::Input(e.to_string())
+}
+
+/// The base scenario's text and its name in messages: a file (relative to the sweep file's
+/// folder) or a built-in.
+fn base_text(base: &str, sweep_dir: &Path) -> Result<(String, String), CliError> {
+    let path = sweep_dir.join(base);
+    if path.is_file() || base.ends_with(".toml") || base.contains('/') {
+        let text = std::fs::read_to_string(&path).map_err(|e| {
+            CliError::Input(format!(
+                "base = \"{base}\": cannot read scenario file {}: {e}",
+                path.display()
+            ))
+        })?;
+        Ok((text, path.display().to_string()))
+    } else if let Some(t) = builtin::text(base) {
+        Ok((t.to_string(), base.to_string()))
+    } else {
+        Err(CliError::Input(format!(
+            "base = \"{base}\" is neither a scenario file (paths are relative to the sweep \
+             file) nor a built-in scenario (built-ins: {})",
+            builtin::names().join(", ")
+        )))
+    }
+}
+
+/// Parses the sweep file and resolves every case; any bad input fails here, before a case runs.
+fn plan(args: &SweepArgs) -> Result<(SweepSpec, Vec<Planned>, PathBuf), CliError> {
+    let origin = args.file.display().to_string();
+    let text = std::fs::read_to_string(&args.file)
+        .map_err(|e| CliError::Input(format!("cannot read sweep file {origin}: {e}")))?;
+    let spec = SweepSpec::from_toml(&text, &origin).map_err(|e| {
+        CliError::Input(format!("{origin}: {}", e.to_string().replace('\n', "\n  ")))
+    })?;
+    let cases = spec.cases().map_err(|e| input(format!("{origin}: {e}")))?;
+    let sweep_dir = args
+        .file
+        .parent()
+        .filter(|p| !p.as_os_str().is_empty())
+        .unwrap_or(Path::new("."));
+    let (base, base_origin) = base_text(&spec.base, sweep_dir)?;
+    let out = args.out.clone().unwrap_or_else(|| {
+        let stem = args
+            .file
+            .file_stem()
+            .map(|s| s.to_string_lossy().into_owned())
+            .unwrap_or_else(|| "sweep".into());
+        Path::new("sweeps").join(stem)
+    });
+    let mut planned = Vec::with_capacity(cases.len());
+    for case in cases {
+        let scenario =
+            Scenario::from_toml(&base, &base_origin, &case.overrides(&spec)).map_err(|e| {
+                CliError::Input(format!(
+                    "{origin}: case `{}`: {}",
+                    case.name,
+                    e.to_string().replace('\n', "\n  ")
+                ))
+            })?;
+        let resolved = scenario.to_toml();
+        let dir = out.join("cases").join(&case.name);
+        planned.push(Planned {
+            case,
+            scenario,
+            resolved,
+            dir,
+        });
+    }
+    Ok((spec, planned, out))
+}
+
+/// Removes what a killed run of this case left: its hidden temporary directory
+/// (`.NAME.tmp-PID`) and the old copy a commit keeps for a moment (`.NAME.old`). Only this
+/// case's names, so that other shards' work in progress in the same folder is left alone.
+fn remove_leftovers(p: &Planned) {
+    let Some(parent) = p.dir.parent() else {
+        return;
+    };
+    let Ok(entries) = std::fs::read_dir(parent) else {
+        return;
+    };
+    let tmp = format!(".{}.tmp-", p.case.name);
+    let old = format!(".{}.old", p.case.name);
+    for e in entries.flatten() {
+        let n = e.file_name().to_string_lossy().into_owned();
+        let is_tmp = n
+            .strip_prefix(&tmp)
+            .is_some_and(|pid| !pid.is_empty() && pid.bytes().all(|b| b.is_ascii_digit()));
+        if is_tmp || n == old {
+            let _ = std::fs::remove_dir_all(e.path());
+        }
+    }
+}
+
+fn io_err(what: &str, path: &Path, e: std::io::Error) -> CliError {
+    CliError::Runtime(format!("cannot write {what} {}: {e}", path.display()))
+}
+
+/// Rebuilds `summary.csv` from the finished cases; returns the table.
+fn write_summary(spec: &SweepSpec, planned: &[Planned], out: &Path) -> Result<Table, CliError> {
+    let finished: Vec<(&Case, _)> = planned
+        .iter()
+        .filter_map(|p| p.summary().map(|s| (&p.case, s)))
+        .collect();
+    let table = Table::build(spec, &finished);
+    std::fs::create_dir_all(out).map_err(|e| io_err("directory", out, e))?;
+    let path = out.join("summary.csv");
+    atomic_write(&path, table.to_csv().as_bytes()).map_err(|e| io_err("file", &path, e))?;
+    Ok(table)
+}
+
+/// Writes `plots/` (an SVG per metric and varied key, and an index page) through a temporary
+/// directory that replaces the old one; returns the number of charts.
+fn write_plots(spec: &SweepSpec, table: &Table, out: &Path) -> Result<usize, CliError> {
+    let target = out.join("plots");
+    let rd = RunDir::create(&target).map_err(|e| io_err("directory", &target, e))?;
+    let charts = table.charts(spec);
+    let mut index = String::from(
+        "<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\"><title>sweep plots</title></head>\
+         <body style=\"font-family: sans-serif\">\n",
+    );
+    for (stem, chart) in &charts {
+        let name = format!("{stem}.svg");
+        let p = rd.path().join(&name);
+        atomic_write(&p, plot::to_svg(chart).as_bytes()).map_err(|e| io_err("file", &p, e))?;
+        index.push_str(&format!("<img src=\"{name}\" alt=\"{stem}\">\n"));
+    }
+    index.push_str("</body></html>\n");
+    let p = rd.path().join("index.html");
+    atomic_write(&p, index.as_bytes()).map_err(|e| io_err("file", &p, e))?;
+    rd.commit().map_err(|e| io_err("directory", &target, e))?;
+    Ok(charts.len())
+}
+
+/// Rebuilds the summary and the plots and says what was written.
+fn finish_outputs(spec: &SweepSpec, planned: &[Planned], out: &Path) -> Result<(), CliError> {
+    let table = write_summary(spec, planned, out)?;
+    let charts = write_plots(spec, &table, out)?;
+    let missing: Vec<&str> = planned
+        .iter()
+        .filter(|p| !table.case_index.contains(&p.case.index))
+        .map(|p| p.case.name.as_str())
+        .collect();
+    println!(
+        "wrote {} ({} of {} cases) and {charts} plots in {}",
+        out.join("summary.csv").display(),
+        table.rows.len(),
+        planned.len(),
+        out.join("plots").display()
+    );
+    if !missing.is_empty() {
+        eprintln!(
+            "warning: {} cases are not finished yet: {}",
+            missing.len(),
+            missing.join(", ")
+        );
+    }
+    Ok(())
+}
+
+/// What a worker reports.
+enum Event {
+    Started(usize),
+    Finished(usize, Duration, Result<(), String>),
+}
+
+/// `regolith sweep`.
+pub fn cmd_sweep(args: &SweepArgs) -> Result<(), CliError> {
+    let shard = args
+        .shard
+        .as_deref()
+        .map(Shard::parse)
+        .transpose()
+        .map_err(input)?;
+    if args.jobs == 0 {
+        return Err(input("--jobs = 0: allowed 1 or more cases at a time"));
+    }
+    let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
+    let threads = args.threads.unwrap_or(cores);
+    if threads == 0 {
+        return Err(input("--threads = 0: allowed 1 or more"));
+    }
+    let (spec, planned, out) = plan(args)?;
+    let in_shard = |p: &Planned| shard.is_none_or(|s| s.contains(p.case.index));
+
+    if args.list {
+        println!("{}: {}", args.file.display(), spec.describe());
+        for p in &planned {
+            let state = if p.finished() {
+                "finished"
+            } else if in_shard(p) {
+                "to run"
+            } else {
+                "other shard"
+            };
+            println!("{:>4}  {:<12} {}", p.case.index + 1, state, p.case.name);
+        }
+        return Ok(());
+    }
+    if args.collect {
+        return finish_outputs(&spec, &planned, &out);
+    }
+
+    let todo: Vec<&Planned> = planned
+        .iter()
+        .filter(|p| in_shard(p) && !p.finished())
+        .collect();
+    // Every case to run is checked (its world built) before the first one starts.
+    for p in &todo {
+        p.scenario.prepare().map_err(|e| {
+            CliError::Input(format!(
+                "{}: case `{}`: {}",
+                args.file.display(),
+                p.case.name,
+                e.to_string().replace('\n', "\n  ")
+            ))
+        })?;
+    }
+    let mine = planned.iter().filter(|p| in_shard(p)).count();
+    let jobs = args.jobs.min(threads).min(todo.len()).max(1);
+    let per_job = (threads / jobs).max(1);
+    if args.jobs > threads {
+        eprintln!(
+            "note: --jobs {} is more than the {threads} threads; running {jobs} cases at a time",
+            args.jobs
+        );
+    }
+    println!(
+        "sweep {}: {}{}; {} finished, {} to run ({jobs} at a time x {per_job} threads); \
+         output {}",
+        args.file.display(),
+        spec.describe(),
+        shard.map_or(String::new(), |s| format!(", shard {s} has {mine}")),
+        mine - todo.len(),
+        todo.len(),
+        out.display()
+    );
+    std::fs::create_dir_all(out.join("cases"))
+        .map_err(|e| io_err("directory", &out.join("cases"), e))?;
+    let copy = out.join("sweep.toml");
+    let text = std::fs::read(&args.file).map_err(|e| io_err("file", &copy, e))?;
+    atomic_write(&copy, &text).map_err(|e| io_err("file", &copy, e))?;
+    let pools: Vec<rayon::ThreadPool> = (0..jobs)
+        .map(|_| {
+            rayon::ThreadPoolBuilder::new()
+                .num_threads(per_job)
+                .build()
+                .map_err(|e| CliError::Runtime(format!("cannot start a thread pool: {e}")))
+        })
+        .collect::<Result<_, _>>()?;
+
+    let next = AtomicUsize::new(0);
+    let mut failures: Vec<String> = Vec::new();
+    let mut summary_error: Option<CliError> = None;
+    let start = Instant::now();
+    std::thread::scope(|s| {
+        let (tx, rx) = mpsc::channel::<Event>();
+        for pool in pools {
+            let tx = tx.clone();
+            let (todo, next) = (&todo, &next);
+            s.spawn(move || loop {
+                let k = next.fetch_add(1, Ordering::SeqCst);
+                let Some(p) = todo.get(k) else {
+                    break;
+                };
+                remove_leftovers(p);
+                let _ = tx.send(Event::Started(k));
+                let t0 = Instant::now();
+                let result = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
+                    pool.install(|| run::execute(&p.scenario, &p.case.name, &p.dir, per_job, true))
+                }));
+                let result = match result {
+                    Ok(Ok(_)) => Ok(()),
+                    Ok(Err(CliError::Input(m) | CliError::Runtime(m))) => Err(m),
+                    Err(_) => Err("internal error (see above)".into()),
+                };
+                let _ = tx.send(Event::Finished(k, t0.elapsed(), result));
+            });
+        }
+        drop(tx);
+        let mut running: Vec<(usize, Instant)> = Vec::new();
+        let mut walls: Vec<f64> = Vec::new();
+        let mut done = 0usize;
+        for ev in rx {
+            match ev {
+                Event::Started(k) => running.push((k, Instant::now())),
+                Event::Finished(k, wall, result) => {
+                    running.retain(|(r, _)| *r != k);
+                    done += 1;
+                    let name = &todo[k].case.name;
+                    let what = match result {
+                        Ok(()) => {
+                            walls.push(wall.as_secs_f64());
+                            if shard.is_none() && summary_error.is_none() {
+                                summary_error = write_summary(&spec, &planned, &out).err();
+                            }
+                            format!("{name} finished in {}", clock(wall.as_secs_f64()))
+                        }
+                        Err(m) => {
+                            failures.push(format!("{name}: {m}"));
+                            format!("{name} FAILED: {m}")
+                        }
+                    };
+                    if !args.quiet {
+                        let left = todo.len() - done - running.len();
+                        let eta = eta(&walls, &running, left, jobs);
+                        eprintln!(
+                            "[{done}/{}] {what}; {} running, {left} left, elapsed {}, ETA {eta}",
+                            todo.len(),
+                            running.len(),
+                            clock(start.elapsed().as_secs_f64()),
+                        );
+                    }
+                }
+            }
+        }
+    });
+    if let Some(e) = summary_error {
+        return Err(e);
+    }
+    match shard {
+        None => finish_outputs(&spec, &planned, &out)?,
+        Some(s) => println!(
+            "shard {s} done; once every shard has finished, rebuild the summary with \
+             `regolith sweep {} --out {} --collect`",
+            args.file.display(),
+            out.display()
+        ),
+    }
+    if !failures.is_empty() {
+        return Err(CliError::Runtime(format!(
+            "{} of {} cases failed (rerun the sweep to retry them):\n  {}",
+            failures.len(),
+            todo.len(),
+            failures.join("\n  ")
+        )));
+    }
+    Ok(())
+}
+
+/// Time left: the cases left and the rest of the running ones at the mean case time so far,
+/// spread over the jobs.
+fn eta(walls: &[f64], running: &[(usize, Instant)], left: usize, jobs: usize) -> String {
+    if walls.is_empty() {
+        return "?".into();
+    }
+    let mean = walls.iter().sum::<f64>() / walls.len() as f64;
+    let rest: f64 = running
+        .iter()
+        .map(|(_, t)| (mean - t.elapsed().as_secs_f64()).max(0.0))
+        .sum();
+    clock((rest + left as f64 * mean) / jobs as f64)
+}
