@@ -158,25 +158,28 @@ fn plan(args: &SweepArgs) -> Result<(SweepSpec, Vec<Planned>, PathBuf), CliError
     Ok((spec, planned, out))
 }
 
-/// Removes what a killed run of this case left: its hidden temporary directory
-/// (`.NAME.tmp-PID`) and the old copy a commit keeps for a moment (`.NAME.old`). Only this
-/// case's names, so that other shards' work in progress in the same folder is left alone.
-fn remove_leftovers(p: &Planned) {
-    let Some(parent) = p.dir.parent() else {
-        return;
-    };
+/// Removes what a killed run left of `name` in `parent`: the hidden temporary directory or
+/// file (`.NAME.tmp-PID`) and the old copy a directory commit keeps for a moment
+/// (`.NAME.old`). Only that name, so that other shards' work in progress in the same folder is
+/// left alone.
+fn remove_leftovers(parent: &Path, name: &str) {
     let Ok(entries) = std::fs::read_dir(parent) else {
         return;
     };
-    let tmp = format!(".{}.tmp-", p.case.name);
-    let old = format!(".{}.old", p.case.name);
+    let tmp = format!(".{name}.tmp-");
+    let old = format!(".{name}.old");
     for e in entries.flatten() {
         let n = e.file_name().to_string_lossy().into_owned();
         let is_tmp = n
             .strip_prefix(&tmp)
             .is_some_and(|pid| !pid.is_empty() && pid.bytes().all(|b| b.is_ascii_digit()));
         if is_tmp || n == old {
-            let _ = std::fs::remove_dir_all(e.path());
+            let p = e.path();
+            let _ = if p.is_dir() {
+                std::fs::remove_dir_all(&p)
+            } else {
+                std::fs::remove_file(&p)
+            };
         }
     }
 }
@@ -193,6 +196,7 @@ fn write_summary(spec: &SweepSpec, planned: &[Planned], out: &Path) -> Result<Ta
         .collect();
     let table = Table::build(spec, &finished);
     std::fs::create_dir_all(out).map_err(|e| io_err("directory", out, e))?;
+    remove_leftovers(out, "summary.csv");
     let path = out.join("summary.csv");
     atomic_write(&path, table.to_csv().as_bytes()).map_err(|e| io_err("file", &path, e))?;
     Ok(table)
@@ -202,6 +206,7 @@ fn write_summary(spec: &SweepSpec, planned: &[Planned], out: &Path) -> Result<Ta
 /// directory that replaces the old one; returns the number of charts.
 fn write_plots(spec: &SweepSpec, table: &Table, out: &Path) -> Result<usize, CliError> {
     let target = out.join("plots");
+    remove_leftovers(out, "plots");
     let rd = RunDir::create(&target).map_err(|e| io_err("directory", &target, e))?;
     let charts = table.charts(spec);
     let mut index = String::from(
@@ -247,6 +252,16 @@ fn finish_outputs(spec: &SweepSpec, planned: &[Planned], out: &Path) -> Result<(
     Ok(())
 }
 
+/// Keeps a copy of the sweep file as `sweep.toml` beside the cases. Not written by shards:
+/// their temporary names carry a process id, which may repeat across the nodes of a cluster.
+fn copy_sweep_file(file: &Path, out: &Path) -> Result<(), CliError> {
+    let copy = out.join("sweep.toml");
+    std::fs::create_dir_all(out).map_err(|e| io_err("directory", out, e))?;
+    let text = std::fs::read(file).map_err(|e| io_err("file", &copy, e))?;
+    remove_leftovers(out, "sweep.toml");
+    atomic_write(&copy, &text).map_err(|e| io_err("file", &copy, e))
+}
+
 /// What a worker reports.
 enum Event {
     Started(usize),
@@ -287,6 +302,7 @@ pub fn cmd_sweep(args: &SweepArgs) -> Result<(), CliError> {
         return Ok(());
     }
     if args.collect {
+        copy_sweep_file(&args.file, &out)?;
         return finish_outputs(&spec, &planned, &out);
     }
 
@@ -326,9 +342,9 @@ pub fn cmd_sweep(args: &SweepArgs) -> Result<(), CliError> {
     );
     std::fs::create_dir_all(out.join("cases"))
         .map_err(|e| io_err("directory", &out.join("cases"), e))?;
-    let copy = out.join("sweep.toml");
-    let text = std::fs::read(&args.file).map_err(|e| io_err("file", &copy, e))?;
-    atomic_write(&copy, &text).map_err(|e| io_err("file", &copy, e))?;
+    if shard.is_none() {
+        copy_sweep_file(&args.file, &out)?;
+    }
     let pools: Vec<rayon::ThreadPool> = (0..jobs)
         .map(|_| {
             rayon::ThreadPoolBuilder::new()
@@ -352,7 +368,9 @@ pub fn cmd_sweep(args: &SweepArgs) -> Result<(), CliError> {
                 let Some(p) = todo.get(k) else {
                     break;
                 };
-                remove_leftovers(p);
+                if let Some(parent) = p.dir.parent() {
+                    remove_leftovers(parent, &p.case.name);
+                }
                 let _ = tx.send(Event::Started(k));
                 let t0 = Instant::now();
                 let result = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
@@ -372,7 +390,18 @@ pub fn cmd_sweep(args: &SweepArgs) -> Result<(), CliError> {
         let mut done = 0usize;
         for ev in rx {
             match ev {
-                Event::Started(k) => running.push((k, Instant::now())),
+                Event::Started(k) => {
+                    running.push((k, Instant::now()));
+                    if !args.quiet {
+                        eprintln!(
+                            "[{done}/{}] started {}; {} running, {} left",
+                            todo.len(),
+                            todo[k].case.name,
+                            running.len(),
+                            todo.len() - done - running.len()
+                        );
+                    }
+                }
                 Event::Finished(k, wall, result) => {
                     running.retain(|(r, _)| *r != k);
                     done += 1;

@@ -286,7 +286,7 @@ mod tests {
             .collect();
         let t = Table::build(&spec, &finished);
         assert!(
-            t.to_csv().contains("\"a,b\",2.0,mode=a-b\n"),
+            t.to_csv().contains("\"a,b\",2,mode=a-b\n"),
             "{}",
             t.to_csv()
         );
