@@ -593,7 +593,13 @@ pub fn run_column(
     let p = setup.params.clone();
     let total = setup.remove_step + setup.collapse_steps;
     let every = setup.sample_every;
-    params::settle_until(&mut setup.world, setup.settle_steps, every, total, &mut on_sample)?;
+    params::settle_until(
+        &mut setup.world,
+        setup.settle_steps,
+        every,
+        total,
+        &mut on_sample,
+    )?;
     let remove_at = setup.remove_step as f64 * p.dt;
     let mut world = trimmed(&setup.world, &p, remove_at);
     params::settle_until(&mut world, setup.remove_step, every, total, &mut on_sample)?;

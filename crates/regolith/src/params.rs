@@ -158,4 +158,3 @@ pub(crate) fn settle_until(
     }
     Ok(())
 }
-

@@ -221,7 +221,11 @@ fn the_drive_stops_before_the_wheel_runs_into_the_far_wall() {
     p.duration = 3.0;
     let run = run_wheel(&p, |_, _| {}).unwrap();
     let planned = (p.duration / p.output_interval).round() as usize;
-    assert!(run.rows.len() < planned, "{} rows: never stopped", run.rows.len());
+    assert!(
+        run.rows.len() < planned,
+        "{} rows: never stopped",
+        run.rows.len()
+    );
     let last = run.rows.last().unwrap();
     let margin = 10.0 * p.bed.radius;
     // The last row is at most one output interval (a few mm of travel) before the stop.
@@ -229,5 +233,9 @@ fn the_drive_stops_before_the_wheel_runs_into_the_far_wall() {
     assert!(tip + margin >= p.bed.length - 0.005, "x = {}", last.x);
     assert!(tip < p.bed.length, "lugs in the wall: x = {}", last.x);
     // Stopped while still rolling, not stalled against the wall.
-    assert!(run.summary.mean_slip < 0.5, "slip {}", run.summary.mean_slip);
+    assert!(
+        run.summary.mean_slip < 0.5,
+        "slip {}",
+        run.summary.mean_slip
+    );
 }

@@ -363,9 +363,21 @@ fn file_label(v: &Value) -> String {
         .collect()
 }
 
+/// Keys of the `pendulum`, `projectile` and `column` kinds (one key table per kind).
+fn appendage_keys() -> Vec<&'static str> {
+    use crate::scenario::{Appendage, Kind};
+    let mut keys: Vec<&'static str> = [Kind::Pendulum, Kind::Projectile, Kind::Column]
+        .into_iter()
+        .flat_map(Appendage::keys)
+        .collect();
+    keys.sort_unstable();
+    keys.dedup();
+    keys
+}
+
 /// Every dotted key path a scenario file can set (tables of arrays left out).
 pub fn scenario_key_paths() -> Vec<String> {
-    let mut out = Vec::new();
+    let mut out: Vec<String> = appendage_keys().iter().map(|k| k.to_string()).collect();
     for (table, keys) in TABLES {
         if table.contains("[]") {
             continue;
@@ -395,6 +407,9 @@ fn closest<'a>(key: &str, valid: impl Iterator<Item = &'a str>) -> Option<&'a st
 
 /// Checks that `path` (dotted) names a scenario key; the error names the closest valid key.
 pub fn check_key(path: &str) -> Result<(), ScenarioError> {
+    if appendage_keys().contains(&path) {
+        return Ok(());
+    }
     let parts: Vec<&str> = path.split('.').collect();
     let mut table = String::new();
     let mut ok = !parts.iter().any(|p| p.is_empty());
