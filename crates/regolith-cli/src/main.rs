@@ -69,6 +69,27 @@ enum Command {
         #[arg(long)]
         threads: Option<usize>,
     },
+    /// Pictures and animations of a finished run: forces/, plots/, chains.csv.
+    Render(RenderArgs),
+}
+
+/// `regolith render` arguments.
+#[derive(clap::Args, Debug)]
+struct RenderArgs {
+    /// Run directory written by `regolith run` (with `.vtp` frames).
+    run_dir: PathBuf,
+    /// Draw every N-th frame (1: all).
+    #[arg(long, default_value_t = 1)]
+    stride: usize,
+    /// Smallest force drawn in the direction pictures [N].
+    #[arg(long, default_value_t = 3e-4)]
+    threshold: f64,
+    /// Worker threads (default: all cores).
+    #[arg(long)]
+    threads: Option<usize>,
+    /// No summary output.
+    #[arg(long, short)]
+    quiet: bool,
 }
 
 #[derive(Subcommand, Debug)]
@@ -136,7 +157,63 @@ fn dispatch(cli: Cli) -> Result<(), CliError> {
             json,
         } => cmd_bench(grains, steps, threads, &integrator, json),
         Command::Validate { case, threads } => cmd_validate(case.as_deref(), threads),
+        Command::Render(args) => cmd_render(&args),
     }
+}
+
+fn cmd_render(args: &RenderArgs) -> Result<(), CliError> {
+    if args.stride == 0 {
+        return Err(CliError::Input("--stride = 0: must be >= 1".into()));
+    }
+    if !(args.threshold >= 0.0 && args.threshold.is_finite()) {
+        return Err(CliError::Input(format!(
+            "--threshold = {}: must be a force >= 0 [N]",
+            args.threshold
+        )));
+    }
+    let opts = regolith_viz::RenderOptions {
+        stride: args.stride,
+        direction_threshold: args.threshold,
+        ..Default::default()
+    };
+    let pool = pool(args.threads)?;
+    pool.install(|| render_with(&args.run_dir, &opts, args.quiet))
+}
+
+/// Renders `dir` with `opts`, printing a one-line summary unless `quiet`.
+fn render_with(
+    dir: &Path,
+    opts: &regolith_viz::RenderOptions,
+    quiet: bool,
+) -> Result<(), CliError> {
+    let r = regolith_viz::render_run(dir, opts).map_err(|e| match e {
+        regolith_viz::VizError::Input(m) => CliError::Input(m),
+        regolith_viz::VizError::Runtime(m) => CliError::Runtime(m),
+    })?;
+    if !quiet {
+        println!(
+            "rendered {} of {} frames ({} grains) into {}: {} files in {:.2} s \
+             ({:.3} s per frame)",
+            r.drawn,
+            r.frames,
+            r.grains,
+            dir.display(),
+            r.files.len(),
+            r.seconds,
+            r.seconds_per_frame
+        );
+    }
+    Ok(())
+}
+
+/// `output.render = true` at the end of `regolith run`: plots always, frame pictures when
+/// the run wrote `.vtp` frames.
+pub fn cmd_render_dir(dir: &Path, quiet: bool) -> Result<(), CliError> {
+    let opts = regolith_viz::RenderOptions {
+        require_frames: false,
+        ..Default::default()
+    };
+    render_with(dir, &opts, quiet)
 }
 
 /// Loads a scenario file or built-in; returns it with its name.

@@ -4,7 +4,7 @@
 use crate::progress::Progress;
 use crate::CliError;
 use regolith::observe::wheel::{filter_rows, COLUMNS as WHEEL_COLUMNS};
-use regolith::output::{atomic_write, write_frame_csv, write_json, CsvWriter, RunDir};
+use regolith::output::{atomic_write, write_json, CsvWriter, FrameWriter, RunDir};
 use regolith::scenario::{Built, Prepared, Scenario, WheelBuilt};
 use regolith::World;
 use std::path::{Path, PathBuf};
@@ -39,25 +39,26 @@ pub fn execute(
     }
 }
 
-/// Writes grain frames every `every` world steps and remembers the first error (the engine's
-/// per-step callbacks cannot return one).
+/// Writes frames every `every` world steps (in `output.frame_formats`) and remembers the first
+/// error (the engine's per-step callbacks cannot return one).
 struct Frames {
-    dir: PathBuf,
+    writer: Option<FrameWriter>,
     every: Option<u64>,
-    next: usize,
     error: Option<CliError>,
 }
 
 impl Frames {
-    fn new(dir: &Path, every: Option<u64>) -> Result<Self, CliError> {
-        let dir = dir.join("frames");
-        if every.is_some() {
-            std::fs::create_dir(&dir).map_err(|e| io_err("directory", &dir, e))?;
-        }
+    fn new(dir: &Path, every: Option<u64>, formats: &[String]) -> Result<Self, CliError> {
+        let writer = match every {
+            Some(_) => Some(
+                FrameWriter::new(dir, formats)
+                    .map_err(|e| io_err("directory", &dir.join("frames"), e))?,
+            ),
+            None => None,
+        };
         Ok(Frames {
-            dir,
+            writer,
             every,
-            next: 0,
             error: None,
         })
     }
@@ -66,10 +67,10 @@ impl Frames {
         if self.error.is_some() {
             return;
         }
-        let p = self.dir.join(format!("{:06}.csv", self.next));
-        self.next += 1;
-        if let Err(e) = write_frame_csv(&p, world) {
-            self.error = Some(io_err("frame", &p, e));
+        if let Some(w) = self.writer.as_mut() {
+            if let Err((p, e)) = w.write(world) {
+                self.error = Some(io_err("frame", &p, e));
+            }
         }
     }
 
@@ -83,6 +84,23 @@ impl Frames {
     fn check(&mut self) -> Result<(), CliError> {
         self.error.take().map_or(Ok(()), Err)
     }
+
+    /// Writes `frames.pvd`.
+    fn finish(&mut self) -> Result<(), CliError> {
+        self.check()?;
+        match &self.writer {
+            Some(w) => w.finish().map_err(|(p, e)| io_err("file", &p, e)),
+            None => Ok(()),
+        }
+    }
+}
+
+/// `output.render = true`: pictures of the finished run (as `regolith render`).
+fn render_at_end(scenario: &Scenario, dir: &Path, quiet: bool) -> Result<(), CliError> {
+    if !scenario.spec.output.render {
+        return Ok(());
+    }
+    crate::cmd_render_dir(dir, quiet)
 }
 
 /// Inserts figures into a summary, counts as integers.
@@ -126,7 +144,8 @@ fn execute_wheel(
     let ts_path = dir.join("timeseries.csv");
     let ts_err = |e| io_err("file", &ts_path, e);
     let mut ts = CsvWriter::create(&ts_path, &WHEEL_COLUMNS).map_err(ts_err)?;
-    let mut frames = Frames::new(&dir, frame_every)?;
+    let formats = &scenario.spec.output.frame_formats;
+    let mut frames = Frames::new(&dir, frame_every, formats)?;
     if frame_every.is_some() {
         frames.write(&sim.world);
     }
@@ -158,6 +177,7 @@ fn execute_wheel(
     let wall = start.elapsed().as_secs_f64();
     progress.finish();
     ts.finish().map_err(ts_err)?;
+    frames.finish()?;
 
     let mut run = sim.finish();
     run.summary.wall_seconds = wall;
@@ -193,6 +213,7 @@ fn execute_wheel(
     write_json(&sp, &serde_json::Value::Object(summary.clone()))
         .map_err(|e| io_err("file", &sp, e))?;
     let dir = rd.commit().map_err(|e| io_err("run directory", out, e))?;
+    render_at_end(scenario, &dir, quiet)?;
     Ok(RunReport { dir, summary })
 }
 
@@ -216,23 +237,16 @@ fn execute_steps(
     let ts_path = dir.join("timeseries.csv");
     let columns = built.probe.columns();
     let mut ts = CsvWriter::create(&ts_path, &columns).map_err(|e| io_err("file", &ts_path, e))?;
-    let frames_dir = dir.join("frames");
-    if built.frame_every.is_some() {
-        std::fs::create_dir(&frames_dir).map_err(|e| io_err("directory", &frames_dir, e))?;
-    }
+    let formats = &scenario.spec.output.frame_formats;
+    let mut frames = Frames::new(&dir, built.frame_every, formats)?;
     let world = &mut built.world;
     let probe = &mut built.probe;
     let total = built.total_steps;
-    let mut frame_no = 0usize;
-    let mut write_frame = |world: &regolith::World| -> Result<(), CliError> {
-        let p = frames_dir.join(format!("{frame_no:06}.csv"));
-        frame_no += 1;
-        write_frame_csv(&p, world).map_err(|e| io_err("frame", &p, e))
-    };
     let ts_err = |e| io_err("file", &ts_path, e);
     ts.row(&probe.sample(world)).map_err(ts_err)?;
     if built.frame_every.is_some() {
-        write_frame(world)?;
+        frames.write(world);
+        frames.check()?;
     }
     let mut progress = Progress::new(total, quiet);
     let start = Instant::now();
@@ -242,13 +256,15 @@ fn execute_steps(
             ts.row(&probe.sample(world)).map_err(ts_err)?;
         }
         if built.frame_every.is_some_and(|f| step.is_multiple_of(f)) {
-            write_frame(world)?;
+            frames.write(world);
+            frames.check()?;
         }
         progress.update(step, world.time);
     }
     let wall = start.elapsed().as_secs_f64();
     progress.finish();
     ts.finish().map_err(ts_err)?;
+    frames.finish()?;
 
     let mut summary = serde_json::Map::new();
     let s = &scenario.spec;
@@ -268,5 +284,6 @@ fn execute_steps(
     write_json(&sp, &serde_json::Value::Object(summary.clone()))
         .map_err(|e| io_err("file", &sp, e))?;
     let dir = rd.commit().map_err(|e| io_err("run directory", out, e))?;
+    render_at_end(scenario, &dir, quiet)?;
     Ok(RunReport { dir, summary })
 }

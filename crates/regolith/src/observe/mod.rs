@@ -1,7 +1,8 @@
 //! Observers (sampling stage, after a step): metrics computed from the world's state.
 //! `wheel`: the lugged wheel's performance (seed Eq. 3.4-3.8); `soil`: the soil metrics every
-//! scenario kind can sample.
+//! scenario kind can sample; `chains`: per-grain stress and force chains (Peters et al. 2005).
 
+pub mod chains;
 pub mod wheel;
 
 /// Soil metrics of seed section 3.3 (DESIGN "Soil metrics per sample").

@@ -70,13 +70,21 @@ pub fn push_number(s: &mut String, v: f64) {
 }
 
 /// Writes the free grains of `world` in original-id order: `id,x,y,vx,vy,omega,radius,fx,fy,
-/// contact_force` (force columns: the contact force of the last force evaluation [N]).
+/// contact_force` (force columns: the contact force of the last force evaluation [N]), through a
+/// temporary name and a rename.
 pub fn write_frame_csv(path: &Path, world: &World) -> io::Result<()> {
+    super::replace_file(path, frame_csv(world).as_bytes())
+}
+
+/// The grain table of [`write_frame_csv`] as text.
+pub fn frame_csv(world: &World) -> String {
     let g = &world.grains;
-    let mut w = CsvWriter::create(path, &FRAME_COLUMNS)?;
     let mag = world.contact_force_magnitudes();
+    let mut s = FRAME_COLUMNS.join(",");
+    s.reserve(160 * g.n_free);
+    s.push('\n');
     for (id, &i) in g.index_by_id().iter().enumerate() {
-        w.row(&[
+        let row = [
             id as f64,
             g.x[i],
             g.y[i],
@@ -87,7 +95,14 @@ pub fn write_frame_csv(path: &Path, world: &World) -> io::Result<()> {
             g.fx[i],
             g.fy[i],
             mag[i],
-        ])?;
+        ];
+        for (k, v) in row.iter().enumerate() {
+            if k > 0 {
+                s.push(',');
+            }
+            push_number(&mut s, *v);
+        }
+        s.push('\n');
     }
-    w.out.flush()
+    s
 }

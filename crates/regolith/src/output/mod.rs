@@ -1,13 +1,18 @@
-//! Writers of a run directory (sampling stage and end of run): CSV tables, JSON summaries and
+//! Writers of a run directory (sampling stage and end of run): CSV tables, JSON summaries,
+//! ParaView frames (`vtp`) and
 //! the atomic-write helpers that make sure an interrupted or failed run leaves no half file.
 //!
 //! Numbers are written with Rust's shortest round-trip formatting, so equal values give equal
 //! bytes (runs with different thread counts compare byte for byte).
 
 pub mod csv;
+pub mod frames;
 pub mod json;
 pub mod rundir;
+pub mod vtp;
 
 pub use csv::{write_frame_csv, CsvWriter, FRAME_COLUMNS};
+pub use frames::FrameWriter;
 pub use json::write_json;
-pub use rundir::{atomic_write, RunDir};
+pub use rundir::{atomic_write, replace_file, RunDir};
+pub use vtp::write_frame_vtp;

@@ -24,6 +24,21 @@ pub fn atomic_write(path: &Path, bytes: &[u8]) -> io::Result<()> {
     result
 }
 
+/// Writes `bytes` to `path` through a temporary sibling and a rename, without waiting for the
+/// disk (frames: an interrupted run leaves no truncated file, and frequent frames stay cheap).
+pub fn replace_file(path: &Path, bytes: &[u8]) -> io::Result<()> {
+    let name = path
+        .file_name()
+        .map(|n| n.to_string_lossy().into_owned())
+        .unwrap_or_else(|| "out".into());
+    let tmp = path.with_file_name(format!(".{name}.tmp-{}", std::process::id()));
+    let result = fs::write(&tmp, bytes).and_then(|_| fs::rename(&tmp, path));
+    if result.is_err() {
+        let _ = fs::remove_file(&tmp);
+    }
+    result
+}
+
 /// A run directory being written. Files go to [`RunDir::path`] (a hidden sibling of the
 /// target); [`RunDir::commit`] renames it to the target, replacing an older run there. Dropped
 /// without a commit, it removes the temporary directory.

@@ -52,7 +52,8 @@ skin = 0.001                # neighbour-list skin [m] (default: half the smalles
 [output]
 interval = 0.01             # time between rows of timeseries.csv [s]
 frames = 0.5                # time between grain frames [s]; 0: none
-frame_formats = ["csv"]     # frames/NNNNNN.csv: id,x,y,vx,vy,omega,radius,fx,fy,contact_force
+frame_formats = ["csv", "vtp"]  # csv: frames/NNNNNN.csv grain tables; vtp: ParaView frames + frames.pvd
+render = false              # draw pictures (forces/, plots/, chains.csv) at the end, as `regolith render`
 
 [material]                  # Table 3.2; wall and wheel elements share stiffness and damping
 density = 3200.0            # grain density [kg/m^3] (lunar regolith grains: m = 4.02e-3 kg)
@@ -119,7 +120,8 @@ skin = 0.001                # neighbour-list skin [m] (default: half the smalles
 [output]
 interval = 0.01             # time between rows of timeseries.csv [s]
 frames = 0.1                # time between grain frames [s]; 0: none
-frame_formats = ["csv"]     # frames/NNNNNN.csv: id,x,y,vx,vy,omega,radius,fx,fy,contact_force
+frame_formats = ["csv", "vtp"]  # csv: frames/NNNNNN.csv grain tables; vtp: ParaView frames + frames.pvd
+render = false              # draw pictures (forces/, plots/, chains.csv) at the end, as `regolith render`
 
 [material]
 density = 3200.0            # grain density [kg/m^3] (lunar regolith grains)
@@ -163,7 +165,8 @@ skin = 0.001                # neighbour-list skin [m]
 [output]
 interval = 0.01             # time-series interval [s]
 frames = 0.1                # frame interval [s]; 0: none
-frame_formats = ["csv"]
+frame_formats = ["csv", "vtp"]
+render = false
 
 [material]
 density = 3200.0            # [kg/m^3]

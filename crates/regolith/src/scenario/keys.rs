@@ -31,7 +31,7 @@ pub const TABLES: &[(&str, &[&str])] = &[
             "filter",
         ],
     ),
-    ("output", &["interval", "frames", "frame_formats"]),
+    ("output", &["interval", "frames", "frame_formats", "render"]),
     (
         "material",
         &[

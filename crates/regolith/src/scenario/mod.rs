@@ -51,7 +51,7 @@ pub const MODEL_NAMES: [&str; 2] = ["linear", "hertz_mindlin"];
 pub const WALL_KIND_NAMES: [&str; 2] = ["segments", "circles"];
 
 /// `output.frame_formats` keywords.
-pub const FRAME_FORMAT_NAMES: [&str; 1] = ["csv"];
+pub const FRAME_FORMAT_NAMES: [&str; 2] = ["csv", "vtp"];
 
 impl Kind {
     /// Kind by keyword.

@@ -270,9 +270,12 @@ pub struct OutputSection {
     /// Time between frames [s]; 0 writes no frames.
     #[serde(default = "OutputSection::d_frames")]
     pub frames: f64,
-    /// Frame formats (`csv`).
+    /// Frame formats (`csv`, `vtp`).
     #[serde(default = "OutputSection::d_formats")]
     pub frame_formats: Vec<String>,
+    /// Render pictures of the run at its end (`regolith render`).
+    #[serde(default)]
+    pub render: bool,
 }
 
 impl OutputSection {
@@ -283,7 +286,7 @@ impl OutputSection {
         0.1
     }
     fn d_formats() -> Vec<String> {
-        vec!["csv".into()]
+        vec!["csv".into(), "vtp".into()]
     }
 }
 
@@ -293,6 +296,7 @@ impl Default for OutputSection {
             interval: Self::d_interval(),
             frames: Self::d_frames(),
             frame_formats: Self::d_formats(),
+            render: false,
         }
     }
 }

@@ -1,0 +1,293 @@
+//! End-to-end tests of frames and `regolith render`: `.vtp` frames that a real VTK reader
+//! opens, the pictures, chains.csv and animations of a small run, `output.render`, and bad
+//! input (exit 2 with the path named).
+
+use std::fs;
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+fn regolith(args: &[&str], cwd: &Path) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_regolith"))
+        .args(args)
+        .current_dir(cwd)
+        .output()
+        .expect("runs the binary")
+}
+
+fn scratch(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("regolith-render-{name}-{}", std::process::id()));
+    let _ = fs::remove_dir_all(&d);
+    fs::create_dir_all(&d).unwrap();
+    d
+}
+
+fn stderr(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+/// A small bed (about 150 grains) settling for 0.2 s with a frame every 0.1 s.
+const SMALL_BED: [&str; 10] = [
+    "--set",
+    "bed.length=0.06",
+    "--set",
+    "bed.depth=0.02",
+    "--set",
+    "settle_time=0.2",
+    "--set",
+    "output.frames=0.1",
+    "--set",
+    "walls.kind=\"circles\"",
+];
+
+fn small_run(d: &Path, scenario: &str, extra: &[&str]) {
+    let mut args = vec!["run", scenario, "--out", "run", "--quiet", "--threads", "2"];
+    if scenario == "bed" {
+        args.extend_from_slice(&SMALL_BED);
+    } else {
+        args.extend_from_slice(&["--set", "output.frames=0.05"]);
+    }
+    args.extend_from_slice(extra);
+    let o = regolith(&args, d);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+}
+
+/// Width and height from a PNG header.
+fn png_size(p: &Path) -> (u32, u32) {
+    let b = fs::read(p).unwrap_or_else(|e| panic!("{}: {e}", p.display()));
+    assert_eq!(
+        &b[..8],
+        b"\x89PNG\r\n\x1a\n",
+        "{} is not a PNG",
+        p.display()
+    );
+    let be = |k: usize| u32::from_be_bytes([b[k], b[k + 1], b[k + 2], b[k + 3]]);
+    (be(16), be(20))
+}
+
+#[test]
+fn render_writes_pictures_chains_and_animation_of_a_run() {
+    let d = scratch("pictures");
+    small_run(&d, "bed", &[]);
+    let run = d.join("run");
+    let pvd = fs::read_to_string(run.join("frames.pvd")).unwrap();
+    assert_eq!(pvd.matches("<DataSet").count(), 3, "{pvd}");
+    assert!(pvd.contains("file=\"frames/000002.vtp\""), "{pvd}");
+    let o = regolith(&["render", "run", "--threads", "2"], &d);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    for k in 0..3 {
+        for what in [
+            "bed",
+            "total_directions",
+            "contact_directions",
+            "network",
+            "chains",
+        ] {
+            let p = run.join(format!("forces/{what}_{k:06}.png"));
+            let (w, h) = png_size(&p);
+            assert!(w >= 1200 && h > 100, "{}: {w} x {h}", p.display());
+        }
+    }
+    // No appendage in a bed: no zoomed picture.
+    assert!(!run.join("forces/zoom_000000.png").exists());
+    let gif = fs::read(run.join("forces/forces.gif")).unwrap();
+    assert_eq!(&gif[..6], b"GIF89a");
+    let chains = fs::read_to_string(run.join("chains.csv")).unwrap();
+    let mut lines = chains.lines();
+    assert_eq!(
+        lines.next(),
+        Some("frame,t,grains,chains,mean_length,max_length,fraction_in_chains")
+    );
+    let rows: Vec<Vec<f64>> = lines
+        .map(|l| l.split(',').map(|v| v.parse().unwrap()).collect())
+        .collect();
+    assert_eq!(rows.len(), 3);
+    // A settled bed under gravity: its lower part is above the mean stress and carries
+    // chains of at least three grains.
+    let last = &rows[2];
+    assert!(last[3] >= 1.0, "{chains}");
+    assert!(last[4] >= 3.0 && last[5] >= last[4] && last[6] > 0.0 && last[6] <= 1.0);
+    for p in ["plots/kinetic_energy.png", "plots/chains.png"] {
+        let (w, _) = png_size(&run.join(p));
+        assert!(w >= 1000, "{p}");
+    }
+    // No temporary files left behind.
+    for dir in [run.join("frames"), run.join("forces"), run.clone()] {
+        for e in fs::read_dir(&dir).unwrap() {
+            let name = e.unwrap().file_name().to_string_lossy().into_owned();
+            assert!(!name.contains(".tmp-"), "{name} left in {}", dir.display());
+        }
+    }
+    let _ = fs::remove_dir_all(&d);
+}
+
+#[test]
+fn custom_run_with_output_render_draws_its_body_zoomed() {
+    let d = scratch("custom");
+    small_run(&d, "custom", &["--set", "output.render=true"]);
+    let run = d.join("run");
+    assert!(run.join("forces/zoom_000000.png").exists());
+    assert!(run.join("forces/forces.gif").exists());
+    assert!(run.join("chains.csv").exists());
+    let _ = fs::remove_dir_all(&d);
+}
+
+#[test]
+fn render_refuses_what_is_not_a_run_with_frames() {
+    let d = scratch("bad");
+    fs::create_dir_all(d.join("empty")).unwrap();
+    for (args, needles) in [
+        (
+            vec!["render", "nowhere"],
+            vec!["nowhere", "not a directory"],
+        ),
+        (
+            vec!["render", "empty"],
+            vec!["empty", "not a run directory"],
+        ),
+        (vec!["render", "empty", "--stride", "0"], vec!["--stride"]),
+    ] {
+        let o = regolith(&args, &d);
+        let e = stderr(&o);
+        assert_eq!(o.status.code(), Some(2), "{args:?}: {e}");
+        assert!(!e.contains("panicked"), "{e}");
+        for n in needles {
+            assert!(e.contains(n), "{args:?}: `{n}` not in {e}");
+        }
+    }
+    // A run without frames.
+    let o = regolith(
+        &[
+            "run",
+            "custom",
+            "--out",
+            "noframes",
+            "--quiet",
+            "--set",
+            "output.frames=0",
+        ],
+        &d,
+    );
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let o = regolith(&["render", "noframes"], &d);
+    let e = stderr(&o);
+    assert_eq!(o.status.code(), Some(2), "{e}");
+    assert!(e.contains("noframes") && e.contains("no frames"), "{e}");
+    // A truncated frame names its file.
+    small_run(&d, "custom", &[]);
+    let f = d.join("run/frames/000001.vtp");
+    let bytes = fs::read(&f).unwrap();
+    fs::write(&f, &bytes[..bytes.len() / 2]).unwrap();
+    let o = regolith(&["render", "run"], &d);
+    let e = stderr(&o);
+    assert_eq!(o.status.code(), Some(2), "{e}");
+    assert!(e.contains("000001.vtp"), "{e}");
+    let _ = fs::remove_dir_all(&d);
+}
+
+/// The Python that has VTK: `REGOLITH_VTK_PYTHON` (set by `.ci/run`), else the venv that
+/// `.ci/run` makes, else `python3`. `None` when no Python is there at all.
+fn vtk_python() -> Option<PathBuf> {
+    if let Ok(p) = std::env::var("REGOLITH_VTK_PYTHON") {
+        return Some(PathBuf::from(p));
+    }
+    if let Ok(home) = std::env::var("HOME") {
+        let p = Path::new(&home).join(".cache/regolith/venv/bin/python");
+        if p.exists() {
+            return Some(p);
+        }
+    }
+    let found = Command::new("python3").arg("--version").output().is_ok();
+    found.then(|| PathBuf::from("python3"))
+}
+
+const VTK_CHECK: &str = r#"
+import json, sys
+from vtkmodules.vtkIOXML import vtkXMLPolyDataReader, vtkXMLGenericDataObjectReader
+from vtkmodules.util.numpy_support import vtk_to_numpy
+r = vtkXMLPolyDataReader()
+r.SetFileName(sys.argv[1])
+r.Update()
+if r.GetErrorCode() != 0:
+    sys.exit("VTK error code %d" % r.GetErrorCode())
+pd = r.GetOutput()
+pts = vtk_to_numpy(pd.GetPoints().GetData())
+mag = vtk_to_numpy(pd.GetPointData().GetArray("contact_force_magnitude"))
+cls = vtk_to_numpy(pd.GetPointData().GetArray("element_class"))
+normal = pd.GetCellData().GetArray("normal_force")
+print(json.dumps({
+    "points": pd.GetNumberOfPoints(),
+    "lines": pd.GetNumberOfLines(),
+    "grains": int((cls == 0).sum()),
+    "x0": float(pts[0][0]), "y0": float(pts[0][1]),
+    "mag": [float(v) for v in mag[:5]],
+    "normal_max": float(normal.GetRange()[1]) if normal is not None else -1.0,
+    "time": float(pd.GetFieldData().GetArray("TIME").GetValue(0)),
+    "arrays": [pd.GetPointData().GetArrayName(k) for k in range(pd.GetPointData().GetNumberOfArrays())],
+}))
+"#;
+
+#[test]
+fn a_real_vtk_reader_opens_the_frames() {
+    let Some(python) = vtk_python() else {
+        println!("NOTICE: python3 is absent; the VTK reader test is skipped");
+        return;
+    };
+    let d = scratch("vtk");
+    small_run(&d, "bed", &[]);
+    let run = d.join("run");
+    let o = Command::new(&python)
+        .arg("-c")
+        .arg(VTK_CHECK)
+        .arg(run.join("frames/000002.vtp"))
+        .output()
+        .expect("python runs");
+    assert!(
+        o.status.success(),
+        "{} could not read the frame with VTK (run .ci/run, which makes a venv with `vtk`, or \
+         set REGOLITH_VTK_PYTHON to a python that has it): {}",
+        python.display(),
+        stderr(&o)
+    );
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    // The CSV frame of the same step: id 0's position and contact-force magnitudes.
+    let csv = fs::read_to_string(run.join("frames/000002.csv")).unwrap();
+    let rows: Vec<Vec<f64>> = csv
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').map(|x| x.parse().unwrap()).collect())
+        .collect();
+    assert_eq!(v["grains"].as_u64().unwrap() as usize, rows.len());
+    assert!(
+        v["points"].as_u64().unwrap() as usize > rows.len(),
+        "wall circles are points"
+    );
+    assert!(v["lines"].as_u64().unwrap() > rows.len() as u64, "{v}");
+    assert_eq!(v["x0"].as_f64().unwrap(), rows[0][1]);
+    assert_eq!(v["y0"].as_f64().unwrap(), rows[0][2]);
+    for (k, m) in v["mag"].as_array().unwrap().iter().enumerate() {
+        let want = rows[k][9];
+        assert!(
+            (m.as_f64().unwrap() - want).abs() <= 1e-6 * want.max(1e-3),
+            "{k}"
+        );
+    }
+    assert!(v["normal_max"].as_f64().unwrap() > 0.0);
+    assert!((v["time"].as_f64().unwrap() - 0.2).abs() < 1e-9, "{v}");
+    let arrays: Vec<&str> = v["arrays"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .filter_map(|a| a.as_str())
+        .collect();
+    for a in [
+        "radius",
+        "velocity",
+        "spin",
+        "total_force",
+        "contact_force",
+        "stress",
+    ] {
+        assert!(arrays.contains(&a), "{a} missing: {arrays:?}");
+    }
+    let _ = fs::remove_dir_all(&d);
+}

@@ -1,0 +1,506 @@
+//! regolith-viz: pictures of regolith runs (seed section 3.3.1, Figures 3.2-3.5, 3.7,
+//! 3.12-3.16, 4.22-4.25). [`render_run`] reads a finished run directory — its `.vtp` frames
+//! and time series — and writes:
+//!
+//! - `forces/bed_NNNNNN.png`, `forces/zoom_NNNNNN.png`: force distribution (grains coloured by
+//!   contact-force magnitude over the frame's maximum) of the whole bed and zoomed on the
+//!   appendage;
+//! - `forces/total_directions_NNNNNN.png`, `forces/contact_directions_NNNNNN.png`: force
+//!   directions above a threshold (0.0003 N as in the seed);
+//! - `forces/network_NNNNNN.png`: the contact network (normal force);
+//! - `forces/chains_NNNNNN.png` and `chains.csv`: force chains (Peters et al. 2005);
+//! - `forces/forces.gif` (and `forces/forces.mp4` when `ffmpeg` is on the PATH);
+//! - `plots/*.png`: the time series, raw and filtered.
+#![warn(missing_docs)]
+
+pub mod canvas;
+pub mod colormap;
+pub mod frame;
+pub mod pictures;
+pub mod plot;
+
+use canvas::Canvas;
+use frame::{read_frame, Frame};
+use pictures::ForceKind;
+use rayon::prelude::*;
+use regolith::observe::chains::{find_chains, ChainGrain, Chains, MAX_ANGLE_DEG};
+use regolith::output::replace_file;
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+/// Why rendering failed.
+#[derive(Debug, Clone, PartialEq)]
+pub enum VizError {
+    /// The input is not usable (not a run directory, no frames, a bad frame): exit 2.
+    Input(String),
+    /// Writing failed: exit 1.
+    Runtime(String),
+}
+
+impl std::fmt::Display for VizError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            VizError::Input(m) | VizError::Runtime(m) => f.write_str(m),
+        }
+    }
+}
+
+impl std::error::Error for VizError {}
+
+/// What to render.
+#[derive(Clone, Debug)]
+pub struct RenderOptions {
+    /// Draw every `stride`-th frame (chains.csv and the animation use the drawn frames; 1: all).
+    pub stride: usize,
+    /// Smallest force drawn in the direction pictures [N] (seed: 0.0003 N).
+    pub direction_threshold: f64,
+    /// Drawing width of the whole-bed pictures [px].
+    pub bed_width: u32,
+    /// Drawing width of the zoomed pictures [px].
+    pub zoom_width: u32,
+    /// Refuse a run directory without frames (else: plots only).
+    pub require_frames: bool,
+}
+
+impl Default for RenderOptions {
+    fn default() -> Self {
+        RenderOptions {
+            stride: 1,
+            direction_threshold: 3e-4,
+            bed_width: 1800,
+            zoom_width: 1200,
+            require_frames: true,
+        }
+    }
+}
+
+/// What [`render_run`] wrote.
+#[derive(Clone, Debug, Default)]
+pub struct RenderReport {
+    /// Frames found.
+    pub frames: usize,
+    /// Frames drawn.
+    pub drawn: usize,
+    /// Pictures and animations written (paths).
+    pub files: Vec<PathBuf>,
+    /// Mean time to read, analyse, draw and encode one frame's pictures [s].
+    pub seconds_per_frame: f64,
+    /// Grains in the first frame.
+    pub grains: usize,
+    /// Wall time of the whole rendering [s].
+    pub seconds: f64,
+}
+
+/// Per-frame results gathered after the parallel pass.
+struct FrameResult {
+    number: usize,
+    time: f64,
+    grains: usize,
+    chains: Chains,
+    files: Vec<PathBuf>,
+    gif: Option<(u16, u16, Vec<u8>)>,
+    seconds: f64,
+}
+
+/// The frames of `dir` (`frames/NNNNNN.vtp`), sorted by number.
+pub fn list_frames(dir: &Path) -> Vec<(usize, PathBuf)> {
+    let mut v: Vec<(usize, PathBuf)> = std::fs::read_dir(dir.join("frames"))
+        .map(|rd| {
+            rd.filter_map(|e| e.ok())
+                .filter_map(|e| {
+                    let p = e.path();
+                    let name = p.file_name()?.to_str()?.to_string();
+                    let num = name.strip_suffix(".vtp")?;
+                    if num.len() != 6 || !num.bytes().all(|b| b.is_ascii_digit()) {
+                        return None;
+                    }
+                    Some((num.parse().ok()?, p))
+                })
+                .collect()
+        })
+        .unwrap_or_default();
+    v.sort();
+    v
+}
+
+/// The grains and contacts of chain detection from a frame.
+pub fn frame_chains(f: &Frame) -> Chains {
+    let n = f.grain_count();
+    let grains: Vec<ChainGrain> = (0..n)
+        .map(|k| ChainGrain {
+            pos: [f.x[k], f.y[k]],
+            stress: f.stress[k],
+        })
+        .collect();
+    let contacts: Vec<(u32, u32)> = f.lines.iter().map(|l| (l[0], l[1])).collect();
+    find_chains(&grains, &contacts, MAX_ANGLE_DEG)
+}
+
+fn write(path: &Path, bytes: &[u8]) -> Result<(), VizError> {
+    replace_file(path, bytes)
+        .map_err(|e| VizError::Runtime(format!("cannot write {}: {e}", path.display())))
+}
+
+fn save(c: &Canvas, path: PathBuf, files: &mut Vec<PathBuf>) -> Result<(), VizError> {
+    let png = c
+        .png()
+        .map_err(|e| VizError::Runtime(format!("cannot encode {}: {e}", path.display())))?;
+    write(&path, &png)?;
+    files.push(path);
+    Ok(())
+}
+
+/// Checks that `dir` is a run directory.
+fn check_run_dir(dir: &Path) -> Result<(), VizError> {
+    if !dir.is_dir() {
+        return Err(VizError::Input(format!(
+            "{} is not a directory (expected a run directory written by `regolith run`)",
+            dir.display()
+        )));
+    }
+    let markers = ["scenario.toml", "timeseries.csv", "summary.json"];
+    if !markers.iter().any(|m| dir.join(m).is_file()) {
+        return Err(VizError::Input(format!(
+            "{} is not a run directory: it has none of {}",
+            dir.display(),
+            markers.join(", ")
+        )));
+    }
+    Ok(())
+}
+
+/// Renders the pictures of the run directory `dir`.
+pub fn render_run(dir: &Path, opts: &RenderOptions) -> Result<RenderReport, VizError> {
+    let start = Instant::now();
+    check_run_dir(dir)?;
+    let frames = list_frames(dir);
+    if frames.is_empty() && opts.require_frames {
+        let csv = std::fs::read_dir(dir.join("frames"))
+            .map(|rd| {
+                rd.filter_map(|e| e.ok())
+                    .filter(|e| e.path().extension().is_some_and(|x| x == "csv"))
+                    .count()
+            })
+            .unwrap_or(0);
+        let hint = if csv > 0 {
+            format!(" (it has {csv} csv frames, which lack the contact network)")
+        } else {
+            String::new()
+        };
+        return Err(VizError::Input(format!(
+            "{} has no frames (frames/NNNNNN.vtp){hint}; run with output.frames > 0 and \
+             \"vtp\" in output.frame_formats",
+            dir.display()
+        )));
+    }
+    let mut report = RenderReport {
+        frames: frames.len(),
+        ..RenderReport::default()
+    };
+    let mkdir = |p: PathBuf| -> Result<PathBuf, VizError> {
+        std::fs::create_dir_all(&p)
+            .map_err(|e| VizError::Runtime(format!("cannot create {}: {e}", p.display())))?;
+        Ok(p)
+    };
+    if !frames.is_empty() {
+        let forces = mkdir(dir.join("forces"))?;
+        render_frames(dir, &forces, &frames, opts, &mut report)?;
+    }
+    let plots = mkdir(dir.join("plots"))?;
+    render_plots(dir, &plots, &mut report.files)?;
+    report.seconds = start.elapsed().as_secs_f64();
+    Ok(report)
+}
+
+fn render_frames(
+    dir: &Path,
+    forces: &Path,
+    frames: &[(usize, PathBuf)],
+    opts: &RenderOptions,
+    report: &mut RenderReport,
+) -> Result<(), VizError> {
+    let stride = opts.stride.max(1);
+    let chosen: Vec<&(usize, PathBuf)> = frames.iter().step_by(stride).collect();
+    // One bed window for all frames (the first and last frames' extent), so the pictures and
+    // the animation do not jump.
+    let first = read_frame(&chosen[0].1).map_err(VizError::Input)?;
+    let last_path = &chosen[chosen.len() - 1].1;
+    let last = read_frame(last_path).map_err(VizError::Input)?;
+    let (a, b) = (pictures::bed_bounds(&first), pictures::bed_bounds(&last));
+    let bed = [
+        a[0].min(b[0]),
+        a[1].max(b[1]),
+        a[2].min(b[2]),
+        a[3].max(b[3]),
+    ];
+    report.grains = first.grain_count();
+    drop((first, last));
+    let results: Vec<Result<FrameResult, VizError>> = chosen
+        .par_iter()
+        .map(|(number, path)| render_one(*number, path, forces, bed, opts))
+        .collect();
+    let mut rows = Vec::new();
+    let mut gif_frames = Vec::new();
+    let mut seconds = 0.0;
+    for r in results {
+        let r = r?;
+        report.files.extend(r.files);
+        seconds += r.seconds;
+        if let Some(g) = r.gif {
+            gif_frames.push(g);
+        }
+        rows.push((r.number, r.time, r.grains, r.chains));
+    }
+    report.drawn = rows.len();
+    report.seconds_per_frame = seconds / rows.len().max(1) as f64;
+    // chains.csv
+    let mut csv = String::from("frame,t,grains,chains,mean_length,max_length,fraction_in_chains\n");
+    for (number, t, grains, c) in &rows {
+        csv.push_str(&format!(
+            "{number},{t},{grains},{},{},{},{}\n",
+            c.count(),
+            c.mean_length(),
+            c.max_length(),
+            c.fraction_in_chains()
+        ));
+    }
+    let cp = dir.join("chains.csv");
+    write(&cp, csv.as_bytes())?;
+    report.files.push(cp);
+    // Animations.
+    if !gif_frames.is_empty() {
+        let gp = forces.join("forces.gif");
+        write(&gp, &encode_gif(&gif_frames)?)?;
+        report.files.push(gp);
+        if let Some(mp4) = encode_mp4(forces) {
+            report.files.push(mp4);
+        }
+    }
+    Ok(())
+}
+
+fn render_one(
+    number: usize,
+    path: &Path,
+    forces: &Path,
+    bed: [f64; 4],
+    opts: &RenderOptions,
+) -> Result<FrameResult, VizError> {
+    let t0 = Instant::now();
+    let f = read_frame(path).map_err(VizError::Input)?;
+    let chains = frame_chains(&f);
+    let mut files = Vec::new();
+    let name = |what: &str| forces.join(format!("{what}_{number:06}.png"));
+    let bed_pic = pictures::force_distribution(&f, bed, opts.bed_width, "Bed");
+    let gif = Some(gif_frame(&bed_pic));
+    save(&bed_pic, name("bed"), &mut files)?;
+    drop(bed_pic);
+    let zoom = pictures::zoom_bounds(&f);
+    let near = zoom.unwrap_or(bed);
+    let near_width = if zoom.is_some() {
+        opts.zoom_width
+    } else {
+        opts.bed_width
+    };
+    if zoom.is_some() {
+        let c = pictures::force_distribution(&f, near, near_width, "Appendage");
+        save(&c, name("zoom"), &mut files)?;
+    }
+    for (kind, what) in [
+        (ForceKind::Total, "total_directions"),
+        (ForceKind::Contact, "contact_directions"),
+    ] {
+        let c = pictures::force_directions(&f, near, near_width, kind, opts.direction_threshold);
+        save(&c, name(what), &mut files)?;
+    }
+    let c = pictures::contact_network(&f, near, near_width);
+    save(&c, name("network"), &mut files)?;
+    let c = pictures::force_chains(&f, &chains, bed, opts.bed_width);
+    save(&c, name("chains"), &mut files)?;
+    Ok(FrameResult {
+        number,
+        time: f.time,
+        grains: f.grain_count(),
+        chains,
+        files,
+        gif,
+        seconds: t0.elapsed().as_secs_f64(),
+    })
+}
+
+/// A GIF frame of a picture: halved when wider than 1000 px, colours on a 6 x 7 x 6 cube.
+fn gif_frame(c: &Canvas) -> (u16, u16, Vec<u8>) {
+    let (w, h) = (c.width() as usize, c.height() as usize);
+    let k = if w > 1000 { 2 } else { 1 };
+    let (gw, gh) = ((w / k).min(65535), (h / k).min(65535));
+    let data = c.pixmap.data();
+    let mut out = Vec::with_capacity(gw * gh);
+    for y in 0..gh {
+        for x in 0..gw {
+            let mut s = [0u32; 3];
+            for dy in 0..k {
+                for dx in 0..k {
+                    let i = 4 * ((y * k + dy) * w + x * k + dx);
+                    for ch in 0..3 {
+                        s[ch] += data[i + ch] as u32;
+                    }
+                }
+            }
+            let n = (k * k) as u32;
+            let q = |v: u32, levels: u32| (v * (levels - 1) + 255 * n / 2) / (255 * n);
+            out.push((q(s[0], 6) * 42 + q(s[1], 7) * 6 + q(s[2], 6)) as u8);
+        }
+    }
+    (gw as u16, gh as u16, out)
+}
+
+fn gif_palette() -> Vec<u8> {
+    let mut p = Vec::with_capacity(256 * 3);
+    for r in 0..6u32 {
+        for g in 0..7u32 {
+            for b in 0..6u32 {
+                p.extend_from_slice(&[(r * 51) as u8, (g * 255 / 6) as u8, (b * 51) as u8]);
+            }
+        }
+    }
+    p.resize(256 * 3, 0);
+    p
+}
+
+fn encode_gif(frames: &[(u16, u16, Vec<u8>)]) -> Result<Vec<u8>, VizError> {
+    let (w, h) = (frames[0].0, frames[0].1);
+    let mut out = Vec::new();
+    let err = |e: gif::EncodingError| VizError::Runtime(format!("cannot encode the GIF: {e}"));
+    {
+        let mut enc = gif::Encoder::new(&mut out, w, h, &gif_palette()).map_err(err)?;
+        enc.set_repeat(gif::Repeat::Infinite).map_err(err)?;
+        for (fw, fh, px) in frames {
+            if (*fw, *fh) != (w, h) {
+                continue;
+            }
+            let mut fr = gif::Frame::from_indexed_pixels(w, h, px.clone(), None);
+            fr.delay = 10;
+            enc.write_frame(&fr).map_err(err)?;
+        }
+    }
+    Ok(out)
+}
+
+/// `forces/forces.mp4` from the bed pictures when `ffmpeg` runs; `None` otherwise.
+fn encode_mp4(forces: &Path) -> Option<PathBuf> {
+    let out = forces.join("forces.mp4");
+    let status = std::process::Command::new("ffmpeg")
+        .args([
+            "-y",
+            "-loglevel",
+            "error",
+            "-framerate",
+            "10",
+            "-pattern_type",
+            "glob",
+            "-i",
+        ])
+        .arg(forces.join("bed_*.png"))
+        .args([
+            "-vf",
+            "pad=ceil(iw/2)*2:ceil(ih/2)*2:color=white",
+            "-pix_fmt",
+            "yuv420p",
+        ])
+        .arg(&out)
+        .stdin(std::process::Stdio::null())
+        .stdout(std::process::Stdio::null())
+        .stderr(std::process::Stdio::null())
+        .status()
+        .ok()?;
+    status.success().then_some(out)
+}
+
+/// The time-series figures of `dir` into `plots`.
+fn render_plots(dir: &Path, plots: &Path, files: &mut Vec<PathBuf>) -> Result<(), VizError> {
+    let ts_path = dir.join("timeseries.csv");
+    if ts_path.is_file() {
+        let ts = plot::Table::read(&ts_path).map_err(VizError::Input)?;
+        let filtered = plot::Table::read(&dir.join("timeseries_filtered.csv")).ok();
+        let t = ts.column("t").unwrap_or_default();
+        let ft = filtered.as_ref().and_then(|f| f.column("t"));
+        let data = |col: &str| -> Option<plot::PanelData> {
+            Some(plot::PanelData {
+                ylabel: plot::label_of(col),
+                t: t.clone(),
+                raw: ts.column(col)?,
+                filtered: match (&ft, filtered.as_ref().and_then(|f| f.column(col))) {
+                    (Some(ft), Some(fy)) => Some((ft.clone(), fy)),
+                    _ => None,
+                },
+            })
+        };
+        let figures: [(&str, &str, &[&str]); 2] = [
+            (
+                "wheel_timeseries",
+                "Wheel on the granular bed (seed Figures 3.7, 3.12-3.16)",
+                &[
+                    "sinkage",
+                    "gross_traction",
+                    "slip",
+                    "drawbar_pull",
+                    "max_contact_force",
+                    "high_force_grains",
+                ],
+            ),
+            (
+                "pendulum_timeseries",
+                "Pendulum in the granular bed (seed Figures 4.22-4.23)",
+                &[
+                    "torque",
+                    "high_force_grains",
+                    "max_contact_force",
+                    "angle",
+                    "reaction_fx",
+                    "reaction_fy",
+                ],
+            ),
+        ];
+        for (file, title, cols) in figures {
+            // A figure is drawn when its kind's first column is there.
+            if !ts.columns.iter().any(|c| c == cols[0]) {
+                continue;
+            }
+            let panels: Vec<plot::PanelData> = cols.iter().filter_map(|c| data(c)).collect();
+            let c = plot::figure(title, &panels, 2, 1000, 460);
+            save(&c, plots.join(format!("{file}.png")), files)?;
+        }
+        for col in ts.columns.iter().filter(|c| c.as_str() != "t") {
+            if let Some(p) = data(col) {
+                let c = plot::figure(&plot::label_of(col), &[p], 1, 1400, 620);
+                save(&c, plots.join(format!("{col}.png")), files)?;
+            }
+        }
+    }
+    let chains_path = dir.join("chains.csv");
+    if chains_path.is_file() {
+        let ch = plot::Table::read(&chains_path).map_err(VizError::Input)?;
+        let t = ch.column("t").unwrap_or_default();
+        let panels: Vec<plot::PanelData> =
+            ["chains", "fraction_in_chains", "mean_length", "max_length"]
+                .iter()
+                .filter_map(|c| {
+                    Some(plot::PanelData {
+                        ylabel: plot::label_of(c),
+                        t: t.clone(),
+                        raw: ch.column(c)?,
+                        filtered: None,
+                    })
+                })
+                .collect();
+        let c = plot::figure(
+            "Force chains per frame (Peters et al. 2005)",
+            &panels,
+            2,
+            1000,
+            460,
+        );
+        save(&c, plots.join("chains.png"), files)?;
+    }
+    Ok(())
+}

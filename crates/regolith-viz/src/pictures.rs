@@ -1,0 +1,501 @@
+//! Pictures of one frame (seed section 3.3.1, Figures 3.2-3.5, 4.25): force distribution of
+//! the whole bed and zoomed on the appendage, force directions (total and contact), the
+//! contact network and the force chains.
+
+use crate::canvas::{Align, Canvas, Rgb};
+use crate::colormap::colormap;
+use crate::frame::Frame;
+use regolith::observe::chains::Chains;
+
+/// Font sizes [px].
+const TITLE: f32 = 26.0;
+const LABEL: f32 = 21.0;
+
+/// A window of the world mapped onto a canvas region.
+#[derive(Clone, Copy, Debug)]
+pub struct View {
+    /// World x of the region's left edge [m].
+    pub x0: f64,
+    /// World y of the region's top edge [m].
+    pub y1: f64,
+    /// Pixels per metre.
+    pub scale: f64,
+    /// Region's left edge on the canvas [px].
+    pub left: f32,
+    /// Region's top edge on the canvas [px].
+    pub top: f32,
+    /// Region width [px].
+    pub width: f32,
+    /// Region height [px].
+    pub height: f32,
+}
+
+impl View {
+    /// World point to canvas pixel.
+    pub fn px(&self, x: f64, y: f64) -> [f32; 2] {
+        [
+            self.left + ((x - self.x0) * self.scale) as f32,
+            self.top + ((self.y1 - y) * self.scale) as f32,
+        ]
+    }
+
+    fn contains(&self, p: [f32; 2], margin: f32) -> bool {
+        p[0] >= self.left - margin
+            && p[0] <= self.left + self.width + margin
+            && p[1] >= self.top - margin
+            && p[1] <= self.top + self.height + margin
+    }
+}
+
+/// Margins of every frame picture [px]: left, top (title), right (colour bar), bottom.
+const MARGIN: [f32; 4] = [30.0, 80.0, 230.0, 60.0];
+
+/// A canvas and view showing the world box `[x0, x1] x [y0, y1]` in `width` pixels of
+/// drawing area.
+pub fn layout(bounds: [f64; 4], width: u32) -> (Canvas, View) {
+    let [x0, x1, y0, y1] = bounds;
+    let w = width as f64;
+    let scale = w / (x1 - x0).max(1e-9);
+    let h = ((y1 - y0) * scale).max(50.0);
+    let canvas = Canvas::new(
+        (w as f32 + MARGIN[0] + MARGIN[2]) as u32,
+        (h as f32 + MARGIN[1] + MARGIN[3]) as u32,
+    );
+    let view = View {
+        x0,
+        y1,
+        scale,
+        left: MARGIN[0],
+        top: MARGIN[1],
+        width: w as f32,
+        height: h as f32,
+    };
+    (canvas, view)
+}
+
+/// Bounds of the whole bed: grains and bodies, with a small margin [m].
+pub fn bed_bounds(f: &Frame) -> [f64; 4] {
+    let mut b = [
+        f64::INFINITY,
+        f64::NEG_INFINITY,
+        f64::INFINITY,
+        f64::NEG_INFINITY,
+    ];
+    for k in 0..f.len() {
+        if f.class[k] == 1 {
+            continue;
+        }
+        let r = f.radius[k];
+        b[0] = b[0].min(f.x[k] - r);
+        b[1] = b[1].max(f.x[k] + r);
+        b[2] = b[2].min(f.y[k] - r);
+        b[3] = b[3].max(f.y[k] + r);
+    }
+    for w in &f.walls {
+        b[0] = b[0].min(w[0].min(w[2]));
+        b[1] = b[1].max(w[0].max(w[2]));
+        b[2] = b[2].min(w[1].min(w[3]));
+    }
+    if !b[0].is_finite() {
+        return [0.0, 1.0, 0.0, 1.0];
+    }
+    let pad = 0.01 * (b[1] - b[0]).max(b[3] - b[2]);
+    [b[0] - pad, b[1] + pad, b[2] - pad, b[3] + pad]
+}
+
+/// The appendage to zoom on: the body (class 2) with the most circles; its centre and
+/// reach [m].
+pub fn appendage(f: &Frame) -> Option<([f64; 2], f64)> {
+    let mut count: Vec<usize> = vec![0; f.bodies.len()];
+    for k in 0..f.len() {
+        if f.class[k] == 2 {
+            if let Some(c) = usize::try_from(f.body[k])
+                .ok()
+                .and_then(|b| count.get_mut(b))
+            {
+                *c += 1;
+            }
+        }
+    }
+    let (b, _) = count
+        .iter()
+        .enumerate()
+        .filter(|(_, &c)| c > 0)
+        .max_by_key(|(i, &c)| (c, usize::MAX - i))?;
+    let centre = [f.bodies[b][0], f.bodies[b][1]];
+    let mut reach = 0.0f64;
+    for k in 0..f.len() {
+        if f.body[k] == b as i32 {
+            let d = ((f.x[k] - centre[0]).powi(2) + (f.y[k] - centre[1]).powi(2)).sqrt();
+            reach = reach.max(d + f.radius[k]);
+        }
+    }
+    Some((centre, reach.max(1e-3)))
+}
+
+/// Bounds zoomed on the appendage where it meets the grains: 2.8 reaches wide, from 1.6
+/// reaches below its centre to 0.2 above (the lower half of a wheel and the soil under it).
+pub fn zoom_bounds(f: &Frame) -> Option<[f64; 4]> {
+    let (c, r) = appendage(f)?;
+    Some([
+        c[0] - 1.4 * r,
+        c[0] + 1.4 * r,
+        c[1] - 1.6 * r,
+        c[1] + 0.2 * r,
+    ])
+}
+
+fn draw_walls(c: &mut Canvas, v: &View, f: &Frame) {
+    for w in &f.walls {
+        c.line(
+            v.px(w[0], w[1]),
+            v.px(w[2], w[3]),
+            3.0,
+            Rgb(60, 60, 60),
+            1.0,
+        );
+    }
+}
+
+/// Bodies over the grains: their circles in grey with a dark rim.
+fn draw_bodies(c: &mut Canvas, v: &View, f: &Frame) {
+    let rpx = |k: usize| (f.radius[k] * v.scale) as f32;
+    for k in 0..f.len() {
+        if f.class[k] == 0 {
+            continue;
+        }
+        let p = v.px(f.x[k], f.y[k]);
+        if v.contains(p, 20.0) {
+            c.disk(p[0], p[1], rpx(k) + 0.6, Rgb(40, 40, 40));
+        }
+    }
+    for k in 0..f.len() {
+        if f.class[k] == 0 {
+            continue;
+        }
+        let p = v.px(f.x[k], f.y[k]);
+        if v.contains(p, 20.0) {
+            c.disk(p[0], p[1], (rpx(k) - 0.6).max(0.3), Rgb(150, 150, 155));
+        }
+    }
+}
+
+fn title(c: &mut Canvas, text: &str) {
+    c.text(text, MARGIN[0], 40.0, TITLE, Align::Left, Rgb::BLACK);
+}
+
+/// A vertical colour bar at the right edge: 0 .. 1 with tick labels, a caption above and a
+/// note below.
+fn colour_bar(c: &mut Canvas, v: &View, caption: &str, note: &str) {
+    colour_bar_ticks(c, v, caption, note, &|t| format!("{t:.2}"));
+}
+
+/// [`colour_bar`] with tick labels from `tick` (colour parameter 0 .. 1 to text).
+fn colour_bar_ticks(
+    c: &mut Canvas,
+    v: &View,
+    caption: &str,
+    note: &str,
+    tick: &dyn Fn(f64) -> String,
+) {
+    let x = v.left + v.width + 34.0;
+    let (top, h) = (v.top + 28.0, (v.height - 56.0).max(80.0));
+    let w = 26.0;
+    let steps = h as usize;
+    for s in 0..steps {
+        let t = 1.0 - s as f64 / (steps - 1).max(1) as f64;
+        c.rect(x, top + s as f32, w, 1.5, colormap(t));
+    }
+    c.rect_outline(x, top, w, h, 1.2, Rgb::BLACK);
+    for k in 0..=4 {
+        let t = k as f32 / 4.0;
+        let y = top + h * (1.0 - t);
+        c.line([x + w, y], [x + w + 6.0, y], 1.2, Rgb::BLACK, 1.0);
+        c.text(
+            &tick(t as f64),
+            x + w + 10.0,
+            y + 7.0,
+            LABEL,
+            Align::Left,
+            Rgb::BLACK,
+        );
+    }
+    c.text(caption, x - 8.0, top - 22.0, LABEL, Align::Left, Rgb::BLACK);
+    c.text(
+        note,
+        x - 8.0,
+        top + h + 26.0,
+        LABEL - 3.0,
+        Align::Left,
+        Rgb::BLACK,
+    );
+}
+
+/// A scale bar in the bottom-left corner, about a fifth of the drawing width.
+fn scale_bar(c: &mut Canvas, v: &View) {
+    let target = 0.2 * v.width as f64 / v.scale;
+    let e = target.log10().floor();
+    let base = 10f64.powf(e);
+    let len = [5.0, 2.0, 1.0]
+        .iter()
+        .map(|m| m * base)
+        .find(|&l| l <= target)
+        .unwrap_or(base);
+    let x = v.left + 10.0;
+    let y = v.top + v.height + 24.0;
+    let w = (len * v.scale) as f32;
+    c.rect(x, y - 4.0, w, 7.0, Rgb::BLACK);
+    let label = if len >= 0.1 {
+        format!("{} m", trim(len))
+    } else {
+        format!("{} mm", trim(len * 1e3))
+    };
+    c.text(
+        &label,
+        x + w + 12.0,
+        y + 7.0,
+        LABEL,
+        Align::Left,
+        Rgb::BLACK,
+    );
+}
+
+fn trim(x: f64) -> String {
+    let s = format!("{x:.3}");
+    s.trim_end_matches('0').trim_end_matches('.').to_string()
+}
+
+/// Force distribution (Figures 3.2-3.3): free grains as disks coloured by the magnitude of
+/// their contact-force resultant over the frame's maximum, bodies drawn over them.
+pub fn force_distribution(f: &Frame, bounds: [f64; 4], width: u32, what: &str) -> Canvas {
+    let (mut c, v) = layout(bounds, width);
+    let n = f.grain_count();
+    let mag: Vec<f64> = (0..n).map(|k| f.contact_magnitude(k)).collect();
+    let max = mag.iter().cloned().fold(0.0f64, f64::max);
+    let inv = if max > 0.0 { 1.0 / max } else { 0.0 };
+    draw_walls(&mut c, &v, f);
+    for (k, m) in mag.iter().enumerate() {
+        let p = v.px(f.x[k], f.y[k]);
+        if !v.contains(p, 10.0) {
+            continue;
+        }
+        let r = (f.radius[k] * v.scale) as f32;
+        c.disk(p[0], p[1], r, colormap(m * inv));
+    }
+    draw_bodies(&mut c, &v, f);
+    title(
+        &mut c,
+        &format!(
+            "{what}: contact-force magnitude per grain, t = {:.3} s",
+            f.time
+        ),
+    );
+    colour_bar(
+        &mut c,
+        &v,
+        "|F| / F_max",
+        &format!("F_max = {} N", sig(max)),
+    );
+    scale_bar(&mut c, &v);
+    c
+}
+
+/// Which force the direction picture shows.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum ForceKind {
+    /// Contact force plus weight (Figure 3.4).
+    Total,
+    /// Resultant of the contact forces (Figure 3.5).
+    Contact,
+}
+
+/// Force directions (Figures 3.4-3.5): one arrow per grain whose force exceeds `threshold`
+/// [N], of fixed length, coloured by magnitude over the frame's maximum.
+pub fn force_directions(
+    f: &Frame,
+    bounds: [f64; 4],
+    width: u32,
+    kind: ForceKind,
+    threshold: f64,
+) -> Canvas {
+    let (mut c, v) = layout(bounds, width);
+    let n = f.grain_count();
+    let (force, label) = match kind {
+        ForceKind::Total => (&f.total_force, "total force"),
+        ForceKind::Contact => (&f.contact_force, "contact-force resultant"),
+    };
+    let mag: Vec<f64> = force.iter().take(n).map(|q| q[0].hypot(q[1])).collect();
+    let max = mag.iter().cloned().fold(0.0f64, f64::max);
+    let inv = if max > 0.0 { 1.0 / max } else { 0.0 };
+    draw_walls(&mut c, &v, f);
+    for k in 0..n {
+        let p = v.px(f.x[k], f.y[k]);
+        if v.contains(p, 10.0) {
+            let r = (f.radius[k] * v.scale) as f32;
+            c.circle(p[0], p[1], r, 0.8, Rgb(200, 200, 200), 1.0);
+        }
+    }
+    let mut shown = 0usize;
+    for k in 0..n {
+        if mag[k] <= threshold {
+            continue;
+        }
+        let p = v.px(f.x[k], f.y[k]);
+        if !v.contains(p, 0.0) {
+            continue;
+        }
+        shown += 1;
+        let len = 1.7 * f.radius[k] * v.scale;
+        let (ux, uy) = (force[k][0] / mag[k], force[k][1] / mag[k]);
+        let h = [(0.5 * len * ux) as f32, (-0.5 * len * uy) as f32];
+        let a = [p[0] - h[0], p[1] - h[1]];
+        let b = [p[0] + h[0], p[1] + h[1]];
+        let w = (0.12 * len as f32).clamp(1.0, 3.0);
+        c.arrow(
+            a,
+            b,
+            w,
+            (0.45 * len as f32).max(4.0),
+            colormap(mag[k] * inv),
+        );
+    }
+    draw_bodies(&mut c, &v, f);
+    title(
+        &mut c,
+        &format!(
+            "Directions of the {label}, |F| > {} N ({shown} grains), t = {:.3} s",
+            sig(threshold),
+            f.time
+        ),
+    );
+    colour_bar(
+        &mut c,
+        &v,
+        "|F| / F_max",
+        &format!("F_max = {} N", sig(max)),
+    );
+    scale_bar(&mut c, &v);
+    c
+}
+
+/// Contact network: a line between the centres of each touching pair, its width and colour
+/// following the normal force over the frame's maximum.
+pub fn contact_network(f: &Frame, bounds: [f64; 4], width: u32) -> Canvas {
+    let (mut c, v) = layout(bounds, width);
+    let max = f.normal_force.iter().cloned().fold(0.0f64, f64::max);
+    let inv = if max > 0.0 { 1.0 / max } else { 0.0 };
+    let grain_px = f
+        .radius
+        .iter()
+        .take(f.grain_count().max(1))
+        .cloned()
+        .fold(f64::INFINITY, f64::min)
+        * v.scale;
+    let wmax = (1.2 * grain_px as f32).clamp(1.5, 9.0);
+    draw_walls(&mut c, &v, f);
+    for k in 0..f.len() {
+        if f.class[k] != 0 {
+            continue;
+        }
+        let p = v.px(f.x[k], f.y[k]);
+        if v.contains(p, 10.0) {
+            let r = (f.radius[k] * v.scale) as f32;
+            c.disk(p[0], p[1], r, Rgb(238, 238, 238));
+        }
+    }
+    draw_bodies(&mut c, &v, f);
+    // Weak contacts first, so strong ones stay on top.
+    let mut order: Vec<usize> = (0..f.lines.len()).collect();
+    order.sort_by(|&a, &b| f.normal_force[a].total_cmp(&f.normal_force[b]));
+    for k in order {
+        let t = (f.normal_force[k] * inv).clamp(0.0, 1.0);
+        if t < 0.02 {
+            continue;
+        }
+        let [a, b] = f.lines[k];
+        let (a, b) = (a as usize, b as usize);
+        let pa = v.px(f.x[a], f.y[a]);
+        let pb = v.px(f.x[b], f.y[b]);
+        if !v.contains(pa, 10.0) && !v.contains(pb, 10.0) {
+            continue;
+        }
+        c.line(pa, pb, 0.6 + wmax * t as f32, colormap(t), 1.0);
+    }
+    title(
+        &mut c,
+        &format!(
+            "Contact network: normal force, {} contacts, t = {:.3} s",
+            f.lines.len(),
+            f.time
+        ),
+    );
+    colour_bar(
+        &mut c,
+        &v,
+        "F_n / F_n,max",
+        &format!("F_n,max = {} N", sig(max)),
+    );
+    scale_bar(&mut c, &v);
+    c
+}
+
+/// Force chains (Peters et al. 2005): grains in grey, each chain a thick polyline through its
+/// grains' centres coloured by its length.
+pub fn force_chains(f: &Frame, chains: &Chains, bounds: [f64; 4], width: u32) -> Canvas {
+    let (mut c, v) = layout(bounds, width);
+    draw_walls(&mut c, &v, f);
+    let n = f.grain_count();
+    for k in 0..n {
+        let p = v.px(f.x[k], f.y[k]);
+        if v.contains(p, 10.0) {
+            let r = (f.radius[k] * v.scale) as f32;
+            c.disk(p[0], p[1], r, Rgb(225, 225, 225));
+        }
+    }
+    draw_bodies(&mut c, &v, f);
+    let longest = chains.max_length().max(3) as f64;
+    let rmin = f
+        .radius
+        .iter()
+        .take(n.max(1))
+        .cloned()
+        .fold(f64::INFINITY, f64::min);
+    let w = ((rmin * v.scale) as f32).clamp(1.5, 8.0);
+    for ch in &chains.chains {
+        let pts: Vec<[f32; 2]> = ch
+            .iter()
+            .map(|&k| v.px(f.x[k as usize], f.y[k as usize]))
+            .collect();
+        let t = (ch.len() as f64 - 3.0) / (longest - 3.0).max(1.0);
+        c.polyline(&pts, w, colormap(t), 1.0);
+    }
+    title(
+        &mut c,
+        &format!(
+            "Force chains: {} chains, mean {:.1} grains, longest {}, {:.1} % of grains, t = {:.3} s",
+            chains.count(),
+            chains.mean_length(),
+            chains.max_length(),
+            100.0 * chains.fraction_in_chains(),
+            f.time
+        ),
+    );
+    colour_bar_ticks(&mut c, &v, "chain length", "grains per chain", &|t| {
+        format!("{:.1}", 3.0 + t * (longest - 3.0))
+    });
+    scale_bar(&mut c, &v);
+    c
+}
+
+/// Three significant digits, scientific when small or large.
+pub fn sig(x: f64) -> String {
+    let a = x.abs();
+    if a == 0.0 {
+        "0".into()
+    } else if !(1e-2..1e4).contains(&a) {
+        format!("{x:.2e}")
+    } else {
+        let d = (2 - a.log10().floor() as i32).max(0) as usize;
+        format!("{x:.d$}")
+    }
+}

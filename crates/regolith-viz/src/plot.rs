@@ -1,0 +1,318 @@
+//! Time-series plots (seed Figures 3.7, 3.12-3.16 for the wheel, 4.22-4.23 for the pendulum):
+//! line panels with ticks, grid, units and a legend, raw and filtered series together.
+
+use crate::canvas::{Align, Canvas, Rgb};
+use std::path::Path;
+
+/// A CSV table of numbers with a header row.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Table {
+    /// Column names.
+    pub columns: Vec<String>,
+    /// Rows of values (non-numbers read as NaN).
+    pub rows: Vec<Vec<f64>>,
+}
+
+impl Table {
+    /// Reads `path`.
+    pub fn read(path: &Path) -> Result<Table, String> {
+        let text = std::fs::read_to_string(path)
+            .map_err(|e| format!("cannot read {}: {e}", path.display()))?;
+        let mut lines = text.lines();
+        let header = lines
+            .next()
+            .ok_or_else(|| format!("{} is empty", path.display()))?;
+        let columns: Vec<String> = header.split(',').map(|s| s.trim().to_string()).collect();
+        let rows = lines
+            .filter(|l| !l.trim().is_empty())
+            .map(|l| {
+                l.split(',')
+                    .map(|v| v.trim().parse().unwrap_or(f64::NAN))
+                    .collect()
+            })
+            .collect();
+        Ok(Table { columns, rows })
+    }
+
+    /// The values of column `name`, if present.
+    pub fn column(&self, name: &str) -> Option<Vec<f64>> {
+        let k = self.columns.iter().position(|c| c == name)?;
+        Some(
+            self.rows
+                .iter()
+                .map(|r| r.get(k).copied().unwrap_or(f64::NAN))
+                .collect(),
+        )
+    }
+}
+
+/// Axis label with units of a known time-series column.
+pub fn label_of(column: &str) -> String {
+    let (name, unit) = match column {
+        "t" => ("time", "s"),
+        "x" => ("x", "m"),
+        "y" => ("y", "m"),
+        "vx" => ("velocity x", "m/s"),
+        "vy" => ("velocity y", "m/s"),
+        "omega" => ("angular velocity", "rad/s"),
+        "slip" => ("slip", "-"),
+        "sinkage" => ("sinkage", "m"),
+        "gross_traction" => ("gross traction", "N"),
+        "drawbar_pull" => ("drawbar pull", "N"),
+        "torque_input" => ("input torque", "N m"),
+        "torque_reaction" => ("reaction torque", "N m"),
+        "torque" => ("driving torque", "N m"),
+        "power" => ("power", "W"),
+        "max_contact_force" => ("max contact force", "N"),
+        "high_force_grains" => ("high-force grains", "count"),
+        "angle" => ("angle", "rad"),
+        "reaction_fx" => ("reaction force x", "N"),
+        "reaction_fy" => ("reaction force y", "N"),
+        "contacts" => ("contacts", "count"),
+        "kinetic_energy" => ("kinetic energy", "J"),
+        "chains" => ("force chains", "count"),
+        "mean_length" => ("mean chain length", "grains"),
+        "max_length" => ("longest chain", "grains"),
+        "fraction_in_chains" => ("grains in chains", "fraction"),
+        other => return other.replace('_', " "),
+    };
+    format!("{name} [{unit}]")
+}
+
+/// One line of a panel.
+pub struct Series<'a> {
+    /// x values.
+    pub x: &'a [f64],
+    /// y values.
+    pub y: &'a [f64],
+    /// Colour.
+    pub color: Rgb,
+    /// Line width [px].
+    pub width: f32,
+    /// Legend text ("" for none).
+    pub label: &'a str,
+}
+
+/// Tick positions covering [lo, hi] with about `n` steps of 1, 2 or 5 times a power of ten.
+pub fn ticks(lo: f64, hi: f64, n: usize) -> (Vec<f64>, f64) {
+    let span = (hi - lo).abs().max(1e-300);
+    let raw = span / n.max(1) as f64;
+    let p = 10f64.powf(raw.log10().floor());
+    let step = [1.0, 2.0, 5.0, 10.0]
+        .iter()
+        .map(|m| m * p)
+        .find(|&s| s >= raw)
+        .unwrap_or(10.0 * p);
+    let first = (lo / step).ceil() as i64;
+    let last = (hi / step).floor() as i64;
+    let t = (first..=last).map(|k| k as f64 * step).collect();
+    (t, step)
+}
+
+fn tick_label(v: f64, step: f64) -> String {
+    let a = v.abs().max(step.abs());
+    if v == 0.0 {
+        "0".into()
+    } else if !(1e-3..1e5).contains(&a) {
+        format!("{v:.1e}")
+    } else {
+        let d = (-step.log10().floor()).max(0.0) as usize;
+        format!("{v:.d$}")
+    }
+}
+
+/// Draws a panel of `series` in the canvas rectangle `[x, y, w, h]` [px].
+pub fn panel(c: &mut Canvas, rect: [f32; 4], series: &[Series], xlabel: &str, ylabel: &str) {
+    let [px, py, pw, ph] = rect;
+    let size = 19.0;
+    // Plot area inside the panel: room for tick labels left and below, label above.
+    let (l, t, r, b) = (px + 92.0, py + 36.0, px + pw - 18.0, py + ph - 58.0);
+    let mut xr = [f64::INFINITY, f64::NEG_INFINITY];
+    let mut yr = [f64::INFINITY, f64::NEG_INFINITY];
+    for s in series {
+        for (&x, &y) in s.x.iter().zip(s.y) {
+            if x.is_finite() && y.is_finite() {
+                xr = [xr[0].min(x), xr[1].max(x)];
+                yr = [yr[0].min(y), yr[1].max(y)];
+            }
+        }
+    }
+    c.text(ylabel, l, py + 24.0, size + 1.0, Align::Left, Rgb::BLACK);
+    c.text(
+        xlabel,
+        0.5 * (l + r),
+        py + ph - 10.0,
+        size,
+        Align::Center,
+        Rgb::BLACK,
+    );
+    if !xr[0].is_finite() {
+        c.rect_outline(l, t, r - l, b - t, 1.2, Rgb::BLACK);
+        c.text(
+            "no data",
+            0.5 * (l + r),
+            0.5 * (t + b),
+            size,
+            Align::Center,
+            Rgb(120, 120, 120),
+        );
+        return;
+    }
+    if xr[1] - xr[0] <= 0.0 {
+        xr = [xr[0] - 0.5, xr[1] + 0.5];
+    }
+    if yr[1] - yr[0] <= 0.0 {
+        let d = if yr[0] == 0.0 { 1.0 } else { 0.1 * yr[0].abs() };
+        yr = [yr[0] - d, yr[1] + d];
+    }
+    let pad = 0.06 * (yr[1] - yr[0]);
+    yr = [yr[0] - pad, yr[1] + pad];
+    let map = |x: f64, y: f64| -> [f32; 2] {
+        [
+            l + ((x - xr[0]) / (xr[1] - xr[0])) as f32 * (r - l),
+            b - ((y - yr[0]) / (yr[1] - yr[0])) as f32 * (b - t),
+        ]
+    };
+    let (xt, xs) = ticks(xr[0], xr[1], 6);
+    let (yt, ys) = ticks(yr[0], yr[1], 5);
+    let grid = Rgb(225, 225, 225);
+    for &x in &xt {
+        let p = map(x, yr[0]);
+        c.line([p[0], t], [p[0], b], 1.0, grid, 1.0);
+        c.line([p[0], b], [p[0], b + 6.0], 1.2, Rgb::BLACK, 1.0);
+        c.text(
+            &tick_label(x, xs),
+            p[0],
+            b + 26.0,
+            size,
+            Align::Center,
+            Rgb::BLACK,
+        );
+    }
+    for &y in &yt {
+        let p = map(xr[0], y);
+        c.line([l, p[1]], [r, p[1]], 1.0, grid, 1.0);
+        c.line([l - 6.0, p[1]], [l, p[1]], 1.2, Rgb::BLACK, 1.0);
+        c.text(
+            &tick_label(y, ys),
+            l - 10.0,
+            p[1] + 7.0,
+            size,
+            Align::Right,
+            Rgb::BLACK,
+        );
+    }
+    for s in series {
+        // Split at non-finite values; thin long series to about 2 points per pixel.
+        let stride = (s.x.len() / (2 * (r - l) as usize).max(1)).max(1);
+        let mut run: Vec<[f32; 2]> = Vec::new();
+        for (k, (&x, &y)) in s.x.iter().zip(s.y).enumerate() {
+            if k % stride != 0 && k + 1 != s.x.len() {
+                continue;
+            }
+            if x.is_finite() && y.is_finite() {
+                run.push(map(x, y));
+            } else {
+                c.polyline(&run, s.width, s.color, 1.0);
+                run.clear();
+            }
+        }
+        c.polyline(&run, s.width, s.color, 1.0);
+        if run.len() == 1 {
+            c.disk(run[0][0], run[0][1], 2.0 * s.width, s.color);
+        }
+    }
+    c.rect_outline(l, t, r - l, b - t, 1.4, Rgb::BLACK);
+    // Legend, top right.
+    let mut ly = t + 24.0;
+    for s in series.iter().filter(|s| !s.label.is_empty()) {
+        let w = Canvas::text_width(s.label, size);
+        let x = r - 16.0 - w;
+        c.line(
+            [x - 44.0, ly - 7.0],
+            [x - 10.0, ly - 7.0],
+            3.0,
+            s.color,
+            1.0,
+        );
+        c.text(s.label, x, ly, size, Align::Left, Rgb::BLACK);
+        ly += 26.0;
+    }
+}
+
+/// One panel of a figure: a column, raw and (if given) filtered.
+pub struct PanelData {
+    /// Axis label of y.
+    pub ylabel: String,
+    /// Time [s].
+    pub t: Vec<f64>,
+    /// Raw series.
+    pub raw: Vec<f64>,
+    /// Filtered series, if any.
+    pub filtered: Option<(Vec<f64>, Vec<f64>)>,
+}
+
+/// A figure of `panels` in a grid of `cols` columns, each panel `pw` x `ph` px, with a title.
+pub fn figure(title: &str, panels: &[PanelData], cols: usize, pw: u32, ph: u32) -> Canvas {
+    let cols = cols.max(1);
+    let rows = panels.len().div_ceil(cols).max(1);
+    let head = 50;
+    let mut c = Canvas::new(cols as u32 * pw, head + rows as u32 * ph);
+    c.text(title, 20.0, 34.0, 26.0, Align::Left, Rgb::BLACK);
+    for (k, p) in panels.iter().enumerate() {
+        let (i, j) = (k % cols, k / cols);
+        let rect = [
+            i as f32 * pw as f32,
+            head as f32 + j as f32 * ph as f32,
+            pw as f32,
+            ph as f32,
+        ];
+        let raw_color = if p.filtered.is_some() {
+            Rgb(160, 185, 220)
+        } else {
+            Rgb(30, 80, 170)
+        };
+        let mut series = vec![Series {
+            x: &p.t,
+            y: &p.raw,
+            color: raw_color,
+            width: 1.4,
+            label: if p.filtered.is_some() { "raw" } else { "" },
+        }];
+        if let Some((ft, fy)) = &p.filtered {
+            series.push(Series {
+                x: ft,
+                y: fy,
+                color: Rgb(200, 40, 30),
+                width: 2.4,
+                label: "filtered",
+            });
+        }
+        panel(&mut c, rect, &series, "time [s]", &p.ylabel);
+    }
+    c
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn ticks_are_round_and_cover_the_range() {
+        let (t, s) = ticks(0.0, 4.5, 6);
+        assert_eq!(s, 1.0);
+        assert_eq!(t, vec![0.0, 1.0, 2.0, 3.0, 4.0]);
+        let (t, s) = ticks(-0.013, 0.021, 5);
+        assert!((s - 0.01).abs() < 1e-15);
+        assert_eq!(t.len(), 4);
+        assert_eq!(tick_label(0.02, 0.01), "0.02");
+        assert_eq!(tick_label(2.0e-5, 1e-5), "2.0e-5");
+    }
+
+    #[test]
+    fn labels_carry_units() {
+        assert_eq!(label_of("sinkage"), "sinkage [m]");
+        assert_eq!(label_of("gross_traction"), "gross traction [N]");
+        assert_eq!(label_of("something_new"), "something new");
+    }
+}
