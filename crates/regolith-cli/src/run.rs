@@ -48,7 +48,8 @@ struct Frames {
 }
 
 impl Frames {
-    fn new(dir: &Path, every: Option<u64>, formats: &[String]) -> Result<Self, CliError> {
+    /// Frames in `formats` (`output.frame_formats`).
+    fn with_formats(dir: &Path, every: Option<u64>, formats: &[String]) -> Result<Self, CliError> {
         let writer = match every {
             Some(_) => Some(
                 FrameWriter::new(dir, formats)
@@ -83,6 +84,14 @@ impl Frames {
 
     fn check(&mut self) -> Result<(), CliError> {
         self.error.take().map_or(Ok(()), Err)
+    }
+
+    /// Says on stderr how many frames were written and the wall time spent on them (timing
+    /// stays out of summary.json, which reruns reproduce byte for byte).
+    fn report(&self, quiet: bool) {
+        if let (Some(w), false) = (&self.writer, quiet) {
+            eprintln!("frames: {} written in {:.3} s", w.count(), w.seconds());
+        }
     }
 
     /// Writes `frames.pvd`.
@@ -145,7 +154,7 @@ fn execute_wheel(
     let ts_err = |e| io_err("file", &ts_path, e);
     let mut ts = CsvWriter::create(&ts_path, &WHEEL_COLUMNS).map_err(ts_err)?;
     let formats = &scenario.spec.output.frame_formats;
-    let mut frames = Frames::new(&dir, frame_every, formats)?;
+    let mut frames = Frames::with_formats(&dir, frame_every, formats)?;
     if frame_every.is_some() {
         frames.write(&sim.world);
     }
@@ -209,6 +218,7 @@ fn execute_wheel(
     summary.insert("samples".into(), run.rows.len().into());
     summary.insert("filter_window".into(), filter.window().into());
     summary.insert("filter_order".into(), filter.order().into());
+    frames.report(quiet);
     let sp = dir.join("summary.json");
     write_json(&sp, &serde_json::Value::Object(summary.clone()))
         .map_err(|e| io_err("file", &sp, e))?;
@@ -238,7 +248,7 @@ fn execute_steps(
     let columns = built.probe.columns();
     let mut ts = CsvWriter::create(&ts_path, &columns).map_err(|e| io_err("file", &ts_path, e))?;
     let formats = &scenario.spec.output.frame_formats;
-    let mut frames = Frames::new(&dir, built.frame_every, formats)?;
+    let mut frames = Frames::with_formats(&dir, built.frame_every, formats)?;
     let world = &mut built.world;
     let probe = &mut built.probe;
     let total = built.total_steps;
@@ -280,6 +290,7 @@ fn execute_steps(
     let rate = world.grain_count() as f64 * world.steps as f64 / wall.max(1e-12);
     summary.insert("grain_steps_per_second".into(), rate.into());
     insert_figures(&mut summary, &probe.summary(world));
+    frames.report(quiet);
     let sp = dir.join("summary.json");
     write_json(&sp, &serde_json::Value::Object(summary.clone()))
         .map_err(|e| io_err("file", &sp, e))?;

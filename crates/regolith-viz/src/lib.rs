@@ -50,7 +50,8 @@ impl std::error::Error for VizError {}
 /// What to render.
 #[derive(Clone, Debug)]
 pub struct RenderOptions {
-    /// Draw every `stride`-th frame (chains.csv and the animation use the drawn frames; 1: all).
+    /// Draw every `stride`-th frame (1: all; the animation shows the drawn frames, chains.csv
+    /// has every frame).
     pub stride: usize,
     /// Smallest force drawn in the direction pictures [N] (seed: 0.0003 N).
     pub direction_threshold: f64,
@@ -221,6 +222,7 @@ fn render_frames(
 ) -> Result<(), VizError> {
     let stride = opts.stride.max(1);
     let chosen: Vec<&(usize, PathBuf)> = frames.iter().step_by(stride).collect();
+    let drawn: std::collections::HashSet<usize> = chosen.iter().map(|(n, _)| *n).collect();
     // One bed window for all frames (the first and last frames' extent), so the pictures and
     // the animation do not jump.
     let first = read_frame(&chosen[0].1).map_err(VizError::Input)?;
@@ -235,24 +237,26 @@ fn render_frames(
     ];
     report.grains = first.grain_count();
     drop((first, last));
-    let results: Vec<Result<FrameResult, VizError>> = chosen
+    let results: Vec<Result<FrameResult, VizError>> = frames
         .par_iter()
-        .map(|(number, path)| render_one(*number, path, forces, bed, opts))
+        .map(|(number, path)| render_one(*number, path, forces, bed, opts, drawn.contains(number)))
         .collect();
     let mut rows = Vec::new();
     let mut gif_frames = Vec::new();
     let mut seconds = 0.0;
     for r in results {
         let r = r?;
+        if !r.files.is_empty() {
+            report.drawn += 1;
+            seconds += r.seconds;
+        }
         report.files.extend(r.files);
-        seconds += r.seconds;
         if let Some(g) = r.gif {
             gif_frames.push(g);
         }
         rows.push((r.number, r.time, r.grains, r.chains));
     }
-    report.drawn = rows.len();
-    report.seconds_per_frame = seconds / rows.len().max(1) as f64;
+    report.seconds_per_frame = seconds / report.drawn.max(1) as f64;
     // chains.csv
     let mut csv = String::from("frame,t,grains,chains,mean_length,max_length,fraction_in_chains\n");
     for (number, t, grains, c) in &rows {
@@ -285,11 +289,23 @@ fn render_one(
     forces: &Path,
     bed: [f64; 4],
     opts: &RenderOptions,
+    draw: bool,
 ) -> Result<FrameResult, VizError> {
     let t0 = Instant::now();
     let f = read_frame(path).map_err(VizError::Input)?;
     let chains = frame_chains(&f);
     let mut files = Vec::new();
+    if !draw {
+        return Ok(FrameResult {
+            number,
+            time: f.time,
+            grains: f.grain_count(),
+            chains,
+            files,
+            gif: None,
+            seconds: t0.elapsed().as_secs_f64(),
+        });
+    }
     let name = |what: &str| forces.join(format!("{what}_{number:06}.png"));
     let bed_pic = pictures::force_distribution(&f, bed, opts.bed_width, "Bed");
     let gif = Some(gif_frame(&bed_pic));

@@ -180,7 +180,13 @@ fn draw_bodies(c: &mut Canvas, v: &View, f: &Frame) {
     }
 }
 
-fn title(c: &mut Canvas, text: &str) {
+/// Paints the margins white (shapes near the window's edge spill over), then the title.
+fn title(c: &mut Canvas, v: &View, text: &str) {
+    let (w, h) = (c.width() as f32, c.height() as f32);
+    c.rect(0.0, 0.0, w, v.top, Rgb::WHITE);
+    c.rect(0.0, v.top + v.height, w, h - v.top - v.height, Rgb::WHITE);
+    c.rect(0.0, 0.0, v.left, h, Rgb::WHITE);
+    c.rect(v.left + v.width, 0.0, w - v.left - v.width, h, Rgb::WHITE);
     c.text(text, MARGIN[0], 40.0, TITLE, Align::Left, Rgb::BLACK);
 }
 
@@ -285,6 +291,7 @@ pub fn force_distribution(f: &Frame, bounds: [f64; 4], width: u32, what: &str) -
     draw_bodies(&mut c, &v, f);
     title(
         &mut c,
+        &v,
         &format!(
             "{what}: contact-force magnitude per grain, t = {:.3} s",
             f.time
@@ -362,6 +369,7 @@ pub fn force_directions(
     draw_bodies(&mut c, &v, f);
     title(
         &mut c,
+        &v,
         &format!(
             "Directions of the {label}, |F| > {} N ({shown} grains), t = {:.3} s",
             sig(threshold),
@@ -423,6 +431,7 @@ pub fn contact_network(f: &Frame, bounds: [f64; 4], width: u32) -> Canvas {
     }
     title(
         &mut c,
+        &v,
         &format!(
             "Contact network: normal force, {} contacts, t = {:.3} s",
             f.lines.len(),
@@ -471,6 +480,7 @@ pub fn force_chains(f: &Frame, chains: &Chains, bounds: [f64; 4], width: u32) ->
     }
     title(
         &mut c,
+        &v,
         &format!(
             "Force chains: {} chains, mean {:.1} grains, longest {}, {:.1} % of grains, t = {:.3} s",
             chains.count(),

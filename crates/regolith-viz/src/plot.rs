@@ -223,20 +223,28 @@ pub fn panel(c: &mut Canvas, rect: [f32; 4], series: &[Series], xlabel: &str, yl
         }
     }
     c.rect_outline(l, t, r - l, b - t, 1.4, Rgb::BLACK);
-    // Legend, top right.
-    let mut ly = t + 24.0;
-    for s in series.iter().filter(|s| !s.label.is_empty()) {
-        let w = Canvas::text_width(s.label, size);
-        let x = r - 16.0 - w;
-        c.line(
-            [x - 44.0, ly - 7.0],
-            [x - 10.0, ly - 7.0],
-            3.0,
-            s.color,
-            1.0,
-        );
-        c.text(s.label, x, ly, size, Align::Left, Rgb::BLACK);
-        ly += 26.0;
+    // Legend, top right, on a white box.
+    let labelled: Vec<&Series> = series.iter().filter(|s| !s.label.is_empty()).collect();
+    if !labelled.is_empty() {
+        let tw = labelled
+            .iter()
+            .map(|s| Canvas::text_width(s.label, size))
+            .fold(0.0f32, f32::max);
+        let (bw, bh) = (tw + 70.0, 26.0 * labelled.len() as f32 + 10.0);
+        let (bx, by) = (r - bw - 8.0, t + 8.0);
+        c.rect(bx, by, bw, bh, Rgb::WHITE);
+        c.rect_outline(bx, by, bw, bh, 1.0, Rgb(180, 180, 180));
+        for (k, s) in labelled.iter().enumerate() {
+            let ly = by + 26.0 * (k as f32 + 1.0);
+            c.line(
+                [bx + 10.0, ly - 7.0],
+                [bx + 46.0, ly - 7.0],
+                3.0,
+                s.color,
+                1.0,
+            );
+            c.text(s.label, bx + 56.0, ly, size, Align::Left, Rgb::BLACK);
+        }
     }
 }
 

@@ -76,33 +76,47 @@ pub fn write_frame_csv(path: &Path, world: &World) -> io::Result<()> {
     super::replace_file(path, frame_csv(world).as_bytes())
 }
 
-/// The grain table of [`write_frame_csv`] as text.
+/// The grain table of [`write_frame_csv`] as text. Rows are formatted in parallel blocks and
+/// joined in id order (the text does not depend on the thread count).
 pub fn frame_csv(world: &World) -> String {
+    use rayon::prelude::*;
     let g = &world.grains;
     let mag = world.contact_force_magnitudes();
-    let mut s = FRAME_COLUMNS.join(",");
-    s.reserve(160 * g.n_free);
-    s.push('\n');
-    for (id, &i) in g.index_by_id().iter().enumerate() {
-        let row = [
-            id as f64,
-            g.x[i],
-            g.y[i],
-            g.vx[i],
-            g.vy[i],
-            g.omega[i],
-            g.radius[i],
-            g.fx[i],
-            g.fy[i],
-            mag[i],
-        ];
-        for (k, v) in row.iter().enumerate() {
-            if k > 0 {
-                s.push(',');
+    let index = g.index_by_id();
+    let blocks: Vec<String> = index
+        .par_chunks(2048)
+        .enumerate()
+        .map(|(b, ids)| {
+            let mut s = String::with_capacity(160 * ids.len());
+            for (k, &i) in ids.iter().enumerate() {
+                let row = [
+                    (b * 2048 + k) as f64,
+                    g.x[i],
+                    g.y[i],
+                    g.vx[i],
+                    g.vy[i],
+                    g.omega[i],
+                    g.radius[i],
+                    g.fx[i],
+                    g.fy[i],
+                    mag[i],
+                ];
+                for (c, v) in row.iter().enumerate() {
+                    if c > 0 {
+                        s.push(',');
+                    }
+                    push_number(&mut s, *v);
+                }
+                s.push('\n');
             }
-            push_number(&mut s, *v);
-        }
-        s.push('\n');
+            s
+        })
+        .collect();
+    let mut s = FRAME_COLUMNS.join(",");
+    s.reserve(blocks.iter().map(|b| b.len()).sum::<usize>() + 1);
+    s.push('\n');
+    for b in &blocks {
+        s.push_str(b);
     }
     s
 }

@@ -34,6 +34,7 @@ pub struct FrameWriter {
     formats: Vec<FrameFormat>,
     vtp_frames: Vec<(f64, String)>,
     next: usize,
+    seconds: f64,
 }
 
 impl FrameWriter {
@@ -55,6 +56,7 @@ impl FrameWriter {
             formats: f,
             vtp_frames: Vec::new(),
             next: 0,
+            seconds: 0.0,
         })
     }
 
@@ -63,8 +65,20 @@ impl FrameWriter {
         self.next
     }
 
+    /// Wall time spent writing frames so far [s].
+    pub fn seconds(&self) -> f64 {
+        self.seconds
+    }
+
     /// Writes the next frame of `world` in every format. On error, returns the path at fault.
     pub fn write(&mut self, world: &World) -> Result<(), (PathBuf, io::Error)> {
+        let start = std::time::Instant::now();
+        let result = self.write_formats(world);
+        self.seconds += start.elapsed().as_secs_f64();
+        result
+    }
+
+    fn write_formats(&mut self, world: &World) -> Result<(), (PathBuf, io::Error)> {
         let k = self.next;
         self.next += 1;
         for f in &self.formats {
