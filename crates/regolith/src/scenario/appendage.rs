@@ -35,6 +35,8 @@ pub struct FrameOutput {
     pub frames: f64,
     /// Formats of each frame.
     pub frame_formats: Vec<String>,
+    /// Render pictures at the end of the run (`output.render`).
+    pub render: bool,
 }
 
 impl FrameOutput {
@@ -52,7 +54,8 @@ impl Default for FrameOutput {
     fn default() -> Self {
         FrameOutput {
             frames: 0.0,
-            frame_formats: vec!["csv".into()],
+            frame_formats: vec!["csv".into(), "vtp".into()],
+            render: false,
         }
     }
 }
@@ -467,6 +470,16 @@ fn parse_with<P: Clone>(
             }
             continue;
         }
+        if key == "output.render" {
+            match v.as_bool() {
+                Some(b) => out.render = b,
+                None => errs.push(ScenarioError::new(
+                    &key,
+                    format!("= {v}: expected true or false"),
+                )),
+            }
+            continue;
+        }
         if key == "output.frame_formats" {
             match v.as_array() {
                 Some(items) => {
@@ -525,7 +538,7 @@ fn closest<P>(key: &str, fields: &[Field<P>]) -> String {
     let all: Vec<&str> = fields
         .iter()
         .map(|f| f.key)
-        .chain(["output.frames", "output.frame_formats"])
+        .chain(["output.frames", "output.frame_formats", "output.render"])
         .collect();
     let (d, best) = all
         .iter()
@@ -619,6 +632,13 @@ fn write_fields<P>(
                     "{:<32} # {}",
                     format!("frame_formats = [{}]", formats.join(", ")),
                     FRAME_FORMAT_NAMES.join(" | ")
+                ),
+            );
+            push(
+                "output",
+                format!(
+                    "{:<32} # pictures of the run at its end (regolith render)",
+                    format!("render = {}", out.render)
                 ),
             );
         }
@@ -732,7 +752,7 @@ impl Appendage {
             Kind::Column => column_fields().iter().map(|f| f.key).collect(),
             _ => Vec::new(),
         };
-        keys.extend(["output.frames", "output.frame_formats"]);
+        keys.extend(["output.frames", "output.frame_formats", "output.render"]);
         keys
     }
 }

@@ -59,7 +59,7 @@ pub const MODEL_NAMES: [&str; 2] = ["linear", "hertz_mindlin"];
 pub const WALL_KIND_NAMES: [&str; 2] = ["segments", "circles"];
 
 /// `output.frame_formats` keywords.
-pub const FRAME_FORMAT_NAMES: [&str; 1] = ["csv"];
+pub const FRAME_FORMAT_NAMES: [&str; 2] = ["csv", "vtp"];
 
 impl Kind {
     /// Whether the kind's keys are one flat engine struct ([`appendage`]).
@@ -408,6 +408,7 @@ impl Scenario {
         spec.output.interval = interval;
         spec.output.frames = out.frames;
         spec.output.frame_formats = out.frame_formats;
+        spec.output.render = out.render;
         Ok(Scenario {
             kind,
             spec,
@@ -420,6 +421,7 @@ impl Scenario {
         FrameOutput {
             frames: self.spec.output.frames,
             frame_formats: self.spec.output.frame_formats.clone(),
+            render: self.spec.output.render,
         }
     }
 
