@@ -316,6 +316,9 @@ pub(crate) fn reduce_and_advance<L: ContactLaw, const ROLL: bool, const REL: boo
         &p.slots[..],
     );
     let (slot_start, pair_start) = (&p.slot_start[..], &p.pair_start[..]);
+    let n_pairs = p_fx.len();
+    assert!(p_fy.len() == n_pairs && p_lever.len() == n_pairs);
+    assert!(!ROLL || p_roll.len() == n_pairs);
     let process = |c: &mut ElementChunk| -> (f64, f64) {
         let (mut max_d2, mut sum_d2) = (0.0f64, 0.0f64);
         for local in 0..c.x.len() {
@@ -327,22 +330,29 @@ pub(crate) fn reduce_and_advance<L: ContactLaw, const ROLL: bool, const REL: boo
             let (ps, pe) = (pair_start[e] as usize, pair_start[e + 1] as usize);
             let as_j = &p_slots[s..t - (pe - ps)];
             let (mut fx_i, mut fy_i, mut lever_i, mut roll_i) = (0.0, 0.0, 0.0, 0.0);
-            for k in ps..pe {
-                fx_i += p_fx[k];
-                fy_i += p_fy[k];
-                lever_i += p_lever[k];
-                if ROLL {
-                    roll_i += p_roll[k];
+            let (fx_own, fy_own, lever_own) = (&p_fx[ps..pe], &p_fy[ps..pe], &p_lever[ps..pe]);
+            for q in 0..fx_own.len() {
+                fx_i += fx_own[q];
+                fy_i += fy_own[q];
+                lever_i += lever_own[q];
+            }
+            if ROLL {
+                for r in &p_roll[ps..pe] {
+                    roll_i += r;
                 }
             }
             let (mut fx_j, mut fy_j, mut lever_j, mut roll_j) = (0.0, 0.0, 0.0, 0.0);
             for &slot in as_j {
                 let k = (slot >> 1) as usize;
-                fx_j += p_fx[k];
-                fy_j += p_fy[k];
-                lever_j += p_lever[k];
-                if ROLL {
-                    roll_j += p_roll[k];
+                assert!(k < n_pairs);
+                // SAFETY: k < n_pairs, the length of every pair array here.
+                unsafe {
+                    fx_j += p_fx.get_unchecked(k);
+                    fy_j += p_fy.get_unchecked(k);
+                    lever_j += p_lever.get_unchecked(k);
+                    if ROLL {
+                        roll_j += p_roll.get_unchecked(k);
+                    }
                 }
             }
             let (mut fx, mut fy) = (fx_i - fx_j, fy_i - fy_j);
