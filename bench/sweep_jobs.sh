@@ -11,7 +11,13 @@ cargo build --release --quiet --manifest-path "$here/Cargo.toml" -p regolith-cli
 reg="$target/release/regolith"
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
-t() { local s e; s=$(date +%s.%N); "$@" >/dev/null 2>&1; e=$(date +%s.%N); echo "$e - $s" | bc; }
+t() {
+    local s e
+    s=$(date +%s.%N)
+    "$@" >/dev/null 2>&1
+    e=$(date +%s.%N)
+    python3 -c "print($e - $s)"
+}
 j1=$(t "$reg" sweep "$here/bench/sweep_jobs.toml" --out "$work/j1" --jobs 1 --threads "$T" -q)
 j2=$(t "$reg" sweep "$here/bench/sweep_jobs.toml" --out "$work/j2" --jobs 2 --threads "$T" -q)
 cmp "$work/j1/summary.csv" "$work/j2/summary.csv"

@@ -309,6 +309,7 @@ impl SweepSpec {
             Mode::Zip => self.vary.first().map_or(0, |(_, v)| v.len()),
         };
         match self.mode {
+            Mode::Grid if self.vary.len() == 1 => format!("{n} values of {}", self.vary[0].0),
             Mode::Grid => format!("grid of {} = {n} cases", sizes.join(" x ")),
             Mode::Zip => format!("zip of {} lists = {n} cases", self.vary.len()),
         }

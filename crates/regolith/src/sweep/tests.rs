@@ -44,6 +44,8 @@ fn grid_keeps_file_order_and_first_key_varies_slowest() {
         ]
     );
     assert_eq!(s.describe(), "grid of 2 x 3 = 6 cases");
+    let one = spec("base = 'wheel'\n[vary]\n\"wheel.lug_width\" = [0.005, 0.01]\n");
+    assert_eq!(one.describe(), "2 values of wheel.lug_width");
 }
 
 #[test]
