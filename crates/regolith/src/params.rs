@@ -25,11 +25,21 @@ impl ParamError {
             allowed: allowed.into(),
         }
     }
+
+    /// `= VALUE: allowed ...` (the part after the key), without doubling "allowed" when the
+    /// text already says it.
+    pub fn message(&self) -> String {
+        if self.allowed.contains("allowed") {
+            format!("= {}: {}", self.value, self.allowed)
+        } else {
+            format!("= {}: allowed {}", self.value, self.allowed)
+        }
+    }
 }
 
 impl std::fmt::Display for ParamError {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        write!(f, "{} = {}: {}", self.key, self.value, self.allowed)
+        write!(f, "{} {}", self.key, self.message())
     }
 }
 
@@ -122,4 +132,29 @@ pub struct Progress<'a> {
 /// Steps of `time` at `dt` (rounded to the nearest step).
 pub(crate) fn steps_of(time: f64, dt: f64) -> u64 {
     (time / dt).round().max(0.0) as u64
+}
+
+/// The settle phase of a scenario driver: steps `world` until its step count reaches `until`,
+/// telling `on_sample` at every step that is a multiple of `every` (one progress report per
+/// output interval of the whole run, `total_steps` planned).
+pub(crate) fn settle_until(
+    world: &mut World,
+    until: u64,
+    every: u64,
+    total_steps: u64,
+    on_sample: &mut dyn FnMut(&Progress),
+) -> Result<(), SimError> {
+    while world.steps < until {
+        world.step()?;
+        if world.steps.is_multiple_of(every) {
+            on_sample(&Progress {
+                world,
+                phase: Phase::Settle,
+                step: world.steps,
+                total_steps,
+                row: None,
+            });
+        }
+    }
+    Ok(())
 }

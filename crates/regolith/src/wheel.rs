@@ -228,63 +228,13 @@ impl Default for WheelParams {
     }
 }
 
-/// A parameter outside its allowed range.
-#[derive(Clone, Debug, PartialEq)]
-pub struct ParamError {
-    /// Dotted key path, e.g. `wheel.lug_length`.
-    pub key: String,
-    /// The value given, as text.
-    pub value: String,
-    /// What is allowed.
-    pub allowed: String,
-}
+/// Why a wheel run stopped (bad input: exit code 2; failed simulation: exit code 1).
+pub type WheelError = crate::params::RunError;
 
-impl std::fmt::Display for ParamError {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        write!(f, "{} = {}: allowed {}", self.key, self.value, self.allowed)
-    }
-}
-
-impl std::error::Error for ParamError {}
-
-/// Why a wheel run stopped.
-#[derive(Clone, Debug, PartialEq)]
-pub enum WheelError {
-    /// Bad input (exit code 2).
-    Param(ParamError),
-    /// The simulation failed (exit code 1).
-    Sim(SimError),
-}
-
-impl std::fmt::Display for WheelError {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        match self {
-            WheelError::Param(e) => e.fmt(f),
-            WheelError::Sim(e) => e.fmt(f),
-        }
-    }
-}
-
-impl std::error::Error for WheelError {}
-
-impl From<ParamError> for WheelError {
-    fn from(e: ParamError) -> Self {
-        WheelError::Param(e)
-    }
-}
-
-impl From<SimError> for WheelError {
-    fn from(e: SimError) -> Self {
-        WheelError::Sim(e)
-    }
-}
+pub use crate::params::ParamError;
 
 fn bad(key: &str, value: impl std::fmt::Display, allowed: impl Into<String>) -> ParamError {
-    ParamError {
-        key: key.into(),
-        value: value.to_string(),
-        allowed: allowed.into(),
-    }
+    ParamError::new(key, value, allowed)
 }
 
 impl WheelParams {
@@ -684,10 +634,22 @@ impl WheelSim {
         self.probe().sample(&self.world, self.wheel(), t, tau)
     }
 
-    /// Whether the drive phase has run its `duration`.
+    /// Whether the drive phase has run its `duration`, or stopped early at the end of the bed
+    /// ([`WheelSim::reached_bed_end`]).
     pub fn finished(&self) -> bool {
         self.drive_start
             .is_some_and(|(s, _)| self.world.steps - s >= self.drive_steps)
+            || self.reached_bed_end()
+    }
+
+    /// Whether, in the drive phase, the lug tips have come within ten grain radii of the far
+    /// wall. There the wheel runs into the wall and stalls (measured on the default bed: slip
+    /// near 0 up to x = 0.86 m, then 1 from x = 0.89 m, where the tips touch the wall), which
+    /// would pollute the drive-phase means; the drive stops instead.
+    pub fn reached_bed_end(&self) -> bool {
+        let p = &self.params;
+        let margin = 10.0 * p.bed.radius_range().1;
+        self.drive_start.is_some() && self.wheel().pos[0] + p.wheel.reach() + margin >= p.bed.length
     }
 
     /// Runs up to `n` drive steps (settling first if that has not happened), sampling every
