@@ -2,13 +2,16 @@
 # Wall time of a 4-case sweep with --jobs 1 (one case at a time on all threads) and --jobs 2
 # (two cases at a time, threads split between them) on the same machine in one sitting, and
 # a check that both give the same summary.csv.
-# Usage: bench/sweep_jobs.sh [THREADS]   (default: 2)
+# Usage: [REGOLITH=BIN] bench/sweep_jobs.sh [THREADS]   (default: 2)
 set -euo pipefail
 here=$(cd "$(dirname "$0")/.." && pwd)
 T=${1:-2}
-target=${CARGO_TARGET_DIR:-$here/target}
-cargo build --release --quiet --manifest-path "$here/Cargo.toml" -p regolith-cli
-reg="$target/release/regolith"
+# REGOLITH=path/to/regolith uses that binary instead of building one.
+reg=${REGOLITH:-}
+if [ -z "$reg" ]; then
+    cargo build --release --quiet --manifest-path "$here/Cargo.toml" -p regolith-cli
+    reg="${CARGO_TARGET_DIR:-$here/target}/release/regolith"
+fi
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 t() {
