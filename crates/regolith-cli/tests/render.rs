@@ -291,3 +291,54 @@ fn a_real_vtk_reader_opens_the_frames() {
     }
     let _ = fs::remove_dir_all(&d);
 }
+
+#[test]
+fn pendulum_time_series_get_their_figure() {
+    // The pendulum columns of DESIGN.md in a run directory (the frames of a custom run).
+    let d = scratch("pendulum");
+    small_run(&d, "custom", &[]);
+    let run = d.join("run");
+    let mut ts = String::from(
+        "t,angle,omega,torque,reaction_fx,reaction_fy,power,contacts,max_contact_force,\
+         high_force_grains\n",
+    );
+    for k in 0..200 {
+        let t = k as f64 * 0.005;
+        let hit = (-(t - 0.3).powi(2) / 0.002).exp();
+        ts.push_str(&format!(
+            "{t},{},{},{},{},{},{},{},{},{}\n",
+            10.0 * t,
+            10.0,
+            0.2 + 3.0 * hit,
+            5.0 * hit,
+            -2.0 * hit,
+            2.0 + 30.0 * hit,
+            (40.0 * hit).round(),
+            1.5 * hit,
+            (25.0 * hit).round()
+        ));
+    }
+    fs::write(run.join("timeseries.csv"), ts).unwrap();
+    let _ = fs::remove_file(run.join("timeseries_filtered.csv"));
+    let o = regolith(&["render", "run", "--stride", "5"], &d);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let (w, h) = png_size(&run.join("plots/pendulum_timeseries.png"));
+    assert!(w >= 1200 && h >= 900, "{w} x {h}");
+    for col in ["torque", "high_force_grains", "max_contact_force", "power"] {
+        assert!(run.join(format!("plots/{col}.png")).exists(), "{col}");
+    }
+    assert!(!run.join("plots/wheel_timeseries.png").exists());
+    // Every frame is in chains.csv, only every fifth drawn.
+    let chains = fs::read_to_string(run.join("chains.csv")).unwrap();
+    let frames = fs::read_dir(run.join("frames"))
+        .unwrap()
+        .filter(|e| {
+            e.as_ref()
+                .is_ok_and(|e| e.path().extension().is_some_and(|x| x == "vtp"))
+        })
+        .count();
+    assert_eq!(chains.lines().count(), 1 + frames);
+    assert!(run.join("forces/bed_000005.png").exists());
+    assert!(!run.join("forces/bed_000001.png").exists());
+    let _ = fs::remove_dir_all(&d);
+}

@@ -311,7 +311,15 @@ fn render_one(
     let gif = Some(gif_frame(&bed_pic));
     save(&bed_pic, name("bed"), &mut files)?;
     drop(bed_pic);
-    let zoom = pictures::zoom_bounds(&f);
+    // The zoom window, cut to the bed (a window below the floor shows nothing).
+    let zoom = pictures::zoom_bounds(&f).map(|z| {
+        let cut = [z[0].max(bed[0]), z[1].min(bed[1]), z[2].max(bed[2]), z[3]];
+        if cut[1] - cut[0] > 0.2 * (z[1] - z[0]) && cut[3] - cut[2] > 0.2 * (z[3] - z[2]) {
+            cut
+        } else {
+            z
+        }
+    });
     let near = zoom.unwrap_or(bed);
     let near_width = if zoom.is_some() {
         opts.zoom_width
