@@ -463,7 +463,19 @@ fn thread_count_does_not_change_results() {
         "output.frames=0.05",
     ];
     let bed = ["--set", FAST, "--set", "output.frames=0.01"];
-    for (kind, sets) in [("bed", &bed[..]), ("wheel", &small_wheel[..])] {
+    let pendulum = [
+        "--set",
+        "duration=0.03",
+        "--set",
+        "settle_time=0.002",
+        "--set",
+        "output.frames=0.005",
+    ];
+    for (kind, sets) in [
+        ("bed", &bed[..]),
+        ("wheel", &small_wheel[..]),
+        ("pendulum", &pendulum[..]),
+    ] {
         for t in ["1", "2"] {
             let out = format!("{kind}{t}");
             let mut args = vec!["run", kind, "--out", &out, "--threads", t, "-q"];
