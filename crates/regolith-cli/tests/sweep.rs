@@ -1,25 +1,17 @@
 //! End-to-end tests of `regolith sweep`: rows per case, independence of --jobs, resume after
 //! a kill, shards with --collect, bad input, and the seed's study files.
 
+mod common;
+use common::*;
+
 use std::collections::BTreeSet;
 use std::fs;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output, Stdio};
 use std::time::{Duration, Instant, SystemTime};
 
-fn regolith(args: &[&str], cwd: &Path) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_regolith"))
-        .args(args)
-        .current_dir(cwd)
-        .output()
-        .expect("runs the binary")
-}
-
 fn scratch(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("regolith-sweep-{name}-{}", std::process::id()));
-    let _ = fs::remove_dir_all(&d);
-    fs::create_dir_all(&d).unwrap();
-    d
+    scratch_in("sweep", name)
 }
 
 fn text(b: &[u8]) -> String {
