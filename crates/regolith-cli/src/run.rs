@@ -121,6 +121,23 @@ impl Frames {
     }
 }
 
+/// Writes `summary.json`, renames the run directory into place and, with `output.render`,
+/// draws its pictures: the last steps of every kind's run.
+fn finish_run(
+    rd: RunDir,
+    out: &Path,
+    summary: serde_json::Map<String, serde_json::Value>,
+    scenario: &Scenario,
+    quiet: bool,
+) -> Result<RunReport, CliError> {
+    let sp = rd.path().join("summary.json");
+    write_json(&sp, &serde_json::Value::Object(summary.clone()))
+        .map_err(|e| io_err("file", &sp, e))?;
+    let dir = rd.commit().map_err(|e| io_err("run directory", out, e))?;
+    render_at_end(scenario, &dir, quiet)?;
+    Ok(RunReport { dir, summary })
+}
+
 /// `output.render = true`: pictures of the finished run (as `regolith render`).
 fn render_at_end(scenario: &Scenario, dir: &Path, quiet: bool) -> Result<(), CliError> {
     if !scenario.spec.output.render {
@@ -245,12 +262,7 @@ fn execute_wheel(
     summary.insert("filter_window".into(), filter.window().into());
     summary.insert("filter_order".into(), filter.order().into());
     frames.report(quiet);
-    let sp = dir.join("summary.json");
-    write_json(&sp, &serde_json::Value::Object(summary.clone()))
-        .map_err(|e| io_err("file", &sp, e))?;
-    let dir = rd.commit().map_err(|e| io_err("run directory", out, e))?;
-    render_at_end(scenario, &dir, quiet)?;
-    Ok(RunReport { dir, summary })
+    finish_run(rd, out, summary, scenario, quiet)
 }
 
 /// `pendulum`, `projectile`, `column`: the engine runs the phases; rows, summary (and a
@@ -331,12 +343,7 @@ fn execute_appendage(
     summary.insert("grain_steps_per_second".into(), rate.into());
     frames.finish()?;
     frames.report(quiet);
-    let sp = dir.join("summary.json");
-    write_json(&sp, &serde_json::Value::Object(summary.clone()))
-        .map_err(|e| io_err("file", &sp, e))?;
-    let dir = rd.commit().map_err(|e| io_err("run directory", out, e))?;
-    render_at_end(scenario, &dir, quiet)?;
-    Ok(RunReport { dir, summary })
+    finish_run(rd, out, summary, scenario, quiet)
 }
 
 /// Kinds stepped by the generic loop (`bed`, `custom`).
@@ -403,10 +410,5 @@ fn execute_steps(
     summary.insert("grain_steps_per_second".into(), rate.into());
     insert_figures(&mut summary, &probe.summary(world));
     frames.report(quiet);
-    let sp = dir.join("summary.json");
-    write_json(&sp, &serde_json::Value::Object(summary.clone()))
-        .map_err(|e| io_err("file", &sp, e))?;
-    let dir = rd.commit().map_err(|e| io_err("run directory", out, e))?;
-    render_at_end(scenario, &dir, quiet)?;
-    Ok(RunReport { dir, summary })
+    finish_run(rd, out, summary, scenario, quiet)
 }
