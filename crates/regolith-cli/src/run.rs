@@ -47,7 +47,8 @@ pub fn execute(
 struct Frames {
     writer: Option<FrameWriter>,
     every: Option<u64>,
-    /// Step of the next frame written by [`Frames::after_sample`].
+    /// Step of the next frame written by [`Frames::after_sample`] (0: the first sample
+    /// writes one).
     due: u64,
     error: Option<CliError>,
 }
@@ -65,7 +66,7 @@ impl Frames {
         Ok(Frames {
             writer,
             every,
-            due: every.unwrap_or(0),
+            due: 0,
             error: None,
         })
     }
@@ -119,6 +120,17 @@ impl Frames {
             None => Ok(()),
         }
     }
+}
+
+/// Creates the temporary run directory and writes the resolved `scenario.toml` into it: the
+/// first steps of every kind's run.
+fn start_run(scenario: &Scenario, out: &Path) -> Result<(RunDir, PathBuf), CliError> {
+    let rd = RunDir::create(out).map_err(|e| io_err("run directory", out, e))?;
+    let dir = rd.path().to_path_buf();
+    let resolved = dir.join("scenario.toml");
+    atomic_write(&resolved, scenario.to_toml().as_bytes())
+        .map_err(|e| io_err("file", &resolved, e))?;
+    Ok((rd, dir))
 }
 
 /// Writes `summary.json`, renames the run directory into place and, with `output.render`,
@@ -179,11 +191,7 @@ fn execute_wheel(
         critical_dt,
         ..
     } = built;
-    let rd = RunDir::create(out).map_err(|e| io_err("run directory", out, e))?;
-    let dir = rd.path().to_path_buf();
-    let resolved = dir.join("scenario.toml");
-    atomic_write(&resolved, scenario.to_toml().as_bytes())
-        .map_err(|e| io_err("file", &resolved, e))?;
+    let (rd, dir) = start_run(scenario, out)?;
     let ts_path = dir.join("timeseries.csv");
     let ts_err = |e| io_err("file", &ts_path, e);
     let mut ts = CsvWriter::create(&ts_path, &WHEEL_COLUMNS).map_err(ts_err)?;
@@ -275,27 +283,15 @@ fn execute_appendage(
     quiet: bool,
     appendage: &Appendage,
 ) -> Result<RunReport, CliError> {
-    let rd = RunDir::create(out).map_err(|e| io_err("run directory", out, e))?;
-    let dir = rd.path().to_path_buf();
-    let resolved = dir.join("scenario.toml");
-    atomic_write(&resolved, scenario.to_toml().as_bytes())
-        .map_err(|e| io_err("file", &resolved, e))?;
-    let s = &scenario.spec;
-    let frame_every = (s.output.frames > 0.0 && !s.output.frame_formats.is_empty())
-        .then(|| ((s.output.frames / appendage.dt()).round() as u64).max(1));
+    let (rd, dir) = start_run(scenario, out)?;
     let formats = &scenario.spec.output.frame_formats;
-    let mut frames = Frames::with_formats(&dir, frame_every, formats)?;
-    let mut first_frame = frame_every.is_some();
+    let mut frames = Frames::with_formats(&dir, scenario.frame_every(), formats)?;
     let mut progress: Option<Progress> = None;
     let mut grains = 0;
     let mut steps = 0;
     let start = Instant::now();
     let run = appendage
         .run(|p| {
-            if first_frame {
-                frames.write(p.world);
-                first_frame = false;
-            }
             frames.after_sample(p.world);
             progress
                 .get_or_insert_with(|| Progress::new(p.total_steps, quiet))
@@ -333,7 +329,6 @@ fn execute_appendage(
     summary.insert("grains".into(), grains.into());
     summary.insert("steps".into(), steps.into());
     summary.insert("sim_time".into(), (steps as f64 * appendage.dt()).into());
-    summary.insert("wall_seconds".into(), wall.into());
     insert_figures(&mut summary, &run.summary);
     summary.insert("wall_seconds".into(), wall.into());
     summary.insert("name".into(), name.into());
@@ -358,11 +353,7 @@ fn execute_steps(
     for w in &built.warnings {
         eprintln!("warning: {w}");
     }
-    let rd = RunDir::create(out).map_err(|e| io_err("run directory", out, e))?;
-    let dir = rd.path().to_path_buf();
-    let resolved = dir.join("scenario.toml");
-    atomic_write(&resolved, scenario.to_toml().as_bytes())
-        .map_err(|e| io_err("file", &resolved, e))?;
+    let (rd, dir) = start_run(scenario, out)?;
     let ts_path = dir.join("timeseries.csv");
     let columns = built.probe.columns();
     let mut ts = CsvWriter::create(&ts_path, &columns).map_err(|e| io_err("file", &ts_path, e))?;

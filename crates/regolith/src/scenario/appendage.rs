@@ -707,10 +707,15 @@ impl Appendage {
 
     /// Time step [s].
     pub fn dt(&self) -> f64 {
+        self.timing().0
+    }
+
+    /// Time step and `output.interval` [s].
+    pub fn timing(&self) -> (f64, f64) {
         match self {
-            Appendage::Pendulum(p) => p.dt,
-            Appendage::Projectile(p) => p.dt,
-            Appendage::Column(p) => p.dt,
+            Appendage::Pendulum(p) => (p.dt, p.output_interval),
+            Appendage::Projectile(p) => (p.dt, p.output_interval),
+            Appendage::Column(p) => (p.dt, p.output_interval),
         }
     }
 

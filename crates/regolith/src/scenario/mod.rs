@@ -319,7 +319,8 @@ impl Scenario {
         })
     }
 
-    fn frame_every(&self) -> Option<u64> {
+    /// World steps between frames (`output.frames` over `dt`), when frames are written.
+    pub fn frame_every(&self) -> Option<u64> {
         let s = &self.spec;
         (s.output.frames > 0.0 && !s.output.frame_formats.is_empty())
             .then(|| ((s.output.frames / s.dt).round() as u64).max(1))
@@ -399,11 +400,7 @@ impl Scenario {
         let mut spec: ScenarioFile = toml::Value::Table(base)
             .try_into()
             .expect("defaults deserialise");
-        let (dt, interval) = match &a {
-            Appendage::Pendulum(p) => (p.dt, p.output_interval),
-            Appendage::Projectile(p) => (p.dt, p.output_interval),
-            Appendage::Column(p) => (p.dt, p.output_interval),
-        };
+        let (dt, interval) = a.timing();
         spec.dt = dt;
         spec.output.interval = interval;
         spec.output.frames = out.frames;
