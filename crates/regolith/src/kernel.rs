@@ -323,12 +323,11 @@ pub(crate) fn reduce_and_advance<L: ContactLaw, const ROLL: bool, const REL: boo
         let mut max_d2 = 0.0f64;
         for local in 0..c.x.len() {
             let e = c.first + local;
-            let (s, t) = (slot_start[e] as usize, slot_start[e + 1] as usize);
-            // As i, the element's pairs are contiguous (pair_start); as j, they are the first
-            // entries of its slot list (partners below it come first). Two independent sums
-            // in a fixed order: deterministic, and shorter dependency chains.
+            // As i, the element's pairs are contiguous (pair_start); as j, they are listed in
+            // its slots. Two independent sums in a fixed order: deterministic, and shorter
+            // dependency chains.
             let (ps, pe) = (pair_start[e] as usize, pair_start[e + 1] as usize);
-            let as_j = &p_slots[s..t - (pe - ps)];
+            let as_j = &p_slots[slot_start[e] as usize..slot_start[e + 1] as usize];
             let (mut fx_i, mut fy_i, mut lever_i, mut roll_i) = (0.0, 0.0, 0.0, 0.0);
             let (fx_own, fy_own, lever_own) = (&p_fx[ps..pe], &p_fy[ps..pe], &p_lever[ps..pe]);
             for q in 0..fx_own.len() {
@@ -343,7 +342,7 @@ pub(crate) fn reduce_and_advance<L: ContactLaw, const ROLL: bool, const REL: boo
             }
             let (mut fx_j, mut fy_j, mut lever_j, mut roll_j) = (0.0, 0.0, 0.0, 0.0);
             for &slot in as_j {
-                let k = (slot >> 1) as usize;
+                let k = slot as usize;
                 assert!(k < n_pairs);
                 // SAFETY: k < n_pairs, the length of every pair array here.
                 unsafe {

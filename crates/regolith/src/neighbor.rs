@@ -40,8 +40,8 @@ pub struct PairList {
     pub roll: Vec<f64>,
     /// Per element, the start of its entries in `slots` (len = elements + 1).
     pub slot_start: Vec<u32>,
-    /// Entries `pair << 1 | role` (role 0: element is i, 1: element is j), ordered by partner
-    /// index, so each element sums its pair forces in a fixed order.
+    /// The pairs in which each element is j, ordered by partner (i), so each element sums its
+    /// pair forces in a fixed order: these first, then its own pairs `pair_start[e]..`.
     pub slots: Vec<u32>,
 }
 
@@ -173,23 +173,24 @@ fn map_ranges<T: Send>(n: usize, f: impl Fn(std::ops::Range<usize>) -> T + Sync)
     }
 }
 
-/// The pairs and slots one rebuild task writes: those of its range of elements.
-struct FillTask<'a> {
-    elements: std::ops::Range<usize>,
-    i: &'a mut [u32],
-    j: &'a mut [u32],
-    kind: &'a mut [u8],
-    spring_t: &'a mut [f64],
-    spring_r: &'a mut [f64],
-    slots: &'a mut [u32],
+/// One rebuild task's rows of the half pair list (see `Neighbors::scan_half`).
+struct HalfRows {
+    count: Vec<u32>,
+    j: Vec<u32>,
+    kind: Vec<u8>,
+    spring_t: Vec<f64>,
+    spring_r: Vec<f64>,
 }
 
-/// Boundaries of the element ranges `map_ranges` would use (first 0, last `n`).
-fn task_bounds(n: usize) -> Vec<usize> {
-    if n < SERIAL_BELOW {
-        vec![0, n]
-    } else {
-        (0..n.div_ceil(TASK)).map(|c| c * TASK).chain([n]).collect()
+impl HalfRows {
+    fn with_capacity(m: usize) -> Self {
+        HalfRows {
+            count: Vec::new(),
+            j: Vec::with_capacity(m),
+            kind: Vec::with_capacity(m),
+            spring_t: Vec::with_capacity(m),
+            spring_r: Vec::with_capacity(m),
+        }
     }
 }
 
@@ -295,7 +296,7 @@ impl Neighbors {
             }
         }
 
-        self.pairs = self.build_pairs(g);
+        self.build_pairs(g);
         self.walls = self.find_wall_contacts(g, walls);
         self.x_ref.clear();
         self.x_ref.extend_from_slice(&g.x);
@@ -305,153 +306,128 @@ impl Neighbors {
         order_out
     }
 
-    /// Full sorted neighbour list of every element, as CSR (start offsets, partners).
-    fn neighbor_lists(&self, g: &Grains) -> (Vec<u32>, Vec<u32>) {
+    /// One task's share of the half pair list: the pairs (i, j > i) of its elements, sorted by
+    /// j, with the history carried from the old list (a merge walk of two sorted lists).
+    fn scan_half(&self, g: &Grains, range: std::ops::Range<usize>) -> HalfRows {
         let grid = &self.grid;
         let skin = self.skin;
-        let scan = |range: std::ops::Range<usize>| {
-            let mut partners: Vec<u32> = Vec::with_capacity(range.len() * 8);
-            let mut counts: Vec<u32> = Vec::with_capacity(range.len());
-            for i in range {
-                let (cx, cy, _) = grid.cell(g.x[i], g.y[i]);
-                let grain_i = g.class[i] == ElementClass::Grain;
-                // A circle of a body that moves under forces (wheel) touches wall circles
-                // (a rigid floor made of fixed circles, seed section 3.1).
-                let moving_body_i = g.class[i] == ElementClass::Body && g.inv_mass[i] > 0.0;
-                let wall_i = g.class[i] == ElementClass::Wall;
-                let start = partners.len();
-                for yy in cy.saturating_sub(1)..(cy + 2).min(grid.ncy) {
-                    let row = yy * grid.ncx;
-                    let (c0, c1) = (row + cx.saturating_sub(1), row + (cx + 2).min(grid.ncx));
-                    let (s, e) = (grid.cell_start[c0] as usize, grid.cell_start[c1] as usize);
-                    for &j in &grid.cell_elems[s..e] {
-                        let ju = j as usize;
-                        // Body and wall circles do not touch each other, nor themselves,
-                        // except a moving body's circles and wall circles.
-                        let cj = g.class[ju];
+        let old = &self.pairs;
+        let old_has = old.pair_start.len() == g.len() + 1;
+        let mut rows = HalfRows::with_capacity(range.len() * 4);
+        for i in range {
+            let (cx, cy, _) = grid.cell(g.x[i], g.y[i]);
+            let (xi, yi, ri) = (g.x[i], g.y[i], g.radius[i]);
+            let class_i = g.class[i];
+            let grain_i = class_i == ElementClass::Grain;
+            // A circle of a body that moves under forces (wheel) touches wall circles
+            // (a rigid floor made of fixed circles, seed section 3.1).
+            let moving_body_i = class_i == ElementClass::Body && g.inv_mass[i] > 0.0;
+            let wall_i = class_i == ElementClass::Wall;
+            let start = rows.j.len();
+            for yy in cy.saturating_sub(1)..(cy + 2).min(grid.ncy) {
+                let row = yy * grid.ncx;
+                let (c0, c1) = (row + cx.saturating_sub(1), row + (cx + 2).min(grid.ncx));
+                let (s, e) = (grid.cell_start[c0] as usize, grid.cell_start[c1] as usize);
+                for &j in &grid.cell_elems[s..e] {
+                    let ju = j as usize;
+                    if ju <= i {
+                        continue;
+                    }
+                    // Body and wall circles do not touch each other, nor themselves, except
+                    // a moving body's circles and wall circles (a symmetric rule).
+                    let cj = g.class[ju];
+                    if !grain_i && cj != ElementClass::Grain {
                         let body_wall = (moving_body_i && cj == ElementClass::Wall)
                             || (wall_i && cj == ElementClass::Body && g.inv_mass[ju] > 0.0);
-                        if ju == i || (!grain_i && cj != ElementClass::Grain && !body_wall) {
+                        if !body_wall {
                             continue;
                         }
-                        let dx = g.x[i] - g.x[ju];
-                        let dy = g.y[i] - g.y[ju];
-                        let reach = g.radius[i] + g.radius[ju] + skin;
-                        if dx * dx + dy * dy < reach * reach {
-                            partners.push(j);
-                        }
+                    }
+                    let (dx, dy) = (xi - g.x[ju], yi - g.y[ju]);
+                    let reach = ri + g.radius[ju] + skin;
+                    if dx * dx + dy * dy < reach * reach {
+                        rows.j.push(j);
                     }
                 }
-                partners[start..].sort_unstable();
-                counts.push((partners.len() - start) as u32);
             }
-            (counts, partners)
-        };
-        let parts = map_ranges(g.len(), scan);
-        let start = offsets(parts.iter().flat_map(|p| p.0.iter().map(|&c| c as usize)));
-        let mut all = Vec::with_capacity(*start.last().unwrap_or(&0) as usize);
-        for p in parts {
-            all.extend_from_slice(&p.1);
+            rows.j[start..].sort_unstable();
+            let (mut at, end) = if old_has {
+                (old.pair_start[i] as usize, old.pair_start[i + 1] as usize)
+            } else {
+                (0, 0)
+            };
+            for q in start..rows.j.len() {
+                let j = rows.j[q];
+                while at < end && old.j[at] < j {
+                    at += 1;
+                }
+                let hit = at < end && old.j[at] == j;
+                rows.spring_t.push(if hit { old.spring_t[at] } else { 0.0 });
+                rows.spring_r.push(if hit { old.spring_r[at] } else { 0.0 });
+                rows.kind.push(Friction::kind(class_i, g.class[j as usize]));
+            }
+            rows.count.push((rows.j.len() - start) as u32);
         }
-        (start, all)
+        rows
     }
 
-    /// Half pair list, slot lists and carried history from the full neighbour lists.
-    fn build_pairs(&self, g: &Grains) -> PairList {
+    /// Half pair list with carried history, and each element's pairs as j (the transpose).
+    fn build_pairs(&mut self, g: &Grains) {
         let n = g.len();
-        let (nbr_start, nbr) = self.neighbor_lists(g);
-        let list = |e: usize| &nbr[nbr_start[e] as usize..nbr_start[e + 1] as usize];
-        // Partners above e form the suffix of e's sorted list: those are e's pairs as i.
-        let below = |e: usize| list(e).partition_point(|&b| (b as usize) < e);
-        let pair_start = offsets((0..n).map(|e| list(e).len() - below(e)));
+        let parts = map_ranges(n, |r| self.scan_half(g, r));
+        let pair_start = offsets(
+            parts
+                .iter()
+                .flat_map(|p| p.count.iter().map(|&c| c as usize)),
+        );
         let m = pair_start[n] as usize;
-        let old = &self.pairs;
-        let old_has = old.pair_start.len() == n + 1;
-
+        // The force buffers of the old list are reused: no fresh pages every rebuild.
+        let old = std::mem::take(&mut self.pairs);
+        let reuse = |mut v: Vec<f64>| {
+            v.clear();
+            v.resize(m, 0.0);
+            v
+        };
         let mut p = PairList {
-            i: vec![0; m],
-            j: vec![0; m],
-            kind: vec![0; m],
-            spring_t: vec![0.0; m],
-            spring_r: vec![0.0; m],
-            fx: vec![0.0; m],
-            fy: vec![0.0; m],
-            lever: vec![0.0; m],
-            roll: Vec::new(),
-            slots: vec![0; nbr.len()],
-            pair_start: Vec::new(),
-            slot_start: Vec::new(),
+            i: Vec::with_capacity(m),
+            j: Vec::with_capacity(m),
+            kind: Vec::with_capacity(m),
+            spring_t: Vec::with_capacity(m),
+            spring_r: Vec::with_capacity(m),
+            fx: reuse(old.fx),
+            fy: reuse(old.fy),
+            lever: reuse(old.lever),
+            roll: old.roll,
+            pair_start,
+            slot_start: vec![0; n + 1],
+            slots: vec![0; m],
         };
-        // Each task fills the pairs and slots of its own elements, in place.
-        let bounds = task_bounds(n);
-        let pair_bounds: Vec<usize> = bounds.iter().map(|&e| pair_start[e] as usize).collect();
-        let slot_bounds: Vec<usize> = bounds.iter().map(|&e| nbr_start[e] as usize).collect();
-        let mut is = split_at_bounds(&mut p.i, &pair_bounds).into_iter();
-        let mut js = split_at_bounds(&mut p.j, &pair_bounds).into_iter();
-        let mut ks = split_at_bounds(&mut p.kind, &pair_bounds).into_iter();
-        let mut sts = split_at_bounds(&mut p.spring_t, &pair_bounds).into_iter();
-        let mut srs = split_at_bounds(&mut p.spring_r, &pair_bounds).into_iter();
-        let mut sls = split_at_bounds(&mut p.slots, &slot_bounds).into_iter();
-        let tasks: Vec<FillTask> = bounds
-            .windows(2)
-            .map(|w| FillTask {
-                elements: w[0]..w[1],
-                i: is.next().unwrap_or_default(),
-                j: js.next().unwrap_or_default(),
-                kind: ks.next().unwrap_or_default(),
-                spring_t: sts.next().unwrap_or_default(),
-                spring_r: srs.next().unwrap_or_default(),
-                slots: sls.next().unwrap_or_default(),
-            })
-            .collect();
-        let fill = |t: FillTask| {
-            let FillTask {
-                elements: range,
-                i: pi,
-                j: pj,
-                kind: pk,
-                spring_t: pst,
-                spring_r: psr,
-                slots,
-            } = t;
-            let (mut q, mut sl) = (0usize, 0usize);
-            for e in range {
-                let lo = below(e);
-                for (k, &b) in list(e).iter().enumerate() {
-                    let bu = b as usize;
-                    if k >= lo {
-                        let pair = pair_start[e] as usize + (k - lo);
-                        slots[sl] = (pair as u32) << 1;
-                        let (st, sr) = if old_has {
-                            old.history(e, bu)
-                        } else {
-                            (0.0, 0.0)
-                        };
-                        pi[q] = e as u32;
-                        pj[q] = b;
-                        pk[q] = Friction::kind(g.class[e], g.class[bu]);
-                        pst[q] = st;
-                        psr[q] = sr;
-                        q += 1;
-                    } else {
-                        let rank = list(bu)[below(bu)..].partition_point(|&x| (x as usize) < e);
-                        let pair = pair_start[bu] as usize + rank;
-                        slots[sl] = ((pair as u32) << 1) | 1;
-                    }
-                    sl += 1;
-                }
-            }
-        };
-        if tasks.len() == 1 {
-            tasks.into_iter().for_each(fill);
-        } else {
-            tasks.into_par_iter().for_each(fill);
+        for part in parts {
+            p.j.extend_from_slice(&part.j);
+            p.kind.extend_from_slice(&part.kind);
+            p.spring_t.extend_from_slice(&part.spring_t);
+            p.spring_r.extend_from_slice(&part.spring_r);
         }
-        p.pair_start = pair_start;
-        p.slot_start = nbr_start;
-        p
+        for e in 0..n {
+            let count = (p.pair_start[e + 1] - p.pair_start[e]) as usize;
+            p.i.extend(std::iter::repeat_n(e as u32, count));
+        }
+        // Counting sort of the pairs by j: pairs are visited in increasing i, so each
+        // element's pairs as j come out ordered by partner, a fixed summation order.
+        for &b in &p.j {
+            p.slot_start[b as usize + 1] += 1;
+        }
+        for e in 0..n {
+            p.slot_start[e + 1] += p.slot_start[e];
+        }
+        let mut fill = p.slot_start[..n].to_vec();
+        for (k, &b) in p.j.iter().enumerate() {
+            let at = &mut fill[b as usize];
+            p.slots[*at as usize] = k as u32;
+            *at += 1;
+        }
+        self.pairs = p;
     }
-
     /// Renames the elements of the stored history after a reorder and re-sorts it.
     fn remap_history(&mut self, new_of_old: &[u32], n: usize) {
         let p = &self.pairs;
@@ -557,13 +533,167 @@ impl Neighbors {
 }
 
 impl PairList {
-    /// History of pair (a, b), a < b, or zeros when it was not in the list.
-    fn history(&self, a: usize, b: usize) -> (f64, f64) {
-        let (s, e) = (self.pair_start[a] as usize, self.pair_start[a + 1] as usize);
-        let js = &self.j[s..e];
-        match js.binary_search(&(b as u32)) {
-            Ok(k) => (self.spring_t[s + k], self.spring_r[s + k]),
-            Err(_) => (0.0, 0.0),
+    /// The pairs of element `e` in order of partner index, each with whether `e` is its `i`
+    /// (the force in the pair arrays acts on i; j gets the opposite).
+    pub fn pairs_of(&self, e: usize) -> impl Iterator<Item = (usize, bool)> + '_ {
+        let as_j = &self.slots[self.slot_start[e] as usize..self.slot_start[e + 1] as usize];
+        let own = self.pair_start[e] as usize..self.pair_start[e + 1] as usize;
+        as_j.iter()
+            .map(|&k| (k as usize, false))
+            .chain(own.map(|k| (k, true)))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::collections::BTreeMap;
+
+    /// A polydisperse, shuffled cloud of grains plus a few wall and body circles.
+    fn cloud() -> Grains {
+        let mut g = Grains::default();
+        let mut state = 12345u64;
+        let mut rnd = || {
+            state = state
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (state >> 11) as f64 / (1u64 << 53) as f64
+        };
+        for _ in 0..3000 {
+            let (x, y, r) = (0.3 * rnd(), 0.2 * rnd(), 0.001 + 0.002 * rnd());
+            g.push([x, y], [0.0; 2], 0.0, r, 1.0, 1.0, 1.0, ElementClass::Grain);
+        }
+        for k in 0..40 {
+            let x = 0.0075 * k as f64;
+            g.push(
+                [x, 0.1],
+                [0.0; 2],
+                0.0,
+                0.003,
+                1.0,
+                0.0,
+                0.0,
+                ElementClass::Wall,
+            );
+        }
+        for k in 0..20 {
+            let x = 0.1 + 0.004 * k as f64;
+            g.push(
+                [x, 0.102],
+                [0.0; 2],
+                0.0,
+                0.002,
+                1.0,
+                1.0,
+                1.0,
+                ElementClass::Body,
+            );
+        }
+        g
+    }
+
+    /// Every pair within reach, by testing all of them, with the same class rule.
+    fn brute_force(g: &Grains, skin: f64) -> Vec<(u32, u32)> {
+        let mut out = Vec::new();
+        for i in 0..g.len() {
+            for j in i + 1..g.len() {
+                let (ci, cj) = (g.class[i], g.class[j]);
+                let moving = |e: usize| g.class[e] == ElementClass::Body && g.inv_mass[e] > 0.0;
+                let body_wall = (moving(i) && cj == ElementClass::Wall)
+                    || (ci == ElementClass::Wall && moving(j));
+                if ci != ElementClass::Grain && cj != ElementClass::Grain && !body_wall {
+                    continue;
+                }
+                let reach = g.radius[i] + g.radius[j] + skin;
+                let (dx, dy) = (g.x[i] - g.x[j], g.y[i] - g.y[j]);
+                if dx * dx + dy * dy < reach * reach {
+                    out.push((i as u32, j as u32));
+                }
+            }
+        }
+        out
+    }
+
+    #[test]
+    fn pair_list_matches_brute_force_and_its_transpose() {
+        let mut g = cloud();
+        let mut nb = Neighbors::new(0.0005);
+        nb.reorder_every = 0;
+        nb.rebuild(&mut g, &[]);
+        let p = &nb.pairs;
+        let listed: Vec<(u32, u32)> = p.i.iter().cloned().zip(p.j.iter().cloned()).collect();
+        let expected = brute_force(&g, 0.0005);
+        assert!(
+            expected.len() > 3000,
+            "too few pairs to test: {}",
+            expected.len()
+        );
+        assert_eq!(listed, expected);
+        for e in 0..g.len() {
+            let own = p.pair_start[e] as usize..p.pair_start[e + 1] as usize;
+            assert!(own.clone().all(|k| p.i[k] as usize == e));
+            let partners: Vec<usize> = p
+                .pairs_of(e)
+                .map(|(k, is_i)| {
+                    let (a, b) = (p.i[k] as usize, p.j[k] as usize);
+                    assert_eq!(if is_i { a } else { b }, e);
+                    if is_i {
+                        b
+                    } else {
+                        a
+                    }
+                })
+                .collect();
+            let mut want: Vec<usize> = expected
+                .iter()
+                .filter_map(|&(a, b)| match (a as usize, b as usize) {
+                    (a, b) if a == e => Some(b),
+                    (a, b) if b == e => Some(a),
+                    _ => None,
+                })
+                .collect();
+            want.sort_unstable();
+            assert_eq!(partners, want, "partners of element {e}");
+        }
+    }
+
+    #[test]
+    fn history_follows_pairs_across_rebuilds_and_reorders() {
+        let mut g = cloud();
+        let mut nb = Neighbors::new(0.0005);
+        nb.reorder_every = 1;
+        nb.rebuild(&mut g, &[]);
+        // Tag every pair's history with its grains' stable ids.
+        let tag = |g: &Grains, a: u32, b: u32| {
+            let (ia, ib) = (g.id[a as usize] as f64, g.id[b as usize] as f64);
+            (
+                ia.min(ib) * 1e4 + ia.max(ib),
+                if ia < ib { 1.0 } else { -1.0 },
+            )
+        };
+        let mut want = BTreeMap::new();
+        for k in 0..nb.pairs.i.len() {
+            let (t, sign) = tag(&g, nb.pairs.i[k], nb.pairs.j[k]);
+            nb.pairs.spring_t[k] = t;
+            nb.pairs.spring_r[k] = sign * t;
+            want.insert(t.to_bits(), ());
+        }
+        // Mirror every element so the cell order changes, then rebuild (reorders grains).
+        for x in g.x.iter_mut() {
+            *x = 0.3 - *x;
+        }
+        let order = nb.rebuild(&mut g, &[]);
+        assert!(order.is_some(), "the mirrored cloud should be reordered");
+        let p = &nb.pairs;
+        assert_eq!(p.i.len(), want.len(), "a mirror keeps every pair");
+        for k in 0..p.i.len() {
+            let (t, sign) = tag(&g, p.i[k], p.j[k]);
+            assert_eq!(p.spring_t[k], t, "tangential spring of pair {k}");
+            assert_eq!(
+                p.spring_r[k],
+                sign * t,
+                "rolling angle of pair {k} (antisymmetric)"
+            );
         }
     }
 }

@@ -611,9 +611,7 @@ fn bar_contacts(world: &World, bar: &Body) -> usize {
     let p = &world.neighbors.pairs;
     let mut n = 0;
     for e in bar.elements() {
-        let (s, t) = (p.slot_start[e] as usize, p.slot_start[e + 1] as usize);
-        for &slot in &p.slots[s..t] {
-            let k = (slot >> 1) as usize;
+        for (k, _) in p.pairs_of(e) {
             if p.fx[k] != 0.0 || p.fy[k] != 0.0 {
                 n += 1;
             }

@@ -438,10 +438,8 @@ impl World {
                 fx += g.fx[e];
                 fy += g.fy[e];
                 tq += rx * g.fy[e] - ry * g.fx[e] + g.torque[e];
-                let (s, t) = (p.slot_start[e] as usize, p.slot_start[e + 1] as usize);
-                for &slot in &p.slots[s..t] {
-                    let k = (slot >> 1) as usize;
-                    let f = if slot & 1 == 0 { p.fx[k] } else { -p.fx[k] };
+                for (k, is_i) in p.pairs_of(e) {
+                    let f = if is_i { p.fx[k] } else { -p.fx[k] };
                     fx_pos += f.max(0.0);
                 }
             }
