@@ -1,18 +1,27 @@
 #!/usr/bin/env bash
 # Times regolith and LAMMPS on the same peer bed in one sitting and prints the ratio.
-# Usage: bench/compare_lammps.sh [NX] [STEPS]   (defaults 100 2000: 10,000 grains)
+# Usage: bench/compare_lammps.sh [NX] [STEPS] [REPEATS]   (defaults 100 2000 5: 10,000 grains)
+# The three runs (LAMMPS 1 core, regolith 1 thread, regolith 2 threads) are interleaved REPEATS
+# times, so a slow spell of a shared machine hits all of them alike; the best and the median
+# of each are printed, and the ratios of bests and of medians.
 # Needs `apt-get install -y lammps` and ../shared/bench/lammps/ beside the project.
 set -euo pipefail
 here=$(cd "$(dirname "$0")/.." && pwd)
-NX=${1:-100}; STEPS=${2:-2000}
+NX=${1:-100}; STEPS=${2:-2000}; REPEATS=${3:-5}
 cargo build --release --quiet --manifest-path "$here/Cargo.toml" -p regolith-cli
 reg="$here/target/release/regolith"
-lmp_rate=$(bash "$here/../shared/bench/lammps/run.sh" "$NX" "$NX" "$STEPS" hooke | sed -n 's/^grain_steps_per_second=//p')
-r1=$("$reg" bench --grains $((NX * NX)) --steps "$STEPS" --threads 1 | sed -n 's/^grain_steps_per_second=//p')
-r2=$("$reg" bench --grains $((NX * NX)) --steps "$STEPS" --threads 2 | sed -n 's/^grain_steps_per_second=//p')
-python3 - "$lmp_rate" "$r1" "$r2" <<'PY'
-import sys
-l, a, b = map(float, sys.argv[1:])
-print(f"lammps_1_core={l:.3e} regolith_1_thread={a:.3e} regolith_2_threads={b:.3e}")
-print(f"ratio_1_thread={a / l:.2f} speedup_2_threads={b / a:.2f}")
+rate() { sed -n 's/^grain_steps_per_second=//p'; }
+lmp=(); r1=(); r2=()
+for _ in $(seq "$REPEATS"); do
+  lmp+=("$(bash "$here/../shared/bench/lammps/run.sh" "$NX" "$NX" "$STEPS" hooke | rate)")
+  r1+=("$("$reg" bench --grains $((NX * NX)) --steps "$STEPS" --threads 1 | rate)")
+  r2+=("$("$reg" bench --grains $((NX * NX)) --steps "$STEPS" --threads 2 | rate)")
+done
+python3 - "${lmp[*]}" "${r1[*]}" "${r2[*]}" <<'PY'
+import statistics, sys
+l, a, b = ([float(v) for v in s.split()] for s in sys.argv[1:])
+for name, f in (("best", max), ("median", statistics.median)):
+    print(f"{name}: lammps_1_core={f(l):.3e} regolith_1_thread={f(a):.3e} "
+          f"regolith_2_threads={f(b):.3e} ratio_1_thread={f(a) / f(l):.2f} "
+          f"speedup_2_threads={f(b) / f(a):.2f}")
 PY
