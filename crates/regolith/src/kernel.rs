@@ -42,6 +42,7 @@ impl<'a> PairChunk<'a> {
     }
 
     /// Splits off the first `n` pairs (`roll` may be empty when rolling is off).
+    #[inline]
     fn split(self, n: usize) -> (Self, Self) {
         let (i0, i1) = self.i.split_at(n);
         let (j0, j1) = self.j.split_at(n);

@@ -216,6 +216,108 @@ fn offsets(counts: impl Iterator<Item = usize>) -> Vec<u32> {
     out
 }
 
+/// Where one task's rows go in the pair list.
+struct Placement<'a> {
+    rows: &'a HalfRows,
+    /// The task's first element.
+    first: usize,
+    i: &'a mut [u32],
+    j: &'a mut [u32],
+    kind: &'a mut [u8],
+    spring_t: &'a mut [f64],
+    spring_r: &'a mut [f64],
+}
+
+impl Placement<'_> {
+    fn copy(self) {
+        let rows = self.rows;
+        self.j.copy_from_slice(&rows.j);
+        self.kind.copy_from_slice(&rows.kind);
+        self.spring_t.copy_from_slice(&rows.spring_t);
+        self.spring_r.copy_from_slice(&rows.spring_r);
+        let mut q = 0;
+        for (off, &c) in rows.count.iter().enumerate() {
+            self.i[q..q + c as usize].fill((self.first + off) as u32);
+            q += c as usize;
+        }
+    }
+}
+
+/// Each element's pairs as j, ordered by i: a counting sort of the pair indices by `j` into
+/// `slots`; returns the start of each element's entries (len = `n + 1`). The pairs are read
+/// in increasing i, so the order (a fixed summation order) is the same however the work is
+/// split; above `SERIAL_BELOW` pairs each thread counts and places one slice of the pairs.
+fn pairs_by_j(j: &[u32], n: usize, slots: &mut [u32]) -> Vec<u32> {
+    let m = j.len();
+    let threads = if m < SERIAL_BELOW {
+        1
+    } else {
+        rayon::current_num_threads().max(1)
+    };
+    let per = m.div_ceil(threads).max(1);
+    let slices: Vec<&[u32]> = j.chunks(per).collect();
+    let count = |part: &&[u32]| {
+        let mut c = vec![0u32; n];
+        for &b in part.iter() {
+            c[b as usize] += 1;
+        }
+        c
+    };
+    let mut counts: Vec<Vec<u32>> = if slices.len() > 1 {
+        slices.par_iter().map(count).collect()
+    } else {
+        slices.iter().map(count).collect()
+    };
+    // Turn the counts into each slice's first position per element.
+    let mut start = vec![0u32; n + 1];
+    let mut acc = 0u32;
+    for e in 0..n {
+        start[e] = acc;
+        for c in counts.iter_mut() {
+            let here = c[e];
+            c[e] = acc;
+            acc += here;
+        }
+    }
+    start[n] = acc;
+    /// Where the slices write: disjoint positions of one array.
+    struct Target(*mut u32);
+    // SAFETY: the slices write disjoint positions (each position is handed out once by the
+    // offsets above), and `slots` outlives the parallel loop.
+    unsafe impl Sync for Target {}
+    impl Target {
+        /// SAFETY: `at` is in bounds and written by no other thread.
+        unsafe fn write(&self, at: usize, v: u32) {
+            unsafe { *self.0.add(at) = v };
+        }
+    }
+    let target = Target(slots.as_mut_ptr());
+    assert_eq!(slots.len(), m);
+    let place = |(s, (part, at)): (usize, (&&[u32], &mut Vec<u32>))| {
+        let base = s * per;
+        for (q, &b) in part.iter().enumerate() {
+            let slot = &mut at[b as usize];
+            // SAFETY: `*slot` < m = slots.len(), and no other slice writes this position.
+            unsafe { target.write(*slot as usize, (base + q) as u32) };
+            *slot += 1;
+        }
+    };
+    if slices.len() > 1 {
+        slices
+            .par_iter()
+            .zip(counts.par_iter_mut())
+            .enumerate()
+            .for_each(place);
+    } else {
+        slices
+            .iter()
+            .zip(counts.iter_mut())
+            .enumerate()
+            .for_each(place);
+    }
+    start
+}
+
 impl Neighbors {
     /// Empty state with skin `skin` [m].
     pub fn new(skin: f64) -> Self {
@@ -381,53 +483,61 @@ impl Neighbors {
                 .flat_map(|p| p.count.iter().map(|&c| c as usize)),
         );
         let m = pair_start[n] as usize;
-        // The force buffers of the old list are reused: no fresh pages every rebuild.
+        // The buffers of the old list are reused (its history was read by the scan above):
+        // no fresh pages every rebuild.
         let old = std::mem::take(&mut self.pairs);
-        let reuse = |mut v: Vec<f64>| {
+        fn reuse<T: Copy>(mut v: Vec<T>, m: usize, zero: T) -> Vec<T> {
             v.clear();
-            v.resize(m, 0.0);
+            v.resize(m, zero);
             v
-        };
+        }
         let mut p = PairList {
-            i: Vec::with_capacity(m),
-            j: Vec::with_capacity(m),
-            kind: Vec::with_capacity(m),
-            spring_t: Vec::with_capacity(m),
-            spring_r: Vec::with_capacity(m),
-            fx: reuse(old.fx),
-            fy: reuse(old.fy),
-            lever: reuse(old.lever),
+            i: reuse(old.i, m, 0),
+            j: reuse(old.j, m, 0),
+            kind: reuse(old.kind, m, 0),
+            spring_t: reuse(old.spring_t, m, 0.0),
+            spring_r: reuse(old.spring_r, m, 0.0),
+            fx: reuse(old.fx, m, 0.0),
+            fy: reuse(old.fy, m, 0.0),
+            lever: reuse(old.lever, m, 0.0),
             roll: old.roll,
             pair_start,
-            slot_start: vec![0; n + 1],
-            slots: vec![0; m],
+            slot_start: Vec::new(),
+            slots: reuse(old.slots, m, 0),
         };
-        for part in parts {
-            p.j.extend_from_slice(&part.j);
-            p.kind.extend_from_slice(&part.kind);
-            p.spring_t.extend_from_slice(&part.spring_t);
-            p.spring_r.extend_from_slice(&part.spring_r);
+        // Each task's rows go to their place in the list, in parallel.
+        let (mut pair_bounds, mut first) = (vec![0usize], vec![0usize]);
+        for part in &parts {
+            pair_bounds.push(pair_bounds[pair_bounds.len() - 1] + part.j.len());
+            first.push(first[first.len() - 1] + part.count.len());
         }
-        for e in 0..n {
-            let count = (p.pair_start[e + 1] - p.pair_start[e]) as usize;
-            p.i.extend(std::iter::repeat_n(e as u32, count));
+        let mut is = split_at_bounds(&mut p.i, &pair_bounds).into_iter();
+        let mut js = split_at_bounds(&mut p.j, &pair_bounds).into_iter();
+        let mut ks = split_at_bounds(&mut p.kind, &pair_bounds).into_iter();
+        let mut sts = split_at_bounds(&mut p.spring_t, &pair_bounds).into_iter();
+        let mut srs = split_at_bounds(&mut p.spring_r, &pair_bounds).into_iter();
+        let copies: Vec<Placement> = parts
+            .iter()
+            .zip(&first)
+            .map(|(rows, &first)| Placement {
+                rows,
+                first,
+                i: is.next().unwrap_or_default(),
+                j: js.next().unwrap_or_default(),
+                kind: ks.next().unwrap_or_default(),
+                spring_t: sts.next().unwrap_or_default(),
+                spring_r: srs.next().unwrap_or_default(),
+            })
+            .collect();
+        if copies.len() == 1 {
+            copies.into_iter().for_each(Placement::copy);
+        } else {
+            copies.into_par_iter().for_each(Placement::copy);
         }
-        // Counting sort of the pairs by j: pairs are visited in increasing i, so each
-        // element's pairs as j come out ordered by partner, a fixed summation order.
-        for &b in &p.j {
-            p.slot_start[b as usize + 1] += 1;
-        }
-        for e in 0..n {
-            p.slot_start[e + 1] += p.slot_start[e];
-        }
-        let mut fill = p.slot_start[..n].to_vec();
-        for (k, &b) in p.j.iter().enumerate() {
-            let at = &mut fill[b as usize];
-            p.slots[*at as usize] = k as u32;
-            *at += 1;
-        }
+        p.slot_start = pairs_by_j(&p.j, n, &mut p.slots);
         self.pairs = p;
     }
+
     /// Renames the elements of the stored history after a reorder and re-sorts it.
     fn remap_history(&mut self, new_of_old: &[u32], n: usize) {
         let p = &self.pairs;
