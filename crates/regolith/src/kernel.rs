@@ -6,7 +6,7 @@
 
 use crate::contact::{contact_force, ContactKinematics, ContactLaw, Friction, Rolling};
 use crate::grains::Grains;
-use crate::neighbor::{split_at_bounds, PairList, WallContacts};
+use crate::neighbor::{split_at_bounds, Motion, PairList, WallContacts};
 use crate::walls::Wall;
 use rayon::prelude::*;
 
@@ -279,9 +279,9 @@ const ELEMENT_CHUNK: usize = 512;
 
 /// Phase 2, fused with the wall contacts and (optionally) the integration of the free grains:
 /// each element sums its pair forces over its slot list in order, then each free grain adds
-/// its own wall contacts and, if asked, takes its symplectic Euler step. Returns the largest
-/// squared displacement since the last neighbour build over the free grains (NaN when a
-/// position is not finite). One parallel region per step instead of four.
+/// its own wall contacts and, if asked, takes its symplectic Euler step. Returns how far the
+/// free grains moved since the last neighbour build. One parallel region per step instead of
+/// four.
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn reduce_and_advance<L: ContactLaw, const ROLL: bool, const REL: bool>(
     law: &L,
@@ -294,7 +294,7 @@ pub(crate) fn reduce_and_advance<L: ContactLaw, const ROLL: bool, const REL: boo
     wall_mu: f64,
     reference: (&[f64], &[f64]),
     adv: Advance,
-) -> f64 {
+) -> Motion {
     let n = g.len();
     let n_free = g.n_free;
     let chunk = if n < 2 * ELEMENT_CHUNK {
@@ -356,8 +356,7 @@ pub(crate) fn reduce_and_advance<L: ContactLaw, const ROLL: bool, const REL: boo
     let n_pairs = p_fx.len();
     assert!(p_fy.len() == n_pairs && p_lever.len() == n_pairs);
     assert!(!ROLL || p_roll.len() == n_pairs);
-    let process = |c: &mut ElementChunk| -> (f64, f64) {
-        let mut max_d2 = 0.0f64;
+    let process = |c: &mut ElementChunk| -> Motion {
         for local in 0..c.x.len() {
             let e = c.first + local;
             // As i, the element's pairs are contiguous (pair_start); as j, they are listed in
@@ -464,24 +463,16 @@ pub(crate) fn reduce_and_advance<L: ContactLaw, const ROLL: bool, const REL: boo
             }
         }
         let (xr, yr) = (&x_ref[lo..hi], &y_ref[lo..hi]);
-        let mut finite = true;
+        let mut motion = Motion::NONE;
         for k in 0..m {
-            let (dx, dy) = (x[k] - xr[k], y[k] - yr[k]);
-            let d2 = dx * dx + dy * dy;
-            max_d2 = if d2 > max_d2 { d2 } else { max_d2 };
-            finite &= d2.is_finite();
+            motion.add(x[k] - xr[k], y[k] - yr[k]);
         }
-        (max_d2, if finite { 0.0 } else { f64::NAN })
+        motion
     };
-    let results: Vec<(f64, f64)> = if pieces.len() == 1 {
+    let results: Vec<Motion> = if pieces.len() == 1 {
         vec![process(&mut pieces[0])]
     } else {
         pieces.par_iter_mut().map(process).collect()
     };
-    let finite = results.iter().all(|r| r.1.is_finite());
-    if finite {
-        results.iter().map(|r| r.0).fold(0.0, f64::max)
-    } else {
-        f64::NAN
-    }
+    results.into_iter().fold(Motion::NONE, Motion::merge)
 }

@@ -69,6 +69,91 @@ pub struct WallContacts {
     pub fy: Vec<f64>,
 }
 
+/// How far elements moved since the last neighbour build: the largest displacement and the
+/// bounding box of all displacement vectors. That decides whether the lists are still
+/// complete, and lets a bed that moves as a whole (settling, carried) keep its lists longer
+/// than the usual half-skin rule allows.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) struct Motion {
+    /// Largest squared displacement [m^2] (NaN once a position is not finite).
+    pub max_d2: f64,
+    /// Displacement bounding box [min dx, max dx, min dy, max dy] [m] (empty: min > max).
+    pub bounds: [f64; 4],
+}
+
+impl Motion {
+    /// Nothing moved (the empty set of displacements).
+    pub const NONE: Motion = Motion {
+        max_d2: 0.0,
+        bounds: [
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+        ],
+    };
+    /// Unknown motion: the lists must be built.
+    pub const UNKNOWN: Motion = Motion {
+        max_d2: f64::INFINITY,
+        bounds: [
+            f64::NEG_INFINITY,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+            f64::INFINITY,
+        ],
+    };
+
+    /// Adds one element's displacement.
+    #[inline(always)]
+    pub fn add(&mut self, dx: f64, dy: f64) {
+        let d2 = dx * dx + dy * dy;
+        let largest = if d2 > self.max_d2 { d2 } else { self.max_d2 };
+        // A NaN must survive (`max` would drop it): `0 * d2` is 0, or NaN for NaN or inf.
+        self.max_d2 = largest + 0.0 * d2;
+        self.bounds[0] = self.bounds[0].min(dx);
+        self.bounds[1] = self.bounds[1].max(dx);
+        self.bounds[2] = self.bounds[2].min(dy);
+        self.bounds[3] = self.bounds[3].max(dy);
+    }
+
+    /// Motion of the union of two sets of elements.
+    pub fn merge(self, o: Motion) -> Motion {
+        let max_d2 = if self.max_d2.is_nan() || o.max_d2.is_nan() {
+            f64::NAN
+        } else {
+            self.max_d2.max(o.max_d2)
+        };
+        let b = (self.bounds, o.bounds);
+        Motion {
+            max_d2,
+            bounds: [
+                b.0[0].min(b.1[0]),
+                b.0[1].max(b.1[1]),
+                b.0[2].min(b.1[2]),
+                b.0[3].max(b.1[3]),
+            ],
+        }
+    }
+
+    /// False once a position is not finite.
+    pub fn is_finite(&self) -> bool {
+        !self.max_d2.is_nan()
+    }
+
+    /// Whether the lists built with `skin` may now miss a contact. A pair's distance changes
+    /// by |d_i - d_j| <= |d_i - c| + |d_j - c| for any point c; with c the centre of the
+    /// displacements' bounding box each term is at most its half-diagonal h, so pair lists
+    /// stay complete while 2h < skin. Walls do not move: wall contacts stay complete while
+    /// every displacement is below the skin.
+    pub fn needs_rebuild(&self, skin: f64) -> bool {
+        let b = self.bounds;
+        let (wx, wy) = ((b[1] - b[0]).max(0.0), (b[3] - b[2]).max(0.0));
+        let pairs_ok = wx * wx + wy * wy < skin * skin;
+        let walls_ok = self.max_d2 < skin * skin;
+        !(pairs_ok && walls_ok)
+    }
+}
+
 /// Neighbour search state.
 #[derive(Clone, Debug)]
 pub struct Neighbors {
@@ -333,36 +418,28 @@ impl Neighbors {
         }
     }
 
-    /// Largest squared displacement of any element since the last build (infinite before the
-    /// first build), and the index of an element whose position is not finite, if any.
-    pub fn max_displacement2(&self, g: &Grains) -> (f64, Option<usize>) {
+    /// How far the elements moved since the last build ([`Motion::UNKNOWN`] before the first
+    /// build), and the index of an element whose position is not finite, if any.
+    pub(crate) fn motion(&self, g: &Grains) -> (Motion, Option<usize>) {
         let n = g.len();
         if self.x_ref.len() != n {
-            return (f64::INFINITY, None);
+            return (Motion::UNKNOWN, None);
         }
-        let d2 = |k: usize| {
-            let dx = g.x[k] - self.x_ref[k];
-            let dy = g.y[k] - self.y_ref[k];
-            dx * dx + dy * dy
-        };
-        // `max` of a NaN would drop it: track non-finite values through the sum as well.
-        let range_max = |r: std::ops::Range<usize>| {
-            let (mut m, mut s) = (0.0f64, 0.0f64);
+        let range_motion = |r: std::ops::Range<usize>| {
+            let mut m = Motion::NONE;
             for k in r {
-                let v = d2(k);
-                m = m.max(v);
-                s += v;
+                m.add(g.x[k] - self.x_ref[k], g.y[k] - self.y_ref[k]);
             }
-            (m, s)
+            m
         };
-        let parts = map_ranges(n, range_max);
-        let m = parts.iter().map(|p| p.0).fold(0.0, f64::max);
-        let finite = parts.iter().all(|p| p.1.is_finite());
-        if finite {
+        let m = map_ranges(n, range_motion)
+            .into_iter()
+            .fold(Motion::NONE, Motion::merge);
+        if m.is_finite() {
             (m, None)
         } else {
-            let bad = (0..n).find(|&k| !d2(k).is_finite());
-            (f64::NAN, bad)
+            let bad = (0..n).find(|&k| !(g.x[k].is_finite() && g.y[k].is_finite()));
+            (m, bad)
         }
     }
 
@@ -805,5 +882,59 @@ mod tests {
                 "rolling angle of pair {k} (antisymmetric)"
             );
         }
+    }
+
+    #[test]
+    fn motion_rule_keeps_every_contact_listed() {
+        let skin = 0.0005;
+        let mut g = cloud();
+        let mut nb = Neighbors::new(skin);
+        nb.reorder_every = 0;
+        nb.rebuild(&mut g, &[]);
+        let listed: std::collections::BTreeSet<(u32, u32)> = nb
+            .pairs
+            .i
+            .iter()
+            .cloned()
+            .zip(nb.pairs.j.iter().cloned())
+            .collect();
+        // The whole cloud moves by 0.7 skin (more than the half-skin rule allows) while each
+        // element also moves on its own by up to 0.1 skin in each axis.
+        let mut state = 99u64;
+        let mut rnd = || {
+            state = state
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (state >> 11) as f64 / (1u64 << 53) as f64 - 0.5
+        };
+        for k in 0..g.len() {
+            g.x[k] += 0.7 * skin * 0.6 + 0.2 * skin * rnd();
+            g.y[k] -= 0.7 * skin * 0.8 + 0.2 * skin * rnd();
+        }
+        let (m, bad) = nb.motion(&g);
+        assert_eq!(bad, None);
+        assert!(
+            m.max_d2 > (0.5 * skin).powi(2),
+            "the test must exceed the half-skin rule"
+        );
+        assert!(!m.needs_rebuild(skin), "{m:?}");
+        for pair in brute_force(&g, 0.0) {
+            assert!(
+                listed.contains(&pair),
+                "touching pair {pair:?} missing from the list"
+            );
+        }
+        // Relative motion beyond the skin, or any motion beyond it, asks for a rebuild.
+        let mut spread = Motion::NONE;
+        spread.add(0.0, 0.0);
+        spread.add(0.75 * skin, 0.75 * skin);
+        assert!(spread.needs_rebuild(skin));
+        let mut far = Motion::NONE;
+        far.add(1.01 * skin, 0.0);
+        assert!(far.needs_rebuild(skin));
+        let mut nan = Motion::NONE;
+        nan.add(f64::NAN, 0.0);
+        assert!(!nan.is_finite());
+        assert!(Motion::UNKNOWN.needs_rebuild(skin) && !Motion::NONE.needs_rebuild(skin));
     }
 }

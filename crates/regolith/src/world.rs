@@ -9,7 +9,7 @@ use crate::contact::{ContactLaw, Friction, Model, Rolling};
 use crate::grains::{ElementClass, Grain, Grains};
 use crate::integrate::Integrator;
 use crate::kernel;
-use crate::neighbor::Neighbors;
+use crate::neighbor::{Motion, Neighbors};
 use crate::walls::Wall;
 
 /// Contact material shared by all elements (Table 3.2: wall and wheel elements share the
@@ -109,7 +109,7 @@ pub struct World {
     drives: Vec<Box<dyn Drive>>,
     /// Largest squared displacement since the last neighbour build, measured by the last step
     /// (NaN: a position was not finite; infinite: rebuild now).
-    pending_displacement2: f64,
+    pending_motion: Motion,
     domain: [f64; 4],
     built: bool,
 }
@@ -129,7 +129,7 @@ impl World {
             integrator: config.integrator,
             neighbors: Neighbors::new(config.skin.unwrap_or(-1.0)),
             drives: Vec::new(),
-            pending_displacement2: f64::INFINITY,
+            pending_motion: Motion::UNKNOWN,
             domain: [0.0; 4],
             built: false,
         }
@@ -276,9 +276,8 @@ impl World {
         self.integrator
             .pre_force(&mut self.grains, self.gravity, dt);
         if !fused {
-            let d2 = self.neighbors.max_displacement2(&self.grains).0;
-            let pending = self.pending_displacement2;
-            self.pending_displacement2 = if d2.is_nan() { d2 } else { pending.max(d2) };
+            let grains = self.neighbors.motion(&self.grains).0;
+            self.pending_motion = self.pending_motion.merge(grains);
         }
         self.update_neighbors()?;
         let moved = self.forces(fused);
@@ -295,10 +294,10 @@ impl World {
         }
         let body_moved = self.place_body_circles();
         // Without fusion the grains' displacement is measured at the start of the next step.
-        self.pending_displacement2 = match (fused, moved.is_nan()) {
-            (true, true) => f64::NAN,
-            (true, false) => moved.max(body_moved),
-            (false, _) => body_moved,
+        self.pending_motion = if fused {
+            moved.merge(body_moved)
+        } else {
+            body_moved
         };
         self.steps += 1;
         self.time = self.steps as f64 * dt;
@@ -317,16 +316,15 @@ impl World {
     /// Rebuilds the neighbour list when some element moved more than half the skin; stops
     /// the run when a position is not finite or a grain left the domain.
     fn update_neighbors(&mut self) -> Result<(), SimError> {
-        let d2 = self.pending_displacement2;
-        if d2.is_nan() {
-            let (_, bad) = self.neighbors.max_displacement2(&self.grains);
+        let motion = self.pending_motion;
+        if !motion.is_finite() {
+            let (_, bad) = self.neighbors.motion(&self.grains);
             return Err(self.fail(
                 bad,
                 "a grain position became NaN (the system is unstable)".into(),
             ));
         }
-        let half = 0.5 * self.neighbors.skin;
-        if d2 < half * half {
+        if !motion.needs_rebuild(self.neighbors.skin) {
             return Ok(());
         }
         let g = &self.grains;
@@ -343,7 +341,7 @@ impl World {
         if let Some(order) = self.neighbors.rebuild(&mut self.grains, &self.walls) {
             self.integrator.permute(&order);
         }
-        self.pending_displacement2 = 0.0;
+        self.pending_motion = Motion::NONE;
         Ok(())
     }
 
@@ -359,9 +357,8 @@ impl World {
     }
 
     /// The force stage; with `integrate` the free grains also take their symplectic Euler
-    /// step. Returns the largest squared displacement since the last build (NaN if a position
-    /// is not finite).
-    fn forces(&mut self, integrate: bool) -> f64 {
+    /// step. Returns how far the free grains moved since the last build.
+    fn forces(&mut self, integrate: bool) -> Motion {
         let roll = self.material.rolling.enabled();
         match self.material.model {
             Model::Linear(l) => self.forces_for_law(l, roll, integrate),
@@ -371,7 +368,7 @@ impl World {
 
     /// Picks the kernel specialised for rolling on/off and damping kind, so that unused terms
     /// cost nothing in the hot loop.
-    fn forces_for_law<L: ContactLaw>(&mut self, law: L, roll: bool, integrate: bool) -> f64 {
+    fn forces_for_law<L: ContactLaw>(&mut self, law: L, roll: bool, integrate: bool) -> Motion {
         match (roll, law.relative_damping()) {
             (false, false) => self.forces_with::<L, false, false>(law, integrate),
             (false, true) => self.forces_with::<L, false, true>(law, integrate),
@@ -384,7 +381,7 @@ impl World {
         &mut self,
         law: L,
         integrate: bool,
-    ) -> f64 {
+    ) -> Motion {
         let dt = self.dt;
         let rolling = self.material.rolling;
         let nb = &mut self.neighbors;
@@ -451,10 +448,10 @@ impl World {
 
     /// Places every body's circles from its pose and gives them the body's rigid velocity;
     /// returns the largest squared displacement of a circle since the last neighbour build.
-    fn place_body_circles(&mut self) -> f64 {
+    fn place_body_circles(&mut self) -> Motion {
         let g = &mut self.grains;
         let nb = &self.neighbors;
-        let mut moved = 0.0f64;
+        let mut moved = Motion::NONE;
         for b in &self.bodies {
             for (k, e) in b.elements().enumerate() {
                 let p = b.circle_world(k);
@@ -465,9 +462,9 @@ impl World {
                 g.vy[e] = b.vel[1] + b.omega * rx;
                 g.omega[e] = b.omega;
                 if let (Some(xr), Some(yr)) = (nb.x_ref.get(e), nb.y_ref.get(e)) {
-                    moved = moved.max((p[0] - xr).powi(2) + (p[1] - yr).powi(2));
+                    moved.add(p[0] - xr, p[1] - yr);
                 } else {
-                    moved = f64::INFINITY;
+                    moved = Motion::UNKNOWN;
                 }
             }
         }
@@ -480,7 +477,7 @@ impl World {
             if w.active && w.remove_at.is_some_and(|r| t >= r) {
                 w.active = false;
                 // Its contacts must leave the list: force a rebuild.
-                self.pending_displacement2 = f64::INFINITY;
+                self.pending_motion = Motion::UNKNOWN;
             }
         }
     }
