@@ -561,10 +561,12 @@ impl Neighbors {
         );
         let m = pair_start[n] as usize;
         // The buffers of the old list are reused (its history was read by the scan above):
-        // no fresh pages every rebuild.
+        // no fresh pages, and no serial zeroing, every rebuild. Only a grown tail is
+        // initialised: every entry is written below (pairs and slots) or by the force stage
+        // (forces) before anything reads it.
         let old = std::mem::take(&mut self.pairs);
         fn reuse<T: Copy>(mut v: Vec<T>, m: usize, zero: T) -> Vec<T> {
-            v.clear();
+            v.truncate(m);
             v.resize(m, zero);
             v
         }
