@@ -738,16 +738,19 @@ mod tests {
     use super::*;
     use std::collections::BTreeMap;
 
+    /// A uniform number in [0, 1) from a 64-bit LCG (a fixed, dependency-free sequence).
+    fn uniform(state: &mut u64) -> f64 {
+        *state = state
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        (*state >> 11) as f64 / (1u64 << 53) as f64
+    }
+
     /// A polydisperse, shuffled cloud of grains plus a few wall and body circles.
     fn cloud() -> Grains {
         let mut g = Grains::default();
         let mut state = 12345u64;
-        let mut rnd = || {
-            state = state
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
-            (state >> 11) as f64 / (1u64 << 53) as f64
-        };
+        let mut rnd = || uniform(&mut state);
         for _ in 0..3000 {
             let (x, y, r) = (0.3 * rnd(), 0.2 * rnd(), 0.001 + 0.002 * rnd());
             g.push([x, y], [0.0; 2], 0.0, r, 1.0, 1.0, 1.0, ElementClass::Grain);
@@ -903,12 +906,7 @@ mod tests {
         // The whole cloud moves by 0.7 skin (more than the half-skin rule allows) while each
         // element also moves on its own by up to 0.1 skin in each axis.
         let mut state = 99u64;
-        let mut rnd = || {
-            state = state
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
-            (state >> 11) as f64 / (1u64 << 53) as f64 - 0.5
-        };
+        let mut rnd = || uniform(&mut state) - 0.5;
         for k in 0..g.len() {
             g.x[k] += 0.7 * skin * 0.6 + 0.2 * skin * rnd();
             g.y[k] -= 0.7 * skin * 0.8 + 0.2 * skin * rnd();
