@@ -1,12 +1,12 @@
 //! Contact detection (neighbour stage): a uniform cell grid filled by counting sort (O(N)),
 //! a half pair list with a skin, and the per-pair history (tangential spring, rolling angle)
-//! carried across rebuilds. The list is rebuilt only when some element moved more than half
-//! the skin since the last build.
+//! carried across rebuilds. The lists are rebuilt only when the motion since the last build
+//! could have brought a new pair or wall into contact (`Motion::needs_rebuild`).
 //!
-//! Every part of a rebuild runs per element in parallel: each element finds its full sorted
-//! neighbour list; the half list (i < j) is the upper part of those lists; an element's slot
-//! list (the pairs it sums in the reduction) is its full list mapped to pair indices; history
-//! is looked up in the old list of the same element. So nothing depends on thread count.
+//! Every part of a rebuild gives the same result however it is split over threads: each
+//! element finds its partners above it (sorted), carrying history from its own old list; the
+//! rows are placed at offsets fixed by the counts; each element's pairs as j come from a
+//! counting sort by j read in pair order. So nothing depends on thread count.
 
 use crate::contact::Friction;
 use crate::grains::{ElementClass, Grains};

@@ -313,8 +313,9 @@ impl World {
         Ok(())
     }
 
-    /// Rebuilds the neighbour list when some element moved more than half the skin; stops
-    /// the run when a position is not finite or a grain left the domain.
+    /// Rebuilds the neighbour lists when the motion since the last build could have made a
+    /// contact they miss (`Motion::needs_rebuild`); stops the run when a position is not
+    /// finite or a grain left the domain.
     fn update_neighbors(&mut self) -> Result<(), SimError> {
         let motion = self.pending_motion;
         if !motion.is_finite() {
