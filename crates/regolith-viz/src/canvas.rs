@@ -3,7 +3,9 @@
 
 use std::collections::HashMap;
 use std::sync::{Mutex, OnceLock};
-use tiny_skia::{Color, FillRule, LineCap, Paint, PathBuilder, Pixmap, Rect, Stroke, Transform};
+use tiny_skia::{
+    Color, FillRule, LineCap, Paint, Path, PathBuilder, Pixmap, Rect, Stroke, Transform,
+};
 
 /// DejaVu Sans (Bitstream Vera licence, see `fonts/LICENSE-DejaVu.txt`).
 static FONT_BYTES: &[u8] = include_bytes!("../fonts/DejaVuSans.ttf");
@@ -81,16 +83,24 @@ impl Canvas {
         self.pixmap.height()
     }
 
+    /// Fills `path` opaquely.
+    fn fill(&mut self, path: &Path, color: Rgb) {
+        let paint = color.paint(1.0);
+        let (rule, at) = (FillRule::Winding, Transform::identity());
+        self.pixmap.fill_path(path, &paint, rule, at, None);
+    }
+
+    /// Strokes `path` with `stroke`.
+    fn stroke(&mut self, path: &Path, stroke: &Stroke, color: Rgb, alpha: f32) {
+        let paint = color.paint(alpha);
+        self.pixmap
+            .stroke_path(path, &paint, stroke, Transform::identity(), None);
+    }
+
     /// A filled disk.
     pub fn disk(&mut self, cx: f32, cy: f32, r: f32, color: Rgb) {
         if let Some(path) = PathBuilder::from_circle(cx, cy, r.max(0.3)) {
-            self.pixmap.fill_path(
-                &path,
-                &color.paint(1.0),
-                FillRule::Winding,
-                Transform::identity(),
-                None,
-            );
+            self.fill(&path, color);
         }
     }
 
@@ -101,13 +111,7 @@ impl Canvas {
                 width,
                 ..Stroke::default()
             };
-            self.pixmap.stroke_path(
-                &path,
-                &color.paint(alpha),
-                &stroke,
-                Transform::identity(),
-                None,
-            );
+            self.stroke(&path, &stroke, color, alpha);
         }
     }
 
@@ -133,13 +137,7 @@ impl Canvas {
                 line_join: tiny_skia::LineJoin::Round,
                 ..Stroke::default()
             };
-            self.pixmap.stroke_path(
-                &path,
-                &color.paint(alpha),
-                &stroke,
-                Transform::identity(),
-                None,
-            );
+            self.stroke(&path, &stroke, color, alpha);
         }
     }
 
@@ -161,13 +159,7 @@ impl Canvas {
         pb.line_to(base[0] - px, base[1] - py);
         pb.close();
         if let Some(path) = pb.finish() {
-            self.pixmap.fill_path(
-                &path,
-                &color.paint(1.0),
-                FillRule::Winding,
-                Transform::identity(),
-                None,
-            );
+            self.fill(&path, color);
         }
     }
 
@@ -193,13 +185,7 @@ impl Canvas {
                 width,
                 ..Stroke::default()
             };
-            self.pixmap.stroke_path(
-                &path,
-                &color.paint(1.0),
-                &stroke,
-                Transform::identity(),
-                None,
-            );
+            self.stroke(&path, &stroke, color, 1.0);
         }
     }
 

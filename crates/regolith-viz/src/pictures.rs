@@ -196,6 +196,13 @@ fn colour_bar(c: &mut Canvas, v: &View, caption: &str, note: &str) {
     colour_bar_ticks(c, v, caption, note, &|t| format!("{t:.2}"));
 }
 
+/// The legend of a force picture: its colour bar (force over the frame's maximum, named
+/// `max_name`) and the length scale bar.
+fn force_legend(c: &mut Canvas, v: &View, caption: &str, max_name: &str, max: f64) {
+    colour_bar(c, v, caption, &format!("{max_name} = {} N", sig(max)));
+    scale_bar(c, v);
+}
+
 /// [`colour_bar`] with tick labels from `tick` (colour parameter 0 .. 1 to text).
 fn colour_bar_ticks(
     c: &mut Canvas,
@@ -297,13 +304,7 @@ pub fn force_distribution(f: &Frame, bounds: [f64; 4], width: u32, what: &str) -
             f.time
         ),
     );
-    colour_bar(
-        &mut c,
-        &v,
-        "|F| / F_max",
-        &format!("F_max = {} N", sig(max)),
-    );
-    scale_bar(&mut c, &v);
+    force_legend(&mut c, &v, "|F| / F_max", "F_max", max);
     c
 }
 
@@ -376,13 +377,7 @@ pub fn force_directions(
             f.time
         ),
     );
-    colour_bar(
-        &mut c,
-        &v,
-        "|F| / F_max",
-        &format!("F_max = {} N", sig(max)),
-    );
-    scale_bar(&mut c, &v);
+    force_legend(&mut c, &v, "|F| / F_max", "F_max", max);
     c
 }
 
@@ -438,13 +433,7 @@ pub fn contact_network(f: &Frame, bounds: [f64; 4], width: u32) -> Canvas {
             f.time
         ),
     );
-    colour_bar(
-        &mut c,
-        &v,
-        "F_n / F_n,max",
-        &format!("F_n,max = {} N", sig(max)),
-    );
-    scale_bar(&mut c, &v);
+    force_legend(&mut c, &v, "F_n / F_n,max", "F_n,max", max);
     c
 }
 

@@ -463,23 +463,11 @@ pub(crate) fn reduce_and_advance<L: ContactLaw, const ROLL: bool, const REL: boo
             }
         }
         let (xr, yr) = (&x_ref[lo..hi], &y_ref[lo..hi]);
-        // Selects, not f64::min/max, so that the loop vectorises.
-        let (mut d2max, mut finite) = (0.0f64, true);
-        let [mut x0, mut x1, mut y0, mut y1] = Motion::NONE.bounds;
+        let mut motion = Motion::NONE;
         for k in 0..m {
-            let (dx, dy) = (x[k] - xr[k], y[k] - yr[k]);
-            let d2 = dx * dx + dy * dy;
-            d2max = if d2 > d2max { d2 } else { d2max };
-            finite &= d2.is_finite();
-            x0 = if dx < x0 { dx } else { x0 };
-            x1 = if dx > x1 { dx } else { x1 };
-            y0 = if dy < y0 { dy } else { y0 };
-            y1 = if dy > y1 { dy } else { y1 };
+            motion.add(x[k] - xr[k], y[k] - yr[k]);
         }
-        Motion {
-            max_d2: if finite { d2max } else { f64::NAN },
-            bounds: [x0, x1, y0, y1],
-        }
+        motion
     };
     let results: Vec<Motion> = if pieces.len() == 1 {
         vec![process(&mut pieces[0])]

@@ -103,17 +103,19 @@ impl Motion {
         ],
     };
 
-    /// Adds one element's displacement.
+    /// Adds one element's displacement. Selects, not `f64::min`/`max`, so that a loop of these
+    /// vectorises (the element pass calls it for every free grain).
     #[inline(always)]
     pub fn add(&mut self, dx: f64, dy: f64) {
         let d2 = dx * dx + dy * dy;
         let largest = if d2 > self.max_d2 { d2 } else { self.max_d2 };
         // A NaN must survive (`max` would drop it): `0 * d2` is 0, or NaN for NaN or inf.
         self.max_d2 = largest + 0.0 * d2;
-        self.bounds[0] = self.bounds[0].min(dx);
-        self.bounds[1] = self.bounds[1].max(dx);
-        self.bounds[2] = self.bounds[2].min(dy);
-        self.bounds[3] = self.bounds[3].max(dy);
+        let b = &mut self.bounds;
+        b[0] = if dx < b[0] { dx } else { b[0] };
+        b[1] = if dx > b[1] { dx } else { b[1] };
+        b[2] = if dy < b[2] { dy } else { b[2] };
+        b[3] = if dy > b[3] { dy } else { b[3] };
     }
 
     /// Motion of the union of two sets of elements.
