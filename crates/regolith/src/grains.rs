@@ -2,6 +2,8 @@
 //! rigid bodies (walls made of circles, wheels, bars). The stepping loop reads these arrays
 //! directly; all force stages write into `fx`, `fy`, `torque`.
 
+use rayon::prelude::*;
+
 /// What an element is, which selects its friction coefficient (grain-grain mu_p, grain-wall
 /// mu_b, grain-body mu_w; seed Table 3.1).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -114,26 +116,35 @@ impl Grains {
         }
     }
 
-    /// Reorders the free grains by `order` (new index k holds old grain `order[k]`).
+    /// Reorders the free grains by `order` (new index k holds old grain `order[k]`); the
+    /// arrays are independent, so they are permuted in parallel.
     pub(crate) fn permute_free(&mut self, order: &[u32]) {
         fn apply<T: Copy>(v: &mut [T], order: &[u32]) {
             let moved: Vec<T> = order.iter().map(|&o| v[o as usize]).collect();
             v[..order.len()].copy_from_slice(&moved);
         }
-        apply(&mut self.x, order);
-        apply(&mut self.y, order);
-        apply(&mut self.vx, order);
-        apply(&mut self.vy, order);
-        apply(&mut self.omega, order);
-        apply(&mut self.fx, order);
-        apply(&mut self.fy, order);
-        apply(&mut self.torque, order);
-        apply(&mut self.radius, order);
-        apply(&mut self.mass, order);
-        apply(&mut self.inv_mass, order);
-        apply(&mut self.inv_inertia, order);
-        apply(&mut self.class, order);
-        apply(&mut self.id, order);
+        let reals = [
+            &mut self.x,
+            &mut self.y,
+            &mut self.vx,
+            &mut self.vy,
+            &mut self.omega,
+            &mut self.fx,
+            &mut self.fy,
+            &mut self.torque,
+            &mut self.radius,
+            &mut self.mass,
+            &mut self.inv_mass,
+            &mut self.inv_inertia,
+        ];
+        let (class, id) = (&mut self.class, &mut self.id);
+        rayon::join(
+            || reals.into_par_iter().for_each(|v| apply(v, order)),
+            || {
+                apply(class, order);
+                apply(id, order);
+            },
+        );
     }
 
     /// Kinetic energy of translation of the free grains [J].

@@ -194,23 +194,39 @@ const SERIAL_BELOW: usize = 4096;
 const TASK: usize = 512;
 
 impl Grid {
+    /// Bins every element; within a cell the elements are in increasing index.
     fn build(g: &Grains, cell: f64) -> Grid {
         let n = g.len();
-        let (mut xmin, mut ymin, mut xmax, mut ymax) = (
-            f64::INFINITY,
-            f64::INFINITY,
-            f64::NEG_INFINITY,
-            f64::NEG_INFINITY,
-        );
-        for k in 0..n {
-            xmin = xmin.min(g.x[k]);
-            xmax = xmax.max(g.x[k]);
-            ymin = ymin.min(g.y[k]);
-            ymax = ymax.max(g.y[k]);
-        }
-        if n == 0 {
-            (xmin, ymin, xmax, ymax) = (0.0, 0.0, 0.0, 0.0);
-        }
+        let range_box = |r: std::ops::Range<usize>| {
+            let mut b = [
+                f64::INFINITY,
+                f64::INFINITY,
+                f64::NEG_INFINITY,
+                f64::NEG_INFINITY,
+            ];
+            for k in r {
+                b[0] = b[0].min(g.x[k]);
+                b[1] = b[1].min(g.y[k]);
+                b[2] = b[2].max(g.x[k]);
+                b[3] = b[3].max(g.y[k]);
+            }
+            b
+        };
+        let [xmin, ymin, xmax, ymax] = if n == 0 {
+            [0.0; 4]
+        } else {
+            map_ranges(n, range_box)
+                .into_iter()
+                .reduce(|a, b| {
+                    [
+                        a[0].min(b[0]),
+                        a[1].min(b[1]),
+                        a[2].max(b[2]),
+                        a[3].max(b[3]),
+                    ]
+                })
+                .unwrap_or([0.0; 4])
+        };
         let inv_cell = 1.0 / cell;
         let ncx = ((xmax - xmin) * inv_cell) as usize + 1;
         let ncy = ((ymax - ymin) * inv_cell) as usize + 1;
@@ -220,22 +236,12 @@ impl Grid {
             inv_cell,
             ncx,
             ncy,
-            cell_start: vec![0; ncx * ncy + 1],
+            cell_start: Vec::new(),
             cell_elems: vec![0; n],
         };
-        let cell_of: Vec<u32> = (0..n).map(|k| grid.cell(g.x[k], g.y[k]).2 as u32).collect();
-        for &c in &cell_of {
-            grid.cell_start[c as usize + 1] += 1;
-        }
-        for c in 0..ncx * ncy {
-            grid.cell_start[c + 1] += grid.cell_start[c];
-        }
-        let mut fill = grid.cell_start.clone();
-        for (k, &c) in cell_of.iter().enumerate() {
-            let slot = &mut fill[c as usize];
-            grid.cell_elems[*slot as usize] = k as u32;
-            *slot += 1;
-        }
+        let mut cell_of = vec![0u32; n];
+        fill_ranges(&mut cell_of, |k| grid.cell(g.x[k], g.y[k]).2 as u32);
+        grid.cell_start = counting_sort(&cell_of, ncx * ncy, &mut grid.cell_elems);
         grid
     }
 
@@ -260,23 +266,148 @@ fn map_ranges<T: Send>(n: usize, f: impl Fn(std::ops::Range<usize>) -> T + Sync)
     }
 }
 
-/// One rebuild task's rows of the half pair list (see `Neighbors::scan_half`).
-struct HalfRows {
-    count: Vec<u32>,
+/// Sets `out[k] = f(k)`, in parallel for long `out`.
+fn fill_ranges<T: Send>(out: &mut [T], f: impl Fn(usize) -> T + Sync) {
+    let run = |(c, part): (usize, &mut [T])| {
+        for (q, v) in part.iter_mut().enumerate() {
+            *v = f(c * TASK + q);
+        }
+    };
+    if out.len() < SERIAL_BELOW {
+        run((0, out));
+    } else {
+        out.par_chunks_mut(TASK).enumerate().for_each(run);
+    }
+}
+
+/// Stable counting sort: `out` gets the indices of `keys` grouped by key, in increasing
+/// index within a key; returns where each key's group starts (len = `buckets + 1`). The
+/// result is unique, so it is the same however the work is split. Above `SERIAL_BELOW` keys
+/// each thread owns a range of buckets: it reads all the keys and counts, then places, only
+/// those in its range, so every thread writes its own part of `starts` and of `out` (no
+/// shared cache lines, no locks).
+fn counting_sort(keys: &[u32], buckets: usize, out: &mut [u32]) -> Vec<u32> {
+    let m = keys.len();
+    assert_eq!(out.len(), m);
+    let mut starts = vec![0u32; buckets + 1];
+    let threads = if m < SERIAL_BELOW {
+        1
+    } else {
+        rayon::current_num_threads().clamp(1, buckets.max(1))
+    };
+    let bounds: Vec<usize> = (0..=threads).map(|t| t * buckets / threads).collect();
+    // Phase 1: each range's counts, and its total.
+    let count = |(t, counts): (usize, &mut [u32])| -> usize {
+        let b0 = bounds[t];
+        for &key in keys {
+            let local = (key as usize).wrapping_sub(b0);
+            if local < counts.len() {
+                counts[local] += 1;
+            }
+        }
+        counts.iter().map(|&c| c as usize).sum()
+    };
+    let mut parts = split_at_bounds(&mut starts[..buckets], &bounds);
+    let totals: Vec<usize> = if threads > 1 {
+        parts
+            .par_iter_mut()
+            .map(|c| &mut **c)
+            .enumerate()
+            .map(count)
+            .collect()
+    } else {
+        parts
+            .iter_mut()
+            .map(|c| &mut **c)
+            .enumerate()
+            .map(count)
+            .collect()
+    };
+    let mut out_bounds = vec![0usize];
+    for t in &totals {
+        out_bounds.push(out_bounds[out_bounds.len() - 1] + t);
+    }
+    // Phase 2: counts to starts within each range, then its keys to its part of `out`.
+    let place = |(t, (starts, out)): (usize, (&mut [u32], &mut [u32]))| {
+        let (b0, base) = (bounds[t], out_bounds[t]);
+        let mut acc = base as u32;
+        for s in starts.iter_mut() {
+            let c = *s;
+            *s = acc;
+            acc += c;
+        }
+        let mut cursor: Vec<u32> = starts.iter().map(|&s| s - base as u32).collect();
+        for (k, &key) in keys.iter().enumerate() {
+            let local = (key as usize).wrapping_sub(b0);
+            if local < cursor.len() {
+                out[cursor[local] as usize] = k as u32;
+                cursor[local] += 1;
+            }
+        }
+    };
+    let outs = split_at_bounds(out, &out_bounds);
+    if threads > 1 {
+        parts.into_par_iter().zip(outs).enumerate().for_each(place);
+    } else {
+        parts.into_iter().zip(outs).enumerate().for_each(place);
+    }
+    starts[buckets] = m as u32;
+    starts
+}
+
+/// The lists of the last build, read for the history of the next one. After a reorder they
+/// are still in the old numbering, and `old_of_new` renames.
+struct History<'a> {
+    pairs: &'a PairList,
+    walls: &'a WallContacts,
+    /// Whether the lists were built for this many elements (false before the first build).
+    valid: bool,
+    /// Old index of each element, when the elements were reordered since the last build.
+    old_of_new: Option<&'a [u32]>,
+}
+
+impl History<'_> {
+    /// Springs (tangential, rolling) of pair (a, b) in the old numbering, from the short row
+    /// of the smaller index; the rolling angle changes sign when i and j swap.
+    fn renamed_pair(&self, a: u32, b: u32) -> (f64, f64) {
+        let (lo, hi, sign) = if a < b { (a, b, 1.0) } else { (b, a, -1.0) };
+        let p = self.pairs;
+        let row = p.pair_start[lo as usize] as usize..p.pair_start[lo as usize + 1] as usize;
+        match row.into_iter().find(|&k| p.j[k] == hi) {
+            Some(k) => (p.spring_t[k], sign * p.spring_r[k]),
+            None => (0.0, 0.0),
+        }
+    }
+}
+
+/// One rebuild task's rows: the half pair list and the wall contacts of its elements.
+struct Rows {
+    /// Pairs of each element as i.
+    pair_count: Vec<u32>,
     j: Vec<u32>,
     kind: Vec<u8>,
     spring_t: Vec<f64>,
     spring_r: Vec<f64>,
+    /// Wall contacts of each element.
+    wall_count: Vec<u32>,
+    wall: Vec<u32>,
+    wall_spring_t: Vec<f64>,
+    wall_spring_r: Vec<f64>,
 }
 
-impl HalfRows {
-    fn with_capacity(m: usize) -> Self {
-        HalfRows {
-            count: Vec::new(),
+impl Rows {
+    fn with_capacity(elements: usize) -> Self {
+        let m = 4 * elements;
+        Rows {
+            pair_count: Vec::with_capacity(elements),
             j: Vec::with_capacity(m),
             kind: Vec::with_capacity(m),
             spring_t: Vec::with_capacity(m),
             spring_r: Vec::with_capacity(m),
+            wall_count: Vec::with_capacity(elements),
+            wall: Vec::new(),
+            wall_spring_t: Vec::new(),
+            wall_spring_r: Vec::new(),
         }
     }
 }
@@ -292,117 +423,78 @@ pub(crate) fn split_at_bounds<'a, T>(mut v: &'a mut [T], bounds: &[usize]) -> Ve
     out
 }
 
-/// Exclusive prefix sum of `counts`, as u32 offsets of length `counts.len() + 1`.
-fn offsets(counts: impl Iterator<Item = usize>) -> Vec<u32> {
-    let mut out = vec![0u32];
-    let mut acc = 0usize;
-    for c in counts {
+/// Running sums of `counts` from `base`: the start of each row.
+fn row_starts(base: usize, counts: &[u32], out: &mut [u32]) {
+    let mut acc = base as u32;
+    for (o, &c) in out.iter_mut().zip(counts) {
+        *o = acc;
         acc += c;
-        out.push(acc as u32);
     }
-    out
 }
 
-/// Where one task's rows go in the pair list.
+/// Where one task's rows go in the new lists: its ranges of every array.
 struct Placement<'a> {
-    rows: &'a HalfRows,
-    /// The task's first element.
+    rows: &'a Rows,
+    /// The task's first element, first pair and first wall contact.
     first: usize,
+    pair_base: usize,
+    wall_base: usize,
+    pair_start: &'a mut [u32],
     i: &'a mut [u32],
     j: &'a mut [u32],
     kind: &'a mut [u8],
     spring_t: &'a mut [f64],
     spring_r: &'a mut [f64],
+    wall_start: &'a mut [u32],
+    grain: &'a mut [u32],
+    wall: &'a mut [u32],
+    wall_spring_t: &'a mut [f64],
+    wall_spring_r: &'a mut [f64],
+    x_ref: &'a mut [f64],
+    y_ref: &'a mut [f64],
 }
 
 impl Placement<'_> {
-    fn copy(self) {
+    fn copy(self, g: &Grains) {
         let rows = self.rows;
+        row_starts(self.pair_base, &rows.pair_count, self.pair_start);
         self.j.copy_from_slice(&rows.j);
         self.kind.copy_from_slice(&rows.kind);
         self.spring_t.copy_from_slice(&rows.spring_t);
         self.spring_r.copy_from_slice(&rows.spring_r);
         let mut q = 0;
-        for (off, &c) in rows.count.iter().enumerate() {
+        for (off, &c) in rows.pair_count.iter().enumerate() {
             self.i[q..q + c as usize].fill((self.first + off) as u32);
             q += c as usize;
         }
+        row_starts(self.wall_base, &rows.wall_count, self.wall_start);
+        self.wall.copy_from_slice(&rows.wall);
+        self.wall_spring_t.copy_from_slice(&rows.wall_spring_t);
+        self.wall_spring_r.copy_from_slice(&rows.wall_spring_r);
+        let mut q = 0;
+        for (off, &c) in rows.wall_count.iter().enumerate() {
+            self.grain[q..q + c as usize].fill((self.first + off) as u32);
+            q += c as usize;
+        }
+        let last = self.first + rows.pair_count.len();
+        self.x_ref.copy_from_slice(&g.x[self.first..last]);
+        self.y_ref.copy_from_slice(&g.y[self.first..last]);
     }
 }
 
 /// Each element's pairs as j, ordered by i: a counting sort of the pair indices by `j` into
-/// `slots`; returns the start of each element's entries (len = `n + 1`). The pairs are read
-/// in increasing i, so the order (a fixed summation order) is the same however the work is
-/// split; above `SERIAL_BELOW` pairs each thread counts and places one slice of the pairs.
+/// `slots` (the pairs are read in increasing i); returns the start of each element's entries
+/// (len = `n + 1`).
 fn pairs_by_j(j: &[u32], n: usize, slots: &mut [u32]) -> Vec<u32> {
-    let m = j.len();
-    let threads = if m < SERIAL_BELOW {
-        1
-    } else {
-        rayon::current_num_threads().max(1)
-    };
-    let per = m.div_ceil(threads).max(1);
-    let slices: Vec<&[u32]> = j.chunks(per).collect();
-    let count = |part: &&[u32]| {
-        let mut c = vec![0u32; n];
-        for &b in part.iter() {
-            c[b as usize] += 1;
-        }
-        c
-    };
-    let mut counts: Vec<Vec<u32>> = if slices.len() > 1 {
-        slices.par_iter().map(count).collect()
-    } else {
-        slices.iter().map(count).collect()
-    };
-    // Turn the counts into each slice's first position per element.
-    let mut start = vec![0u32; n + 1];
-    let mut acc = 0u32;
-    for e in 0..n {
-        start[e] = acc;
-        for c in counts.iter_mut() {
-            let here = c[e];
-            c[e] = acc;
-            acc += here;
-        }
-    }
-    start[n] = acc;
-    /// Where the slices write: disjoint positions of one array.
-    struct Target(*mut u32);
-    // SAFETY: the slices write disjoint positions (each position is handed out once by the
-    // offsets above), and `slots` outlives the parallel loop.
-    unsafe impl Sync for Target {}
-    impl Target {
-        /// SAFETY: `at` is in bounds and written by no other thread.
-        unsafe fn write(&self, at: usize, v: u32) {
-            unsafe { *self.0.add(at) = v };
-        }
-    }
-    let target = Target(slots.as_mut_ptr());
-    assert_eq!(slots.len(), m);
-    let place = |(s, (part, at)): (usize, (&&[u32], &mut Vec<u32>))| {
-        let base = s * per;
-        for (q, &b) in part.iter().enumerate() {
-            let slot = &mut at[b as usize];
-            // SAFETY: `*slot` < m = slots.len(), and no other slice writes this position.
-            unsafe { target.write(*slot as usize, (base + q) as u32) };
-            *slot += 1;
-        }
-    };
-    if slices.len() > 1 {
-        slices
-            .par_iter()
-            .zip(counts.par_iter_mut())
-            .enumerate()
-            .for_each(place);
-    } else {
-        slices
-            .iter()
-            .zip(counts.iter_mut())
-            .enumerate()
-            .for_each(place);
-    }
-    start
+    counting_sort(j, n, slots)
+}
+
+/// `v` with length `m`, reusing its buffer: entries that stay are not cleared, because every
+/// entry is written before it is read.
+fn reuse<T: Copy>(mut v: Vec<T>, m: usize, zero: T) -> Vec<T> {
+    v.truncate(m);
+    v.resize(m, zero);
+    v
 }
 
 impl Neighbors {
@@ -453,8 +545,8 @@ impl Neighbors {
         let rmax = g.radius.iter().cloned().fold(0.0f64, f64::max);
         let cell = (2.0 * rmax + self.skin).max(1e-12);
         self.grid = Grid::build(g, cell);
-
         let mut order_out = None;
+        let mut old_of_new: Option<Vec<u32>> = None;
         let due = self.reorder_every > 0 && self.rebuilds.is_multiple_of(self.reorder_every);
         if due && g.n_free > 1 {
             // Free grains in cell order; body circles stay where they are, at the end.
@@ -471,30 +563,40 @@ impl Neighbors {
                     new_of_old[o as usize] = k as u32;
                 }
                 g.permute_free(&order);
-                self.remap_history(&new_of_old, n);
-                self.grid = Grid::build(g, cell);
+                // Positions are unchanged, so are the cells; renamed, each cell is still in
+                // increasing index (its free grains were numbered in cell order, and body
+                // circles keep the highest indices).
+                for e in self.grid.cell_elems.iter_mut() {
+                    *e = new_of_old[*e as usize];
+                }
+                old_of_new = Some(
+                    order
+                        .iter()
+                        .cloned()
+                        .chain(g.n_free as u32..n as u32)
+                        .collect(),
+                );
                 order_out = Some(order);
             }
         }
 
-        self.build_pairs(g);
-        self.walls = self.find_wall_contacts(g, walls);
-        self.x_ref.clear();
-        self.x_ref.extend_from_slice(&g.x);
-        self.y_ref.clear();
-        self.y_ref.extend_from_slice(&g.y);
+        self.build_lists(g, walls, old_of_new.as_deref());
         self.rebuilds += 1;
         order_out
     }
 
-    /// One task's share of the half pair list: the pairs (i, j > i) of its elements, sorted by
-    /// j, with the history carried from the old list (a merge walk of two sorted lists).
-    fn scan_half(&self, g: &Grains, range: std::ops::Range<usize>) -> HalfRows {
+    /// One task's rows: the pairs (i, j > i) of its elements sorted by j, and their wall
+    /// contacts sorted by wall, with the history carried from the last build.
+    fn scan(
+        &self,
+        g: &Grains,
+        walls: &[Wall],
+        history: &History,
+        range: std::ops::Range<usize>,
+    ) -> Rows {
         let grid = &self.grid;
         let skin = self.skin;
-        let old = &self.pairs;
-        let old_has = old.pair_start.len() == g.len() + 1;
-        let mut rows = HalfRows::with_capacity(range.len() * 4);
+        let mut rows = Rows::with_capacity(range.len());
         for i in range {
             let (cx, cy, _) = grid.cell(g.x[i], g.y[i]);
             let (xi, yi, ri) = (g.x[i], g.y[i], g.radius[i]);
@@ -532,46 +634,95 @@ impl Neighbors {
                 }
             }
             rows.j[start..].sort_unstable();
-            let (mut at, end) = if old_has {
-                (old.pair_start[i] as usize, old.pair_start[i + 1] as usize)
-            } else {
-                (0, 0)
-            };
-            for q in start..rows.j.len() {
-                let j = rows.j[q];
-                while at < end && old.j[at] < j {
-                    at += 1;
+            let old = history.pairs;
+            match (history.valid, history.old_of_new) {
+                (false, _) => {
+                    let m = rows.j.len() - start;
+                    rows.spring_t.extend(std::iter::repeat_n(0.0, m));
+                    rows.spring_r.extend(std::iter::repeat_n(0.0, m));
                 }
-                let hit = at < end && old.j[at] == j;
-                rows.spring_t.push(if hit { old.spring_t[at] } else { 0.0 });
-                rows.spring_r.push(if hit { old.spring_r[at] } else { 0.0 });
-                rows.kind.push(Friction::kind(class_i, g.class[j as usize]));
+                (true, None) => {
+                    // A merge walk of the new row and the old row of i, both sorted by j.
+                    let (mut at, end) =
+                        (old.pair_start[i] as usize, old.pair_start[i + 1] as usize);
+                    for q in start..rows.j.len() {
+                        let j = rows.j[q];
+                        while at < end && old.j[at] < j {
+                            at += 1;
+                        }
+                        let hit = at < end && old.j[at] == j;
+                        rows.spring_t.push(if hit { old.spring_t[at] } else { 0.0 });
+                        rows.spring_r.push(if hit { old.spring_r[at] } else { 0.0 });
+                    }
+                }
+                (true, Some(o)) => {
+                    for q in start..rows.j.len() {
+                        let (st, sr) = history.renamed_pair(o[i], o[rows.j[q] as usize]);
+                        rows.spring_t.push(st);
+                        rows.spring_r.push(sr);
+                    }
+                }
             }
-            rows.count.push((rows.j.len() - start) as u32);
+            for q in start..rows.j.len() {
+                rows.kind
+                    .push(Friction::kind(class_i, g.class[rows.j[q] as usize]));
+            }
+            rows.pair_count.push((rows.j.len() - start) as u32);
+
+            // Free grains and the circles of bodies that move under forces touch walls.
+            let wall_start = rows.wall.len();
+            if i < g.n_free || moving_body_i {
+                let old = history.walls;
+                let (mut at, end) = match (history.valid, history.old_of_new) {
+                    (false, _) => (0, 0),
+                    (true, o) => {
+                        let a = o.map_or(i, |o| o[i] as usize);
+                        (old.start[a] as usize, old.start[a + 1] as usize)
+                    }
+                };
+                for (w, wall) in walls.iter().enumerate() {
+                    if !(wall.active && wall.distance([xi, yi]) < ri + skin) {
+                        continue;
+                    }
+                    let w = w as u32;
+                    while at < end && old.wall[at] < w {
+                        at += 1;
+                    }
+                    let hit = at < end && old.wall[at] == w;
+                    rows.wall.push(w);
+                    rows.wall_spring_t
+                        .push(if hit { old.spring_t[at] } else { 0.0 });
+                    rows.wall_spring_r
+                        .push(if hit { old.spring_r[at] } else { 0.0 });
+                }
+            }
+            rows.wall_count.push((rows.wall.len() - wall_start) as u32);
         }
         rows
     }
 
-    /// Half pair list with carried history, and each element's pairs as j (the transpose).
-    fn build_pairs(&mut self, g: &Grains) {
+    /// The half pair list and the wall contacts with carried history, each element's pairs
+    /// as j (the transpose), and the reference positions. Each task scans its elements, then
+    /// copies its rows into place; only the per-task offsets are computed serially.
+    fn build_lists(&mut self, g: &Grains, walls: &[Wall], old_of_new: Option<&[u32]>) {
         let n = g.len();
-        let parts = map_ranges(n, |r| self.scan_half(g, r));
-        let pair_start = offsets(
-            parts
-                .iter()
-                .flat_map(|p| p.count.iter().map(|&c| c as usize)),
-        );
-        let m = pair_start[n] as usize;
-        // The buffers of the old list are reused (its history was read by the scan above):
-        // no fresh pages, and no serial zeroing, every rebuild. Only a grown tail is
-        // initialised: every entry is written below (pairs and slots) or by the force stage
-        // (forces) before anything reads it.
-        let old = std::mem::take(&mut self.pairs);
-        fn reuse<T: Copy>(mut v: Vec<T>, m: usize, zero: T) -> Vec<T> {
-            v.truncate(m);
-            v.resize(m, zero);
-            v
+        let history = History {
+            pairs: &self.pairs,
+            walls: &self.walls,
+            valid: self.pairs.pair_start.len() == n + 1 && self.walls.start.len() == n + 1,
+            old_of_new,
+        };
+        let parts = map_ranges(n, |r| self.scan(g, walls, &history, r));
+        let (mut elem_bounds, mut pair_bounds, mut wall_bounds) = (vec![0], vec![0], vec![0]);
+        for part in &parts {
+            elem_bounds.push(elem_bounds[elem_bounds.len() - 1] + part.pair_count.len());
+            pair_bounds.push(pair_bounds[pair_bounds.len() - 1] + part.j.len());
+            wall_bounds.push(wall_bounds[wall_bounds.len() - 1] + part.wall.len());
         }
+        let (m, mw) = (pair_bounds[parts.len()], wall_bounds[parts.len()]);
+        // The buffers of the old lists are reused (their history was read by the scan): no
+        // fresh pages, and no serial zeroing, every rebuild.
+        let old = std::mem::take(&mut self.pairs);
         let mut p = PairList {
             i: reuse(old.i, m, 0),
             j: reuse(old.j, m, 0),
@@ -582,144 +733,72 @@ impl Neighbors {
             fy: reuse(old.fy, m, 0.0),
             lever: reuse(old.lever, m, 0.0),
             roll: old.roll,
-            pair_start,
+            pair_start: reuse(old.pair_start, n + 1, 0),
             slot_start: Vec::new(),
             slots: reuse(old.slots, m, 0),
         };
-        // Each task's rows go to their place in the list, in parallel.
-        let (mut pair_bounds, mut first) = (vec![0usize], vec![0usize]);
-        for part in &parts {
-            pair_bounds.push(pair_bounds[pair_bounds.len() - 1] + part.j.len());
-            first.push(first[first.len() - 1] + part.count.len());
-        }
-        let mut is = split_at_bounds(&mut p.i, &pair_bounds).into_iter();
-        let mut js = split_at_bounds(&mut p.j, &pair_bounds).into_iter();
-        let mut ks = split_at_bounds(&mut p.kind, &pair_bounds).into_iter();
-        let mut sts = split_at_bounds(&mut p.spring_t, &pair_bounds).into_iter();
-        let mut srs = split_at_bounds(&mut p.spring_r, &pair_bounds).into_iter();
-        let copies: Vec<Placement> = parts
-            .iter()
-            .zip(&first)
-            .map(|(rows, &first)| Placement {
-                rows,
-                first,
-                i: is.next().unwrap_or_default(),
-                j: js.next().unwrap_or_default(),
-                kind: ks.next().unwrap_or_default(),
-                spring_t: sts.next().unwrap_or_default(),
-                spring_r: srs.next().unwrap_or_default(),
-            })
-            .collect();
-        if copies.len() == 1 {
-            copies.into_iter().for_each(Placement::copy);
-        } else {
-            copies.into_par_iter().for_each(Placement::copy);
+        let old = std::mem::take(&mut self.walls);
+        // Forces and normals of wall contacts are written by the force stage before use.
+        let mut wc = WallContacts {
+            start: reuse(old.start, n + 1, 0),
+            grain: reuse(old.grain, mw, 0),
+            wall: reuse(old.wall, mw, 0),
+            spring_t: reuse(old.spring_t, mw, 0.0),
+            spring_r: reuse(old.spring_r, mw, 0.0),
+            normal: reuse(old.normal, mw, 0.0),
+            fx: reuse(old.fx, mw, 0.0),
+            fy: reuse(old.fy, mw, 0.0),
+        };
+        p.pair_start[n] = m as u32;
+        wc.start[n] = mw as u32;
+        self.x_ref.resize(n, 0.0);
+        self.y_ref.resize(n, 0.0);
+        {
+            let mut ps = split_at_bounds(&mut p.pair_start[..n], &elem_bounds).into_iter();
+            let mut is = split_at_bounds(&mut p.i, &pair_bounds).into_iter();
+            let mut js = split_at_bounds(&mut p.j, &pair_bounds).into_iter();
+            let mut ks = split_at_bounds(&mut p.kind, &pair_bounds).into_iter();
+            let mut sts = split_at_bounds(&mut p.spring_t, &pair_bounds).into_iter();
+            let mut srs = split_at_bounds(&mut p.spring_r, &pair_bounds).into_iter();
+            let mut ws = split_at_bounds(&mut wc.start[..n], &elem_bounds).into_iter();
+            let mut gs = split_at_bounds(&mut wc.grain, &wall_bounds).into_iter();
+            let mut wls = split_at_bounds(&mut wc.wall, &wall_bounds).into_iter();
+            let mut wsts = split_at_bounds(&mut wc.spring_t, &wall_bounds).into_iter();
+            let mut wsrs = split_at_bounds(&mut wc.spring_r, &wall_bounds).into_iter();
+            let mut xs = split_at_bounds(&mut self.x_ref, &elem_bounds).into_iter();
+            let mut ys = split_at_bounds(&mut self.y_ref, &elem_bounds).into_iter();
+            let copies: Vec<Placement> = parts
+                .iter()
+                .enumerate()
+                .map(|(t, rows)| Placement {
+                    rows,
+                    first: elem_bounds[t],
+                    pair_base: pair_bounds[t],
+                    wall_base: wall_bounds[t],
+                    pair_start: ps.next().unwrap_or_default(),
+                    i: is.next().unwrap_or_default(),
+                    j: js.next().unwrap_or_default(),
+                    kind: ks.next().unwrap_or_default(),
+                    spring_t: sts.next().unwrap_or_default(),
+                    spring_r: srs.next().unwrap_or_default(),
+                    wall_start: ws.next().unwrap_or_default(),
+                    grain: gs.next().unwrap_or_default(),
+                    wall: wls.next().unwrap_or_default(),
+                    wall_spring_t: wsts.next().unwrap_or_default(),
+                    wall_spring_r: wsrs.next().unwrap_or_default(),
+                    x_ref: xs.next().unwrap_or_default(),
+                    y_ref: ys.next().unwrap_or_default(),
+                })
+                .collect();
+            if copies.len() == 1 {
+                copies.into_iter().for_each(|c| c.copy(g));
+            } else {
+                copies.into_par_iter().for_each(|c| c.copy(g));
+            }
         }
         p.slot_start = pairs_by_j(&p.j, n, &mut p.slots);
         self.pairs = p;
-    }
-
-    /// Renames the elements of the stored history after a reorder and re-sorts it.
-    fn remap_history(&mut self, new_of_old: &[u32], n: usize) {
-        let p = &self.pairs;
-        let mut rows: Vec<(u32, u32, f64, f64)> = (0..p.i.len())
-            .map(|k| {
-                let (a, b) = (new_of_old[p.i[k] as usize], new_of_old[p.j[k] as usize]);
-                // The rolling angle is antisymmetric: it changes sign when i and j swap.
-                if a < b {
-                    (a, b, p.spring_t[k], p.spring_r[k])
-                } else {
-                    (b, a, p.spring_t[k], -p.spring_r[k])
-                }
-            })
-            .collect();
-        rows.sort_unstable_by_key(|r| (r.0, r.1));
-        let mut q = PairList {
-            pair_start: vec![0; n + 1],
-            ..PairList::default()
-        };
-        for r in rows {
-            q.pair_start[r.0 as usize + 1] += 1;
-            q.i.push(r.0);
-            q.j.push(r.1);
-            q.spring_t.push(r.2);
-            q.spring_r.push(r.3);
-        }
-        for e in 0..n {
-            q.pair_start[e + 1] += q.pair_start[e];
-        }
-        self.pairs = q;
-        let w = &self.walls;
-        let mut rows: Vec<(u32, u32, f64, f64)> = (0..w.grain.len())
-            .map(|k| {
-                let grain = new_of_old[w.grain[k] as usize];
-                (grain, w.wall[k], w.spring_t[k], w.spring_r[k])
-            })
-            .collect();
-        rows.sort_unstable_by_key(|r| (r.0, r.1));
-        self.walls = WallContacts {
-            grain: rows.iter().map(|r| r.0).collect(),
-            wall: rows.iter().map(|r| r.1).collect(),
-            spring_t: rows.iter().map(|r| r.2).collect(),
-            spring_r: rows.iter().map(|r| r.3).collect(),
-            ..WallContacts::default()
-        };
-    }
-
-    fn find_wall_contacts(&self, g: &Grains, walls: &[Wall]) -> WallContacts {
-        let old = &self.walls;
-        let skin = self.skin;
-        let scan = |range: std::ops::Range<usize>| {
-            let mut rows: Vec<(u32, u32, f64, f64)> = Vec::new();
-            for i in range {
-                // Free grains and the circles of bodies that move under forces touch walls.
-                let free_body = g.class[i] == ElementClass::Body && g.inv_mass[i] > 0.0;
-                if i >= g.n_free && !free_body {
-                    continue;
-                }
-                for (w, wall) in walls.iter().enumerate() {
-                    if wall.active && wall.distance([g.x[i], g.y[i]]) < g.radius[i] + skin {
-                        let key = (i as u32, w as u32);
-                        let (mut at, mut hi) = (0usize, old.grain.len());
-                        while at < hi {
-                            let mid = (at + hi) / 2;
-                            if (old.grain[mid], old.wall[mid]) < key {
-                                at = mid + 1;
-                            } else {
-                                hi = mid;
-                            }
-                        }
-                        let hit = at < old.grain.len() && (old.grain[at], old.wall[at]) == key;
-                        let (st, sr) = if hit {
-                            (old.spring_t[at], old.spring_r[at])
-                        } else {
-                            (0.0, 0.0)
-                        };
-                        rows.push((key.0, key.1, st, sr));
-                    }
-                }
-            }
-            rows
-        };
-        let rows: Vec<(u32, u32, f64, f64)> =
-            map_ranges(g.len(), scan).into_iter().flatten().collect();
-        let mut start = vec![0u32; g.len() + 1];
-        for r in &rows {
-            start[r.0 as usize + 1] += 1;
-        }
-        for e in 0..g.len() {
-            start[e + 1] += start[e];
-        }
-        WallContacts {
-            start,
-            fx: vec![0.0; rows.len()],
-            fy: vec![0.0; rows.len()],
-            grain: rows.iter().map(|r| r.0).collect(),
-            wall: rows.iter().map(|r| r.1).collect(),
-            spring_t: rows.iter().map(|r| r.2).collect(),
-            spring_r: rows.iter().map(|r| r.3).collect(),
-            normal: vec![0.0; rows.len()],
-        }
+        self.walls = wc;
     }
 }
 
@@ -852,12 +931,42 @@ mod tests {
     }
 
     #[test]
+    fn counting_sort_is_a_stable_sort_for_any_thread_count() {
+        let mut state = 7u64;
+        // Long enough for the parallel path; some buckets empty, some crowded.
+        let keys: Vec<u32> = (0..20_000)
+            .map(|_| (uniform(&mut state).powi(2) * 700.0) as u32)
+            .collect();
+        let mut want: Vec<u32> = (0..keys.len() as u32).collect();
+        want.sort_by_key(|&k| keys[k as usize]);
+        for threads in [1, 2, 3, 8] {
+            let pool = rayon::ThreadPoolBuilder::new()
+                .num_threads(threads)
+                .build()
+                .unwrap();
+            let mut out = vec![0; keys.len()];
+            let starts = pool.install(|| counting_sort(&keys, 701, &mut out));
+            assert_eq!(out, want, "{threads} threads");
+            for b in 0..701 {
+                let group = &out[starts[b] as usize..starts[b + 1] as usize];
+                assert!(group.iter().all(|&k| keys[k as usize] == b as u32));
+            }
+            assert_eq!(starts[701] as usize, keys.len());
+        }
+    }
+
+    #[test]
     fn history_follows_pairs_across_rebuilds_and_reorders() {
         let mut g = cloud();
         let mut nb = Neighbors::new(0.0005);
         nb.reorder_every = 1;
-        nb.rebuild(&mut g, &[]);
-        // Tag every pair's history with its grains' stable ids.
+        // A floor and a ceiling: a mirror in x keeps every grain's distance to them.
+        let walls = [
+            Wall::new([-1.0, 0.0], [1.0, 0.0]),
+            Wall::new([-1.0, 0.2], [1.0, 0.2]),
+        ];
+        nb.rebuild(&mut g, &walls);
+        // Tag every pair's and wall contact's history with stable ids.
         let tag = |g: &Grains, a: u32, b: u32| {
             let (ia, ib) = (g.id[a as usize] as f64, g.id[b as usize] as f64);
             (
@@ -872,12 +981,41 @@ mod tests {
             nb.pairs.spring_r[k] = sign * t;
             want.insert(t.to_bits(), ());
         }
+        let wall_tag =
+            |g: &Grains, grain: u32, wall: u32| g.id[grain as usize] as f64 * 10.0 + wall as f64;
+        let wc = &mut nb.walls;
+        for k in 0..wc.grain.len() {
+            wc.spring_t[k] = wall_tag(&g, wc.grain[k], wc.wall[k]);
+            wc.spring_r[k] = -wall_tag(&g, wc.grain[k], wc.wall[k]);
+        }
+        let wall_contacts = wc.grain.len();
+        assert!(
+            wall_contacts > 20,
+            "too few wall contacts to test: {wall_contacts}"
+        );
         // Mirror every element so the cell order changes, then rebuild (reorders grains).
         for x in g.x.iter_mut() {
             *x = 0.3 - *x;
         }
-        let order = nb.rebuild(&mut g, &[]);
+        let order = nb.rebuild(&mut g, &walls);
         assert!(order.is_some(), "the mirrored cloud should be reordered");
+        let wc = &nb.walls;
+        assert_eq!(
+            wc.grain.len(),
+            wall_contacts,
+            "a mirror keeps every wall contact"
+        );
+        for k in 0..wc.grain.len() {
+            let t = wall_tag(&g, wc.grain[k], wc.wall[k]);
+            assert_eq!(
+                (wc.spring_t[k], wc.spring_r[k]),
+                (t, -t),
+                "wall contact {k}"
+            );
+            let own = wc.start[wc.grain[k] as usize] as usize
+                ..wc.start[wc.grain[k] as usize + 1] as usize;
+            assert!(own.contains(&k), "wall contact {k} outside its grain's row");
+        }
         let p = &nb.pairs;
         assert_eq!(p.i.len(), want.len(), "a mirror keeps every pair");
         for k in 0..p.i.len() {
