@@ -2,8 +2,6 @@
 //! rigid bodies (walls made of circles, wheels, bars). The stepping loop reads these arrays
 //! directly; all force stages write into `fx`, `fy`, `torque`.
 
-use rayon::prelude::*;
-
 /// What an element is, which selects its friction coefficient (grain-grain mu_p, grain-wall
 /// mu_b, grain-body mu_w; seed Table 3.1).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -137,14 +135,9 @@ impl Grains {
             &mut self.inv_mass,
             &mut self.inv_inertia,
         ];
-        let (class, id) = (&mut self.class, &mut self.id);
-        rayon::join(
-            || reals.into_par_iter().for_each(|v| apply(v, order)),
-            || {
-                apply(class, order);
-                apply(id, order);
-            },
-        );
+        crate::team::map_items(reals.into_iter().collect(), |v| apply(v, order));
+        apply(&mut self.class, order);
+        apply(&mut self.id, order);
     }
 
     /// Kinetic energy of translation of the free grains [J].

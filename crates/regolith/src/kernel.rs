@@ -2,13 +2,13 @@
 //! computed into the pair arrays, in blocks gathered into small contiguous arrays so that the
 //! arithmetic loop vectorises; (2) every element sums its pairs in the fixed order of its slot
 //! list. Neither phase depends on how rayon splits the work, so results are bit-identical for
-//! any thread count.
+//! any thread count. Both run on the stepping thread's [`team`].
 
 use crate::contact::{contact_force, ContactKinematics, ContactLaw, Friction, Rolling};
 use crate::grains::Grains;
 use crate::neighbor::{split_at_bounds, Motion, PairList, WallContacts};
+use crate::team;
 use crate::walls::Wall;
-use rayon::prelude::*;
 
 const BLOCK: usize = 64;
 const CHUNK: usize = 2048;
@@ -122,7 +122,7 @@ pub fn pair_forces<L: ContactLaw, const ROLL: bool, const REL: bool>(
     if all.len() <= CHUNK {
         run(all);
     } else {
-        all.pieces(CHUNK).into_par_iter().for_each(run);
+        team::map_items(all.pieces(CHUNK), run);
     }
 }
 
@@ -472,7 +472,7 @@ pub(crate) fn reduce_and_advance<L: ContactLaw, const ROLL: bool, const REL: boo
     let results: Vec<Motion> = if pieces.len() == 1 {
         vec![process(&mut pieces[0])]
     } else {
-        pieces.par_iter_mut().map(process).collect()
+        team::map_items(pieces, |mut c| process(&mut c))
     };
     results.into_iter().fold(Motion::NONE, Motion::merge)
 }

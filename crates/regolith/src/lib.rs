@@ -23,6 +23,7 @@ pub mod projectile;
 pub mod scenario;
 pub mod shapes;
 pub mod sweep;
+mod team;
 pub mod validate;
 pub mod walls;
 pub mod wheel;

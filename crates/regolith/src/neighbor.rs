@@ -10,8 +10,8 @@
 
 use crate::contact::Friction;
 use crate::grains::{ElementClass, Grains};
+use crate::team;
 use crate::walls::Wall;
-use rayon::prelude::*;
 
 /// Pairs of elements within contact distance plus skin, sorted by (i, j) with i < j, with
 /// their history and the per-pair force outputs of the last evaluation.
@@ -259,10 +259,7 @@ fn map_ranges<T: Send>(n: usize, f: impl Fn(std::ops::Range<usize>) -> T + Sync)
     if n < SERIAL_BELOW {
         vec![f(0..n)]
     } else {
-        (0..n.div_ceil(TASK))
-            .into_par_iter()
-            .map(|c| f(c * TASK..((c + 1) * TASK).min(n)))
-            .collect()
+        team::map(n.div_ceil(TASK), |c| f(c * TASK..((c + 1) * TASK).min(n)))
     }
 }
 
@@ -276,7 +273,7 @@ fn fill_ranges<T: Send>(out: &mut [T], f: impl Fn(usize) -> T + Sync) {
     if out.len() < SERIAL_BELOW {
         run((0, out));
     } else {
-        out.par_chunks_mut(TASK).enumerate().for_each(run);
+        team::map_items(out.chunks_mut(TASK).enumerate().collect(), run);
     }
 }
 
@@ -293,7 +290,7 @@ fn counting_sort(keys: &[u32], buckets: usize, out: &mut [u32]) -> Vec<u32> {
     let threads = if m < SERIAL_BELOW {
         1
     } else {
-        rayon::current_num_threads().clamp(1, buckets.max(1))
+        team::threads().clamp(1, buckets.max(1))
     };
     let bounds: Vec<usize> = (0..=threads).map(|t| t * buckets / threads).collect();
     // Phase 1: each range's counts, and its total.
@@ -308,21 +305,10 @@ fn counting_sort(keys: &[u32], buckets: usize, out: &mut [u32]) -> Vec<u32> {
         counts.iter().map(|&c| c as usize).sum()
     };
     let mut parts = split_at_bounds(&mut starts[..buckets], &bounds);
-    let totals: Vec<usize> = if threads > 1 {
-        parts
-            .par_iter_mut()
-            .map(|c| &mut **c)
-            .enumerate()
-            .map(count)
-            .collect()
-    } else {
-        parts
-            .iter_mut()
-            .map(|c| &mut **c)
-            .enumerate()
-            .map(count)
-            .collect()
-    };
+    let totals = team::map_items(
+        parts.iter_mut().map(|c| &mut **c).enumerate().collect(),
+        count,
+    );
     let mut out_bounds = vec![0usize];
     for t in &totals {
         out_bounds.push(out_bounds[out_bounds.len() - 1] + t);
@@ -346,11 +332,7 @@ fn counting_sort(keys: &[u32], buckets: usize, out: &mut [u32]) -> Vec<u32> {
         }
     };
     let outs = split_at_bounds(out, &out_bounds);
-    if threads > 1 {
-        parts.into_par_iter().zip(outs).enumerate().for_each(place);
-    } else {
-        parts.into_iter().zip(outs).enumerate().for_each(place);
-    }
+    team::map_items(parts.into_iter().zip(outs).enumerate().collect(), place);
     starts[buckets] = m as u32;
     starts
 }
@@ -790,11 +772,7 @@ impl Neighbors {
                     y_ref: ys.next().unwrap_or_default(),
                 })
                 .collect();
-            if copies.len() == 1 {
-                copies.into_iter().for_each(|c| c.copy(g));
-            } else {
-                copies.into_par_iter().for_each(|c| c.copy(g));
-            }
+            team::map_items(copies, |c| c.copy(g));
         }
         p.slot_start = pairs_by_j(&p.j, n, &mut p.slots);
         self.pairs = p;
