@@ -4,7 +4,7 @@
 //! grains only; bodies are advanced by [`crate::bodies::Body::advance`].
 
 use crate::grains::Grains;
-use rayon::prelude::*;
+use crate::team;
 
 /// Scenario keyword of each integrator.
 pub const INTEGRATOR_NAMES: [&str; 4] = [
@@ -63,117 +63,74 @@ impl Integrator {
 
     /// Stage before the force evaluation.
     pub fn pre_force(&mut self, g: &mut Grains, gravity: [f64; 2], dt: f64) {
-        let n = g.n_free;
         match self {
             Integrator::SymplecticEuler | Integrator::ForwardEuler => {}
             Integrator::VelocityVerlet => {
                 // Half kick with the forces of the last evaluation, then drift.
                 let h = 0.5 * dt;
-                (
-                    &mut g.x[..n],
-                    &mut g.y[..n],
-                    &mut g.vx[..n],
-                    &mut g.vy[..n],
-                    &mut g.omega[..n],
-                    (&g.fx[..n], &g.fy[..n], &g.torque[..n]),
-                    (&g.inv_mass[..n], &g.inv_inertia[..n]),
-                )
-                    .into_par_iter()
-                    .with_min_len(1024)
-                    .for_each(|(x, y, vx, vy, w, (fx, fy, t), (im, ii))| {
-                        *vx += h * (fx * im + gravity[0]);
-                        *vy += h * (fy * im + gravity[1]);
-                        *w += h * t * ii;
-                        *x += dt * *vx;
-                        *y += dt * *vy;
-                    });
+                team::map_items(kinematics(g), |c| {
+                    for k in 0..c.x.len() {
+                        c.vx[k] += h * (c.fx[k] * c.im[k] + gravity[0]);
+                        c.vy[k] += h * (c.fy[k] * c.im[k] + gravity[1]);
+                        c.w[k] += h * c.t[k] * c.ii[k];
+                        c.x[k] += dt * c.vx[k];
+                        c.y[k] += dt * c.vy[k];
+                    }
+                });
             }
             Integrator::Gear(s) => {
                 s.ensure(g, gravity);
                 let (dt2, dt3, dt4) = (dt * dt / 2.0, dt * dt * dt / 6.0, dt.powi(4) / 24.0);
-                let [ax, ay, aw] = &mut s.a;
-                let [bx, by, bw] = &mut s.b;
-                let [cx, cy, cw] = &mut s.c;
-                let predict =
-                    |p: &mut f64, v: &mut f64, a: &mut f64, b: &mut f64, c: f64, with_pos: bool| {
+                team::map_items(gear_axes(g, s, gravity), |c| {
+                    let with_pos = !c.p.is_empty();
+                    for k in 0..c.v.len() {
+                        let (a, b, cc) = (c.a[k], c.b[k], c.c[k]);
                         if with_pos {
-                            *p += *v * dt + *a * dt2 + *b * dt3 + c * dt4;
+                            c.p[k] += c.v[k] * dt + a * dt2 + b * dt3 + cc * dt4;
                         }
-                        *v += *a * dt + *b * dt2 + c * dt3;
-                        *a += *b * dt + c * dt2;
-                        *b += c * dt;
-                    };
-                (
-                    &mut g.x[..n],
-                    &mut g.vx[..n],
-                    &mut ax[..],
-                    &mut bx[..],
-                    &cx[..],
-                )
-                    .into_par_iter()
-                    .with_min_len(1024)
-                    .for_each(|(p, v, a, b, c)| predict(p, v, a, b, *c, true));
-                (
-                    &mut g.y[..n],
-                    &mut g.vy[..n],
-                    &mut ay[..],
-                    &mut by[..],
-                    &cy[..],
-                )
-                    .into_par_iter()
-                    .with_min_len(1024)
-                    .for_each(|(p, v, a, b, c)| predict(p, v, a, b, *c, true));
-                (&mut g.omega[..n], &mut aw[..], &mut bw[..], &cw[..])
-                    .into_par_iter()
-                    .with_min_len(1024)
-                    .for_each(|(v, a, b, c)| {
-                        let mut p = 0.0;
-                        predict(&mut p, v, a, b, *c, false)
-                    });
+                        c.v[k] += a * dt + b * dt2 + cc * dt3;
+                        c.a[k] += b * dt + cc * dt2;
+                        c.b[k] += cc * dt;
+                    }
+                });
             }
         }
     }
 
     /// Stage after the force evaluation.
     pub fn post_force(&mut self, g: &mut Grains, gravity: [f64; 2], dt: f64) {
-        let n = g.n_free;
-        let kinematics = (
-            &mut g.x[..n],
-            &mut g.y[..n],
-            &mut g.vx[..n],
-            &mut g.vy[..n],
-            &mut g.omega[..n],
-            (&g.fx[..n], &g.fy[..n], &g.torque[..n]),
-            (&g.inv_mass[..n], &g.inv_inertia[..n]),
-        );
         match self {
-            Integrator::SymplecticEuler => kinematics.into_par_iter().with_min_len(1024).for_each(
-                |(x, y, vx, vy, w, (fx, fy, t), (im, ii))| {
-                    *vx += dt * (fx * im + gravity[0]);
-                    *vy += dt * (fy * im + gravity[1]);
-                    *w += dt * t * ii;
-                    *x += dt * *vx;
-                    *y += dt * *vy;
-                },
-            ),
-            Integrator::ForwardEuler => kinematics.into_par_iter().with_min_len(1024).for_each(
-                |(x, y, vx, vy, w, (fx, fy, t), (im, ii))| {
-                    *x += dt * *vx;
-                    *y += dt * *vy;
-                    *vx += dt * (fx * im + gravity[0]);
-                    *vy += dt * (fy * im + gravity[1]);
-                    *w += dt * t * ii;
-                },
-            ),
+            Integrator::SymplecticEuler => {
+                team::map_items(kinematics(g), |c| {
+                    for k in 0..c.x.len() {
+                        c.vx[k] += dt * (c.fx[k] * c.im[k] + gravity[0]);
+                        c.vy[k] += dt * (c.fy[k] * c.im[k] + gravity[1]);
+                        c.w[k] += dt * c.t[k] * c.ii[k];
+                        c.x[k] += dt * c.vx[k];
+                        c.y[k] += dt * c.vy[k];
+                    }
+                });
+            }
+            Integrator::ForwardEuler => {
+                team::map_items(kinematics(g), |c| {
+                    for k in 0..c.x.len() {
+                        c.x[k] += dt * c.vx[k];
+                        c.y[k] += dt * c.vy[k];
+                        c.vx[k] += dt * (c.fx[k] * c.im[k] + gravity[0]);
+                        c.vy[k] += dt * (c.fy[k] * c.im[k] + gravity[1]);
+                        c.w[k] += dt * c.t[k] * c.ii[k];
+                    }
+                });
+            }
             Integrator::VelocityVerlet => {
                 let h = 0.5 * dt;
-                kinematics.into_par_iter().with_min_len(1024).for_each(
-                    |(_, _, vx, vy, w, (fx, fy, t), (im, ii))| {
-                        *vx += h * (fx * im + gravity[0]);
-                        *vy += h * (fy * im + gravity[1]);
-                        *w += h * t * ii;
-                    },
-                )
+                team::map_items(kinematics(g), |c| {
+                    for k in 0..c.x.len() {
+                        c.vx[k] += h * (c.fx[k] * c.im[k] + gravity[0]);
+                        c.vy[k] += h * (c.fy[k] * c.im[k] + gravity[1]);
+                        c.w[k] += h * c.t[k] * c.ii[k];
+                    }
+                });
             }
             Integrator::Gear(s) => {
                 // Corrector coefficients for a second-order equation, 5 values (Gear 1971):
@@ -185,42 +142,20 @@ impl Integrator {
                     1.5 / dt,
                     1.0 / (dt * dt),
                 );
-                let [ax, ay, aw] = &mut s.a;
-                let [bx, by, bw] = &mut s.b;
-                let [cx, cy, cw] = &mut s.c;
-                let correct = |p: &mut f64,
-                               v: &mut f64,
-                               a: &mut f64,
-                               b: &mut f64,
-                               c: &mut f64,
-                               a_new: f64| {
-                    let da = a_new - *a;
-                    *p += c0 * da;
-                    *v += c1 * da;
-                    *a = a_new;
-                    *b += c3 * da;
-                    *c += c4 * da;
-                };
-                let (x, y, vx, vy, w, (fx, fy, t), (im, ii)) = kinematics;
-                (x, vx, &mut ax[..], &mut bx[..], &mut cx[..], (fx, im))
-                    .into_par_iter()
-                    .with_min_len(1024)
-                    .for_each(|(p, v, a, b, c, (f, im))| {
-                        correct(p, v, a, b, c, f * im + gravity[0])
-                    });
-                (y, vy, &mut ay[..], &mut by[..], &mut cy[..], (fy, im))
-                    .into_par_iter()
-                    .with_min_len(1024)
-                    .for_each(|(p, v, a, b, c, (f, im))| {
-                        correct(p, v, a, b, c, f * im + gravity[1])
-                    });
-                (w, &mut aw[..], &mut bw[..], &mut cw[..], (t, ii))
-                    .into_par_iter()
-                    .with_min_len(1024)
-                    .for_each(|(v, a, b, c, (t, ii))| {
-                        let mut p = 0.0;
-                        correct(&mut p, v, a, b, c, t * ii)
-                    });
+                team::map_items(gear_axes(g, s, gravity), |c| {
+                    let with_pos = !c.p.is_empty();
+                    for k in 0..c.v.len() {
+                        let a_new = c.f[k] * c.inv[k] + c.g0;
+                        let da = a_new - c.a[k];
+                        if with_pos {
+                            c.p[k] += c0 * da;
+                        }
+                        c.v[k] += c1 * da;
+                        c.a[k] = a_new;
+                        c.b[k] += c3 * da;
+                        c.c[k] += c4 * da;
+                    }
+                });
             }
         }
     }
@@ -259,5 +194,134 @@ impl GearState {
             self.b = [vec![0.0; n], vec![0.0; n], vec![0.0; n]];
             self.c = [vec![0.0; n], vec![0.0; n], vec![0.0; n]];
         }
+    }
+}
+
+/// Free grains per task of the integrator loops.
+const CHUNK: usize = 1024;
+
+/// One chunk of the free grains' kinematics and the forces acting on them.
+struct Kinematics<'a> {
+    x: &'a mut [f64],
+    y: &'a mut [f64],
+    vx: &'a mut [f64],
+    vy: &'a mut [f64],
+    w: &'a mut [f64],
+    fx: &'a [f64],
+    fy: &'a [f64],
+    t: &'a [f64],
+    im: &'a [f64],
+    ii: &'a [f64],
+}
+
+/// The free grains cut into chunks (the team runs one per task).
+fn kinematics(g: &mut Grains) -> Vec<Kinematics<'_>> {
+    let n = g.n_free;
+    let mut x = g.x[..n].chunks_mut(CHUNK);
+    let mut y = g.y[..n].chunks_mut(CHUNK);
+    let mut vx = g.vx[..n].chunks_mut(CHUNK);
+    let mut vy = g.vy[..n].chunks_mut(CHUNK);
+    let mut w = g.omega[..n].chunks_mut(CHUNK);
+    let mut fx = g.fx[..n].chunks(CHUNK);
+    let mut fy = g.fy[..n].chunks(CHUNK);
+    let mut t = g.torque[..n].chunks(CHUNK);
+    let mut im = g.inv_mass[..n].chunks(CHUNK);
+    let mut ii = g.inv_inertia[..n].chunks(CHUNK);
+    (0..n.div_ceil(CHUNK))
+        .map(|_| Kinematics {
+            x: x.next().unwrap_or_default(),
+            y: y.next().unwrap_or_default(),
+            vx: vx.next().unwrap_or_default(),
+            vy: vy.next().unwrap_or_default(),
+            w: w.next().unwrap_or_default(),
+            fx: fx.next().unwrap_or_default(),
+            fy: fy.next().unwrap_or_default(),
+            t: t.next().unwrap_or_default(),
+            im: im.next().unwrap_or_default(),
+            ii: ii.next().unwrap_or_default(),
+        })
+        .collect()
+}
+
+/// One chunk of one axis of Gear's state: position (empty for the spin), velocity, the
+/// scaled higher derivatives, and the force and inverse inertia that give the acceleration.
+struct GearAxis<'a> {
+    p: &'a mut [f64],
+    v: &'a mut [f64],
+    a: &'a mut [f64],
+    b: &'a mut [f64],
+    c: &'a mut [f64],
+    f: &'a [f64],
+    inv: &'a [f64],
+    /// Gravity along this axis [m/s^2].
+    g0: f64,
+}
+
+/// The three axes (x, y, spin) of Gear's state cut into chunks, all in one list so that one
+/// team loop covers them.
+fn gear_axes<'a>(g: &'a mut Grains, s: &'a mut GearState, gravity: [f64; 2]) -> Vec<GearAxis<'a>> {
+    let n = g.n_free;
+    let [ax, ay, aw] = &mut s.a;
+    let [bx, by, bw] = &mut s.b;
+    let [cx, cy, cw] = &mut s.c;
+    [
+        GearAxis {
+            p: &mut g.x[..n],
+            v: &mut g.vx[..n],
+            a: ax,
+            b: bx,
+            c: cx,
+            f: &g.fx[..n],
+            inv: &g.inv_mass[..n],
+            g0: gravity[0],
+        },
+        GearAxis {
+            p: &mut g.y[..n],
+            v: &mut g.vy[..n],
+            a: ay,
+            b: by,
+            c: cy,
+            f: &g.fy[..n],
+            inv: &g.inv_mass[..n],
+            g0: gravity[1],
+        },
+        GearAxis {
+            p: &mut [],
+            v: &mut g.omega[..n],
+            a: aw,
+            b: bw,
+            c: cw,
+            f: &g.torque[..n],
+            inv: &g.inv_inertia[..n],
+            g0: 0.0,
+        },
+    ]
+    .into_iter()
+    .flat_map(GearAxis::chunks)
+    .collect()
+}
+
+impl<'a> GearAxis<'a> {
+    /// This axis cut into chunks of `CHUNK` grains.
+    fn chunks(self) -> Vec<GearAxis<'a>> {
+        let mut p = self.p.chunks_mut(CHUNK);
+        let mut a = self.a.chunks_mut(CHUNK);
+        let mut b = self.b.chunks_mut(CHUNK);
+        let mut c = self.c.chunks_mut(CHUNK);
+        let mut f = self.f.chunks(CHUNK);
+        let mut inv = self.inv.chunks(CHUNK);
+        self.v
+            .chunks_mut(CHUNK)
+            .map(|v| GearAxis {
+                p: p.next().unwrap_or_default(),
+                v,
+                a: a.next().unwrap_or_default(),
+                b: b.next().unwrap_or_default(),
+                c: c.next().unwrap_or_default(),
+                f: f.next().unwrap_or_default(),
+                inv: inv.next().unwrap_or_default(),
+                g0: self.g0,
+            })
+            .collect()
     }
 }
