@@ -6,7 +6,7 @@
 
 use crate::contact::{contact_force, ContactKinematics, ContactLaw, Friction, Rolling};
 use crate::grains::Grains;
-use crate::neighbor::{split_at_bounds, Motion, PairList, WallContacts};
+use crate::neighbor::{split_at_bounds, Motion, PairForce, PairList, WallContacts};
 use crate::team;
 use crate::walls::Wall;
 
@@ -20,9 +20,7 @@ struct PairChunk<'a> {
     kind: &'a [u8],
     spring_t: &'a mut [f64],
     spring_r: &'a mut [f64],
-    fx: &'a mut [f64],
-    fy: &'a mut [f64],
-    lever: &'a mut [f64],
+    force: &'a mut [PairForce],
     roll: &'a mut [f64],
 }
 
@@ -34,9 +32,7 @@ impl<'a> PairChunk<'a> {
             kind: &p.kind,
             spring_t: &mut p.spring_t,
             spring_r: &mut p.spring_r,
-            fx: &mut p.fx,
-            fy: &mut p.fy,
-            lever: &mut p.lever,
+            force: &mut p.force,
             roll: &mut p.roll,
         }
     }
@@ -49,9 +45,7 @@ impl<'a> PairChunk<'a> {
         let (k0, k1) = self.kind.split_at(n);
         let (st0, st1) = self.spring_t.split_at_mut(n);
         let (sr0, sr1) = self.spring_r.split_at_mut(n);
-        let (fx0, fx1) = self.fx.split_at_mut(n);
-        let (fy0, fy1) = self.fy.split_at_mut(n);
-        let (l0, l1) = self.lever.split_at_mut(n);
+        let (f0, f1) = self.force.split_at_mut(n);
         let (r0, r1) = self.roll.split_at_mut(n.min(self.roll.len()));
         (
             PairChunk {
@@ -60,9 +54,7 @@ impl<'a> PairChunk<'a> {
                 kind: k0,
                 spring_t: st0,
                 spring_r: sr0,
-                fx: fx0,
-                fy: fy0,
-                lever: l0,
+                force: f0,
                 roll: r0,
             },
             PairChunk {
@@ -71,9 +63,7 @@ impl<'a> PairChunk<'a> {
                 kind: k1,
                 spring_t: st1,
                 spring_r: sr1,
-                fx: fx1,
-                fy: fy1,
-                lever: l1,
+                force: f1,
                 roll: r1,
             },
         )
@@ -97,7 +87,7 @@ impl<'a> PairChunk<'a> {
     }
 }
 
-/// Phase 1: forces of all pairs into `p.fx`, `p.fy`, `p.lever` (and `p.roll`), updating the
+/// Phase 1: forces of all pairs into `p.force` (and `p.roll`), updating the
 /// springs. Pairs that do not touch get zero force and their history is cleared.
 pub fn pair_forces<L: ContactLaw, const ROLL: bool, const REL: bool>(
     law: &L,
@@ -139,6 +129,9 @@ struct Gathered {
     wi: [f64; BLOCK],
     wj: [f64; BLOCK],
     ims: [f64; BLOCK],
+    fx: [f64; BLOCK],
+    fy: [f64; BLOCK],
+    lever: [f64; BLOCK],
 }
 
 impl Default for Gathered {
@@ -154,6 +147,9 @@ impl Default for Gathered {
             wi: z,
             wj: z,
             ims: z,
+            fx: z,
+            fy: z,
+            lever: z,
         }
     }
 }
@@ -180,6 +176,9 @@ fn block<L: ContactLaw, const ROLL: bool, const REL: bool>(
         wi,
         wj,
         ims,
+        fx,
+        fy,
+        lever,
     } = scratch;
     let len = g.x.len();
     assert!(g.y.len() == len && g.vx.len() == len && g.vy.len() == len);
@@ -207,7 +206,6 @@ fn block<L: ContactLaw, const ROLL: bool, const REL: bool>(
         }
     }
     let (st, sr, kind) = (&mut c.spring_t[..n], &mut c.spring_r[..n], &c.kind[..n]);
-    let (fx, fy, lever) = (&mut c.fx[..n], &mut c.fy[..n], &mut c.lever[..n]);
     let roll = &mut c.roll[..if ROLL { n } else { 0 }];
     for q in 0..n {
         let r2 = dx[q] * dx[q] + dy[q] * dy[q];
@@ -243,6 +241,14 @@ fn block<L: ContactLaw, const ROLL: bool, const REL: bool>(
             sr[q] = if touching { s_r } else { 0.0 };
             roll[q] = if touching { f.roll } else { 0.0 };
         }
+    }
+    // Interleaved in a loop of their own, so that the arithmetic above stays vectorised.
+    for (q, out) in c.force[..n].iter_mut().enumerate() {
+        *out = PairForce {
+            fx: fx[q],
+            fy: fy[q],
+            lever: lever[q],
+        };
     }
 }
 
@@ -345,16 +351,9 @@ pub(crate) fn reduce_and_advance<L: ContactLaw, const ROLL: bool, const REL: boo
             .collect()
     };
     let (x_ref, y_ref) = reference;
-    let (p_fx, p_fy, p_lever, p_roll, p_slots) = (
-        &p.fx[..],
-        &p.fy[..],
-        &p.lever[..],
-        &p.roll[..],
-        &p.slots[..],
-    );
+    let (p_force, p_roll, p_slots) = (&p.force[..], &p.roll[..], &p.slots[..]);
     let (slot_start, pair_start) = (&p.slot_start[..], &p.pair_start[..]);
-    let n_pairs = p_fx.len();
-    assert!(p_fy.len() == n_pairs && p_lever.len() == n_pairs);
+    let n_pairs = p_force.len();
     assert!(!ROLL || p_roll.len() == n_pairs);
     let process = |c: &mut ElementChunk| -> Motion {
         for local in 0..c.x.len() {
@@ -365,11 +364,10 @@ pub(crate) fn reduce_and_advance<L: ContactLaw, const ROLL: bool, const REL: boo
             let (ps, pe) = (pair_start[e] as usize, pair_start[e + 1] as usize);
             let as_j = &p_slots[slot_start[e] as usize..slot_start[e + 1] as usize];
             let (mut fx_i, mut fy_i, mut lever_i, mut roll_i) = (0.0, 0.0, 0.0, 0.0);
-            let (fx_own, fy_own, lever_own) = (&p_fx[ps..pe], &p_fy[ps..pe], &p_lever[ps..pe]);
-            for q in 0..fx_own.len() {
-                fx_i += fx_own[q];
-                fy_i += fy_own[q];
-                lever_i += lever_own[q];
+            for f in &p_force[ps..pe] {
+                fx_i += f.fx;
+                fy_i += f.fy;
+                lever_i += f.lever;
             }
             if ROLL {
                 for r in &p_roll[ps..pe] {
@@ -382,9 +380,10 @@ pub(crate) fn reduce_and_advance<L: ContactLaw, const ROLL: bool, const REL: boo
                 assert!(k < n_pairs);
                 // SAFETY: k < n_pairs, the length of every pair array here.
                 unsafe {
-                    fx_j += p_fx.get_unchecked(k);
-                    fy_j += p_fy.get_unchecked(k);
-                    lever_j += p_lever.get_unchecked(k);
+                    let f = p_force.get_unchecked(k);
+                    fx_j += f.fx;
+                    fy_j += f.fy;
+                    lever_j += f.lever;
                     if ROLL {
                         roll_j += p_roll.get_unchecked(k);
                     }
