@@ -6,7 +6,7 @@
 
 use crate::contact::{contact_force, ContactKinematics, ContactLaw, Friction, Rolling};
 use crate::grains::Grains;
-use crate::neighbor::{split_at_bounds, Motion, PairForce, PairList, WallContacts};
+use crate::neighbor::{split_at_bounds, Motion, PairList, WallContacts};
 use crate::team;
 use crate::walls::Wall;
 
@@ -20,7 +20,9 @@ struct PairChunk<'a> {
     kind: &'a [u8],
     spring_t: &'a mut [f64],
     spring_r: &'a mut [f64],
-    force: &'a mut [PairForce],
+    fx: &'a mut [f64],
+    fy: &'a mut [f64],
+    lever: &'a mut [f64],
     roll: &'a mut [f64],
 }
 
@@ -32,7 +34,9 @@ impl<'a> PairChunk<'a> {
             kind: &p.kind,
             spring_t: &mut p.spring_t,
             spring_r: &mut p.spring_r,
-            force: &mut p.force,
+            fx: &mut p.fx,
+            fy: &mut p.fy,
+            lever: &mut p.lever,
             roll: &mut p.roll,
         }
     }
@@ -45,7 +49,9 @@ impl<'a> PairChunk<'a> {
         let (k0, k1) = self.kind.split_at(n);
         let (st0, st1) = self.spring_t.split_at_mut(n);
         let (sr0, sr1) = self.spring_r.split_at_mut(n);
-        let (f0, f1) = self.force.split_at_mut(n);
+        let (fx0, fx1) = self.fx.split_at_mut(n);
+        let (fy0, fy1) = self.fy.split_at_mut(n);
+        let (l0, l1) = self.lever.split_at_mut(n);
         let (r0, r1) = self.roll.split_at_mut(n.min(self.roll.len()));
         (
             PairChunk {
@@ -54,7 +60,9 @@ impl<'a> PairChunk<'a> {
                 kind: k0,
                 spring_t: st0,
                 spring_r: sr0,
-                force: f0,
+                fx: fx0,
+                fy: fy0,
+                lever: l0,
                 roll: r0,
             },
             PairChunk {
@@ -63,7 +71,9 @@ impl<'a> PairChunk<'a> {
                 kind: k1,
                 spring_t: st1,
                 spring_r: sr1,
-                force: f1,
+                fx: fx1,
+                fy: fy1,
+                lever: l1,
                 roll: r1,
             },
         )
@@ -87,7 +97,7 @@ impl<'a> PairChunk<'a> {
     }
 }
 
-/// Phase 1: forces of all pairs into `p.force` (and `p.roll`), updating the
+/// Phase 1: forces of all pairs into `p.fx`, `p.fy`, `p.lever` (and `p.roll`), updating the
 /// springs. Pairs that do not touch get zero force and their history is cleared.
 pub fn pair_forces<L: ContactLaw, const ROLL: bool, const REL: bool>(
     law: &L,
@@ -129,9 +139,6 @@ struct Gathered {
     wi: [f64; BLOCK],
     wj: [f64; BLOCK],
     ims: [f64; BLOCK],
-    fx: [f64; BLOCK],
-    fy: [f64; BLOCK],
-    lever: [f64; BLOCK],
 }
 
 impl Default for Gathered {
@@ -147,9 +154,6 @@ impl Default for Gathered {
             wi: z,
             wj: z,
             ims: z,
-            fx: z,
-            fy: z,
-            lever: z,
         }
     }
 }
@@ -176,9 +180,6 @@ fn block<L: ContactLaw, const ROLL: bool, const REL: bool>(
         wi,
         wj,
         ims,
-        fx,
-        fy,
-        lever,
     } = scratch;
     let len = g.x.len();
     assert!(g.y.len() == len && g.vx.len() == len && g.vy.len() == len);
@@ -206,6 +207,7 @@ fn block<L: ContactLaw, const ROLL: bool, const REL: bool>(
         }
     }
     let (st, sr, kind) = (&mut c.spring_t[..n], &mut c.spring_r[..n], &c.kind[..n]);
+    let (fx, fy, lever) = (&mut c.fx[..n], &mut c.fy[..n], &mut c.lever[..n]);
     let roll = &mut c.roll[..if ROLL { n } else { 0 }];
     for q in 0..n {
         let r2 = dx[q] * dx[q] + dy[q] * dy[q];
@@ -241,14 +243,6 @@ fn block<L: ContactLaw, const ROLL: bool, const REL: bool>(
             sr[q] = if touching { s_r } else { 0.0 };
             roll[q] = if touching { f.roll } else { 0.0 };
         }
-    }
-    // Interleaved in a loop of their own, so that the arithmetic above stays vectorised.
-    for (q, out) in c.force[..n].iter_mut().enumerate() {
-        *out = PairForce {
-            fx: fx[q],
-            fy: fy[q],
-            lever: lever[q],
-        };
     }
 }
 
@@ -351,9 +345,16 @@ pub(crate) fn reduce_and_advance<L: ContactLaw, const ROLL: bool, const REL: boo
             .collect()
     };
     let (x_ref, y_ref) = reference;
-    let (p_force, p_roll, p_slots) = (&p.force[..], &p.roll[..], &p.slots[..]);
+    let (p_fx, p_fy, p_lever, p_roll, p_slots) = (
+        &p.fx[..],
+        &p.fy[..],
+        &p.lever[..],
+        &p.roll[..],
+        &p.slots[..],
+    );
     let (slot_start, pair_start) = (&p.slot_start[..], &p.pair_start[..]);
-    let n_pairs = p_force.len();
+    let n_pairs = p_fx.len();
+    assert!(p_fy.len() == n_pairs && p_lever.len() == n_pairs);
     assert!(!ROLL || p_roll.len() == n_pairs);
     let process = |c: &mut ElementChunk| -> Motion {
         for local in 0..c.x.len() {
@@ -364,10 +365,11 @@ pub(crate) fn reduce_and_advance<L: ContactLaw, const ROLL: bool, const REL: boo
             let (ps, pe) = (pair_start[e] as usize, pair_start[e + 1] as usize);
             let as_j = &p_slots[slot_start[e] as usize..slot_start[e + 1] as usize];
             let (mut fx_i, mut fy_i, mut lever_i, mut roll_i) = (0.0, 0.0, 0.0, 0.0);
-            for f in &p_force[ps..pe] {
-                fx_i += f.fx;
-                fy_i += f.fy;
-                lever_i += f.lever;
+            let (fx_own, fy_own, lever_own) = (&p_fx[ps..pe], &p_fy[ps..pe], &p_lever[ps..pe]);
+            for q in 0..fx_own.len() {
+                fx_i += fx_own[q];
+                fy_i += fy_own[q];
+                lever_i += lever_own[q];
             }
             if ROLL {
                 for r in &p_roll[ps..pe] {
@@ -380,10 +382,9 @@ pub(crate) fn reduce_and_advance<L: ContactLaw, const ROLL: bool, const REL: boo
                 assert!(k < n_pairs);
                 // SAFETY: k < n_pairs, the length of every pair array here.
                 unsafe {
-                    let f = p_force.get_unchecked(k);
-                    fx_j += f.fx;
-                    fy_j += f.fy;
-                    lever_j += f.lever;
+                    fx_j += p_fx.get_unchecked(k);
+                    fy_j += p_fy.get_unchecked(k);
+                    lever_j += p_lever.get_unchecked(k);
                     if ROLL {
                         roll_j += p_roll.get_unchecked(k);
                     }

@@ -29,9 +29,13 @@ pub struct PairList {
     pub spring_t: Vec<f64>,
     /// Rolling angle [rad] (antisymmetric in i and j).
     pub spring_r: Vec<f64>,
-    /// Force on i and lever of each pair of the last evaluation, interleaved so that an
-    /// element summing its pairs as j reads one cache line per pair, not three.
-    pub force: Vec<PairForce>,
+    /// Force on i, x [N].
+    pub fx: Vec<f64>,
+    /// Force on i, y [N].
+    pub fy: Vec<f64>,
+    /// Tangential force times the lever fraction [N]: pair k turns each of its elements by
+    /// `-r * lever[k]` (see [`crate::contact::ContactForce`]).
+    pub lever: Vec<f64>,
     /// Rolling moment on i [N m] (empty when rolling resistance is off).
     pub roll: Vec<f64>,
     /// Per element, the start of its entries in `slots` (len = elements + 1).
@@ -39,18 +43,6 @@ pub struct PairList {
     /// The pairs in which each element is j, ordered by partner (i), so each element sums its
     /// pair forces in a fixed order: these first, then its own pairs `pair_start[e]..`.
     pub slots: Vec<u32>,
-}
-
-/// The force stage's result for one pair.
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
-pub struct PairForce {
-    /// Force on i, x [N].
-    pub fx: f64,
-    /// Force on i, y [N].
-    pub fy: f64,
-    /// Tangential force times the lever fraction [N]: the pair turns each of its elements
-    /// by `-r * lever` (see [`crate::contact::ContactForce`]).
-    pub lever: f64,
 }
 
 /// Grain-wall contacts within reach, sorted by (grain, wall), with their history. Each grain
@@ -719,7 +711,9 @@ impl Neighbors {
             kind: reuse(old.kind, m, 0),
             spring_t: reuse(old.spring_t, m, 0.0),
             spring_r: reuse(old.spring_r, m, 0.0),
-            force: reuse(old.force, m, PairForce::default()),
+            fx: reuse(old.fx, m, 0.0),
+            fy: reuse(old.fy, m, 0.0),
+            lever: reuse(old.lever, m, 0.0),
             roll: old.roll,
             pair_start: reuse(old.pair_start, n + 1, 0),
             slot_start: Vec::new(),

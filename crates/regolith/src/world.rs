@@ -437,7 +437,7 @@ impl World {
                 fy += g.fy[e];
                 tq += rx * g.fy[e] - ry * g.fx[e] + g.torque[e];
                 for (k, is_i) in p.pairs_of(e) {
-                    let f = if is_i { p.force[k].fx } else { -p.force[k].fx };
+                    let f = if is_i { p.fx[k] } else { -p.fx[k] };
                     fx_pos += f.max(0.0);
                 }
             }
@@ -492,9 +492,9 @@ impl World {
     /// Element pairs carrying force (grain-grain, grain-wall circle, grain-body circle).
     pub fn pair_contact_count(&self) -> usize {
         let p = &self.neighbors.pairs;
-        p.force
-            .iter()
-            .filter(|f| f.fx != 0.0 || f.fy != 0.0)
+        p.fx.iter()
+            .zip(&p.fy)
+            .filter(|(a, b)| **a != 0.0 || **b != 0.0)
             .count()
     }
 
@@ -511,12 +511,12 @@ impl World {
     /// Largest magnitude of a single contact force (normal and tangential) [N].
     pub fn max_contact_force(&self) -> f64 {
         let p = &self.neighbors.pairs;
-        let pair_max = p
-            .force
-            .iter()
-            .map(|f| f.fx * f.fx + f.fy * f.fy)
-            .fold(0.0f64, f64::max)
-            .sqrt();
+        let pair_max =
+            p.fx.iter()
+                .zip(&p.fy)
+                .map(|(a, b)| a * a + b * b)
+                .fold(0.0f64, f64::max)
+                .sqrt();
         let wall_max = self
             .neighbors
             .walls

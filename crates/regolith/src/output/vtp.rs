@@ -175,7 +175,7 @@ pub fn frame_vtp(world: &World) -> Vec<u8> {
     let mut normal = Vec::new();
     let mut tangential = Vec::new();
     for k in 0..p.i.len() {
-        let (fx, fy) = (p.force[k].fx, p.force[k].fy);
+        let (fx, fy) = (p.fx[k], p.fy[k]);
         if fx == 0.0 && fy == 0.0 {
             continue;
         }
