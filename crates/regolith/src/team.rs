@@ -315,6 +315,9 @@ pub(crate) fn run(n: usize, task: impl Fn(usize) + Sync) {
 
 /// `f` applied to every item, each by one task; the results in item order.
 pub(crate) fn map_items<T: Send, R: Send>(items: Vec<T>, f: impl Fn(T) -> R + Sync) -> Vec<R> {
+    if items.len() <= 1 || threads() <= 1 {
+        return items.into_iter().map(f).collect();
+    }
     let slots: Vec<Mutex<Option<T>>> = items.into_iter().map(|t| Mutex::new(Some(t))).collect();
     let results: Vec<Mutex<Option<R>>> = (0..slots.len()).map(|_| Mutex::new(None)).collect();
     run(slots.len(), |k| {
@@ -337,6 +340,9 @@ pub(crate) fn map_items<T: Send, R: Send>(items: Vec<T>, f: impl Fn(T) -> R + Sy
 
 /// `f(k)` for every k in `0..n`, in order.
 pub(crate) fn map<R: Send>(n: usize, f: impl Fn(usize) -> R + Sync) -> Vec<R> {
+    if n <= 1 || threads() <= 1 {
+        return (0..n).map(f).collect();
+    }
     let results: Vec<Mutex<Option<R>>> = (0..n).map(|_| Mutex::new(None)).collect();
     run(n, |k| {
         *results[k].lock().unwrap_or_else(|e| e.into_inner()) = Some(f(k));
