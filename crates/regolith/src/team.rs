@@ -340,21 +340,7 @@ pub(crate) fn map_items<T: Send, R: Send>(items: Vec<T>, f: impl Fn(T) -> R + Sy
 
 /// `f(k)` for every k in `0..n`, in order.
 pub(crate) fn map<R: Send>(n: usize, f: impl Fn(usize) -> R + Sync) -> Vec<R> {
-    if n <= 1 || threads() <= 1 {
-        return (0..n).map(f).collect();
-    }
-    let results: Vec<Mutex<Option<R>>> = (0..n).map(|_| Mutex::new(None)).collect();
-    run(n, |k| {
-        *results[k].lock().unwrap_or_else(|e| e.into_inner()) = Some(f(k));
-    });
-    results
-        .into_iter()
-        .map(|r| {
-            r.into_inner()
-                .unwrap_or_else(|e| e.into_inner())
-                .expect("every task ran")
-        })
-        .collect()
+    map_items((0..n).collect(), f)
 }
 
 /// Threads a loop started here would use.
