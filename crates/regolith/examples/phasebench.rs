@@ -4,6 +4,7 @@
 //! lists) is not timed. The second line is the state after STEPS + 1 steps, to check that a
 //! change kept the bits.
 use regolith::bench::{bed_state, peer_bed};
+use std::io::Write;
 
 fn main() {
     let a: Vec<usize> = std::env::args()
@@ -37,7 +38,10 @@ fn main() {
         let sum = |v: &[f64]| v.iter().sum::<f64>();
         let mean_us = |v: &[f64]| 1e6 * sum(v) / v.len().max(1) as f64;
         let total = sum(&plain) + sum(&rebuild);
-        println!(
+        // Written, not printed: a closed pipe (`| head`) ends the program quietly.
+        let mut out = std::io::stdout().lock();
+        let _ = writeln!(
+            out,
             "thr={threads} total={total:.3}s plain_mean={:.1}us plain_med={:.1}us \
              plain_min={:.1}us rebuild_mean={:.1}us n_reb={} rebuild_share={:.1}%",
             mean_us(&plain),
@@ -47,7 +51,8 @@ fn main() {
             rebuild.len(),
             100.0 * sum(&rebuild) / total,
         );
-        println!(
+        let _ = writeln!(
+            out,
             "{:?} rebuilds={} pairs={}",
             bed_state(&w),
             w.neighbors.rebuilds,
