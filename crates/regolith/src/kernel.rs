@@ -118,12 +118,7 @@ pub fn pair_forces<L: ContactLaw, const ROLL: bool, const REL: bool>(
             c = tail;
         }
     };
-    let all = PairChunk::whole(p);
-    if all.len() <= CHUNK {
-        run(all);
-    } else {
-        team::map_items(all.pieces(CHUNK), run);
-    }
+    team::map_items(PairChunk::whole(p).pieces(CHUNK), run);
 }
 
 /// One block's gathered grain state, in small contiguous arrays the arithmetic loop reads.
@@ -310,7 +305,7 @@ pub(crate) fn reduce_and_advance<L: ContactLaw, const ROLL: bool, const REL: boo
     let wbounds: Vec<usize> = bounds.iter().map(|&e| wall_of(e)).collect();
     let (radius, inv_mass, inv_inertia, mass) = (&g.radius, &g.inv_mass, &g.inv_inertia, &g.mass);
     let (w_grain, w_wall, w_start) = (&wc.grain, &wc.wall, &wc.start);
-    let mut pieces: Vec<ElementChunk> = {
+    let pieces: Vec<ElementChunk> = {
         let mut xs = split_at_bounds(&mut g.x, &bounds).into_iter();
         let mut ys = split_at_bounds(&mut g.y, &bounds).into_iter();
         let mut vxs = split_at_bounds(&mut g.vx, &bounds).into_iter();
@@ -469,10 +464,7 @@ pub(crate) fn reduce_and_advance<L: ContactLaw, const ROLL: bool, const REL: boo
         }
         motion
     };
-    let results: Vec<Motion> = if pieces.len() == 1 {
-        vec![process(&mut pieces[0])]
-    } else {
-        team::map_items(pieces, |mut c| process(&mut c))
-    };
-    results.into_iter().fold(Motion::NONE, Motion::merge)
+    team::map_items(pieces, |mut c| process(&mut c))
+        .into_iter()
+        .fold(Motion::NONE, Motion::merge)
 }

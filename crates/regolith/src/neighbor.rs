@@ -414,6 +414,15 @@ fn row_starts(base: usize, counts: &[u32], out: &mut [u32]) {
     }
 }
 
+/// Each row's entries get the index of the element owning the row (`first` + row).
+fn fill_owners(first: usize, counts: &[u32], out: &mut [u32]) {
+    let mut q = 0;
+    for (row, &c) in counts.iter().enumerate() {
+        out[q..q + c as usize].fill((first + row) as u32);
+        q += c as usize;
+    }
+}
+
 /// Where one task's rows go in the new lists: its ranges of every array.
 struct Placement<'a> {
     rows: &'a Rows,
@@ -444,31 +453,16 @@ impl Placement<'_> {
         self.kind.copy_from_slice(&rows.kind);
         self.spring_t.copy_from_slice(&rows.spring_t);
         self.spring_r.copy_from_slice(&rows.spring_r);
-        let mut q = 0;
-        for (off, &c) in rows.pair_count.iter().enumerate() {
-            self.i[q..q + c as usize].fill((self.first + off) as u32);
-            q += c as usize;
-        }
+        fill_owners(self.first, &rows.pair_count, self.i);
         row_starts(self.wall_base, &rows.wall_count, self.wall_start);
         self.wall.copy_from_slice(&rows.wall);
         self.wall_spring_t.copy_from_slice(&rows.wall_spring_t);
         self.wall_spring_r.copy_from_slice(&rows.wall_spring_r);
-        let mut q = 0;
-        for (off, &c) in rows.wall_count.iter().enumerate() {
-            self.grain[q..q + c as usize].fill((self.first + off) as u32);
-            q += c as usize;
-        }
+        fill_owners(self.first, &rows.wall_count, self.grain);
         let last = self.first + rows.pair_count.len();
         self.x_ref.copy_from_slice(&g.x[self.first..last]);
         self.y_ref.copy_from_slice(&g.y[self.first..last]);
     }
-}
-
-/// Each element's pairs as j, ordered by i: a counting sort of the pair indices by `j` into
-/// `slots` (the pairs are read in increasing i); returns the start of each element's entries
-/// (len = `n + 1`).
-fn pairs_by_j(j: &[u32], n: usize, slots: &mut [u32]) -> Vec<u32> {
-    counting_sort(j, n, slots)
 }
 
 /// `v` with length `m`, reusing its buffer: entries that stay are not cleared, because every
@@ -774,7 +768,9 @@ impl Neighbors {
                 .collect();
             team::map_items(copies, |c| c.copy(g));
         }
-        p.slot_start = pairs_by_j(&p.j, n, &mut p.slots);
+        // Each element's pairs as j, ordered by i: the pair indices sorted by j (stable, so in
+        // increasing i within an element).
+        p.slot_start = counting_sort(&p.j, n, &mut p.slots);
         self.pairs = p;
         self.walls = wc;
     }

@@ -287,12 +287,7 @@ thread_local! {
 /// has one thread, `n` is 1 or this is already a task. Returns when every task is done; a
 /// panic in a task is re-raised here.
 pub(crate) fn run(n: usize, task: impl Fn(usize) + Sync) {
-    let inline = n <= 1 || IN_TASK.with(|t| t.get());
-    let threads = if inline {
-        1
-    } else {
-        rayon::current_num_threads()
-    };
+    let threads = if n <= 1 { 1 } else { threads() };
     if threads <= 1 {
         (0..n).for_each(task);
         return;

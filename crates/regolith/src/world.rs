@@ -107,8 +107,8 @@ pub struct World {
     /// Neighbour search and contact history.
     pub neighbors: Neighbors,
     drives: Vec<Box<dyn Drive>>,
-    /// Largest squared displacement since the last neighbour build, measured by the last step
-    /// (NaN: a position was not finite; infinite: rebuild now).
+    /// How far elements moved since the last neighbour build, measured by the last step
+    /// ([`Motion::UNKNOWN`]: rebuild now).
     pending_motion: Motion,
     domain: [f64; 4],
     built: bool,
@@ -448,7 +448,7 @@ impl World {
     }
 
     /// Places every body's circles from its pose and gives them the body's rigid velocity;
-    /// returns the largest squared displacement of a circle since the last neighbour build.
+    /// returns how far the circles moved since the last neighbour build.
     fn place_body_circles(&mut self) -> Motion {
         let g = &mut self.grains;
         let nb = &self.neighbors;
