@@ -174,6 +174,8 @@ pub struct Neighbors {
     /// Element positions at the last build (y) [m].
     pub(crate) y_ref: Vec<f64>,
     grid: Grid,
+    /// The rebuild tasks' rows (scratch).
+    rows: Vec<Rows>,
 }
 
 /// Elements binned into square cells by counting sort.
@@ -186,6 +188,8 @@ struct Grid {
     ncy: usize,
     cell_start: Vec<u32>,
     cell_elems: Vec<u32>,
+    /// Each element's cell (scratch of the build).
+    cell_of: Vec<u32>,
 }
 
 /// Below this many items a loop runs on the calling thread (same result, no scheduling cost).
@@ -194,8 +198,9 @@ const SERIAL_BELOW: usize = 4096;
 const TASK: usize = 512;
 
 impl Grid {
-    /// Bins every element; within a cell the elements are in increasing index.
-    fn build(g: &Grains, cell: f64) -> Grid {
+    /// Bins every element; within a cell the elements are in increasing index. The buffers
+    /// of the last build are reused.
+    fn rebuild(&mut self, g: &Grains, cell: f64) {
         let n = g.len();
         let range_box = |r: std::ops::Range<usize>| {
             let mut b = [
@@ -230,19 +235,19 @@ impl Grid {
         let inv_cell = 1.0 / cell;
         let ncx = ((xmax - xmin) * inv_cell) as usize + 1;
         let ncy = ((ymax - ymin) * inv_cell) as usize + 1;
-        let mut grid = Grid {
-            xmin,
-            ymin,
-            inv_cell,
-            ncx,
-            ncy,
-            cell_start: Vec::new(),
-            cell_elems: vec![0; n],
-        };
-        let mut cell_of = vec![0u32; n];
-        fill_ranges(&mut cell_of, |k| grid.cell(g.x[k], g.y[k]).2 as u32);
-        grid.cell_start = counting_sort(&cell_of, ncx * ncy, &mut grid.cell_elems);
-        grid
+        (self.xmin, self.ymin, self.inv_cell, self.ncx, self.ncy) =
+            (xmin, ymin, inv_cell, ncx, ncy);
+        let mut cell_of = std::mem::take(&mut self.cell_of);
+        cell_of.resize(n, 0);
+        fill_ranges(&mut cell_of, |k| self.cell(g.x[k], g.y[k]).2 as u32);
+        self.cell_elems.resize(n, 0);
+        counting_sort(
+            &cell_of,
+            ncx * ncy,
+            &mut self.cell_elems,
+            &mut self.cell_start,
+        );
+        self.cell_of = cell_of;
     }
 
     #[inline]
@@ -278,15 +283,16 @@ fn fill_ranges<T: Send>(out: &mut [T], f: impl Fn(usize) -> T + Sync) {
 }
 
 /// Stable counting sort: `out` gets the indices of `keys` grouped by key, in increasing
-/// index within a key; returns where each key's group starts (len = `buckets + 1`). The
+/// index within a key; `starts` gets where each key's group starts (len = `buckets + 1`). The
 /// result is unique, so it is the same however the work is split. Above `SERIAL_BELOW` keys
 /// each thread owns a range of buckets: it reads all the keys and counts, then places, only
 /// those in its range, so every thread writes its own part of `starts` and of `out` (no
 /// shared cache lines, no locks).
-fn counting_sort(keys: &[u32], buckets: usize, out: &mut [u32]) -> Vec<u32> {
+fn counting_sort(keys: &[u32], buckets: usize, out: &mut [u32], starts: &mut Vec<u32>) {
     let m = keys.len();
     assert_eq!(out.len(), m);
-    let mut starts = vec![0u32; buckets + 1];
+    starts.clear();
+    starts.resize(buckets + 1, 0);
     let threads = if m < SERIAL_BELOW {
         1
     } else {
@@ -322,19 +328,22 @@ fn counting_sort(keys: &[u32], buckets: usize, out: &mut [u32]) -> Vec<u32> {
             *s = acc;
             acc += c;
         }
-        let mut cursor: Vec<u32> = starts.iter().map(|&s| s - base as u32).collect();
+        // Each start serves as its group's cursor, then is shifted back by one group.
         for (k, &key) in keys.iter().enumerate() {
             let local = (key as usize).wrapping_sub(b0);
-            if local < cursor.len() {
-                out[cursor[local] as usize] = k as u32;
-                cursor[local] += 1;
+            if local < starts.len() {
+                out[(starts[local] - base as u32) as usize] = k as u32;
+                starts[local] += 1;
             }
+        }
+        starts.copy_within(..starts.len().saturating_sub(1), 1);
+        if let Some(first) = starts.first_mut() {
+            *first = base as u32;
         }
     };
     let outs = split_at_bounds(out, &out_bounds);
     team::map_items(parts.into_iter().zip(outs).enumerate().collect(), place);
     starts[buckets] = m as u32;
-    starts
 }
 
 /// The lists of the last build, read for the history of the next one. After a reorder they
@@ -362,7 +371,10 @@ impl History<'_> {
     }
 }
 
-/// One rebuild task's rows: the half pair list and the wall contacts of its elements.
+/// One rebuild task's rows: the half pair list and the wall contacts of its elements. Kept
+/// between rebuilds so that their buffers are reused (fresh ones cost page faults, and
+/// freeing on one thread what another allocated is slow).
+#[derive(Clone, Debug, Default)]
 struct Rows {
     /// Pairs of each element as i.
     pair_count: Vec<u32>,
@@ -378,19 +390,16 @@ struct Rows {
 }
 
 impl Rows {
-    fn with_capacity(elements: usize) -> Self {
-        let m = 4 * elements;
-        Rows {
-            pair_count: Vec::with_capacity(elements),
-            j: Vec::with_capacity(m),
-            kind: Vec::with_capacity(m),
-            spring_t: Vec::with_capacity(m),
-            spring_r: Vec::with_capacity(m),
-            wall_count: Vec::with_capacity(elements),
-            wall: Vec::new(),
-            wall_spring_t: Vec::new(),
-            wall_spring_r: Vec::new(),
-        }
+    fn clear(&mut self) {
+        self.pair_count.clear();
+        self.j.clear();
+        self.kind.clear();
+        self.spring_t.clear();
+        self.spring_r.clear();
+        self.wall_count.clear();
+        self.wall.clear();
+        self.wall_spring_t.clear();
+        self.wall_spring_r.clear();
     }
 }
 
@@ -485,6 +494,7 @@ impl Neighbors {
             x_ref: Vec::new(),
             y_ref: Vec::new(),
             grid: Grid::default(),
+            rows: Vec::new(),
         }
     }
 
@@ -520,7 +530,7 @@ impl Neighbors {
         let n = g.len();
         let rmax = g.radius.iter().cloned().fold(0.0f64, f64::max);
         let cell = (2.0 * rmax + self.skin).max(1e-12);
-        self.grid = Grid::build(g, cell);
+        self.grid.rebuild(g, cell);
         let mut order_out = None;
         let mut old_of_new: Option<Vec<u32>> = None;
         let due = self.reorder_every > 0 && self.rebuilds.is_multiple_of(self.reorder_every);
@@ -569,10 +579,11 @@ impl Neighbors {
         walls: &[Wall],
         history: &History,
         range: std::ops::Range<usize>,
-    ) -> Rows {
+        rows: &mut Rows,
+    ) {
         let grid = &self.grid;
         let skin = self.skin;
-        let mut rows = Rows::with_capacity(range.len());
+        rows.clear();
         for i in range {
             let (cx, cy, _) = grid.cell(g.x[i], g.y[i]);
             let (xi, yi, ri) = (g.x[i], g.y[i], g.radius[i]);
@@ -674,7 +685,6 @@ impl Neighbors {
             }
             rows.wall_count.push((rows.wall.len() - wall_start) as u32);
         }
-        rows
     }
 
     /// The half pair list and the wall contacts with carried history, each element's pairs
@@ -688,7 +698,22 @@ impl Neighbors {
             valid: self.pairs.pair_start.len() == n + 1 && self.walls.start.len() == n + 1,
             old_of_new,
         };
-        let parts = map_ranges(n, |r| self.scan(g, walls, &history, r));
+        let mut parts = std::mem::take(&mut self.rows);
+        let tasks = if n < SERIAL_BELOW {
+            1
+        } else {
+            n.div_ceil(TASK)
+        };
+        parts.resize_with(tasks, Rows::default);
+        let range = |c: usize| {
+            if tasks == 1 {
+                0..n
+            } else {
+                c * TASK..((c + 1) * TASK).min(n)
+            }
+        };
+        let scan = |(c, rows): (usize, &mut Rows)| self.scan(g, walls, &history, range(c), rows);
+        team::map_items(parts.iter_mut().enumerate().collect(), scan);
         let (mut elem_bounds, mut pair_bounds, mut wall_bounds) = (vec![0], vec![0], vec![0]);
         for part in &parts {
             elem_bounds.push(elem_bounds[elem_bounds.len() - 1] + part.pair_count.len());
@@ -710,7 +735,7 @@ impl Neighbors {
             lever: reuse(old.lever, m, 0.0),
             roll: old.roll,
             pair_start: reuse(old.pair_start, n + 1, 0),
-            slot_start: Vec::new(),
+            slot_start: old.slot_start,
             slots: reuse(old.slots, m, 0),
         };
         let old = std::mem::take(&mut self.walls);
@@ -770,9 +795,10 @@ impl Neighbors {
         }
         // Each element's pairs as j, ordered by i: the pair indices sorted by j (stable, so in
         // increasing i within an element).
-        p.slot_start = counting_sort(&p.j, n, &mut p.slots);
+        counting_sort(&p.j, n, &mut p.slots, &mut p.slot_start);
         self.pairs = p;
         self.walls = wc;
+        self.rows = parts;
     }
 }
 
@@ -918,8 +944,10 @@ mod tests {
                 .num_threads(threads)
                 .build()
                 .unwrap();
-            let mut out = vec![0; keys.len()];
-            let starts = pool.install(|| counting_sort(&keys, 701, &mut out));
+            // Buffers left over from another sort are reused.
+            let (mut out, mut starts) = (vec![9; keys.len()], vec![5; 3]);
+            pool.install(|| counting_sort(&keys, 701, &mut out, &mut starts));
+            assert_eq!(starts.len(), 702);
             assert_eq!(out, want, "{threads} threads");
             for b in 0..701 {
                 let group = &out[starts[b] as usize..starts[b + 1] as usize];

@@ -78,9 +78,11 @@ unsafe impl Send for Shared {}
 
 impl Shared {
     /// Claims and runs tasks of job `job` until none is left: the own share (`me`) from the
-    /// front, then the others' from the back.
+    /// front, then the others' from the back. They are counted done once, at the end: one
+    /// write to the shared counter per thread and loop, not one per task.
     fn claim_and_run(&self, job: u64, me: usize) {
         let t = self.shares.len();
+        let mut ran = 0;
         for offset in 0..t {
             let share = &self.shares[(me + offset) % t].0;
             loop {
@@ -99,12 +101,16 @@ impl Shared {
                     .is_ok()
                 {
                     self.run_claimed(task);
+                    ran += 1;
                 }
             }
         }
+        if ran > 0 {
+            self.done.fetch_add(ran, Ordering::AcqRel);
+        }
     }
 
-    /// Runs a claimed task and counts it done.
+    /// Runs a claimed task (it is counted done by the caller).
     fn run_claimed(&self, k: usize) {
         // SAFETY: task `k` of the current loop is claimed and not yet counted in `done`, so
         // the leader is waiting and neither frees nor rewrites the body.
@@ -122,7 +128,6 @@ impl Shared {
                 .unwrap_or_else(|e| e.into_inner())
                 .get_or_insert(p);
         }
-        self.done.fetch_add(1, Ordering::AcqRel);
     }
 
     fn worker(&self, me: usize) {
