@@ -118,7 +118,10 @@ pub fn pair_forces<L: ContactLaw, const ROLL: bool, const REL: bool>(
             c = tail;
         }
     };
-    team::map_items(PairChunk::whole(p).pieces(CHUNK), run);
+    team::map_items(
+        PairChunk::whole(p).pieces(team::balanced_size(m, CHUNK)),
+        run,
+    );
 }
 
 /// One block's gathered grain state, in small contiguous arrays the arithmetic loop reads.
@@ -295,7 +298,7 @@ pub(crate) fn reduce_and_advance<L: ContactLaw, const ROLL: bool, const REL: boo
     let chunk = if n < 2 * ELEMENT_CHUNK {
         n.max(1)
     } else {
-        ELEMENT_CHUNK
+        team::balanced_size(n, ELEMENT_CHUNK)
     };
     let bounds: Vec<usize> = (0..n.div_ceil(chunk))
         .map(|c| c * chunk)

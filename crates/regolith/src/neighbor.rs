@@ -258,28 +258,37 @@ impl Grid {
     }
 }
 
+/// Elements per task of a loop over `n` elements: all of them below `SERIAL_BELOW`, else
+/// equal tasks of about `TASK`, as many for each thread.
+fn task_size(n: usize) -> usize {
+    if n < SERIAL_BELOW {
+        n.max(1)
+    } else {
+        team::balanced_size(n, TASK)
+    }
+}
+
+/// The range of elements of task `c` of a loop over `n` elements in tasks of `size`.
+fn task_range(c: usize, size: usize, n: usize) -> std::ops::Range<usize> {
+    c * size..((c + 1) * size).min(n)
+}
+
 /// Runs `f` on consecutive ranges of `0..n`, in parallel for large `n`, and returns the
 /// per-range results in order.
 fn map_ranges<T: Send>(n: usize, f: impl Fn(std::ops::Range<usize>) -> T + Sync) -> Vec<T> {
-    if n < SERIAL_BELOW {
-        vec![f(0..n)]
-    } else {
-        team::map(n.div_ceil(TASK), |c| f(c * TASK..((c + 1) * TASK).min(n)))
-    }
+    let size = task_size(n);
+    team::map(n.div_ceil(size).max(1), |c| f(task_range(c, size, n)))
 }
 
 /// Sets `out[k] = f(k)`, in parallel for long `out`.
 fn fill_ranges<T: Send>(out: &mut [T], f: impl Fn(usize) -> T + Sync) {
+    let size = task_size(out.len());
     let run = |(c, part): (usize, &mut [T])| {
         for (q, v) in part.iter_mut().enumerate() {
-            *v = f(c * TASK + q);
+            *v = f(c * size + q);
         }
     };
-    if out.len() < SERIAL_BELOW {
-        run((0, out));
-    } else {
-        team::map_items(out.chunks_mut(TASK).enumerate().collect(), run);
-    }
+    team::map_items(out.chunks_mut(size).enumerate().collect(), run);
 }
 
 /// Stable counting sort: `out` gets the indices of `keys` grouped by key, in increasing
@@ -699,20 +708,11 @@ impl Neighbors {
             old_of_new,
         };
         let mut parts = std::mem::take(&mut self.rows);
-        let tasks = if n < SERIAL_BELOW {
-            1
-        } else {
-            n.div_ceil(TASK)
+        let size = task_size(n);
+        parts.resize_with(n.div_ceil(size).max(1), Rows::default);
+        let scan = |(c, rows): (usize, &mut Rows)| {
+            self.scan(g, walls, &history, task_range(c, size, n), rows)
         };
-        parts.resize_with(tasks, Rows::default);
-        let range = |c: usize| {
-            if tasks == 1 {
-                0..n
-            } else {
-                c * TASK..((c + 1) * TASK).min(n)
-            }
-        };
-        let scan = |(c, rows): (usize, &mut Rows)| self.scan(g, walls, &history, range(c), rows);
         team::map_items(parts.iter_mut().enumerate().collect(), scan);
         let (mut elem_bounds, mut pair_bounds, mut wall_bounds) = (vec![0], vec![0], vec![0]);
         for part in &parts {

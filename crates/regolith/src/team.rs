@@ -352,6 +352,16 @@ pub(crate) fn threads() -> usize {
     }
 }
 
+/// A task size that cuts `len` items into equal tasks of about `target` items, their count a
+/// multiple of the team's threads, so that every thread's share holds the same work and none
+/// waits at the end of a loop for another's extra task (15 tasks on 2 threads, split 7 and 8,
+/// leave one thread idle for a task).
+pub(crate) fn balanced_size(len: usize, target: usize) -> usize {
+    let t = threads();
+    let count = len.div_ceil(target.max(1)).div_ceil(t).max(1) * t;
+    len.div_ceil(count).max(1)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -362,6 +372,22 @@ mod tests {
             .build()
             .unwrap()
             .install(f)
+    }
+
+    #[test]
+    fn balanced_tasks_give_every_thread_the_same_count() {
+        for threads in [1, 2, 3, 4] {
+            in_pool(threads, || {
+                for len in (4096..60_000).step_by(997) {
+                    let size = balanced_size(len, 512);
+                    let tasks = len.div_ceil(size);
+                    assert_eq!(tasks % threads, 0, "{len} items, {threads} threads");
+                    assert!(size <= 512, "{len} items: tasks of {size}");
+                    // Equal but for the last, which is short by less than one per task.
+                    assert!(len - (tasks - 1) * size + tasks > size, "{len} items");
+                }
+            });
+        }
     }
 
     #[test]
