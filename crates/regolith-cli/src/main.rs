@@ -356,6 +356,10 @@ fn cmd_bench(
     let n_threads = pool.current_num_threads();
     let (state, seconds) = pool.install(|| -> Result<_, CliError> {
         let mut world = regolith::bench::peer_bed(side, side, integ);
+        // Like LAMMPS's loop time, the time leaves out the setup (the first list build).
+        world
+            .build_neighbors()
+            .map_err(|e| CliError::Runtime(e.to_string()))?;
         let t0 = Instant::now();
         world
             .run(steps)

@@ -305,6 +305,14 @@ impl World {
         Ok(())
     }
 
+    /// Builds the neighbour lists now if they are due (the next step would build them
+    /// otherwise), so that a benchmark times the steps alone, as LAMMPS's loop time leaves
+    /// out its setup.
+    pub fn build_neighbors(&mut self) -> Result<(), SimError> {
+        self.prepare();
+        self.update_neighbors()
+    }
+
     /// Runs `n` steps.
     pub fn run(&mut self, n: u64) -> Result<(), SimError> {
         for _ in 0..n {
