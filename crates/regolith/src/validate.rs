@@ -926,7 +926,8 @@ fn thread_determinism() -> Vec<Check> {
             .build()
             .expect("thread pool");
         pool.install(|| {
-            let mut w = peer_bed(60, 60, Integrator::SymplecticEuler);
+            // 4,900 grains: above the size at which the neighbour rebuild runs in parallel.
+            let mut w = peer_bed(70, 70, Integrator::SymplecticEuler);
             w.run(2000).expect("bed run");
             state_bits(&w)
         })
@@ -942,10 +943,27 @@ fn thread_determinism() -> Vec<Check> {
             m,
             m,
             0.0,
-            "60 x 60 peer bed, 2000 steps: number of position/velocity/spin values (id order) \
+            "70 x 70 peer bed, 2000 steps: number of position/velocity/spin values (id order) \
              that differ in any bit between 1 thread and this many",
         ));
     }
+    // Building the lists before the first step (as `regolith bench` does, to time the steps
+    // alone) changes nothing.
+    let mut plain = peer_bed(30, 30, Integrator::SymplecticEuler);
+    plain.run(300).expect("bed run");
+    let mut prebuilt = peer_bed(30, 30, Integrator::SymplecticEuler);
+    prebuilt.build_neighbors().expect("a first build");
+    prebuilt.run(300).expect("bed run");
+    let m = mismatches(&state_bits(&plain), &state_bits(&prebuilt)) as f64;
+    out.push(check(
+        "lists_built_before_first_step",
+        0.0,
+        m,
+        m,
+        0.0,
+        "30 x 30 peer bed, 300 steps: values that differ in any bit when the neighbour lists \
+         are built before the first step",
+    ));
     out
 }
 
