@@ -264,15 +264,23 @@ fn cmd_run(
             .and_then(|v| v.as_f64())
             .unwrap_or(0.0)
     };
+    // Only the scenarios whose summary has it report the final kinetic energy.
+    let energy = match report
+        .summary
+        .get("kinetic_energy")
+        .and_then(|v| v.as_f64())
+    {
+        Some(e) => format!("; final kinetic energy {e:.4e} J"),
+        None => String::new(),
+    };
     println!(
         "{name}: {} grains, {} steps, {} s simulated in {} ({:.3e} grain-steps/s on {n} \
-         threads); final kinetic energy {:.4e} J",
+         threads){energy}",
         get("grains"),
         get("steps"),
         get("sim_time"),
         progress::clock(get("wall_seconds")),
         get("grain_steps_per_second"),
-        get("kinetic_energy"),
     );
     if scenario.kind != regolith::scenario::Kind::Bed
         && scenario.kind != regolith::scenario::Kind::Custom
