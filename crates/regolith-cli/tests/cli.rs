@@ -51,7 +51,7 @@ fn bad_inputs_exit_2_and_name_the_key() {
     bad_input(
         &d,
         &["run", "--set", "dt=0.01"],
-        &["dt", "critical time step", "6.34"],
+        &["dt", "stable time step", "1.2249e-4"],
     );
     bad_input(
         &d,

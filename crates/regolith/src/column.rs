@@ -394,18 +394,7 @@ pub fn column_world(p: &ColumnParams) -> Result<ColumnSetup, ParamError> {
     for w in walls(p, 1.1 * top, None) {
         world.add_wall(w);
     }
-    let critical = world.critical_dt();
-    if p.dt > critical {
-        return Err(ParamError::new(
-            "dt",
-            p.dt,
-            format!(
-                "exceeds the critical time step sqrt(m/K_n) = {critical:.4e} s (seed Eq. 2.37); \
-                 allowed dt <= {critical:.4e} s, recommended <= {:.4e} s",
-                0.2 * critical
-            ),
-        ));
-    }
+    crate::params::stable_dt(p.dt, &world)?;
     let settle_steps = params::steps_of(p.settle(), p.dt);
     Ok(ColumnSetup {
         world,

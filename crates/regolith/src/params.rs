@@ -95,6 +95,26 @@ pub fn non_negative(key: &str, value: f64) -> Result<(), ParamError> {
     }
 }
 
+/// `dt` must not exceed the stable step of `world`'s damped contacts ([`World::stable_dt`]).
+pub fn stable_dt(dt: f64, world: &World) -> Result<(), ParamError> {
+    if dt <= world.stable_dt() {
+        Ok(())
+    } else {
+        Err(ParamError::new("dt", dt, unstable_dt(world)))
+    }
+}
+
+/// Why a dt above [`World::stable_dt`] is refused and what is allowed.
+pub fn unstable_dt(world: &World) -> String {
+    let (stable, critical) = (world.stable_dt(), world.critical_dt());
+    format!(
+        "exceeds the stable time step {stable:.4e} s of the lightest grain's damped contacts \
+         in a dense packing (seed Eq. 2.37, which ignores damping, gives sqrt(m/K_n) = \
+         {critical:.4e} s); allowed dt <= {stable:.4e} s, recommended <= {:.4e} s",
+        (0.2 * critical).min(stable)
+    )
+}
+
 /// `value` must be finite.
 pub fn finite(key: &str, value: f64) -> Result<(), ParamError> {
     if value.is_finite() {

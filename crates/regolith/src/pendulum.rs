@@ -426,18 +426,7 @@ pub fn pendulum_world(p: &PendulumParams) -> Result<PendulumSetup, ParamError> {
     for w in crate::walls::open_box(0.0, p.bed_length, 0.0, top) {
         world.add_wall(w);
     }
-    let critical = world.critical_dt();
-    if p.dt > critical {
-        return Err(ParamError::new(
-            "dt",
-            p.dt,
-            format!(
-                "exceeds the critical time step sqrt(m/K_n) = {critical:.4e} s (seed Eq. 2.37); \
-                 allowed dt <= {critical:.4e} s, recommended <= {:.4e} s",
-                0.2 * critical
-            ),
-        ));
-    }
+    crate::params::stable_dt(p.dt, &world)?;
     // The bar hanging straight down (angle 0), pivot at the middle of its top edge.
     let (hw, l) = (0.5 * p.width, p.length);
     let outline = [

@@ -319,18 +319,7 @@ pub fn projectile_world(p: &ProjectileParams) -> Result<ProjectileSetup, ParamEr
     for w in open_box(0.0, width, 0.0, 4.0 * surface) {
         world.add_wall(w);
     }
-    let critical = world.critical_dt();
-    if p.dt > critical {
-        return Err(ParamError::new(
-            "dt",
-            p.dt,
-            format!(
-                "exceeds the critical time step sqrt(m/K_n) = {critical:.4e} s (seed Eq. 2.37); \
-                 allowed dt <= {critical:.4e} s, recommended <= {:.4e} s",
-                0.2 * critical
-            ),
-        ));
-    }
+    crate::params::stable_dt(p.dt, &world)?;
     let rp = p.projectile_radius;
     let mp = p.projectile_mass();
     let mut ball = Body::new(

@@ -38,7 +38,7 @@ pub struct Check {
 
 type Case = fn() -> Vec<Check>;
 
-const CASES: [(&str, Case); 11] = [
+const CASES: [(&str, Case); 12] = [
     ("restitution", restitution),
     ("momentum", momentum),
     ("incline", incline),
@@ -48,6 +48,7 @@ const CASES: [(&str, Case); 11] = [
     ("rolling_resistance", rolling_resistance),
     ("hertz", hertz),
     ("settled_bed", settled_bed),
+    ("stable_dt", stable_dt),
     ("thread_determinism", thread_determinism),
     ("neighbor_list", neighbor_list),
 ];
@@ -856,6 +857,83 @@ fn hertz() -> Vec<Check> {
 
 // ---------------------------------------------------------------------------------------------
 // Settled bed.
+
+/// Whether a 30 x 30 peer bed with contact law `law` settles for 0.3 s at `dt` without
+/// diverging (a diverging bed fails the run, or flies apart: kinetic energy above 0.01 J or
+/// grains above three bed heights).
+fn bed_stays_stable(law: Linear, dt: f64) -> bool {
+    let mut w = peer_bed(30, 30, Integrator::SymplecticEuler);
+    w.material.model = Model::Linear(law);
+    w.dt = dt;
+    if w.run((0.3 / dt) as u64).is_err() {
+        return false;
+    }
+    let s = crate::bench::bed_state(&w);
+    s.kinetic_energy < 1e-2 && s.ymax < 0.3
+}
+
+/// The stable step estimate (`World::stable_dt`) against the step at which a hexagonal bed
+/// really diverges, found by bisection.
+fn stable_dt() -> Vec<Check> {
+    let laws = [
+        (
+            "undamped",
+            Linear {
+                kn: KN,
+                kt: KT,
+                damping: Damping::absolute(0.0, 0.0),
+            },
+        ),
+        (
+            "table_3_2",
+            Linear {
+                kn: KN,
+                kt: KT,
+                damping: Damping::absolute(8.97, 2.01),
+            },
+        ),
+    ];
+    let mut out = Vec::new();
+    for (name, law) in laws {
+        let mut w = peer_bed(30, 30, Integrator::SymplecticEuler);
+        w.material.model = Model::Linear(law);
+        let estimate = w.stable_dt();
+        // The limit lies between 0.5 and 3 estimates (both ends checked); 10 halvings of the
+        // log interval give it to 0.2%.
+        let (mut lo, mut hi) = (0.5 * estimate, 3.0 * estimate);
+        let bracketed = bed_stays_stable(law, lo) && !bed_stays_stable(law, hi);
+        for _ in 0..10 {
+            let mid = (lo * hi).sqrt();
+            if bed_stays_stable(law, mid) {
+                lo = mid;
+            } else {
+                hi = mid;
+            }
+        }
+        let ratio = if bracketed { lo / estimate } else { f64::NAN };
+        out.push(check(
+            &format!("stable_dt_safe_{name}"),
+            1.0,
+            ratio,
+            (1.0 - ratio).max(0.0),
+            0.0,
+            "measured divergence step / estimate, 30 x 30 hexagonal bed settling 0.3 s: at \
+             least 1 (the estimate never allows an unstable step)",
+        ));
+        if name.starts_with("undamped") {
+            out.push(check(
+                &format!("stable_dt_tight_{name}"),
+                1.0,
+                ratio,
+                ratio - 1.0,
+                0.05,
+                "measured divergence step / estimate without damping: within 5% (the \
+                 estimate is the fastest mode of the packing)",
+            ));
+        }
+    }
+    out
+}
 
 fn settled_bed() -> Vec<Check> {
     let mut out = Vec::new();

@@ -43,7 +43,9 @@ pub struct SimError {
     pub grain: Option<u32>,
     /// What happened.
     pub what: String,
-    /// Largest time step the contact stiffness allows (Eq. 2.37) [s].
+    /// The time step of the run [s].
+    pub dt: f64,
+    /// Largest stable time step of the damped contacts ([`World::stable_dt`]) [s].
     pub stable_dt: f64,
     /// A time step this integrator is expected to run stably with [s].
     pub suggested_dt: f64,
@@ -59,11 +61,23 @@ impl std::fmt::Display for SimError {
         if let Some(g) = self.grain {
             write!(f, ", grain {g}")?;
         }
-        write!(
-            f,
-            ": {}; the critical time step is {:.3e} s, try dt <= {:.3e} s",
-            self.what, self.stable_dt, self.suggested_dt
-        )
+        write!(f, ": {}; ", self.what)?;
+        if self.dt > self.suggested_dt {
+            write!(
+                f,
+                "the stable time step is {:.3e} s, try dt <= {:.3e} s",
+                self.stable_dt, self.suggested_dt
+            )
+        } else {
+            // A smaller step would not help: say so rather than send the user chasing dt.
+            write!(
+                f,
+                "dt = {:.3e} s is already well below the stable time step {:.3e} s, so the \
+                 time step is unlikely to be the cause: check the initial positions (grains \
+                 outside the walls), velocities and forces",
+                self.dt, self.stable_dt
+            )
+        }
     }
 }
 
@@ -186,7 +200,8 @@ impl World {
     }
 
     /// Critical time step of seed Eq. 2.37: min over grains, and over bodies that move under
-    /// forces, of sqrt(m_i / K_n) [s].
+    /// forces, of sqrt(m_i / K_n) [s]. It ignores damping and the number of contacts; the
+    /// stability limit is [`World::stable_dt`].
     pub fn critical_dt(&self) -> f64 {
         let g = &self.grains;
         let model = &self.material.model;
@@ -199,6 +214,23 @@ impl World {
                 .map(|c| c.radius)
                 .fold(f64::INFINITY, f64::min);
             (b.mass / model.stiffness_for_dt(0.5 * rmin)).sqrt()
+        });
+        grains.chain(bodies).fold(f64::INFINITY, f64::min)
+    }
+
+    /// Largest stable time step: min over grains, and over bodies that move under forces, of
+    /// the damped dense-packing estimate of [`crate::contact::stability`] [s].
+    pub fn stable_dt(&self) -> f64 {
+        let g = &self.grains;
+        let model = &self.material.model;
+        let grains = (0..g.n_free).map(|i| model.stable_dt(g.mass[i], g.radius[i]));
+        let bodies = self.bodies.iter().filter(|b| !b.is_kinematic()).map(|b| {
+            let rmin = b
+                .circles
+                .iter()
+                .map(|c| c.radius)
+                .fold(f64::INFINITY, f64::min);
+            model.stable_dt(b.mass, rmin)
         });
         grains.chain(bodies).fold(f64::INFINITY, f64::min)
     }
@@ -256,13 +288,14 @@ impl World {
             time: self.time,
             grain: grain_index.map(|k| self.grains.id.get(k).copied().unwrap_or(k as u32)),
             what,
-            stable_dt: self.critical_dt(),
+            dt: self.dt,
+            stable_dt: self.stable_dt(),
             // Gear's predictor-corrector needs far smaller steps with damped contacts.
-            suggested_dt: self.critical_dt()
-                * match self.integrator {
-                    Integrator::Gear(_) => 0.02,
-                    _ => 0.1,
-                },
+            suggested_dt: match self.integrator {
+                Integrator::Gear(_) => 0.02 * self.critical_dt(),
+                _ => 0.5 * self.stable_dt(),
+            }
+            .min(self.stable_dt()),
         }
     }
 

@@ -59,3 +59,8 @@ fn case_names_are_unique_and_unknown_names_refused() {
     assert!(names.len() >= 10);
     assert!(regolith::validate::run(Some("no_such_case")).is_none());
 }
+
+#[test]
+fn stable_time_step_estimate_is_safe_and_tight() {
+    assert_case("stable_dt");
+}

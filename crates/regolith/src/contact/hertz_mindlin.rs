@@ -62,4 +62,13 @@ impl ContactLaw for HertzMindlin {
     fn stiffness_for_dt(&self, reff: f64) -> f64 {
         2.0 * self.e_eff * (reff * 0.01 * reff).sqrt()
     }
+
+    /// Mindlin's 8 G* a at the same overlap (contact radius a = sqrt(reff overlap)).
+    fn tangential_stiffness_for_dt(&self, reff: f64) -> f64 {
+        8.0 * self.g_eff * (reff * 0.01 * reff).sqrt()
+    }
+
+    fn damping(&self) -> Damping {
+        self.damping
+    }
 }

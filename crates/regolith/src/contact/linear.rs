@@ -44,4 +44,12 @@ impl ContactLaw for Linear {
     fn stiffness_for_dt(&self, _reff: f64) -> f64 {
         self.kn
     }
+
+    fn tangential_stiffness_for_dt(&self, _reff: f64) -> f64 {
+        self.kt
+    }
+
+    fn damping(&self) -> Damping {
+        self.damping
+    }
 }

@@ -11,6 +11,7 @@ pub mod hertz_mindlin;
 pub mod linear;
 pub mod restitution;
 pub mod rolling;
+pub mod stability;
 
 pub use hertz_mindlin::HertzMindlin;
 pub use linear::Linear;
@@ -40,6 +41,10 @@ pub trait ContactLaw: Sync + Send + Copy {
     fn relative_damping(&self) -> bool;
     /// Normal stiffness used for the critical time step at a typical overlap [N/m].
     fn stiffness_for_dt(&self, reff: f64) -> f64;
+    /// Tangential stiffness at the same overlap [N/m].
+    fn tangential_stiffness_for_dt(&self, reff: f64) -> f64;
+    /// The law's damping.
+    fn damping(&self) -> Damping;
 }
 
 /// What a law's normal part returns.
@@ -264,5 +269,26 @@ impl Model {
             Model::Linear(l) => l.stiffness_for_dt(reff),
             Model::HertzMindlin(h) => h.stiffness_for_dt(reff),
         }
+    }
+
+    /// Stable time step of an element of mass `mass` [kg] and radius `radius` [m] in a dense
+    /// packing ([`stability::packing_stable_dt`]), at the stiffness of a typical overlap and
+    /// with the damping of a contact of effective mass `mass` (the largest it can have) [s].
+    pub fn stable_dt(&self, mass: f64, radius: f64) -> f64 {
+        let (kn, kt, d) = match self {
+            Model::Linear(l) => (
+                l.stiffness_for_dt(0.5 * radius),
+                l.tangential_stiffness_for_dt(0.5 * radius),
+                l.damping(),
+            ),
+            Model::HertzMindlin(h) => (
+                h.stiffness_for_dt(0.5 * radius),
+                h.tangential_stiffness_for_dt(0.5 * radius),
+                h.damping(),
+            ),
+        };
+        let cn = Damping::coefficient::<true>(d.cn, d.two_xi_n, mass, kn);
+        let ct = Damping::coefficient::<true>(d.ct, d.two_xi_t, mass, kt);
+        stability::packing_stable_dt(mass, kn, kt, cn, ct)
     }
 }

@@ -612,20 +612,11 @@ impl Scenario {
     fn check_dt(&self, world: &World) -> Result<(f64, Vec<String>), ScenarioErrors> {
         let s = &self.spec;
         let critical_dt = world.critical_dt();
+        let stable_dt = world.stable_dt();
         let mut warnings = Vec::new();
-        if s.dt > critical_dt {
-            return Err(ScenarioError::new(
-                "dt",
-                format!(
-                    "{} s exceeds the critical time step sqrt(m/K_n) = {:.4e} s (seed Eq. 2.37) \
-                     of the lightest grain; allowed: dt <= {:.4e} s, recommended dt <= {:.4e} s",
-                    s.dt,
-                    critical_dt,
-                    critical_dt,
-                    0.2 * critical_dt
-                ),
-            )
-            .into());
+        if s.dt > stable_dt {
+            let why = crate::params::unstable_dt(world);
+            return Err(ScenarioError::new("dt", format!("= {}: {why}", s.dt)).into());
         }
         if s.dt > 0.2 * critical_dt {
             warnings.push(format!(

@@ -135,7 +135,10 @@ fn errors_name_key_value_and_range() {
     let e = err_of(bed, &["material.friction=-1"]);
     assert!(e.contains("material.friction"), "{e}");
     let e = err_of(bed, &["dt=0.01"]);
-    assert!(e.starts_with("dt:") && e.contains("critical"), "{e}");
+    assert!(
+        e.starts_with("dt = 0.01") && e.contains("stable time step"),
+        "{e}"
+    );
     let e = err_of(bed, &["bed.length=\"long\""]);
     assert!(e.contains("bed.length"), "{e}");
     let e = err_of("scenario = \"bed\"\ndt = [1.0\n", &[]);
