@@ -1,6 +1,7 @@
 //! The `regolith` command-line tool (DESIGN "User-facing contract"). It owns files, progress
 //! and exit codes: 0 success, 2 bad input (the message names the key), 1 runtime failure.
 
+mod outdir;
 mod progress;
 mod run;
 mod sweep;
@@ -26,10 +27,12 @@ enum Command {
         /// Scenario file or built-in name (see `regolith scenario list`).
         #[arg(default_value = "wheel")]
         scenario: String,
-        /// Run directory (default: runs/<scenario name>).
+        /// Run directory (default: runs/<scenario name>). An existing one is replaced only if
+        /// it is empty or a previous run directory; a file, a symbolic link or another
+        /// directory is refused.
         #[arg(long)]
         out: Option<PathBuf>,
-        /// Worker threads (default: all cores). Results are identical for any count.
+        /// Worker threads, 1 to 1024 (default: all cores). Results are identical for any count.
         #[arg(long)]
         threads: Option<usize>,
         /// Override a scenario key, e.g. --set bed.length=0.2 (value read as TOML).
@@ -54,7 +57,7 @@ enum Command {
         /// Steps to time.
         #[arg(long, default_value_t = 2000)]
         steps: u64,
-        /// Worker threads (default: all cores).
+        /// Worker threads, 1 to 1024 (default: all cores).
         #[arg(long)]
         threads: Option<usize>,
         /// Integrator.
@@ -68,7 +71,7 @@ enum Command {
     Validate {
         /// Case group (default: all).
         case: Option<String>,
-        /// Worker threads (default: all cores).
+        /// Worker threads, 1 to 1024 (default: all cores).
         #[arg(long)]
         threads: Option<usize>,
     },
@@ -87,7 +90,7 @@ struct RenderArgs {
     /// Smallest force drawn in the direction pictures [N].
     #[arg(long, default_value_t = 3e-4)]
     threshold: f64,
-    /// Worker threads (default: all cores).
+    /// Worker threads, 1 to 1024 (default: all cores).
     #[arg(long)]
     threads: Option<usize>,
     /// No summary output.
@@ -135,7 +138,9 @@ fn main() -> ExitCode {
     }
 }
 
+/// The worker pool of `--threads` (checked: [`outdir::MAX_THREADS`] at most; `None`: all cores).
 fn pool(threads: Option<usize>) -> Result<rayon::ThreadPool, CliError> {
+    outdir::check_threads(threads)?;
     rayon::ThreadPoolBuilder::new()
         .num_threads(threads.unwrap_or(0))
         .build()
@@ -254,6 +259,8 @@ fn cmd_run(
 ) -> Result<(), CliError> {
     let (scenario, name) = load(arg, sets)?;
     let out = out.unwrap_or_else(|| Path::new("runs").join(&name));
+    // Before the run: a bad --out fails now, not after minutes of simulation.
+    outdir::check_run_out(&out)?;
     let pool = pool(threads)?;
     let n = pool.current_num_threads();
     let report = pool.install(|| run::execute(&scenario, &name, &out, n, quiet))?;

@@ -125,7 +125,13 @@ impl Frames {
 /// Creates the temporary run directory and writes the resolved `scenario.toml` into it: the
 /// first steps of every kind's run.
 fn start_run(scenario: &Scenario, out: &Path) -> Result<(RunDir, PathBuf), CliError> {
-    let rd = RunDir::create(out).map_err(|e| io_err("run directory", out, e))?;
+    // Nothing has been simulated yet: an unusable --out (e.g. no permission) is bad input.
+    let rd = RunDir::create(out).map_err(|e| {
+        CliError::Input(format!(
+            "--out = {}: cannot create the run directory: {e}",
+            out.display()
+        ))
+    })?;
     let dir = rd.path().to_path_buf();
     let resolved = dir.join("scenario.toml");
     atomic_write(&resolved, scenario.to_toml().as_bytes())
@@ -145,6 +151,12 @@ fn finish_run(
     let sp = rd.path().join("summary.json");
     write_json(&sp, &serde_json::Value::Object(summary.clone()))
         .map_err(|e| io_err("file", &sp, e))?;
+    // `out` was checked before the run; something may have taken its place since.
+    crate::outdir::check_run_out(out).map_err(|e| match e {
+        CliError::Input(m) | CliError::Runtime(m) => {
+            CliError::Runtime(format!("the run's results were not kept: {m}"))
+        }
+    })?;
     let dir = rd.commit().map_err(|e| io_err("run directory", out, e))?;
     render_at_end(scenario, &dir, quiet)?;
     Ok(RunReport { dir, summary })

@@ -33,13 +33,14 @@ use summary::Table;
 pub struct SweepArgs {
     /// Sweep file: `base`, `mode`, `[vary]` and `[set]` (see the README).
     pub file: PathBuf,
-    /// Output directory (default: sweeps/<sweep file name>).
+    /// Output directory (default: sweeps/<sweep file name>). An existing one must be empty or
+    /// a previous sweep's; a file, a symbolic link or another directory is refused.
     #[arg(long)]
     pub out: Option<PathBuf>,
     /// Cases run at a time; they share the threads.
     #[arg(long, default_value_t = 1)]
     pub jobs: usize,
-    /// Threads of all jobs together (default: all cores).
+    /// Threads of all jobs together, 1 to 1024 (default: all cores).
     #[arg(long)]
     pub threads: Option<usize>,
     /// Run only the I-th of N slices of the cases (cluster job arrays), e.g. --shard 2/8.
@@ -279,12 +280,14 @@ pub fn cmd_sweep(args: &SweepArgs) -> Result<(), CliError> {
     if args.jobs == 0 {
         return Err(input("--jobs = 0: allowed 1 or more cases at a time"));
     }
+    crate::outdir::check_threads(args.threads)?;
     let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
     let threads = args.threads.unwrap_or(cores);
-    if threads == 0 {
-        return Err(input("--threads = 0: allowed 1 or more"));
-    }
     let (spec, planned, out) = plan(args)?;
+    // Everything but --list writes into `out`: check it before any case runs.
+    if !args.list {
+        crate::outdir::check_sweep_out(&out)?;
+    }
     let in_shard = |p: &Planned| shard.is_none_or(|s| s.contains(p.case.index));
 
     if args.list {

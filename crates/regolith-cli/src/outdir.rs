@@ -1,0 +1,129 @@
+//! Checks of the output paths (`--out`) and of `--threads`, done before anything runs, so that
+//! a bad value exits with code 2 and names the flag, the value and what is allowed, and so that
+//! a run never replaces a file or a directory that regolith did not write.
+//!
+//! Rule for an output directory that already exists: it is replaced (run) or added to (sweep)
+//! only when it is empty or looks like regolith's own output; a regular file, a symbolic link
+//! (not followed: replacing it would replace the link, not its target) or a foreign directory
+//! is refused and left untouched. Every existing folder above it must be a directory.
+
+use crate::CliError;
+use std::io::ErrorKind;
+use std::path::Path;
+
+/// Most worker threads `--threads` accepts. A cap keeps a typo (`--threads 100000`) from
+/// spawning a thread per unit; 1024 is above the cores of any one machine we target.
+pub const MAX_THREADS: usize = 1024;
+
+/// Checks `--threads` (`None`: all cores).
+pub fn check_threads(threads: Option<usize>) -> Result<(), CliError> {
+    match threads {
+        Some(t) if !(1..=MAX_THREADS).contains(&t) => Err(CliError::Input(format!(
+            "--threads = {t}: allowed range [1, {MAX_THREADS}] (leave it out for all cores)"
+        ))),
+        _ => Ok(()),
+    }
+}
+
+/// Checks the run directory `out` of `regolith run` (or a sweep case): it may be missing,
+/// empty, or a previous run directory (which the run replaces at the end).
+pub fn check_run_out(out: &Path) -> Result<(), CliError> {
+    check_out(
+        out,
+        is_run_dir,
+        "a regolith run directory (no scenario.toml and summary.json)",
+        "replaced",
+    )
+}
+
+/// Checks the output directory `out` of `regolith sweep`: it may be missing, empty, or a
+/// previous sweep's directory (whose finished cases are kept and resumed).
+pub fn check_sweep_out(out: &Path) -> Result<(), CliError> {
+    check_out(
+        out,
+        is_sweep_dir,
+        "a regolith sweep directory",
+        "written into",
+    )
+}
+
+/// A directory `regolith run` wrote: `scenario.toml` and a `summary.json` object with the
+/// `scenario` key (a run writes both; a user's folder rarely has that JSON).
+fn is_run_dir(dir: &Path) -> bool {
+    dir.join("scenario.toml").is_file()
+        && std::fs::read_to_string(dir.join("summary.json"))
+            .ok()
+            .and_then(|t| serde_json::from_str::<serde_json::Value>(&t).ok())
+            .is_some_and(|v| v.get("scenario").is_some_and(|s| s.is_string()))
+}
+
+/// A directory `regolith sweep` wrote: its `cases/` folder (shards write no `sweep.toml`).
+fn is_sweep_dir(dir: &Path) -> bool {
+    dir.join("cases").is_dir() || dir.join("sweep.toml").is_file()
+}
+
+fn refuse(out: &Path, why: impl std::fmt::Display) -> CliError {
+    CliError::Input(format!("--out = {}: {why}", out.display()))
+}
+
+fn check_out(out: &Path, ours: fn(&Path) -> bool, kind: &str, verb: &str) -> Result<(), CliError> {
+    if out.file_name().is_none() {
+        return Err(refuse(
+            out,
+            "must end in a directory name (not `.`, `..` or `/`)",
+        ));
+    }
+    // The nearest existing folder above `out` must be a directory (links to one are fine).
+    for above in out.ancestors().skip(1) {
+        if above.as_os_str().is_empty() {
+            break;
+        }
+        match std::fs::metadata(above) {
+            Ok(m) if m.is_dir() => break,
+            Ok(_) => {
+                return Err(refuse(
+                    out,
+                    format!("`{}` exists and is not a directory", above.display()),
+                ))
+            }
+            Err(e) if matches!(e.kind(), ErrorKind::NotFound | ErrorKind::NotADirectory) => {}
+            Err(e) => {
+                return Err(refuse(
+                    out,
+                    format!("cannot inspect `{}`: {e}", above.display()),
+                ))
+            }
+        }
+    }
+    let meta = match std::fs::symlink_metadata(out) {
+        Ok(m) => m,
+        Err(e) if e.kind() == ErrorKind::NotFound => return Ok(()),
+        Err(e) => return Err(refuse(out, format!("cannot inspect it: {e}"))),
+    };
+    if meta.file_type().is_symlink() {
+        return Err(refuse(
+            out,
+            "is a symbolic link; links are not followed or replaced (give its target or \
+             another path)",
+        ));
+    }
+    if !meta.is_dir() {
+        return Err(refuse(
+            out,
+            "exists and is not a directory; it is left as it is (choose another --out)",
+        ));
+    }
+    let empty = std::fs::read_dir(out)
+        .map_err(|e| refuse(out, format!("cannot read it: {e}")))?
+        .next()
+        .is_none();
+    if empty || ours(out) {
+        return Ok(());
+    }
+    Err(refuse(
+        out,
+        format!(
+            "exists and is not {kind}, so it is not {verb} (choose another --out or remove it)"
+        ),
+    ))
+}
