@@ -126,7 +126,7 @@ pub fn levenshtein(a: &str, b: &str) -> usize {
     prev[b.len()]
 }
 
-fn join(prefix: &str, key: &str) -> String {
+pub(crate) fn join(prefix: &str, key: &str) -> String {
     if prefix.is_empty() {
         key.to_string()
     } else {
@@ -134,25 +134,62 @@ fn join(prefix: &str, key: &str) -> String {
     }
 }
 
-/// The hint for an unknown key: the closest key of the same table, or the full path of a table
-/// elsewhere that has this exact key.
+/// How a table is headed in a file: `[bed]`, `[[grains]]`, `bodies[i].motion`.
+fn table_label(table: &str) -> String {
+    match table.strip_suffix("[]") {
+        Some(a) if !a.contains("[]") => format!("[[{a}]]"),
+        _ if table.contains("[]") => table.replace("[]", "[i]"),
+        _ => format!("[{table}]"),
+    }
+}
+
+/// The message for an unknown key. Suggestions come only from the keys of the same table
+/// (a close spelling); a key that is valid elsewhere is said to be so, since TOML puts every
+/// key after a `[table]` header into that table (a common slip for top-level keys).
 fn suggestion(table: &str, key: &str) -> String {
     let valid = keys_of(table).unwrap_or(&[]);
+    let here = if table.is_empty() {
+        "unknown top-level key".to_string()
+    } else {
+        format!("unknown key in {}", table_label(table))
+    };
+    let top = keys_of("").unwrap_or(&[]);
+    if !table.is_empty() && top.contains(&key) {
+        return format!(
+            "{here} (valid: {}); {key} is a top-level key: put it above the first [table] \
+             header",
+            valid.join(", ")
+        );
+    }
     let best = valid
         .iter()
         .map(|k| (levenshtein(key, k), *k))
         .min_by_key(|(d, _)| *d);
     if let Some((d, k)) = best {
         if d <= (key.chars().count() / 3).max(2) {
-            return format!("did you mean `{}`?", k);
+            return format!("{here}; did you mean `{k}`?");
         }
     }
-    for (t, ks) in TABLES {
-        if *t != table && ks.contains(&key) {
-            return format!("did you mean `{}`?", join(&t.replace("[]", "[i]"), key));
-        }
+    let elsewhere: Vec<String> = TABLES
+        .iter()
+        .filter(|(t, ks)| *t != table && !t.is_empty() && ks.contains(&key))
+        .map(|(t, _)| {
+            format!(
+                "{} (`{}`)",
+                table_label(t),
+                join(&t.replace("[]", "[i]"), key)
+            )
+        })
+        .collect();
+    if elsewhere.is_empty() {
+        format!("{here} (valid: {})", valid.join(", "))
+    } else {
+        format!(
+            "{here} (valid: {}); {key} is a key of {}",
+            valid.join(", "),
+            elsewhere.join(", ")
+        )
     }
-    format!("valid keys here: {}", valid.join(", "))
 }
 
 /// Checks every key of `root` against [`TABLES`]; returns one error per unknown key.
@@ -167,10 +204,7 @@ fn walk(t: &toml::Table, schema: &str, path: &str, errs: &mut Vec<ScenarioError>
     for (k, v) in t {
         let p = join(path, k);
         if !valid.contains(&k.as_str()) {
-            errs.push(ScenarioError::new(
-                &p,
-                format!("unknown key; {}", suggestion(schema, k)),
-            ));
+            errs.push(ScenarioError::new(&p, suggestion(schema, k)));
             continue;
         }
         let sub = join(schema, k);
@@ -222,6 +256,32 @@ pub const EXCLUSIVE: &[(&str, &[&str])] = &[
     ("material.cn", &["material.restitution"]),
     ("material.ct", &["material.restitution"]),
 ];
+
+/// Applies `--set KEY=VALUE` overrides in order. An override may replace a key of the file
+/// that it excludes ([`EXCLUSIVE`]: `--set bed.radius=...` on a polydisperse file), but two
+/// overrides that exclude each other are refused, since the order of the options should not
+/// silently decide which one is dropped.
+pub fn apply_sets(root: &mut toml::Table, sets: &[String]) -> Result<(), ScenarioError> {
+    let mut given: Vec<(String, &str)> = Vec::new();
+    for arg in sets {
+        let (key, value) = parse_set(arg)?;
+        if let Some((_, others)) = EXCLUSIVE.iter().find(|(k, _)| *k == key) {
+            if let Some((other, earlier)) = given.iter().find(|(g, _)| others.contains(&g.as_str()))
+            {
+                return Err(ScenarioError::new(
+                    &key,
+                    format!(
+                        "--set {arg} conflicts with --set {earlier}: {key} and {other} cannot \
+                         be given together; give one or the other"
+                    ),
+                ));
+            }
+        }
+        apply_set(root, &key, value)?;
+        given.push((key, arg));
+    }
+    Ok(())
+}
 
 /// Sets `key` (dotted) to `value` in `root`, creating tables on the way, and removes the keys
 /// it excludes ([`EXCLUSIVE`]).

@@ -15,6 +15,7 @@ pub mod builtin;
 pub mod keys;
 mod probe;
 pub mod schema;
+mod structure;
 mod validate;
 
 pub use appendage::{Appendage, FrameOutput};
@@ -315,8 +316,28 @@ impl Scenario {
             drive_steps,
             frame_every: self.frame_every(),
             critical_dt,
-            warnings,
+            warnings: [warnings, self.interval_warnings()].concat(),
         })
+    }
+
+    /// Remarks on output intervals shorter than dt: like every interval, they are rounded to
+    /// a whole number of steps (at least one), so the run writes less often than asked.
+    fn interval_warnings(&self) -> Vec<String> {
+        let o = &self.spec.output;
+        let dt = self.spec.dt;
+        let mut w = Vec::new();
+        for (key, v, what) in [
+            ("output.interval", o.interval, "a time-series row"),
+            ("output.frames", o.frames, "a frame"),
+        ] {
+            if v > 0.0 && v < dt && (key != "output.frames" || !o.frame_formats.is_empty()) {
+                w.push(format!(
+                    "{key} = {v} s is shorter than dt = {dt} s: {what} is written every step \
+                     (every {dt} s) instead"
+                ));
+            }
+        }
+        w
     }
 
     /// World steps between frames (`output.frames` over `dt`), when frames are written.
@@ -334,15 +355,22 @@ impl Scenario {
         sets: &[String],
     ) -> Result<Scenario, ScenarioErrors> {
         let mut table: toml::Table = toml::from_str(text).map_err(|e| {
-            ScenarioError::new(
-                "",
-                format!("{origin}: TOML syntax error: {}", e.to_string().trim_end()),
-            )
+            // One line: toml's Display draws the offending line over several.
+            let what = e.message().trim_end().replace('\n', "; ");
+            let at = e.span().map_or(String::new(), |r| {
+                // An error at the end of the text is shown on its last line, as toml does.
+                let start = r.start.min(text.len().saturating_sub(1));
+                let before = text.get(..start).unwrap_or(text);
+                let line = before.matches('\n').count() + 1;
+                let column = before[before.rfind('\n').map_or(0, |n| n + 1)..]
+                    .chars()
+                    .count()
+                    + 1;
+                format!(" at line {line}, column {column}")
+            });
+            ScenarioError::new("", format!("{origin}: TOML syntax error{at}: {what}"))
         })?;
-        for s in sets {
-            let (k, v) = keys::parse_set(s)?;
-            keys::apply_set(&mut table, &k, v)?;
-        }
+        keys::apply_sets(&mut table, sets)?;
         if let Some(kind) = table
             .get("scenario")
             .and_then(|v| v.as_str())
@@ -354,6 +382,10 @@ impl Scenario {
         let unknown = keys::check_unknown(&table);
         if !unknown.is_empty() {
             return Err(ScenarioErrors(unknown));
+        }
+        let misshapen = structure::check_shapes(&table);
+        if !misshapen.is_empty() {
+            return Err(ScenarioErrors(misshapen));
         }
         if !table.contains_key("scenario") {
             return Err(ScenarioError::new(
@@ -376,8 +408,8 @@ impl Scenario {
         let file: ScenarioFile = serde_path_to_error::deserialize(toml::Value::Table(table))
             .map_err(|e| {
                 let path = e.path().to_string().replace("wall_segments", "walls");
-                let msg = e.inner().to_string();
-                let msg = msg.trim_end();
+                // The bare message: toml's Display adds a second line `in <internal path>`.
+                let msg = e.inner().message();
                 let msg = if msg.contains("untagged enum DofSpec") {
                     "expected \"free\", \"fixed\" or a velocity table [[t, v], ...]".to_string()
                 } else if msg.contains("untagged enum MotionSpec") {
@@ -385,7 +417,7 @@ impl Scenario {
                      whose entries are \"free\", \"fixed\" or [[t, v], ...]"
                         .to_string()
                 } else {
-                    msg.to_string()
+                    structure::user_message(msg)
                 };
                 ScenarioError::new(if path == "." { "" } else { &path }, msg)
             })?;
@@ -603,7 +635,7 @@ impl Scenario {
             sample_every,
             frame_every,
             critical_dt,
-            warnings,
+            warnings: [warnings, self.interval_warnings()].concat(),
         })
     }
 

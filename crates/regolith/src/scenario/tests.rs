@@ -291,3 +291,170 @@ fn wheel_takes_the_scenario_material() {
     assert_eq!(w.sim.world.material.friction.body, 0.3);
     assert_eq!(Scenario::from_toml(&s.to_toml(), "t", &[]).unwrap(), s);
 }
+
+/// The errors of a scenario as lines.
+fn err_lines(text: &str, sets: &[&str]) -> Vec<String> {
+    err_of(text, sets).lines().map(String::from).collect()
+}
+
+#[test]
+fn tables_are_never_filled_from_arrays() {
+    let bed = builtin::text("bed").unwrap();
+    assert_eq!(
+        err_lines(bed, &["bed=[1,2]"]),
+        ["bed: expected a table of keys (length, depth, ...), found an array"]
+    );
+    assert_eq!(
+        err_lines(bed, &["material=[3200.0]"]),
+        ["material: expected a table of keys (density, model, ...), found an array"]
+    );
+    assert_eq!(
+        err_lines(bed, &["output=[0.01,0.1]"]),
+        ["output: expected a table of keys (interval, frames, ...), found an array"]
+    );
+    let e = err_lines("scenario = \"bed\"\nbed = [0.3, 0.05]\n", &[]);
+    assert_eq!(e.len(), 1, "{e:?}");
+    assert!(e[0].starts_with("bed: expected a table"), "{e:?}");
+    let e = err_lines("scenario = \"bed\"\n[[bed]]\nlength = 0.3\n", &[]);
+    assert!(e[0].ends_with("found an array of tables"), "{e:?}");
+}
+
+#[test]
+fn type_errors_are_one_line_with_the_user_path() {
+    let custom = "scenario = \"custom\"\n";
+    for (text, want) in [
+        (
+            "walls = [0.5]\n",
+            "walls[0]: expected a table of keys (from, to, remove_at), found the number 0.5",
+        ),
+        (
+            "[[walls]]\nfrom = [0.0, 0.0]\nto = 0.5\n",
+            "walls[0].to: expected an array of 2 numbers, found the number 0.5",
+        ),
+        (
+            "[[grains]]\nx = 0.0\ny = 0.0\n[[grains]]\nx = \"a\"\ny = 0.1\n",
+            "grains[1].x: expected a number, found a string \"a\"",
+        ),
+        (
+            "[[bodies]]\ncircles = 1\n",
+            "bodies[0].circles: expected an array, found the number 1",
+        ),
+        (
+            "[[grains]]\ny = 0.1\n",
+            "grains[0]: missing key `x` (required)",
+        ),
+    ] {
+        assert_eq!(err_lines(&format!("{custom}{text}"), &[]), [want], "{text}");
+    }
+    let bed = "scenario = \"bed\"\n";
+    assert_eq!(
+        err_lines(bed, &["bed.seed=-1"]),
+        ["bed.seed: expected a whole number >= 0, found the number -1"]
+    );
+    assert_eq!(
+        err_lines(bed, &["output.render=1"]),
+        ["output.render: expected true or false, found the number 1"]
+    );
+    let e = err_lines(bed, &["walls=1"]);
+    assert_eq!(e.len(), 1, "{e:?}");
+    assert!(
+        !e[0].contains("struct") && !e[0].contains("BoxWalls"),
+        "{e:?}"
+    );
+    // A syntax error is one line too, with its line and column.
+    assert_eq!(
+        err_lines("scenario = \"bed\"\n[bed]\nlength = [1\n", &[]),
+        ["test.toml: TOML syntax error at line 3, column 12: invalid array; expected `]`"]
+    );
+}
+
+#[test]
+fn one_cause_gives_one_error() {
+    let bed = builtin::text("bed").unwrap();
+    assert_eq!(
+        err_lines(bed, &["bed.length=0"]),
+        ["bed.length = 0: must be > 0 m (allowed: (0, inf))"]
+    );
+    assert_eq!(
+        err_lines("scenario = \"bed\"\n", &["bed.radius=-0.002"]),
+        ["bed.radius = -0.002: must be > 0 m (allowed: (0, inf))"]
+    );
+    let custom = builtin::text("custom").unwrap();
+    assert_eq!(
+        err_lines(custom, &["material.wall_friction=-0.5"]),
+        ["material.wall_friction = -0.5: must be >= 0 (allowed: [0, inf))"]
+    );
+    // One huge grain overlaps everything: a few lines and a count.
+    let big = custom.replacen("radius = 0.002", "radius = 10.0", 1);
+    let e = err_lines(&big, &[]);
+    assert_eq!(e.len(), 4, "{e:?}");
+    assert_eq!(e[3], "... and 4 more overlaps");
+}
+
+#[test]
+fn unknown_keys_in_a_table_point_to_the_top_level() {
+    let bed = format!("{}gravity = [0.0, -9.81]\n", builtin::text("bed").unwrap());
+    assert_eq!(
+        err_lines(&bed, &[]),
+        [
+            "walls.gravity: unknown key in [walls] (valid: friction, kind, height); gravity is a \
+          top-level key: put it above the first [table] header"
+        ]
+    );
+    // A close spelling in the same table is still suggested.
+    let e = err_of("scenario = \"bed\"\n[walls]\nhieght = 0.1\n", &[]);
+    assert!(e.contains("did you mean `height`?"), "{e}");
+}
+
+#[test]
+fn conflicting_sets_are_refused_but_may_override_the_file() {
+    let bed = builtin::text("bed").unwrap();
+    assert_eq!(
+        err_lines(bed, &["bed.radius=0.003", "bed.radius_min=0.001"]),
+        [
+            "bed.radius_min: --set bed.radius_min=0.001 conflicts with --set bed.radius=0.003: \
+          bed.radius_min and bed.radius cannot be given together; give one or the other"
+        ]
+    );
+    let e = err_of(bed, &["material.restitution=0.5", "material.cn=3"]);
+    assert!(
+        e.contains("material.cn=3") && e.contains("material.restitution=0.5"),
+        "{e}"
+    );
+    // Over the file's radius_min/radius_max and cn/ct, one --set each still works.
+    let s = Scenario::builtin(
+        "bed",
+        &["bed.radius=0.003".into(), "material.restitution=0.5".into()],
+    )
+    .unwrap();
+    assert_eq!(s.spec.bed.as_ref().unwrap().radius_min, Some(0.003));
+    assert_eq!(s.spec.material.cn, None);
+}
+
+#[test]
+fn sub_dt_output_intervals_warn() {
+    let s = Scenario::builtin(
+        "bed",
+        &[
+            "output.interval=1e-5".into(),
+            "output.frames=5e-5".into(),
+            "settle_time=0.001".into(),
+        ],
+    )
+    .unwrap();
+    let w = s.build().unwrap().warnings;
+    assert!(
+        w.iter()
+            .any(|w| w.starts_with("output.interval = 0.00001 s is shorter than dt")),
+        "{w:?}"
+    );
+    assert!(
+        w.iter().any(|w| w.starts_with("output.frames = 0.00005 s")),
+        "{w:?}"
+    );
+    let s = Scenario::builtin("bed", &[]).unwrap();
+    assert!(s.build().unwrap().warnings.is_empty());
+    // Unitless ranges have no double space.
+    let e = err_of("scenario = \"bed\"\n", &["material.friction=-1"]);
+    assert!(e.contains("must be >= 0 (allowed"), "{e}");
+}

@@ -23,9 +23,27 @@ struct Checker {
     errs: Vec<ScenarioError>,
 }
 
+/// ` unit` for a message, nothing for a unitless value (no double space).
+fn with_unit(unit: &str) -> String {
+    if unit.is_empty() {
+        String::new()
+    } else {
+        format!(" {unit}")
+    }
+}
+
 impl Checker {
+    /// Records an error once: two checks that reach the same fault give one line.
     fn err(&mut self, key: &str, msg: String) {
-        self.errs.push(ScenarioError::new(key, msg));
+        let e = ScenarioError::new(key, msg);
+        if !self.errs.contains(&e) {
+            self.errs.push(e);
+        }
+    }
+    /// Whether no error names `key`: checks derived from a key are skipped once the key itself
+    /// is refused, so that one bad value gives one message.
+    fn ok(&self, key: &str) -> bool {
+        !self.errs.iter().any(|e| e.key == key)
     }
     fn finite(&mut self, key: &str, v: f64) -> bool {
         if !v.is_finite() {
@@ -38,7 +56,7 @@ impl Checker {
         if self.finite(key, v) && v <= 0.0 {
             self.err(
                 key,
-                format!("= {v}: must be > 0 {unit} (allowed: (0, inf))"),
+                format!("= {v}: must be > 0{} (allowed: (0, inf))", with_unit(unit)),
             );
         }
     }
@@ -46,7 +64,7 @@ impl Checker {
         if self.finite(key, v) && v < 0.0 {
             self.err(
                 key,
-                format!("= {v}: must be >= 0 {unit} (allowed: [0, inf))"),
+                format!("= {v}: must be >= 0{} (allowed: [0, inf))", with_unit(unit)),
             );
         }
     }
@@ -185,9 +203,6 @@ fn material(c: &mut Checker, m: &mut MaterialSection) {
     }
     c.non_negative("material.friction", m.friction, "");
     c.non_negative("material.rolling_friction", m.rolling_friction, "");
-    if let Some(w) = m.wall_friction {
-        c.non_negative("material.wall_friction", w, "");
-    }
     match m.restitution {
         Some(e) => {
             if c.finite("material.restitution", e) && !(e > 0.0 && e <= 1.0) {
@@ -293,6 +308,8 @@ fn bed_box(
         c.err("bed.gap", format!("= {gap}: allowed range [0, 1)"));
     }
     c.one_of("bed.packing", &b.packing, &PACKING_NAMES);
+    // A monodisperse radius sets radius_min and radius_max: its own check covers them.
+    let from_radius = b.radius.is_some() && b.radius_min.is_none() && b.radius_max.is_none();
     if let Some(r) = b.radius {
         c.positive("bed.radius", r, "m");
         for (key, v) in [
@@ -318,8 +335,10 @@ fn bed_box(
         .radius_min
         .get_or_insert(b.radius_max.unwrap_or(DEFAULT_RADIUS));
     let rmax = *b.radius_max.get_or_insert(rmin);
-    c.positive("bed.radius_min", rmin, "m");
-    c.positive("bed.radius_max", rmax, "m");
+    if !from_radius {
+        c.positive("bed.radius_min", rmin, "m");
+        c.positive("bed.radius_max", rmax, "m");
+    }
     if rmin > rmax {
         c.err(
             "bed.radius_min",
@@ -327,7 +346,16 @@ fn bed_box(
         );
     }
     let d = 2.0 * rmax * (1.0 + gap.max(0.0));
-    if length.is_finite() && depth.is_finite() && (length < d || depth < d) {
+    let inputs_ok = [
+        "bed.length",
+        "bed.depth",
+        "bed.radius",
+        "bed.radius_max",
+        "bed.gap",
+    ]
+    .iter()
+    .all(|k| c.ok(k));
+    if inputs_ok && (length < d || depth < d) {
         c.err(
             if length < d {
                 "bed.length"
@@ -342,7 +370,7 @@ fn bed_box(
         );
     }
     let cells = (length / rmax) * (depth / rmax);
-    if cells.is_finite() && cells > 4.0e7 {
+    if inputs_ok && cells.is_finite() && cells > 4.0e7 {
         c.err(
             "bed.length",
             format!(
@@ -615,16 +643,23 @@ fn dof(c: &mut Checker, key: &str, d: &DofSpec) {
     }
 }
 
+/// Overlaps reported one by one; the rest are counted in one line.
+const OVERLAPS_SHOWN: usize = 3;
+
+/// The scan stops after this many overlaps (a pile of grains at one point would otherwise
+/// take quadratic time just to count them).
+const OVERLAPS_COUNTED: usize = 1000;
+
 /// Grains overlapping each other, a wall or a body circle by more than
-/// [`OVERLAP_TOLERANCE`] of the smaller radius at t = 0.
+/// [`OVERLAP_TOLERANCE`] of the smaller radius at t = 0. One misplaced grain can overlap
+/// many others, so only the first few are listed.
 fn overlaps(c: &mut Checker, s: &Scenario) {
     let g = &s.spec.grains;
     let tol = |a: f64, b: f64| OVERLAP_TOLERANCE * a.min(b);
     let mut order: Vec<usize> = (0..g.len()).collect();
     order.sort_by(|&a, &b| g[a].x.total_cmp(&g[b].x));
     let rmax = g.iter().map(|q| q.radius).fold(0.0f64, f64::max);
-    let limit = 20;
-    let mut found = 0usize;
+    let mut found: Vec<(String, String)> = Vec::new();
     'outer: for (n, &i) in order.iter().enumerate() {
         for &j in &order[n + 1..] {
             if g[j].x - g[i].x > g[i].radius + rmax {
@@ -634,59 +669,71 @@ fn overlaps(c: &mut Checker, s: &Scenario) {
             let overlap = g[i].radius + g[j].radius - d;
             if overlap > tol(g[i].radius, g[j].radius) {
                 let (a, b) = (i.min(j), i.max(j));
-                c.err(
-                    &format!("grains[{b}]"),
+                found.push((
+                    format!("grains[{b}]"),
                     format!(
                         "overlaps grains[{a}] by {overlap:.3e} m; allowed at most {} of the \
                          smaller radius ({:.3e} m)",
                         OVERLAP_TOLERANCE,
                         tol(g[i].radius, g[j].radius)
                     ),
-                );
-                found += 1;
-                if found >= limit {
+                ));
+                if found.len() >= OVERLAPS_COUNTED {
                     break 'outer;
                 }
             }
         }
     }
-    for (i, q) in g.iter().enumerate() {
-        if found >= limit {
-            break;
-        }
+    'grains: for (i, q) in g.iter().enumerate() {
         for (k, w) in s.spec.wall_segments.iter().enumerate() {
+            if found.len() >= OVERLAPS_COUNTED {
+                break 'grains;
+            }
             let wall = crate::walls::Wall::new(w.from, w.to);
             let overlap = q.radius - wall.distance([q.x, q.y]);
             if overlap > OVERLAP_TOLERANCE * q.radius {
-                c.err(
-                    &format!("grains[{i}]"),
+                found.push((
+                    format!("grains[{i}]"),
                     format!(
                         "overlaps walls[{k}] by {overlap:.3e} m; allowed at most {} of its \
                          radius",
                         OVERLAP_TOLERANCE
                     ),
-                );
-                found += 1;
+                ));
             }
         }
         for (k, b) in s.spec.bodies.iter().enumerate() {
+            if found.len() >= OVERLAPS_COUNTED {
+                break 'grains;
+            }
             for ci in &b.circles {
                 let d = ((q.x - ci[0]).powi(2) + (q.y - ci[1]).powi(2)).sqrt();
                 let overlap = q.radius + ci[2] - d;
                 if overlap > tol(q.radius, ci[2]) {
-                    c.err(
-                        &format!("grains[{i}]"),
+                    found.push((
+                        format!("grains[{i}]"),
                         format!(
                             "overlaps a circle of bodies[{k}] by {overlap:.3e} m; allowed at \
                              most {} of the smaller radius",
                             OVERLAP_TOLERANCE
                         ),
-                    );
-                    found += 1;
+                    ));
                     break;
                 }
             }
         }
+    }
+    for (key, msg) in found.iter().take(OVERLAPS_SHOWN) {
+        c.err(key, msg.clone());
+    }
+    if found.len() > OVERLAPS_SHOWN {
+        let more = found.len() - OVERLAPS_SHOWN;
+        let at_least = if found.len() >= OVERLAPS_COUNTED {
+            "at least "
+        } else {
+            ""
+        };
+        c.err("", format!("... and {at_least}{more} more overlaps"));
     }
 }
 
