@@ -285,7 +285,8 @@ fn cmd_run(
          threads){energy}",
         get("grains"),
         get("steps"),
-        get("sim_time"),
+        // Rounded: a sum of steps prints as 0.060000000000000005 otherwise.
+        (get("sim_time") * 1e9).round() / 1e9,
         progress::clock(get("wall_seconds")),
         get("grain_steps_per_second"),
     );

@@ -108,7 +108,7 @@ pub fn stable_dt(dt: f64, world: &World) -> Result<(), ParamError> {
 pub fn unstable_dt(world: &World) -> String {
     let (stable, critical) = (world.stable_dt(), world.critical_dt());
     format!(
-        "exceeds the stable time step {stable:.4e} s of the lightest grain's damped contacts \
+        "exceeds the stable time step {stable:.4e} s of damped contacts (lightest grain or body) \
          in a dense packing (seed Eq. 2.37, which ignores damping, gives sqrt(m/K_n) = \
          {critical:.4e} s); allowed dt <= {stable:.4e} s, recommended <= {:.4e} s",
         (0.2 * critical).min(stable)
