@@ -199,40 +199,39 @@ impl World {
         self.drives.push(d);
     }
 
-    /// Critical time step of seed Eq. 2.37: min over grains, and over bodies that move under
-    /// forces, of sqrt(m_i / K_n) [s]. It ignores damping and the number of contacts; the
-    /// stability limit is [`World::stable_dt`].
-    pub fn critical_dt(&self) -> f64 {
+    /// Mass and (smallest) radius of every element that moves under forces: the free grains
+    /// and the bodies that are not kinematic. They bound the time step.
+    fn moving_masses(&self) -> impl Iterator<Item = (f64, f64)> + '_ {
         let g = &self.grains;
-        let model = &self.material.model;
-        let grains =
-            (0..g.n_free).map(|i| (g.mass[i] / model.stiffness_for_dt(0.5 * g.radius[i])).sqrt());
+        let grains = (0..g.n_free).map(|i| (g.mass[i], g.radius[i]));
         let bodies = self.bodies.iter().filter(|b| !b.is_kinematic()).map(|b| {
             let rmin = b
                 .circles
                 .iter()
                 .map(|c| c.radius)
                 .fold(f64::INFINITY, f64::min);
-            (b.mass / model.stiffness_for_dt(0.5 * rmin)).sqrt()
+            (b.mass, rmin)
         });
-        grains.chain(bodies).fold(f64::INFINITY, f64::min)
+        grains.chain(bodies)
+    }
+
+    /// Critical time step of seed Eq. 2.37: min over grains, and over bodies that move under
+    /// forces, of sqrt(m_i / K_n) [s]. It ignores damping and the number of contacts; the
+    /// stability limit is [`World::stable_dt`].
+    pub fn critical_dt(&self) -> f64 {
+        let model = &self.material.model;
+        self.moving_masses()
+            .map(|(m, r)| (m / model.stiffness_for_dt(0.5 * r)).sqrt())
+            .fold(f64::INFINITY, f64::min)
     }
 
     /// Largest stable time step: min over grains, and over bodies that move under forces, of
     /// the damped dense-packing estimate of [`crate::contact::stability`] [s].
     pub fn stable_dt(&self) -> f64 {
-        let g = &self.grains;
         let model = &self.material.model;
-        let grains = (0..g.n_free).map(|i| model.stable_dt(g.mass[i], g.radius[i]));
-        let bodies = self.bodies.iter().filter(|b| !b.is_kinematic()).map(|b| {
-            let rmin = b
-                .circles
-                .iter()
-                .map(|c| c.radius)
-                .fold(f64::INFINITY, f64::min);
-            model.stable_dt(b.mass, rmin)
-        });
-        grains.chain(bodies).fold(f64::INFINITY, f64::min)
+        self.moving_masses()
+            .map(|(m, r)| model.stable_dt(m, r))
+            .fold(f64::INFINITY, f64::min)
     }
 
     /// Number of free grains.
