@@ -295,6 +295,9 @@ fn execute_appendage(
     quiet: bool,
     appendage: &Appendage,
 ) -> Result<RunReport, CliError> {
+    for w in scenario.interval_warnings() {
+        eprintln!("warning: {w}");
+    }
     let (rd, dir) = start_run(scenario, out)?;
     let formats = &scenario.spec.output.frame_formats;
     let mut frames = Frames::with_formats(&dir, scenario.frame_every(), formats)?;

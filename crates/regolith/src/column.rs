@@ -274,7 +274,7 @@ impl ColumnParams {
             params::positive("duration", d)?;
         }
         params::positive("output.interval", self.output_interval)?;
-        params::positive("column.profile_interval", self.profile_interval)?;
+        params::positive("output.profile_interval", self.profile_interval)?;
         if !(self.rest_fraction > 0.0 && self.rest_fraction < 1.0) {
             return Err(ParamError::new(
                 "column.rest_fraction",

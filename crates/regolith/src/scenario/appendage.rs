@@ -9,6 +9,7 @@
 //! Table 3.2: they are documented where they are derived, in the engine modules.
 
 use super::keys::levenshtein;
+use super::structure::{self, describe};
 use super::{Kind, ScenarioError, ScenarioErrors, FRAME_FORMAT_NAMES};
 use crate::column::{self, ColumnParams, ColumnRow, ProfileRow};
 use crate::params::{ParamError, Progress, RunError};
@@ -72,24 +73,21 @@ struct Field<P> {
     computed: bool,
 }
 
+/// Type errors read like the other kinds' (`expected a number, found a string "a"`).
 fn num(v: &Value) -> Result<f64, String> {
     match v {
         Value::Float(x) => Ok(*x),
         Value::Integer(i) => Ok(*i as f64),
-        other => Err(format!(
-            "= {other}: expected a number, found {}",
-            other.type_str()
-        )),
+        other => Err(format!("expected a number, found {}", describe(other))),
     }
 }
 
 fn count(v: &Value) -> Result<usize, String> {
     match v {
         Value::Integer(i) if *i >= 0 => Ok(*i as usize),
-        Value::Integer(i) => Err(format!("= {i}: allowed an integer >= 0")),
         other => Err(format!(
-            "= {other}: expected an integer, found {}",
-            other.type_str()
+            "expected a whole number >= 0, found {}",
+            describe(other)
         )),
     }
 }
@@ -424,16 +422,41 @@ fn column_fields() -> Vec<Field<ColumnParams>> {
     ]
 }
 
-/// The keys a table flattens to: `("pendulum.omega", value)`, in file order.
-fn flatten(prefix: &str, t: &toml::Table, out: &mut Vec<(String, Value)>) {
+/// Keys read by [`parse_with`] itself rather than by a [`Field`].
+const OUTPUT_KEYS: [&str; 3] = ["output.frames", "output.frame_formats", "output.render"];
+
+/// The kind's schema for [`structure::check_shapes_in`]: the root's keys (leaves and table
+/// names) and each table's keys, from the dotted field keys.
+fn schema(keys: &[&'static str]) -> Vec<(&'static str, Vec<&'static str>)> {
+    let mut tables: Vec<(&'static str, Vec<&'static str>)> = vec![("", Vec::new())];
+    for key in keys {
+        let (table, name) = key.split_once('.').unwrap_or(("", key));
+        if !table.is_empty() && !tables[0].1.contains(&table) {
+            tables[0].1.push(table);
+        }
+        match tables.iter_mut().find(|t| t.0 == table) {
+            Some(t) => t.1.push(name),
+            None => tables.push((table, vec![name])),
+        }
+    }
+    tables
+}
+
+/// The keys a table flattens to: `("pendulum.omega", value)`, in file order. Only the kind's
+/// tables are opened, so that a table where a number belongs is a type error, not a set of
+/// unknown keys.
+fn flatten(
+    tables: &[(&str, Vec<&str>)],
+    prefix: &str,
+    t: &toml::Table,
+    out: &mut Vec<(String, Value)>,
+) {
     for (k, v) in t {
-        let key = if prefix.is_empty() {
-            k.clone()
-        } else {
-            format!("{prefix}.{k}")
-        };
+        let key = super::keys::join(prefix, k);
         match v {
-            Value::Table(inner) => flatten(&key, inner, out),
+            Value::Table(inner) if prefix.is_empty() && tables.iter().any(|t| t.0 == key) => {
+                flatten(tables, &key, inner, out)
+            }
             _ => out.push((key, v.clone())),
         }
     }
@@ -451,8 +474,15 @@ fn parse_with<P: Clone>(
     mut params: P,
     validate: fn(&P) -> Result<(), ParamError>,
 ) -> Result<(P, FrameOutput), ScenarioErrors> {
+    let keys: Vec<&'static str> = fields.iter().map(|f| f.key).chain(OUTPUT_KEYS).collect();
+    let tables = schema(&keys);
+    let borrowed: Vec<(&str, &[&str])> = tables.iter().map(|(t, k)| (*t, &k[..])).collect();
+    let misshapen = structure::check_shapes_in(table, &borrowed);
+    if !misshapen.is_empty() {
+        return Err(ScenarioErrors(misshapen));
+    }
     let mut flat = Vec::new();
-    flatten("", table, &mut flat);
+    flatten(&tables, "", table, &mut flat);
     let mut errs = Vec::new();
     let mut out = FrameOutput::default_for(kind);
     for (key, v) in flat {
@@ -475,7 +505,7 @@ fn parse_with<P: Clone>(
                 Some(b) => out.render = b,
                 None => errs.push(ScenarioError::new(
                     &key,
-                    format!("= {v}: expected true or false"),
+                    format!("expected true or false, found {}", describe(&v)),
                 )),
             }
             continue;
@@ -501,7 +531,10 @@ fn parse_with<P: Clone>(
                 }
                 None => errs.push(ScenarioError::new(
                     &key,
-                    format!("= {v}: expected a list such as [\"csv\"]"),
+                    format!(
+                        "expected an array such as [\"csv\"], found {}",
+                        describe(&v)
+                    ),
                 )),
             }
             continue;
@@ -517,7 +550,7 @@ fn parse_with<P: Clone>(
                 format!(
                     "unknown key for scenario = \"{}\"; {}",
                     kind.name(),
-                    closest(&key, fields)
+                    closest(&key, &keys, &tables)
                 ),
             )),
         }
@@ -534,12 +567,9 @@ fn parse_with<P: Clone>(
     }
 }
 
-fn closest<P>(key: &str, fields: &[Field<P>]) -> String {
-    let all: Vec<&str> = fields
-        .iter()
-        .map(|f| f.key)
-        .chain(["output.frames", "output.frame_formats", "output.render"])
-        .collect();
+/// The closest valid key of the kind (a key put in the wrong table is a common slip), else
+/// the valid keys of the unknown key's table.
+fn closest(key: &str, all: &[&str], tables: &[(&str, Vec<&str>)]) -> String {
     let (d, best) = all
         .iter()
         .map(|k| (levenshtein(key, k), *k))
@@ -548,7 +578,12 @@ fn closest<P>(key: &str, fields: &[Field<P>]) -> String {
     if d <= (key.chars().count() / 3).max(2) {
         format!("did you mean `{best}`?")
     } else {
-        format!("valid keys: {}", all.join(", "))
+        let (table, _) = key.split_once('.').unwrap_or(("", key));
+        let here = tables.iter().find(|t| t.0 == table).unwrap_or(&tables[0]);
+        match here.0 {
+            "" => format!("valid top-level keys: {}", here.1.join(", ")),
+            t => format!("valid keys in [{t}]: {}", here.1.join(", ")),
+        }
     }
 }
 
@@ -757,7 +792,7 @@ impl Appendage {
             Kind::Column => column_fields().iter().map(|f| f.key).collect(),
             _ => Vec::new(),
         };
-        keys.extend(["output.frames", "output.frame_formats", "output.render"]);
+        keys.extend(OUTPUT_KEYS);
         keys
     }
 }
@@ -812,5 +847,27 @@ mod tests {
         .unwrap_err()
         .to_string();
         assert!(e.contains("bed.rows") && e.contains(">= 0"), "{e}");
+    }
+
+    #[test]
+    fn shapes_and_types_read_like_the_other_kinds() {
+        let err = |text: &str| parse(Kind::Pendulum, &table(text)).unwrap_err().to_string();
+        assert_eq!(
+            err("pendulum = [1, 2]\n"),
+            "pendulum: expected a table of keys (length, width, ...), found an array"
+        );
+        assert_eq!(
+            err("[pendulum]\nomega = \"a\"\n"),
+            "pendulum.omega: expected a number, found a string \"a\""
+        );
+        assert_eq!(
+            err("[pendulum.omega]\na = 1\n"),
+            "pendulum.omega: expected a number, found a table"
+        );
+        assert_eq!(
+            err("[output]\nrender = 1\n"),
+            "output.render: expected true or false, found the number 1"
+        );
+        assert!(err("[pendulum]\nfoo = 1\n").contains("valid keys in [pendulum]: length,"));
     }
 }

@@ -322,13 +322,19 @@ impl Scenario {
 
     /// Remarks on output intervals shorter than dt: like every interval, they are rounded to
     /// a whole number of steps (at least one), so the run writes less often than asked.
-    fn interval_warnings(&self) -> Vec<String> {
+    /// Public for the appendage kinds, whose runs are not built here.
+    pub fn interval_warnings(&self) -> Vec<String> {
         let o = &self.spec.output;
         let dt = self.spec.dt;
+        let profile = match &self.appendage {
+            Some(Appendage::Column(p)) => p.profile_interval,
+            _ => 0.0,
+        };
         let mut w = Vec::new();
         for (key, v, what) in [
             ("output.interval", o.interval, "a time-series row"),
             ("output.frames", o.frames, "a frame"),
+            ("output.profile_interval", profile, "a profile"),
         ] {
             if v > 0.0 && v < dt && (key != "output.frames" || !o.frame_formats.is_empty()) {
                 w.push(format!(

@@ -25,9 +25,12 @@ pub fn describe(v: &Value) -> String {
     }
 }
 
+/// A schema: each table's path and its keys (`[]` marks arrays of tables), as [`TABLES`].
+pub type Tables<'a> = [(&'a str, &'a [&'a str])];
+
 /// A table's keys for a message: all of them when few, else the first two and `...`.
-fn key_list(table: &str) -> String {
-    let ks = TABLES
+fn key_list(tables: &Tables, table: &str) -> String {
+    let ks = tables
         .iter()
         .find(|(t, _)| *t == table)
         .map_or(&[][..], |(_, k)| *k);
@@ -38,32 +41,46 @@ fn key_list(table: &str) -> String {
     }
 }
 
-fn has_table(schema: &str) -> bool {
-    TABLES.iter().any(|(t, _)| *t == schema)
+fn has_table(tables: &Tables, schema: &str) -> bool {
+    tables.iter().any(|(t, _)| *t == schema)
 }
 
 /// Checks that every key the schema gives as a table holds a table, and every array of
 /// tables holds tables; one error per misshapen value. Unknown keys are skipped (they are
 /// reported by [`keys::check_unknown`]).
 pub fn check_shapes(root: &toml::Table) -> Vec<ScenarioError> {
+    check_shapes_in(root, TABLES)
+}
+
+/// [`check_shapes`] against another schema (the appendage kinds build theirs from their keys).
+pub fn check_shapes_in(root: &toml::Table, tables: &Tables) -> Vec<ScenarioError> {
     let mut errs = Vec::new();
-    walk(root, "", "", &mut errs);
+    walk(tables, root, "", "", &mut errs);
     errs
 }
 
-fn walk(t: &toml::Table, schema: &str, path: &str, errs: &mut Vec<ScenarioError>) {
+fn walk(tables: &Tables, t: &toml::Table, schema: &str, path: &str, errs: &mut Vec<ScenarioError>) {
     for (k, v) in t {
         let sub = keys::join(schema, k);
         let p = keys::join(path, k);
-        let (table, array) = (has_table(&sub), has_table(&format!("{sub}[]")));
+        let (table, array) = (
+            has_table(tables, &sub),
+            has_table(tables, &format!("{sub}[]")),
+        );
         // `motion = "free"` names all degrees of freedom at once.
         let word = sub == "bodies[].motion";
         match v {
-            Value::Table(inner) if table => walk(inner, &sub, &p, errs),
+            Value::Table(inner) if table => walk(tables, inner, &sub, &p, errs),
             Value::Array(items) if array && items.iter().all(Value::is_table) => {
                 for (i, item) in items.iter().enumerate() {
                     if let Value::Table(inner) = item {
-                        walk(inner, &format!("{sub}[]"), &format!("{p}[{i}]"), errs);
+                        walk(
+                            tables,
+                            inner,
+                            &format!("{sub}[]"),
+                            &format!("{p}[{i}]"),
+                            errs,
+                        );
                     }
                 }
             }
@@ -73,7 +90,7 @@ fn walk(t: &toml::Table, schema: &str, path: &str, errs: &mut Vec<ScenarioError>
                         &format!("{p}[{i}]"),
                         format!(
                             "expected a table of keys ({}), found {}",
-                            key_list(&format!("{sub}[]")),
+                            key_list(tables, &format!("{sub}[]")),
                             describe(item)
                         ),
                     ));
@@ -84,17 +101,17 @@ fn walk(t: &toml::Table, schema: &str, path: &str, errs: &mut Vec<ScenarioError>
                 let expected = match (table, array) {
                     (true, true) => format!(
                         "a table [{k}] ({}) or an array of [[{k}]] tables ({})",
-                        key_list(&sub),
-                        key_list(&format!("{sub}[]"))
+                        key_list(tables, &sub),
+                        key_list(tables, &format!("{sub}[]"))
                     ),
                     (true, false) if word => format!(
                         "\"free\", \"fixed\" or a table of keys ({})",
-                        key_list(&sub)
+                        key_list(tables, &sub)
                     ),
-                    (true, false) => format!("a table of keys ({})", key_list(&sub)),
+                    (true, false) => format!("a table of keys ({})", key_list(tables, &sub)),
                     _ => format!(
                         "an array of [[{k}]] tables ({})",
-                        key_list(&format!("{sub}[]"))
+                        key_list(tables, &format!("{sub}[]"))
                     ),
                 };
                 errs.push(ScenarioError::new(
