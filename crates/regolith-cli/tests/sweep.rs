@@ -405,3 +405,31 @@ fn the_seed_studies_parse_and_plan() {
     }
     fs::remove_dir_all(&d).unwrap();
 }
+
+/// Sweep-file errors read like scenario-file errors: one line each, naming the file once.
+#[test]
+fn sweep_file_errors_are_one_line_each() {
+    let d = scratch("one_line");
+    let run = |file: &str| {
+        fs::write(d.join("sw.toml"), file).unwrap();
+        let o = regolith(&["sweep", "sw.toml", "--out", "out"], &d);
+        assert_eq!(o.status.code(), Some(2), "{}", text(&o.stderr));
+        assert!(!d.join("out").exists(), "a failed sweep left a directory");
+        text(&o.stderr)
+    };
+    assert_eq!(
+        run("base = \"bed\"\n[vary]\n\"bed.length\" = [0.1, = 2]\n"),
+        "error: sw.toml: TOML syntax error at line 3, column 22: invalid array; expected `]`\n"
+    );
+    assert_eq!(
+        run("base = \"bed\"\nmod = \"zip\"\n[vary]\nbed.lenght = [0.1]\n"),
+        "error: sw.toml: mod: unknown sweep key; did you mean `mode`?\n\
+         error: sw.toml: vary.bed.lenght: `bed.lenght` is not a scenario key; did you mean \
+         `bed.length`?\n"
+    );
+    assert_eq!(
+        run("base = \"bed\"\n[vary]\n\"bed.length\" = [\"a\"]\n"),
+        "error: sw.toml: case `length=a`: bed.length: expected a number, found a string \"a\"\n"
+    );
+    fs::remove_dir_all(&d).unwrap();
+}

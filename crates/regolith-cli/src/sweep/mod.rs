@@ -20,7 +20,7 @@ use crate::run;
 use crate::CliError;
 use clap::Args;
 use regolith::output::{atomic_write, RunDir};
-use regolith::scenario::{builtin, Scenario};
+use regolith::scenario::{builtin, Scenario, ScenarioErrors};
 use regolith::sweep::{Case, Shard, SweepSpec};
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicUsize, Ordering};
@@ -115,14 +115,27 @@ fn base_text(base: &str, sweep_dir: &Path) -> Result<(String, String), CliError>
 }
 
 /// Parses the sweep file and resolves every case; any bad input fails here, before a case runs.
+/// One line per error, each naming the sweep file (a syntax error names it already).
+fn in_file(origin: &str, e: &ScenarioErrors) -> CliError {
+    let lines: Vec<String> =
+        e.0.iter()
+            .map(|x| {
+                if x.key.is_empty() {
+                    x.to_string()
+                } else {
+                    format!("{origin}: {x}")
+                }
+            })
+            .collect();
+    CliError::Input(lines.join("\n"))
+}
+
 fn plan(args: &SweepArgs) -> Result<(SweepSpec, Vec<Planned>, PathBuf), CliError> {
     let origin = args.file.display().to_string();
     let text = std::fs::read_to_string(&args.file)
         .map_err(|e| CliError::Input(format!("cannot read sweep file {origin}: {e}")))?;
-    let spec = SweepSpec::from_toml(&text, &origin).map_err(|e| {
-        CliError::Input(format!("{origin}: {}", e.to_string().replace('\n', "\n  ")))
-    })?;
-    let cases = spec.cases().map_err(|e| input(format!("{origin}: {e}")))?;
+    let spec = SweepSpec::from_toml(&text, &origin).map_err(|e| in_file(&origin, &e))?;
+    let cases = spec.cases().map_err(|e| in_file(&origin, &e))?;
     let sweep_dir = args
         .file
         .parent()

@@ -21,6 +21,7 @@ mod validate;
 pub use appendage::{Appendage, FrameOutput};
 pub use probe::{Probe, SoilProbe};
 pub use schema::ScenarioFile;
+pub use structure::syntax_error;
 
 use crate::bodies::{Body, BodyCircle, Dof, Schedule};
 use crate::contact::{Damping, Friction, HertzMindlin, Linear, Model, Rolling};
@@ -360,22 +361,8 @@ impl Scenario {
         origin: &str,
         sets: &[String],
     ) -> Result<Scenario, ScenarioErrors> {
-        let mut table: toml::Table = toml::from_str(text).map_err(|e| {
-            // One line: toml's Display draws the offending line over several.
-            let what = e.message().trim_end().replace('\n', "; ");
-            let at = e.span().map_or(String::new(), |r| {
-                // An error at the end of the text is shown on its last line, as toml does.
-                let start = r.start.min(text.len().saturating_sub(1));
-                let before = text.get(..start).unwrap_or(text);
-                let line = before.matches('\n').count() + 1;
-                let column = before[before.rfind('\n').map_or(0, |n| n + 1)..]
-                    .chars()
-                    .count()
-                    + 1;
-                format!(" at line {line}, column {column}")
-            });
-            ScenarioError::new("", format!("{origin}: TOML syntax error{at}: {what}"))
-        })?;
+        let mut table: toml::Table =
+            toml::from_str(text).map_err(|e| structure::syntax_error(text, origin, &e))?;
         keys::apply_sets(&mut table, sets)?;
         if let Some(kind) = table
             .get("scenario")

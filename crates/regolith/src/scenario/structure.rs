@@ -9,6 +9,24 @@ use super::keys::{self, TABLES};
 use super::ScenarioError;
 use toml::Value;
 
+/// A TOML syntax error on one line, naming `origin` and the line and column: toml's Display
+/// draws the offending line over several. Shared by scenario and sweep files.
+pub fn syntax_error(text: &str, origin: &str, e: &toml::de::Error) -> ScenarioError {
+    let what = e.message().trim_end().replace('\n', "; ");
+    let at = e.span().map_or(String::new(), |r| {
+        // An error at the end of the text is shown on its last line, as toml does.
+        let start = r.start.min(text.len().saturating_sub(1));
+        let before = text.get(..start).unwrap_or(text);
+        let line = before.matches('\n').count() + 1;
+        let column = before[before.rfind('\n').map_or(0, |n| n + 1)..]
+            .chars()
+            .count()
+            + 1;
+        format!(" at line {line}, column {column}")
+    });
+    ScenarioError::new("", format!("{origin}: TOML syntax error{at}: {what}"))
+}
+
 /// A value as the user wrote it: `the number 0.5`, `a string "a"`, `an array`.
 pub fn describe(v: &Value) -> String {
     match v {

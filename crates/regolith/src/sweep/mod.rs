@@ -28,7 +28,7 @@
 mod ordered;
 
 use crate::scenario::keys::{levenshtein, TABLES};
-use crate::scenario::{ScenarioError, ScenarioErrors};
+use crate::scenario::{syntax_error, ScenarioError, ScenarioErrors};
 use ordered::Node;
 use toml::Value;
 
@@ -75,12 +75,8 @@ impl SweepSpec {
     /// Parses a sweep file; `origin` names it in syntax errors. Every key of `[vary]` and
     /// `[set]` is checked against the scenario schema (the closest valid key is named).
     pub fn from_toml(text: &str, origin: &str) -> Result<SweepSpec, ScenarioErrors> {
-        let table: toml::Table = toml::from_str(text).map_err(|e| {
-            ScenarioError::new(
-                "",
-                format!("{origin}: TOML syntax error: {}", e.to_string().trim_end()),
-            )
-        })?;
+        let table: toml::Table =
+            toml::from_str(text).map_err(|e| syntax_error(text, origin, &e))?;
         let mut errs = Vec::new();
         for k in table.keys() {
             if !SWEEP_KEYS.contains(&k.as_str()) {
@@ -130,12 +126,8 @@ impl SweepSpec {
             }
         };
         // Second pass in document order (toml::Table sorts its keys).
-        let doc: ordered::Document = toml::from_str(text).map_err(|e| {
-            ScenarioError::new(
-                "",
-                format!("{origin}: TOML syntax error: {}", e.to_string().trim_end()),
-            )
-        })?;
+        let doc: ordered::Document =
+            toml::from_str(text).map_err(|e| syntax_error(text, origin, &e))?;
         let mut vary = Vec::new();
         match doc.get("vary") {
             None => errs.push(ScenarioError::new(
@@ -147,6 +139,10 @@ impl SweepSpec {
             Some(Node::Table(t)) => {
                 for (key, value) in ordered::flatten(t) {
                     let path = format!("vary.{key}");
+                    if SWEEP_KEYS.contains(&key.as_str()) {
+                        errs.push(misplaced(&path, &key));
+                        continue;
+                    }
                     if let Err(e) = check_key(&key) {
                         errs.push(ScenarioError::new(&path, e.message));
                         continue;
@@ -181,7 +177,9 @@ impl SweepSpec {
             Some(Node::Table(t)) => {
                 for (key, value) in ordered::flatten(t) {
                     let path = format!("set.{key}");
-                    if let Err(e) = check_key(&key) {
+                    if SWEEP_KEYS.contains(&key.as_str()) {
+                        errs.push(misplaced(&path, &key));
+                    } else if let Err(e) = check_key(&key) {
                         errs.push(ScenarioError::new(&path, e.message));
                     } else if vary.iter().any(|(k, _)| *k == key) {
                         errs.push(ScenarioError::new(
@@ -404,6 +402,18 @@ fn closest<'a>(key: &str, valid: impl Iterator<Item = &'a str>) -> Option<&'a st
         .min_by_key(|(d, _)| *d)
         .filter(|(d, _)| *d <= (key.chars().count() / 3).max(2))
         .map(|(_, k)| k)
+}
+
+/// A sweep key written under `[vary]` or `[set]`: TOML puts every key after a header into
+/// that table, so this is a misplaced line rather than a misspelt scenario key.
+fn misplaced(path: &str, key: &str) -> ScenarioError {
+    ScenarioError::new(
+        path,
+        format!(
+            "`{key}` is a key of the sweep file, not of the scenario: put it above the first \
+             [table] header"
+        ),
+    )
 }
 
 /// Checks that `path` (dotted) names a scenario key; the error names the closest valid key.

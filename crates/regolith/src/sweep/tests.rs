@@ -108,7 +108,15 @@ fn bad_sweep_files_name_the_key() {
         "{e}"
     );
     let e = errors("base = 'wheel'\n[vary\n");
-    assert!(e.contains("t.toml") && e.contains("syntax"), "{e}");
+    assert!(
+        e.starts_with("t.toml: TOML syntax error at line 2, column ") && !e.contains('\n'),
+        "{e}"
+    );
+    let e = errors("base = 'wheel'\n[vary]\ndt = [1e-4]\nmode = 'zip'\n");
+    assert!(
+        e.contains("vary.mode: `mode` is a key of the sweep file"),
+        "{e}"
+    );
 }
 
 #[test]
