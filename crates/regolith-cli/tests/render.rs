@@ -169,6 +169,67 @@ fn render_refuses_what_is_not_a_run_with_frames() {
     let e = stderr(&o);
     assert_eq!(o.status.code(), Some(2), "{e}");
     assert!(e.contains("000001.vtp"), "{e}");
+    assert_eq!(new_entries(&d.join("run")), Vec::<String>::new());
+    let _ = fs::remove_dir_all(&d);
+}
+
+/// Entries of a run directory that `regolith run` does not write (render output, staging).
+fn new_entries(run: &Path) -> Vec<String> {
+    let written = [
+        "frames",
+        "frames.pvd",
+        "scenario.toml",
+        "summary.json",
+        "timeseries.csv",
+    ];
+    let mut v: Vec<String> = fs::read_dir(run)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .filter(|n| !written.contains(&n.as_str()))
+        .collect();
+    v.sort();
+    v
+}
+
+#[test]
+fn render_refuses_a_corrupt_time_series_and_leaves_nothing() {
+    let d = scratch("corrupt_series");
+    small_run(&d, "bed", &[]);
+    let run = d.join("run");
+    let good = fs::read_to_string(run.join("timeseries.csv")).unwrap();
+    let header = good.lines().next().unwrap().to_string();
+    let row = good.lines().nth(1).unwrap().to_string();
+    let short_row = row.rsplit_once(',').unwrap().0.to_string();
+    let word_row = format!("abc{}", &row[row.find(',').unwrap()..]);
+    for (text, expected) in [
+        (
+            "garbage,,,\n".to_string(),
+            "timeseries.csv line 1: column 2 has an empty name".to_string(),
+        ),
+        (
+            "t,kinetic_energy\n0,1\n".into(),
+            "timeseries.csv line 1: the header lacks rotational_energy, contacts, \
+             max_contact_force (expected the columns of scenario = \"bed\": t, \
+             kinetic_energy, rotational_energy, contacts, max_contact_force)"
+                .into(),
+        ),
+        (
+            format!("{header}\n{row}\n{short_row}\n"),
+            "timeseries.csv line 3: 4 fields, expected 5 as in the header".into(),
+        ),
+        (
+            format!("{header}\n{word_row}\n"),
+            "timeseries.csv line 2: t = `abc`: expected a number".into(),
+        ),
+    ] {
+        fs::write(run.join("timeseries.csv"), &text).unwrap();
+        let o = regolith(&["render", "run"], &d);
+        let e = stderr(&o);
+        assert_eq!(o.status.code(), Some(2), "{text}: {e}");
+        assert_eq!(e.lines().count(), 1, "{e}");
+        assert!(e.contains(&expected), "{text}: {e}");
+        assert_eq!(new_entries(&run), Vec::<String>::new(), "{text}");
+    }
     let _ = fs::remove_dir_all(&d);
 }
 
@@ -282,7 +343,8 @@ fn a_real_vtk_reader_opens_the_frames() {
 
 #[test]
 fn pendulum_time_series_get_their_figure() {
-    // The pendulum columns of DESIGN.md in a run directory (the frames of a custom run).
+    // The pendulum columns of DESIGN.md in a run directory (the frames of a custom run,
+    // relabelled a pendulum run).
     let d = scratch("pendulum");
     small_run(&d, "custom", &[]);
     let run = d.join("run");
@@ -308,6 +370,14 @@ fn pendulum_time_series_get_their_figure() {
     }
     fs::write(run.join("timeseries.csv"), ts).unwrap();
     let _ = fs::remove_file(run.join("timeseries_filtered.csv"));
+    // render checks the columns against the kind in scenario.toml.
+    let sp = run.join("scenario.toml");
+    let st = fs::read_to_string(&sp).unwrap();
+    fs::write(
+        &sp,
+        st.replace("scenario = \"custom\"", "scenario = \"pendulum\""),
+    )
+    .unwrap();
     let o = regolith(&["render", "run", "--stride", "5"], &d);
     assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
     let (w, h) = png_size(&run.join("plots/pendulum_timeseries.png"));

@@ -194,27 +194,108 @@ pub fn render_run(dir: &Path, opts: &RenderOptions) -> Result<RenderReport, VizE
             dir.display()
         )));
     }
+    // The time series is checked before any frame is drawn: a corrupt one fails fast.
+    let series = read_series(dir)?;
     let mut report = RenderReport {
         frames: frames.len(),
         ..RenderReport::default()
     };
-    let mkdir = |p: PathBuf| -> Result<PathBuf, VizError> {
-        std::fs::create_dir_all(&p)
-            .map_err(|e| VizError::Runtime(format!("cannot create {}: {e}", p.display())))?;
-        Ok(p)
-    };
-    if !frames.is_empty() {
-        let forces = mkdir(dir.join("forces"))?;
-        render_frames(dir, &forces, &frames, opts, &mut report)?;
-    }
-    let plots = mkdir(dir.join("plots"))?;
-    render_plots(dir, &plots, &mut report.files)?;
+    // Everything is drawn into a hidden staging directory and moved into place at the end,
+    // so that a failed render leaves no empty or partial forces/, plots/ or chains.csv.
+    let stage = dir.join(format!(".render.tmp-{}", std::process::id()));
+    let result = render_into(dir, &stage, &frames, series.as_ref(), opts, &mut report)
+        .and_then(|()| publish(dir, &stage, &mut report.files));
+    let _ = std::fs::remove_dir_all(&stage);
+    result?;
     report.seconds = start.elapsed().as_secs_f64();
     Ok(report)
 }
 
-fn render_frames(
+/// `timeseries.csv` of `dir`, when there is one, checked against the columns its scenario
+/// kind writes (`scenario = "..."` in `scenario.toml`; only `t` when that is unknown).
+fn read_series(dir: &Path) -> Result<Option<plot::Table>, VizError> {
+    let path = dir.join("timeseries.csv");
+    if !path.is_file() {
+        return Ok(None);
+    }
+    let ts = plot::Table::read(&path).map_err(VizError::Input)?;
+    let kind = std::fs::read_to_string(dir.join("scenario.toml"))
+        .ok()
+        .and_then(|text| {
+            text.lines()
+                .find_map(|l| l.strip_prefix("scenario = "))
+                .map(|v| v.trim().trim_matches('"').to_string())
+        })
+        .and_then(|name| regolith::scenario::Kind::from_name(&name));
+    match kind {
+        Some(k) => ts.require(
+            &path,
+            &k.timeseries_columns(),
+            &format!("scenario = \"{}\"", k.name()),
+        ),
+        None => ts.require(&path, &["t"], "a run"),
+    }
+    .map_err(VizError::Input)?;
+    Ok(Some(ts))
+}
+
+fn mkdir(p: PathBuf) -> Result<PathBuf, VizError> {
+    std::fs::create_dir_all(&p)
+        .map_err(|e| VizError::Runtime(format!("cannot create {}: {e}", p.display())))?;
+    Ok(p)
+}
+
+/// Draws the frames and plots of `dir` into `stage`.
+fn render_into(
     dir: &Path,
+    stage: &Path,
+    frames: &[(usize, PathBuf)],
+    series: Option<&plot::Table>,
+    opts: &RenderOptions,
+    report: &mut RenderReport,
+) -> Result<(), VizError> {
+    mkdir(stage.to_path_buf())?;
+    if !frames.is_empty() {
+        let forces = mkdir(stage.join("forces"))?;
+        render_frames(stage, &forces, frames, opts, report)?;
+    }
+    let plots = mkdir(stage.join("plots"))?;
+    // Chains of this render, else of an earlier one.
+    let chains = [stage, dir]
+        .iter()
+        .map(|d| d.join("chains.csv"))
+        .find(|p| p.is_file());
+    render_plots(dir, series, chains.as_deref(), &plots, &mut report.files)
+}
+
+/// Moves what `stage` holds (forces/, plots/, chains.csv) into `dir`, replacing earlier
+/// renders, and renames the paths in `files` to match.
+fn publish(dir: &Path, stage: &Path, files: &mut [PathBuf]) -> Result<(), VizError> {
+    let fail = |p: &Path, e: std::io::Error| {
+        VizError::Runtime(format!("cannot move {} into place: {e}", p.display()))
+    };
+    for name in ["forces", "plots", "chains.csv"] {
+        let (from, to) = (stage.join(name), dir.join(name));
+        if !from.exists() {
+            continue;
+        }
+        if to.is_dir() {
+            let old = stage.join(format!("{name}.old"));
+            std::fs::rename(&to, &old).map_err(|e| fail(&to, e))?;
+        }
+        std::fs::rename(&from, &to).map_err(|e| fail(&to, e))?;
+    }
+    for f in files.iter_mut() {
+        if let Ok(rel) = f.strip_prefix(stage) {
+            *f = dir.join(rel);
+        }
+    }
+    Ok(())
+}
+
+/// Draws the frames into `forces` and writes `chains.csv` into `out`.
+fn render_frames(
+    out: &Path,
     forces: &Path,
     frames: &[(usize, PathBuf)],
     opts: &RenderOptions,
@@ -268,7 +349,7 @@ fn render_frames(
             c.fraction_in_chains()
         ));
     }
-    let cp = dir.join("chains.csv");
+    let cp = out.join("chains.csv");
     write(&cp, csv.as_bytes())?;
     report.files.push(cp);
     // Animations.
@@ -440,12 +521,21 @@ fn encode_mp4(forces: &Path) -> Option<PathBuf> {
     status.success().then_some(out)
 }
 
-/// The time-series figures of `dir` into `plots`.
-fn render_plots(dir: &Path, plots: &Path, files: &mut Vec<PathBuf>) -> Result<(), VizError> {
-    let ts_path = dir.join("timeseries.csv");
-    if ts_path.is_file() {
-        let ts = plot::Table::read(&ts_path).map_err(VizError::Input)?;
-        let filtered = plot::Table::read(&dir.join("timeseries_filtered.csv")).ok();
+/// The time-series figures of `dir` (its checked `series`, the force `chains`) into `plots`.
+fn render_plots(
+    dir: &Path,
+    series: Option<&plot::Table>,
+    chains: Option<&Path>,
+    plots: &Path,
+    files: &mut Vec<PathBuf>,
+) -> Result<(), VizError> {
+    if let Some(ts) = series {
+        let fp = dir.join("timeseries_filtered.csv");
+        let filtered = if fp.is_file() {
+            Some(plot::Table::read(&fp).map_err(VizError::Input)?)
+        } else {
+            None
+        };
         let t = ts.column("t").unwrap_or_default();
         let ft = filtered.as_ref().and_then(|f| f.column("t"));
         let data = |col: &str| -> Option<plot::PanelData> {
@@ -501,9 +591,8 @@ fn render_plots(dir: &Path, plots: &Path, files: &mut Vec<PathBuf>) -> Result<()
             }
         }
     }
-    let chains_path = dir.join("chains.csv");
-    if chains_path.is_file() {
-        let ch = plot::Table::read(&chains_path).map_err(VizError::Input)?;
+    if let Some(chains_path) = chains {
+        let ch = plot::Table::read(chains_path).map_err(VizError::Input)?;
         let t = ch.column("t").unwrap_or_default();
         let panels: Vec<plot::PanelData> =
             ["chains", "fraction_in_chains", "mean_length", "max_length"]

@@ -9,29 +9,79 @@ use std::path::Path;
 pub struct Table {
     /// Column names.
     pub columns: Vec<String>,
-    /// Rows of values (non-numbers read as NaN).
+    /// Rows of values, one per column.
     pub rows: Vec<Vec<f64>>,
 }
 
 impl Table {
-    /// Reads `path`.
+    /// Reads `path`, refusing what regolith never writes: an empty or repeated column name,
+    /// a row whose field count differs from the header's, a value that is not a number. A
+    /// corrupt file would otherwise be drawn as plots named after its garbage.
     pub fn read(path: &Path) -> Result<Table, String> {
-        let text = std::fs::read_to_string(path)
-            .map_err(|e| format!("cannot read {}: {e}", path.display()))?;
-        let mut lines = text.lines();
-        let header = lines
-            .next()
-            .ok_or_else(|| format!("{} is empty", path.display()))?;
+        let p = path.display();
+        let text = std::fs::read_to_string(path).map_err(|e| format!("cannot read {p}: {e}"))?;
+        let mut lines = text.lines().enumerate();
+        let header = match lines.next() {
+            Some((_, h)) if !h.trim().is_empty() => h,
+            _ => {
+                return Err(format!(
+                    "{p} is empty (expected a header line of column names)"
+                ))
+            }
+        };
         let columns: Vec<String> = header.split(',').map(|s| s.trim().to_string()).collect();
-        let rows = lines
-            .filter(|l| !l.trim().is_empty())
-            .map(|l| {
-                l.split(',')
-                    .map(|v| v.trim().parse().unwrap_or(f64::NAN))
-                    .collect()
-            })
-            .collect();
+        for (k, c) in columns.iter().enumerate() {
+            if c.is_empty() {
+                return Err(format!(
+                    "{p} line 1: column {} has an empty name (expected a header of column \
+                     names such as t,kinetic_energy,...)",
+                    k + 1
+                ));
+            }
+            if columns[..k].contains(c) {
+                return Err(format!("{p} line 1: column `{c}` appears twice"));
+            }
+        }
+        let mut rows = Vec::new();
+        for (n, l) in lines.filter(|(_, l)| !l.trim().is_empty()) {
+            let fields: Vec<&str> = l.split(',').map(str::trim).collect();
+            if fields.len() != columns.len() {
+                return Err(format!(
+                    "{p} line {}: {} fields, expected {} as in the header",
+                    n + 1,
+                    fields.len(),
+                    columns.len()
+                ));
+            }
+            let row = fields
+                .iter()
+                .zip(&columns)
+                .map(|(v, c)| {
+                    v.parse()
+                        .map_err(|_| format!("{p} line {}: {c} = `{v}`: expected a number", n + 1))
+                })
+                .collect::<Result<Vec<f64>, String>>()?;
+            rows.push(row);
+        }
         Ok(Table { columns, rows })
+    }
+
+    /// Refuses a table that lacks any of `expected` (what its writer puts in the header).
+    pub fn require(&self, path: &Path, expected: &[&str], what: &str) -> Result<(), String> {
+        let missing: Vec<&str> = expected
+            .iter()
+            .copied()
+            .filter(|c| !self.columns.iter().any(|x| x == c))
+            .collect();
+        if missing.is_empty() {
+            return Ok(());
+        }
+        Err(format!(
+            "{} line 1: the header lacks {} (expected the columns of {what}: {})",
+            path.display(),
+            missing.join(", "),
+            expected.join(", ")
+        ))
     }
 
     /// The values of column `name`, if present.

@@ -81,6 +81,18 @@ impl Kind {
             _ => None,
         }
     }
+    /// Columns of the kind's `timeseries.csv`, so that readers (`regolith render`) can check
+    /// a run directory against what its kind writes.
+    pub fn timeseries_columns(self) -> Vec<&'static str> {
+        match self {
+            Kind::Bed | Kind::Custom => SoilProbe.columns(),
+            Kind::Wheel => crate::observe::wheel::COLUMNS.to_vec(),
+            Kind::Pendulum => crate::pendulum::PendulumRow::COLUMNS.to_vec(),
+            Kind::Projectile => crate::projectile::ProjectileRow::COLUMNS.to_vec(),
+            Kind::Column => crate::column::ColumnRow::COLUMNS.to_vec(),
+        }
+    }
+
     /// Keyword.
     pub fn name(self) -> &'static str {
         match self {
