@@ -21,6 +21,7 @@ mod validate;
 pub use appendage::{Appendage, FrameOutput};
 pub use probe::{Probe, SoilProbe};
 pub use schema::ScenarioFile;
+pub use structure::syntax_error;
 
 use crate::bodies::{Body, BodyCircle, Dof, Schedule};
 use crate::contact::{Damping, Friction, HertzMindlin, Linear, Model, Rolling};
@@ -80,6 +81,18 @@ impl Kind {
             _ => None,
         }
     }
+    /// Columns of the kind's `timeseries.csv`, so that readers (`regolith render`) can check
+    /// a run directory against what its kind writes.
+    pub fn timeseries_columns(self) -> Vec<&'static str> {
+        match self {
+            Kind::Bed | Kind::Custom => SoilProbe.columns(),
+            Kind::Wheel => crate::observe::wheel::COLUMNS.to_vec(),
+            Kind::Pendulum => crate::pendulum::PendulumRow::COLUMNS.to_vec(),
+            Kind::Projectile => crate::projectile::ProjectileRow::COLUMNS.to_vec(),
+            Kind::Column => crate::column::ColumnRow::COLUMNS.to_vec(),
+        }
+    }
+
     /// Keyword.
     pub fn name(self) -> &'static str {
         match self {
@@ -322,13 +335,19 @@ impl Scenario {
 
     /// Remarks on output intervals shorter than dt: like every interval, they are rounded to
     /// a whole number of steps (at least one), so the run writes less often than asked.
-    fn interval_warnings(&self) -> Vec<String> {
+    /// Public for the appendage kinds, whose runs are not built here.
+    pub fn interval_warnings(&self) -> Vec<String> {
         let o = &self.spec.output;
         let dt = self.spec.dt;
+        let profile = match &self.appendage {
+            Some(Appendage::Column(p)) => p.profile_interval,
+            _ => 0.0,
+        };
         let mut w = Vec::new();
         for (key, v, what) in [
             ("output.interval", o.interval, "a time-series row"),
             ("output.frames", o.frames, "a frame"),
+            ("output.profile_interval", profile, "a profile"),
         ] {
             if v > 0.0 && v < dt && (key != "output.frames" || !o.frame_formats.is_empty()) {
                 w.push(format!(
@@ -354,22 +373,8 @@ impl Scenario {
         origin: &str,
         sets: &[String],
     ) -> Result<Scenario, ScenarioErrors> {
-        let mut table: toml::Table = toml::from_str(text).map_err(|e| {
-            // One line: toml's Display draws the offending line over several.
-            let what = e.message().trim_end().replace('\n', "; ");
-            let at = e.span().map_or(String::new(), |r| {
-                // An error at the end of the text is shown on its last line, as toml does.
-                let start = r.start.min(text.len().saturating_sub(1));
-                let before = text.get(..start).unwrap_or(text);
-                let line = before.matches('\n').count() + 1;
-                let column = before[before.rfind('\n').map_or(0, |n| n + 1)..]
-                    .chars()
-                    .count()
-                    + 1;
-                format!(" at line {line}, column {column}")
-            });
-            ScenarioError::new("", format!("{origin}: TOML syntax error{at}: {what}"))
-        })?;
+        let mut table: toml::Table =
+            toml::from_str(text).map_err(|e| structure::syntax_error(text, origin, &e))?;
         keys::apply_sets(&mut table, sets)?;
         if let Some(kind) = table
             .get("scenario")
