@@ -65,19 +65,8 @@ impl Integrator {
     pub fn pre_force(&mut self, g: &mut Grains, gravity: [f64; 2], dt: f64) {
         match self {
             Integrator::SymplecticEuler | Integrator::ForwardEuler => {}
-            Integrator::VelocityVerlet => {
-                // Half kick with the forces of the last evaluation, then drift.
-                let h = 0.5 * dt;
-                team::map_items(kinematics(g), |c| {
-                    for k in 0..c.x.len() {
-                        c.vx[k] += h * (c.fx[k] * c.im[k] + gravity[0]);
-                        c.vy[k] += h * (c.fy[k] * c.im[k] + gravity[1]);
-                        c.w[k] += h * c.t[k] * c.ii[k];
-                        c.x[k] += dt * c.vx[k];
-                        c.y[k] += dt * c.vy[k];
-                    }
-                });
-            }
+            // Half kick with the forces of the last evaluation, then drift.
+            Integrator::VelocityVerlet => kick_and_drift(g, gravity, 0.5 * dt, dt),
             Integrator::Gear(s) => {
                 s.ensure(g, gravity);
                 let (dt2, dt3, dt4) = (dt * dt / 2.0, dt * dt * dt / 6.0, dt.powi(4) / 24.0);
@@ -100,17 +89,7 @@ impl Integrator {
     /// Stage after the force evaluation.
     pub fn post_force(&mut self, g: &mut Grains, gravity: [f64; 2], dt: f64) {
         match self {
-            Integrator::SymplecticEuler => {
-                team::map_items(kinematics(g), |c| {
-                    for k in 0..c.x.len() {
-                        c.vx[k] += dt * (c.fx[k] * c.im[k] + gravity[0]);
-                        c.vy[k] += dt * (c.fy[k] * c.im[k] + gravity[1]);
-                        c.w[k] += dt * c.t[k] * c.ii[k];
-                        c.x[k] += dt * c.vx[k];
-                        c.y[k] += dt * c.vy[k];
-                    }
-                });
-            }
+            Integrator::SymplecticEuler => kick_and_drift(g, gravity, dt, dt),
             Integrator::ForwardEuler => {
                 team::map_items(kinematics(g), |c| {
                     for k in 0..c.x.len() {
@@ -241,6 +220,21 @@ fn kinematics(g: &mut Grains) -> Vec<Kinematics<'_>> {
             ii: ii.next().unwrap_or_default(),
         })
         .collect()
+}
+
+/// Kicks the velocities by `kick` [s] of the current forces, then drifts the positions by
+/// `drift` [s] with the new velocities (symplectic Euler: both dt; Verlet's first half: dt/2
+/// and dt).
+fn kick_and_drift(g: &mut Grains, gravity: [f64; 2], kick: f64, drift: f64) {
+    team::map_items(kinematics(g), |c| {
+        for k in 0..c.x.len() {
+            c.vx[k] += kick * (c.fx[k] * c.im[k] + gravity[0]);
+            c.vy[k] += kick * (c.fy[k] * c.im[k] + gravity[1]);
+            c.w[k] += kick * c.t[k] * c.ii[k];
+            c.x[k] += drift * c.vx[k];
+            c.y[k] += drift * c.vy[k];
+        }
+    });
 }
 
 /// One chunk of one axis of Gear's state: position (empty for the spin), velocity, the

@@ -96,23 +96,20 @@ pub fn non_negative(key: &str, value: f64) -> Result<(), ParamError> {
 }
 
 /// `dt` must not exceed the stable step of `world`'s damped contacts ([`World::stable_dt`]).
+/// The message says why and what is allowed.
 pub fn stable_dt(dt: f64, world: &World) -> Result<(), ParamError> {
-    if dt <= world.stable_dt() {
-        Ok(())
-    } else {
-        Err(ParamError::new("dt", dt, unstable_dt(world)))
+    let stable = world.stable_dt();
+    if dt <= stable {
+        return Ok(());
     }
-}
-
-/// Why a dt above [`World::stable_dt`] is refused and what is allowed.
-pub fn unstable_dt(world: &World) -> String {
-    let (stable, critical) = (world.stable_dt(), world.critical_dt());
-    format!(
+    let critical = world.critical_dt();
+    let why = format!(
         "exceeds the stable time step {stable:.4e} s of damped contacts (lightest grain or body) \
          in a dense packing (seed Eq. 2.37, which ignores damping, gives sqrt(m/K_n) = \
          {critical:.4e} s); allowed dt <= {stable:.4e} s, recommended <= {:.4e} s",
         (0.2 * critical).min(stable)
-    )
+    );
+    Err(ParamError::new("dt", dt, why))
 }
 
 /// `value` must be finite.

@@ -282,19 +282,20 @@ impl World {
     }
 
     fn fail(&self, grain_index: Option<usize>, what: String) -> SimError {
+        let stable_dt = self.stable_dt();
         SimError {
             step: self.steps,
             time: self.time,
             grain: grain_index.map(|k| self.grains.id.get(k).copied().unwrap_or(k as u32)),
             what,
             dt: self.dt,
-            stable_dt: self.stable_dt(),
+            stable_dt,
             // Gear's predictor-corrector needs far smaller steps with damped contacts.
             suggested_dt: match self.integrator {
                 Integrator::Gear(_) => 0.02 * self.critical_dt(),
-                _ => 0.5 * self.stable_dt(),
+                _ => 0.5 * stable_dt,
             }
-            .min(self.stable_dt()),
+            .min(stable_dt),
         }
     }
 

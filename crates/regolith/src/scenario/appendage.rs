@@ -462,10 +462,6 @@ fn flatten(
     }
 }
 
-fn param_error(e: ParamError) -> ScenarioError {
-    ScenarioError::new(&e.key, e.message())
-}
-
 /// Applies every key of `table` to the kind's defaults, then validates.
 fn parse_with<P: Clone>(
     kind: Kind,
@@ -557,7 +553,7 @@ fn parse_with<P: Clone>(
     }
     if errs.is_empty() {
         if let Err(e) = validate(&params) {
-            errs.push(param_error(e));
+            errs.push(e.into());
         }
     }
     if errs.is_empty() {

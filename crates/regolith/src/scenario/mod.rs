@@ -126,6 +126,12 @@ impl ScenarioError {
     }
 }
 
+impl From<crate::params::ParamError> for ScenarioError {
+    fn from(e: crate::params::ParamError) -> Self {
+        ScenarioError::new(&e.key, e.message())
+    }
+}
+
 impl std::fmt::Display for ScenarioError {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         if self.key.is_empty() {
@@ -649,12 +655,8 @@ impl Scenario {
     fn check_dt(&self, world: &World) -> Result<(f64, Vec<String>), ScenarioErrors> {
         let s = &self.spec;
         let critical_dt = world.critical_dt();
-        let stable_dt = world.stable_dt();
         let mut warnings = Vec::new();
-        if s.dt > stable_dt {
-            let why = crate::params::unstable_dt(world);
-            return Err(ScenarioError::new("dt", format!("= {}: {why}", s.dt)).into());
-        }
+        crate::params::stable_dt(s.dt, world).map_err(ScenarioError::from)?;
         if s.dt > 0.2 * critical_dt {
             warnings.push(format!(
                 "dt = {} s is more than 0.2 of the critical time step {:.4e} s; results may be \
