@@ -1,6 +1,8 @@
 //! The `regolith` command-line tool (DESIGN "User-facing contract"). It owns files, progress
 //! and exit codes: 0 success, 2 bad input (the message names the key), 1 runtime failure.
 
+#[macro_use]
+mod interrupt;
 mod outdir;
 mod progress;
 mod run;
@@ -8,6 +10,7 @@ mod sweep;
 
 use clap::{Parser, Subcommand};
 use regolith::scenario::{builtin, Scenario};
+use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use std::time::Instant;
@@ -119,19 +122,23 @@ pub enum CliError {
 }
 
 fn main() -> ExitCode {
+    interrupt::install();
     std::panic::set_hook(Box::new(|info| {
-        eprintln!("error: internal error: {info}");
+        // Not errln!: a panic while reporting a panic aborts.
+        let _ = writeln!(std::io::stderr(), "error: internal error: {info}");
     }));
     let cli = Cli::parse();
     let result = std::panic::catch_unwind(move || dispatch(cli));
+    // A signal's cleanup may have removed files under a run: its failure is not reported.
+    interrupt::wait_if_interrupted();
     match result {
         Ok(Ok(())) => ExitCode::SUCCESS,
         Ok(Err(CliError::Input(m))) => {
-            eprintln!("error: {}", m.replace('\n', "\nerror: "));
+            errln!("error: {}", m.replace('\n', "\nerror: "));
             ExitCode::from(2)
         }
         Ok(Err(CliError::Runtime(m))) => {
-            eprintln!("error: {m}");
+            errln!("error: {m}");
             ExitCode::from(1)
         }
         Err(_) => ExitCode::from(1),
@@ -200,7 +207,7 @@ fn render_with(
         regolith_viz::VizError::Runtime(m) => CliError::Runtime(m),
     })?;
     if !quiet {
-        println!(
+        outln!(
             "rendered {} of {} frames ({} grains) into {}: {} files in {:.2} s \
              ({:.3} s per frame)",
             r.drawn,
@@ -280,7 +287,7 @@ fn cmd_run(
         Some(e) => format!("; final kinetic energy {e:.4e} J"),
         None => String::new(),
     };
-    println!(
+    outln!(
         "{name}: {} grains, {} steps, {} s simulated in {} ({:.3e} grain-steps/s on {n} \
          threads){energy}",
         get("grains"),
@@ -295,7 +302,7 @@ fn cmd_run(
     {
         print_summary_table(&report.summary);
     }
-    println!("wrote {}", report.dir.display());
+    outln!("wrote {}", report.dir.display());
     Ok(())
 }
 
@@ -315,15 +322,15 @@ fn print_summary_table(summary: &serde_json::Map<String, serde_json::Value>) {
         "filter_window",
         "filter_order",
     ];
-    println!("{:<28} {:>14}", "metric", "value");
+    outln!("{:<28} {:>14}", "metric", "value");
     for (k, v) in summary {
         if BOOKKEEPING.contains(&k.as_str()) {
             continue;
         }
         if let Some(x) = v.as_f64() {
-            println!("{k:<28} {x:>14.6}");
+            outln!("{k:<28} {x:>14.6}");
         } else if let Some(b) = v.as_bool() {
-            println!("{k:<28} {b:>14}");
+            outln!("{k:<28} {b:>14}");
         }
     }
 }
@@ -332,13 +339,13 @@ fn cmd_scenario(action: ScenarioAction) -> Result<(), CliError> {
     match action {
         ScenarioAction::List => {
             for (name, what) in builtin::descriptions() {
-                println!("{name:<10} {what}");
+                outln!("{name:<10} {what}");
             }
             Ok(())
         }
         ScenarioAction::Print { name } => match builtin::text(&name) {
             Some(t) => {
-                print!("{t}");
+                out!("{t}");
                 Ok(())
             }
             None => Err(CliError::Input(format!(
@@ -361,6 +368,11 @@ fn cmd_bench(
             "--grains = {grains}: allowed range [1, 1e8]"
         )));
     }
+    if steps == 0 {
+        return Err(CliError::Input(
+            "--steps = 0: allowed range [1, 2^64) (a rate needs at least one step)".into(),
+        ));
+    }
     let Some(integ) = regolith::Integrator::from_name(integrator) else {
         return Err(CliError::Input(format!(
             "--integrator = \"{integrator}\" is not known; valid: {}",
@@ -368,6 +380,7 @@ fn cmd_bench(
         )));
     };
     let side = ((grains as f64).sqrt().round() as usize).max(1);
+    check_memory(side * side, available_memory())?;
     let pool = pool(threads)?;
     let n_threads = pool.current_num_threads();
     let (state, seconds) = pool.install(|| -> Result<_, CliError> {
@@ -376,11 +389,19 @@ fn cmd_bench(
         world
             .build_neighbors()
             .map_err(|e| CliError::Runtime(e.to_string()))?;
+        let mut progress = progress::Progress::new(steps, false);
         let t0 = Instant::now();
-        world
-            .run(steps)
-            .map_err(|e| CliError::Runtime(e.to_string()))?;
+        // In chunks, for the progress line; the same steps as one run(steps).
+        let chunk = 100;
+        let mut done = 0;
+        while done < steps {
+            let n = chunk.min(steps - done);
+            world.run(n).map_err(|e| CliError::Runtime(e.to_string()))?;
+            done += n;
+            progress.update_now(done, world.time);
+        }
         let seconds = t0.elapsed().as_secs_f64();
+        progress.finish();
         Ok((regolith::bench::bed_state(&world), seconds))
     })?;
     let n = side * side;
@@ -397,42 +418,99 @@ fn cmd_bench(
             "ymean": state.ymean,
             "grain_steps_per_second": rate,
         });
-        println!("{v}");
+        outln!("{v}");
     } else {
-        println!("grains={n} ({side} x {side})");
-        println!("steps={steps}");
-        println!("threads={n_threads}");
-        println!("integrator={integrator}");
-        println!("seconds={seconds:.6}");
-        println!("kinetic_energy={:e}", state.kinetic_energy);
-        println!("ymax={:e}", state.ymax);
-        println!("ymean={:e}", state.ymean);
-        println!("grain_steps_per_second={rate:.6e}");
+        outln!("grains={n} ({side} x {side})");
+        outln!("steps={steps}");
+        outln!("threads={n_threads}");
+        outln!("integrator={integrator}");
+        outln!("seconds={seconds:.6}");
+        outln!("kinetic_energy={:e}", state.kinetic_energy);
+        outln!("ymax={:e}", state.ymax);
+        outln!("ymean={:e}", state.ymean);
+        outln!("grain_steps_per_second={rate:.6e}");
     }
     Ok(())
 }
 
-fn cmd_validate(case: Option<&str>, threads: Option<usize>) -> Result<(), CliError> {
-    let pool = pool(threads)?;
-    let Some(checks) = pool.install(|| regolith::validate::run(case)) else {
-        return Err(CliError::Input(format!(
-            "unknown validation case `{}`; cases: {}",
-            case.unwrap_or(""),
-            regolith::validate::case_names().join(", ")
-        )));
+/// Refuses a benchmark bed of `grains` whose estimated memory
+/// ([`regolith::bench::BYTES_PER_GRAIN`]) exceeds `available` [bytes] (unknown: accepted).
+fn check_memory(grains: usize, available: Option<u64>) -> Result<(), CliError> {
+    let need = grains as f64 * regolith::bench::BYTES_PER_GRAIN;
+    let Some(have) = available else {
+        return Ok(());
     };
+    if need > have as f64 {
+        let gib = |b: f64| b / (1u64 << 30) as f64;
+        let most = (have as f64 / regolith::bench::BYTES_PER_GRAIN) as u64;
+        return Err(CliError::Input(format!(
+            "--grains = {grains}: needs about {:.1} GiB of memory, and this machine has {:.1} GiB \
+             available; allowed here: at most about {most} grains",
+            gib(need),
+            gib(have as f64)
+        )));
+    }
+    Ok(())
+}
+
+/// Memory available for a new process [bytes] (`MemAvailable` of /proc/meminfo; `None` where
+/// there is no such file).
+fn available_memory() -> Option<u64> {
+    let text = std::fs::read_to_string("/proc/meminfo").ok()?;
+    let line = text.lines().find(|l| l.starts_with("MemAvailable:"))?;
+    let kib: u64 = line.split_whitespace().nth(1)?.parse().ok()?;
+    Some(kib * 1024)
+}
+
+fn cmd_validate(case: Option<&str>, threads: Option<usize>) -> Result<(), CliError> {
+    let names = regolith::validate::case_names();
+    let groups: Vec<&str> = match case {
+        None => names.clone(),
+        Some(c) if names.contains(&c) => vec![c],
+        Some(c) => {
+            return Err(CliError::Input(format!(
+                "unknown validation case `{c}`; cases: {}",
+                names.join(", ")
+            )))
+        }
+    };
+    let pool = pool(threads)?;
+    // One group at a time, with a line on stderr as each ends: the suite takes a while.
+    let start = Instant::now();
+    let mut checks = Vec::new();
+    for (k, g) in groups.iter().enumerate() {
+        let t0 = Instant::now();
+        let got = pool
+            .install(|| regolith::validate::run(Some(g)))
+            .unwrap_or_default();
+        let failed = got.iter().filter(|c| !c.ok).count();
+        errln!(
+            "validate: [{}/{}] {g}: {} checks, {failed} failed in {} (elapsed {})",
+            k + 1,
+            groups.len(),
+            got.len(),
+            progress::clock(t0.elapsed().as_secs_f64()),
+            progress::clock(start.elapsed().as_secs_f64())
+        );
+        checks.extend(got);
+    }
     let w = checks
         .iter()
         .map(|c| c.case.len())
         .max()
         .unwrap_or(4)
         .max(4);
-    println!(
+    outln!(
         "{:<w$}  {:>12}  {:>12}  {:>10}  {:>10}  {:<4}  note",
-        "case", "expected", "measured", "error", "tolerance", "ok"
+        "case",
+        "expected",
+        "measured",
+        "error",
+        "tolerance",
+        "ok"
     );
     for c in &checks {
-        println!(
+        outln!(
             "{:<w$}  {:>12.5e}  {:>12.5e}  {:>10.3e}  {:>10.3e}  {:<4}  {}",
             c.case,
             c.expected,
@@ -444,7 +522,7 @@ fn cmd_validate(case: Option<&str>, threads: Option<usize>) -> Result<(), CliErr
         );
     }
     let failed = checks.iter().filter(|c| !c.ok).count();
-    println!("{} checks, {} failed", checks.len(), failed);
+    outln!("{} checks, {} failed", checks.len(), failed);
     if failed > 0 {
         return Err(CliError::Runtime(format!(
             "{failed} of {} validation checks failed",
@@ -452,4 +530,27 @@ fn cmd_validate(case: Option<&str>, threads: Option<usize>) -> Result<(), CliErr
         )));
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn bench_memory_check_refuses_what_does_not_fit() {
+        let gib = 1u64 << 30;
+        // 1e8 grains need about 42 GiB: refused with 24 GiB, accepted with 64 GiB.
+        let e = check_memory(100_000_000, Some(24 * gib)).unwrap_err();
+        let CliError::Input(m) = e else {
+            panic!("not an input error")
+        };
+        assert!(
+            m.contains("--grains = 100000000") && m.contains("GiB"),
+            "{m}"
+        );
+        assert!(check_memory(100_000_000, Some(64 * gib)).is_ok());
+        assert!(check_memory(10_000, Some(gib)).is_ok());
+        assert!(check_memory(100_000_000, None).is_ok());
+        assert!(available_memory().is_some_and(|b| b > 0) || !cfg!(target_os = "linux"));
+    }
 }

@@ -1,7 +1,7 @@
 //! Progress of a run on stderr: a bar with rate and ETA on a terminal, a plain line every few
 //! seconds otherwise (logs, CI), nothing with `--quiet`.
 
-use std::io::{IsTerminal, Write};
+use std::io::IsTerminal;
 use std::time::{Duration, Instant};
 
 /// Progress reporter of one run.
@@ -30,7 +30,15 @@ impl Progress {
 
     /// Reports that `step` steps are done at simulated time `t` [s].
     pub fn update(&mut self, step: u64, t: f64) {
-        if !self.enabled || (!step.is_multiple_of(16) && step != self.total) {
+        if !step.is_multiple_of(16) && step != self.total {
+            return;
+        }
+        self.update_now(step, t);
+    }
+
+    /// As [`Progress::update`], for callers that report every few hundred steps anyway.
+    pub fn update_now(&mut self, step: u64, t: f64) {
+        if !self.enabled {
             return;
         }
         let now = Instant::now();
@@ -51,12 +59,10 @@ impl Progress {
         };
         let rate = step as f64 / elapsed.max(1e-9);
         let eta = (self.total - step.min(self.total)) as f64 / rate.max(1e-9);
-        let mut err = std::io::stderr().lock();
         if self.tty {
             let width = 30;
             let filled = ((frac * width as f64) as usize).min(width);
-            let _ = write!(
-                err,
+            errpart!(
                 "\r\x1b[2K[{}{}] {:5.1}%  t = {:.3} s  {:.3e} steps/s  ETA {}",
                 "#".repeat(filled),
                 "-".repeat(width - filled),
@@ -67,8 +73,7 @@ impl Progress {
             );
             self.drawn = true;
         } else {
-            let _ = writeln!(
-                err,
+            errln!(
                 "progress: {:5.1}% (step {step} of {}, t = {t:.3} s), {:.3e} steps/s, ETA {}",
                 100.0 * frac,
                 self.total,
@@ -76,13 +81,12 @@ impl Progress {
                 clock(eta)
             );
         }
-        let _ = err.flush();
     }
 
     /// Clears the bar.
     pub fn finish(&mut self) {
         if self.drawn {
-            let _ = write!(std::io::stderr(), "\r\x1b[2K");
+            errpart!("\r\x1b[2K");
             self.drawn = false;
         }
     }

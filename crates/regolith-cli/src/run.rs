@@ -108,7 +108,7 @@ impl Frames {
     /// stays out of summary.json, which reruns reproduce byte for byte).
     fn report(&self, quiet: bool) {
         if let (Some(w), false) = (&self.writer, quiet) {
-            eprintln!("frames: {} written in {:.3} s", w.count(), w.seconds());
+            errln!("frames: {} written in {:.3} s", w.count(), w.seconds());
         }
     }
 
@@ -120,6 +120,38 @@ impl Frames {
             None => Ok(()),
         }
     }
+}
+
+/// Frame output above which a run warns before it starts [bytes].
+const FRAME_BYTES_WARNING: f64 = 300e6;
+
+/// Warns when the frames of a run (`count` frames of `grains` grains in `formats`) would take
+/// more than [`FRAME_BYTES_WARNING`] of disk. Sizes per grain measured on a settled bed of
+/// 1,036 grains: 177 B in CSV, 133 B in VTP (contacts included); rounded up.
+fn warn_frame_disk(count: u64, grains: usize, formats: &[String], quiet: bool) {
+    let per_grain: f64 = formats
+        .iter()
+        .map(|f| match f.as_str() {
+            "csv" => 180.0,
+            "vtp" => 140.0,
+            _ => 0.0,
+        })
+        .sum();
+    let bytes = count as f64 * grains as f64 * per_grain;
+    if bytes > FRAME_BYTES_WARNING && !quiet {
+        errln!(
+            "warning: the frames will take about {:.0} MB of disk ({count} frames of {grains} \
+             grains as {}); a larger output.frames interval or fewer output.frame_formats \
+             take less",
+            bytes / 1e6,
+            formats.join(" + ")
+        );
+    }
+}
+
+/// Number of frames a run of `steps` steps writes, one every `every` steps and one at the start.
+fn frame_count(steps: u64, every: Option<u64>) -> u64 {
+    every.map_or(0, |f| steps / f.max(1) + 1)
 }
 
 /// Creates the temporary run directory and writes the resolved `scenario.toml` into it: the
@@ -192,7 +224,7 @@ fn execute_wheel(
     built: WheelBuilt,
 ) -> Result<RunReport, CliError> {
     for w in &built.warnings {
-        eprintln!("warning: {w}");
+        errln!("warning: {w}");
     }
     let WheelBuilt {
         mut sim,
@@ -208,6 +240,8 @@ fn execute_wheel(
     let ts_err = |e| io_err("file", &ts_path, e);
     let mut ts = CsvWriter::create(&ts_path, &WHEEL_COLUMNS).map_err(ts_err)?;
     let formats = &scenario.spec.output.frame_formats;
+    let frame_total = frame_count(settle_steps + drive_steps, frame_every);
+    warn_frame_disk(frame_total, sim.world.grain_count(), formats, quiet);
     let mut frames = Frames::with_formats(&dir, frame_every, formats)?;
     if frame_every.is_some() {
         frames.write(&sim.world);
@@ -242,7 +276,7 @@ fn execute_wheel(
     ts.finish().map_err(ts_err)?;
     let reached_end = sim.reached_bed_end();
     if reached_end && !quiet {
-        eprintln!(
+        errln!(
             "note: the wheel reached the end of the bed (lug tips within ten grain radii of \
              the wall) after {:.3} s of drive; the drive phase stopped there",
             sim.world.time - settle.time
@@ -296,7 +330,7 @@ fn execute_appendage(
     appendage: &Appendage,
 ) -> Result<RunReport, CliError> {
     for w in scenario.interval_warnings() {
-        eprintln!("warning: {w}");
+        errln!("warning: {w}");
     }
     let (rd, dir) = start_run(scenario, out)?;
     let formats = &scenario.spec.output.frame_formats;
@@ -309,7 +343,11 @@ fn execute_appendage(
         .run(|p| {
             frames.after_sample(p.world);
             progress
-                .get_or_insert_with(|| Progress::new(p.total_steps, quiet))
+                .get_or_insert_with(|| {
+                    let count = frame_count(p.total_steps, scenario.frame_every());
+                    warn_frame_disk(count, p.world.grain_count(), formats, quiet);
+                    Progress::new(p.total_steps, quiet)
+                })
                 .update(p.step, p.world.time);
             grains = p.world.grain_count();
             steps = p.step;
@@ -366,13 +404,15 @@ fn execute_steps(
     mut built: Built,
 ) -> Result<RunReport, CliError> {
     for w in &built.warnings {
-        eprintln!("warning: {w}");
+        errln!("warning: {w}");
     }
     let (rd, dir) = start_run(scenario, out)?;
     let ts_path = dir.join("timeseries.csv");
     let columns = built.probe.columns();
     let mut ts = CsvWriter::create(&ts_path, &columns).map_err(|e| io_err("file", &ts_path, e))?;
     let formats = &scenario.spec.output.frame_formats;
+    let frame_total = frame_count(built.total_steps, built.frame_every);
+    warn_frame_disk(frame_total, built.world.grain_count(), formats, quiet);
     let mut frames = Frames::with_formats(&dir, built.frame_every, formats)?;
     let world = &mut built.world;
     let probe = &mut built.probe;

@@ -233,20 +233,49 @@ fn render_refuses_a_corrupt_time_series_and_leaves_nothing() {
     let _ = fs::remove_dir_all(&d);
 }
 
-/// The Python that has VTK: `REGOLITH_VTK_PYTHON` (set by `.ci/run`), else the venv that
-/// `.ci/run` makes, else `python3`. `None` when no Python is there at all.
-fn vtk_python() -> Option<PathBuf> {
+/// A Python that has VTK: `REGOLITH_VTK_PYTHON` when set, else a virtual environment under
+/// `~/.cache/regolith/venv` that this test makes once (`python3 -m venv`, then `pip install vtk
+/// numpy` from PyPI) and reuses, so the README's test command needs nothing set up by hand.
+fn vtk_python() -> PathBuf {
     if let Ok(p) = std::env::var("REGOLITH_VTK_PYTHON") {
-        return Some(PathBuf::from(p));
+        return PathBuf::from(p);
     }
-    if let Ok(home) = std::env::var("HOME") {
-        let p = Path::new(&home).join(".cache/regolith/venv/bin/python");
-        if p.exists() {
-            return Some(p);
-        }
+    let home = std::env::var("HOME").unwrap_or_else(|_| "/tmp".into());
+    let venv = Path::new(&home).join(".cache/regolith/venv");
+    let python = venv.join("bin/python");
+    let has_vtk = |py: &Path| {
+        Command::new(py)
+            .args(["-c", "import vtkmodules.vtkIOXML, numpy"])
+            .output()
+            .is_ok_and(|o| o.status.success())
+    };
+    if has_vtk(&python) {
+        return python;
     }
-    let found = Command::new("python3").arg("--version").output().is_ok();
-    found.then(|| PathBuf::from("python3"))
+    // A half-made environment (an interrupted install) is made again from scratch.
+    let _ = fs::remove_dir_all(&venv);
+    let run = |cmd: &mut Command| {
+        let o = cmd
+            .output()
+            .unwrap_or_else(|e| panic!("cannot start {cmd:?}: {e} (python3 is needed)"));
+        assert!(o.status.success(), "{cmd:?} failed: {}", stderr(&o));
+    };
+    run(Command::new("python3").arg("-m").arg("venv").arg(&venv));
+    run(Command::new(&python).args([
+        "-m",
+        "pip",
+        "install",
+        "--quiet",
+        "--disable-pip-version-check",
+        "vtk",
+        "numpy",
+    ]));
+    assert!(
+        has_vtk(&python),
+        "{} still cannot import vtk",
+        python.display()
+    );
+    python
 }
 
 const VTK_CHECK: &str = r#"
@@ -277,10 +306,7 @@ print(json.dumps({
 
 #[test]
 fn a_real_vtk_reader_opens_the_frames() {
-    let Some(python) = vtk_python() else {
-        println!("NOTICE: python3 is absent; the VTK reader test is skipped");
-        return;
-    };
+    let python = vtk_python();
     let d = scratch("vtk");
     small_run(&d, "bed", &[]);
     let run = d.join("run");
@@ -292,8 +318,7 @@ fn a_real_vtk_reader_opens_the_frames() {
         .expect("python runs");
     assert!(
         o.status.success(),
-        "{} could not read the frame with VTK (run .ci/run, which makes a venv with `vtk`, or \
-         set REGOLITH_VTK_PYTHON to a python that has it): {}",
+        "{} could not read the frame with VTK: {}",
         python.display(),
         stderr(&o)
     );

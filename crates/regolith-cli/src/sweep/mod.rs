@@ -12,6 +12,7 @@
 //! - Clusters: `--shard I/N` runs every N-th case (plan positions I-1, I-1+N, ...) and writes
 //!   no summary; `--collect` rebuilds `summary.csv` and the plots from what the shards wrote.
 
+mod lock;
 mod plot;
 mod summary;
 
@@ -19,6 +20,7 @@ use crate::progress::clock;
 use crate::run;
 use crate::CliError;
 use clap::Args;
+use regolith::output::rundir::remove_stale;
 use regolith::output::{atomic_write, RunDir};
 use regolith::scenario::{builtin, Scenario, ScenarioErrors};
 use regolith::sweep::{Case, Shard, SweepSpec};
@@ -172,32 +174,6 @@ fn plan(args: &SweepArgs) -> Result<(SweepSpec, Vec<Planned>, PathBuf), CliError
     Ok((spec, planned, out))
 }
 
-/// Removes what a killed run left of `name` in `parent`: the hidden temporary directory or
-/// file (`.NAME.tmp-PID`) and the old copy a directory commit keeps for a moment
-/// (`.NAME.old`). Only that name, so that other shards' work in progress in the same folder is
-/// left alone.
-fn remove_leftovers(parent: &Path, name: &str) {
-    let Ok(entries) = std::fs::read_dir(parent) else {
-        return;
-    };
-    let tmp = format!(".{name}.tmp-");
-    let old = format!(".{name}.old");
-    for e in entries.flatten() {
-        let n = e.file_name().to_string_lossy().into_owned();
-        let is_tmp = n
-            .strip_prefix(&tmp)
-            .is_some_and(|pid| !pid.is_empty() && pid.bytes().all(|b| b.is_ascii_digit()));
-        if is_tmp || n == old {
-            let p = e.path();
-            let _ = if p.is_dir() {
-                std::fs::remove_dir_all(&p)
-            } else {
-                std::fs::remove_file(&p)
-            };
-        }
-    }
-}
-
 fn io_err(what: &str, path: &Path, e: std::io::Error) -> CliError {
     CliError::Runtime(format!("cannot write {what} {}: {e}", path.display()))
 }
@@ -210,7 +186,7 @@ fn write_summary(spec: &SweepSpec, planned: &[Planned], out: &Path) -> Result<Ta
         .collect();
     let table = Table::build(spec, &finished);
     std::fs::create_dir_all(out).map_err(|e| io_err("directory", out, e))?;
-    remove_leftovers(out, "summary.csv");
+    remove_stale(out, "summary.csv");
     let path = out.join("summary.csv");
     atomic_write(&path, table.to_csv().as_bytes()).map_err(|e| io_err("file", &path, e))?;
     Ok(table)
@@ -220,7 +196,7 @@ fn write_summary(spec: &SweepSpec, planned: &[Planned], out: &Path) -> Result<Ta
 /// directory that replaces the old one; returns the number of charts.
 fn write_plots(spec: &SweepSpec, table: &Table, out: &Path) -> Result<usize, CliError> {
     let target = out.join("plots");
-    remove_leftovers(out, "plots");
+    remove_stale(out, "plots");
     let rd = RunDir::create(&target).map_err(|e| io_err("directory", &target, e))?;
     let charts = table.charts(spec);
     let mut index = String::from(
@@ -249,7 +225,7 @@ fn finish_outputs(spec: &SweepSpec, planned: &[Planned], out: &Path) -> Result<(
         .filter(|p| !table.case_index.contains(&p.case.index))
         .map(|p| p.case.name.as_str())
         .collect();
-    println!(
+    outln!(
         "wrote {} ({} of {} cases) and {charts} plots in {}",
         out.join("summary.csv").display(),
         table.rows.len(),
@@ -257,7 +233,7 @@ fn finish_outputs(spec: &SweepSpec, planned: &[Planned], out: &Path) -> Result<(
         out.join("plots").display()
     );
     if !missing.is_empty() {
-        eprintln!(
+        errln!(
             "warning: {} cases are not finished yet: {}",
             missing.len(),
             missing.join(", ")
@@ -272,8 +248,14 @@ fn copy_sweep_file(file: &Path, out: &Path) -> Result<(), CliError> {
     let copy = out.join("sweep.toml");
     std::fs::create_dir_all(out).map_err(|e| io_err("directory", out, e))?;
     let text = std::fs::read(file).map_err(|e| io_err("file", &copy, e))?;
-    remove_leftovers(out, "sweep.toml");
+    remove_stale(out, "sweep.toml");
     atomic_write(&copy, &text).map_err(|e| io_err("file", &copy, e))
+}
+
+/// Creates `out` and takes its lock for the whole sweep or a shard (see [`lock`]).
+fn lock_out(out: &Path, shard: Option<Shard>) -> Result<lock::SweepLock, CliError> {
+    std::fs::create_dir_all(out).map_err(|e| io_err("directory", out, e))?;
+    lock::SweepLock::take(out, shard)
 }
 
 /// What a worker reports.
@@ -304,7 +286,7 @@ pub fn cmd_sweep(args: &SweepArgs) -> Result<(), CliError> {
     let in_shard = |p: &Planned| shard.is_none_or(|s| s.contains(p.case.index));
 
     if args.list {
-        println!("{}: {}", args.file.display(), spec.describe());
+        outln!("{}: {}", args.file.display(), spec.describe());
         for p in &planned {
             let state = if p.finished() {
                 "finished"
@@ -313,11 +295,12 @@ pub fn cmd_sweep(args: &SweepArgs) -> Result<(), CliError> {
             } else {
                 "other shard"
             };
-            println!("{:>4}  {:<12} {}", p.case.index + 1, state, p.case.name);
+            outln!("{:>4}  {:<12} {}", p.case.index + 1, state, p.case.name);
         }
         return Ok(());
     }
     if args.collect {
+        let _lock = lock_out(&out, None)?;
         copy_sweep_file(&args.file, &out)?;
         return finish_outputs(&spec, &planned, &out);
     }
@@ -337,16 +320,17 @@ pub fn cmd_sweep(args: &SweepArgs) -> Result<(), CliError> {
             ))
         })?;
     }
+    let _lock = lock_out(&out, shard)?;
     let mine = planned.iter().filter(|p| in_shard(p)).count();
     let jobs = args.jobs.min(threads).min(todo.len()).max(1);
     let per_job = (threads / jobs).max(1);
     if args.jobs > threads {
-        eprintln!(
+        errln!(
             "note: --jobs {} is more than the {threads} threads; running {jobs} cases at a time",
             args.jobs
         );
     }
-    println!(
+    outln!(
         "sweep {}: {}{}; {} finished, {} to run ({jobs} at a time x {per_job} threads); \
          output {}",
         args.file.display(),
@@ -385,7 +369,7 @@ pub fn cmd_sweep(args: &SweepArgs) -> Result<(), CliError> {
                     break;
                 };
                 if let Some(parent) = p.dir.parent() {
-                    remove_leftovers(parent, &p.case.name);
+                    remove_stale(parent, &p.case.name);
                 }
                 let _ = tx.send(Event::Started(k));
                 let t0 = Instant::now();
@@ -409,7 +393,7 @@ pub fn cmd_sweep(args: &SweepArgs) -> Result<(), CliError> {
                 Event::Started(k) => {
                     running.push((k, Instant::now()));
                     if !args.quiet {
-                        eprintln!(
+                        errln!(
                             "[{done}/{}] started {}; {} running, {} left",
                             todo.len(),
                             todo[k].case.name,
@@ -438,7 +422,7 @@ pub fn cmd_sweep(args: &SweepArgs) -> Result<(), CliError> {
                     if !args.quiet {
                         let left = todo.len() - done - running.len();
                         let eta = eta(&walls, &running, left, jobs);
-                        eprintln!(
+                        errln!(
                             "[{done}/{}] {what}; {} running, {left} left, elapsed {}, ETA {eta}",
                             todo.len(),
                             running.len(),
@@ -454,7 +438,7 @@ pub fn cmd_sweep(args: &SweepArgs) -> Result<(), CliError> {
     }
     match shard {
         None => finish_outputs(&spec, &planned, &out)?,
-        Some(s) => println!(
+        Some(s) => outln!(
             "shard {s} done; once every shard has finished, rebuild the summary with \
              `regolith sweep {} --out {} --collect`",
             args.file.display(),

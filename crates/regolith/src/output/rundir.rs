@@ -4,6 +4,93 @@
 use std::fs;
 use std::io::{self, Write};
 use std::path::{Path, PathBuf};
+use std::sync::{Mutex, MutexGuard};
+
+/// Paths this process is writing and has not yet moved into place (run directories, a sweep's
+/// lock): what [`discard_unfinished`] removes when the process is interrupted.
+static UNFINISHED: Mutex<Vec<PathBuf>> = Mutex::new(Vec::new());
+
+fn unfinished() -> MutexGuard<'static, Vec<PathBuf>> {
+    UNFINISHED.lock().unwrap_or_else(|e| e.into_inner())
+}
+
+/// Remembers `path` as unfinished until [`forget_unfinished`]: an interrupt removes it.
+pub fn track_unfinished(path: &Path) {
+    unfinished().push(path.to_path_buf());
+}
+
+/// `path` is finished (committed) or already removed.
+pub fn forget_unfinished(path: &Path) {
+    unfinished().retain(|p| p != path);
+}
+
+/// Removes every unfinished path of this process, for a process about to exit on a signal
+/// or a closed pipe. It keeps the registry locked for good, so that a commit in progress
+/// completes first and none starts afterwards: call it only right before exiting.
+pub fn discard_unfinished() {
+    let mut list = unfinished();
+    for p in list.drain(..) {
+        remove_path(&p);
+    }
+    std::mem::forget(list);
+}
+
+/// Removes a file or a directory tree; retried for a moment, because another thread of the
+/// dying process may still be adding a frame to the directory.
+fn remove_path(p: &Path) {
+    for _ in 0..50 {
+        let r = match fs::symlink_metadata(p) {
+            Err(_) => return,
+            Ok(m) if m.is_dir() => fs::remove_dir_all(p),
+            Ok(_) => fs::remove_file(p),
+        };
+        if r.is_ok() {
+            return;
+        }
+        std::thread::sleep(std::time::Duration::from_millis(10));
+    }
+}
+
+/// Whether process `pid` is alive on this machine. Where that cannot be told (not Linux), it
+/// is taken as alive, so nothing of a running process is ever removed.
+pub fn process_alive(pid: u32) -> bool {
+    if !cfg!(target_os = "linux") {
+        return true;
+    }
+    pid == std::process::id() || Path::new("/proc").join(pid.to_string()).exists()
+}
+
+/// Removes what dead processes left of `name` in `parent`: hidden temporary directories or
+/// files `.NAME.tmp-PID` whose process is gone, and the old copy a commit keeps for a moment
+/// (`.NAME.old`, only when no live process has a temporary `NAME`). Other names, and the work
+/// in progress of live processes, are left alone.
+pub fn remove_stale(parent: &Path, name: &str) {
+    let Ok(entries) = fs::read_dir(parent) else {
+        return;
+    };
+    let tmp = format!(".{name}.tmp-");
+    let old = format!(".{name}.old");
+    let mut live_writer = false;
+    let mut old_path = None;
+    for e in entries.flatten() {
+        let n = e.file_name().to_string_lossy().into_owned();
+        if n == old {
+            old_path = Some(e.path());
+            continue;
+        }
+        let Some(pid) = n.strip_prefix(&tmp).and_then(|p| p.parse::<u32>().ok()) else {
+            continue;
+        };
+        if pid == std::process::id() || !process_alive(pid) {
+            remove_path(&e.path());
+        } else {
+            live_writer = true;
+        }
+    }
+    if let (Some(p), false) = (old_path, live_writer) {
+        remove_path(&p);
+    }
+}
 
 /// Writes `bytes` to `path` through a temporary sibling file and a rename.
 pub fn atomic_write(path: &Path, bytes: &[u8]) -> io::Result<()> {
@@ -49,7 +136,8 @@ pub struct RunDir {
 }
 
 impl RunDir {
-    /// Creates the temporary directory beside `target` (and `target`'s parents).
+    /// Creates the temporary directory beside `target` (and `target`'s parents), after
+    /// removing what dead processes left there ([`remove_stale`]).
     pub fn create(target: &Path) -> io::Result<RunDir> {
         let name = target
             .file_name()
@@ -65,11 +153,15 @@ impl RunDir {
             _ => PathBuf::from("."),
         };
         fs::create_dir_all(&parent)?;
+        remove_stale(&parent, &name);
         let tmp = parent.join(format!(".{name}.tmp-{}", std::process::id()));
         if tmp.exists() {
             fs::remove_dir_all(&tmp)?;
         }
+        let mut list = unfinished();
         fs::create_dir(&tmp)?;
+        list.push(tmp.clone());
+        drop(list);
         Ok(RunDir {
             target: target.to_path_buf(),
             tmp,
@@ -90,6 +182,8 @@ impl RunDir {
     /// Moves the finished run into place. An existing directory there is replaced only once
     /// the new one is complete.
     pub fn commit(mut self) -> io::Result<PathBuf> {
+        // Held through the renames: an interrupt waits for them instead of racing them.
+        let mut list = unfinished();
         if self.target.exists() {
             let old = self.tmp.with_extension("old");
             if old.exists() {
@@ -101,6 +195,7 @@ impl RunDir {
         } else {
             fs::rename(&self.tmp, &self.target)?;
         }
+        list.retain(|p| p != &self.tmp);
         self.committed = true;
         Ok(self.target.clone())
     }
@@ -110,6 +205,7 @@ impl Drop for RunDir {
     fn drop(&mut self) {
         if !self.committed {
             let _ = fs::remove_dir_all(&self.tmp);
+            forget_unfinished(&self.tmp);
         }
     }
 }
