@@ -289,13 +289,14 @@ fn cmd_run(
     };
     outln!(
         "{name}: {} grains, {} steps, {} s simulated in {} ({:.3e} grain-steps/s on {n} \
-         threads){energy}",
+         thread{}){energy}",
         get("grains"),
         get("steps"),
         // Rounded: a sum of steps prints as 0.060000000000000005 otherwise.
         (get("sim_time") * 1e9).round() / 1e9,
         progress::clock(get("wall_seconds")),
         get("grain_steps_per_second"),
+        if n == 1 { "" } else { "s" },
     );
     if scenario.kind != regolith::scenario::Kind::Bed
         && scenario.kind != regolith::scenario::Kind::Custom
