@@ -90,6 +90,10 @@ struct RenderArgs {
     /// Smallest force drawn in the direction pictures [N].
     #[arg(long, default_value_t = 3e-4)]
     threshold: f64,
+    /// Colour scale of the force pictures: run (one maximum for the whole run, so frames and
+    /// the animation compare), frame (each frame's own maximum) or a maximum force [N].
+    #[arg(long, default_value = "run")]
+    scale: String,
     /// Worker threads, 1 to 1024 (default: all cores).
     #[arg(long)]
     threads: Option<usize>,
@@ -183,6 +187,7 @@ fn cmd_render(args: &RenderArgs) -> Result<(), CliError> {
     let opts = regolith_viz::RenderOptions {
         stride: args.stride,
         direction_threshold: args.threshold,
+        scale: regolith_viz::pictures::Scale::parse(&args.scale).map_err(CliError::Input)?,
         ..Default::default()
     };
     let pool = pool(args.threads)?;

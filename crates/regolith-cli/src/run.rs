@@ -71,6 +71,13 @@ impl Frames {
         })
     }
 
+    /// The drive phase started at world step `step`: later frames carry their drive time.
+    fn start_drive(&mut self, step: u64) {
+        if let Some(w) = self.writer.as_mut() {
+            w.start_drive(step);
+        }
+    }
+
     fn write(&mut self, world: &World) {
         if self.error.is_some() {
             return;
@@ -224,6 +231,7 @@ fn execute_wheel(
         .map_err(sim_err)?;
     frames.check()?;
     let drive_start = sim.world.steps;
+    frames.start_drive(drive_start);
     let chunk = 256;
     while !sim.finished() {
         let rows = sim
@@ -307,6 +315,9 @@ fn execute_appendage(
     let start = Instant::now();
     let run = appendage
         .run(|p| {
+            if p.phase == regolith::params::Phase::Drive {
+                frames.start_drive(p.world.steps);
+            }
             frames.after_sample(p.world);
             progress
                 .get_or_insert_with(|| Progress::new(p.total_steps, quiet))
@@ -374,6 +385,8 @@ fn execute_steps(
     let mut ts = CsvWriter::create(&ts_path, &columns).map_err(|e| io_err("file", &ts_path, e))?;
     let formats = &scenario.spec.output.frame_formats;
     let mut frames = Frames::with_formats(&dir, built.frame_every, formats)?;
+    // No drive phase: the whole run counts as the drive (drive time = simulated time).
+    frames.start_drive(0);
     let world = &mut built.world;
     let probe = &mut built.probe;
     let total = built.total_steps;

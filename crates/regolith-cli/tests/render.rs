@@ -83,12 +83,14 @@ fn render_writes_pictures_chains_and_animation_of_a_run() {
     let mut lines = chains.lines();
     assert_eq!(
         lines.next(),
-        Some("frame,t,grains,chains,mean_length,max_length,fraction_in_chains")
+        Some("frame,t,grains,chains,mean_length,max_length,fraction_in_chains,t_drive")
     );
     let rows: Vec<Vec<f64>> = lines
         .map(|l| l.split(',').map(|v| v.parse().unwrap()).collect())
         .collect();
     assert_eq!(rows.len(), 3);
+    // A bed has no drive phase: its drive time is the simulated time.
+    assert!(rows.iter().all(|r| r[7] == r[1]), "{chains}");
     // A settled bed under gravity: its lower part is above the mean stress and carries
     // chains of at least three grains.
     let last = &rows[2];
@@ -133,6 +135,10 @@ fn render_refuses_what_is_not_a_run_with_frames() {
             vec!["empty", "not a run directory"],
         ),
         (vec!["render", "empty", "--stride", "0"], vec!["--stride"]),
+        (
+            vec!["render", "empty", "--scale", "0"],
+            vec!["--scale = 0", "run, frame or a finite force > 0 [N]"],
+        ),
     ] {
         let o = regolith(&args, &d);
         let e = stderr(&o);
@@ -178,6 +184,7 @@ fn new_entries(run: &Path) -> Vec<String> {
     let written = [
         "frames",
         "frames.pvd",
+        "frame_times.csv",
         "scenario.toml",
         "summary.json",
         "timeseries.csv",
@@ -398,5 +405,85 @@ fn pendulum_time_series_get_their_figure() {
     assert_eq!(chains.lines().count(), 1 + frames);
     assert!(run.join("forces/bed_000005.png").exists());
     assert!(!run.join("forces/bed_000001.png").exists());
+    let _ = fs::remove_dir_all(&d);
+}
+
+/// The rows of a CSV file of numbers, after checking its header.
+fn csv_rows(p: &Path, header: &str) -> Vec<Vec<f64>> {
+    let text = fs::read_to_string(p).unwrap_or_else(|e| panic!("{}: {e}", p.display()));
+    let mut lines = text.lines();
+    assert_eq!(lines.next(), Some(header), "{}", p.display());
+    lines
+        .map(|l| l.split(',').map(|v| v.parse().unwrap()).collect())
+        .collect()
+}
+
+#[test]
+fn projectile_frames_and_chains_carry_the_drive_time() {
+    // Settle 5 ms, then 2 ms of flight, a frame every 1 ms: frames on both sides of the
+    // release, which starts the drive (and the time series) at t = 0.005 s.
+    let d = scratch("projectile");
+    let sets = [
+        "--set",
+        "duration=0.002",
+        "--set",
+        "output.frames=0.001",
+        "--set",
+        "output.render=true",
+    ];
+    let mut args = vec![
+        "run",
+        "projectile",
+        "--out",
+        "run",
+        "--quiet",
+        "--threads",
+        "2",
+    ];
+    args.extend_from_slice(&sets);
+    let o = regolith(&args, &d);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let run = d.join("run");
+    let start = 0.005;
+    let chains = csv_rows(
+        &run.join("chains.csv"),
+        "frame,t,grains,chains,mean_length,max_length,fraction_in_chains,t_drive",
+    );
+    let times = csv_rows(&run.join("frame_times.csv"), "frame,t,t_drive");
+    assert!(chains.len() >= 7, "{chains:?}");
+    assert_eq!(times.len(), chains.len());
+    for (c, t) in chains.iter().zip(&times) {
+        assert!((c[7] - (c[1] - start)).abs() < 1e-12, "chains.csv: {c:?}");
+        assert!(
+            (t[2] - (t[1] - start)).abs() < 1e-12,
+            "frame_times.csv: {t:?}"
+        );
+        assert_eq!((c[0], c[1]), (t[0], t[1]));
+    }
+    assert!(chains[0][7] < 0.0 && chains[chains.len() - 1][7] > 0.0);
+    // The frames' DRIVE_TIME is the time series' t of the same step, bit for bit; NaN before
+    // the release.
+    let ts = csv_rows(
+        &run.join("timeseries.csv"),
+        "t,x,y,vx,vy,speed,penetration,contact_force,grain_kinetic_energy",
+    );
+    let mut matched = 0;
+    for (k, t) in times.iter().enumerate() {
+        let f = regolith_viz::frame::read_frame(&run.join(format!("frames/{k:06}.vtp"))).unwrap();
+        assert_eq!(f.time, t[1]);
+        let dt = f.drive_time.expect("DRIVE_TIME");
+        if f.time < start - 1e-9 {
+            assert!(dt.is_nan(), "frame {k}: {dt}");
+        } else if dt.is_finite() {
+            assert!(
+                ts.iter().any(|r| r[0] == dt),
+                "frame {k}: {dt} not a t of the series"
+            );
+            matched += 1;
+        }
+    }
+    assert!(matched >= 2, "{times:?}");
+    // The zoom on the ball is drawn (with the grains under it: see the regolith-viz tests).
+    assert!(run.join("forces/zoom_000006.png").exists());
     let _ = fs::remove_dir_all(&d);
 }

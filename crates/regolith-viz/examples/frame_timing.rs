@@ -1,7 +1,7 @@
 //! Times the stages of rendering one frame: `cargo run --release -p regolith-viz --example
 //! frame_timing -- RUN_DIR/frames/000010.vtp`.
 
-use regolith_viz::pictures::{self, ForceKind};
+use regolith_viz::pictures::{self, ForceKind, Maxima, Norm, Scale};
 use regolith_viz::{frame::read_frame, frame_chains};
 use std::time::Instant;
 
@@ -28,7 +28,8 @@ fn main() {
     let chains = frame_chains(&f);
     lap("force chains", &mut t);
     let bed = pictures::bed_bounds(&f);
-    let c = pictures::force_distribution(&f, bed, 1800, "Bed");
+    let norm = Norm::of(Scale::Frame, &f, Maxima::default());
+    let c = pictures::force_distribution(&f, bed, 1800, "Bed", &norm);
     lap("bed force picture (draw)", &mut t);
     let png = c.png().unwrap_or_default();
     lap("bed force picture (PNG)", &mut t);
@@ -39,15 +40,15 @@ fn main() {
         png.len() / 1000
     );
     let near = pictures::zoom_bounds(&f).unwrap_or(bed);
-    let c = pictures::force_distribution(&f, near, 1200, "Appendage");
+    let c = pictures::force_distribution(&f, near, 1200, "Appendage", &norm);
     let _ = c.png();
     lap("zoom force picture", &mut t);
     for kind in [ForceKind::Total, ForceKind::Contact] {
-        let c = pictures::force_directions(&f, near, 1200, kind, 3e-4);
+        let c = pictures::force_directions(&f, near, 1200, kind, 3e-4, &norm);
         let _ = c.png();
         lap(&format!("{kind:?} directions"), &mut t);
     }
-    let c = pictures::contact_network(&f, near, 1200);
+    let c = pictures::contact_network(&f, near, 1200, &norm);
     let _ = c.png();
     lap("contact network", &mut t);
     let c = pictures::force_chains(&f, &chains, bed, 1800);

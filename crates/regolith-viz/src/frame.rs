@@ -9,8 +9,11 @@ use std::path::Path;
 /// network.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct Frame {
-    /// Simulated time [s].
+    /// Simulated time [s] (`TIME`).
     pub time: f64,
+    /// Time since the drive phase started [s] (`DRIVE_TIME`; NaN in a frame written before
+    /// it started; `None` in frames written before that array existed).
+    pub drive_time: Option<f64>,
     /// Centres x [m].
     pub x: Vec<f64>,
     /// Centres y [m].
@@ -27,6 +30,10 @@ pub struct Frame {
     pub contact_force: Vec<[f64; 2]>,
     /// Stress `[xx, yy, xy]`, compression positive [N/m].
     pub stress: Vec<[f64; 3]>,
+    /// Sum of the magnitudes of each element's contact forces [N] (`contact_force_sum`; in
+    /// frames written before that array existed, from the contact lines, without the analytic
+    /// walls' contacts).
+    pub contact_sum: Vec<f64>,
     /// Contact network: point index pairs.
     pub lines: Vec<[u32; 2]>,
     /// Normal force of each contact (compression positive) [N].
@@ -167,6 +174,9 @@ pub fn parse_frame(bytes: &[u8]) -> Result<Frame, String> {
     let mut f = Frame::default();
     let (t, _) = get("FieldData/TIME", None)?;
     f.time = t.first().copied().unwrap_or(0.0);
+    if arrays.contains_key("FieldData/DRIVE_TIME") {
+        f.drive_time = get("FieldData/DRIVE_TIME", None)?.0.first().copied();
+    }
     let (p, c) = get("Points/Points", Some(points))?;
     if c < 2 {
         return Err("points have fewer than 2 components".into());
@@ -207,6 +217,11 @@ pub fn parse_frame(bytes: &[u8]) -> Result<Frame, String> {
         f.normal_force = get("CellData/normal_force", Some(lines))?.0;
         f.tangential_force = get("CellData/tangential_force", Some(lines))?.0;
     }
+    f.contact_sum = if arrays.contains_key("PointData/contact_force_sum") {
+        get("PointData/contact_force_sum", Some(points))?.0
+    } else {
+        sums_from_lines(&f, points)
+    };
     if arrays.contains_key("FieldData/walls") {
         let (w, _) = get("FieldData/walls", None)?;
         f.walls = w
@@ -219,6 +234,17 @@ pub fn parse_frame(bytes: &[u8]) -> Result<Frame, String> {
         f.bodies = b.chunks_exact(3).map(|q| [q[0], q[1], q[2]]).collect();
     }
     Ok(f)
+}
+
+/// Sum of contact-force magnitudes per point from the contact lines (older frames).
+fn sums_from_lines(f: &Frame, points: usize) -> Vec<f64> {
+    let mut sum = vec![0.0; points];
+    for (k, l) in f.lines.iter().enumerate() {
+        let m = f.normal_force[k].hypot(f.tangential_force[k]);
+        sum[l[0] as usize] += m;
+        sum[l[1] as usize] += m;
+    }
+    sum
 }
 
 fn find(hay: &[u8], needle: &[u8]) -> Option<usize> {

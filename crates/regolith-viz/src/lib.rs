@@ -3,12 +3,14 @@
 //! and time series — and writes:
 //!
 //! - `forces/bed_NNNNNN.png`, `forces/zoom_NNNNNN.png`: force distribution (grains coloured by
-//!   contact-force magnitude over the frame's maximum) of the whole bed and zoomed on the
-//!   appendage;
+//!   the sum of their contact-force magnitudes, on one scale for the whole run unless
+//!   [`RenderOptions::scale`] says otherwise) of the whole bed and zoomed on the appendage;
 //! - `forces/total_directions_NNNNNN.png`, `forces/contact_directions_NNNNNN.png`: force
 //!   directions above a threshold (0.0003 N as in the seed);
 //! - `forces/network_NNNNNN.png`: the contact network (normal force);
-//! - `forces/chains_NNNNNN.png` and `chains.csv`: force chains (Peters et al. 2005);
+//! - `forces/chains_NNNNNN.png` and `chains.csv`: force chains (Peters et al. 2005); `t` is the
+//!   simulated time, `t_drive` the time since the drive phase started (see
+//!   [`drive_times`]);
 //! - `forces/forces.gif` (and `forces/forces.mp4` when `ffmpeg` is on the PATH);
 //! - `plots/*.png`: the time series, raw and filtered.
 #![warn(missing_docs)]
@@ -21,10 +23,11 @@ pub mod plot;
 
 use canvas::Canvas;
 use frame::{read_frame, Frame};
-use pictures::ForceKind;
+use pictures::{ForceKind, Maxima, Norm, Scale};
 use rayon::prelude::*;
 use regolith::observe::chains::{find_chains, ChainGrain, Chains, MAX_ANGLE_DEG};
 use regolith::output::replace_file;
+use regolith::scenario::Kind;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
@@ -61,6 +64,8 @@ pub struct RenderOptions {
     pub zoom_width: u32,
     /// Refuse a run directory without frames (else: plots only).
     pub require_frames: bool,
+    /// Colour scale of the force pictures (default: one for the whole run).
+    pub scale: Scale,
 }
 
 impl Default for RenderOptions {
@@ -71,6 +76,7 @@ impl Default for RenderOptions {
             bed_width: 1800,
             zoom_width: 1200,
             require_frames: true,
+            scale: Scale::Run,
         }
     }
 }
@@ -96,6 +102,7 @@ pub struct RenderReport {
 struct FrameResult {
     number: usize,
     time: f64,
+    drive_time: Option<f64>,
     grains: usize,
     chains: Chains,
     files: Vec<PathBuf>,
@@ -219,15 +226,7 @@ fn read_series(dir: &Path) -> Result<Option<plot::Table>, VizError> {
         return Ok(None);
     }
     let ts = plot::Table::read(&path).map_err(VizError::Input)?;
-    let kind = std::fs::read_to_string(dir.join("scenario.toml"))
-        .ok()
-        .and_then(|text| {
-            text.lines()
-                .find_map(|l| l.strip_prefix("scenario = "))
-                .map(|v| v.trim().trim_matches('"').to_string())
-        })
-        .and_then(|name| regolith::scenario::Kind::from_name(&name));
-    match kind {
+    match run_kind(dir) {
         Some(k) => ts.require(
             &path,
             &k.timeseries_columns(),
@@ -238,6 +237,33 @@ fn read_series(dir: &Path) -> Result<Option<plot::Table>, VizError> {
     .map_err(VizError::Input)?;
     Ok(Some(ts))
 }
+
+/// The scenario kind of the run directory `dir` (`scenario = "..."` in its `scenario.toml`).
+fn run_kind(dir: &Path) -> Option<Kind> {
+    std::fs::read_to_string(dir.join("scenario.toml"))
+        .ok()
+        .and_then(|text| {
+            text.lines()
+                .find_map(|l| l.strip_prefix("scenario = "))
+                .map(|v| v.trim().trim_matches('"').to_string())
+        })
+        .and_then(|name| Kind::from_name(&name))
+}
+
+/// Axis label of the time of `timeseries.csv` of a run of `kind`: the kinds with a drive
+/// phase count their series from its start, the others (and an unknown kind) from the start
+/// of the simulation.
+pub fn series_time_label(kind: Option<Kind>) -> &'static str {
+    match kind {
+        Some(Kind::Wheel) | Some(Kind::Pendulum) => "t since drive start [s]",
+        Some(Kind::Projectile) => "t since drive start (release) [s]",
+        Some(Kind::Column) => "t since drive start (wall removal) [s]",
+        _ => "simulated time [s]",
+    }
+}
+
+/// Axis label of simulated time.
+pub const SIMULATED_TIME: &str = "simulated time [s]";
 
 fn mkdir(p: PathBuf) -> Result<PathBuf, VizError> {
     std::fs::create_dir_all(&p)
@@ -318,9 +344,16 @@ fn render_frames(
     ];
     report.grains = first.grain_count();
     drop((first, last));
+    let run = match opts.scale {
+        Scale::Run => run_maxima(frames)?,
+        _ => Maxima::default(),
+    };
     let results: Vec<Result<FrameResult, VizError>> = frames
         .par_iter()
-        .map(|(number, path)| render_one(*number, path, forces, bed, opts, drawn.contains(number)))
+        .map(|(number, path)| {
+            let draw = drawn.contains(number);
+            render_one(*number, path, forces, bed, opts, run, draw)
+        })
         .collect();
     let mut rows = Vec::new();
     let mut gif_frames = Vec::new();
@@ -335,14 +368,17 @@ fn render_frames(
         if let Some(g) = r.gif {
             gif_frames.push(g);
         }
-        rows.push((r.number, r.time, r.grains, r.chains));
+        rows.push((r.number, r.time, r.drive_time, r.grains, r.chains));
     }
     report.seconds_per_frame = seconds / report.drawn.max(1) as f64;
-    // chains.csv
-    let mut csv = String::from("frame,t,grains,chains,mean_length,max_length,fraction_in_chains\n");
-    for (number, t, grains, c) in &rows {
+    // chains.csv: simulated time first, as before; the drive time last, a column added later.
+    let times: Vec<(f64, Option<f64>)> = rows.iter().map(|r| (r.1, r.2)).collect();
+    let drive = drive_times(&times);
+    let mut csv =
+        String::from("frame,t,grains,chains,mean_length,max_length,fraction_in_chains,t_drive\n");
+    for ((number, t, _, grains, c), td) in rows.iter().zip(drive) {
         csv.push_str(&format!(
-            "{number},{t},{grains},{},{},{},{}\n",
+            "{number},{t},{grains},{},{},{},{},{td}\n",
             c.count(),
             c.mean_length(),
             c.max_length(),
@@ -364,12 +400,56 @@ fn render_frames(
     Ok(())
 }
 
+/// The run's colour scale: the largest forces over every frame (read in parallel), except
+/// for the sum of contact-force magnitudes, which takes the [`pictures::RUN_QUANTILE`] of the
+/// grains of every frame: one impact (a few grains of one frame) would otherwise leave every
+/// other frame dark.
+fn run_maxima(frames: &[(usize, PathBuf)]) -> Result<Maxima, VizError> {
+    let per: Vec<(Maxima, Vec<f32>)> = frames
+        .par_iter()
+        .map(|(_, p)| {
+            let f = read_frame(p)?;
+            let n = f.grain_count();
+            let sums = f.contact_sum[..n].iter().map(|&v| v as f32).collect();
+            Ok((Maxima::of(&f), sums))
+        })
+        .collect::<Result<_, String>>()
+        .map_err(VizError::Input)?;
+    let mut max = per.iter().fold(Maxima::default(), |a, (b, _)| a.max(*b));
+    let mut all: Vec<f32> = per.into_iter().flat_map(|(_, v)| v).collect();
+    let q = pictures::quantile(&mut all, pictures::RUN_QUANTILE);
+    if q > 0.0 {
+        max.sum = q;
+    }
+    Ok(max)
+}
+
+/// The drive time of each frame (simulated time, drive time read from the frame): the frame's
+/// own where it is finite, else the simulated time minus the drive's start (negative in the
+/// settle phase), the start taken from the first frame that knows it; NaN when none does
+/// (frames written before `DRIVE_TIME` existed, or a run that never reached its drive).
+pub fn drive_times(frames: &[(f64, Option<f64>)]) -> Vec<f64> {
+    let start = frames.iter().find_map(|&(t, d)| match d {
+        Some(d) if d.is_finite() => Some(t - d),
+        _ => None,
+    });
+    frames
+        .iter()
+        .map(|&(t, d)| match (d, start) {
+            (Some(d), _) if d.is_finite() => d,
+            (_, Some(s)) => t - s,
+            _ => f64::NAN,
+        })
+        .collect()
+}
+
 fn render_one(
     number: usize,
     path: &Path,
     forces: &Path,
     bed: [f64; 4],
     opts: &RenderOptions,
+    run: Maxima,
     draw: bool,
 ) -> Result<FrameResult, VizError> {
     let t0 = Instant::now();
@@ -380,6 +460,7 @@ fn render_one(
         return Ok(FrameResult {
             number,
             time: f.time,
+            drive_time: f.drive_time,
             grains: f.grain_count(),
             chains,
             files,
@@ -388,7 +469,8 @@ fn render_one(
         });
     }
     let name = |what: &str| forces.join(format!("{what}_{number:06}.png"));
-    let bed_pic = pictures::force_distribution(&f, bed, opts.bed_width, "Bed");
+    let norm = Norm::of(opts.scale, &f, run);
+    let bed_pic = pictures::force_distribution(&f, bed, opts.bed_width, "Bed", &norm);
     let gif = Some(gif_frame(&bed_pic));
     save(&bed_pic, name("bed"), &mut files)?;
     drop(bed_pic);
@@ -408,23 +490,25 @@ fn render_one(
         opts.bed_width
     };
     if zoom.is_some() {
-        let c = pictures::force_distribution(&f, near, near_width, "Appendage");
+        let c = pictures::force_distribution(&f, near, near_width, "Appendage", &norm);
         save(&c, name("zoom"), &mut files)?;
     }
     for (kind, what) in [
         (ForceKind::Total, "total_directions"),
         (ForceKind::Contact, "contact_directions"),
     ] {
-        let c = pictures::force_directions(&f, near, near_width, kind, opts.direction_threshold);
+        let threshold = opts.direction_threshold;
+        let c = pictures::force_directions(&f, near, near_width, kind, threshold, &norm);
         save(&c, name(what), &mut files)?;
     }
-    let c = pictures::contact_network(&f, near, near_width);
+    let c = pictures::contact_network(&f, near, near_width, &norm);
     save(&c, name("network"), &mut files)?;
     let c = pictures::force_chains(&f, &chains, bed, opts.bed_width);
     save(&c, name("chains"), &mut files)?;
     Ok(FrameResult {
         number,
         time: f.time,
+        drive_time: f.drive_time,
         grains: f.grain_count(),
         chains,
         files,
@@ -529,7 +613,9 @@ fn render_plots(
     plots: &Path,
     files: &mut Vec<PathBuf>,
 ) -> Result<(), VizError> {
+    let kind = run_kind(dir);
     if let Some(ts) = series {
+        let xlabel = series_time_label(kind);
         let fp = dir.join("timeseries_filtered.csv");
         let filtered = if fp.is_file() {
             Some(plot::Table::read(&fp).map_err(VizError::Input)?)
@@ -581,19 +667,19 @@ fn render_plots(
                 continue;
             }
             let panels: Vec<plot::PanelData> = cols.iter().filter_map(|c| data(c)).collect();
-            let c = plot::figure(title, &panels, 2, 1000, 460);
+            let c = plot::figure(title, &panels, xlabel, 2, 1000, 460);
             save(&c, plots.join(format!("{file}.png")), files)?;
         }
         for col in ts.columns.iter().filter(|c| c.as_str() != "t") {
             if let Some(p) = data(col) {
-                let c = plot::figure(&plot::label_of(col), &[p], 1, 1400, 620);
+                let c = plot::figure(&plot::label_of(col), &[p], xlabel, 1, 1400, 620);
                 save(&c, plots.join(format!("{col}.png")), files)?;
             }
         }
     }
     if let Some(chains_path) = chains {
         let ch = plot::Table::read(chains_path).map_err(VizError::Input)?;
-        let t = ch.column("t").unwrap_or_default();
+        let (t, xlabel) = chain_time(&ch, kind);
         let panels: Vec<plot::PanelData> =
             ["chains", "fraction_in_chains", "mean_length", "max_length"]
                 .iter()
@@ -609,6 +695,7 @@ fn render_plots(
         let c = plot::figure(
             "Force chains per frame (Peters et al. 2005)",
             &panels,
+            xlabel,
             2,
             1000,
             460,
@@ -616,4 +703,18 @@ fn render_plots(
         save(&c, plots.join("chains.png"), files)?;
     }
     Ok(())
+}
+
+/// The time axis of the chain plots and its label: the drive time (`t_drive`, negative in the
+/// settle phase) for kinds with a drive phase, so that they line up with the time series;
+/// else, or in a `chains.csv` without drive times, the simulated time.
+pub fn chain_time(ch: &plot::Table, kind: Option<Kind>) -> (Vec<f64>, &'static str) {
+    let driven = matches!(
+        kind,
+        Some(Kind::Wheel | Kind::Pendulum | Kind::Projectile | Kind::Column)
+    );
+    match ch.column("t_drive") {
+        Some(td) if driven && td.iter().any(|v| v.is_finite()) => (td, series_time_label(kind)),
+        _ => (ch.column("t").unwrap_or_default(), SIMULATED_TIME),
+    }
 }

@@ -39,6 +39,14 @@ impl View {
         ]
     }
 
+    /// Canvas centre and radius [px] of the disk at (x, y) of radius `r` [m], when any of it
+    /// falls in the region (a grain larger than the margin is not dropped for its centre).
+    fn disk(&self, x: f64, y: f64, r: f64) -> Option<([f32; 2], f32)> {
+        let p = self.px(x, y);
+        let rp = (r * self.scale) as f32;
+        self.contains(p, rp + 2.0).then_some((p, rp))
+    }
+
     fn contains(&self, p: [f32; 2], margin: f32) -> bool {
         p[0] >= self.left - margin
             && p[0] <= self.left + self.width + margin
@@ -133,16 +141,21 @@ pub fn appendage(f: &Frame) -> Option<([f64; 2], f64)> {
     Some((centre, reach.max(1e-3)))
 }
 
-/// Bounds zoomed on the appendage where it meets the grains: 2.8 reaches wide, from 1.6
-/// reaches below its centre to 0.2 above (the lower half of a wheel and the soil under it).
+/// Bounds zoomed on the appendage where it meets the grains: from 1.6 reaches below its
+/// centre (at least one reach and eight grain radii, so that a small ball shows the grains
+/// under it) to 0.2 above, 2.8 reaches wide (at least 1.5 times the height): the lower half of
+/// a wheel and the soil under it.
 pub fn zoom_bounds(f: &Frame) -> Option<[f64; 4]> {
     let (c, r) = appendage(f)?;
-    Some([
-        c[0] - 1.4 * r,
-        c[0] + 1.4 * r,
-        c[1] - 1.6 * r,
-        c[1] + 0.2 * r,
-    ])
+    let grain = f
+        .radius
+        .iter()
+        .take(f.grain_count())
+        .cloned()
+        .fold(0.0f64, f64::max);
+    let below = (1.6 * r).max(r + 8.0 * grain);
+    let half = (1.4 * r).max(0.75 * (below + 0.2 * r));
+    Some([c[0] - half, c[0] + half, c[1] - below, c[1] + 0.2 * r])
 }
 
 fn draw_walls(c: &mut Canvas, v: &View, f: &Frame) {
@@ -159,23 +172,20 @@ fn draw_walls(c: &mut Canvas, v: &View, f: &Frame) {
 
 /// Bodies over the grains: their circles in grey with a dark rim.
 fn draw_bodies(c: &mut Canvas, v: &View, f: &Frame) {
-    let rpx = |k: usize| (f.radius[k] * v.scale) as f32;
     for k in 0..f.len() {
         if f.class[k] == 0 {
             continue;
         }
-        let p = v.px(f.x[k], f.y[k]);
-        if v.contains(p, 20.0) {
-            c.disk(p[0], p[1], rpx(k) + 0.6, Rgb(40, 40, 40));
+        if let Some((p, r)) = v.disk(f.x[k], f.y[k], f.radius[k]) {
+            c.disk(p[0], p[1], r + 0.6, Rgb(40, 40, 40));
         }
     }
     for k in 0..f.len() {
         if f.class[k] == 0 {
             continue;
         }
-        let p = v.px(f.x[k], f.y[k]);
-        if v.contains(p, 20.0) {
-            c.disk(p[0], p[1], (rpx(k) - 0.6).max(0.3), Rgb(150, 150, 155));
+        if let Some((p, r)) = v.disk(f.x[k], f.y[k], f.radius[k]) {
+            c.disk(p[0], p[1], (r - 0.6).max(0.3), Rgb(150, 150, 155));
         }
     }
 }
@@ -190,20 +200,15 @@ fn title(c: &mut Canvas, v: &View, text: &str) {
     c.text(text, MARGIN[0], 40.0, TITLE, Align::Left, Rgb::BLACK);
 }
 
-/// A vertical colour bar at the right edge: 0 .. 1 with tick labels, a caption above and a
-/// note below.
-fn colour_bar(c: &mut Canvas, v: &View, caption: &str, note: &str) {
-    colour_bar_ticks(c, v, caption, note, &|t| format!("{t:.2}"));
-}
-
-/// The legend of a force picture: its colour bar (force over the frame's maximum, named
-/// `max_name`) and the length scale bar.
-fn force_legend(c: &mut Canvas, v: &View, caption: &str, max_name: &str, max: f64) {
-    colour_bar(c, v, caption, &format!("{max_name} = {} N", sig(max)));
+/// The legend of a force picture: a colour bar from 0 to `max` [N] captioned `caption`, the
+/// scale's top named `top` under it, and the length scale bar.
+fn force_legend(c: &mut Canvas, v: &View, caption: &str, top: &str, max: f64) {
+    let note = format!("{top}\n= {} N", sig(max));
+    colour_bar_ticks(c, v, caption, &note, &|t| sig(t * max));
     scale_bar(c, v);
 }
 
-/// [`colour_bar`] with tick labels from `tick` (colour parameter 0 .. 1 to text).
+/// A vertical colour bar at the right edge with tick labels from `tick` (colour parameter 0 .. 1 to text).
 fn colour_bar_ticks(
     c: &mut Canvas,
     v: &View,
@@ -234,14 +239,10 @@ fn colour_bar_ticks(
         );
     }
     c.text(caption, x - 8.0, top - 22.0, LABEL, Align::Left, Rgb::BLACK);
-    c.text(
-        note,
-        x - 8.0,
-        top + h + 26.0,
-        LABEL - 3.0,
-        Align::Left,
-        Rgb::BLACK,
-    );
+    for (k, line) in note.lines().enumerate() {
+        let y = top + h + 26.0 + 20.0 * k as f32;
+        c.text(line, x - 8.0, y, LABEL - 3.0, Align::Left, Rgb::BLACK);
+    }
 }
 
 /// A scale bar in the bottom-left corner, about a fifth of the drawing width.
@@ -278,33 +279,176 @@ fn trim(x: f64) -> String {
     s.trim_end_matches('0').trim_end_matches('.').to_string()
 }
 
-/// Force distribution (Figures 3.2-3.3): free grains as disks coloured by the magnitude of
-/// their contact-force resultant over the frame's maximum, bodies drawn over them.
-pub fn force_distribution(f: &Frame, bounds: [f64; 4], width: u32, what: &str) -> Canvas {
-    let (mut c, v) = layout(bounds, width);
-    let n = f.grain_count();
-    let mag: Vec<f64> = (0..n).map(|k| f.contact_magnitude(k)).collect();
-    let max = mag.iter().cloned().fold(0.0f64, f64::max);
-    let inv = if max > 0.0 { 1.0 / max } else { 0.0 };
-    draw_walls(&mut c, &v, f);
-    for (k, m) in mag.iter().enumerate() {
-        let p = v.px(f.x[k], f.y[k]);
-        if !v.contains(p, 10.0) {
-            continue;
+/// Quantile of all grains of all frames that tops the run's scale of the force distribution
+/// (the few grains above it get the top colour).
+pub const RUN_QUANTILE: f64 = 0.999;
+
+/// The `q` quantile (0 ..= 1) of `v` (reordered); 0 when `v` is empty.
+pub fn quantile(v: &mut [f32], q: f64) -> f64 {
+    if v.is_empty() {
+        return 0.0;
+    }
+    let k = ((v.len() - 1) as f64 * q.clamp(0.0, 1.0)).round() as usize;
+    *v.select_nth_unstable_by(k, |a, b| a.total_cmp(b)).1 as f64
+}
+
+/// How the force pictures map a force to a colour: from 0 to a maximum that is the same
+/// for every frame of the run (so that colours compare across frames and in the animation),
+/// each frame's own, or fixed.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Scale {
+    /// One maximum for all frames of the run: the largest value, or for the force
+    /// distribution the [`RUN_QUANTILE`] of the grains' values.
+    Run,
+    /// The largest value of each frame.
+    Frame,
+    /// This maximum [N].
+    Fixed(f64),
+}
+
+impl Scale {
+    /// `run`, `frame` or a force > 0 [N] (the `--scale` option's values).
+    pub fn parse(s: &str) -> Result<Scale, String> {
+        match s {
+            "run" => Ok(Scale::Run),
+            "frame" => Ok(Scale::Frame),
+            _ => match s.parse::<f64>() {
+                Ok(x) if x > 0.0 && x.is_finite() => Ok(Scale::Fixed(x)),
+                _ => Err(format!(
+                    "--scale = {s}: expected run, frame or a finite force > 0 [N]"
+                )),
+            },
         }
-        let r = (f.radius[k] * v.scale) as f32;
-        c.disk(p[0], p[1], r, colormap(m * inv));
+    }
+
+    /// What the colour bar's top stands for (`quantile`: the run's top is a quantile).
+    fn top_name(self, quantile: bool) -> String {
+        match self {
+            Scale::Run if quantile => format!("run {:.1}th pct", 100.0 * RUN_QUANTILE),
+            Scale::Run => "run max".into(),
+            Scale::Frame => "frame max".into(),
+            Scale::Fixed(_) => "fixed max".into(),
+        }
+    }
+}
+
+/// The largest value of each quantity the force pictures colour [N].
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Maxima {
+    /// Sum of a grain's contact-force magnitudes (force distribution).
+    pub sum: f64,
+    /// Total force of a grain (total-force directions).
+    pub total: f64,
+    /// Contact-force resultant of a grain (contact-force directions).
+    pub contact: f64,
+    /// Normal force of a contact (contact network).
+    pub normal: f64,
+}
+
+impl Maxima {
+    /// The maxima over the free grains and contacts of `f`.
+    pub fn of(f: &Frame) -> Maxima {
+        let n = f.grain_count();
+        let top = |v: &mut dyn Iterator<Item = f64>| v.fold(0.0f64, f64::max);
+        Maxima {
+            sum: top(&mut f.contact_sum.iter().take(n).copied()),
+            total: top(&mut (0..n).map(|k| f.total_magnitude(k))),
+            contact: top(&mut (0..n).map(|k| f.contact_magnitude(k))),
+            normal: top(&mut f.normal_force.iter().copied()),
+        }
+    }
+
+    /// The larger of each.
+    pub fn max(self, o: Maxima) -> Maxima {
+        Maxima {
+            sum: self.sum.max(o.sum),
+            total: self.total.max(o.total),
+            contact: self.contact.max(o.contact),
+            normal: self.normal.max(o.normal),
+        }
+    }
+
+    /// Every maximum `x` (a fixed scale).
+    pub fn all(x: f64) -> Maxima {
+        Maxima {
+            sum: x,
+            total: x,
+            contact: x,
+            normal: x,
+        }
+    }
+}
+
+/// The colour scale of one frame's pictures.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Norm {
+    /// How the maxima were chosen.
+    pub scale: Scale,
+    /// The forces that get the top colour [N].
+    pub max: Maxima,
+}
+
+impl Norm {
+    /// The norm of frame `f` under `scale`, `run` holding the run's maxima.
+    pub fn of(scale: Scale, f: &Frame, run: Maxima) -> Norm {
+        let max = match scale {
+            Scale::Run => run,
+            Scale::Frame => Maxima::of(f),
+            Scale::Fixed(x) => Maxima::all(x),
+        };
+        Norm { scale, max }
+    }
+}
+
+fn inverse(max: f64) -> f64 {
+    if max > 0.0 {
+        1.0 / max
+    } else {
+        0.0
+    }
+}
+
+/// Simulated time, and the drive time where the frame has it, for the pictures' titles.
+pub fn time_text(f: &Frame) -> String {
+    match f.drive_time {
+        Some(d) if d.is_finite() => format!(
+            "simulated time {:.4} s, since drive start {:.4} s",
+            f.time, d
+        ),
+        _ => format!("simulated time {:.4} s", f.time),
+    }
+}
+
+/// Force distribution (Figures 3.2-3.3): free grains as disks coloured by the sum of the
+/// magnitudes of their contact forces (a grain deep in a bed at rest carries the weight above
+/// it; the resultant would show only its own weight), bodies drawn over them.
+pub fn force_distribution(
+    f: &Frame,
+    bounds: [f64; 4],
+    width: u32,
+    what: &str,
+    norm: &Norm,
+) -> Canvas {
+    let (mut c, v) = layout(bounds, width);
+    let max = norm.max.sum;
+    let inv = inverse(max);
+    draw_walls(&mut c, &v, f);
+    for k in 0..f.grain_count() {
+        if let Some((p, r)) = v.disk(f.x[k], f.y[k], f.radius[k]) {
+            c.disk(p[0], p[1], r, colormap(f.contact_sum[k] * inv));
+        }
     }
     draw_bodies(&mut c, &v, f);
     title(
         &mut c,
         &v,
         &format!(
-            "{what}: contact-force magnitude per grain, t = {:.3} s",
-            f.time
+            "{what}: sum of contact-force magnitudes per grain, {}",
+            time_text(f)
         ),
     );
-    force_legend(&mut c, &v, "|F| / F_max", "F_max", max);
+    let top = norm.scale.top_name(true);
+    force_legend(&mut c, &v, "\u{3a3}|F_contact| [N]", &top, max);
     c
 }
 
@@ -325,6 +469,7 @@ pub fn force_directions(
     width: u32,
     kind: ForceKind,
     threshold: f64,
+    norm: &Norm,
 ) -> Canvas {
     let (mut c, v) = layout(bounds, width);
     let n = f.grain_count();
@@ -333,13 +478,14 @@ pub fn force_directions(
         ForceKind::Contact => (&f.contact_force, "contact-force resultant"),
     };
     let mag: Vec<f64> = force.iter().take(n).map(|q| q[0].hypot(q[1])).collect();
-    let max = mag.iter().cloned().fold(0.0f64, f64::max);
-    let inv = if max > 0.0 { 1.0 / max } else { 0.0 };
+    let max = match kind {
+        ForceKind::Total => norm.max.total,
+        ForceKind::Contact => norm.max.contact,
+    };
+    let inv = inverse(max);
     draw_walls(&mut c, &v, f);
     for k in 0..n {
-        let p = v.px(f.x[k], f.y[k]);
-        if v.contains(p, 10.0) {
-            let r = (f.radius[k] * v.scale) as f32;
+        if let Some((p, r)) = v.disk(f.x[k], f.y[k], f.radius[k]) {
             c.circle(p[0], p[1], r, 0.8, Rgb(200, 200, 200), 1.0);
         }
     }
@@ -372,21 +518,21 @@ pub fn force_directions(
         &mut c,
         &v,
         &format!(
-            "Directions of the {label}, |F| > {} N ({shown} grains), t = {:.3} s",
+            "Directions of the {label}, |F| > {} N ({shown} grains), {}",
             sig(threshold),
-            f.time
+            time_text(f)
         ),
     );
-    force_legend(&mut c, &v, "|F| / F_max", "F_max", max);
+    force_legend(&mut c, &v, "|F| [N]", &norm.scale.top_name(false), max);
     c
 }
 
 /// Contact network: a line between the centres of each touching pair, its width and colour
-/// following the normal force over the frame's maximum.
-pub fn contact_network(f: &Frame, bounds: [f64; 4], width: u32) -> Canvas {
+/// following the normal force over the scale's maximum.
+pub fn contact_network(f: &Frame, bounds: [f64; 4], width: u32, norm: &Norm) -> Canvas {
     let (mut c, v) = layout(bounds, width);
-    let max = f.normal_force.iter().cloned().fold(0.0f64, f64::max);
-    let inv = if max > 0.0 { 1.0 / max } else { 0.0 };
+    let max = norm.max.normal;
+    let inv = inverse(max);
     let grain_px = f
         .radius
         .iter()
@@ -400,9 +546,7 @@ pub fn contact_network(f: &Frame, bounds: [f64; 4], width: u32) -> Canvas {
         if f.class[k] != 0 {
             continue;
         }
-        let p = v.px(f.x[k], f.y[k]);
-        if v.contains(p, 10.0) {
-            let r = (f.radius[k] * v.scale) as f32;
+        if let Some((p, r)) = v.disk(f.x[k], f.y[k], f.radius[k]) {
             c.disk(p[0], p[1], r, Rgb(238, 238, 238));
         }
     }
@@ -419,7 +563,8 @@ pub fn contact_network(f: &Frame, bounds: [f64; 4], width: u32) -> Canvas {
         let (a, b) = (a as usize, b as usize);
         let pa = v.px(f.x[a], f.y[a]);
         let pb = v.px(f.x[b], f.y[b]);
-        if !v.contains(pa, 10.0) && !v.contains(pb, 10.0) {
+        let reach = ((f.radius[a] + f.radius[b]) * v.scale) as f32 + 10.0;
+        if !v.contains(pa, reach) && !v.contains(pb, reach) {
             continue;
         }
         c.line(pa, pb, 0.6 + wmax * t as f32, colormap(t), 1.0);
@@ -428,12 +573,12 @@ pub fn contact_network(f: &Frame, bounds: [f64; 4], width: u32) -> Canvas {
         &mut c,
         &v,
         &format!(
-            "Contact network: normal force, {} contacts, t = {:.3} s",
+            "Contact network: normal force, {} contacts, {}",
             f.lines.len(),
-            f.time
+            time_text(f)
         ),
     );
-    force_legend(&mut c, &v, "F_n / F_n,max", "F_n,max", max);
+    force_legend(&mut c, &v, "F_n [N]", &norm.scale.top_name(false), max);
     c
 }
 
@@ -444,9 +589,7 @@ pub fn force_chains(f: &Frame, chains: &Chains, bounds: [f64; 4], width: u32) ->
     draw_walls(&mut c, &v, f);
     let n = f.grain_count();
     for k in 0..n {
-        let p = v.px(f.x[k], f.y[k]);
-        if v.contains(p, 10.0) {
-            let r = (f.radius[k] * v.scale) as f32;
+        if let Some((p, r)) = v.disk(f.x[k], f.y[k], f.radius[k]) {
             c.disk(p[0], p[1], r, Rgb(225, 225, 225));
         }
     }
@@ -471,12 +614,12 @@ pub fn force_chains(f: &Frame, chains: &Chains, bounds: [f64; 4], width: u32) ->
         &mut c,
         &v,
         &format!(
-            "Force chains: {} chains, mean {:.1} grains, longest {}, {:.1} % of grains, t = {:.3} s",
+            "Force chains: {} chains, mean {:.1} grains, longest {}, {:.1} % of grains, {}",
             chains.count(),
             chains.mean_length(),
             chains.max_length(),
             100.0 * chains.fraction_in_chains(),
-            f.time
+            time_text(f)
         ),
     );
     colour_bar_ticks(&mut c, &v, "chain length", "grains per chain", &|t| {

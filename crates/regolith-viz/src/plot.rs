@@ -159,7 +159,8 @@ pub fn ticks(lo: f64, hi: f64, n: usize) -> (Vec<f64>, f64) {
     (t, step)
 }
 
-fn tick_label(v: f64, step: f64) -> String {
+/// A tick label with as many decimals as `step` needs; scientific when tiny or huge.
+pub fn tick_label(v: f64, step: f64) -> String {
     let a = v.abs().max(step.abs());
     if v == 0.0 {
         "0".into()
@@ -302,7 +303,7 @@ pub fn panel(c: &mut Canvas, rect: [f32; 4], series: &[Series], xlabel: &str, yl
 pub struct PanelData {
     /// Axis label of y.
     pub ylabel: String,
-    /// Time [s].
+    /// Time [s], in the figure's time base.
     pub t: Vec<f64>,
     /// Raw series.
     pub raw: Vec<f64>,
@@ -310,8 +311,16 @@ pub struct PanelData {
     pub filtered: Option<(Vec<f64>, Vec<f64>)>,
 }
 
-/// A figure of `panels` in a grid of `cols` columns, each panel `pw` x `ph` px, with a title.
-pub fn figure(title: &str, panels: &[PanelData], cols: usize, pw: u32, ph: u32) -> Canvas {
+/// A figure of `panels` in a grid of `cols` columns, each panel `pw` x `ph` px, with a title;
+/// `xlabel` names the time axis and its time base.
+pub fn figure(
+    title: &str,
+    panels: &[PanelData],
+    xlabel: &str,
+    cols: usize,
+    pw: u32,
+    ph: u32,
+) -> Canvas {
     let cols = cols.max(1);
     let rows = panels.len().div_ceil(cols).max(1);
     let head = 50;
@@ -346,7 +355,7 @@ pub fn figure(title: &str, panels: &[PanelData], cols: usize, pw: u32, ph: u32) 
                 label: "filtered",
             });
         }
-        panel(&mut c, rect, &series, "time [s]", &p.ylabel);
+        panel(&mut c, rect, &series, xlabel, &p.ylabel);
     }
     c
 }

@@ -5,11 +5,14 @@
 //! grain id k), then the circles of the bodies in element order. Point data: `id`,
 //! `element_class` (0 grain, 1 wall circle, 2 body circle), `body` (-1 for grains), `radius`,
 //! `velocity`, `spin`, `total_force` (contact force plus weight; body circles: contact force),
-//! `contact_force` (resultant of the contact forces), `contact_force_magnitude` and `stress`
+//! `contact_force` (resultant of the contact forces), `contact_force_magnitude`, `stress`
 //! (`xx, yy, xy` of the grain's contact stress, compression positive, see
-//! [`crate::observe::chains`]). The contact network is one line per touching pair, with cell
+//! [`crate::observe::chains`]) and `contact_force_sum` (the sum of the magnitudes of the
+//! element's contact forces, walls included: a grain at rest under its neighbours' weight
+//! shows what it carries, where the resultant shows only its own weight). The contact network is one line per touching pair, with cell
 //! data `normal_force` (compression positive) and `tangential_force` [N]. Field data: `TIME`
-//! [s], `body_pose` (x, y, angle), `body_velocity` (vx, vy, omega), `body_contact_force` (fx,
+//! [s] (simulated time), `DRIVE_TIME` [s] (time since the drive phase started, the time base
+//! of the scenario's `timeseries.csv`; see [`super::frames`]), `body_pose` (x, y, angle), `body_velocity` (vx, vy, omega), `body_contact_force` (fx,
 //! fy, torque) per body, and `walls` (x0, y0, x1, y1 of each active analytic wall).
 //!
 //! Arrays are raw binary in an appended block (header UInt64 byte counts, little-endian):
@@ -117,8 +120,32 @@ fn point_index(world: &World) -> Vec<u32> {
         .collect()
 }
 
-/// The `.vtp` file of the current state of `world`, as bytes.
+/// Sum of the contact-force magnitudes of each element (grain-grain, grain-body and
+/// analytic-wall contacts), by element index [N].
+pub fn contact_force_sums(world: &World) -> Vec<f64> {
+    let p = &world.neighbors.pairs;
+    let mut sum = vec![0.0f64; world.grains.len()];
+    for k in 0..p.i.len() {
+        let m = p.fx[k].hypot(p.fy[k]);
+        sum[p.i[k] as usize] += m;
+        sum[p.j[k] as usize] += m;
+    }
+    let wc = &world.neighbors.walls;
+    for k in 0..wc.grain.len() {
+        sum[wc.grain[k] as usize] += wc.fx[k].hypot(wc.fy[k]);
+    }
+    sum
+}
+
+/// The `.vtp` file of the current state of `world`, as bytes, for a run without a drive
+/// phase (`DRIVE_TIME` = `TIME`).
 pub fn frame_vtp(world: &World) -> Vec<u8> {
+    frame_vtp_at(world, world.time)
+}
+
+/// The `.vtp` file of the current state of `world`, `drive_time` [s] since the drive phase
+/// started (NaN: not started), as bytes.
+pub fn frame_vtp_at(world: &World, drive_time: f64) -> Vec<u8> {
     let g = &world.grains;
     let n = g.len();
     let point = point_index(world);
@@ -135,6 +162,7 @@ pub fn frame_vtp(world: &World) -> Vec<u8> {
         }
     }
     let stress = stress_tensors(world);
+    let sums = contact_force_sums(world);
     let mut pos = Vec::with_capacity(3 * n);
     let mut vel = Vec::with_capacity(3 * n);
     let mut total = Vec::with_capacity(3 * n);
@@ -143,6 +171,7 @@ pub fn frame_vtp(world: &World) -> Vec<u8> {
     let mut radius = Vec::with_capacity(n);
     let mut spin = Vec::with_capacity(n);
     let mut sig = Vec::with_capacity(3 * n);
+    let mut sum = Vec::with_capacity(n);
     let mut ids = Vec::with_capacity(n);
     let mut class = Vec::with_capacity(n);
     let mut body = Vec::with_capacity(n);
@@ -161,6 +190,7 @@ pub fn frame_vtp(world: &World) -> Vec<u8> {
         radius.push(g.radius[e]);
         spin.push(g.omega[e]);
         sig.extend_from_slice(&stress[e]);
+        sum.push(sums[e]);
         ids.push(if e < g.n_free {
             g.id[e] as i32
         } else {
@@ -201,6 +231,7 @@ pub fn frame_vtp(world: &World) -> Vec<u8> {
     );
     let ind = "      ";
     doc.array(ind, f64s("TIME", 1, &[world.time]), true);
+    doc.array(ind, f64s("DRIVE_TIME", 1, &[drive_time]), true);
     if !world.bodies.is_empty() {
         let pose: Vec<f64> = world
             .bodies
@@ -249,6 +280,7 @@ pub fn frame_vtp(world: &World) -> Vec<u8> {
     doc.array(ind, f32s("contact_force", 3, &contact), false);
     doc.array(ind, f32s("contact_force_magnitude", 1, &mag), false);
     doc.array(ind, f32s("stress", 3, &sig), false);
+    doc.array(ind, f32s("contact_force_sum", 1, &sum), false);
     doc.xml.push_str("      </PointData>\n");
     if lines > 0 {
         doc.xml
@@ -274,9 +306,10 @@ pub fn frame_vtp(world: &World) -> Vec<u8> {
     out
 }
 
-/// Writes the `.vtp` frame of `world` to `path` (through a temporary name and a rename).
-pub fn write_frame_vtp(path: &Path, world: &World) -> io::Result<()> {
-    super::replace_file(path, &frame_vtp(world))
+/// Writes the `.vtp` frame of `world`, `drive_time` [s] into the drive, to `path` (through a
+/// temporary name and a rename).
+pub fn write_frame_vtp(path: &Path, world: &World, drive_time: f64) -> io::Result<()> {
+    super::replace_file(path, &frame_vtp_at(world, drive_time))
 }
 
 /// The ParaView collection listing `frames` (time [s], file name relative to the
