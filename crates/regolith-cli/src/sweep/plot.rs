@@ -1,5 +1,6 @@
 //! Line charts as self-contained SVG files: no font file and no dependency, they open in any
-//! browser. Kept apart from the sweep logic so that it can move to `regolith-viz` later.
+//! browser. Kept apart from the sweep logic so that it can move to `regolith-viz` later; the
+//! ticks already come from there. Also which metrics get a chart and their axis labels.
 
 use std::fmt::Write;
 
@@ -59,38 +60,103 @@ fn range(values: impl Iterator<Item = f64>) -> (f64, f64) {
     (lo - pad, hi + pad)
 }
 
-/// About `n` round tick values inside [lo, hi], and the step between them.
-pub fn ticks(lo: f64, hi: f64, n: usize) -> (Vec<f64>, f64) {
-    let raw = (hi - lo) / n.max(1) as f64;
-    let mag = 10f64.powf(raw.log10().floor());
-    let step = [1.0, 2.0, 2.5, 5.0, 10.0]
-        .iter()
-        .map(|m| m * mag)
-        .find(|s| *s >= raw)
-        .unwrap_or(10.0 * mag);
-    let first = (lo / step).ceil() as i64;
-    let last = (hi / step).floor() as i64;
-    let t = (first..=last).map(|k| k as f64 * step).collect();
-    (t, step)
+// Ticks and their labels are the time-series plots' (one implementation for every plot).
+pub use regolith_viz::plot::{tick_label, ticks};
+
+/// Figures of a case's `summary.json` that say how the run went, not what it measured:
+/// no chart of them is drawn.
+pub const BOOKKEEPING: [&str; 10] = [
+    "steps",
+    "samples",
+    "sim_time",
+    "wall_seconds",
+    "threads",
+    "grain_steps_per_second",
+    "dt",
+    "critical_dt",
+    "filter_window",
+    "filter_order",
+];
+
+/// Whether `metric` is bookkeeping ([`BOOKKEEPING`]) rather than a result worth a chart.
+pub fn is_bookkeeping(metric: &str) -> bool {
+    BOOKKEEPING.contains(&metric)
 }
 
-/// A tick label with as many decimals as the step needs.
-pub fn tick_label(v: f64, step: f64) -> String {
-    let big = v.abs().max(step);
-    if v == 0.0 {
-        return "0".into();
-    }
-    if !(1e-3..1e5).contains(&big) {
-        return format!("{v:.2e}");
-    }
-    let decimals =
-        (-step.log10().floor()).max(0.0) as usize + usize::from(step_has_half(step) && step < 10.0);
-    format!("{v:.decimals$}")
+/// Unit of a scenario key or summary metric, by the last part of its dotted name; `None`
+/// when unknown.
+pub fn unit_of(key: &str) -> Option<&'static str> {
+    let name = key.rsplit('.').next().unwrap_or(key);
+    Some(match name {
+        "dt"
+        | "critical_dt"
+        | "duration"
+        | "settle_time"
+        | "interval"
+        | "profile_interval"
+        | "remove_at"
+        | "sim_time"
+        | "wall_seconds"
+        | "drive_time"
+        | "impact_time"
+        | "peak_torque_time"
+        | "last_contact_time"
+        | "peak_high_force_time"
+        | "stop_time" => "s",
+        "length" | "depth" | "radius" | "radius_min" | "radius_max" | "thickness"
+        | "lug_length" | "lug_width" | "x0" | "x" | "play" | "gap" | "pivot_height"
+        | "bar_thickness" | "circle_radius" | "skin" | "mean_sinkage" | "distance"
+        | "surface_height" | "penetration" | "max_penetration" | "initial_height"
+        | "final_front" | "final_height" | "ymax" | "ymean" => "m",
+        "mass" => "kg",
+        "inertia" => "kg m^2",
+        "density" | "bar_density" => "kg/m^3",
+        "kn" | "kt" => "N/m",
+        "cn" | "ct" => "N s/m",
+        "young" => "Pa",
+        "load"
+        | "traction_load"
+        | "high_force"
+        | "mean_gross_traction"
+        | "mean_drawbar_pull"
+        | "max_contact_force"
+        | "mean_reaction_force"
+        | "settle_wheel_force_y" => "N",
+        "torque" | "mean_torque" | "peak_torque" => "N m",
+        "gain" => "N m s/rad",
+        "omega" => "rad/s",
+        "start_angle" => "rad",
+        "speed" | "impact_speed" | "final_speed" => "m/s",
+        "mean_power" => "W",
+        "kinetic_energy" | "rotational_energy" => "J",
+        "slip"
+        | "mean_slip"
+        | "friction"
+        | "wall_friction"
+        | "body_friction"
+        | "rolling_friction"
+        | "restitution"
+        | "poisson"
+        | "tractive_efficiency"
+        | "aspect"
+        | "runout_normalized"
+        | "final_height_normalized"
+        | "rest_fraction"
+        | "at_rest"
+        | "order"
+        | "seed" => "-",
+        "grains" | "lugs" | "contacts" | "peak_high_force_grains" => "count",
+        "window" => "samples",
+        _ => return None,
+    })
 }
 
-fn step_has_half(step: f64) -> bool {
-    let m = step / 10f64.powf(step.log10().floor());
-    (m - 2.5).abs() < 1e-9
+/// Axis label of a key or metric: its name and, when known, its unit in brackets.
+pub fn axis_label(key: &str) -> String {
+    match unit_of(key) {
+        Some(u) => format!("{key} [{u}]"),
+        None => key.to_string(),
+    }
 }
 
 /// The chart as an SVG document.
@@ -222,15 +288,47 @@ mod tests {
     use super::*;
 
     #[test]
-    fn ticks_are_round_and_inside() {
+    fn ticks_are_the_time_series_plots_and_round() {
         let (t, step) = ticks(0.0037, 0.0172, 6);
-        assert_eq!(step, 0.0025);
+        assert_eq!(
+            (t.clone(), step),
+            regolith_viz::plot::ticks(0.0037, 0.0172, 6)
+        );
         assert!(t.iter().all(|v| (0.0037..=0.0172).contains(v)), "{t:?}");
-        assert_eq!(tick_label(t[0], step), "0.0050");
+        assert_eq!(tick_label(t[0], step), "0.005");
         let (t, step) = ticks(2.0, 13.0, 6);
         assert_eq!(step, 2.0);
         assert_eq!(t, [2.0, 4.0, 6.0, 8.0, 10.0, 12.0]);
         assert_eq!(tick_label(4.0, step), "4");
+    }
+
+    #[test]
+    fn labels_carry_units_and_bookkeeping_is_not_plotted() {
+        assert_eq!(axis_label("control.slip"), "control.slip [-]");
+        assert_eq!(axis_label("wheel.lug_length"), "wheel.lug_length [m]");
+        assert_eq!(axis_label("mean_gross_traction"), "mean_gross_traction [N]");
+        assert_eq!(axis_label("pendulum.omega"), "pendulum.omega [rad/s]");
+        assert_eq!(axis_label("material.kn"), "material.kn [N/m]");
+        assert_eq!(axis_label("something_new"), "something_new");
+        for k in [
+            "steps",
+            "samples",
+            "wall_seconds",
+            "threads",
+            "grain_steps_per_second",
+        ] {
+            assert!(is_bookkeeping(k), "{k}");
+        }
+        for k in [
+            "mean_slip",
+            "grains",
+            "max_contact_force",
+            "settle_time",
+            "impact_time",
+        ] {
+            assert!(!is_bookkeeping(k), "{k}");
+            assert!(unit_of(k).is_some(), "{k} has no unit");
+        }
     }
 
     #[test]

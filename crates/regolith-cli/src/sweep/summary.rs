@@ -125,10 +125,11 @@ impl Table {
         out
     }
 
-    /// Metric columns worth a chart: numeric in every row that has them, and not the same in
-    /// every row.
+    /// Metric columns worth a chart: not bookkeeping, numeric in every row that has them, and
+    /// not the same in every row.
     fn plotted_metrics(&self) -> Vec<usize> {
         (self.varied..self.columns.len() - 1)
+            .filter(|&c| !super::plot::is_bookkeeping(&self.columns[c]))
             .filter(|&c| {
                 let nums: Vec<f64> = self.rows.iter().filter_map(|r| r[c].number()).collect();
                 let all_numeric = self
@@ -192,8 +193,8 @@ impl Table {
                     format!("{metric}_vs_{key}"),
                     Chart {
                         title: format!("{metric} vs {key}"),
-                        x_label: key.clone(),
-                        y_label: metric.clone(),
+                        x_label: super::plot::axis_label(key),
+                        y_label: super::plot::axis_label(metric),
                         x_categories: (!numeric_x).then(|| categories.clone()),
                         series,
                     },
@@ -297,5 +298,29 @@ mod tests {
             Some(&["slip".to_string(), "a,b".to_string()][..])
         );
         assert_eq!(charts[0].1.series[0].points, [(0.0, 1.0), (1.0, 2.0)]);
+    }
+
+    #[test]
+    fn charts_leave_bookkeeping_out_and_label_axes_with_units() {
+        let spec = SweepSpec::from_toml("base = 'wheel'\n[vary]\ncontrol.slip = [0.1, 0.3]\n", "t")
+            .unwrap();
+        let cases = spec.cases().unwrap();
+        let finished: Vec<(&Case, Map<String, Value>)> = cases
+            .iter()
+            .zip([1.0, 2.0])
+            .map(|(c, y)| {
+                let json = format!(
+                    "{{\"mean_sinkage\": {y}, \"steps\": {}, \"samples\": {}, \"sim_time\": {y}}}",
+                    100.0 * y,
+                    10.0 * y
+                );
+                (c, summary(&json))
+            })
+            .collect();
+        let charts = Table::build(&spec, &finished).charts(&spec);
+        let stems: Vec<&str> = charts.iter().map(|c| c.0.as_str()).collect();
+        assert_eq!(stems, ["mean_sinkage_vs_control.slip"]);
+        assert_eq!(charts[0].1.x_label, "control.slip [-]");
+        assert_eq!(charts[0].1.y_label, "mean_sinkage [m]");
     }
 }
