@@ -238,6 +238,18 @@ impl ColumnParams {
                 ),
             ));
         }
+        let n = SETTLED_PACKING * self.width * self.height() / self.mean_grain_area();
+        let what = format!(
+            "a column {} m wide and {} times as tall of radii {} to {} m",
+            self.width, self.aspect, self.radius_min, self.radius_max
+        );
+        // Blame the factor that makes the count large: the aspect, or the width in radii.
+        let key = if self.aspect > self.width / self.radius_max {
+            ("column.aspect", self.aspect)
+        } else {
+            ("column.width", self.width)
+        };
+        params::grain_budget(key.0, key.1, (1.0 + FILL_MARGIN) * n, &what)?;
         params::positive("material.density", self.density)?;
         params::positive("thickness", self.thickness)?;
         params::positive("material.kn", self.kn)?;

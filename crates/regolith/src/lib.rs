@@ -9,6 +9,7 @@ pub mod bodies;
 pub mod column;
 pub mod contact;
 pub mod control;
+mod diagnose;
 pub mod filter;
 pub mod grains;
 pub mod integrate;

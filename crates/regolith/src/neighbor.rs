@@ -345,9 +345,10 @@ fn counting_sort(keys: &[u32], buckets: usize, out: &mut [u32], starts: &mut Vec
                 starts[local] += 1;
             }
         }
-        starts.copy_within(..starts.len().saturating_sub(1), 1);
-        if let Some(first) = starts.first_mut() {
-            *first = base as u32;
+        // A range of no buckets (no elements at all) has nothing to shift.
+        if let Some(last) = starts.len().checked_sub(1) {
+            starts.copy_within(..last, 1);
+            starts[0] = base as u32;
         }
     };
     let outs = split_at_bounds(out, &out_bounds);
@@ -928,6 +929,14 @@ mod tests {
             want.sort_unstable();
             assert_eq!(partners, want, "partners of element {e}");
         }
+    }
+
+    #[test]
+    fn counting_sort_of_nothing_into_no_buckets() {
+        // A world of walls alone has no elements: its pair slots sort into zero buckets.
+        let (mut out, mut starts) = (Vec::new(), vec![5; 3]);
+        counting_sort(&[], 0, &mut out, &mut starts);
+        assert_eq!(starts, vec![0]);
     }
 
     #[test]

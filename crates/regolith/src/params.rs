@@ -112,6 +112,36 @@ pub fn stable_dt(dt: f64, world: &World) -> Result<(), ParamError> {
     Err(ParamError::new("dt", dt, why))
 }
 
+/// Most grains a generated bed may hold: more would take more memory than a machine has.
+pub const MAX_GRAINS: f64 = 1e7;
+
+/// How many grains `count` is, for a message: huge and infinite counts (a bed of 1e305 m)
+/// are not printed as `inf`.
+pub fn grains_text(count: f64) -> String {
+    if count.is_finite() {
+        format!("about {count:.1e} grains")
+    } else {
+        "more grains than can be counted".to_string()
+    }
+}
+
+/// A generated bed of about `count` grains (counted in floating point, so that huge sizes
+/// are not wrapped or skipped) must hold at most [`MAX_GRAINS`]; `key` and `value` name the
+/// size that makes it so large, `what` describes the bed.
+pub fn grain_budget(key: &str, value: f64, count: f64, what: &str) -> Result<(), ParamError> {
+    if count <= MAX_GRAINS {
+        return Ok(());
+    }
+    Err(ParamError::new(
+        key,
+        value,
+        format!(
+            "{what} has {}; allowed: at most 1e7 grains",
+            grains_text(count)
+        ),
+    ))
+}
+
 /// `value` must be finite.
 pub fn finite(key: &str, value: f64) -> Result<(), ParamError> {
     if value.is_finite() {

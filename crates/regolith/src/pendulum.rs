@@ -272,6 +272,20 @@ impl PendulumParams {
                 ),
             ));
         }
+        // Counted in floating point: the lattice's integer counts would wrap for huge beds.
+        let r = self.grain_radius;
+        let count =
+            (self.bed_length / (2.0 * r) + 1.0) * (self.bed_depth / (3f64.sqrt() * r) + 1.0);
+        let key = if self.bed_depth > self.bed_length {
+            ("bed.depth", self.bed_depth)
+        } else {
+            ("bed.length", self.bed_length)
+        };
+        let what = format!(
+            "a {} m x {} m bed of radius {r} m",
+            self.bed_length, self.bed_depth
+        );
+        params::grain_budget(key.0, key.1, count, &what)?;
         let surface = self.surface_height();
         if self.length - self.pivot_height >= surface {
             return Err(ParamError::new(

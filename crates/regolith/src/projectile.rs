@@ -191,6 +191,14 @@ impl ProjectileParams {
         if self.rows < 1 {
             return Err(ParamError::new("bed.rows", self.rows, "allowed: >= 1"));
         }
+        let (rows, columns) = (self.rows as f64, self.columns as f64);
+        let key = if rows > columns {
+            ("bed.rows", rows)
+        } else {
+            ("bed.columns", columns)
+        };
+        let what = format!("a bed of {rows} rows of {columns} grains");
+        params::grain_budget(key.0, key.1, rows * columns, &what)?;
         params::positive("bed.radius", self.grain_radius)?;
         params::non_negative("bed.play", self.play)?;
         if let Some(rm) = self.radius_min {

@@ -103,11 +103,21 @@ impl Default for WheelSpec {
     }
 }
 
+/// The default I_w of a wheel of `mass` [kg] and rim `radius` [m]: a uniform disk,
+/// M_w R^2 / 2, rounded to 15 significant digits. The product of decimal inputs carries a
+/// rounding error in its last bit (0.5 kg and 0.1 m give 0.0025000000000000005); rounded, it
+/// is the decimal a person writes (0.0025, as the built-in wheel states), so that a file
+/// without `wheel.inertia` runs bit for bit like one that gives the printed value.
+pub fn default_inertia(mass: f64, radius: f64) -> f64 {
+    let exact = 0.5 * mass * radius * radius;
+    format!("{exact:.14e}").parse().unwrap_or(exact)
+}
+
 impl WheelSpec {
-    /// I_w [kg m^2].
+    /// I_w [kg m^2] ([`default_inertia`] when not given).
     pub fn inertia(&self) -> f64 {
         self.inertia
-            .unwrap_or(0.5 * self.mass * self.radius * self.radius)
+            .unwrap_or_else(|| default_inertia(self.mass, self.radius))
     }
 
     /// Outer reach of the wheel, R + L_h (R for a smooth wheel) [m].
@@ -240,18 +250,32 @@ fn bad(key: &str, value: impl std::fmt::Display, allowed: impl Into<String>) -> 
 impl WheelParams {
     /// Checks every key; the first problem found names its key, value and allowed range.
     pub fn validate(&self) -> Result<(), ParamError> {
+        // Infinite and NaN values (TOML's inf, nan) are told to be finite.
         let positive = |key: &str, v: f64| -> Result<(), ParamError> {
             if v.is_finite() && v > 0.0 {
                 Ok(())
             } else {
-                Err(bad(key, v, "> 0"))
+                Err(bad(
+                    key,
+                    v,
+                    if v.is_finite() {
+                        "> 0"
+                    } else {
+                        "a finite value > 0"
+                    },
+                ))
             }
         };
         let non_negative = |key: &str, v: f64| -> Result<(), ParamError> {
             if v.is_finite() && v >= 0.0 {
                 Ok(())
             } else {
-                Err(bad(key, v, ">= 0"))
+                let allowed = if v.is_finite() {
+                    ">= 0"
+                } else {
+                    "a finite value >= 0"
+                };
+                Err(bad(key, v, allowed))
             }
         };
         positive("dt", self.dt)?;
@@ -288,6 +312,10 @@ impl WheelParams {
                 format!("one of {}", PACKING_NAMES.join(", ")),
             ));
         }
+        // Counted in floating point, so that huge beds are refused, not skipped.
+        let what = format!("a {} m x {} m bed of radius {rmax} m", b.length, b.depth);
+        let count = (b.length / rmax) * (b.depth / rmax) / 4.0;
+        crate::params::grain_budget("bed.length", b.length, count, &what)?;
         if b.depth < 2.0 * rmax {
             return Err(bad(
                 "bed.depth",
@@ -349,11 +377,14 @@ impl WheelParams {
                 format!("one of {}", control::CONTROL_MODES.join(", ")),
             ));
         }
-        if !c.omega.is_finite() || c.omega < 0.0 {
-            return Err(bad("control.omega", c.omega, ">= 0"));
-        }
+        non_negative("control.omega", c.omega)?;
         if !(c.slip >= 0.0 && c.slip < 1.0) {
-            return Err(bad("control.slip", c.slip, "[0, 1)"));
+            let allowed = if c.slip.is_nan() {
+                "a finite value in [0, 1)"
+            } else {
+                "[0, 1)"
+            };
+            return Err(bad("control.slip", c.slip, allowed));
         }
         non_negative("control.traction_load", c.traction_load)?;
         positive("control.gain", c.gain)?;

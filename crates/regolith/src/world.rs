@@ -49,6 +49,9 @@ pub struct SimError {
     pub stable_dt: f64,
     /// A time step this integrator is expected to run stably with [s].
     pub suggested_dt: f64,
+    /// The likely cause read from the state (a load too large for the stiffness, a huge
+    /// velocity), when dt is within the stable step; `None`: dt is the suspect.
+    pub cause: Option<String>,
 }
 
 impl std::fmt::Display for SimError {
@@ -62,7 +65,9 @@ impl std::fmt::Display for SimError {
             write!(f, ", grain {g}")?;
         }
         write!(f, ": {}; ", self.what)?;
-        if self.dt > self.suggested_dt {
+        if let Some(cause) = &self.cause {
+            write!(f, "likely cause: {cause}")
+        } else if self.dt > self.suggested_dt {
             write!(
                 f,
                 "the stable time step is {:.3e} s, try dt <= {:.3e} s",
@@ -126,6 +131,8 @@ pub struct World {
     pending_motion: Motion,
     domain: [f64; 4],
     built: bool,
+    /// The fastest element at the first step, with its name (for a blow-up's cause).
+    pub(crate) start_speed: Option<(f64, String)>,
 }
 
 impl World {
@@ -146,6 +153,7 @@ impl World {
             pending_motion: Motion::UNKNOWN,
             domain: [0.0; 4],
             built: false,
+            start_speed: None,
         }
     }
 
@@ -275,6 +283,8 @@ impl World {
             y1 + 2.0 * span,
         ];
         self.built = true;
+        self.start_speed = crate::diagnose::fastest(self, 0..self.grains.len())
+            .map(|(v, k)| (v, crate::diagnose::element_name(self, k)));
         // Forces of the initial state (Verlet's first half kick, Gear's first acceleration) at dt = 0, so contact history does not advance.
         let dt = std::mem::replace(&mut self.dt, 0.0);
         self.compute_forces();
@@ -283,6 +293,12 @@ impl World {
 
     fn fail(&self, grain_index: Option<usize>, what: String) -> SimError {
         let stable_dt = self.stable_dt();
+        // Above the stable step dt is the suspect; within it, the state may name the cause.
+        let cause = if self.dt <= stable_dt {
+            crate::diagnose::likely_cause(self)
+        } else {
+            None
+        };
         SimError {
             step: self.steps,
             time: self.time,
@@ -296,6 +312,7 @@ impl World {
                 _ => 0.5 * stable_dt,
             }
             .min(stable_dt),
+            cause,
         }
     }
 
@@ -375,8 +392,10 @@ impl World {
             (0..g.n_free).find(|&k| !(g.x[k] > x0 && g.x[k] < x1 && g.y[k] > y0 && g.y[k] < y1));
         if let Some(k) = outside {
             let what = format!(
-                "grain left the domain far beyond its walls (at x = {:.4e}, y = {:.4e} m)",
-                g.x[k], g.y[k]
+                "grain left the domain far beyond its walls (at x = {:.4e}, y = {:.4e} m, {})",
+                g.x[k],
+                g.y[k],
+                self.side_left([g.x[k], g.y[k]])
             );
             return Err(self.fail(Some(k), what));
         }
@@ -385,6 +404,22 @@ impl World {
         }
         self.pending_motion = Motion::NONE;
         Ok(())
+    }
+
+    /// Where `p`, outside the domain, left it: below, above, left or right of the extent of
+    /// the initial elements and walls (the farthest side).
+    fn side_left(&self, p: [f64; 2]) -> &'static str {
+        let [x0, x1, y0, y1] = self.domain;
+        [
+            (y0 - p[1], "below the walls and grains"),
+            (p[1] - y1, "above the walls and grains"),
+            (x0 - p[0], "left of the walls and grains"),
+            (p[0] - x1, "right of the walls and grains"),
+        ]
+        .into_iter()
+        .filter(|(d, _)| !d.is_nan())
+        .max_by(|a, b| a.0.total_cmp(&b.0))
+        .map_or("", |s| s.1)
     }
 
     /// Contact forces on every element and body (the force stage), without moving anything.

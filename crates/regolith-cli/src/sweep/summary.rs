@@ -56,10 +56,19 @@ pub struct Table {
     pub case_index: Vec<usize>,
 }
 
+/// A number as `timeseries.csv` writes it: shortest round-trip text, plain in [1e-4, 1e15),
+/// scientific otherwise, so that every float of `summary.csv` parses back to its exact f64.
+fn num_cell(x: f64) -> Cell {
+    let mut text = String::new();
+    regolith::output::csv::push_number(&mut text, x);
+    Cell::Num(x, text)
+}
+
 fn value_cell(v: &toml::Value) -> Cell {
-    match value_number(v) {
-        Some(x) => Cell::Num(x, value_label(v)),
-        None => Cell::Text(value_label(v)),
+    match (v, value_number(v)) {
+        (toml::Value::Float(x), _) => num_cell(*x),
+        (_, Some(x)) => Cell::Num(x, value_label(v)),
+        (_, None) => Cell::Text(value_label(v)),
     }
 }
 
@@ -85,9 +94,11 @@ impl Table {
             let mut row: Vec<Cell> = case.values.iter().map(|(_, v)| value_cell(v)).collect();
             for m in &metrics {
                 row.push(match summary.get(m) {
-                    Some(Value::Number(n)) => {
-                        Cell::Num(n.as_f64().unwrap_or(f64::NAN), n.to_string())
-                    }
+                    Some(Value::Number(n)) => match n.as_f64() {
+                        // Integers as written (beyond 2^53 an f64 would round them).
+                        Some(x) if n.is_f64() => num_cell(x),
+                        x => Cell::Num(x.unwrap_or(f64::NAN), n.to_string()),
+                    },
                     Some(Value::Bool(b)) => Cell::Text(b.to_string()),
                     _ => Cell::Empty,
                 });
@@ -269,6 +280,68 @@ mod tests {
         assert_eq!(labels, ["lug_length=0.01", "lug_length=0.015"]);
         assert_eq!(charts[0].1.series[1].points, [(0.1, 10.015), (0.3, 30.015)]);
         assert_eq!(charts[1].1.series.len(), 2);
+    }
+
+    /// Exact decimal-to-f64 parse of a JSON number's text (Rust's parser is correctly
+    /// rounded), independent of the JSON parser under test.
+    fn json_numbers(json: &str) -> Vec<f64> {
+        json.split(|c: char| !(c.is_ascii_digit() || "+-.eE".contains(c)))
+            .filter(|t| t.contains(|c: char| c.is_ascii_digit()))
+            .map(|t| t.parse().unwrap())
+            .collect()
+    }
+
+    #[test]
+    fn every_float_of_summary_csv_is_the_exact_f64_of_summary_json() {
+        let spec = SweepSpec::from_toml(
+            "base = 'wheel'\n[vary]\ncontrol.slip = [0.1, 0.30000000000000004, 1e-5]\n",
+            "t",
+        )
+        .unwrap();
+        let cases = spec.cases().unwrap();
+        // Floats of every magnitude with 17 significant digits, written by serde_json as a
+        // run writes summary.json: the default JSON parser misses some by one unit in the
+        // last place.
+        let mut state = 0x9e37_79b9_7f4a_7c15u64;
+        let mut next = || {
+            state = state
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            let mantissa = 1.0 + (state >> 11) as f64 / (1u64 << 53) as f64;
+            mantissa * 10f64.powi((state % 40) as i32 - 20)
+        };
+        for _ in 0..20 {
+            let texts: Vec<String> = cases
+                .iter()
+                .map(|_| {
+                    let mut m = Map::new();
+                    for k in 0..50 {
+                        m.insert("x".repeat(k + 1), Value::from(next()));
+                    }
+                    serde_json::to_string(&m).unwrap()
+                })
+                .collect();
+            // Read back as the sweep reads a case's summary.json.
+            let finished: Vec<(&Case, Map<String, Value>)> = cases
+                .iter()
+                .zip(&texts)
+                .map(|(c, j)| (c, summary(j)))
+                .collect();
+            let t = Table::build(&spec, &finished);
+            let csv = t.to_csv();
+            for ((row, json), case) in csv.lines().skip(1).zip(&texts).zip(&cases) {
+                let want: Vec<f64> = json_numbers(json);
+                let cells: Vec<&str> = row.split(',').collect();
+                let got: Vec<f64> = cells[1..cells.len() - 1]
+                    .iter()
+                    .map(|c| c.parse().unwrap())
+                    .collect();
+                let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+                assert_eq!(bits(&got), bits(&want), "{row}\n{json}");
+                let slip: f64 = cells[0].parse().unwrap();
+                assert_eq!(Some(slip), value_number(&case.values[0].1), "{row}");
+            }
+        }
     }
 
     #[test]

@@ -398,6 +398,7 @@ impl Scenario {
         if !misshapen.is_empty() {
             return Err(ScenarioErrors(misshapen));
         }
+        kind_defaults(&mut table);
         if !table.contains_key("scenario") {
             return Err(ScenarioError::new(
                 "scenario",
@@ -766,6 +767,25 @@ impl Scenario {
             body.class = ElementClass::Wall;
         }
         body
+    }
+}
+
+/// Time between frames of the wheel kind when a file does not give one [s]: its built-in's
+/// value (frames of 10,700 grains every 0.1 s, the other kinds' default, are large).
+pub const WHEEL_FRAMES: f64 = 0.5;
+
+/// Fills the defaults that differ by kind (the serde schema has one default per key) into a
+/// file's table, so that a minimal `scenario = "wheel"` resolves like the built-in.
+fn kind_defaults(table: &mut toml::Table) {
+    if table.get("scenario").and_then(|v| v.as_str()) != Some("wheel") {
+        return;
+    }
+    let output = table
+        .entry("output")
+        .or_insert_with(|| toml::Value::Table(toml::Table::new()));
+    if let toml::Value::Table(o) = output {
+        o.entry("frames")
+            .or_insert(toml::Value::Float(WHEEL_FRAMES));
     }
 }
 

@@ -276,6 +276,16 @@ fn resolve_bed(c: &mut Checker, f: &mut ScenarioFile) -> f64 {
     c.one_of("walls.kind", &w.kind, &WALL_KIND_NAMES);
     let h = *w.height.get_or_insert(2.0 * depth);
     c.positive("walls.height", h, "m");
+    // Grains above the walls spill over and fall away: refuse the box before the run.
+    if c.ok("walls.height") && c.ok("bed.depth") && depth > h {
+        c.err(
+            "bed.depth",
+            format!(
+                "= {depth}: the bed is deeper than its box, walls.height = {h} m; allowed \
+                 bed.depth <= walls.height (raise walls.height or lower bed.depth)"
+            ),
+        );
+    }
     rmin
 }
 
@@ -369,16 +379,20 @@ fn bed_box(
             ),
         );
     }
+    // Infinite counts (beds of about 1e305 m) are refused too: they would eat all memory.
     let cells = (length / rmax) * (depth / rmax);
-    if inputs_ok && cells.is_finite() && cells > 4.0e7 {
+    if inputs_ok && cells > 4.0 * crate::params::MAX_GRAINS {
         c.err(
-            "bed.length",
+            if depth > length {
+                "bed.depth"
+            } else {
+                "bed.length"
+            },
             format!(
-                "a {} m x {} m bed of radius {rmax} m has about {:.1e} grains; at most 1e7 \
-                 are allowed",
+                "a {} m x {} m bed of radius {rmax} m has {}; at most 1e7 are allowed",
                 length,
                 depth,
-                cells / 4.0
+                crate::params::grains_text(cells / 4.0)
             ),
         );
     }
@@ -439,7 +453,7 @@ fn resolve_wheel(c: &mut Checker, f: &mut ScenarioFile) -> f64 {
     );
     let wheel = f.wheel.get_or_insert_with(WheelSection::default);
     if wheel.inertia.is_none() && wheel.mass.is_finite() && wheel.radius.is_finite() {
-        wheel.inertia = Some(0.5 * wheel.mass * wheel.radius * wheel.radius);
+        wheel.inertia = Some(crate::wheel::default_inertia(wheel.mass, wheel.radius));
     }
     f.control.get_or_insert_with(ControlSection::default);
     f.observe.get_or_insert_with(ObserveSection::default);
