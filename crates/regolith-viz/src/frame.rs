@@ -148,7 +148,7 @@ pub fn parse_frame(bytes: &[u8]) -> Result<Frame, String> {
             .ok_or_else(|| format!("missing array {key}"))?;
         let v = decode(data, a).map_err(|e| format!("array {key}: {e}"))?;
         if let Some(tuples) = want {
-            if v.len() != tuples * a.components {
+            if tuples.checked_mul(a.components) != Some(v.len()) {
                 return Err(format!(
                     "array {key} holds {} values, expected {} x {}",
                     v.len(),
@@ -196,7 +196,7 @@ pub fn parse_frame(bytes: &[u8]) -> Result<Frame, String> {
     }
     f.stress = v.chunks(3).map(|s| [s[0], s[1], s[2]]).collect();
     if lines > 0 {
-        let (conn, _) = get("Lines/connectivity", Some(2 * lines))?;
+        let (conn, _) = get("Lines/connectivity", Some(lines.saturating_mul(2)))?;
         for pair in conn.chunks(2) {
             let (a, b) = (pair[0], pair[1]);
             if a < 0.0 || b < 0.0 || a as usize >= points || b as usize >= points {
@@ -226,12 +226,14 @@ fn find(hay: &[u8], needle: &[u8]) -> Option<usize> {
 }
 
 fn decode(data: &[u8], a: &ArrayRef) -> Result<Vec<f64>, String> {
-    let head = data
-        .get(a.offset..a.offset + 8)
+    // Checked sums: offsets and lengths come from the file (an overflow is past the end).
+    let start = a.offset.checked_add(8);
+    let head = start
+        .and_then(|s| data.get(a.offset..s))
         .ok_or("offset past the end of the file")?;
     let len = u64::from_le_bytes(head.try_into().map_err(|_| "bad header")?) as usize;
-    let body = data
-        .get(a.offset + 8..a.offset + 8 + len)
+    let body = start
+        .and_then(|s| data.get(s..s.checked_add(len)?))
         .ok_or("data past the end of the file (truncated frame?)")?;
     let out = match a.vtk_type.as_str() {
         "Float64" => body
