@@ -192,6 +192,8 @@ fn beds_too_large_to_hold_are_refused_naming_the_key() {
         assert_eq!(e.len(), 1, "{set}: {e:?}");
         assert!(e[0].starts_with(&format!("error: {key}")), "{set}: {e:?}");
         assert!(e[0].contains("1e7"), "{set}: {e:?}");
+        // Huge sizes print in scientific form, not with hundreds of zeros.
+        assert!(e[0].len() < 300, "{set}: {e:?}");
     }
 }
 

@@ -241,7 +241,10 @@ impl ColumnParams {
         let n = SETTLED_PACKING * self.width * self.height() / self.mean_grain_area();
         let what = format!(
             "a column {} m wide and {} times as tall of radii {} to {} m",
-            self.width, self.aspect, self.radius_min, self.radius_max
+            params::number_text(self.width),
+            params::number_text(self.aspect),
+            self.radius_min,
+            self.radius_max
         );
         // Blame the factor that makes the count large: the aspect, or the width in radii.
         let key = if self.aspect > self.width / self.radius_max {

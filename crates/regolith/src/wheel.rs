@@ -313,7 +313,11 @@ impl WheelParams {
             ));
         }
         // Counted in floating point, so that huge beds are refused, not skipped.
-        let what = format!("a {} m x {} m bed of radius {rmax} m", b.length, b.depth);
+        let what = format!(
+            "a {} m x {} m bed of radius {rmax} m",
+            crate::params::number_text(b.length),
+            crate::params::number_text(b.depth)
+        );
         let count = (b.length / rmax) * (b.depth / rmax) / 4.0;
         crate::params::grain_budget("bed.length", b.length, count, &what)?;
         if b.depth < 2.0 * rmax {
