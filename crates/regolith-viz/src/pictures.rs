@@ -197,7 +197,10 @@ fn title(c: &mut Canvas, v: &View, text: &str) {
     c.rect(0.0, v.top + v.height, w, h - v.top - v.height, Rgb::WHITE);
     c.rect(0.0, 0.0, v.left, h, Rgb::WHITE);
     c.rect(v.left + v.width, 0.0, w - v.left - v.width, h, Rgb::WHITE);
-    c.text(text, MARGIN[0], 40.0, TITLE, Align::Left, Rgb::BLACK);
+    // A long title shrinks to the canvas width rather than running off its edge.
+    let room = w - 2.0 * MARGIN[0];
+    let size = TITLE.min(TITLE * room / Canvas::text_width(text, TITLE).max(1.0));
+    c.text(text, MARGIN[0], 40.0, size, Align::Left, Rgb::BLACK);
 }
 
 /// The legend of a force picture: a colour bar from 0 to `max` [N] captioned `caption`, the
@@ -408,14 +411,12 @@ fn inverse(max: f64) -> f64 {
     }
 }
 
-/// Simulated time, and the drive time where the frame has it, for the pictures' titles.
+/// Simulated time (`t_sim`), and the drive time (`t_drive`, since the drive phase started)
+/// where the frame has it, for the pictures' titles.
 pub fn time_text(f: &Frame) -> String {
     match f.drive_time {
-        Some(d) if d.is_finite() => format!(
-            "simulated time {:.4} s, since drive start {:.4} s",
-            f.time, d
-        ),
-        _ => format!("simulated time {:.4} s", f.time),
+        Some(d) if d.is_finite() => format!("t_sim = {:.4} s, t_drive = {:.4} s", f.time, d),
+        _ => format!("t_sim = {:.4} s", f.time),
     }
 }
 

@@ -215,7 +215,7 @@ fn frames_carry_the_contact_force_sum_and_the_drive_time() {
     assert!(g.drive_time.is_some_and(f64::is_nan));
     let h = parse_frame(&frame_vtp_at(&w, 0.25)).unwrap();
     assert_eq!(h.drive_time, Some(0.25));
-    assert!(pictures::time_text(&h).contains("since drive start 0.2500 s"));
+    assert!(pictures::time_text(&h).contains("t_drive = 0.2500 s"));
     assert!(!pictures::time_text(&g).contains("drive"));
 }
 
@@ -416,4 +416,19 @@ fn plots_name_their_time_base() {
         chain_time(&old, Some(Kind::Wheel)),
         (vec![0.5], "simulated time [s]")
     );
+}
+
+#[test]
+fn a_long_title_shrinks_to_fit_the_picture() {
+    let w = column(4, 1e-5);
+    let f = parse_frame(&frame_vtp_at(&w, 0.25)).unwrap();
+    let norm = Norm::of(Scale::Frame, &f, Maxima::default());
+    let what = "A rather long name of what this picture shows, long enough to run off";
+    let c = pictures::force_distribution(&f, [-0.02, 0.04, -0.002, 0.03], 600, what, &norm);
+    // The title band's right end stays white.
+    let x = c.width() - 4;
+    for y in 10..60 {
+        let p = c.pixmap.pixel(x, y).unwrap();
+        assert_eq!((p.red(), p.green(), p.blue()), (255, 255, 255), "y = {y}");
+    }
 }
