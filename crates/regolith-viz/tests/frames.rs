@@ -432,3 +432,36 @@ fn a_long_title_shrinks_to_fit_the_picture() {
         assert_eq!((p.red(), p.green(), p.blue()), (255, 255, 255), "y = {y}");
     }
 }
+
+#[test]
+fn frames_written_before_the_new_arrays_still_render() {
+    // An older frame has neither contact_force_sum nor DRIVE_TIME (renamed here, same
+    // length, so the offsets hold): the sums come from the contact lines, which leave out
+    // the analytic floor, and the drive time is unknown.
+    let overlap = 1e-5;
+    let w = column(4, overlap);
+    let text = String::from_utf8_lossy(&frame_vtp(&w)).into_owned();
+    assert!(text.contains("\"contact_force_sum\"") && text.contains("\"DRIVE_TIME\""));
+    let bytes = frame_vtp(&w);
+    let cut = bytes
+        .windows(b"<AppendedData".len())
+        .position(|x| x == b"<AppendedData")
+        .unwrap();
+    let head = String::from_utf8(bytes[..cut].to_vec())
+        .unwrap()
+        .replace("\"contact_force_sum\"", "\"contact_force_old\"")
+        .replace("\"DRIVE_TIME\"", "\"DRIVE_TIMX\"");
+    let mut old = head.into_bytes();
+    old.extend_from_slice(&bytes[cut..]);
+    let f = parse_frame(&old).unwrap();
+    assert_eq!(f.drive_time, None);
+    let want = KN * overlap;
+    assert!(
+        (f.contact_sum[0] - want).abs() < 1e-4 * want,
+        "{:?}",
+        f.contact_sum
+    );
+    for k in 1..4 {
+        assert!((f.contact_sum[k] - 2.0 * want).abs() < 2e-4 * want, "{k}");
+    }
+}
