@@ -215,7 +215,7 @@ fn frames_carry_the_contact_force_sum_and_the_drive_time() {
     assert!(g.drive_time.is_some_and(f64::is_nan));
     let h = parse_frame(&frame_vtp_at(&w, 0.25)).unwrap();
     assert_eq!(h.drive_time, Some(0.25));
-    assert!(pictures::time_text(&h).contains("since drive start 0.2500 s"));
+    assert!(pictures::time_text(&h).contains("t_drive = 0.2500 s"));
     assert!(!pictures::time_text(&g).contains("drive"));
 }
 
@@ -416,4 +416,52 @@ fn plots_name_their_time_base() {
         chain_time(&old, Some(Kind::Wheel)),
         (vec![0.5], "simulated time [s]")
     );
+}
+
+#[test]
+fn a_long_title_shrinks_to_fit_the_picture() {
+    let w = column(4, 1e-5);
+    let f = parse_frame(&frame_vtp_at(&w, 0.25)).unwrap();
+    let norm = Norm::of(Scale::Frame, &f, Maxima::default());
+    let what = "A rather long name of what this picture shows, long enough to run off";
+    let c = pictures::force_distribution(&f, [-0.02, 0.04, -0.002, 0.03], 600, what, &norm);
+    // The title band's right end stays white.
+    let x = c.width() - 4;
+    for y in 10..60 {
+        let p = c.pixmap.pixel(x, y).unwrap();
+        assert_eq!((p.red(), p.green(), p.blue()), (255, 255, 255), "y = {y}");
+    }
+}
+
+#[test]
+fn frames_written_before_the_new_arrays_still_render() {
+    // An older frame has neither contact_force_sum nor DRIVE_TIME (renamed here, same
+    // length, so the offsets hold): the sums come from the contact lines, which leave out
+    // the analytic floor, and the drive time is unknown.
+    let overlap = 1e-5;
+    let w = column(4, overlap);
+    let text = String::from_utf8_lossy(&frame_vtp(&w)).into_owned();
+    assert!(text.contains("\"contact_force_sum\"") && text.contains("\"DRIVE_TIME\""));
+    let bytes = frame_vtp(&w);
+    let cut = bytes
+        .windows(b"<AppendedData".len())
+        .position(|x| x == b"<AppendedData")
+        .unwrap();
+    let head = String::from_utf8(bytes[..cut].to_vec())
+        .unwrap()
+        .replace("\"contact_force_sum\"", "\"contact_force_old\"")
+        .replace("\"DRIVE_TIME\"", "\"DRIVE_TIMX\"");
+    let mut old = head.into_bytes();
+    old.extend_from_slice(&bytes[cut..]);
+    let f = parse_frame(&old).unwrap();
+    assert_eq!(f.drive_time, None);
+    let want = KN * overlap;
+    assert!(
+        (f.contact_sum[0] - want).abs() < 1e-4 * want,
+        "{:?}",
+        f.contact_sum
+    );
+    for k in 1..4 {
+        assert!((f.contact_sum[k] - 2.0 * want).abs() < 2e-4 * want, "{k}");
+    }
 }
