@@ -38,6 +38,10 @@ pub const SWEEP_KEYS: [&str; 4] = ["base", "mode", "vary", "set"];
 /// `mode` keywords.
 pub const MODE_NAMES: [&str; 2] = ["grid", "zip"];
 
+/// Most cases of one sweep file: every case is planned (and its scenario resolved) before the
+/// first runs, so a bigger plan would only exhaust memory and time.
+pub const MAX_CASES: usize = 100_000;
+
 /// How the value lists of `[vary]` combine.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Mode {
@@ -212,6 +216,21 @@ impl SweepSpec {
                 ));
             }
         }
+        // In f64: the product of the list lengths can overflow usize.
+        let lens = vary.iter().map(|(_, v)| v.len() as f64);
+        let count = match mode {
+            Mode::Grid => lens.product::<f64>(),
+            Mode::Zip => lens.take(1).sum::<f64>(),
+        };
+        if count > MAX_CASES as f64 {
+            errs.push(ScenarioError::new(
+                "vary",
+                format!(
+                    "the plan has {count} cases; at most {MAX_CASES} are allowed: split the \
+                     study into smaller sweep files"
+                ),
+            ));
+        }
         if !errs.is_empty() {
             return Err(ScenarioErrors(errs));
         }
@@ -249,6 +268,8 @@ impl SweepSpec {
         };
         let labels = self.short_keys();
         let mut cases: Vec<Case> = Vec::with_capacity(combos.len());
+        // Case names seen so far and their positions (a linear search is quadratic).
+        let mut seen = std::collections::HashMap::with_capacity(combos.len());
         for (index, combo) in combos.into_iter().enumerate() {
             let values: Vec<(String, Value)> = combo
                 .iter()
@@ -261,12 +282,12 @@ impl SweepSpec {
                 .map(|((_, v), l)| format!("{l}={}", file_label(v)))
                 .collect::<Vec<_>>()
                 .join("_");
-            if let Some(other) = cases.iter().find(|c| c.name == name) {
+            if let Some(other) = seen.insert(name.clone(), index) {
                 return Err(ScenarioError::new(
                     "vary",
                     format!(
                         "cases {} and {} are both `{name}`: a value repeats in a list",
-                        other.index + 1,
+                        other + 1,
                         index + 1
                     ),
                 )
