@@ -195,10 +195,19 @@ fn cmd_render(args: &RenderArgs) -> Result<(), CliError> {
         stride: args.stride,
         direction_threshold: args.threshold,
         scale: regolith_viz::pictures::Scale::parse(&args.scale).map_err(CliError::Input)?,
+        progress: (!args.quiet).then_some(render_progress as fn(usize, usize)),
         ..Default::default()
     };
     let pool = pool(args.threads)?;
     pool.install(|| render_with(&args.run_dir, &opts, args.quiet))
+}
+
+/// A progress line of `regolith render` at every tenth of the frames.
+fn render_progress(done: usize, total: usize) {
+    let step = total.div_ceil(10).max(1);
+    if done.is_multiple_of(step) || done == total {
+        errln!("render: {done} of {total} frames drawn");
+    }
 }
 
 /// Renders `dir` with `opts`, printing a one-line summary unless `quiet`.
@@ -232,6 +241,7 @@ fn render_with(
 pub fn cmd_render_dir(dir: &Path, quiet: bool) -> Result<(), CliError> {
     let opts = regolith_viz::RenderOptions {
         require_frames: false,
+        progress: (!quiet).then_some(render_progress as fn(usize, usize)),
         ..Default::default()
     };
     render_with(dir, &opts, quiet)

@@ -26,9 +26,10 @@ use frame::{read_frame, Frame};
 use pictures::{ForceKind, Maxima, Norm, Scale};
 use rayon::prelude::*;
 use regolith::observe::chains::{find_chains, ChainGrain, Chains, MAX_ANGLE_DEG};
-use regolith::output::replace_file;
+use regolith::output::{replace_file, rundir};
 use regolith::scenario::Kind;
 use std::path::{Path, PathBuf};
+use std::sync::atomic::Ordering;
 use std::time::Instant;
 
 /// Why rendering failed.
@@ -66,6 +67,9 @@ pub struct RenderOptions {
     pub require_frames: bool,
     /// Colour scale of the force pictures (default: one for the whole run).
     pub scale: Scale,
+    /// Called with (frames done, frames in all) as each frame's pictures are finished, from
+    /// any worker thread (the caller's progress line); `None`: nothing is reported.
+    pub progress: Option<fn(usize, usize)>,
 }
 
 impl Default for RenderOptions {
@@ -77,6 +81,7 @@ impl Default for RenderOptions {
             zoom_width: 1200,
             require_frames: true,
             scale: Scale::Run,
+            progress: None,
         }
     }
 }
@@ -209,10 +214,14 @@ pub fn render_run(dir: &Path, opts: &RenderOptions) -> Result<RenderReport, VizE
     };
     // Everything is drawn into a hidden staging directory and moved into place at the end,
     // so that a failed render leaves no empty or partial forces/, plots/ or chains.csv.
+    // Stages of dead renders are removed; this one is removed on an interrupt, too.
+    rundir::remove_stale(dir, "render");
     let stage = dir.join(format!(".render.tmp-{}", std::process::id()));
+    rundir::track_unfinished(&stage);
     let result = render_into(dir, &stage, &frames, series.as_ref(), opts, &mut report)
         .and_then(|()| publish(dir, &stage, &mut report.files));
     let _ = std::fs::remove_dir_all(&stage);
+    rundir::forget_unfinished(&stage);
     result?;
     report.seconds = start.elapsed().as_secs_f64();
     Ok(report)
@@ -348,11 +357,16 @@ fn render_frames(
         Scale::Run => run_maxima(frames)?,
         _ => Maxima::default(),
     };
+    let done = std::sync::atomic::AtomicUsize::new(0);
     let results: Vec<Result<FrameResult, VizError>> = frames
         .par_iter()
         .map(|(number, path)| {
             let draw = drawn.contains(number);
-            render_one(*number, path, forces, bed, opts, run, draw)
+            let r = render_one(*number, path, forces, bed, opts, run, draw);
+            if let Some(report) = opts.progress {
+                report(done.fetch_add(1, Ordering::Relaxed) + 1, frames.len());
+            }
+            r
         })
         .collect();
     let mut rows = Vec::new();

@@ -97,8 +97,8 @@ const WHEEL: &str = r#"# regolith built-in scenario `wheel`: the lugged-wheel te
 # horizontal motion) until it rests or settle_time passes, then drives for `duration` under
 # `control.mode`. Every key is given; `regolith run FILE` on this text reproduces the default
 # run. Outputs: timeseries.csv (raw), timeseries_filtered.csv (Savitzky-Golay), summary.json.
-scenario = "wheel"          # kind: bed | custom | wheel
-dt = 0.0001                 # time step [s] (Table 3.2); must not exceed sqrt(m/K_n) (Eq. 2.37)
+scenario = "wheel"          # kind: wheel | pendulum | projectile | column | bed | custom
+dt = 0.0001                 # time step [s] (Table 3.2); must not exceed the damped stable step (README)
 settle_time = 1.0           # longest settle phase [s]; it ends once the wheel rests
 duration = 4.5              # drive phase [s]
 thickness = 0.1             # out-of-plane depth [m]: grain mass = density * pi r^2 * thickness
@@ -165,8 +165,8 @@ order = 3                   # polynomial order, < window
 
 const BED: &str = r#"# regolith built-in scenario `bed`: a bed of grains settling under gravity in an open box.
 # Defaults are seed Table 3.2. Every key is given; run it with `regolith run FILE`.
-scenario = "bed"            # kind: bed | custom | wheel
-dt = 0.0001                 # time step [s]; must not exceed sqrt(m/K_n) (seed Eq. 2.37)
+scenario = "bed"            # kind: wheel | pendulum | projectile | column | bed | custom
+dt = 0.0001                 # time step [s]; must not exceed the damped stable step (README)
 settle_time = 1.0           # settle phase [s]
 duration = 0.0              # drive phase after settling [s] (a bed has nothing to drive)
 thickness = 0.1             # out-of-plane depth [m]: grain mass = density * pi r^2 * thickness
