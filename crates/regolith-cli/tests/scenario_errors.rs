@@ -6,15 +6,25 @@ use common::*;
 
 use std::fs;
 
-/// Runs `regolith run` with bad input; returns the error lines after checking exit code 2.
-fn error_lines(name: &str, file: &str, sets: &[&str]) -> Vec<String> {
+/// Runs scenario text `file` with `--set` overrides `sets` into `out` of a fresh scratch
+/// directory; returns the process output, the directory and the arguments.
+fn run_file<'a>(
+    name: &str,
+    file: &str,
+    sets: &[&'a str],
+) -> (std::process::Output, std::path::PathBuf, Vec<&'a str>) {
     let d = scratch_in("scenario_errors", name);
     fs::write(d.join("s.toml"), file).unwrap();
     let mut args = vec!["run", "s.toml", "--quiet", "--out", "out"];
     for s in sets {
         args.extend(["--set", s]);
     }
-    let o = regolith(&args, &d);
+    (regolith(&args, &d), d, args)
+}
+
+/// Runs `regolith run` with bad input; returns the error lines after checking exit code 2.
+fn error_lines(name: &str, file: &str, sets: &[&str]) -> Vec<String> {
+    let (o, d, args) = run_file(name, file, sets);
     let e = stderr(&o);
     assert_eq!(o.status.code(), Some(2), "{args:?}: {e}");
     assert!(!d.join("out").exists(), "a failed run left a directory");
@@ -271,13 +281,7 @@ fn a_minimal_file_of_each_kind_runs_exactly_like_its_builtin() {
 /// Runs a scenario that blows up: checks exit code 1 and returns its `error:` line, which
 /// must not send the user to dt.
 fn blow_up(name: &str, file: &str, sets: &[&str]) -> String {
-    let d = scratch_in("scenario_errors", name);
-    fs::write(d.join("s.toml"), file).unwrap();
-    let mut args = vec!["run", "s.toml", "--quiet", "--out", "out"];
-    for s in sets {
-        args.extend(["--set", s]);
-    }
-    let o = regolith(&args, &d);
+    let (o, _, args) = run_file(name, file, sets);
     let e = stderr(&o);
     assert_eq!(o.status.code(), Some(1), "{args:?}: {e}");
     let line = e.lines().find(|l| l.starts_with("error:")).unwrap_or("");
