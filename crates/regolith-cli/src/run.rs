@@ -134,7 +134,7 @@ const FRAME_BYTES_WARNING: f64 = 300e6;
 
 /// Warns when the frames of a run (`count` frames of `grains` grains in `formats`) would take
 /// more than [`FRAME_BYTES_WARNING`] of disk. Sizes per grain measured on a settled bed of
-/// 1,036 grains: 177 B in CSV, 133 B in VTP (contacts included); rounded up.
+/// 1,036 grains: 177 B in CSV, 137 B in VTP (contacts included); rounded up.
 fn warn_frame_disk(count: u64, grains: usize, formats: &[String], quiet: bool) {
     let per_grain: f64 = formats
         .iter()
