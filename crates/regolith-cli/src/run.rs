@@ -132,10 +132,12 @@ impl Frames {
 /// Frame output above which a run warns before it starts [bytes].
 const FRAME_BYTES_WARNING: f64 = 300e6;
 
-/// Warns when the frames of a run (`count` frames of `grains` grains in `formats`) would take
-/// more than [`FRAME_BYTES_WARNING`] of disk. Sizes per grain measured on a settled bed of
-/// 1,036 grains: 177 B in CSV, 137 B in VTP (contacts included); rounded up.
-fn warn_frame_disk(count: u64, grains: usize, formats: &[String], quiet: bool) {
+/// Warns when the frames of a run of `steps` steps (one every `every` steps and one at the
+/// start, of `grains` grains in `formats`) would take more than [`FRAME_BYTES_WARNING`] of
+/// disk. Sizes per grain measured on a settled bed of 1,036 grains: 177 B in CSV, 137 B in VTP
+/// (contacts included); rounded up.
+fn warn_frame_disk(steps: u64, every: Option<u64>, grains: usize, formats: &[String], quiet: bool) {
+    let count = every.map_or(0, |f| steps / f.max(1) + 1);
     let per_grain: f64 = formats
         .iter()
         .map(|f| match f.as_str() {
@@ -154,11 +156,6 @@ fn warn_frame_disk(count: u64, grains: usize, formats: &[String], quiet: bool) {
             formats.join(" + ")
         );
     }
-}
-
-/// Number of frames a run of `steps` steps writes, one every `every` steps and one at the start.
-fn frame_count(steps: u64, every: Option<u64>) -> u64 {
-    every.map_or(0, |f| steps / f.max(1) + 1)
 }
 
 /// Creates the temporary run directory and writes the resolved `scenario.toml` into it: the
@@ -247,8 +244,8 @@ fn execute_wheel(
     let ts_err = |e| io_err("file", &ts_path, e);
     let mut ts = CsvWriter::create(&ts_path, &WHEEL_COLUMNS).map_err(ts_err)?;
     let formats = &scenario.spec.output.frame_formats;
-    let frame_total = frame_count(settle_steps + drive_steps, frame_every);
-    warn_frame_disk(frame_total, sim.world.grain_count(), formats, quiet);
+    let steps = settle_steps + drive_steps;
+    warn_frame_disk(steps, frame_every, sim.world.grain_count(), formats, quiet);
     let mut frames = Frames::with_formats(&dir, frame_every, formats)?;
     if frame_every.is_some() {
         frames.write(&sim.world);
@@ -355,8 +352,9 @@ fn execute_appendage(
             frames.after_sample(p.world);
             progress
                 .get_or_insert_with(|| {
-                    let count = frame_count(p.total_steps, scenario.frame_every());
-                    warn_frame_disk(count, p.world.grain_count(), formats, quiet);
+                    let every = scenario.frame_every();
+                    let n = p.world.grain_count();
+                    warn_frame_disk(p.total_steps, every, n, formats, quiet);
                     Progress::new(p.total_steps, quiet)
                 })
                 .update(p.step, p.world.time);
@@ -422,8 +420,8 @@ fn execute_steps(
     let columns = built.probe.columns();
     let mut ts = CsvWriter::create(&ts_path, &columns).map_err(|e| io_err("file", &ts_path, e))?;
     let formats = &scenario.spec.output.frame_formats;
-    let frame_total = frame_count(built.total_steps, built.frame_every);
-    warn_frame_disk(frame_total, built.world.grain_count(), formats, quiet);
+    let grains = built.world.grain_count();
+    warn_frame_disk(built.total_steps, built.frame_every, grains, formats, quiet);
     let mut frames = Frames::with_formats(&dir, built.frame_every, formats)?;
     // No drive phase: the whole run counts as the drive (drive time = simulated time).
     frames.start_drive(0);

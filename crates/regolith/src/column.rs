@@ -241,8 +241,8 @@ impl ColumnParams {
         let n = SETTLED_PACKING * self.width * self.height() / self.mean_grain_area();
         let what = format!(
             "a column {} m wide and {} times as tall of radii {} to {} m",
-            params::number_text(self.width),
-            params::number_text(self.aspect),
+            crate::output::csv::number_text(self.width),
+            crate::output::csv::number_text(self.aspect),
             self.radius_min,
             self.radius_max
         );

@@ -125,14 +125,6 @@ pub fn grains_text(count: f64) -> String {
     }
 }
 
-/// `v` in shortest round-trip form, scientific beyond [1e-4, 1e15) (as the CSV files write
-/// it), so that a size of 1e305 m is not printed with 305 zeros.
-pub fn number_text(v: f64) -> String {
-    let mut s = String::new();
-    crate::output::csv::push_number(&mut s, v);
-    s
-}
-
 /// A generated bed of about `count` grains (counted in floating point, so that huge sizes
 /// are not wrapped or skipped) must hold at most [`MAX_GRAINS`]; `key` and `value` name the
 /// size that makes it so large, `what` describes the bed.
@@ -142,7 +134,7 @@ pub fn grain_budget(key: &str, value: f64, count: f64, what: &str) -> Result<(),
     }
     Err(ParamError::new(
         key,
-        number_text(value),
+        crate::output::csv::number_text(value),
         format!(
             "{what} has {}; allowed: at most 1e7 grains",
             grains_text(count)

@@ -283,8 +283,8 @@ impl PendulumParams {
         };
         let what = format!(
             "a {} m x {} m bed of radius {r} m",
-            params::number_text(self.bed_length),
-            params::number_text(self.bed_depth)
+            crate::output::csv::number_text(self.bed_length),
+            crate::output::csv::number_text(self.bed_depth)
         );
         params::grain_budget(key.0, key.1, count, &what)?;
         let surface = self.surface_height();

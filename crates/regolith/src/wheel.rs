@@ -251,33 +251,15 @@ impl WheelParams {
     /// Checks every key; the first problem found names its key, value and allowed range.
     pub fn validate(&self) -> Result<(), ParamError> {
         // Infinite and NaN values (TOML's inf, nan) are told to be finite.
-        let positive = |key: &str, v: f64| -> Result<(), ParamError> {
-            if v.is_finite() && v > 0.0 {
-                Ok(())
-            } else {
-                Err(bad(
-                    key,
-                    v,
-                    if v.is_finite() {
-                        "> 0"
-                    } else {
-                        "a finite value > 0"
-                    },
-                ))
+        let check = |key: &str, v: f64, ok: bool, range: &str| -> Result<(), ParamError> {
+            match (v.is_finite(), ok) {
+                (true, true) => Ok(()),
+                (true, false) => Err(bad(key, v, range)),
+                (false, _) => Err(bad(key, v, format!("a finite value {range}"))),
             }
         };
-        let non_negative = |key: &str, v: f64| -> Result<(), ParamError> {
-            if v.is_finite() && v >= 0.0 {
-                Ok(())
-            } else {
-                let allowed = if v.is_finite() {
-                    ">= 0"
-                } else {
-                    "a finite value >= 0"
-                };
-                Err(bad(key, v, allowed))
-            }
-        };
+        let positive = |key: &str, v: f64| check(key, v, v > 0.0, "> 0");
+        let non_negative = |key: &str, v: f64| check(key, v, v >= 0.0, ">= 0");
         positive("dt", self.dt)?;
         non_negative("duration", self.duration)?;
         non_negative("settle_time", self.settle_time)?;
@@ -315,8 +297,8 @@ impl WheelParams {
         // Counted in floating point, so that huge beds are refused, not skipped.
         let what = format!(
             "a {} m x {} m bed of radius {rmax} m",
-            crate::params::number_text(b.length),
-            crate::params::number_text(b.depth)
+            crate::output::csv::number_text(b.length),
+            crate::output::csv::number_text(b.depth)
         );
         let count = (b.length / rmax) * (b.depth / rmax) / 4.0;
         crate::params::grain_budget("bed.length", b.length, count, &what)?;

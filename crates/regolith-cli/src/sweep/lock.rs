@@ -96,14 +96,8 @@ impl SweepLock {
             match fs::hard_link(&tmp, &path) {
                 Ok(()) => break Ok(()),
                 Err(e) if e.kind() == std::io::ErrorKind::AlreadyExists => {
-                    let holder = fs::read_to_string(&path)
-                        .ok()
-                        .and_then(|t| Holder::parse(&t));
-                    match holder {
-                        Some(h) if h.gone() => {
-                            let _ = fs::remove_file(&path);
-                        }
-                        other => break Err(held(&path, other)),
+                    if let Err(e) = remove_if_stale(&path) {
+                        break Err(e);
                     }
                 }
                 Err(e) => break Err(io(e)),
@@ -122,17 +116,23 @@ impl SweepLock {
             if e.path() == lock.path || !overlap(me, other) {
                 continue;
             }
-            let holder = fs::read_to_string(e.path())
-                .ok()
-                .and_then(|t| Holder::parse(&t));
-            match holder {
-                Some(h) if h.gone() => {
-                    let _ = fs::remove_file(e.path());
-                }
-                other => return Err(held(&e.path(), other)),
-            }
+            remove_if_stale(&e.path())?;
         }
         Ok(lock)
+    }
+}
+
+/// Removes the lock `path` when its holder is gone; else the refusal naming the holder.
+fn remove_if_stale(path: &Path) -> Result<(), CliError> {
+    match fs::read_to_string(path)
+        .ok()
+        .and_then(|t| Holder::parse(&t))
+    {
+        Some(h) if h.gone() => {
+            let _ = fs::remove_file(path);
+            Ok(())
+        }
+        other => Err(held(path, other)),
     }
 }
 

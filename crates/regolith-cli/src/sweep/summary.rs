@@ -59,9 +59,7 @@ pub struct Table {
 /// A number as `timeseries.csv` writes it: shortest round-trip text, plain in [1e-4, 1e15),
 /// scientific otherwise, so that every float of `summary.csv` parses back to its exact f64.
 fn num_cell(x: f64) -> Cell {
-    let mut text = String::new();
-    regolith::output::csv::push_number(&mut text, x);
-    Cell::Num(x, text)
+    Cell::Num(x, regolith::output::csv::number_text(x))
 }
 
 fn value_cell(v: &toml::Value) -> Cell {

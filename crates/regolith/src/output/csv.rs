@@ -69,6 +69,14 @@ pub fn push_number(s: &mut String, v: f64) {
     }
 }
 
+/// `v` as [`push_number`] writes it, as a new string (messages: a size of 1e305 m is not
+/// printed with 305 zeros).
+pub fn number_text(v: f64) -> String {
+    let mut s = String::new();
+    push_number(&mut s, v);
+    s
+}
+
 /// Writes the free grains of `world` in original-id order: `id,x,y,vx,vy,omega,radius,fx,fy,
 /// contact_force` (force columns: the contact force of the last force evaluation [N]), through a
 /// temporary name and a rename.

@@ -390,8 +390,8 @@ fn bed_box(
             },
             format!(
                 "a {} m x {} m bed of radius {rmax} m has {}; at most 1e7 are allowed",
-                crate::params::number_text(length),
-                crate::params::number_text(depth),
+                crate::output::csv::number_text(length),
+                crate::output::csv::number_text(depth),
                 crate::params::grains_text(cells / 4.0)
             ),
         );
