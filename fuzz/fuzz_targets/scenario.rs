@@ -6,7 +6,7 @@
 #![no_main]
 
 use libfuzzer_sys::fuzz_target;
-use regolith::scenario::{Appendage, Kind, Scenario};
+use regolith_io::scenario::{Appendage, Kind, Scenario};
 
 /// Beds up to this many cells (length x depth / rmin^2) are built; bigger ones are allowed by
 /// the parser (up to 1e7 grains) but too slow to build on every input.
@@ -30,13 +30,13 @@ fn small_enough(s: &Scenario) -> bool {
 fn build_appendage(a: &Appendage) {
     match a {
         Appendage::Pendulum(p) if p.grain_count() <= MAX_GRAINS => {
-            let _ = regolith::pendulum::pendulum_world(p);
+            let _ = regolith_testbeds::pendulum::pendulum_world(p);
         }
         Appendage::Projectile(p) if p.grain_count() <= MAX_GRAINS => {
-            let _ = regolith::projectile::projectile_world(p);
+            let _ = regolith_testbeds::projectile::projectile_world(p);
         }
         Appendage::Column(p) if p.generated_count() <= MAX_GRAINS => {
-            let _ = regolith::column::column_world(p);
+            let _ = regolith_testbeds::column::column_world(p);
         }
         _ => {}
     }

@@ -3,8 +3,8 @@
 #![no_main]
 
 use libfuzzer_sys::fuzz_target;
-use regolith::scenario::{builtin, Scenario};
-use regolith::sweep::{Shard, SweepSpec};
+use regolith_io::scenario::{builtin, Scenario};
+use regolith_io::sweep::{Shard, SweepSpec};
 
 /// A base that is neither a built-in nor readable here stands for this file.
 const FILE_BASE: &str = "scenario = \"bed\"\n[bed]\nlength = 0.02\ndepth = 0.01\n";

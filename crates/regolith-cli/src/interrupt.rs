@@ -6,7 +6,7 @@
 //! Exit codes follow the shell's convention for a process ended by a signal, 128 + its number:
 //! 130 (SIGINT), 143 (SIGTERM), 129 (SIGHUP), 141 (SIGPIPE, the closed pipe).
 
-use regolith::output::rundir::discard_unfinished;
+use regolith_io::output::rundir::discard_unfinished;
 use signal_hook::consts::{SIGHUP, SIGINT, SIGPIPE, SIGTERM};
 use std::io::{ErrorKind, Write};
 use std::sync::atomic::{AtomicBool, Ordering};

@@ -9,7 +9,7 @@ mod run;
 mod sweep;
 
 use clap::{Parser, Subcommand};
-use regolith::scenario::{builtin, Scenario};
+use regolith_io::scenario::{builtin, Scenario};
 use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -313,8 +313,8 @@ fn cmd_run(
         get("grain_steps_per_second"),
         if n == 1 { "" } else { "s" },
     );
-    if scenario.kind != regolith::scenario::Kind::Bed
-        && scenario.kind != regolith::scenario::Kind::Custom
+    if scenario.kind != regolith_io::scenario::Kind::Bed
+        && scenario.kind != regolith_io::scenario::Kind::Custom
     {
         print_summary_table(&report.summary);
     }
@@ -389,10 +389,10 @@ fn cmd_bench(
             "--steps = 0: allowed range [1, 2^64) (a rate needs at least one step)".into(),
         ));
     }
-    let Some(integ) = regolith::Integrator::from_name(integrator) else {
+    let Some(integ) = regolith_engine::Integrator::from_name(integrator) else {
         return Err(CliError::Input(format!(
             "--integrator = \"{integrator}\" is not known; valid: {}",
-            regolith::integrate::INTEGRATOR_NAMES.join(", ")
+            regolith_engine::integrate::INTEGRATOR_NAMES.join(", ")
         )));
     };
     let side = ((grains as f64).sqrt().round() as usize).max(1);
@@ -400,7 +400,7 @@ fn cmd_bench(
     let pool = pool(threads)?;
     let n_threads = pool.current_num_threads();
     let (state, seconds) = pool.install(|| -> Result<_, CliError> {
-        let mut world = regolith::bench::peer_bed(side, side, integ);
+        let mut world = regolith_verify::bench::peer_bed(side, side, integ);
         // Like LAMMPS's loop time, the time leaves out the setup (the first list build).
         world
             .build_neighbors()
@@ -418,7 +418,7 @@ fn cmd_bench(
         }
         let seconds = t0.elapsed().as_secs_f64();
         progress.finish();
-        Ok((regolith::bench::bed_state(&world), seconds))
+        Ok((regolith_verify::bench::bed_state(&world), seconds))
     })?;
     let n = side * side;
     let rate = n as f64 * steps as f64 / seconds.max(1e-12);
@@ -450,15 +450,15 @@ fn cmd_bench(
 }
 
 /// Refuses a benchmark bed of `grains` whose estimated memory
-/// ([`regolith::bench::BYTES_PER_GRAIN`]) exceeds `available` [bytes] (unknown: accepted).
+/// ([`regolith_verify::bench::BYTES_PER_GRAIN`]) exceeds `available` [bytes] (unknown: accepted).
 fn check_memory(grains: usize, available: Option<u64>) -> Result<(), CliError> {
-    let need = grains as f64 * regolith::bench::BYTES_PER_GRAIN;
+    let need = grains as f64 * regolith_verify::bench::BYTES_PER_GRAIN;
     let Some(have) = available else {
         return Ok(());
     };
     if need > have as f64 {
         let gib = |b: f64| b / (1u64 << 30) as f64;
-        let most = (have as f64 / regolith::bench::BYTES_PER_GRAIN) as u64;
+        let most = (have as f64 / regolith_verify::bench::BYTES_PER_GRAIN) as u64;
         return Err(CliError::Input(format!(
             "--grains = {grains}: needs about {:.1} GiB of memory, and this machine has {:.1} GiB \
              available; allowed here: at most about {most} grains",
@@ -479,7 +479,7 @@ fn available_memory() -> Option<u64> {
 }
 
 fn cmd_validate(case: Option<&str>, threads: Option<usize>) -> Result<(), CliError> {
-    let names = regolith::validate::case_names();
+    let names = regolith_verify::validate::case_names();
     let groups: Vec<&str> = match case {
         None => names.clone(),
         Some(c) if names.contains(&c) => vec![c],
@@ -497,7 +497,7 @@ fn cmd_validate(case: Option<&str>, threads: Option<usize>) -> Result<(), CliErr
     for (k, g) in groups.iter().enumerate() {
         let t0 = Instant::now();
         let got = pool
-            .install(|| regolith::validate::run(Some(g)))
+            .install(|| regolith_verify::validate::run(Some(g)))
             .unwrap_or_default();
         let failed = got.iter().filter(|c| !c.ok).count();
         errln!(

@@ -3,12 +3,12 @@
 
 use crate::progress::Progress;
 use crate::CliError;
-use regolith::column::ProfileRow;
-use regolith::observe::wheel::{filter_rows, COLUMNS as WHEEL_COLUMNS};
-use regolith::output::{atomic_write, write_json, CsvWriter, FrameWriter, RunDir};
-use regolith::params::RunError;
-use regolith::scenario::{Appendage, Built, Prepared, Scenario, WheelBuilt};
-use regolith::World;
+use regolith_engine::World;
+use regolith_io::output::{atomic_write, write_json, CsvWriter, FrameWriter, RunDir};
+use regolith_io::scenario::{Appendage, Built, Prepared, Scenario, WheelBuilt};
+use regolith_testbeds::column::ProfileRow;
+use regolith_testbeds::observe::wheel::{filter_rows, COLUMNS as WHEEL_COLUMNS};
+use regolith_testbeds::params::RunError;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
@@ -250,7 +250,7 @@ fn execute_wheel(
     if frame_every.is_some() {
         frames.write(&sim.world);
     }
-    let sim_err = |e: regolith::SimError| CliError::Runtime(e.to_string());
+    let sim_err = |e: regolith_engine::SimError| CliError::Runtime(e.to_string());
     // Progress over the longest settle phase plus the drive phase.
     let mut progress = Progress::new(settle_steps + drive_steps, quiet);
     let start = Instant::now();
@@ -346,7 +346,7 @@ fn execute_appendage(
     let start = Instant::now();
     let run = appendage
         .run(|p| {
-            if p.phase == regolith::params::Phase::Drive {
+            if p.phase == regolith_testbeds::params::Phase::Drive {
                 frames.start_drive(p.world.steps);
             }
             frames.after_sample(p.world);

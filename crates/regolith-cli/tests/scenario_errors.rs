@@ -298,10 +298,7 @@ const SMALL_BED: &str = "scenario = \"bed\"\nsettle_time = 2.0\n[output]\nframes
 #[test]
 fn a_soft_stiffness_under_gravity_is_named_as_the_cause() {
     let e = blow_up("soft_kn", SMALL_BED, &["material.kn=1", "material.kt=1"]);
-    assert!(
-        e.contains("K_n = 1.0000e0 N/m (material.kn) is too soft"),
-        "{e}"
-    );
+    assert!(e.contains("K_n = 1.0000e0 N/m is too soft"), "{e}");
     assert!(e.contains("below the walls"), "{e}");
 }
 

@@ -1,4 +1,4 @@
-//! Reading the `.vtp` frames that `regolith run` writes (`regolith::output::vtp`): a small
+//! Reading the `.vtp` frames that `regolith run` writes (`regolith_io::output::vtp`): a small
 //! reader for exactly that layout (PolyData, raw appended arrays, UInt64 headers,
 //! little-endian). Anything else is refused with a message naming the file and the part.
 

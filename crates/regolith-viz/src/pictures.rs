@@ -5,7 +5,7 @@
 use crate::canvas::{Align, Canvas, Rgb};
 use crate::colormap::colormap;
 use crate::frame::Frame;
-use regolith::observe::chains::Chains;
+use regolith_testbeds::observe::chains::Chains;
 
 /// Font sizes [px].
 const TITLE: f32 = 26.0;

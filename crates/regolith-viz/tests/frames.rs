@@ -1,9 +1,9 @@
 //! Frames written by the engine read back by the viz reader, chain detection on a frame, and
 //! the pictures' colours and sizes.
 
-use regolith::bench::table_3_2_material;
-use regolith::output::vtp::{frame_vtp, frame_vtp_at};
-use regolith::{Body, BodyCircle, Grain, Integrator, Wall, World, WorldConfig};
+use regolith_engine::{Body, BodyCircle, Grain, Integrator, Wall, World, WorldConfig};
+use regolith_io::output::vtp::{frame_vtp, frame_vtp_at};
+use regolith_testbeds::params::table_3_2_material;
 use regolith_viz::canvas::Rgb;
 use regolith_viz::frame::{parse_frame, Frame};
 use regolith_viz::pictures::{Maxima, Norm, Scale};
@@ -385,7 +385,7 @@ fn drive_times_fill_the_settle_frames_from_the_drive_start() {
 
 #[test]
 fn plots_name_their_time_base() {
-    use regolith::scenario::Kind;
+    use regolith_io::scenario::Kind;
     use regolith_viz::{chain_time, plot::Table, series_time_label};
     for k in [Kind::Wheel, Kind::Pendulum, Kind::Projectile, Kind::Column] {
         assert!(

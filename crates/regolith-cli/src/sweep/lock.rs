@@ -7,8 +7,8 @@
 //! respected, with advice on removing it.
 
 use crate::CliError;
-use regolith::output::rundir::{forget_unfinished, process_alive, track_unfinished};
-use regolith::sweep::Shard;
+use regolith_io::output::rundir::{forget_unfinished, process_alive, track_unfinished};
+use regolith_io::sweep::Shard;
 use std::fs;
 use std::path::{Path, PathBuf};
 

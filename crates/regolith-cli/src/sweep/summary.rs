@@ -3,7 +3,7 @@
 //! after shards write the same bytes).
 
 use super::plot::{Chart, Series};
-use regolith::sweep::{value_label, value_number, Case, Mode, SweepSpec};
+use regolith_io::sweep::{value_label, value_number, Case, Mode, SweepSpec};
 use serde_json::{Map, Value};
 
 /// Figures of `summary.json` that depend on the machine or on how the case was run, not on the
@@ -59,7 +59,7 @@ pub struct Table {
 /// A number as `timeseries.csv` writes it: shortest round-trip text, plain in [1e-4, 1e15),
 /// scientific otherwise, so that every float of `summary.csv` parses back to its exact f64.
 fn num_cell(x: f64) -> Cell {
-    Cell::Num(x, regolith::output::csv::number_text(x))
+    Cell::Num(x, regolith_io::output::csv::number_text(x))
 }
 
 fn value_cell(v: &toml::Value) -> Cell {

@@ -1,0 +1,7 @@
+//! regolith-io: scenario files (parse, resolve, print), sweep plans and the files a run writes.
+//! Built on regolith-testbeds and regolith-engine. See ARCHITECTURE.md.
+#![warn(missing_docs)]
+
+pub mod output;
+pub mod scenario;
+pub mod sweep;

@@ -1,0 +1,152 @@
+//! Frames of a run (sampling stage): `frames/NNNNNN.csv` and/or `frames/NNNNNN.vtp` per frame,
+//! as `output.frame_formats` asks, `frames.pvd` listing the `.vtp` frames with their simulated
+//! times, and `frame_times.csv` (`frame,t,t_drive`) giving every frame both time bases: `t`
+//! simulated time, `t_drive` time since the drive phase started, the time base of the
+//! wheel's, pendulum's, projectile's and column's `timeseries.csv` (negative in the settle
+//! phase; NaN when the drive never started). A kind without a drive phase (`bed`, `custom`)
+//! counts the whole run as its drive: `t_drive` = `t`. The `.vtp` frames carry the drive time
+//! as the field `DRIVE_TIME`, NaN in frames written before the drive started (its start is
+//! not known then: the wheel's settle phase ends when the wheel rests).
+//! Every file is written through a temporary name and a rename, so an interrupted run leaves no
+//! truncated frame.
+
+use regolith_engine::world::World;
+use std::io;
+use std::path::{Path, PathBuf};
+
+/// Frame formats (`output.frame_formats` keywords).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum FrameFormat {
+    /// `frames/NNNNNN.csv`: the grain table of [`super::csv::write_frame_csv`].
+    Csv,
+    /// `frames/NNNNNN.vtp`: ParaView PolyData of [`super::vtp`].
+    Vtp,
+}
+
+impl FrameFormat {
+    /// Format by keyword.
+    pub fn from_name(s: &str) -> Option<Self> {
+        match s {
+            "csv" => Some(FrameFormat::Csv),
+            "vtp" => Some(FrameFormat::Vtp),
+            _ => None,
+        }
+    }
+}
+
+/// Writes the frames of one run directory.
+pub struct FrameWriter {
+    run_dir: PathBuf,
+    dir: PathBuf,
+    formats: Vec<FrameFormat>,
+    vtp_frames: Vec<(f64, String)>,
+    /// World step and simulated time of each frame written.
+    steps: Vec<(u64, f64)>,
+    /// Step at which the drive phase started, once it has.
+    drive_start: Option<u64>,
+    dt: f64,
+    next: usize,
+    seconds: f64,
+}
+
+impl FrameWriter {
+    /// Creates `run_dir/frames` for `formats` (unknown keywords are ignored: the scenario
+    /// validation refuses them first).
+    pub fn new(run_dir: &Path, formats: &[String]) -> io::Result<Self> {
+        let dir = run_dir.join("frames");
+        if !dir.is_dir() {
+            std::fs::create_dir(&dir)?;
+        }
+        let mut f: Vec<FrameFormat> = formats
+            .iter()
+            .filter_map(|s| FrameFormat::from_name(s))
+            .collect();
+        f.dedup();
+        Ok(FrameWriter {
+            run_dir: run_dir.to_path_buf(),
+            dir,
+            formats: f,
+            vtp_frames: Vec::new(),
+            steps: Vec::new(),
+            drive_start: None,
+            dt: 0.0,
+            next: 0,
+            seconds: 0.0,
+        })
+    }
+
+    /// Number of frames written.
+    pub fn count(&self) -> usize {
+        self.next
+    }
+
+    /// Wall time spent writing frames so far [s].
+    pub fn seconds(&self) -> f64 {
+        self.seconds
+    }
+
+    /// Marks world step `step` as the start of the drive phase (the first call counts): the
+    /// frames written from now on carry their drive time. A kind without a drive phase calls
+    /// it with step 0.
+    pub fn start_drive(&mut self, step: u64) {
+        self.drive_start.get_or_insert(step);
+    }
+
+    /// Time since the drive phase started at world step `steps` [s]; NaN before it started.
+    fn drive_time(&self, steps: u64) -> f64 {
+        self.drive_start
+            .map_or(f64::NAN, |s| (steps as i64 - s as i64) as f64 * self.dt)
+    }
+
+    /// Writes the next frame of `world` in every format. On error, returns the path at fault.
+    pub fn write(&mut self, world: &World) -> Result<(), (PathBuf, io::Error)> {
+        let start = std::time::Instant::now();
+        let result = self.write_formats(world);
+        self.seconds += start.elapsed().as_secs_f64();
+        result
+    }
+
+    fn write_formats(&mut self, world: &World) -> Result<(), (PathBuf, io::Error)> {
+        let k = self.next;
+        self.next += 1;
+        self.dt = world.dt;
+        self.steps.push((world.steps, world.time));
+        let drive_time = self.drive_time(world.steps);
+        for f in &self.formats {
+            match f {
+                FrameFormat::Csv => {
+                    let p = self.dir.join(format!("{k:06}.csv"));
+                    super::csv::write_frame_csv(&p, world).map_err(|e| (p, e))?;
+                }
+                FrameFormat::Vtp => {
+                    let name = format!("{k:06}.vtp");
+                    let p = self.dir.join(&name);
+                    super::vtp::write_frame_vtp(&p, world, drive_time).map_err(|e| (p, e))?;
+                    self.vtp_frames.push((world.time, format!("frames/{name}")));
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// `frame_times.csv`: frame number, simulated time and drive time of every frame (the
+    /// drive time of a settle frame is known by now: negative).
+    pub fn times_csv(&self) -> String {
+        let mut s = String::from("frame,t,t_drive\n");
+        for (k, &(steps, t)) in self.steps.iter().enumerate() {
+            s.push_str(&format!("{k},{t},{}\n", self.drive_time(steps)));
+        }
+        s
+    }
+
+    /// Writes `frame_times.csv`, and `frames.pvd` when `.vtp` frames were asked for.
+    pub fn finish(&self) -> Result<(), (PathBuf, io::Error)> {
+        let p = self.run_dir.join("frame_times.csv");
+        super::atomic_write(&p, self.times_csv().as_bytes()).map_err(|e| (p, e))?;
+        if !self.formats.contains(&FrameFormat::Vtp) {
+            return Ok(());
+        }
+        let p = self.run_dir.join("frames.pvd");
+        super::atomic_write(&p, super::vtp::pvd(&self.vtp_frames).as_bytes()).map_err(|e| (p, e))
+    }
+}

@@ -1,0 +1,839 @@
+//! Scenario files (DESIGN "User-facing contract"): the serde schema, validation with key paths,
+//! and the world builders. This module serves the set-up before the first step.
+//!
+//! Pipeline: TOML text (file or built-in) -> `toml::Table` (syntax errors with line and column)
+//! -> `--set` overrides -> unknown-key check (full path and the closest valid key) -> serde
+//! structs ([`schema`]) -> [`Scenario::resolve`] (every default made explicit, every range
+//! checked) -> [`Scenario::build`] (the world, refused when dt exceeds the critical step).
+//!
+//! Adding a scenario kind: add it to [`Kind`] and [`KIND_NAMES`], give its section to
+//! [`schema::ScenarioFile`] and [`keys::TABLES`], resolve it in `resolve_kind`, build it in
+//! `build`, and give it a [`Probe`].
+
+pub mod appendage;
+pub mod builtin;
+pub mod keys;
+
+pub mod schema;
+mod structure;
+mod validate;
+
+pub use appendage::{Appendage, FrameOutput};
+pub use regolith_testbeds::observe::probe::{Probe, SoilProbe};
+pub use schema::ScenarioFile;
+pub use structure::syntax_error;
+
+use regolith_engine::bodies::{Body, BodyCircle, Dof, Schedule};
+use regolith_engine::contact::{Damping, Friction, HertzMindlin, Linear, Model, Rolling};
+use regolith_engine::grains::{ElementClass, Grain};
+use regolith_engine::integrate::Integrator;
+use regolith_engine::walls::{self, Wall};
+use regolith_engine::world::{Material, World, WorldConfig};
+use regolith_testbeds::filter::SavitzkyGolay;
+use regolith_testbeds::shapes::{self, BedSpec, Packing};
+use regolith_testbeds::wheel::{
+    BedParams, ControlParams, WheelMaterial, WheelParams, WheelSim, WheelSpec,
+};
+use schema::{DofSpec, MotionSpec, ScenarioFile as File};
+
+/// Scenario kinds, named by the first key of a file (`scenario = "bed"`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Kind {
+    /// A settling bed in a walled box.
+    Bed,
+    /// Grains, walls and bodies listed explicitly.
+    Custom,
+    /// The lugged wheel test bed (seed chapter 3).
+    Wheel,
+    /// A bar turning about a pivot through a bed (seed 4.3).
+    Pendulum,
+    /// A steel ball shot into a packed bed (seed 2.4.1).
+    Projectile,
+    /// Granular column collapse (seed Appendix A).
+    Column,
+}
+
+/// Keywords of the kinds.
+pub const KIND_NAMES: [&str; 6] = ["bed", "custom", "wheel", "pendulum", "projectile", "column"];
+
+/// Contact-law keywords of `material.model`.
+pub const MODEL_NAMES: [&str; 2] = ["linear", "hertz_mindlin"];
+
+/// `walls.kind` keywords.
+pub const WALL_KIND_NAMES: [&str; 2] = ["segments", "circles"];
+
+/// `output.frame_formats` keywords.
+pub const FRAME_FORMAT_NAMES: [&str; 2] = ["csv", "vtp"];
+
+impl Kind {
+    /// Whether the kind's keys are one flat engine struct ([`appendage`]).
+    pub fn is_appendage(self) -> bool {
+        matches!(self, Kind::Pendulum | Kind::Projectile | Kind::Column)
+    }
+
+    /// Kind by keyword.
+    pub fn from_name(s: &str) -> Option<Kind> {
+        match s {
+            "bed" => Some(Kind::Bed),
+            "custom" => Some(Kind::Custom),
+            "wheel" => Some(Kind::Wheel),
+            "pendulum" => Some(Kind::Pendulum),
+            "projectile" => Some(Kind::Projectile),
+            "column" => Some(Kind::Column),
+            _ => None,
+        }
+    }
+    /// Columns of the kind's `timeseries.csv`, so that readers (`regolith render`) can check
+    /// a run directory against what its kind writes.
+    pub fn timeseries_columns(self) -> Vec<&'static str> {
+        match self {
+            Kind::Bed | Kind::Custom => SoilProbe.columns(),
+            Kind::Wheel => regolith_testbeds::observe::wheel::COLUMNS.to_vec(),
+            Kind::Pendulum => regolith_testbeds::pendulum::PendulumRow::COLUMNS.to_vec(),
+            Kind::Projectile => regolith_testbeds::projectile::ProjectileRow::COLUMNS.to_vec(),
+            Kind::Column => regolith_testbeds::column::ColumnRow::COLUMNS.to_vec(),
+        }
+    }
+
+    /// Keyword.
+    pub fn name(self) -> &'static str {
+        match self {
+            Kind::Bed => "bed",
+            Kind::Custom => "custom",
+            Kind::Wheel => "wheel",
+            Kind::Pendulum => "pendulum",
+            Kind::Projectile => "projectile",
+            Kind::Column => "column",
+        }
+    }
+}
+
+/// A bad input: the key path (`bed.radius`, `grains[3].x`; empty for whole-file problems)
+/// and what is wrong, with the value and the allowed range.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ScenarioError {
+    /// Dotted key path.
+    pub key: String,
+    /// What is wrong.
+    pub message: String,
+}
+
+impl ScenarioError {
+    /// An error about `key`.
+    pub fn new(key: &str, message: String) -> Self {
+        ScenarioError {
+            key: key.to_string(),
+            message,
+        }
+    }
+}
+
+impl From<regolith_testbeds::params::ParamError> for ScenarioError {
+    fn from(e: regolith_testbeds::params::ParamError) -> Self {
+        ScenarioError::new(&e.key, e.message())
+    }
+}
+
+impl std::fmt::Display for ScenarioError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        if self.key.is_empty() {
+            write!(f, "{}", self.message)
+        } else if self.message.starts_with("= ") {
+            write!(f, "{} {}", self.key, self.message)
+        } else {
+            write!(f, "{}: {}", self.key, self.message)
+        }
+    }
+}
+
+/// All the errors of one scenario.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ScenarioErrors(pub Vec<ScenarioError>);
+
+impl std::fmt::Display for ScenarioErrors {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        for (k, e) in self.0.iter().enumerate() {
+            if k > 0 {
+                writeln!(f)?;
+            }
+            write!(f, "{e}")?;
+        }
+        Ok(())
+    }
+}
+
+impl std::error::Error for ScenarioErrors {}
+
+impl From<ScenarioError> for ScenarioErrors {
+    fn from(e: ScenarioError) -> Self {
+        ScenarioErrors(vec![e])
+    }
+}
+
+/// A validated scenario with every default made explicit.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Scenario {
+    /// Its kind.
+    pub kind: Kind,
+    /// The resolved keys: serialising them gives a file that reproduces the run. For an
+    /// appendage kind only `scenario`, `dt` and `output` are meaningful; the rest is in
+    /// `appendage`.
+    pub spec: ScenarioFile,
+    /// The parameters of a `pendulum`, `projectile` or `column` scenario.
+    pub appendage: Option<Appendage>,
+}
+
+/// A world ready to run, with what the run loop needs to sample it.
+pub struct Built {
+    /// The world at t = 0.
+    pub world: World,
+    /// The observer whose rows go to `timeseries.csv`.
+    pub probe: Box<dyn Probe>,
+    /// Steps to take (settle phase and drive phase).
+    pub total_steps: u64,
+    /// Steps between time-series rows.
+    pub sample_every: u64,
+    /// Steps between frames, when frames are written.
+    pub frame_every: Option<u64>,
+    /// Critical time step of the world (seed Eq. 2.37) [s].
+    pub critical_dt: f64,
+    /// Non-fatal remarks (dt close to the stable bound).
+    pub warnings: Vec<String>,
+}
+
+/// A wheel run ready to go: the settle and drive phases are driven by [`WheelSim`].
+pub struct WheelBuilt {
+    /// The wheel test bed at t = 0 (material, integrator and skin of the scenario).
+    pub sim: WheelSim,
+    /// The filter of `timeseries_filtered.csv`.
+    pub filter: SavitzkyGolay,
+    /// Longest settle phase, in steps (it ends earlier once the wheel rests).
+    pub settle_steps: u64,
+    /// Steps of the drive phase.
+    pub drive_steps: u64,
+    /// World steps between frames, when frames are written.
+    pub frame_every: Option<u64>,
+    /// Critical time step of the world (seed Eq. 2.37) [s].
+    pub critical_dt: f64,
+    /// Non-fatal remarks (dt close to the stable bound).
+    pub warnings: Vec<String>,
+}
+
+/// What [`Scenario::prepare`] gives: a world stepped by a generic loop, or a kind with its own
+/// phases.
+pub enum Prepared {
+    /// `bed`, `custom`: step the world `total_steps` times, sampling its probe.
+    Steps(Box<Built>),
+    /// `wheel`: settle, then drive.
+    Wheel(Box<WheelBuilt>),
+    /// `pendulum`, `projectile`, `column`: run by [`Appendage::run`].
+    Appendage(Box<Appendage>),
+}
+
+/// The wheel engine's parameters of a (resolved) scenario file.
+pub(crate) fn wheel_params_of(f: &File) -> WheelParams {
+    let d = WheelParams::default();
+    let m = &f.material;
+    let b = f.bed.clone().unwrap_or_default();
+    let w = f.wheel.clone().unwrap_or_default();
+    let c = f.control.clone().unwrap_or_default();
+    let rmin = b.radius_min.or(b.radius).unwrap_or(d.bed.radius);
+    let rmax = b.radius_max.or(b.radius).unwrap_or(rmin);
+    WheelParams {
+        dt: f.dt,
+        duration: f.duration.unwrap_or(d.duration),
+        settle_time: f.settle_time.unwrap_or(d.settle_time),
+        thickness: f.thickness,
+        gravity: f.gravity,
+        output_interval: f.output.interval,
+        material: WheelMaterial {
+            density: m.density,
+            kn: m.kn,
+            kt: m.kt,
+            // Restitution damping replaces these in the world's material (Scenario::material).
+            cn: m.cn.unwrap_or(0.0),
+            ct: m.ct.unwrap_or(0.0),
+            friction: m.friction,
+            wall_friction: f
+                .walls
+                .as_ref()
+                .map_or(d.material.wall_friction, |w| w.friction),
+        },
+        bed: BedParams {
+            length: b.length.unwrap_or(d.bed.length),
+            depth: b.depth.unwrap_or(d.bed.depth),
+            radius: rmin,
+            radius_min: Some(rmin),
+            radius_max: Some(rmax),
+            packing: b.packing.clone(),
+            seed: b.seed,
+        },
+        wheel: WheelSpec {
+            radius: w.radius,
+            lugs: w.lugs,
+            lug_length: w.lug_length,
+            lug_width: w.lug_width,
+            mass: w.mass,
+            inertia: w.inertia,
+            load: w.load,
+            friction: w.friction,
+            x0: w.x0,
+        },
+        control: ControlParams {
+            mode: c.mode.clone(),
+            omega: c.omega,
+            slip: c.slip,
+            traction_load: c.traction_load,
+            gain: c.gain,
+            torque: c.torque,
+        },
+        high_force: f.observe.as_ref().map_or(d.high_force, |o| o.high_force),
+    }
+}
+
+impl Scenario {
+    /// The wheel engine's parameters (`wheel` kind).
+    pub fn wheel_params(&self) -> WheelParams {
+        wheel_params_of(&self.spec)
+    }
+
+    /// Builds whatever the kind needs to run: [`Scenario::build`] for `bed` and `custom`,
+    /// a [`WheelSim`] for `wheel`.
+    pub fn prepare(&self) -> Result<Prepared, ScenarioErrors> {
+        match self.kind {
+            Kind::Wheel => self.build_wheel().map(|w| Prepared::Wheel(Box::new(w))),
+            Kind::Bed | Kind::Custom => self.build().map(|b| Prepared::Steps(Box::new(b))),
+            Kind::Pendulum | Kind::Projectile | Kind::Column => Ok(Prepared::Appendage(Box::new(
+                self.appendage
+                    .clone()
+                    .expect("appendage kinds carry their parameters"),
+            ))),
+        }
+    }
+
+    /// Builds the wheel test bed (`wheel` kind): the engine's world with the scenario's
+    /// contact material (so `material.restitution` and `hertz_mindlin` apply to the wheel
+    /// too), integrator and skin.
+    pub fn build_wheel(&self) -> Result<WheelBuilt, ScenarioErrors> {
+        let s = &self.spec;
+        let mut sim = WheelSim::new(self.wheel_params())
+            .map_err(|e| ScenarioError::new(&e.key, e.message()))?;
+        sim.world.material = self.material();
+        sim.world.integrator = Integrator::from_name(&s.integrator).expect("resolved");
+        if let Some(skin) = s.skin {
+            sim.world.neighbors.skin = skin;
+        }
+        let (critical_dt, warnings) = self.check_dt(&sim.world)?;
+        let f = s.filter.clone().unwrap_or_default();
+        let filter = SavitzkyGolay::new(f.window, f.order)
+            .map_err(|e| ScenarioError::new("filter.window", e.to_string()))?;
+        let p = &sim.params;
+        let settle_steps = (p.settle_time / p.dt).round() as u64;
+        let drive_steps = (p.duration / p.dt).round() as u64;
+        Ok(WheelBuilt {
+            sim,
+            filter,
+            settle_steps,
+            drive_steps,
+            frame_every: self.frame_every(),
+            critical_dt,
+            warnings: [warnings, self.interval_warnings()].concat(),
+        })
+    }
+
+    /// Remarks on output intervals shorter than dt: like every interval, they are rounded to
+    /// a whole number of steps (at least one), so the run writes less often than asked.
+    /// Public for the appendage kinds, whose runs are not built here.
+    pub fn interval_warnings(&self) -> Vec<String> {
+        let o = &self.spec.output;
+        let dt = self.spec.dt;
+        let profile = match &self.appendage {
+            Some(Appendage::Column(p)) => p.profile_interval,
+            _ => 0.0,
+        };
+        let mut w = Vec::new();
+        for (key, v, what) in [
+            ("output.interval", o.interval, "a time-series row"),
+            ("output.frames", o.frames, "a frame"),
+            ("output.profile_interval", profile, "a profile"),
+        ] {
+            if v > 0.0 && v < dt && (key != "output.frames" || !o.frame_formats.is_empty()) {
+                w.push(format!(
+                    "{key} = {v} s is shorter than dt = {dt} s: {what} is written every step \
+                     (every {dt} s) instead"
+                ));
+            }
+        }
+        w
+    }
+
+    /// World steps between frames (`output.frames` over `dt`), when frames are written.
+    pub fn frame_every(&self) -> Option<u64> {
+        let s = &self.spec;
+        (s.output.frames > 0.0 && !s.output.frame_formats.is_empty())
+            .then(|| ((s.output.frames / s.dt).round() as u64).max(1))
+    }
+
+    /// Parses, overrides (`KEY=VALUE` strings) and resolves a scenario text. `origin` names the
+    /// file in syntax errors.
+    pub fn from_toml(
+        text: &str,
+        origin: &str,
+        sets: &[String],
+    ) -> Result<Scenario, ScenarioErrors> {
+        let mut table: toml::Table =
+            toml::from_str(text).map_err(|e| structure::syntax_error(text, origin, &e))?;
+        keys::apply_sets(&mut table, sets)?;
+        if let Some(kind) = table
+            .get("scenario")
+            .and_then(|v| v.as_str())
+            .and_then(Kind::from_name)
+            .filter(|k| k.is_appendage())
+        {
+            return Scenario::from_appendage_table(kind, &table);
+        }
+        let unknown = keys::check_unknown(&table);
+        if !unknown.is_empty() {
+            return Err(ScenarioErrors(unknown));
+        }
+        let misshapen = structure::check_shapes(&table);
+        if !misshapen.is_empty() {
+            return Err(ScenarioErrors(misshapen));
+        }
+        kind_defaults(&mut table);
+        if !table.contains_key("scenario") {
+            return Err(ScenarioError::new(
+                "scenario",
+                format!(
+                    "missing; a scenario file names its kind in its first key, e.g. \
+                     scenario = \"bed\" (one of: {})",
+                    KIND_NAMES.join(", ")
+                ),
+            )
+            .into());
+        }
+        // `[[walls]]` (segments) and `[walls]` (a box) share a name in TOML; only the array
+        // form moves (the table form stays `walls`).
+        if matches!(table.get("walls"), Some(toml::Value::Array(_))) {
+            if let Some(w) = table.remove("walls") {
+                table.insert("wall_segments".into(), w);
+            }
+        }
+        let file: ScenarioFile = serde_path_to_error::deserialize(toml::Value::Table(table))
+            .map_err(|e| {
+                let path = e.path().to_string().replace("wall_segments", "walls");
+                // The bare message: toml's Display adds a second line `in <internal path>`.
+                let msg = e.inner().message();
+                let msg = if msg.contains("untagged enum DofSpec") {
+                    "expected \"free\", \"fixed\" or a velocity table [[t, v], ...]".to_string()
+                } else if msg.contains("untagged enum MotionSpec") {
+                    "expected \"free\", \"fixed\" or a table { vx = ..., vy = ..., omega = ... } \
+                     whose entries are \"free\", \"fixed\" or [[t, v], ...]"
+                        .to_string()
+                } else {
+                    structure::user_message(msg)
+                };
+                ScenarioError::new(if path == "." { "" } else { &path }, msg)
+            })?;
+        Scenario::resolve(file)
+    }
+
+    /// An appendage kind's scenario from its table.
+    fn from_appendage_table(kind: Kind, table: &toml::Table) -> Result<Scenario, ScenarioErrors> {
+        let (a, out) = appendage::parse(kind, table)?;
+        let mut base = toml::Table::new();
+        base.insert("scenario".into(), toml::Value::String(kind.name().into()));
+        let mut spec: ScenarioFile = toml::Value::Table(base)
+            .try_into()
+            .expect("defaults deserialise");
+        let (dt, interval) = a.timing();
+        spec.dt = dt;
+        spec.output.interval = interval;
+        spec.output.frames = out.frames;
+        spec.output.frame_formats = out.frame_formats;
+        spec.output.render = out.render;
+        Ok(Scenario {
+            kind,
+            spec,
+            appendage: Some(a),
+        })
+    }
+
+    /// Frame output of the scenario.
+    pub fn frame_output(&self) -> FrameOutput {
+        FrameOutput {
+            frames: self.spec.output.frames,
+            frame_formats: self.spec.output.frame_formats.clone(),
+            render: self.spec.output.render,
+        }
+    }
+
+    /// A built-in scenario by name, with overrides.
+    pub fn builtin(name: &str, sets: &[String]) -> Result<Scenario, ScenarioErrors> {
+        let text = builtin::text(name).ok_or_else(|| {
+            ScenarioError::new(
+                "",
+                format!(
+                    "no built-in scenario `{name}`; built-ins: {}",
+                    builtin::names().join(", ")
+                ),
+            )
+        })?;
+        Scenario::from_toml(text, name, sets)
+    }
+
+    /// Validates `file` and fills in every default.
+    pub fn resolve(file: ScenarioFile) -> Result<Scenario, ScenarioErrors> {
+        validate::resolve(file)
+    }
+
+    /// The resolved scenario as TOML (every key explicit).
+    pub fn to_toml(&self) -> String {
+        if let Some(a) = &self.appendage {
+            return format!(
+                "# Resolved by regolith: every key is explicit; `regolith run` on this file \
+                 reproduces the run.\n{}",
+                a.to_toml(&self.frame_output(), true)
+            );
+        }
+        let mut v = toml::Value::try_from(&self.spec).expect("scenario serialises");
+        if let toml::Value::Table(t) = &mut v {
+            if let Some(w) = t.remove("wall_segments") {
+                t.insert("walls".into(), w);
+            }
+        }
+        let body = toml::to_string(&v).expect("scenario serialises");
+        // The kind first, as the contract asks.
+        let (first, rest): (Vec<&str>, Vec<&str>) =
+            body.lines().partition(|l| l.starts_with("scenario = "));
+        let mut out = String::from(
+            "# Resolved by regolith: every key is explicit; `regolith run` on this file \
+             reproduces the run.\n",
+        );
+        for l in first.iter().chain(rest.iter()) {
+            out.push_str(l);
+            out.push('\n');
+        }
+        out
+    }
+
+    /// The contact material.
+    pub fn material(&self) -> Material {
+        let m = &self.spec.material;
+        let damping = match m.restitution {
+            Some(e) => Damping::from_restitution(e),
+            None => Damping::absolute(m.cn.unwrap_or(0.0), m.ct.unwrap_or(0.0)),
+        };
+        let model = if m.model == "hertz_mindlin" {
+            Model::HertzMindlin(HertzMindlin::from_material(m.young, m.poisson, damping))
+        } else {
+            Model::Linear(Linear {
+                kn: m.kn,
+                kt: m.kt,
+                damping,
+            })
+        };
+        let wall = match (&self.spec.walls, m.wall_friction) {
+            (Some(w), _) => w.friction,
+            (None, Some(f)) => f,
+            (None, None) => schema::MaterialSection::DEFAULT_WALL_FRICTION,
+        };
+        let body = match (self.kind, &self.spec.wheel) {
+            (Kind::Wheel, Some(w)) => w.friction,
+            _ => m
+                .body_friction
+                .unwrap_or(schema::MaterialSection::DEFAULT_BODY_FRICTION),
+        };
+        Material {
+            model,
+            friction: Friction {
+                grain: m.friction,
+                wall,
+                body,
+            },
+            rolling: if m.rolling_friction > 0.0 {
+                Rolling::with_default_stiffness(m.rolling_friction, m.kn)
+            } else {
+                Rolling::NONE
+            },
+        }
+    }
+
+    /// Mass of a grain of radius `r`: density * pi r^2 * thickness [kg].
+    pub fn grain_mass(&self, r: f64) -> f64 {
+        self.spec.material.density * std::f64::consts::PI * r * r * self.spec.thickness
+    }
+
+    /// Centres and radii of the grains the scenario starts with, in id order.
+    pub fn grain_list(&self) -> Vec<([f64; 2], f64, [f64; 2], f64)> {
+        match self.kind {
+            Kind::Pendulum | Kind::Projectile | Kind::Column => Vec::new(),
+            Kind::Bed | Kind::Wheel => {
+                let spec = self.bed_spec();
+                shapes::bed(&spec)
+                    .into_iter()
+                    .map(|(p, r)| (p, r, [0.0; 2], 0.0))
+                    .collect()
+            }
+            Kind::Custom => self
+                .spec
+                .grains
+                .iter()
+                .map(|g| ([g.x, g.y], g.radius, [g.vx, g.vy], g.omega))
+                .collect(),
+        }
+    }
+
+    fn bed_spec(&self) -> BedSpec {
+        let b = self.spec.bed.as_ref().expect("resolved bed");
+        BedSpec {
+            length: b.length.expect("resolved"),
+            depth: b.depth.expect("resolved"),
+            radius_min: b.radius_min.expect("resolved"),
+            radius_max: b.radius_max.expect("resolved"),
+            packing: Packing::from_name(&b.packing).expect("resolved"),
+            gap: b.gap.unwrap_or(schema::BedSection::DEFAULT_GAP),
+            seed: b.seed,
+        }
+    }
+
+    /// Builds the world; refuses a dt above the critical step (seed Eq. 2.37).
+    pub fn build(&self) -> Result<Built, ScenarioErrors> {
+        let s = &self.spec;
+        if self.kind == Kind::Wheel || self.kind.is_appendage() {
+            return Err(ScenarioError::new(
+                "scenario",
+                "this kind has its own phases: use Scenario::prepare".into(),
+            )
+            .into());
+        }
+        let mut world = World::new(WorldConfig {
+            dt: s.dt,
+            gravity: s.gravity,
+            material: self.material(),
+            integrator: Integrator::from_name(&s.integrator).expect("resolved"),
+            skin: s.skin,
+        });
+        for (pos, radius, vel, omega) in self.grain_list() {
+            world.add_grain(Grain {
+                pos,
+                vel,
+                omega,
+                radius,
+                mass: self.grain_mass(radius),
+            });
+        }
+        match self.kind {
+            Kind::Pendulum | Kind::Projectile | Kind::Column => unreachable!("refused above"),
+            Kind::Bed | Kind::Wheel => self.add_box(&mut world),
+            Kind::Custom => {
+                for w in &s.wall_segments {
+                    let mut wall = Wall::new(w.from, w.to);
+                    wall.remove_at = w.remove_at;
+                    world.add_wall(wall);
+                }
+                for (k, b) in s.bodies.iter().enumerate() {
+                    world.add_body(self.custom_body(k, b));
+                }
+            }
+        }
+        let (critical_dt, warnings) = self.check_dt(&world)?;
+        let total = s.settle_time.unwrap_or(0.0) + s.duration.unwrap_or(0.0);
+        let total_steps = (total / s.dt).round() as u64;
+        let sample_every = ((s.output.interval / s.dt).round() as u64).max(1);
+        let frame_every = self.frame_every();
+        Ok(Built {
+            world,
+            probe: Box::new(SoilProbe),
+            total_steps,
+            sample_every,
+            frame_every,
+            critical_dt,
+            warnings: [warnings, self.interval_warnings()].concat(),
+        })
+    }
+
+    /// Refuses a dt above the critical step of `world`; returns the critical step and the
+    /// warnings for a dt close to it.
+    fn check_dt(&self, world: &World) -> Result<(f64, Vec<String>), ScenarioErrors> {
+        let s = &self.spec;
+        let critical_dt = world.critical_dt();
+        let mut warnings = Vec::new();
+        regolith_testbeds::params::stable_dt(s.dt, world).map_err(ScenarioError::from)?;
+        if s.dt > 0.2 * critical_dt {
+            warnings.push(format!(
+                "dt = {} s is more than 0.2 of the critical time step {:.4e} s; results may be \
+                 inaccurate (recommended dt <= {:.4e} s)",
+                s.dt,
+                critical_dt,
+                0.2 * critical_dt
+            ));
+        }
+        // Gear's predictor-corrector has a much smaller stability region than the one-step
+        // schemes when contacts are damped: measured on the peer bed (critically damped
+        // Table 3.2 contacts) it diverges at 0.16 and 0.08 dt_cr and agrees with Verlet at
+        // 0.016 dt_cr.
+        if matches!(world.integrator, regolith_engine::Integrator::Gear(_))
+            && s.dt > 0.02 * critical_dt
+        {
+            warnings.push(format!(
+                "integrator = \"gear\" with dt = {} s: Gear's predictor-corrector is unstable \
+                 with damped contacts well below the critical step; use dt <= {:.4e} s \
+                 (0.02 of the critical step {:.4e} s) or another integrator",
+                s.dt,
+                0.02 * critical_dt,
+                critical_dt
+            ));
+        }
+        Ok((critical_dt, warnings))
+    }
+
+    /// The open box around a bed: analytic segments or fixed circles of the largest grain
+    /// radius, overlapping by half a radius so that no grain slips between them.
+    fn add_box(&self, world: &mut World) {
+        let b = self.spec.bed.as_ref().expect("resolved bed");
+        let w = self.spec.walls.as_ref().expect("resolved walls");
+        let height = w.height.expect("resolved");
+        let length = b.length.expect("resolved");
+        if w.kind == "segments" {
+            for wall in walls::open_box(0.0, length, 0.0, height) {
+                world.add_wall(wall);
+            }
+            return;
+        }
+        let r = b.radius_max.expect("resolved");
+        let step = r;
+        let line = |a: [f64; 2], c: [f64; 2]| -> Vec<[f64; 2]> {
+            let len = ((c[0] - a[0]).powi(2) + (c[1] - a[1]).powi(2)).sqrt();
+            let n = (len / step).ceil() as usize;
+            (0..=n)
+                .map(|k| {
+                    let s = k as f64 / n.max(1) as f64;
+                    [a[0] + s * (c[0] - a[0]), a[1] + s * (c[1] - a[1])]
+                })
+                .collect()
+        };
+        let sides = [
+            ("floor", line([-r, -r], [length + r, -r])),
+            ("left_wall", line([-r, 0.0], [-r, height])),
+            ("right_wall", line([length + r, 0.0], [length + r, height])),
+        ];
+        for (name, pts) in sides {
+            let n = pts.len() as f64;
+            let c = [
+                pts.iter().map(|p| p[0]).sum::<f64>() / n,
+                pts.iter().map(|p| p[1]).sum::<f64>() / n,
+            ];
+            let circles = pts
+                .iter()
+                .map(|p| BodyCircle {
+                    local: [p[0] - c[0], p[1] - c[1]],
+                    radius: r,
+                })
+                .collect();
+            let mass = self.grain_mass(r) * n;
+            let mut body = Body::new(name, c, mass, mass * r * r, circles).fixed();
+            body.class = ElementClass::Wall;
+            body.gravity = false;
+            world.add_body(body);
+        }
+    }
+
+    fn custom_body(&self, k: usize, b: &schema::BodySpec) -> Body {
+        let (com, mass, inertia) =
+            body_mass_properties(self.spec.material.density, self.spec.thickness, b);
+        let circles = b
+            .circles
+            .iter()
+            .map(|c| BodyCircle {
+                local: [c[0] - com[0], c[1] - com[1]],
+                radius: c[2],
+            })
+            .collect();
+        let name = b.name.clone().unwrap_or_else(|| format!("body{k}"));
+        let mut body = Body::new(&name, com, mass, inertia, circles);
+        let dof = |d: &DofSpec| match d {
+            DofSpec::Name(n) if n == "free" => Dof::Free,
+            DofSpec::Name(_) => Dof::fixed(),
+            DofSpec::Table(p) => Dof::Prescribed(Schedule {
+                points: p.iter().map(|q| (q[0], q[1])).collect(),
+            }),
+        };
+        body.motion = match &b.motion {
+            MotionSpec::Name(n) if n == "free" => [Dof::Free, Dof::Free, Dof::Free],
+            MotionSpec::Name(_) => [Dof::fixed(), Dof::fixed(), Dof::fixed()],
+            MotionSpec::Table(t) => [dof(&t.vx), dof(&t.vy), dof(&t.omega)],
+        };
+        body.vel = b.velocity;
+        body.omega = b.omega;
+        body.gravity = b.gravity;
+        if b.class == "wall" {
+            body.class = ElementClass::Wall;
+        }
+        body
+    }
+}
+
+/// Time between frames of the wheel kind when a file does not give one [s]: its built-in's
+/// value (frames of 10,700 grains every 0.1 s, the other kinds' default, are large).
+pub const WHEEL_FRAMES: f64 = 0.5;
+
+/// Fills the defaults that differ by kind (the serde schema has one default per key) into a
+/// file's table, so that a minimal `scenario = "wheel"` resolves like the built-in.
+fn kind_defaults(table: &mut toml::Table) {
+    if table.get("scenario").and_then(|v| v.as_str()) != Some("wheel") {
+        return;
+    }
+    let output = table
+        .entry("output")
+        .or_insert_with(|| toml::Value::Table(toml::Table::new()));
+    if let toml::Value::Table(o) = output {
+        o.entry("frames")
+            .or_insert(toml::Value::Float(WHEEL_FRAMES));
+    }
+}
+
+/// Centre of mass (`centroid`, else the area-weighted centre of the circles), mass and inertia
+/// of a custom body:
+/// the given values, else density * area * thickness and the sum of the disks' inertias about
+/// the centre (overlaps counted twice: give `mass`/`inertia` for exact values).
+pub fn body_mass_properties(
+    density: f64,
+    thickness: f64,
+    b: &schema::BodySpec,
+) -> ([f64; 2], f64, f64) {
+    let disk = |r: f64| density * std::f64::consts::PI * r * r * thickness;
+    let areas: Vec<f64> = b.circles.iter().map(|c| c[2] * c[2]).collect();
+    let total: f64 = areas.iter().sum::<f64>().max(f64::MIN_POSITIVE);
+    let com = b.centroid.unwrap_or([
+        b.circles
+            .iter()
+            .zip(&areas)
+            .map(|(c, a)| c[0] * a)
+            .sum::<f64>()
+            / total,
+        b.circles
+            .iter()
+            .zip(&areas)
+            .map(|(c, a)| c[1] * a)
+            .sum::<f64>()
+            / total,
+    ]);
+    let mass = b
+        .mass
+        .unwrap_or_else(|| b.circles.iter().map(|c| disk(c[2])).sum());
+    let inertia = b.inertia.unwrap_or_else(|| {
+        let m_of = |c: &[f64; 3]| mass * c[2] * c[2] / total;
+        b.circles
+            .iter()
+            .map(|c| {
+                let d2 = (c[0] - com[0]).powi(2) + (c[1] - com[1]).powi(2);
+                m_of(c) * (0.5 * c[2] * c[2] + d2)
+            })
+            .sum::<f64>()
+    });
+    (com, mass, inertia)
+}
+
+#[cfg(test)]
+mod tests;

@@ -1,0 +1,28 @@
+//! Observers (sampling stage, after a step): metrics computed from the world's state.
+//! `wheel`: the lugged wheel's performance (seed Eq. 3.4-3.8); `soil`: the soil metrics every
+//! scenario kind can sample; `chains`: per-grain stress and force chains (Peters et al. 2005).
+
+pub mod chains;
+pub mod probe;
+pub mod wheel;
+
+/// Soil metrics of seed section 3.3 (DESIGN "Soil metrics per sample").
+pub mod soil {
+    use regolith_engine::world::World;
+
+    /// Largest single contact force in the world [N].
+    pub fn max_contact_force(world: &World) -> f64 {
+        world.max_contact_force()
+    }
+
+    /// Number of free grains whose contact-force resultant exceeds `threshold` [N]
+    /// (`observe.high_force`). A grain at rest in a static bed carries a resultant equal to its
+    /// weight, so a threshold above the weight counts dynamically loaded grains.
+    pub fn high_force_grains(world: &World, threshold: f64) -> usize {
+        world
+            .contact_force_magnitudes()
+            .iter()
+            .filter(|&&f| f > threshold)
+            .count()
+    }
+}

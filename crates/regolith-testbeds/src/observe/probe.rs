@@ -1,0 +1,55 @@
+//! Observers of a run (sampling stage, after a step): each scenario kind has one, which names
+//! the `timeseries.csv` columns, gives one row per sample and the figures of `summary.json`.
+
+use regolith_engine::world::World;
+
+/// What a scenario kind records.
+pub trait Probe: Send {
+    /// Column names of `timeseries.csv`, starting with `t`.
+    fn columns(&self) -> Vec<&'static str>;
+    /// One row (same length as [`Probe::columns`]) of the world's present state.
+    fn sample(&mut self, world: &World) -> Vec<f64>;
+    /// Figures of the final state for `summary.json`.
+    fn summary(&self, world: &World) -> Vec<(&'static str, f64)>;
+}
+
+/// The soil observer of `bed` and `custom` scenarios: energies, contacts, the largest force.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct SoilProbe;
+
+impl Probe for SoilProbe {
+    fn columns(&self) -> Vec<&'static str> {
+        vec![
+            "t",
+            "kinetic_energy",
+            "rotational_energy",
+            "contacts",
+            "max_contact_force",
+        ]
+    }
+
+    fn sample(&mut self, w: &World) -> Vec<f64> {
+        vec![
+            w.time,
+            w.grains.kinetic_energy(),
+            w.grains.rotational_energy(),
+            w.contact_count() as f64,
+            w.max_contact_force(),
+        ]
+    }
+
+    fn summary(&self, w: &World) -> Vec<(&'static str, f64)> {
+        let g = &w.grains;
+        let n = g.n_free;
+        let ymax = g.y[..n].iter().cloned().fold(f64::NEG_INFINITY, f64::max);
+        let ymean = g.y[..n].iter().sum::<f64>() / n.max(1) as f64;
+        vec![
+            ("kinetic_energy", g.kinetic_energy()),
+            ("rotational_energy", g.rotational_energy()),
+            ("contacts", w.contact_count() as f64),
+            ("max_contact_force", w.max_contact_force()),
+            ("ymax", if n > 0 { ymax } else { 0.0 }),
+            ("ymean", ymean),
+        ]
+    }
+}

@@ -1,0 +1,532 @@
+//! The projectile validation of seed section 2.4.1 (after Tanaka et al. 2002): a steel ball
+//! shot vertically into a closely packed rectangular bed of 329 nylon spheres held between two
+//! plates, filmed at 10 ms intervals (seed Figure 2.9: 0-30 ms).
+//!
+//! The seed gives the grain count, the materials and the arrangement, not the dimensions or the
+//! speed; the choices here:
+//! - 329 = 7 x 47: a square-packed ("closely packed rectangular") bed 47 grains wide and 7
+//!   deep, centres 2r apart, filling a box exactly 47 diameters wide (282 mm x 42 mm). The
+//!   alternative [`Packing::Hexagonal`] gives 329 = 14 rows alternating 24 and 23 grains in a
+//!   box 24 diameters wide; that crystal is jammed between the side walls and the ball
+//!   rebounds from it (measured: 3 m/s in, 2 m/s back out), so it is not the default;
+//! - nylon spheres of 6 mm diameter (r = 3 mm), density 1140 kg/m^3, represented as disks of
+//!   thickness 4r/3 = 4 mm so that a disk has the sphere's mass (1.29e-4 kg);
+//! - a steel ball of 10 mm diameter (r = 5 mm, 7850 kg/m^3) with the mass of the sphere
+//!   (4.11e-3 kg, 32 grain masses) and the sphere's moment of inertia 2/5 m r^2, starting
+//!   half a millimetre above the middle of the surface;
+//! - impact speed 3 m/s downwards (a small pneumatic gun; at that speed the ball crosses the
+//!   bed's 74 mm in the seed's 30 ms frame sequence if unimpeded);
+//! - nylon: E = 3 GPa, nu = 0.4, K_n = E t / (2 (1 - nu^2)) = 7.1e6 N/m with t = 4 mm, K_t =
+//!   K_n 2 (1 - nu) / (2 - nu) = 0.75 K_n (Mindlin's ratio), restitution 0.8, friction
+//!   nylon-nylon 0.25, nylon-wall (glass plates) 0.3, nylon-steel 0.3. The contact stiffness is
+//!   shared by all pairs (DESIGN: one material), so the steel ball's stiffer contact is not
+//!   modelled;
+//! - dt = 8e-7 s, 0.19 of the critical step sqrt(m/K_n) = 4.3e-6 s.
+//!
+//! Entry points for the CLI: [`ProjectileParams`], [`projectile_world`], [`run_projectile`].
+
+use crate::params::{self, ParamError, Phase, Progress};
+use crate::shapes::Packing;
+use regolith_engine::bodies::{Body, BodyCircle, BodyId};
+use regolith_engine::contact::{Damping, Friction, Linear, Model, Rolling};
+use regolith_engine::grains::Grain;
+use regolith_engine::integrate::Integrator;
+use regolith_engine::walls::open_box;
+use regolith_engine::world::{Material, SimError, World, WorldConfig};
+
+/// Everything a projectile run needs; `Default` is the set-up described in the module notes.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ProjectileParams {
+    /// `bed.packing`: [`Packing::Square`] (default) or [`Packing::Hexagonal`].
+    pub packing: Packing,
+    /// Grains per row (`bed.columns`; 47); in hexagonal packing, per even row (odd rows hold
+    /// one fewer).
+    pub columns: usize,
+    /// Rows (`bed.rows`; 7).
+    pub rows: usize,
+    /// `bed.play`: box width beyond the lattice's, half on each side [m] (0.006, one grain
+    /// diameter: a lattice wedged between the walls cannot give way, and the ball rebounds).
+    pub play: f64,
+    /// `bed.radius` grain radius [m] (0.003), the largest; the lattice pitch is 2 `grain_radius`.
+    pub grain_radius: f64,
+    /// `bed.radius_min`: radii are uniform in [`radius_min`, `grain_radius`] (seeded by
+    /// `bed.seed`) [m]; `None`: monodisperse.
+    pub radius_min: Option<f64>,
+    /// `bed.seed` of the radii (1).
+    pub seed: u64,
+    /// `material.density` of the grains [kg/m^3] (1140, nylon).
+    pub grain_density: f64,
+    /// `thickness` of the grain disks [m] (0.004 = 4r/3: a disk has the sphere's mass).
+    pub thickness: f64,
+    /// `projectile.radius` [m] (0.005).
+    pub projectile_radius: f64,
+    /// `projectile.density` [kg/m^3] (7850, steel); the mass is that of a sphere of the
+    /// radius, the inertia 2/5 m r^2.
+    pub projectile_density: f64,
+    /// `projectile.speed` at release, downwards [m/s] (3.0).
+    pub speed: f64,
+    /// `projectile.gap` between the ball and the surface at release [m] (5e-4).
+    pub gap: f64,
+    /// `projectile.x` of release, from the left wall [m]; `None`: the middle of the box.
+    pub x: Option<f64>,
+    /// `material.kn` [N/m] (7.1e6, see the module notes).
+    pub kn: f64,
+    /// `material.kt` [N/m] (0.75 K_n).
+    pub kt: f64,
+    /// `material.restitution` (0.8).
+    pub restitution: f64,
+    /// Friction grain-grain, grain-wall, grain-projectile (0.25, 0.3, 0.3).
+    pub friction: Friction,
+    /// `dt` [s] (8e-7).
+    pub dt: f64,
+    /// `settle_time` before the release [s] (0.005: the lattice is built in contact).
+    pub settle_time: f64,
+    /// `duration` after the release [s] (0.04: the seed shows 0-30 ms).
+    pub duration: f64,
+    /// `output.interval` between rows [s] (2e-4).
+    pub output_interval: f64,
+}
+
+impl Default for ProjectileParams {
+    fn default() -> Self {
+        let kn = 3.0e9 / (2.0 * (1.0 - 0.4f64.powi(2))) * 0.004;
+        ProjectileParams {
+            packing: Packing::Square,
+            columns: 47,
+            rows: 7,
+            play: 0.006,
+            grain_radius: 0.003,
+            radius_min: None,
+            seed: 1,
+            grain_density: 1140.0,
+            thickness: 0.004,
+            projectile_radius: 0.005,
+            projectile_density: 7850.0,
+            speed: 3.0,
+            gap: 5e-4,
+            x: None,
+            kn,
+            kt: kn * 2.0 * (1.0 - 0.4) / (2.0 - 0.4),
+            restitution: 0.8,
+            friction: Friction {
+                grain: 0.25,
+                wall: 0.3,
+                body: 0.3,
+            },
+            dt: 8e-7,
+            settle_time: 0.005,
+            duration: 0.04,
+            output_interval: 2e-4,
+        }
+    }
+}
+
+impl ProjectileParams {
+    /// Number of grains: 329 by default (7 rows of 47; hexagonal: 14 rows of 24 and 23).
+    pub fn grain_count(&self) -> usize {
+        match self.packing {
+            Packing::Hexagonal => {
+                self.rows.div_ceil(2) * self.columns
+                    + (self.rows / 2) * self.columns.saturating_sub(1)
+            }
+            _ => self.rows * self.columns,
+        }
+    }
+
+    /// The hexagonal variant of 329 grains: 14 rows alternating 24 and 23.
+    pub fn hexagonal() -> Self {
+        ProjectileParams {
+            packing: Packing::Hexagonal,
+            columns: 24,
+            rows: 14,
+            ..Default::default()
+        }
+    }
+
+    /// Vertical distance between rows [m].
+    pub fn row_pitch(&self) -> f64 {
+        match self.packing {
+            Packing::Hexagonal => 3f64.sqrt() * self.grain_radius,
+            _ => 2.0 * self.grain_radius,
+        }
+    }
+
+    /// Box width [m]: `columns` grain diameters plus the play.
+    pub fn box_width(&self) -> f64 {
+        2.0 * self.grain_radius * self.columns as f64 + self.play
+    }
+
+    /// Initial surface height, the top of the top row [m].
+    pub fn surface_height(&self) -> f64 {
+        let r = self.grain_radius;
+        2.0 * r + (self.rows.max(1) - 1) as f64 * self.row_pitch()
+    }
+
+    /// Mass of the projectile [kg] (a sphere).
+    pub fn projectile_mass(&self) -> f64 {
+        self.projectile_density * 4.0 / 3.0 * std::f64::consts::PI * self.projectile_radius.powi(3)
+    }
+
+    /// Mass of a grain [kg].
+    pub fn grain_mass(&self) -> f64 {
+        self.grain_density * std::f64::consts::PI * self.grain_radius.powi(2) * self.thickness
+    }
+
+    /// Checks every key; the first problem names its key, value and allowed range.
+    pub fn validate(&self) -> Result<(), ParamError> {
+        if self.packing == Packing::Random {
+            return Err(ParamError::new(
+                "bed.packing",
+                "random",
+                "allowed: square or hcp (the seed's bed is a closely packed lattice)",
+            ));
+        }
+        if self.columns < 2 {
+            return Err(ParamError::new(
+                "bed.columns",
+                self.columns,
+                "allowed: >= 2",
+            ));
+        }
+        if self.rows < 1 {
+            return Err(ParamError::new("bed.rows", self.rows, "allowed: >= 1"));
+        }
+        let (rows, columns) = (self.rows as f64, self.columns as f64);
+        let key = if rows > columns {
+            ("bed.rows", rows)
+        } else {
+            ("bed.columns", columns)
+        };
+        let what = format!("a bed of {rows} rows of {columns} grains");
+        params::grain_budget(key.0, key.1, rows * columns, &what)?;
+        params::positive("bed.radius", self.grain_radius)?;
+        params::non_negative("bed.play", self.play)?;
+        if let Some(rm) = self.radius_min {
+            if !(rm.is_finite() && rm > 0.0 && rm <= self.grain_radius) {
+                return Err(ParamError::new(
+                    "bed.radius_min",
+                    rm,
+                    format!(
+                        "allowed: 0 < radius_min <= bed.radius = {}",
+                        self.grain_radius
+                    ),
+                ));
+            }
+        }
+        params::positive("material.density", self.grain_density)?;
+        params::positive("thickness", self.thickness)?;
+        params::positive("projectile.radius", self.projectile_radius)?;
+        if self.projectile_radius >= 0.5 * self.box_width() {
+            return Err(ParamError::new(
+                "projectile.radius",
+                self.projectile_radius,
+                format!(
+                    "the projectile must fit the box: allowed < {}",
+                    0.5 * self.box_width()
+                ),
+            ));
+        }
+        params::positive("projectile.density", self.projectile_density)?;
+        params::non_negative("projectile.speed", self.speed)?;
+        params::non_negative("projectile.gap", self.gap)?;
+        if let Some(x) = self.x {
+            let r = self.projectile_radius;
+            if !(x.is_finite() && x >= r && x <= self.box_width() - r) {
+                return Err(ParamError::new(
+                    "projectile.x",
+                    x,
+                    format!("allowed: {r} <= x <= {}", self.box_width() - r),
+                ));
+            }
+        }
+        params::positive("material.kn", self.kn)?;
+        params::non_negative("material.kt", self.kt)?;
+        if !(self.restitution > 0.0 && self.restitution <= 1.0) {
+            return Err(ParamError::new(
+                "material.restitution",
+                self.restitution,
+                "allowed: 0 < restitution <= 1",
+            ));
+        }
+        params::non_negative("material.friction", self.friction.grain)?;
+        params::non_negative("walls.friction", self.friction.wall)?;
+        params::non_negative("projectile.friction", self.friction.body)?;
+        params::positive("dt", self.dt)?;
+        params::non_negative("settle_time", self.settle_time)?;
+        params::positive("duration", self.duration)?;
+        params::positive("output.interval", self.output_interval)?;
+        Ok(())
+    }
+}
+
+/// A projectile world ready to run.
+pub struct ProjectileSetup {
+    /// The world at t = 0: bed built, ball held above it (no gravity, at rest) until release.
+    pub world: World,
+    /// The projectile.
+    pub projectile: BodyId,
+    /// Initial surface height [m].
+    pub surface: f64,
+    /// Steps of the settle phase.
+    pub settle_steps: u64,
+    /// Steps after the release.
+    pub drive_steps: u64,
+    /// Steps between rows.
+    pub sample_every: u64,
+    /// The parameters.
+    pub params: ProjectileParams,
+}
+
+/// Validates `p` and builds the world: the lattice bed in an open box of analytic walls
+/// (floor and side walls four bed depths tall), the ball as a free one-circle body.
+pub fn projectile_world(p: &ProjectileParams) -> Result<ProjectileSetup, ParamError> {
+    p.validate()?;
+    let mut world = World::new(WorldConfig {
+        dt: p.dt,
+        gravity: [0.0, -9.81],
+        material: Material {
+            model: Model::Linear(Linear {
+                kn: p.kn,
+                kt: p.kt,
+                damping: Damping::from_restitution(p.restitution),
+            }),
+            friction: p.friction,
+            rolling: Rolling::NONE,
+        },
+        integrator: Integrator::SymplecticEuler,
+        skin: None,
+    });
+    let r = p.grain_radius;
+    let rmin = p.radius_min.unwrap_or(r);
+    let mut rng = crate::shapes::SplitMix::new(p.seed);
+    for row in 0..p.rows {
+        let (x0, n) = if row % 2 == 1 && p.packing == Packing::Hexagonal {
+            (2.0 * r, p.columns - 1)
+        } else {
+            (r, p.columns)
+        };
+        let y = r + row as f64 * p.row_pitch();
+        let x0 = x0 + 0.5 * p.play;
+        for k in 0..n {
+            let ri = if rmin < r {
+                rmin + (r - rmin) * rng.uniform()
+            } else {
+                r
+            };
+            world.add_grain(Grain {
+                pos: [x0 + 2.0 * r * k as f64, y],
+                vel: [0.0; 2],
+                omega: 0.0,
+                radius: ri,
+                mass: p.grain_density * std::f64::consts::PI * ri * ri * p.thickness,
+            });
+        }
+    }
+    let width = p.box_width();
+    let surface = p.surface_height();
+    for w in open_box(0.0, width, 0.0, 4.0 * surface) {
+        world.add_wall(w);
+    }
+    crate::params::stable_dt(p.dt, &world)?;
+    let rp = p.projectile_radius;
+    let mp = p.projectile_mass();
+    let mut ball = Body::new(
+        "projectile",
+        [p.x.unwrap_or(0.5 * width), surface + p.gap + rp],
+        mp,
+        0.4 * mp * rp * rp,
+        vec![BodyCircle {
+            local: [0.0, 0.0],
+            radius: rp,
+        }],
+    );
+    ball.gravity = false;
+    let projectile = world.add_body(ball);
+    Ok(ProjectileSetup {
+        world,
+        projectile,
+        surface,
+        settle_steps: params::steps_of(p.settle_time, p.dt),
+        drive_steps: params::steps_of(p.duration, p.dt),
+        sample_every: params::steps_of(p.output_interval, p.dt).max(1),
+        params: p.clone(),
+    })
+}
+
+/// One row of the projectile's `timeseries.csv`.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct ProjectileRow {
+    /// Time since the release [s].
+    pub t: f64,
+    /// Projectile centre x [m].
+    pub x: f64,
+    /// Projectile centre y [m].
+    pub y: f64,
+    /// Velocity x [m/s].
+    pub vx: f64,
+    /// Velocity y [m/s].
+    pub vy: f64,
+    /// Speed [m/s].
+    pub speed: f64,
+    /// Depth of the projectile's lowest point below the initial surface [m] (negative above).
+    pub penetration: f64,
+    /// Contact force on the projectile, magnitude [N].
+    pub contact_force: f64,
+    /// Kinetic energy (translation and rotation) of the grains [J].
+    pub grain_kinetic_energy: f64,
+}
+
+impl ProjectileRow {
+    /// Column names, in [`ProjectileRow::to_vec`] order.
+    pub const COLUMNS: [&'static str; 9] = [
+        "t",
+        "x",
+        "y",
+        "vx",
+        "vy",
+        "speed",
+        "penetration",
+        "contact_force",
+        "grain_kinetic_energy",
+    ];
+
+    /// The row's values.
+    pub fn to_vec(&self) -> Vec<f64> {
+        vec![
+            self.t,
+            self.x,
+            self.y,
+            self.vx,
+            self.vy,
+            self.speed,
+            self.penetration,
+            self.contact_force,
+            self.grain_kinetic_energy,
+        ]
+    }
+}
+
+/// Summary of a projectile run (DESIGN keys first).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct ProjectileSummary {
+    /// Speed at the first step the ball touches a grain [m/s] (NaN when it never does).
+    pub impact_speed: f64,
+    /// Speed at the end of the run [m/s].
+    pub final_speed: f64,
+    /// Depth of the ball's lowest point below the initial surface at the end of the run [m].
+    pub penetration: f64,
+    /// The deepest it went [m].
+    pub max_penetration: f64,
+    /// Time of the first contact since the release [s].
+    pub impact_time: f64,
+    /// Free grains.
+    pub grains: usize,
+    /// Steps taken (settle and drive).
+    pub steps: u64,
+    /// Wall-clock time of the run [s].
+    pub wall_seconds: f64,
+}
+
+impl ProjectileSummary {
+    /// `summary.json` figures, DESIGN keys first.
+    pub fn entries(&self) -> Vec<(&'static str, f64)> {
+        vec![
+            ("impact_speed", self.impact_speed),
+            ("final_speed", self.final_speed),
+            ("penetration", self.penetration),
+            ("max_penetration", self.max_penetration),
+            ("impact_time", self.impact_time),
+            ("grains", self.grains as f64),
+            ("steps", self.steps as f64),
+            ("wall_seconds", self.wall_seconds),
+        ]
+    }
+}
+
+/// A finished projectile run.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ProjectileRun {
+    /// Rows every `output.interval` after the release, the first at t = 0.
+    pub rows: Vec<ProjectileRow>,
+    /// Summary.
+    pub summary: ProjectileSummary,
+}
+
+fn sample(setup: &ProjectileSetup, t: f64) -> ProjectileRow {
+    let w = &setup.world;
+    let b = &w.bodies[setup.projectile.0];
+    let f = b.contact_force;
+    ProjectileRow {
+        t,
+        x: b.pos[0],
+        y: b.pos[1],
+        vx: b.vel[0],
+        vy: b.vel[1],
+        speed: (b.vel[0].powi(2) + b.vel[1].powi(2)).sqrt(),
+        penetration: setup.surface - (b.pos[1] - setup.params.projectile_radius),
+        contact_force: (f[0] * f[0] + f[1] * f[1]).sqrt(),
+        grain_kinetic_energy: w.grains.kinetic_energy() + w.grains.rotational_energy(),
+    }
+}
+
+/// Runs a projectile set-up: the settle phase with the ball held, then the release (velocity
+/// `speed` downwards, gravity on) and `duration` of flight, a row every `output.interval`,
+/// `on_sample` called at every sample of both phases. Never prints.
+pub fn run_projectile(
+    mut setup: ProjectileSetup,
+    mut on_sample: impl FnMut(&Progress),
+) -> Result<ProjectileRun, SimError> {
+    let clock = std::time::Instant::now();
+    let total = setup.settle_steps + setup.drive_steps;
+    let every = setup.sample_every;
+    let until = setup.world.steps + setup.settle_steps;
+    params::settle_until(&mut setup.world, until, every, total, &mut on_sample)?;
+    {
+        let b = &mut setup.world.bodies[setup.projectile.0];
+        b.gravity = true;
+        b.vel = [0.0, -setup.params.speed];
+        b.omega = 0.0;
+    }
+    let start = setup.world.steps;
+    let dt = setup.params.dt;
+    let mut s = ProjectileSummary {
+        impact_speed: f64::NAN,
+        impact_time: f64::NAN,
+        max_penetration: f64::NEG_INFINITY,
+        ..Default::default()
+    };
+    let mut rows = Vec::new();
+    for k in 0..=setup.drive_steps {
+        if k > 0 {
+            setup.world.step()?;
+        }
+        let t = (setup.world.steps - start) as f64 * dt;
+        let b = &setup.world.bodies[setup.projectile.0];
+        let depth = setup.surface - (b.pos[1] - setup.params.projectile_radius);
+        s.max_penetration = s.max_penetration.max(depth);
+        let touching = b.contact_force != [0.0, 0.0];
+        if touching && s.impact_speed.is_nan() {
+            s.impact_speed = (b.vel[0].powi(2) + b.vel[1].powi(2)).sqrt();
+            s.impact_time = t;
+        }
+        if k % every == 0 {
+            let row = sample(&setup, t);
+            let values = row.to_vec();
+            rows.push(row);
+            on_sample(&Progress {
+                world: &setup.world,
+                phase: Phase::Drive,
+                step: setup.world.steps,
+                total_steps: total,
+                row: Some(&values),
+            });
+        }
+    }
+    let last = sample(&setup, (setup.world.steps - start) as f64 * dt);
+    s.final_speed = last.speed;
+    s.penetration = last.penetration;
+    s.grains = setup.world.grain_count();
+    s.steps = setup.world.steps;
+    s.wall_seconds = clock.elapsed().as_secs_f64();
+    Ok(ProjectileRun { rows, summary: s })
+}
