@@ -5,7 +5,7 @@
 //! stage calls.
 
 use crate::bodies::{Body, BodyId};
-use crate::contact::{ContactLaw, Friction, Model, Rolling};
+use crate::contact::{ContactLaw, Friction, LawVisitor, Model, Rolling};
 use crate::grains::{ElementClass, Grain, Grains};
 use crate::integrate::Integrator;
 use crate::kernel;
@@ -322,7 +322,7 @@ impl World {
         let dt = self.dt;
         // Symplectic Euler moves grains only after the forces: it is fused into the force
         // stage, which then also measures how far grains moved for the next neighbour check.
-        let fused = matches!(self.integrator, Integrator::SymplecticEuler);
+        let fused = self.integrator.fused();
         self.integrator
             .pre_force(&mut self.grains, self.gravity, dt);
         if !fused {
@@ -437,10 +437,12 @@ impl World {
     /// step. Returns how far the free grains moved since the last build.
     fn forces(&mut self, integrate: bool) -> Motion {
         let roll = self.material.rolling.enabled();
-        match self.material.model {
-            Model::Linear(l) => self.forces_for_law(l, roll, integrate),
-            Model::HertzMindlin(h) => self.forces_for_law(h, roll, integrate),
-        }
+        let model = self.material.model;
+        model.visit(Forces {
+            world: self,
+            roll,
+            integrate,
+        })
     }
 
     /// Picks the kernel specialised for rolling on/off and damping kind, so that unused terms
@@ -609,5 +611,19 @@ impl World {
         (0..g.n_free)
             .map(|i| (g.fx[i] * g.fx[i] + g.fy[i] * g.fy[i]).sqrt())
             .collect()
+    }
+}
+
+/// The force stage with the world's law as a type (the kernel is compiled once per law).
+struct Forces<'w> {
+    world: &'w mut World,
+    roll: bool,
+    integrate: bool,
+}
+
+impl LawVisitor for Forces<'_> {
+    type Output = Motion;
+    fn visit<L: ContactLaw>(self, law: L) -> Motion {
+        self.world.forces_for_law(law, self.roll, self.integrate)
     }
 }

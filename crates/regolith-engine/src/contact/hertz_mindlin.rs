@@ -2,7 +2,7 @@
 //! (seed Eq. 2.14-2.19): F_n = 4/3 E* sqrt(R* d) d, K_n = 2 E* sqrt(R* d), K_t = 8 G* sqrt(R* d).
 //! Damping uses the local stiffness: C = 2 xi sqrt(m_eff K(d)) when given by restitution.
 
-use super::{ContactLaw, Damping, NormalResponse};
+use super::{ContactLaw, Damping, LawParams, NormalResponse};
 
 /// Hertz-Mindlin contact between elements of one material.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -70,5 +70,9 @@ impl ContactLaw for HertzMindlin {
 
     fn damping(&self) -> Damping {
         self.damping
+    }
+
+    fn from_params(p: &LawParams) -> Self {
+        HertzMindlin::from_material(p.young, p.poisson, p.damping)
     }
 }

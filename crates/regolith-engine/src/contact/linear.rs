@@ -1,7 +1,7 @@
 //! `linear`: the visco-elastic spring-dashpot law of the seed (Eq. 2.6-2.11), no tension:
 //! F_n = max(0, K_n d_n + C_n d_n'), tangential spring K_t with damping C_t.
 
-use super::{ContactLaw, Damping, NormalResponse};
+use super::{ContactLaw, Damping, LawParams, NormalResponse};
 
 /// Linear spring-dashpot contact.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -51,5 +51,13 @@ impl ContactLaw for Linear {
 
     fn damping(&self) -> Damping {
         self.damping
+    }
+
+    fn from_params(p: &LawParams) -> Self {
+        Linear {
+            kn: p.kn,
+            kt: p.kt,
+            damping: p.damping,
+        }
     }
 }

@@ -45,6 +45,8 @@ pub trait ContactLaw: Sync + Send + Copy {
     fn tangential_stiffness_for_dt(&self, reff: f64) -> f64;
     /// The law's damping.
     fn damping(&self) -> Damping;
+    /// The law built from the scenario's parameters.
+    fn from_params(p: &LawParams) -> Self;
 }
 
 /// What a law's normal part returns.
@@ -245,48 +247,124 @@ pub fn contact_force<L: ContactLaw, const ROLL: bool, const REL: bool>(
     }
 }
 
-/// The contact law of a world.
+/// The parameters a law may be built from (each law takes those it needs).
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub enum Model {
-    /// Linear spring-dashpot (seed Eq. 2.6-2.11).
-    Linear(Linear),
-    /// Hertz-Mindlin (seed Eq. 2.14-2.19).
-    HertzMindlin(HertzMindlin),
+pub struct LawParams {
+    /// Normal stiffness K_n [N/m] (linear).
+    pub kn: f64,
+    /// Tangential stiffness K_t [N/m] (linear).
+    pub kt: f64,
+    /// Young's modulus [Pa] (Hertz-Mindlin).
+    pub young: f64,
+    /// Poisson ratio (Hertz-Mindlin).
+    pub poisson: f64,
+    /// Damping.
+    pub damping: Damping,
+}
+
+/// Code run with the world's law as a type, so that the kernel is compiled once per law.
+pub trait LawVisitor {
+    /// What the visit gives.
+    type Output;
+    /// Runs with `law`.
+    fn visit<L: ContactLaw>(self, law: L) -> Self::Output;
+}
+
+/// Makes [`Model`] from the list of laws: the variants, their keywords, lookup by keyword and
+/// the dispatch (ARCHITECTURE.md "Adding a contact law").
+macro_rules! contact_laws {
+    ($($variant:ident => $law:ty,)*) => {
+        /// The contact law of a world.
+        #[derive(Clone, Copy, Debug, PartialEq)]
+        pub enum Model {
+            $(
+                #[doc = concat!("`", stringify!($law), "`.")]
+                $variant($law),
+            )*
+        }
+
+        impl Model {
+            /// Scenario keyword of each law.
+            pub const NAMES: &'static [&'static str] = &[$(<$law>::NAME,)*];
+
+            /// The law named `name`, built from `params`.
+            pub fn from_name(name: &str, params: &LawParams) -> Option<Model> {
+                $(if name == <$law>::NAME {
+                    return Some(Model::$variant(<$law>::from_params(params)));
+                })*
+                None
+            }
+
+            /// Runs `v` with the law as a type.
+            pub fn visit<V: LawVisitor>(self, v: V) -> V::Output {
+                match self {
+                    $(Model::$variant(l) => v.visit(l),)*
+                }
+            }
+        }
+    };
+}
+
+contact_laws! {
+    Linear => Linear,
+    HertzMindlin => HertzMindlin,
+}
+
+/// Reads one property of the law.
+struct Read<F>(F);
+
+impl<R, F: Fn(&dyn LawProperties) -> R> LawVisitor for Read<F> {
+    type Output = R;
+    fn visit<L: ContactLaw>(self, law: L) -> R {
+        (self.0)(&law)
+    }
+}
+
+/// The object-safe part of [`ContactLaw`], for reading a law's properties.
+trait LawProperties {
+    fn name(&self) -> &'static str;
+    fn stiffness_for_dt(&self, reff: f64) -> f64;
+    fn tangential_stiffness_for_dt(&self, reff: f64) -> f64;
+    fn damping(&self) -> Damping;
+}
+
+impl<L: ContactLaw> LawProperties for L {
+    fn name(&self) -> &'static str {
+        L::NAME
+    }
+    fn stiffness_for_dt(&self, reff: f64) -> f64 {
+        ContactLaw::stiffness_for_dt(self, reff)
+    }
+    fn tangential_stiffness_for_dt(&self, reff: f64) -> f64 {
+        ContactLaw::tangential_stiffness_for_dt(self, reff)
+    }
+    fn damping(&self) -> Damping {
+        ContactLaw::damping(self)
+    }
 }
 
 impl Model {
     /// Scenario keyword.
     pub fn name(&self) -> &'static str {
-        match self {
-            Model::Linear(_) => Linear::NAME,
-            Model::HertzMindlin(_) => HertzMindlin::NAME,
-        }
+        self.visit(Read(|l: &dyn LawProperties| l.name()))
     }
 
     /// Stiffness used in the critical time step for a contact of effective radius `reff`.
     pub fn stiffness_for_dt(&self, reff: f64) -> f64 {
-        match self {
-            Model::Linear(l) => l.stiffness_for_dt(reff),
-            Model::HertzMindlin(h) => h.stiffness_for_dt(reff),
-        }
+        self.visit(Read(|l: &dyn LawProperties| l.stiffness_for_dt(reff)))
     }
 
     /// Stable time step of an element of mass `mass` [kg] and radius `radius` [m] in a dense
     /// packing ([`stability::packing_stable_dt`]), at the stiffness of a typical overlap and
     /// with the damping of a contact of effective mass `mass` (the largest it can have) [s].
     pub fn stable_dt(&self, mass: f64, radius: f64) -> f64 {
-        let (kn, kt, d) = match self {
-            Model::Linear(l) => (
+        let (kn, kt, d) = self.visit(Read(|l: &dyn LawProperties| {
+            (
                 l.stiffness_for_dt(0.5 * radius),
                 l.tangential_stiffness_for_dt(0.5 * radius),
                 l.damping(),
-            ),
-            Model::HertzMindlin(h) => (
-                h.stiffness_for_dt(0.5 * radius),
-                h.tangential_stiffness_for_dt(0.5 * radius),
-                h.damping(),
-            ),
-        };
+            )
+        }));
         let cn = Damping::coefficient::<true>(d.cn, d.two_xi_n, mass, kn);
         let ct = Damping::coefficient::<true>(d.ct, d.two_xi_t, mass, kt);
         stability::packing_stable_dt(mass, kn, kt, cn, ct)

@@ -24,7 +24,7 @@ pub use schema::ScenarioFile;
 pub use structure::syntax_error;
 
 use regolith_engine::bodies::{Body, BodyCircle, Dof, Schedule};
-use regolith_engine::contact::{Damping, Friction, HertzMindlin, Linear, Model, Rolling};
+use regolith_engine::contact::{Damping, Friction, LawParams, Model, Rolling};
 use regolith_engine::grains::{ElementClass, Grain};
 use regolith_engine::integrate::Integrator;
 use regolith_engine::walls::{self, Wall};
@@ -57,7 +57,7 @@ pub enum Kind {
 pub const KIND_NAMES: [&str; 6] = ["bed", "custom", "wheel", "pendulum", "projectile", "column"];
 
 /// Contact-law keywords of `material.model`.
-pub const MODEL_NAMES: [&str; 2] = ["linear", "hertz_mindlin"];
+pub const MODEL_NAMES: &[&str] = Model::NAMES;
 
 /// `walls.kind` keywords.
 pub const WALL_KIND_NAMES: [&str; 2] = ["segments", "circles"];
@@ -524,15 +524,14 @@ impl Scenario {
             Some(e) => Damping::from_restitution(e),
             None => Damping::absolute(m.cn.unwrap_or(0.0), m.ct.unwrap_or(0.0)),
         };
-        let model = if m.model == "hertz_mindlin" {
-            Model::HertzMindlin(HertzMindlin::from_material(m.young, m.poisson, damping))
-        } else {
-            Model::Linear(Linear {
-                kn: m.kn,
-                kt: m.kt,
-                damping,
-            })
+        let params = LawParams {
+            kn: m.kn,
+            kt: m.kt,
+            young: m.young,
+            poisson: m.poisson,
+            damping,
         };
+        let model = Model::from_name(&m.model, &params).expect("material.model was checked");
         let wall = match (&self.spec.walls, m.wall_friction) {
             (Some(w), _) => w.friction,
             (None, Some(f)) => f,

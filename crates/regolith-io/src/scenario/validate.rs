@@ -109,7 +109,7 @@ pub fn resolve(mut f: ScenarioFile) -> Result<Scenario, ScenarioErrors> {
     c.positive("thickness", f.thickness, "m");
     c.finite("gravity[0]", f.gravity[0]);
     c.finite("gravity[1]", f.gravity[1]);
-    c.one_of("integrator", &f.integrator, &INTEGRATOR_NAMES);
+    c.one_of("integrator", &f.integrator, INTEGRATOR_NAMES);
     if let Some(s) = f.skin {
         c.positive("skin", s, "m");
     }
@@ -191,7 +191,7 @@ pub fn resolve(mut f: ScenarioFile) -> Result<Scenario, ScenarioErrors> {
 
 fn material(c: &mut Checker, m: &mut MaterialSection) {
     c.positive("material.density", m.density, "kg/m^3");
-    c.one_of("material.model", &m.model, &MODEL_NAMES);
+    c.one_of("material.model", &m.model, MODEL_NAMES);
     c.positive("material.kn", m.kn, "N/m");
     c.positive("material.kt", m.kt, "N/m");
     c.positive("material.young", m.young, "Pa");
