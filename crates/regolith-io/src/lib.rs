@@ -3,5 +3,6 @@
 #![warn(missing_docs)]
 
 pub mod output;
+pub mod run;
 pub mod scenario;
 pub mod sweep;

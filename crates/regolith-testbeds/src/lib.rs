@@ -4,6 +4,7 @@
 //! formats and no printing. See ARCHITECTURE.md.
 #![warn(missing_docs)]
 
+pub mod beds;
 pub mod column;
 pub mod control;
 pub mod filter;
@@ -13,4 +14,5 @@ pub mod pendulum;
 pub mod polygon;
 pub mod projectile;
 pub mod shapes;
+pub mod testbed;
 pub mod wheel;

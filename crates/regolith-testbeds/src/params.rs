@@ -13,6 +13,10 @@ pub enum RunError {
     Param(ParamError),
     /// The simulation failed.
     Sim(SimError),
+    /// Bad input found only during the run, as a full message (exit code 2).
+    Input(String),
+    /// An output could not be written, as a full message (exit code 1).
+    Output(String),
 }
 
 impl std::fmt::Display for RunError {
@@ -20,6 +24,7 @@ impl std::fmt::Display for RunError {
         match self {
             RunError::Param(e) => e.fmt(f),
             RunError::Sim(e) => e.fmt(f),
+            RunError::Input(m) | RunError::Output(m) => f.write_str(m),
         }
     }
 }

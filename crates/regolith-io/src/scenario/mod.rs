@@ -11,6 +11,7 @@
 //! `build`, and give it a [`Probe`].
 
 pub mod appendage;
+mod appendage_bed;
 pub mod builtin;
 pub mod keys;
 
@@ -23,14 +24,18 @@ pub use regolith_testbeds::observe::probe::{Probe, SoilProbe};
 pub use schema::ScenarioFile;
 pub use structure::syntax_error;
 
+use appendage_bed::AppendageBed;
 use regolith_engine::bodies::{Body, BodyCircle, Dof, Schedule};
 use regolith_engine::contact::{Damping, Friction, HertzMindlin, Linear, Model, Rolling};
 use regolith_engine::grains::{ElementClass, Grain};
 use regolith_engine::integrate::Integrator;
 use regolith_engine::walls::{self, Wall};
 use regolith_engine::world::{Material, World, WorldConfig};
+use regolith_testbeds::beds::stepped::SteppedBed;
+use regolith_testbeds::beds::wheel::WheelBed;
 use regolith_testbeds::filter::SavitzkyGolay;
 use regolith_testbeds::shapes::{self, BedSpec, Packing};
+use regolith_testbeds::testbed::TestBed;
 use regolith_testbeds::wheel::{
     BedParams, ControlParams, WheelMaterial, WheelParams, WheelSim, WheelSpec,
 };
@@ -219,17 +224,6 @@ pub struct WheelBuilt {
     pub warnings: Vec<String>,
 }
 
-/// What [`Scenario::prepare`] gives: a world stepped by a generic loop, or a kind with its own
-/// phases.
-pub enum Prepared {
-    /// `bed`, `custom`: step the world `total_steps` times, sampling its probe.
-    Steps(Box<Built>),
-    /// `wheel`: settle, then drive.
-    Wheel(Box<WheelBuilt>),
-    /// `pendulum`, `projectile`, `column`: run by [`Appendage::run`].
-    Appendage(Box<Appendage>),
-}
-
 /// The wheel engine's parameters of a (resolved) scenario file.
 pub(crate) fn wheel_params_of(f: &File) -> WheelParams {
     let d = WheelParams::default();
@@ -297,18 +291,40 @@ impl Scenario {
         wheel_params_of(&self.spec)
     }
 
-    /// Builds whatever the kind needs to run: [`Scenario::build`] for `bed` and `custom`,
-    /// a [`WheelSim`] for `wheel`.
-    pub fn prepare(&self) -> Result<Prepared, ScenarioErrors> {
-        match self.kind {
-            Kind::Wheel => self.build_wheel().map(|w| Prepared::Wheel(Box::new(w))),
-            Kind::Bed | Kind::Custom => self.build().map(|b| Prepared::Steps(Box::new(b))),
-            Kind::Pendulum | Kind::Projectile | Kind::Column => Ok(Prepared::Appendage(Box::new(
+    /// The kind's test bed, ready to run (the registry of kinds: one arm per kind).
+    pub fn prepare(&self) -> Result<Box<dyn TestBed>, ScenarioErrors> {
+        Ok(match self.kind {
+            Kind::Wheel => {
+                let w = self.build_wheel()?;
+                Box::new(WheelBed::new(
+                    w.sim,
+                    w.filter,
+                    w.settle_steps,
+                    w.drive_steps,
+                    w.critical_dt,
+                    w.warnings,
+                ))
+            }
+            Kind::Bed | Kind::Custom => {
+                let b = self.build()?;
+                Box::new(SteppedBed {
+                    kind: self.kind.name(),
+                    world: b.world,
+                    probe: b.probe,
+                    total_steps: b.total_steps,
+                    sample_every: b.sample_every,
+                    dt: self.spec.dt,
+                    critical_dt: b.critical_dt,
+                    warnings: b.warnings,
+                })
+            }
+            Kind::Pendulum | Kind::Projectile | Kind::Column => Box::new(AppendageBed::new(
                 self.appendage
                     .clone()
                     .expect("appendage kinds carry their parameters"),
-            ))),
-        }
+                self.interval_warnings(),
+            )),
+        })
     }
 
     /// Builds the wheel test bed (`wheel` kind): the engine's world with the scenario's

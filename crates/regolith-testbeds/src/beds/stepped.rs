@@ -1,0 +1,87 @@
+//! A world stepped a fixed number of steps and sampled by its probe (`bed`, `custom`): no
+//! phases, so the whole run counts as the drive (drive time = simulated time).
+
+use crate::observe::probe::Probe;
+use crate::params::RunError;
+use crate::testbed::{rate, Figure, RunFacts, Sink, TestBed};
+use regolith_engine::World;
+
+/// A stepped world and what its run loop needs.
+pub struct SteppedBed {
+    /// Kind name written as `scenario` in the summary.
+    pub kind: &'static str,
+    /// The world at t = 0.
+    pub world: World,
+    /// The observer whose rows go to `timeseries.csv`.
+    pub probe: Box<dyn Probe>,
+    /// Steps to take.
+    pub total_steps: u64,
+    /// Steps between time-series rows (the last step is always sampled).
+    pub sample_every: u64,
+    /// The scenario's time step [s].
+    pub dt: f64,
+    /// Critical time step of the world (seed Eq. 2.37) [s].
+    pub critical_dt: f64,
+    /// Non-fatal remarks from building.
+    pub warnings: Vec<String>,
+}
+
+impl TestBed for SteppedBed {
+    fn columns(&self) -> Vec<&'static str> {
+        self.probe.columns()
+    }
+
+    fn warnings(&self) -> Vec<String> {
+        self.warnings.clone()
+    }
+
+    fn total_steps(&self) -> Option<u64> {
+        Some(self.total_steps)
+    }
+
+    fn run(&mut self, sink: &mut dyn Sink) -> Result<(), RunError> {
+        let total = self.total_steps;
+        sink.drive_started(0);
+        sink.row(&self.probe.sample(&self.world))
+            .map_err(RunError::Output)?;
+        sink.start(&self.world, total);
+        sink.check().map_err(RunError::Output)?;
+        for step in 1..=total {
+            self.world.step()?;
+            if step.is_multiple_of(self.sample_every) || step == total {
+                sink.row(&self.probe.sample(&self.world))
+                    .map_err(RunError::Output)?;
+            }
+            sink.step(&self.world);
+            sink.check().map_err(RunError::Output)?;
+            sink.progress(step, total, self.world.time);
+        }
+        Ok(())
+    }
+
+    fn summary(&self, facts: &RunFacts) -> Vec<(String, Figure)> {
+        let w = &self.world;
+        let mut s: Vec<(String, Figure)> = vec![
+            ("scenario".into(), Figure::Text(self.kind.into())),
+            ("name".into(), Figure::Text(facts.name.clone())),
+            ("grains".into(), Figure::Value(w.grain_count() as f64)),
+            ("steps".into(), Figure::Value(w.steps as f64)),
+            ("sim_time".into(), Figure::Real(w.time)),
+            ("wall_seconds".into(), Figure::Real(facts.wall_seconds)),
+            ("threads".into(), Figure::Value(facts.threads as f64)),
+            ("dt".into(), Figure::Real(self.dt)),
+            ("critical_dt".into(), Figure::Real(self.critical_dt)),
+            (
+                "grain_steps_per_second".into(),
+                Figure::Real(rate(w.grain_count(), w.steps, facts.wall_seconds)),
+            ),
+        ];
+        s.extend(
+            self.probe
+                .summary(w)
+                .into_iter()
+                .map(|(k, v)| (k.to_string(), Figure::Value(v))),
+        );
+        s
+    }
+}

@@ -1,0 +1,96 @@
+//! The plug-in point of test beds and of outputs (ARCHITECTURE.md, "Adding a test bed" and
+//! "Adding an output sink").
+//!
+//! A [`TestBed`] owns its world and its phases (settle, drive, measure); it reports everything
+//! it produces to a [`Sink`]: rows of `timeseries.csv`, the steps and samples at which frames
+//! may be due, the start of its drive phase, progress and whole tables such as `profile.csv`.
+//! Every sink method defaults to doing nothing, so a sink implements only what it writes, and
+//! a test bed never knows which files exist. The one run loop (`regolith_io::run`) connects
+//! the two.
+
+use crate::params::RunError;
+use regolith_engine::World;
+
+/// One figure of `summary.json`.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Figure {
+    /// A measured value: written as an integer when it is whole (counts, steps).
+    Value(f64),
+    /// A real number written as a float even when whole (dt, times).
+    Real(f64),
+    /// Yes or no (`settle_rested`).
+    Flag(bool),
+    /// A name.
+    Text(String),
+}
+
+/// What the run loop knows and the test bed does not: written into the summary by the bed, so
+/// that each kind keeps the order of its `summary.json` keys.
+#[derive(Clone, Debug, PartialEq)]
+pub struct RunFacts {
+    /// `--name` of the run (the scenario's name by default).
+    pub name: String,
+    /// Threads of the run.
+    pub threads: usize,
+    /// Wall time of the stepping [s].
+    pub wall_seconds: f64,
+}
+
+/// Where a test bed's outputs go. Each method defaults to a no-op.
+///
+/// Errors of per-step calls are kept by the sink and reported by [`Sink::check`], which test
+/// beds call between phases and chunks: the engine's per-step callbacks cannot return them.
+pub trait Sink {
+    /// The run starts: the world at t = 0 and the steps planned in all (test beds that build
+    /// their world inside their run call this at their first sample).
+    fn start(&mut self, _world: &World, _total_steps: u64) {}
+    /// One row of `timeseries.csv` (the bed's [`TestBed::columns`]).
+    fn row(&mut self, _values: &[f64]) -> Result<(), String> {
+        Ok(())
+    }
+    /// After a world step of a bed that steps one step at a time.
+    fn step(&mut self, _world: &World) {}
+    /// After a sample of a bed that calls back once per sample, not per step.
+    fn sample(&mut self, _world: &World) {}
+    /// The drive phase starts at world step `step` (the first call counts).
+    fn drive_started(&mut self, _step: u64) {}
+    /// `done` of `total` steps are done at simulated time `time` [s].
+    fn progress(&mut self, _done: u64, _total: u64, _time: f64) {}
+    /// A whole table written after the run (`profile.csv`, `timeseries_filtered.csv`).
+    fn table(&mut self, _file: &str, _columns: &[&str], _rows: &[Vec<f64>]) -> Result<(), String> {
+        Ok(())
+    }
+    /// The first error of a per-step call, if one happened.
+    fn check(&mut self) -> Result<(), String> {
+        Ok(())
+    }
+}
+
+/// A test bed: a world and the procedure that runs it. Built from a resolved scenario by the
+/// scenario layer's registry (`regolith_io::scenario::Kind`).
+pub trait TestBed {
+    /// Columns of `timeseries.csv`, starting with `t`.
+    fn columns(&self) -> Vec<&'static str>;
+    /// Non-fatal remarks found while building (dt close to the stable bound).
+    fn warnings(&self) -> Vec<String> {
+        Vec::new()
+    }
+    /// Steps of the whole run as far as known before it starts (progress, frame-size
+    /// estimates); `None` when the bed finds out only once its world exists.
+    fn total_steps(&self) -> Option<u64> {
+        None
+    }
+    /// Runs every phase, reporting to `sink`.
+    fn run(&mut self, sink: &mut dyn Sink) -> Result<(), RunError>;
+    /// Remarks about the finished run for the user (the wheel reached the end of its bed).
+    fn notes(&self) -> Vec<String> {
+        Vec::new()
+    }
+    /// The `summary.json` figures of the finished run, in the order they are written.
+    fn summary(&self, facts: &RunFacts) -> Vec<(String, Figure)>;
+}
+
+/// Grain-steps per second of a run of `grains` grains and `steps` steps.
+pub fn rate(grains: usize, steps: u64, wall_seconds: f64) -> f64 {
+    grains as f64 * steps as f64 / wall_seconds.max(1e-12)
+}
