@@ -58,8 +58,17 @@ pub fn execute(
         quiet,
         bar: None,
     };
-    let output = regolith_io::run::run(bed.as_mut(), &dir, frames, name, threads, &mut progress)
-        .map_err(run_error)?;
+    let observers = scenario.observers();
+    let output = regolith_io::run::run(
+        bed.as_mut(),
+        &dir,
+        frames,
+        observers,
+        name,
+        threads,
+        &mut progress,
+    )
+    .map_err(run_error)?;
     if let Some(bar) = progress.bar.as_mut() {
         bar.finish();
     }

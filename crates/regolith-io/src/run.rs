@@ -4,8 +4,10 @@
 
 use crate::output::{CsvWriter, FrameWriter};
 use regolith_engine::World;
+use regolith_testbeds::observe::probe::Probe;
 use regolith_testbeds::params::RunError;
 use regolith_testbeds::testbed::{Figure, RunFacts, Sink, TestBed};
+use std::collections::VecDeque;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
@@ -31,17 +33,19 @@ fn write_error(what: &str, path: &Path, e: std::io::Error) -> String {
     format!("cannot write {what} {}: {e}", path.display())
 }
 
-/// Runs `bed` into `dir`: `timeseries.csv`, the frames of `frames`, the bed's tables and the
-/// summary figures. `extra` sees every call first (the CLI's progress).
+/// Runs `bed` into `dir`: `timeseries.csv` (the bed's columns, then those of `observers`),
+/// the frames of `frames`, the bed's tables and the summary figures. `extra` sees every call
+/// first (the CLI's progress).
 pub fn run(
     bed: &mut dyn TestBed,
     dir: &Path,
     frames: FrameSpec,
+    observers: Vec<(&'static str, Box<dyn Probe>)>,
     name: &str,
     threads: usize,
     extra: &mut dyn Sink,
 ) -> Result<RunOutput, RunError> {
-    let mut series = Timeseries::create(&dir.join("timeseries.csv"), &bed.columns())?;
+    let mut series = Timeseries::create(&dir.join("timeseries.csv"), &bed.columns(), observers)?;
     let mut frame_sink = Frames::new(dir, frames)?;
     let mut tables = Tables { dir };
     let start = Instant::now();
@@ -51,15 +55,17 @@ pub fn run(
         all.check().map_err(RunError::Output)?;
     }
     let wall_seconds = start.elapsed().as_secs_f64();
-    series.finish()?;
+    let added = series.finish()?;
     frame_sink.finish()?;
     let facts = RunFacts {
         name: name.to_string(),
         threads,
         wall_seconds,
     };
+    let mut figures = bed.summary(&facts);
+    figures.extend(added);
     Ok(RunOutput {
-        summary: summary_json(bed.summary(&facts)),
+        summary: summary_json(figures),
         frames: frame_sink.writer.as_ref().map(|w| (w.count(), w.seconds())),
         notes: bed.notes(),
     })
@@ -85,6 +91,12 @@ pub fn summary_json(figures: Vec<(String, Figure)>) -> serde_json::Map<String, s
 struct Tee<'a>(Vec<&'a mut dyn Sink>);
 
 impl Sink for Tee<'_> {
+    fn prepare(&mut self, world: &mut World) {
+        self.0.iter_mut().for_each(|s| s.prepare(world));
+    }
+    fn sampled(&mut self, world: &World) {
+        self.0.iter_mut().for_each(|s| s.sampled(world));
+    }
     fn start(&mut self, world: &World, total_steps: u64) {
         self.0.iter_mut().for_each(|s| s.start(world, total_steps));
     }
@@ -115,40 +127,98 @@ impl Sink for Tee<'_> {
     }
 }
 
-/// `timeseries.csv`.
+/// `timeseries.csv`: the bed's rows, each followed by the added observers' values of the
+/// same sample (taken at [`Sink::sampled`], joined when the row arrives).
 struct Timeseries {
     path: PathBuf,
     writer: Option<CsvWriter>,
+    observers: Vec<(&'static str, Box<dyn Probe>)>,
+    /// Observer values of samples whose bed row has not arrived yet.
+    pending: VecDeque<Vec<f64>>,
+    /// The observers' summary figures at the last sample.
+    figures: Vec<(String, Figure)>,
 }
 
 impl Timeseries {
-    fn create(path: &Path, columns: &[&str]) -> Result<Self, RunError> {
-        let writer = CsvWriter::create(path, columns)
+    fn create(
+        path: &Path,
+        columns: &[&str],
+        observers: Vec<(&'static str, Box<dyn Probe>)>,
+    ) -> Result<Self, RunError> {
+        let mut all: Vec<String> = columns.iter().map(|c| c.to_string()).collect();
+        for (name, o) in &observers {
+            // Every probe's first column is `t`, which the bed's row already has.
+            all.extend(o.columns().iter().skip(1).map(|c| format!("{name}.{c}")));
+        }
+        let all: Vec<&str> = all.iter().map(String::as_str).collect();
+        let writer = CsvWriter::create(path, &all)
             .map_err(|e| RunError::Output(write_error("file", path, e)))?;
         Ok(Timeseries {
             path: path.to_path_buf(),
             writer: Some(writer),
+            observers,
+            pending: VecDeque::new(),
+            figures: Vec::new(),
         })
     }
 
-    fn finish(&mut self) -> Result<(), RunError> {
-        match self.writer.take() {
-            Some(w) => w
-                .finish()
-                .map_err(|e| RunError::Output(write_error("file", &self.path, e))),
-            None => Ok(()),
+    /// Closes the file; gives the observers' summary figures.
+    fn finish(&mut self) -> Result<Vec<(String, Figure)>, RunError> {
+        if !self.pending.is_empty() {
+            return Err(RunError::Output(format!(
+                "{}: {} observer samples have no row of the test bed",
+                self.path.display(),
+                self.pending.len()
+            )));
         }
+        if let Some(w) = self.writer.take() {
+            w.finish()
+                .map_err(|e| RunError::Output(write_error("file", &self.path, e)))?;
+        }
+        Ok(std::mem::take(&mut self.figures))
     }
 }
 
 impl Sink for Timeseries {
-    fn row(&mut self, values: &[f64]) -> Result<(), String> {
-        match self.writer.as_mut() {
-            Some(w) => w
-                .row(values)
-                .map_err(|e| write_error("file", &self.path, e)),
-            None => Ok(()),
+    fn prepare(&mut self, world: &mut World) {
+        for (_, o) in self.observers.iter_mut() {
+            o.attach(world);
         }
+    }
+
+    fn sampled(&mut self, world: &World) {
+        if self.observers.is_empty() {
+            return;
+        }
+        let mut values = Vec::new();
+        self.figures.clear();
+        for (name, o) in self.observers.iter_mut() {
+            values.extend(o.sample(world).into_iter().skip(1));
+            self.figures.extend(
+                o.summary(world)
+                    .into_iter()
+                    .map(|(k, v)| (format!("{name}.{k}"), Figure::Value(v))),
+            );
+        }
+        self.pending.push_back(values);
+    }
+
+    fn row(&mut self, values: &[f64]) -> Result<(), String> {
+        let Some(w) = self.writer.as_mut() else {
+            return Ok(());
+        };
+        let result = if self.observers.is_empty() {
+            w.row(values)
+        } else {
+            let Some(added) = self.pending.pop_front() else {
+                return Err(format!(
+                    "{}: a row of the test bed came without its observer sample",
+                    self.path.display()
+                ));
+            };
+            w.row(&[values, &added].concat())
+        };
+        result.map_err(|e| write_error("file", &self.path, e))
     }
 }
 

@@ -44,10 +44,16 @@ pub trait Sink {
     /// The run starts: the world at t = 0 and the steps planned in all (test beds that build
     /// their world inside their run call this at their first sample).
     fn start(&mut self, _world: &World, _total_steps: u64) {}
+    /// The bed's world exists and has not stepped yet: a sink may switch on what it needs in
+    /// it (an added observer's energy tracking).
+    fn prepare(&mut self, _world: &mut World) {}
     /// One row of `timeseries.csv` (the bed's [`TestBed::columns`]).
     fn row(&mut self, _values: &[f64]) -> Result<(), String> {
         Ok(())
     }
+    /// The bed takes a `timeseries.csv` row of this world now; the row itself reaches
+    /// [`Sink::row`] now or later, in the same order (observers added to a run sample here).
+    fn sampled(&mut self, _world: &World) {}
     /// After a world step of a bed that steps one step at a time.
     fn step(&mut self, _world: &World) {}
     /// After a sample of a bed that calls back once per sample, not per step.

@@ -697,6 +697,11 @@ impl WheelSim {
         Ok(out)
     }
 
+    /// Drive steps between two samples.
+    pub fn sample_every(&self) -> u64 {
+        self.sample_every
+    }
+
     /// Rows sampled so far.
     pub fn rows(&self) -> &[WheelRow] {
         &self.rows

@@ -38,6 +38,8 @@ pub struct FrameOutput {
     pub frame_formats: Vec<String>,
     /// Render pictures at the end of the run (`output.render`).
     pub render: bool,
+    /// Observers added to the time series (`output.observers`).
+    pub observers: Vec<String>,
 }
 
 impl FrameOutput {
@@ -57,6 +59,7 @@ impl Default for FrameOutput {
             frames: 0.0,
             frame_formats: vec!["csv".into(), "vtp".into()],
             render: false,
+            observers: Vec::new(),
         }
     }
 }
@@ -423,7 +426,12 @@ fn column_fields() -> Vec<Field<ColumnParams>> {
 }
 
 /// Keys read by [`parse_with`] itself rather than by a [`Field`].
-const OUTPUT_KEYS: [&str; 3] = ["output.frames", "output.frame_formats", "output.render"];
+const OUTPUT_KEYS: [&str; 4] = [
+    "output.frames",
+    "output.frame_formats",
+    "output.render",
+    "output.observers",
+];
 
 /// The kind's schema for [`structure::check_shapes_in`]: the root's keys (leaves and table
 /// names) and each table's keys, from the dotted field keys.
@@ -503,6 +511,25 @@ fn parse_with<P: Clone>(
                     &key,
                     format!("expected true or false, found {}", describe(&v)),
                 )),
+            }
+            continue;
+        }
+        if key == "output.observers" {
+            out.observers = string_list(&key, &v, &mut errs);
+            for (k, name) in out.observers.iter().enumerate() {
+                let known = regolith_testbeds::observe::addable_names();
+                let at = format!("{key}[{k}]");
+                if !known.contains(&name.as_str()) {
+                    errs.push(ScenarioError::new(
+                        &at,
+                        format!("= \"{name}\" is not known; valid: {}", known.join(", ")),
+                    ));
+                } else if out.observers[..k].contains(name) {
+                    errs.push(ScenarioError::new(
+                        &at,
+                        format!("= \"{name}\" is listed twice"),
+                    ));
+                }
             }
             continue;
         }
@@ -672,6 +699,17 @@ fn write_fields<P>(
                     format!("render = {}", out.render)
                 ),
             );
+            let observers: Vec<String> = out.observers.iter().map(|s| format!("\"{s}\"")).collect();
+            let line = format!("observers = [{}]", observers.join(", "));
+            let doc = format!(
+                "observers added to the time series: {}",
+                regolith_testbeds::observe::addable_names().join(" | ")
+            );
+            if !out.observers.is_empty() {
+                push("output", format!("{line:<32} # {doc}"));
+            } else if !resolved {
+                push("output", format!("# {line:<30} # {doc}"));
+            }
         }
     }
     let mut s = String::new();
@@ -705,9 +743,20 @@ impl Appendage {
     /// sample of both phases (progress, frames). Bad parameters give [`RunError::Param`], a
     /// failed simulation [`RunError::Sim`].
     pub fn run(&self, on_sample: impl FnMut(&Progress)) -> Result<AppendageRun, RunError> {
+        self.run_with(|_| {}, on_sample)
+    }
+
+    /// As [`Appendage::run`]; `prepare` sees the world once it is built, before its first step.
+    pub fn run_with(
+        &self,
+        prepare: impl FnOnce(&mut regolith_engine::World),
+        on_sample: impl FnMut(&Progress),
+    ) -> Result<AppendageRun, RunError> {
         Ok(match self {
             Appendage::Pendulum(p) => {
-                let r = pendulum::run_pendulum(pendulum::pendulum_world(p)?, on_sample)?;
+                let mut setup = pendulum::pendulum_world(p)?;
+                prepare(&mut setup.world);
+                let r = pendulum::run_pendulum(setup, on_sample)?;
                 AppendageRun {
                     columns: PendulumRow::COLUMNS.to_vec(),
                     rows: r.rows.iter().map(|r| r.to_vec()).collect(),
@@ -716,7 +765,9 @@ impl Appendage {
                 }
             }
             Appendage::Projectile(p) => {
-                let r = projectile::run_projectile(projectile::projectile_world(p)?, on_sample)?;
+                let mut setup = projectile::projectile_world(p)?;
+                prepare(&mut setup.world);
+                let r = projectile::run_projectile(setup, on_sample)?;
                 AppendageRun {
                     columns: ProjectileRow::COLUMNS.to_vec(),
                     rows: r.rows.iter().map(|r| r.to_vec()).collect(),
@@ -725,7 +776,9 @@ impl Appendage {
                 }
             }
             Appendage::Column(p) => {
-                let r = column::run_column(column::column_world(p)?, on_sample)?;
+                let mut setup = column::column_world(p)?;
+                prepare(&mut setup.world);
+                let r = column::run_column(setup, on_sample)?;
                 AppendageRun {
                     columns: ColumnRow::COLUMNS.to_vec(),
                     rows: r.rows.iter().map(|r| r.to_vec()).collect(),
@@ -791,6 +844,31 @@ impl Appendage {
         keys.extend(OUTPUT_KEYS);
         keys
     }
+}
+
+/// An array of strings (`output.observers`); anything else is an error, pushed to `errs`.
+fn string_list(key: &str, v: &Value, errs: &mut Vec<ScenarioError>) -> Vec<String> {
+    let Some(items) = v.as_array() else {
+        errs.push(ScenarioError::new(
+            key,
+            format!(
+                "expected an array such as [\"soil\"], found {}",
+                describe(v)
+            ),
+        ));
+        return Vec::new();
+    };
+    let mut out = Vec::new();
+    for (k, item) in items.iter().enumerate() {
+        match item.as_str() {
+            Some(s) => out.push(s.to_string()),
+            None => errs.push(ScenarioError::new(
+                &format!("{key}[{k}]"),
+                format!("expected a string, found {}", describe(item)),
+            )),
+        }
+    }
+    out
 }
 
 #[cfg(test)]

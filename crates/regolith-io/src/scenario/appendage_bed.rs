@@ -43,19 +43,29 @@ impl TestBed for AppendageBed {
 
     fn run(&mut self, sink: &mut dyn Sink) -> Result<(), RunError> {
         let (mut grains, mut steps, mut started) = (0, 0, false);
-        let run = self.appendage.run(|p| {
-            if p.phase == Phase::Drive {
-                sink.drive_started(p.world.steps);
-            }
-            if !started {
-                sink.start(p.world, p.total_steps);
-                started = true;
-            }
-            sink.sample(p.world);
-            sink.progress(p.step, p.total_steps, p.world.time);
-            grains = p.world.grain_count();
-            steps = p.step;
-        })?;
+        // Both closures need the sink: the first runs once, before the second ever does.
+        let sink = std::cell::RefCell::new(sink);
+        let run = self.appendage.run_with(
+            |world| sink.borrow_mut().prepare(world),
+            |p| {
+                let mut sink = sink.borrow_mut();
+                if p.phase == Phase::Drive {
+                    sink.drive_started(p.world.steps);
+                }
+                if !started {
+                    sink.start(p.world, p.total_steps);
+                    started = true;
+                }
+                sink.sample(p.world);
+                if p.row.is_some() {
+                    sink.sampled(p.world);
+                }
+                sink.progress(p.step, p.total_steps, p.world.time);
+                grains = p.world.grain_count();
+                steps = p.step;
+            },
+        )?;
+        let sink = sink.into_inner();
         sink.check().map_err(RunError::Output)?;
         for r in &run.rows {
             sink.row(r).map_err(RunError::Output)?;

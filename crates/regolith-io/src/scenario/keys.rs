@@ -31,7 +31,10 @@ pub const TABLES: &[(&str, &[&str])] = &[
             "filter",
         ],
     ),
-    ("output", &["interval", "frames", "frame_formats", "render"]),
+    (
+        "output",
+        &["interval", "frames", "frame_formats", "render", "observers"],
+    ),
     (
         "material",
         &[

@@ -383,6 +383,16 @@ impl Scenario {
         w
     }
 
+    /// The observers added to the run's time series (`output.observers`), fresh.
+    pub fn observers(&self) -> Vec<(&'static str, Box<dyn Probe>)> {
+        self.spec
+            .output
+            .observers
+            .iter()
+            .map(|n| regolith_testbeds::observe::addable(n).expect("output.observers was checked"))
+            .collect()
+    }
+
     /// World steps between frames (`output.frames` over `dt`), when frames are written.
     pub fn frame_every(&self) -> Option<u64> {
         let s = &self.spec;
@@ -468,6 +478,7 @@ impl Scenario {
         spec.output.frames = out.frames;
         spec.output.frame_formats = out.frame_formats;
         spec.output.render = out.render;
+        spec.output.observers = out.observers;
         Ok(Scenario {
             kind,
             spec,
@@ -481,6 +492,7 @@ impl Scenario {
             frames: self.spec.output.frames,
             frame_formats: self.spec.output.frame_formats.clone(),
             render: self.spec.output.render,
+            observers: self.spec.output.observers.clone(),
         }
     }
 

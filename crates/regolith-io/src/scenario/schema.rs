@@ -276,6 +276,10 @@ pub struct OutputSection {
     /// Render pictures of the run at its end (`regolith render`).
     #[serde(default)]
     pub render: bool,
+    /// Observers added to the time series (`soil`, `energy`): their columns follow the
+    /// kind's, named `OBSERVER.COLUMN`.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub observers: Vec<String>,
 }
 
 impl OutputSection {
@@ -297,6 +301,7 @@ impl Default for OutputSection {
             frames: Self::d_frames(),
             frame_formats: Self::d_formats(),
             render: false,
+            observers: Vec::new(),
         }
     }
 }

@@ -122,6 +122,7 @@ pub fn resolve(mut f: ScenarioFile) -> Result<Scenario, ScenarioErrors> {
             &FRAME_FORMAT_NAMES,
         );
     }
+    observers(&mut c, &f.output.observers);
     material(&mut c, &mut f.material);
 
     let (settle, duration) = match kind {
@@ -806,5 +807,16 @@ fn grid_size(c: &mut Checker, s: &Scenario) {
                 span / rmax
             ),
         );
+    }
+}
+
+/// `output.observers`: known names, each once.
+fn observers(c: &mut Checker, names: &[String]) {
+    let known = regolith_testbeds::observe::addable_names();
+    for (k, name) in names.iter().enumerate() {
+        let key = format!("output.observers[{k}]");
+        if c.one_of(&key, name, &known) && names[..k].contains(name) {
+            c.err(&key, format!("= \"{name}\" is listed twice"));
+        }
     }
 }

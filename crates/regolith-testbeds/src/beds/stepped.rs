@@ -41,7 +41,9 @@ impl TestBed for SteppedBed {
 
     fn run(&mut self, sink: &mut dyn Sink) -> Result<(), RunError> {
         let total = self.total_steps;
+        sink.prepare(&mut self.world);
         sink.drive_started(0);
+        sink.sampled(&self.world);
         sink.row(&self.probe.sample(&self.world))
             .map_err(RunError::Output)?;
         sink.start(&self.world, total);
@@ -49,6 +51,7 @@ impl TestBed for SteppedBed {
         for step in 1..=total {
             self.world.step()?;
             if step.is_multiple_of(self.sample_every) || step == total {
+                sink.sampled(&self.world);
                 sink.row(&self.probe.sample(&self.world))
                     .map_err(RunError::Output)?;
             }

@@ -71,6 +71,7 @@ impl TestBed for WheelBed {
     fn run(&mut self, sink: &mut dyn Sink) -> Result<(), RunError> {
         let (settle_steps, total) = (self.settle_steps, self.settle_steps + self.drive_steps);
         let sim = &mut self.sim;
+        sink.prepare(&mut sim.world);
         sink.start(&sim.world, total);
         let settle = sim.settle(|world| {
             sink.step(world);
@@ -79,9 +80,14 @@ impl TestBed for WheelBed {
         sink.check().map_err(RunError::Output)?;
         let drive_start = sim.world.steps;
         sink.drive_started(drive_start);
+        let sample_every = sim.sample_every();
         while !sim.finished() {
             let rows = sim.drive_steps(CHUNK, |world| {
                 sink.step(world);
+                // The sim samples this world right after (WheelSim::drive_steps).
+                if (world.steps - drive_start).is_multiple_of(sample_every) {
+                    sink.sampled(world);
+                }
                 sink.progress(
                     settle_steps + (world.steps - drive_start),
                     total,

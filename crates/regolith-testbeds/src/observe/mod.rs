@@ -6,6 +6,28 @@ pub mod chains;
 pub mod probe;
 pub mod wheel;
 
+use probe::Probe;
+
+/// The observers any test bed can add to its time series (`output.observers`): one line per
+/// observer (ARCHITECTURE.md "Adding an observer").
+const ADDABLE: &[(&str, MakeProbe)] = &[("soil", || Box::new(probe::SoilProbe))];
+
+/// Makes a fresh observer.
+type MakeProbe = fn() -> Box<dyn Probe>;
+
+/// Names of the observers a run can add.
+pub fn addable_names() -> Vec<&'static str> {
+    ADDABLE.iter().map(|(n, _)| *n).collect()
+}
+
+/// A fresh observer named `name`, if there is one.
+pub fn addable(name: &str) -> Option<(&'static str, Box<dyn Probe>)> {
+    ADDABLE
+        .iter()
+        .find(|(n, _)| *n == name)
+        .map(|(n, make)| (*n, make()))
+}
+
 /// Soil metrics of seed section 3.3 (DESIGN "Soil metrics per sample").
 pub mod soil {
     use regolith_engine::world::World;

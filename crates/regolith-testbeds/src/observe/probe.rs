@@ -5,6 +5,9 @@ use regolith_engine::world::World;
 
 /// What a scenario kind records.
 pub trait Probe: Send {
+    /// Called once the world exists, before its first step: switch on what sampling needs
+    /// (energy tracking) and remember the start.
+    fn attach(&mut self, _world: &mut World) {}
     /// Column names of `timeseries.csv`, starting with `t`.
     fn columns(&self) -> Vec<&'static str>;
     /// One row (same length as [`Probe::columns`]) of the world's present state.

@@ -1,0 +1,91 @@
+//! Observers added to any test bed (`output.observers`): their columns follow the kind's in
+//! `timeseries.csv`, one value per row of the kind, and they change nothing else.
+
+mod common;
+use common::{regolith, scratch_in, stderr};
+use std::fs;
+
+/// The shortened built-ins of the reference test.
+const SHORT: [(&str, &[&str]); 4] = [
+    ("wheel", &["settle_time=0.05", "duration=0.1"]),
+    ("pendulum", &["duration=0.05"]),
+    ("bed", &["settle_time=0.1"]),
+    ("column", &["duration=0.05"]),
+];
+
+fn run(d: &std::path::Path, name: &str, sets: &[&str], out: &str) -> std::process::Output {
+    let mut args = vec!["run", name, "-q", "--out", out, "--set", "output.frames=0"];
+    for s in sets {
+        args.extend(["--set", s]);
+    }
+    regolith(&args, d)
+}
+
+#[test]
+fn soil_observer_adds_columns_to_every_kind_and_changes_nothing_else() {
+    for (name, short) in SHORT {
+        let d = scratch_in("observers", name);
+        let plain = run(&d, name, short, "plain");
+        assert!(plain.status.success(), "{name}: {}", stderr(&plain));
+        let sets = [short, &["output.observers=[\"soil\"]"]].concat();
+        let with = run(&d, name, &sets, "with");
+        assert!(with.status.success(), "{name}: {}", stderr(&with));
+        let a = fs::read_to_string(d.join("plain/timeseries.csv")).unwrap();
+        let b = fs::read_to_string(d.join("with/timeseries.csv")).unwrap();
+        let (a, b): (Vec<&str>, Vec<&str>) = (a.lines().collect(), b.lines().collect());
+        assert_eq!(a.len(), b.len(), "{name}: same rows");
+        assert!(a.len() > 1, "{name}: rows written");
+        assert_eq!(
+            &b[0][a[0].len()..],
+            ",soil.kinetic_energy,soil.rotational_energy,soil.contacts,soil.max_contact_force",
+            "{name}: header"
+        );
+        for (ra, rb) in a.iter().zip(&b) {
+            assert!(
+                rb.starts_with(ra),
+                "{name}: the kind's values are unchanged"
+            );
+            let added: Vec<f64> = rb[ra.len() + 1..]
+                .split(',')
+                .map(|v| v.parse().unwrap_or(f64::NAN))
+                .collect();
+            if ra.starts_with('t') {
+                continue;
+            }
+            assert_eq!(added.len(), 4, "{name}: {rb}");
+            assert!(
+                added.iter().all(|v| v.is_finite() && *v >= 0.0),
+                "{name}: energies, counts and forces are finite and >= 0: {rb}"
+            );
+        }
+        let summary = fs::read_to_string(d.join("with/summary.json")).unwrap();
+        assert!(
+            summary.contains("\"soil.max_contact_force\""),
+            "{name}: {summary}"
+        );
+        let _ = fs::remove_dir_all(&d);
+    }
+}
+
+#[test]
+fn unknown_or_repeated_observers_are_refused() {
+    let d = scratch_in("observers", "bad");
+    for name in ["bed", "pendulum"] {
+        let o = run(&d, name, &["output.observers=[\"sol\"]"], "x");
+        assert_eq!(o.status.code(), Some(2), "{name}");
+        let e = stderr(&o);
+        assert!(
+            e.contains("output.observers[0]") && e.contains("\"sol\"") && e.contains("soil"),
+            "{name}: {e}"
+        );
+        let o = run(&d, name, &["output.observers=[\"soil\", \"soil\"]"], "x");
+        assert_eq!(o.status.code(), Some(2), "{name}");
+        assert!(
+            stderr(&o).contains("output.observers[1]") && stderr(&o).contains("twice"),
+            "{name}: {}",
+            stderr(&o)
+        );
+        assert!(!d.join("x").exists(), "{name}: nothing written");
+    }
+    let _ = fs::remove_dir_all(&d);
+}
