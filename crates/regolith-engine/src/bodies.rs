@@ -205,9 +205,6 @@ pub struct Body {
     pub contact_force: [f64; 2],
     /// Sum of contact torques about the centre of mass in the last force evaluation [N m].
     pub contact_torque: f64,
-    /// Sum of the positive x components of the contact forces on its circles [N]
-    /// (gross traction, seed Eq. 3.6).
-    pub contact_force_x_positive: f64,
     /// Class of its circles (wall circles use the wall friction).
     pub class: crate::grains::ElementClass,
     /// A fixed pivot the body turns about (pendulum), if any; `None`: the body moves as
@@ -241,7 +238,6 @@ impl Body {
             applied_torque: 0.0,
             contact_force: [0.0; 2],
             contact_torque: 0.0,
-            contact_force_x_positive: 0.0,
             class: crate::grains::ElementClass::Body,
             pivot: None,
             first_element: 0,

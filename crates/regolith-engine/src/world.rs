@@ -506,22 +506,16 @@ impl World {
     /// Sums circle forces onto their bodies (Eq. 3.1-3.3), torques about the centre of mass.
     fn sum_body_forces(&mut self) {
         let g = &self.grains;
-        let p = &self.neighbors.pairs;
         for b in self.bodies.iter_mut() {
-            let (mut fx, mut fy, mut tq, mut fx_pos) = (0.0, 0.0, 0.0, 0.0);
+            let (mut fx, mut fy, mut tq) = (0.0, 0.0, 0.0);
             for e in b.elements() {
                 let (rx, ry) = (g.x[e] - b.pos[0], g.y[e] - b.pos[1]);
                 fx += g.fx[e];
                 fy += g.fy[e];
                 tq += rx * g.fy[e] - ry * g.fx[e] + g.torque[e];
-                for (k, is_i) in p.pairs_of(e) {
-                    let f = if is_i { p.fx[k] } else { -p.fx[k] };
-                    fx_pos += f.max(0.0);
-                }
             }
             b.contact_force = [fx, fy];
             b.contact_torque = tq;
-            b.contact_force_x_positive = fx_pos;
         }
     }
 

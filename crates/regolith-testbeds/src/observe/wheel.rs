@@ -202,6 +202,20 @@ pub struct WheelProbe {
     pub high_force: f64,
 }
 
+/// Gross traction (seed Eq. 3.6): the sum of the positive x components of the contact forces
+/// on the body's circles, from the pair forces of the last force evaluation [N].
+pub fn gross_traction(world: &World, body: &Body) -> f64 {
+    let p = &world.neighbors.pairs;
+    let mut sum = 0.0;
+    for e in body.elements() {
+        for (k, is_i) in p.pairs_of(e) {
+            let f = if is_i { p.fx[k] } else { -p.fx[k] };
+            sum += f.max(0.0);
+        }
+    }
+    sum
+}
+
 impl WheelProbe {
     /// Samples the wheel `body` at time `t` (since the drive started) with the drive's torque
     /// input `torque_input` (forward sense).
@@ -217,7 +231,7 @@ impl WheelProbe {
             omega,
             slip: slip(body.vel[0], self.radius, omega),
             sinkage: self.surface - (body.pos[1] - self.radius),
-            gross_traction: body.contact_force_x_positive,
+            gross_traction: gross_traction(world, body),
             drawbar_pull: body.contact_force[0],
             torque_input,
             torque_reaction: tau_r,
