@@ -15,11 +15,13 @@
 //! - `plots/*.png`: the time series, raw and filtered.
 #![warn(missing_docs)]
 
+pub mod axis;
 pub mod canvas;
 pub mod colormap;
 pub mod frame;
 pub mod pictures;
 pub mod plot;
+pub mod sweep_plot;
 
 use canvas::Canvas;
 use frame::{read_frame, Frame};

@@ -1,6 +1,7 @@
 //! Time-series plots (seed Figures 3.7, 3.12-3.16 for the wheel, 4.22-4.23 for the pendulum):
 //! line panels with ticks, grid, units and a legend, raw and filtered series together.
 
+use crate::axis::Axis;
 use crate::canvas::{Align, Canvas, Rgb};
 use std::path::Path;
 
@@ -143,35 +144,6 @@ pub struct Series<'a> {
     pub label: &'a str,
 }
 
-/// Tick positions covering [lo, hi] with about `n` steps of 1, 2 or 5 times a power of ten.
-pub fn ticks(lo: f64, hi: f64, n: usize) -> (Vec<f64>, f64) {
-    let span = (hi - lo).abs().max(1e-300);
-    let raw = span / n.max(1) as f64;
-    let p = 10f64.powf(raw.log10().floor());
-    let step = [1.0, 2.0, 5.0, 10.0]
-        .iter()
-        .map(|m| m * p)
-        .find(|&s| s >= raw)
-        .unwrap_or(10.0 * p);
-    let first = (lo / step).ceil() as i64;
-    let last = (hi / step).floor() as i64;
-    let t = (first..=last).map(|k| k as f64 * step).collect();
-    (t, step)
-}
-
-/// A tick label with as many decimals as `step` needs; scientific when tiny or huge.
-pub fn tick_label(v: f64, step: f64) -> String {
-    let a = v.abs().max(step.abs());
-    if v == 0.0 {
-        "0".into()
-    } else if !(1e-3..1e5).contains(&a) {
-        format!("{v:.1e}")
-    } else {
-        let d = (-step.log10().floor()).max(0.0) as usize;
-        format!("{v:.d$}")
-    }
-}
-
 /// Draws a panel of `series` in the canvas rectangle `[x, y, w, h]` [px].
 pub fn panel(c: &mut Canvas, rect: [f32; 4], series: &[Series], xlabel: &str, ylabel: &str) {
     let [px, py, pw, ph] = rect;
@@ -209,49 +181,27 @@ pub fn panel(c: &mut Canvas, rect: [f32; 4], series: &[Series], xlabel: &str, yl
         );
         return;
     }
-    if xr[1] - xr[0] <= 0.0 {
-        xr = [xr[0] - 0.5, xr[1] + 0.5];
-    }
-    if yr[1] - yr[0] <= 0.0 {
-        let d = if yr[0] == 0.0 { 1.0 } else { 0.1 * yr[0].abs() };
-        yr = [yr[0] - d, yr[1] + d];
-    }
-    let pad = 0.06 * (yr[1] - yr[0]);
-    yr = [yr[0] - pad, yr[1] + pad];
+    // The time axis spans the data exactly; the value axis has some room above and below.
+    let xa = Axis::new(xr[0], xr[1], 0.0, 6);
+    let ya = Axis::new(yr[0], yr[1], 0.06, 5);
     let map = |x: f64, y: f64| -> [f32; 2] {
         [
-            l + ((x - xr[0]) / (xr[1] - xr[0])) as f32 * (r - l),
-            b - ((y - yr[0]) / (yr[1] - yr[0])) as f32 * (b - t),
+            l + xa.fraction(x) as f32 * (r - l),
+            b - ya.fraction(y) as f32 * (b - t),
         ]
     };
-    let (xt, xs) = ticks(xr[0], xr[1], 6);
-    let (yt, ys) = ticks(yr[0], yr[1], 5);
     let grid = Rgb(225, 225, 225);
-    for &x in &xt {
-        let p = map(x, yr[0]);
+    for (x, label) in xa.labelled() {
+        let p = map(x, ya.lo);
         c.line([p[0], t], [p[0], b], 1.0, grid, 1.0);
         c.line([p[0], b], [p[0], b + 6.0], 1.2, Rgb::BLACK, 1.0);
-        c.text(
-            &tick_label(x, xs),
-            p[0],
-            b + 26.0,
-            size,
-            Align::Center,
-            Rgb::BLACK,
-        );
+        c.text(label, p[0], b + 26.0, size, Align::Center, Rgb::BLACK);
     }
-    for &y in &yt {
-        let p = map(xr[0], y);
+    for (y, label) in ya.labelled() {
+        let p = map(xa.lo, y);
         c.line([l, p[1]], [r, p[1]], 1.0, grid, 1.0);
         c.line([l - 6.0, p[1]], [l, p[1]], 1.2, Rgb::BLACK, 1.0);
-        c.text(
-            &tick_label(y, ys),
-            l - 10.0,
-            p[1] + 7.0,
-            size,
-            Align::Right,
-            Rgb::BLACK,
-        );
+        c.text(label, l - 10.0, p[1] + 7.0, size, Align::Right, Rgb::BLACK);
     }
     for s in series {
         // Split at non-finite values; thin long series to about 2 points per pixel.
@@ -363,18 +313,6 @@ pub fn figure(
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    #[test]
-    fn ticks_are_round_and_cover_the_range() {
-        let (t, s) = ticks(0.0, 4.5, 6);
-        assert_eq!(s, 1.0);
-        assert_eq!(t, vec![0.0, 1.0, 2.0, 3.0, 4.0]);
-        let (t, s) = ticks(-0.013, 0.021, 5);
-        assert!((s - 0.01).abs() < 1e-15);
-        assert_eq!(t.len(), 4);
-        assert_eq!(tick_label(0.02, 0.01), "0.02");
-        assert_eq!(tick_label(2.0e-5, 1e-5), "2.0e-5");
-    }
 
     #[test]
     fn labels_carry_units() {

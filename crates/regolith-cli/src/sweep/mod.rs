@@ -13,7 +13,6 @@
 //!   no summary; `--collect` rebuilds `summary.csv` and the plots from what the shards wrote.
 
 mod lock;
-mod plot;
 mod summary;
 
 use crate::progress::clock;
@@ -24,6 +23,8 @@ use regolith_io::output::rundir::remove_stale;
 use regolith_io::output::{atomic_write, RunDir};
 use regolith_io::scenario::{builtin, Scenario, ScenarioErrors};
 use regolith_io::sweep::{Case, Shard, SweepSpec};
+// The charts (and which metrics get one, with what axis label) are regolith-viz's.
+use regolith_viz::sweep_plot as plot;
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::mpsc;

@@ -1,7 +1,8 @@
-//! Line charts as self-contained SVG files: no font file and no dependency, they open in any
-//! browser. Kept apart from the sweep logic so that it can move to `regolith-viz` later; the
-//! ticks already come from there. Also which metrics get a chart and their axis labels.
+//! The charts of `regolith sweep`: line charts as self-contained SVG files (no font file and
+//! no dependency, they open in any browser), which metrics get a chart, and their axis labels.
+//! Their axes are [`crate::axis`]'s, as are the time-series plots'.
 
+use crate::axis::Axis;
 use std::fmt::Write;
 
 /// One line of a chart.
@@ -30,6 +31,8 @@ pub struct Chart {
 
 const WIDTH: f64 = 680.0;
 const HEIGHT: f64 = 440.0;
+/// Padding of each axis beyond the data, as a fraction of the data's span.
+const PAD: f64 = 0.06;
 const COLORS: [&str; 8] = [
     "#1f77b4", "#d62728", "#2ca02c", "#ff7f0e", "#9467bd", "#8c564b", "#e377c2", "#17becf",
 ];
@@ -41,27 +44,6 @@ fn esc(s: &str) -> String {
         .replace('>', "&gt;")
         .replace('"', "&quot;")
 }
-
-/// Axis range of values, padded; a single value gets a range around it.
-fn range(values: impl Iterator<Item = f64>) -> (f64, f64) {
-    let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
-    for v in values.filter(|v| v.is_finite()) {
-        lo = lo.min(v);
-        hi = hi.max(v);
-    }
-    if !lo.is_finite() {
-        return (0.0, 1.0);
-    }
-    if hi - lo <= 1e-12 * hi.abs().max(lo.abs()).max(1e-300) {
-        let d = if lo == 0.0 { 1.0 } else { 0.1 * lo.abs() };
-        return (lo - d, hi + d);
-    }
-    let pad = 0.06 * (hi - lo);
-    (lo - pad, hi + pad)
-}
-
-// Ticks and their labels are the time-series plots' (one implementation for every plot).
-pub use regolith_viz::plot::{tick_label, ticks};
 
 /// Figures of a case's `summary.json` that say how the run went, not what it measured:
 /// no chart of them is drawn.
@@ -164,13 +146,21 @@ pub fn to_svg(c: &Chart) -> String {
     let legend = c.series.len() > 1 || c.series.iter().any(|s| !s.label.is_empty());
     let (left, right, top, bottom) = (84.0, if legend { 190.0 } else { 24.0 }, 44.0, 58.0);
     let (pw, ph) = (WIDTH - left - right, HEIGHT - top - bottom);
-    let (x0, x1) = match &c.x_categories {
-        Some(cats) => (-0.5, cats.len().max(1) as f64 - 0.5),
-        None => range(c.series.iter().flat_map(|s| s.points.iter().map(|p| p.0))),
+    let xa = match &c.x_categories {
+        Some(cats) => Axis::categories(cats),
+        None => Axis::of(
+            c.series.iter().flat_map(|s| s.points.iter().map(|p| p.0)),
+            PAD,
+            7,
+        ),
     };
-    let (y0, y1) = range(c.series.iter().flat_map(|s| s.points.iter().map(|p| p.1)));
-    let sx = |x: f64| left + (x - x0) / (x1 - x0) * pw;
-    let sy = |y: f64| top + ph - (y - y0) / (y1 - y0) * ph;
+    let ya = Axis::of(
+        c.series.iter().flat_map(|s| s.points.iter().map(|p| p.1)),
+        PAD,
+        6,
+    );
+    let sx = |x: f64| left + xa.fraction(x) * pw;
+    let sy = |y: f64| top + ph - ya.fraction(y) * ph;
     let mut s = String::new();
     let _ = writeln!(
         s,
@@ -185,8 +175,7 @@ pub fn to_svg(c: &Chart) -> String {
         esc(&c.title)
     );
     // Grid, ticks and tick labels.
-    let (yt, ystep) = ticks(y0, y1, 6);
-    for y in yt {
+    for (y, label) in ya.labelled() {
         let py = sy(y);
         let _ = writeln!(
             s,
@@ -195,21 +184,10 @@ pub fn to_svg(c: &Chart) -> String {
             left + pw,
             left - 6.0,
             py + 4.0,
-            esc(&tick_label(y, ystep))
+            esc(label)
         );
     }
-    let xticks: Vec<(f64, String)> = match &c.x_categories {
-        Some(cats) => cats
-            .iter()
-            .enumerate()
-            .map(|(k, n)| (k as f64, n.clone()))
-            .collect(),
-        None => {
-            let (xt, xstep) = ticks(x0, x1, 7);
-            xt.into_iter().map(|x| (x, tick_label(x, xstep))).collect()
-        }
-    };
-    for (x, label) in xticks {
+    for (x, label) in xa.labelled() {
         let px = sx(x);
         let _ = writeln!(
             s,
@@ -217,7 +195,7 @@ pub fn to_svg(c: &Chart) -> String {
              <text x=\"{px:.1}\" y=\"{:.1}\" text-anchor=\"middle\">{}</text>",
             top + ph,
             top + ph + 18.0,
-            esc(&label)
+            esc(label)
         );
     }
     let _ = writeln!(
@@ -287,19 +265,45 @@ pub fn to_svg(c: &Chart) -> String {
 mod tests {
     use super::*;
 
+    /// The numbers of an SVG's tick labels (`<text ...>LABEL</text>` after a grid line),
+    /// y axis first.
+    fn tick_texts(svg: &str) -> Vec<String> {
+        svg.lines()
+            .filter(|l| l.starts_with("<line") && l.contains("#e4e4e4"))
+            .filter_map(|l| Some(l.rsplit_once("\">")?.1.strip_suffix("</text>")?.to_string()))
+            .collect()
+    }
+
     #[test]
-    fn ticks_are_the_time_series_plots_and_round() {
-        let (t, step) = ticks(0.0037, 0.0172, 6);
-        assert_eq!(
-            (t.clone(), step),
-            regolith_viz::plot::ticks(0.0037, 0.0172, 6)
-        );
-        assert!(t.iter().all(|v| (0.0037..=0.0172).contains(v)), "{t:?}");
-        assert_eq!(tick_label(t[0], step), "0.005");
-        let (t, step) = ticks(2.0, 13.0, 6);
-        assert_eq!(step, 2.0);
-        assert_eq!(t, [2.0, 4.0, 6.0, 8.0, 10.0, 12.0]);
-        assert_eq!(tick_label(4.0, step), "4");
+    fn ticks_are_the_axis_routines_and_categories_are_named() {
+        let c = Chart {
+            title: "t".into(),
+            x_label: "x".into(),
+            y_label: "y".into(),
+            x_categories: None,
+            series: vec![Series {
+                label: String::new(),
+                points: vec![(2.0, 0.0037), (13.0, 0.0172)],
+            }],
+        };
+        let ya = Axis::of([0.0037, 0.0172], PAD, 6);
+        let xa = Axis::of([2.0, 13.0], PAD, 7);
+        assert_eq!(xa.labels, ["2", "4", "6", "8", "10", "12"]);
+        let want: Vec<String> = ya.labels.iter().chain(&xa.labels).cloned().collect();
+        assert_eq!(tick_texts(&to_svg(&c)), want);
+        assert_eq!(ya.labels[0], "0.005");
+        let c = Chart {
+            x_categories: Some(vec!["linear".into(), "hertz_mindlin".into()]),
+            series: vec![Series {
+                label: String::new(),
+                points: vec![(0.0, 1.0), (1.0, 1.0)],
+            }],
+            ..c
+        };
+        let t = tick_texts(&to_svg(&c));
+        assert_eq!(t[t.len() - 2..], ["linear", "hertz_mindlin"]);
+        // A constant metric: widened 10 % each way, then padded, one label per tick.
+        assert_eq!(t[..t.len() - 2], Axis::new(1.0, 1.0, PAD, 6).labels[..]);
     }
 
     #[test]
