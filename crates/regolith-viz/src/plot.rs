@@ -195,7 +195,10 @@ pub fn panel(c: &mut Canvas, rect: [f32; 4], series: &[Series], xlabel: &str, yl
         let p = map(x, ya.lo);
         c.line([p[0], t], [p[0], b], 1.0, grid, 1.0);
         c.line([p[0], b], [p[0], b + 6.0], 1.2, Rgb::BLACK, 1.0);
-        c.text(label, p[0], b + 26.0, size, Align::Center, Rgb::BLACK);
+        // A label at the right end of the canvas's last panel stays on the canvas.
+        let half = 0.5 * Canvas::text_width(label, size);
+        let lx = p[0].min(c.width() as f32 - half - 2.0);
+        c.text(label, lx, b + 26.0, size, Align::Center, Rgb::BLACK);
     }
     for (y, label) in ya.labelled() {
         let p = map(xa.lo, y);
@@ -313,6 +316,31 @@ pub fn figure(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_last_time_tick_label_stays_on_the_canvas() {
+        // 0.3 s of samples: a tick and its label "0.30" at the right end of the plot area,
+        // 18 px from the canvas's edge, wider than that.
+        let t: Vec<f64> = (0..=30).map(|k| k as f64 * 0.01).collect();
+        let p = PanelData {
+            ylabel: "y".into(),
+            raw: t.iter().map(|v| v * v).collect(),
+            t,
+            filtered: None,
+        };
+        let (w, h) = (600u32, 300u32);
+        let c = figure("", &[p], "time", 1, w, h);
+        // The band of the x tick labels: baseline 26 px below the plot area.
+        let b = 50 + h - 58;
+        let ink = |x: u32| {
+            (b + 8..b + 30).any(|y| {
+                let i = 4 * (y * c.width() + x) as usize;
+                c.pixmap.data()[i..i + 3].iter().any(|&v| v < 200)
+            })
+        };
+        assert!((w - 40..w - 2).any(ink), "no label near the right end");
+        assert!(!(w - 2..w).any(ink), "a label is cut at the right edge");
+    }
 
     #[test]
     fn labels_carry_units() {
