@@ -545,3 +545,44 @@ fn readme_example_runs() {
     assert!(d.join("runs/example/frames/000000.csv").exists());
     fs::remove_dir_all(&d).unwrap();
 }
+
+#[test]
+fn appendage_kinds_take_integrator_and_material_model() {
+    let d = scratch("appendage_keys");
+    for kind in ["pendulum", "projectile", "column"] {
+        let o = regolith(&["scenario", "print", kind], &d);
+        assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+        let text = stdout(&o);
+        for line in [
+            "integrator = \"symplectic_euler\"  # symplectic_euler | velocity_verlet | \
+             forward_euler | gear",
+            "model = \"linear\"                 # contact law: linear (kn, kt) | hertz_mindlin \
+             (young, poisson)",
+        ] {
+            assert!(
+                text.lines().any(|l| l == line),
+                "{kind}: `{line}` not in:\n{text}"
+            );
+        }
+        for key in ["young = ", "poisson = "] {
+            assert!(
+                text.lines().any(|l| l.starts_with(key) && l.contains("# ")),
+                "{kind}: no commented `{key}` in:\n{text}"
+            );
+        }
+        bad_input(
+            &d,
+            &["run", kind, "--set", "integrator=leapfrog"],
+            &[
+                "error: integrator = \"leapfrog\" is not known; valid: symplectic_euler, \
+                 velocity_verlet, forward_euler, gear",
+            ],
+        );
+        bad_input(
+            &d,
+            &["run", kind, "--set", "material.model=hertz"],
+            &["error: material.model = \"hertz\" is not known; valid: linear, hertz_mindlin"],
+        );
+    }
+    fs::remove_dir_all(&d).unwrap();
+}

@@ -37,14 +37,17 @@
 //! (experiments give about 0.6 L0); with 0.1, 0.83 L0; with 0.2, 0.51 L0. mu_r = 0.2 stands in
 //! for the shape resistance of real, angular grains (set `material.rolling_friction = 0` for
 //! ideal disks); dt = 2e-5 s, 0.16 of sqrt(m/K_n) of the lightest grain.
+//! `material.model = "hertz_mindlin"` takes E = 2.5 GPa and nu = 0.25: as soft as the linear
+//! K_n (the engine's stiffness at an overlap of 1% of a mean 2 mm effective radius is 5.3e5
+//! N/m), so that the default dt holds; real glass (E = 63 GPa) needs a dt about 5 times
+//! smaller.
 //!
 //! Entry points for the CLI: [`ColumnParams`], [`column_world`], [`run_column`].
 
-use crate::params::{self, ParamError, Phase, Progress};
+use crate::params::{self, ContactModel, IntegratorKind, ParamError, Phase, Progress};
 use crate::shapes::SplitMix;
-use regolith_engine::contact::{Damping, Friction, Linear, Model, Rolling};
+use regolith_engine::contact::{Damping, Friction, Rolling};
 use regolith_engine::grains::Grain;
-use regolith_engine::integrate::Integrator;
 use regolith_engine::walls::Wall;
 use regolith_engine::world::{Material, SimError, World, WorldConfig};
 
@@ -77,6 +80,14 @@ pub struct ColumnParams {
     pub kn: f64,
     /// `material.kt` [N/m] (kn / 3).
     pub kt: f64,
+    /// `material.model`: the contact law ([`ContactModel::Linear`]).
+    pub model: ContactModel,
+    /// `material.young` of the Hertz-Mindlin law [Pa] (2.5e9, see the module notes).
+    pub young: f64,
+    /// `material.poisson` of the Hertz-Mindlin law (0.25).
+    pub poisson: f64,
+    /// `integrator` of the grains ([`IntegratorKind::SymplecticEuler`]).
+    pub integrator: IntegratorKind,
     /// `material.restitution` (0.5).
     pub restitution: f64,
     /// Friction grain-grain and grain-wall (`material.friction`, `walls.friction`: 0.5, 0.5).
@@ -112,6 +123,10 @@ impl Default for ColumnParams {
             thickness: 0.1,
             kn: 5e5,
             kt: 5e5 / 3.0,
+            model: ContactModel::Linear,
+            young: 2.5e9,
+            poisson: 0.25,
+            integrator: IntegratorKind::SymplecticEuler,
             restitution: 0.5,
             friction: Friction {
                 grain: 0.5,
@@ -194,11 +209,13 @@ impl ColumnParams {
 
     fn material(&self) -> Material {
         Material {
-            model: Model::Linear(Linear {
-                kn: self.kn,
-                kt: self.kt,
-                damping: Damping::from_restitution(self.restitution),
-            }),
+            model: self.model.law(
+                self.kn,
+                self.kt,
+                self.young,
+                self.poisson,
+                Damping::from_restitution(self.restitution),
+            ),
             friction: self.friction,
             rolling: if self.rolling_friction > 0.0 {
                 Rolling::with_default_stiffness(self.rolling_friction, self.kn)
@@ -257,6 +274,7 @@ impl ColumnParams {
         params::positive("thickness", self.thickness)?;
         params::positive("material.kn", self.kn)?;
         params::non_negative("material.kt", self.kt)?;
+        params::hertz_material(self.young, self.poisson)?;
         if !(self.restitution > 0.0 && self.restitution <= 1.0) {
             return Err(ParamError::new(
                 "material.restitution",
@@ -382,7 +400,7 @@ fn new_world(p: &ColumnParams) -> World {
         dt: p.dt,
         gravity: [0.0, -9.81],
         material: p.material(),
-        integrator: Integrator::SymplecticEuler,
+        integrator: p.integrator.integrator(),
         skin: None,
     })
 }

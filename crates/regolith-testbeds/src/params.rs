@@ -203,3 +203,128 @@ pub fn table_3_2_material() -> regolith_engine::Material {
         rolling: regolith_engine::Rolling::NONE,
     }
 }
+
+/// A scenario keyword parsed into a value: the scenario layer turns the text of a key into
+/// one of these once, refusing any other text with [`Keyword::NAMES`]; the test beds take the
+/// value, so no code path maps an unknown text to a default.
+pub trait Keyword: Sized + Copy + 'static {
+    /// The keywords, in the order messages list them.
+    const NAMES: &'static [&'static str];
+    /// Every value, in [`Keyword::NAMES`] order.
+    const ALL: &'static [Self];
+    /// The keyword of the value.
+    fn name(self) -> &'static str;
+    /// The value of a keyword; `None` for any text not in [`Keyword::NAMES`].
+    fn from_name(s: &str) -> Option<Self> {
+        Self::ALL.iter().copied().find(|k| k.name() == s)
+    }
+}
+
+/// `integrator` of a scenario: the engine's [`Integrator`](regolith_engine::Integrator) by
+/// name (the engine's value carries Gear's per-grain state, so parameter structs hold this).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum IntegratorKind {
+    /// `symplectic_euler` (the default of every kind).
+    #[default]
+    SymplecticEuler,
+    /// `velocity_verlet`.
+    VelocityVerlet,
+    /// `forward_euler`.
+    ForwardEuler,
+    /// `gear`.
+    Gear,
+}
+
+impl Keyword for IntegratorKind {
+    const NAMES: &'static [&'static str] = &regolith_engine::integrate::INTEGRATOR_NAMES;
+    const ALL: &'static [Self] = &[
+        IntegratorKind::SymplecticEuler,
+        IntegratorKind::VelocityVerlet,
+        IntegratorKind::ForwardEuler,
+        IntegratorKind::Gear,
+    ];
+    fn name(self) -> &'static str {
+        let n = &regolith_engine::integrate::INTEGRATOR_NAMES;
+        match self {
+            IntegratorKind::SymplecticEuler => n[0],
+            IntegratorKind::VelocityVerlet => n[1],
+            IntegratorKind::ForwardEuler => n[2],
+            IntegratorKind::Gear => n[3],
+        }
+    }
+}
+
+impl IntegratorKind {
+    /// A fresh engine integrator of this kind.
+    pub fn integrator(self) -> regolith_engine::Integrator {
+        use regolith_engine::Integrator;
+        match self {
+            IntegratorKind::SymplecticEuler => Integrator::SymplecticEuler,
+            IntegratorKind::VelocityVerlet => Integrator::VelocityVerlet,
+            IntegratorKind::ForwardEuler => Integrator::ForwardEuler,
+            IntegratorKind::Gear => Integrator::Gear(Box::default()),
+        }
+    }
+}
+
+/// Keywords of `material.model`.
+pub const MODEL_NAMES: [&str; 2] = ["linear", "hertz_mindlin"];
+
+/// `material.model`: the contact law.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum ContactModel {
+    /// `linear`: spring-dashpot of stiffnesses `material.kn`, `material.kt` (the default of
+    /// every kind).
+    #[default]
+    Linear,
+    /// `hertz_mindlin`: Hertz-Mindlin of `material.young`, `material.poisson`.
+    HertzMindlin,
+}
+
+impl Keyword for ContactModel {
+    const NAMES: &'static [&'static str] = &MODEL_NAMES;
+    const ALL: &'static [Self] = &[ContactModel::Linear, ContactModel::HertzMindlin];
+    fn name(self) -> &'static str {
+        match self {
+            ContactModel::Linear => MODEL_NAMES[0],
+            ContactModel::HertzMindlin => MODEL_NAMES[1],
+        }
+    }
+}
+
+impl ContactModel {
+    /// The engine's contact law: linear of `kn`, `kt`, or Hertz-Mindlin of Young's modulus
+    /// `young` and Poisson's ratio `poisson` (both elements of one material,
+    /// [`regolith_engine::HertzMindlin::from_material`]), with `damping`.
+    pub fn law(
+        self,
+        kn: f64,
+        kt: f64,
+        young: f64,
+        poisson: f64,
+        damping: regolith_engine::Damping,
+    ) -> regolith_engine::Model {
+        match self {
+            ContactModel::Linear => {
+                regolith_engine::Model::Linear(regolith_engine::Linear { kn, kt, damping })
+            }
+            ContactModel::HertzMindlin => regolith_engine::Model::HertzMindlin(
+                regolith_engine::HertzMindlin::from_material(young, poisson, damping),
+            ),
+        }
+    }
+}
+
+/// `material.young` > 0 and `material.poisson` in (-1, 0.5] (0.5: incompressible, rubber) of
+/// a Hertz-Mindlin material.
+pub fn hertz_material(young: f64, poisson: f64) -> Result<(), ParamError> {
+    positive("material.young", young)?;
+    if !(poisson > -1.0 && poisson <= 0.5) {
+        return Err(ParamError::new(
+            "material.poisson",
+            poisson,
+            "allowed: -1 < poisson <= 0.5",
+        ));
+    }
+    Ok(())
+}

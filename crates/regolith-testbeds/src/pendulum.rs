@@ -23,12 +23,11 @@
 //! and run keys, with defaults), [`pendulum_world`] (validate and build) and [`run_pendulum`]
 //! (settle, drive, sample, summarise; a callback per sample).
 
-use crate::params::{self, ParamError, Phase, Progress};
+use crate::params::{self, ContactModel, IntegratorKind, ParamError, Phase, Progress};
 use crate::polygon;
 use regolith_engine::bodies::{Body, BodyId, Schedule};
-use regolith_engine::contact::{Damping, Friction, Linear, Model, Rolling};
+use regolith_engine::contact::{Damping, Friction, Rolling};
 use regolith_engine::grains::Grain;
-use regolith_engine::integrate::Integrator;
 use regolith_engine::world::{Material, SimError, World, WorldConfig};
 
 /// Diameter of the experiment's photoelastic disks [m] (seed 4.3: punched with 14 mm dies).
@@ -41,16 +40,23 @@ pub const EXPERIMENT_BED_LENGTH: f64 = 40.0 * 0.014 + 0.007;
 /// Depth of the experiment's bed [m]: 13 hexagonal rows of 14 mm disks, 2 r + 12 sqrt(3) r.
 pub const EXPERIMENT_BED_DEPTH: f64 = 0.014 + 12.0 * 1.732_050_807_568_877_2 * 0.007;
 
-/// Contact material of the rubber disks (DESIGN keys `material.{density, kn, kt, restitution,
-/// friction}` and `walls.friction`).
+/// Contact material of the rubber disks (DESIGN keys `material.{density, model, kn, kt, young,
+/// poisson, restitution, friction}` and `walls.friction`).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct PendulumMaterial {
     /// `material.density` of the grains [kg/m^3].
     pub density: f64,
+    /// `material.model`: the contact law ([`ContactModel::Linear`] by default).
+    pub model: ContactModel,
     /// `material.kn` normal stiffness K_n [N/m].
     pub kn: f64,
     /// `material.kt` tangential stiffness K_t [N/m].
     pub kt: f64,
+    /// `material.young` Young's modulus of the Hertz-Mindlin law [Pa]
+    /// ([`POLYURETHANE_YOUNGS_MODULUS`]).
+    pub young: f64,
+    /// `material.poisson` Poisson's ratio of the Hertz-Mindlin law ([`POLYURETHANE_POISSON`]).
+    pub poisson: f64,
     /// `material.restitution` of a head-on grain collision (damping derived for the law as
     /// implemented, [`Damping::from_restitution`]).
     pub restitution: f64,
@@ -84,15 +90,21 @@ impl PendulumMaterial {
     /// - restitution 0.6: the rebound resilience of 60A polyurethane is about 40%, e =
     ///   sqrt(0.4) = 0.63;
     /// - friction: rubber on rubber 0.7, rubber on the acrylic walls 0.5, rubber on the
-    ///   aluminium bar 0.5.
+    ///   aluminium bar 0.5;
+    /// - the linear law by default; `hertz_mindlin` takes E and nu themselves (the sphere law
+    ///   of the engine: at the overlap of a disk under the 26-row column, 1.6% of r, its
+    ///   stiffness is about 0.13 K_n, so the bar presses deeper).
     pub fn polyurethane() -> Self {
         let e_star = POLYURETHANE_YOUNGS_MODULUS / (2.0 * (1.0 - POLYURETHANE_POISSON.powi(2)));
         let kn = e_star * POLYURETHANE_THICKNESS;
         let nu = POLYURETHANE_POISSON;
         PendulumMaterial {
             density: 1200.0,
+            model: ContactModel::Linear,
             kn,
             kt: kn * 2.0 * (1.0 - nu) / (2.0 - nu),
+            young: POLYURETHANE_YOUNGS_MODULUS,
+            poisson: nu,
             restitution: 0.6,
             friction: Friction {
                 grain: 0.7,
@@ -105,11 +117,13 @@ impl PendulumMaterial {
     /// The engine's contact material.
     pub fn material(&self) -> Material {
         Material {
-            model: Model::Linear(Linear {
-                kn: self.kn,
-                kt: self.kt,
-                damping: Damping::from_restitution(self.restitution),
-            }),
+            model: self.model.law(
+                self.kn,
+                self.kt,
+                self.young,
+                self.poisson,
+                Damping::from_restitution(self.restitution),
+            ),
             friction: self.friction,
             rolling: Rolling::NONE,
         }
@@ -147,6 +161,8 @@ pub struct PendulumParams {
     pub thickness: f64,
     /// Contact material.
     pub material: PendulumMaterial,
+    /// `integrator` of the grains ([`IntegratorKind::SymplecticEuler`]).
+    pub integrator: IntegratorKind,
     /// `dt` time step [s] (2e-5: 0.15 of the critical step sqrt(m/K_n) = 1.4e-4 s of a 3.5 mm
     /// disk).
     pub dt: f64,
@@ -179,6 +195,7 @@ impl Default for PendulumParams {
             grain_radius: 0.5 * 0.5 * EXPERIMENT_GRAIN_DIAMETER,
             thickness: POLYURETHANE_THICKNESS,
             material: PendulumMaterial::polyurethane(),
+            integrator: IntegratorKind::SymplecticEuler,
             dt: 2e-5,
             settle_time: 0.05,
             duration: None,
@@ -333,6 +350,7 @@ impl PendulumParams {
         params::positive("material.density", self.material.density)?;
         params::positive("material.kn", self.material.kn)?;
         params::non_negative("material.kt", self.material.kt)?;
+        params::hertz_material(self.material.young, self.material.poisson)?;
         if !(self.material.restitution > 0.0 && self.material.restitution <= 1.0) {
             return Err(ParamError::new(
                 "material.restitution",
@@ -412,7 +430,7 @@ pub fn pendulum_world(p: &PendulumParams) -> Result<PendulumSetup, ParamError> {
         dt: p.dt,
         gravity: [0.0, -9.81],
         material: p.material.material(),
-        integrator: Integrator::SymplecticEuler,
+        integrator: p.integrator.integrator(),
         skin: None,
     });
     let r = p.grain_radius;

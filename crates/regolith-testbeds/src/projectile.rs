@@ -21,16 +21,18 @@
 //!   nylon-nylon 0.25, nylon-wall (glass plates) 0.3, nylon-steel 0.3. The contact stiffness is
 //!   shared by all pairs (DESIGN: one material), so the steel ball's stiffer contact is not
 //!   modelled;
+//! - `material.model = "hertz_mindlin"` takes the nylon's E = 3 GPa and nu = 0.4 themselves
+//!   (the engine's sphere law, apt for the 6 mm spheres): at an overlap of 1% of the
+//!   effective radius its stiffness is 5.4e5 N/m, softer than the linear K_n;
 //! - dt = 8e-7 s, 0.19 of the critical step sqrt(m/K_n) = 4.3e-6 s.
 //!
 //! Entry points for the CLI: [`ProjectileParams`], [`projectile_world`], [`run_projectile`].
 
-use crate::params::{self, ParamError, Phase, Progress};
+use crate::params::{self, ContactModel, IntegratorKind, ParamError, Phase, Progress};
 use crate::shapes::Packing;
 use regolith_engine::bodies::{Body, BodyCircle, BodyId};
-use regolith_engine::contact::{Damping, Friction, Linear, Model, Rolling};
+use regolith_engine::contact::{Damping, Friction, Rolling};
 use regolith_engine::grains::Grain;
-use regolith_engine::integrate::Integrator;
 use regolith_engine::walls::open_box;
 use regolith_engine::world::{Material, SimError, World, WorldConfig};
 
@@ -73,6 +75,14 @@ pub struct ProjectileParams {
     pub kn: f64,
     /// `material.kt` [N/m] (0.75 K_n).
     pub kt: f64,
+    /// `material.model`: the contact law ([`ContactModel::Linear`]).
+    pub model: ContactModel,
+    /// `material.young` of the Hertz-Mindlin law [Pa] (3e9, nylon).
+    pub young: f64,
+    /// `material.poisson` of the Hertz-Mindlin law (0.4, nylon).
+    pub poisson: f64,
+    /// `integrator` of the grains and the ball ([`IntegratorKind::SymplecticEuler`]).
+    pub integrator: IntegratorKind,
     /// `material.restitution` (0.8).
     pub restitution: f64,
     /// Friction grain-grain, grain-wall, grain-projectile (0.25, 0.3, 0.3).
@@ -107,6 +117,10 @@ impl Default for ProjectileParams {
             x: None,
             kn,
             kt: kn * 2.0 * (1.0 - 0.4) / (2.0 - 0.4),
+            model: ContactModel::Linear,
+            young: 3.0e9,
+            poisson: 0.4,
+            integrator: IntegratorKind::SymplecticEuler,
             restitution: 0.8,
             friction: Friction {
                 grain: 0.25,
@@ -241,6 +255,7 @@ impl ProjectileParams {
         }
         params::positive("material.kn", self.kn)?;
         params::non_negative("material.kt", self.kt)?;
+        params::hertz_material(self.young, self.poisson)?;
         if !(self.restitution > 0.0 && self.restitution <= 1.0) {
             return Err(ParamError::new(
                 "material.restitution",
@@ -285,15 +300,17 @@ pub fn projectile_world(p: &ProjectileParams) -> Result<ProjectileSetup, ParamEr
         dt: p.dt,
         gravity: [0.0, -9.81],
         material: Material {
-            model: Model::Linear(Linear {
-                kn: p.kn,
-                kt: p.kt,
-                damping: Damping::from_restitution(p.restitution),
-            }),
+            model: p.model.law(
+                p.kn,
+                p.kt,
+                p.young,
+                p.poisson,
+                Damping::from_restitution(p.restitution),
+            ),
             friction: p.friction,
             rolling: Rolling::NONE,
         },
-        integrator: Integrator::SymplecticEuler,
+        integrator: p.integrator.integrator(),
         skin: None,
     });
     let r = p.grain_radius;

@@ -12,7 +12,9 @@ use super::keys::levenshtein;
 use super::structure::{self, describe};
 use super::{Kind, ScenarioError, ScenarioErrors, FRAME_FORMAT_NAMES};
 use regolith_testbeds::column::{self, ColumnParams, ColumnRow, ProfileRow};
-use regolith_testbeds::params::{ParamError, Progress, RunError};
+use regolith_testbeds::params::{
+    ContactModel, IntegratorKind, Keyword, ParamError, Progress, RunError,
+};
 use regolith_testbeds::pendulum::{self, PendulumParams, PendulumRow};
 use regolith_testbeds::projectile::{self, ProjectileParams, ProjectileRow};
 use regolith_testbeds::shapes::Packing;
@@ -122,6 +124,43 @@ macro_rules! optional_real {
     };
 }
 
+/// A keyword key ([`Keyword`]): an unknown text is refused with the allowed list, as the
+/// other kinds refuse theirs (`integrator = "x" is not known; valid: ...`).
+fn keyword<K: Keyword>(v: &Value) -> Result<K, String> {
+    match v.as_str() {
+        Some(s) => K::from_name(s)
+            .ok_or_else(|| format!("= \"{s}\" is not known; valid: {}", K::NAMES.join(", "))),
+        None => Err(format!("expected a string, found {}", describe(v))),
+    }
+}
+
+macro_rules! keyword {
+    ($key:literal, $doc:literal, $ty:ty, $($f:ident).+) => {
+        Field {
+            key: $key,
+            doc: $doc,
+            get: |p| Value::String(p.$($f).+.name().into()),
+            set: |p, v| {
+                p.$($f).+ = keyword::<$ty>(v)?;
+                Ok(())
+            },
+            computed: false,
+        }
+    };
+}
+
+/// `integrator`, the same key as the other kinds'.
+macro_rules! integrator {
+    () => {
+        keyword!(
+            "integrator",
+            "symplectic_euler | velocity_verlet | forward_euler | gear",
+            IntegratorKind,
+            integrator
+        )
+    };
+}
+
 macro_rules! integer {
     ($key:literal, $doc:literal, $($f:ident).+) => {
         Field {
@@ -144,6 +183,7 @@ fn pendulum_fields() -> Vec<Field<PendulumParams>> {
             "time step [s] (0.15 of the critical step of a 3.5 mm disk)",
             dt
         ),
+        integrator!(),
         real!(
             "settle_time",
             "bed settles, bar at rest above it [s]",
@@ -221,6 +261,12 @@ fn pendulum_fields() -> Vec<Field<PendulumParams>> {
             "polyurethane rubber [kg/m^3]",
             material.density
         ),
+        keyword!(
+            "material.model",
+            "contact law: linear (kn, kt) | hertz_mindlin (young, poisson)",
+            ContactModel,
+            material.model
+        ),
         real!(
             "material.kn",
             "normal stiffness [N/m]: E* t, E = 3.6 MPa (60A), nu = 0.5",
@@ -230,6 +276,16 @@ fn pendulum_fields() -> Vec<Field<PendulumParams>> {
             "material.kt",
             "tangential stiffness [N/m]: Mindlin's 2(1-nu)/(2-nu) K_n",
             material.kt
+        ),
+        real!(
+            "material.young",
+            "Young's modulus [Pa] (hertz_mindlin): 60A polyurethane",
+            material.young
+        ),
+        real!(
+            "material.poisson",
+            "Poisson's ratio (hertz_mindlin), in (-1, 0.5]: rubber",
+            material.poisson
         ),
         real!(
             "material.restitution",
@@ -257,6 +313,7 @@ fn pendulum_fields() -> Vec<Field<PendulumParams>> {
 fn projectile_fields() -> Vec<Field<ProjectileParams>> {
     vec![
         real!("dt", "time step [s]", dt),
+        integrator!(),
         real!(
             "settle_time",
             "bed settles before the release [s]",
@@ -310,12 +367,28 @@ fn projectile_fields() -> Vec<Field<ProjectileParams>> {
         ),
         integer!("bed.seed", "random seed of the radii", seed),
         real!("material.density", "nylon grains [kg/m^3]", grain_density),
+        keyword!(
+            "material.model",
+            "contact law: linear (kn, kt) | hertz_mindlin (young, poisson)",
+            ContactModel,
+            model
+        ),
         real!(
             "material.kn",
             "normal stiffness [N/m] (see the projectile module)",
             kn
         ),
         real!("material.kt", "tangential stiffness [N/m]", kt),
+        real!(
+            "material.young",
+            "Young's modulus [Pa] (hertz_mindlin): nylon",
+            young
+        ),
+        real!(
+            "material.poisson",
+            "Poisson's ratio (hertz_mindlin), in (-1, 0.5]: nylon",
+            poisson
+        ),
         real!("material.restitution", "head-on restitution", restitution),
         real!("material.friction", "grain-grain friction", friction.grain),
         real!(
@@ -359,6 +432,7 @@ fn column_fields() -> Vec<Field<ColumnParams>> {
             "time step [s] (0.16 of the critical step of the lightest grain)",
             dt
         ),
+        integrator!(),
         optional_real!(
             "settle_time",
             "settling before the wall goes [s] (default grows with the column height)",
@@ -405,8 +479,24 @@ fn column_fields() -> Vec<Field<ColumnParams>> {
         ),
         integer!("bed.seed", "random seed of the fill", seed),
         real!("material.density", "glass-like grains [kg/m^3]", density),
+        keyword!(
+            "material.model",
+            "contact law: linear (kn, kt) | hertz_mindlin (young, poisson)",
+            ContactModel,
+            model
+        ),
         real!("material.kn", "normal stiffness [N/m]", kn),
         real!("material.kt", "tangential stiffness [N/m]", kt),
+        real!(
+            "material.young",
+            "Young's modulus [Pa] (hertz_mindlin): as soft as kn, see the column module",
+            young
+        ),
+        real!(
+            "material.poisson",
+            "Poisson's ratio (hertz_mindlin), in (-1, 0.5]",
+            poisson
+        ),
         real!("material.restitution", "head-on restitution", restitution),
         real!("material.friction", "grain-grain friction", friction.grain),
         real!(

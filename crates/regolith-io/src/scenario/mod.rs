@@ -24,12 +24,13 @@ pub use schema::ScenarioFile;
 pub use structure::syntax_error;
 
 use regolith_engine::bodies::{Body, BodyCircle, Dof, Schedule};
-use regolith_engine::contact::{Damping, Friction, HertzMindlin, Linear, Model, Rolling};
+use regolith_engine::contact::{Damping, Friction, Rolling};
 use regolith_engine::grains::{ElementClass, Grain};
 use regolith_engine::integrate::Integrator;
 use regolith_engine::walls::{self, Wall};
 use regolith_engine::world::{Material, World, WorldConfig};
 use regolith_testbeds::filter::SavitzkyGolay;
+use regolith_testbeds::params::{ContactModel, Keyword};
 use regolith_testbeds::shapes::{self, BedSpec, Packing};
 use regolith_testbeds::wheel::{
     BedParams, ControlParams, WheelMaterial, WheelParams, WheelSim, WheelSpec,
@@ -57,7 +58,7 @@ pub enum Kind {
 pub const KIND_NAMES: [&str; 6] = ["bed", "custom", "wheel", "pendulum", "projectile", "column"];
 
 /// Contact-law keywords of `material.model`.
-pub const MODEL_NAMES: [&str; 2] = ["linear", "hertz_mindlin"];
+pub use regolith_testbeds::params::MODEL_NAMES;
 
 /// `walls.kind` keywords.
 pub const WALL_KIND_NAMES: [&str; 2] = ["segments", "circles"];
@@ -524,15 +525,9 @@ impl Scenario {
             Some(e) => Damping::from_restitution(e),
             None => Damping::absolute(m.cn.unwrap_or(0.0), m.ct.unwrap_or(0.0)),
         };
-        let model = if m.model == "hertz_mindlin" {
-            Model::HertzMindlin(HertzMindlin::from_material(m.young, m.poisson, damping))
-        } else {
-            Model::Linear(Linear {
-                kn: m.kn,
-                kt: m.kt,
-                damping,
-            })
-        };
+        let model = ContactModel::from_name(&m.model)
+            .expect("resolved")
+            .law(m.kn, m.kt, m.young, m.poisson, damping);
         let wall = match (&self.spec.walls, m.wall_friction) {
             (Some(w), _) => w.friction,
             (None, Some(f)) => f,

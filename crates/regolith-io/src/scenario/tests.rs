@@ -1,4 +1,5 @@
 use super::*;
+use regolith_engine::contact::Model;
 
 fn key_paths(v: &toml::Value, prefix: &str, out: &mut Vec<String>) {
     match v {
