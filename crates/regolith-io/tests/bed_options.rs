@@ -1,13 +1,18 @@
 //! `integrator` and `material.model` of the pendulum, projectile and column kinds: the
 //! defaults are today's (symplectic Euler, the linear law), other values reach the world and
-//! change the run, and the physics stays sound.
+//! change the run, and the physics stays sound. Keywords are parsed into enums at the
+//! scenario boundary: every keyword has its value, and an unknown one is refused, never
+//! mapped to a default.
 
 use regolith_engine::Model;
 use regolith_io::scenario::{Appendage, Scenario};
+use regolith_io::scenario::{WallKind, BODY_CLASS_NAMES, DOF_NAMES, WALL_KIND_NAMES};
 use regolith_testbeds::column::column_world;
-use regolith_testbeds::params::{ContactModel, IntegratorKind, Keyword};
+use regolith_testbeds::control::{ControlMode, CONTROL_MODES};
+use regolith_testbeds::params::{ContactModel, IntegratorKind, Keyword, MODEL_NAMES};
 use regolith_testbeds::pendulum::{pendulum_world, run_pendulum, PendulumSummary};
 use regolith_testbeds::projectile::{projectile_world, run_projectile, ProjectileSummary};
+use regolith_testbeds::shapes::{Packing, PACKING_NAMES};
 
 fn scenario(name: &str, sets: &[&str]) -> Scenario {
     let sets: Vec<String> = sets.iter().map(|s| s.to_string()).collect();
@@ -259,5 +264,63 @@ fn a_hertz_mindlin_projectile_penetrates_a_plausible_depth() {
         "hertz {} m, linear {} m",
         hertz.max_penetration,
         linear.max_penetration
+    );
+}
+
+fn keywords_round_trip<K: Keyword + PartialEq + std::fmt::Debug>(names: &[&str]) {
+    assert_eq!(K::NAMES, names);
+    assert_eq!(K::ALL.len(), names.len());
+    for (&k, &n) in K::ALL.iter().zip(names) {
+        assert_eq!(k.name(), n);
+        assert_eq!(K::from_name(n), Some(k), "{n}");
+    }
+    for bad in ["", "cruise", "Linear", "gear "] {
+        assert_eq!(K::from_name(bad), None, "{bad:?}");
+    }
+}
+
+#[test]
+fn every_keyword_has_one_value_and_unknown_text_has_none() {
+    keywords_round_trip::<IntegratorKind>(&regolith_engine::integrate::INTEGRATOR_NAMES);
+    keywords_round_trip::<ContactModel>(&MODEL_NAMES);
+    keywords_round_trip::<ControlMode>(&CONTROL_MODES);
+    keywords_round_trip::<WallKind>(&WALL_KIND_NAMES);
+    for n in PACKING_NAMES {
+        assert_eq!(Packing::from_name(n).map(|p| p.name()), Some(n));
+    }
+    assert_eq!(Packing::from_name("loose"), None);
+    for n in DOF_NAMES {
+        assert!(regolith_io::scenario::dof_of(n).is_some(), "{n}");
+    }
+    assert!(regolith_io::scenario::dof_of("prescribed").is_none());
+    for n in BODY_CLASS_NAMES {
+        assert!(regolith_io::scenario::body_class_of(n).is_some(), "{n}");
+    }
+    assert!(regolith_io::scenario::body_class_of("grain").is_none());
+}
+
+#[test]
+fn the_wheel_takes_its_control_mode_as_a_value_and_refuses_unknown_ones() {
+    for &m in ControlMode::ALL {
+        let s = scenario("wheel", &[&format!("control.mode=\"{}\"", m.name())]);
+        assert_eq!(s.wheel_params().control.mode, m);
+    }
+    assert_eq!(
+        scenario("wheel", &[]).wheel_params().control.mode,
+        ControlMode::AngularVelocity
+    );
+    let e = Scenario::builtin("wheel", &["control.mode=\"cruise\"".to_string()])
+        .unwrap_err()
+        .to_string();
+    assert_eq!(
+        e,
+        "control.mode = \"cruise\": allowed one of angular_velocity, slip, torque"
+    );
+    let e = Scenario::builtin("wheel", &["bed.packing=\"loose\"".to_string()])
+        .unwrap_err()
+        .to_string();
+    assert_eq!(
+        e,
+        "bed.packing = \"loose\" is not known; valid: hcp, square, random"
     );
 }

@@ -2,6 +2,8 @@
 //! (keys: duration, settle_time, threads, lug_length, lug_width, lugs, traction_load, mode,
 //! slip, omega, gain, length, depth). Prints the settle report, the omega band in steady
 //! travel, the summary and the timing.
+use regolith_testbeds::control::ControlMode;
+use regolith_testbeds::params::Keyword;
 use regolith_testbeds::wheel::{run_wheel, WheelParams};
 
 fn main() {
@@ -18,7 +20,7 @@ fn main() {
             "lug_width" => p.wheel.lug_width = f(),
             "lugs" => p.wheel.lugs = f() as i64,
             "traction_load" => p.control.traction_load = f(),
-            "mode" => p.control.mode = v.to_string(),
+            "mode" => p.control.mode = ControlMode::from_name(v).expect("a control mode"),
             "slip" => p.control.slip = f(),
             "omega" => p.control.omega = f(),
             "gain" => p.control.gain = f(),

@@ -201,6 +201,34 @@ fn free(b: &mut Body) {
 /// The control modes of `control.mode`.
 pub const CONTROL_MODES: [&str; 3] = ["angular_velocity", "slip", "torque"];
 
+/// `control.mode`: how the wheel is driven after the settle phase.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum ControlMode {
+    /// `angular_velocity`: omega held at `control.omega` against `control.traction_load`.
+    #[default]
+    AngularVelocity,
+    /// `slip`: omega and the hub speed held at `control.omega` and `control.slip`.
+    Slip,
+    /// `torque`: `control.torque` applied against `control.traction_load`.
+    Torque,
+}
+
+impl crate::params::Keyword for ControlMode {
+    const NAMES: &'static [&'static str] = &CONTROL_MODES;
+    const ALL: &'static [Self] = &[
+        ControlMode::AngularVelocity,
+        ControlMode::Slip,
+        ControlMode::Torque,
+    ];
+    fn name(self) -> &'static str {
+        match self {
+            ControlMode::AngularVelocity => CONTROL_MODES[0],
+            ControlMode::Slip => CONTROL_MODES[1],
+            ControlMode::Torque => CONTROL_MODES[2],
+        }
+    }
+}
+
 /// One wheel drive of any mode, switchable between phases.
 #[derive(Clone, Debug, PartialEq)]
 pub enum Control {

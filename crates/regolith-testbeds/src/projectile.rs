@@ -143,7 +143,7 @@ impl ProjectileParams {
                 self.rows.div_ceil(2) * self.columns
                     + (self.rows / 2) * self.columns.saturating_sub(1)
             }
-            _ => self.rows * self.columns,
+            Packing::Square | Packing::Random => self.rows * self.columns,
         }
     }
 
@@ -161,7 +161,7 @@ impl ProjectileParams {
     pub fn row_pitch(&self) -> f64 {
         match self.packing {
             Packing::Hexagonal => 3f64.sqrt() * self.grain_radius,
-            _ => 2.0 * self.grain_radius,
+            Packing::Square | Packing::Random => 2.0 * self.grain_radius,
         }
     }
 

@@ -30,6 +30,15 @@ impl Packing {
             _ => None,
         }
     }
+
+    /// Scenario keyword (one of [`PACKING_NAMES`]).
+    pub fn name(self) -> &'static str {
+        match self {
+            Packing::Hexagonal => PACKING_NAMES[0],
+            Packing::Square => PACKING_NAMES[1],
+            Packing::Random => PACKING_NAMES[2],
+        }
+    }
 }
 
 /// A bed request: the box `[0, length] x [0, depth]`, grain radii in `[radius_min,

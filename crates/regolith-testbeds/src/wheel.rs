@@ -8,9 +8,9 @@
 //! for finer control (frames, progress), [`WheelSim`] with [`WheelSim::settle`] and
 //! [`WheelSim::drive_steps`].
 
-use crate::control::{self, AngularVelocity, Control, Settle, Shared, Slip, Torque};
+use crate::control::{self, AngularVelocity, Control, ControlMode, Settle, Shared, Slip, Torque};
 use crate::observe::wheel::{surface_height, WheelProbe, WheelRow, WheelSummary};
-use crate::shapes::{self, BedSpec, Packing, PACKING_NAMES};
+use crate::shapes::{self, BedSpec, Packing};
 use regolith_engine::bodies::{Body, BodyId};
 use regolith_engine::contact::{Damping, Friction, Linear, Model, Rolling};
 use regolith_engine::grains::Grain;
@@ -31,8 +31,8 @@ pub struct BedParams {
     pub radius_min: Option<f64>,
     /// `bed.radius_max` largest radius [m] (default: `radius`).
     pub radius_max: Option<f64>,
-    /// `bed.packing`: `hcp` (default), `square` or `random`.
-    pub packing: String,
+    /// `bed.packing`: [`Packing::Hexagonal`] (`hcp`, default), `square` or `random`.
+    pub packing: Packing,
     /// `bed.seed` random seed (default 1).
     pub seed: u64,
 }
@@ -45,7 +45,7 @@ impl Default for BedParams {
             radius: 0.002,
             radius_min: None,
             radius_max: None,
-            packing: "hcp".into(),
+            packing: Packing::Hexagonal,
             seed: 1,
         }
     }
@@ -129,8 +129,8 @@ impl WheelSpec {
 /// `control.*`.
 #[derive(Clone, Debug, PartialEq)]
 pub struct ControlParams {
-    /// `control.mode`: one of [`control::CONTROL_MODES`] (default `angular_velocity`).
-    pub mode: String,
+    /// `control.mode` ([`ControlMode::AngularVelocity`] by default).
+    pub mode: ControlMode,
     /// `control.omega` omega* [rad/s] (2.0, seed section 3.3).
     pub omega: f64,
     /// `control.slip` set slip s* of `slip` mode, in [0, 1) (0.2).
@@ -147,7 +147,7 @@ pub struct ControlParams {
 impl Default for ControlParams {
     fn default() -> Self {
         ControlParams {
-            mode: "angular_velocity".into(),
+            mode: ControlMode::AngularVelocity,
             omega: 2.0,
             slip: 0.2,
             traction_load: 4.9,
@@ -287,13 +287,6 @@ impl WheelParams {
                 format!("<= bed.radius_max ({rmax})"),
             ));
         }
-        if Packing::from_name(&b.packing).is_none() {
-            return Err(bad(
-                "bed.packing",
-                format!("\"{}\"", b.packing),
-                format!("one of {}", PACKING_NAMES.join(", ")),
-            ));
-        }
         // Counted in floating point, so that huge beds are refused, not skipped.
         let what = format!(
             "a {} m x {} m bed of radius {rmax} m",
@@ -356,13 +349,6 @@ impl WheelParams {
             ));
         }
         let c = &self.control;
-        if !control::CONTROL_MODES.contains(&c.mode.as_str()) {
-            return Err(bad(
-                "control.mode",
-                format!("\"{}\"", c.mode),
-                format!("one of {}", control::CONTROL_MODES.join(", ")),
-            ));
-        }
         non_negative("control.omega", c.omega)?;
         if !(c.slip >= 0.0 && c.slip < 1.0) {
             let allowed = if c.slip.is_nan() {
@@ -441,7 +427,7 @@ pub fn wheel_world(p: &WheelParams) -> Result<(World, WheelHandles), ParamError>
         depth: p.bed.depth,
         radius_min: rmin,
         radius_max: rmax,
-        packing: Packing::from_name(&p.bed.packing).expect("validated"),
+        packing: p.bed.packing,
         gap: 0.001,
         seed: p.bed.seed,
     };
@@ -614,15 +600,15 @@ impl WheelSim {
         let (p, id) = (&self.params, self.handles.wheel);
         let c = &p.control;
         let w = &p.wheel;
-        let control = match c.mode.as_str() {
-            "slip" => Control::Slip(Slip::new(id, c.omega, c.slip, w.radius, w.load)),
-            "torque" => Control::Torque(Torque {
+        let control = match c.mode {
+            ControlMode::Slip => Control::Slip(Slip::new(id, c.omega, c.slip, w.radius, w.load)),
+            ControlMode::Torque => Control::Torque(Torque {
                 body: id,
                 torque: c.torque,
                 traction_load: c.traction_load,
                 load: w.load,
             }),
-            _ => Control::AngularVelocity(AngularVelocity::new(
+            ControlMode::AngularVelocity => Control::AngularVelocity(AngularVelocity::new(
                 id,
                 c.omega,
                 c.gain,
@@ -787,12 +773,6 @@ mod tests {
         );
         check(&|p| p.control.slip = 1.0, "control.slip", "[0, 1)");
         check(&|p| p.control.slip = -0.1, "control.slip", "[0, 1)");
-        check(
-            &|p| p.control.mode = "cruise".into(),
-            "control.mode",
-            "angular_velocity, slip, torque",
-        );
-        check(&|p| p.bed.packing = "foo".into(), "bed.packing", "hcp");
         check(&|p| p.wheel.x0 = 0.05, "wheel.x0", "inside the box");
     }
 }

@@ -163,7 +163,7 @@ fn lugs_of_the_built_wheel_cover_their_rectangles() {
 #[test]
 fn summary_is_the_mean_of_the_series_and_slip_control_holds_its_slip() {
     let mut p = small_bed();
-    p.control.mode = "slip".into();
+    p.control.mode = regolith_testbeds::control::ControlMode::Slip;
     p.control.slip = 0.3;
     p.duration = 0.2;
     let mut seen = 0usize;

@@ -333,12 +333,7 @@ fn projectile_fields() -> Vec<Field<ProjectileParams>> {
         Field {
             key: "bed.packing",
             doc: "square | hcp (closely packed rectangular bed)",
-            get: |p| {
-                Value::String(match p.packing {
-                    Packing::Hexagonal => "hcp".into(),
-                    _ => "square".into(),
-                })
-            },
+            get: |p| Value::String(p.packing.name().into()),
             set: |p, v| match v.as_str() {
                 Some("square") => {
                     p.packing = Packing::Square;

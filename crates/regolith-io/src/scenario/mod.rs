@@ -29,6 +29,7 @@ use regolith_engine::grains::{ElementClass, Grain};
 use regolith_engine::integrate::Integrator;
 use regolith_engine::walls::{self, Wall};
 use regolith_engine::world::{Material, World, WorldConfig};
+use regolith_testbeds::control::ControlMode;
 use regolith_testbeds::filter::SavitzkyGolay;
 use regolith_testbeds::params::{ContactModel, Keyword};
 use regolith_testbeds::shapes::{self, BedSpec, Packing};
@@ -231,7 +232,8 @@ pub enum Prepared {
     Appendage(Box<Appendage>),
 }
 
-/// The wheel engine's parameters of a (resolved) scenario file.
+/// The wheel engine's parameters of a scenario file whose keywords (`bed.packing`,
+/// `control.mode`) are validated.
 pub(crate) fn wheel_params_of(f: &File) -> WheelParams {
     let d = WheelParams::default();
     let m = &f.material;
@@ -266,7 +268,7 @@ pub(crate) fn wheel_params_of(f: &File) -> WheelParams {
             radius: rmin,
             radius_min: Some(rmin),
             radius_max: Some(rmax),
-            packing: b.packing.clone(),
+            packing: Packing::from_name(&b.packing).expect("validated"),
             seed: b.seed,
         },
         wheel: WheelSpec {
@@ -281,7 +283,7 @@ pub(crate) fn wheel_params_of(f: &File) -> WheelParams {
             x0: w.x0,
         },
         control: ControlParams {
-            mode: c.mode.clone(),
+            mode: ControlMode::from_name(&c.mode).expect("validated"),
             omega: c.omega,
             slip: c.slip,
             traction_load: c.traction_load,
@@ -690,7 +692,7 @@ impl Scenario {
         let w = self.spec.walls.as_ref().expect("resolved walls");
         let height = w.height.expect("resolved");
         let length = b.length.expect("resolved");
-        if w.kind == "segments" {
+        if WallKind::from_name(&w.kind).expect("resolved") == WallKind::Segments {
             for wall in walls::open_box(0.0, length, 0.0, height) {
                 world.add_wall(wall);
             }
@@ -747,25 +749,66 @@ impl Scenario {
             .collect();
         let name = b.name.clone().unwrap_or_else(|| format!("body{k}"));
         let mut body = Body::new(&name, com, mass, inertia, circles);
+        let named = |n: &str| dof_of(n).expect("resolved");
         let dof = |d: &DofSpec| match d {
-            DofSpec::Name(n) if n == "free" => Dof::Free,
-            DofSpec::Name(_) => Dof::fixed(),
+            DofSpec::Name(n) => named(n),
             DofSpec::Table(p) => Dof::Prescribed(Schedule {
                 points: p.iter().map(|q| (q[0], q[1])).collect(),
             }),
         };
         body.motion = match &b.motion {
-            MotionSpec::Name(n) if n == "free" => [Dof::Free, Dof::Free, Dof::Free],
-            MotionSpec::Name(_) => [Dof::fixed(), Dof::fixed(), Dof::fixed()],
+            MotionSpec::Name(n) => [named(n), named(n), named(n)],
             MotionSpec::Table(t) => [dof(&t.vx), dof(&t.vy), dof(&t.omega)],
         };
         body.vel = b.velocity;
         body.omega = b.omega;
         body.gravity = b.gravity;
-        if b.class == "wall" {
-            body.class = ElementClass::Wall;
-        }
+        body.class = body_class_of(&b.class).expect("resolved");
         body
+    }
+}
+
+/// `walls.kind` of a bed's box.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum WallKind {
+    /// `segments`: analytic wall segments.
+    Segments,
+    /// `circles`: fixed bodies of circles of the largest grain radius.
+    Circles,
+}
+
+impl Keyword for WallKind {
+    const NAMES: &'static [&'static str] = &WALL_KIND_NAMES;
+    const ALL: &'static [Self] = &[WallKind::Segments, WallKind::Circles];
+    fn name(self) -> &'static str {
+        match self {
+            WallKind::Segments => WALL_KIND_NAMES[0],
+            WallKind::Circles => WALL_KIND_NAMES[1],
+        }
+    }
+}
+
+/// Keywords of a custom body's `motion` and of each of its degrees of freedom.
+pub const DOF_NAMES: [&str; 2] = ["fixed", "free"];
+
+/// A degree of freedom by keyword (one of [`DOF_NAMES`]).
+pub fn dof_of(name: &str) -> Option<Dof> {
+    match name {
+        "fixed" => Some(Dof::fixed()),
+        "free" => Some(Dof::Free),
+        _ => None,
+    }
+}
+
+/// Keywords of a custom body's `class`.
+pub const BODY_CLASS_NAMES: [&str; 2] = ["body", "wall"];
+
+/// A custom body's element class by keyword (one of [`BODY_CLASS_NAMES`]).
+pub fn body_class_of(name: &str) -> Option<ElementClass> {
+    match name {
+        "body" => Some(ElementClass::Body),
+        "wall" => Some(ElementClass::Wall),
+        _ => None,
     }
 }
 

@@ -182,7 +182,8 @@ impl ControlSection {
         regolith_testbeds::wheel::ControlParams::default()
     }
     fn d_mode() -> String {
-        Self::c().mode
+        use regolith_testbeds::params::Keyword;
+        Self::c().mode.name().into()
     }
     fn d_omega() -> f64 {
         Self::c().omega

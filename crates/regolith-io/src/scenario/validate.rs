@@ -7,9 +7,11 @@ use super::schema::{
 };
 use super::{
     body_mass_properties, wheel_params_of, Kind, Scenario, ScenarioError, ScenarioErrors,
-    FRAME_FORMAT_NAMES, KIND_NAMES, MODEL_NAMES, WALL_KIND_NAMES,
+    BODY_CLASS_NAMES, DOF_NAMES, FRAME_FORMAT_NAMES, KIND_NAMES, MODEL_NAMES, WALL_KIND_NAMES,
 };
 use regolith_engine::integrate::INTEGRATOR_NAMES;
+use regolith_testbeds::control::{ControlMode, CONTROL_MODES};
+use regolith_testbeds::params::Keyword;
 use regolith_testbeds::shapes::PACKING_NAMES;
 
 /// Grains may overlap each other or a wall by this fraction of the smaller radius at t = 0.
@@ -458,7 +460,14 @@ fn resolve_wheel(c: &mut Checker, f: &mut ScenarioFile) -> f64 {
             wheel.radius,
         ));
     }
-    f.control.get_or_insert_with(ControlSection::default);
+    let mode = &f.control.get_or_insert_with(ControlSection::default).mode;
+    if ControlMode::from_name(mode).is_none() {
+        // The wording of the wheel's own checks (`= "x": allowed one of ...`).
+        c.err(
+            "control.mode",
+            format!("= \"{mode}\": allowed one of {}", CONTROL_MODES.join(", ")),
+        );
+    }
     f.observe.get_or_insert_with(ObserveSection::default);
     let filter = f.filter.get_or_insert_with(FilterSection::default);
     if let Err(e) = regolith_testbeds::filter::SavitzkyGolay::new(filter.window, filter.order) {
@@ -608,10 +617,10 @@ fn resolve_custom(c: &mut Checker, f: &mut ScenarioFile) -> f64 {
         c.finite(&format!("{p}.velocity[0]"), b.velocity[0]);
         c.finite(&format!("{p}.velocity[1]"), b.velocity[1]);
         c.finite(&format!("{p}.omega"), b.omega);
-        c.one_of(&format!("{p}.class"), &b.class, &["body", "wall"]);
+        c.one_of(&format!("{p}.class"), &b.class, &BODY_CLASS_NAMES);
         match &b.motion {
             MotionSpec::Name(n) => {
-                c.one_of(&format!("{p}.motion"), n, &["fixed", "free"]);
+                c.one_of(&format!("{p}.motion"), n, &DOF_NAMES);
             }
             MotionSpec::Table(t) => {
                 for (n, d) in [("vx", &t.vx), ("vy", &t.vy), ("omega", &t.omega)] {
@@ -635,7 +644,7 @@ fn resolve_custom(c: &mut Checker, f: &mut ScenarioFile) -> f64 {
 fn dof(c: &mut Checker, key: &str, d: &DofSpec) {
     match d {
         DofSpec::Name(n) => {
-            c.one_of(key, n, &["fixed", "free"]);
+            c.one_of(key, n, &DOF_NAMES);
         }
         DofSpec::Table(points) => {
             if points.is_empty() {
