@@ -208,3 +208,122 @@ pub fn table_3_2_material() -> regolith_engine::Material {
         rolling: regolith_engine::Rolling::NONE,
     }
 }
+
+/// A scenario keyword parsed into a value: the scenario layer turns the text of a key into
+/// one of these once, refusing any other text with [`Keyword::NAMES`]; the test beds take the
+/// value, so no code path maps an unknown text to a default.
+pub trait Keyword: Sized + Copy + 'static {
+    /// The keywords, in the order messages list them.
+    const NAMES: &'static [&'static str];
+    /// The keyword of the value.
+    fn name(self) -> &'static str;
+    /// The value of a keyword; `None` for any text not in [`Keyword::NAMES`].
+    fn from_name(s: &str) -> Option<Self>;
+    /// Every value, in [`Keyword::NAMES`] order.
+    fn all() -> Vec<Self> {
+        Self::NAMES
+            .iter()
+            .map(|n| Self::from_name(n).expect("every keyword names a value"))
+            .collect()
+    }
+}
+
+/// `integrator` of a scenario: one of the engine's registered integrators, by keyword (the
+/// engine's [`Integrator`](regolith_engine::Integrator) carries Gear's per-grain state, so
+/// parameter structs hold this and make a fresh integrator when they build a world).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct IntegratorKind(&'static str);
+
+impl IntegratorKind {
+    /// `symplectic_euler`, the default of every kind.
+    pub const SYMPLECTIC_EULER: IntegratorKind =
+        IntegratorKind(<regolith_engine::integrate::symplectic_euler::SymplecticEuler as regolith_engine::integrate::Stages>::NAME);
+
+    /// A fresh engine integrator of this kind.
+    pub fn integrator(self) -> regolith_engine::Integrator {
+        regolith_engine::Integrator::from_name(self.0).expect("a registered integrator")
+    }
+}
+
+impl Default for IntegratorKind {
+    fn default() -> Self {
+        Self::SYMPLECTIC_EULER
+    }
+}
+
+impl Keyword for IntegratorKind {
+    const NAMES: &'static [&'static str] = regolith_engine::integrate::INTEGRATOR_NAMES;
+    fn name(self) -> &'static str {
+        self.0
+    }
+    fn from_name(s: &str) -> Option<Self> {
+        Self::NAMES
+            .iter()
+            .find(|n| **n == s)
+            .map(|n| IntegratorKind(n))
+    }
+}
+
+/// `material.model`: one of the engine's registered contact laws, by keyword.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct ContactModel(&'static str);
+
+impl ContactModel {
+    /// `linear`: spring-dashpot of stiffnesses `material.kn`, `material.kt` (the default of
+    /// every kind).
+    pub const LINEAR: ContactModel =
+        ContactModel(<regolith_engine::Linear as regolith_engine::contact::ContactLaw>::NAME);
+
+    /// The engine's contact law built from the material values it takes (linear: `kn`,
+    /// `kt`; Hertz-Mindlin: `young`, `poisson`, both elements of one material), with `damping`.
+    pub fn law(
+        self,
+        kn: f64,
+        kt: f64,
+        young: f64,
+        poisson: f64,
+        damping: regolith_engine::Damping,
+    ) -> regolith_engine::Model {
+        let params = regolith_engine::contact::LawParams {
+            kn,
+            kt,
+            young,
+            poisson,
+            damping,
+        };
+        regolith_engine::Model::from_name(self.0, &params).expect("a registered contact law")
+    }
+}
+
+impl Default for ContactModel {
+    fn default() -> Self {
+        Self::LINEAR
+    }
+}
+
+impl Keyword for ContactModel {
+    const NAMES: &'static [&'static str] = regolith_engine::Model::NAMES;
+    fn name(self) -> &'static str {
+        self.0
+    }
+    fn from_name(s: &str) -> Option<Self> {
+        Self::NAMES
+            .iter()
+            .find(|n| **n == s)
+            .map(|n| ContactModel(n))
+    }
+}
+
+/// `material.young` > 0 and `material.poisson` in (-1, 0.5] (0.5: incompressible, rubber) of
+/// a Hertz-Mindlin material.
+pub fn hertz_material(young: f64, poisson: f64) -> Result<(), ParamError> {
+    positive("material.young", young)?;
+    if !(poisson > -1.0 && poisson <= 0.5) {
+        return Err(ParamError::new(
+            "material.poisson",
+            poisson,
+            "allowed: -1 < poisson <= 0.5",
+        ));
+    }
+    Ok(())
+}

@@ -26,14 +26,16 @@ pub use structure::syntax_error;
 
 use appendage_bed::AppendageBed;
 use regolith_engine::bodies::{Body, BodyCircle, Dof, Schedule};
-use regolith_engine::contact::{Damping, Friction, LawParams, Model, Rolling};
+use regolith_engine::contact::{Damping, Friction, Rolling};
 use regolith_engine::grains::{ElementClass, Grain};
 use regolith_engine::integrate::Integrator;
 use regolith_engine::walls::{self, Wall};
 use regolith_engine::world::{Material, World, WorldConfig};
 use regolith_testbeds::beds::stepped::SteppedBed;
 use regolith_testbeds::beds::wheel::WheelBed;
+use regolith_testbeds::control::ControlMode;
 use regolith_testbeds::filter::SavitzkyGolay;
+use regolith_testbeds::params::{ContactModel, Keyword};
 use regolith_testbeds::shapes::{self, BedSpec, Packing};
 use regolith_testbeds::testbed::TestBed;
 use regolith_testbeds::wheel::{
@@ -62,7 +64,7 @@ pub enum Kind {
 pub const KIND_NAMES: [&str; 6] = ["bed", "custom", "wheel", "pendulum", "projectile", "column"];
 
 /// Contact-law keywords of `material.model`.
-pub const MODEL_NAMES: &[&str] = Model::NAMES;
+pub const MODEL_NAMES: &[&str] = regolith_engine::Model::NAMES;
 
 /// `walls.kind` keywords.
 pub const WALL_KIND_NAMES: [&str; 2] = ["segments", "circles"];
@@ -224,7 +226,8 @@ pub struct WheelBuilt {
     pub warnings: Vec<String>,
 }
 
-/// The wheel engine's parameters of a (resolved) scenario file.
+/// The wheel engine's parameters of a scenario file whose keywords (`bed.packing`,
+/// `control.mode`) are validated.
 pub(crate) fn wheel_params_of(f: &File) -> WheelParams {
     let d = WheelParams::default();
     let m = &f.material;
@@ -259,7 +262,7 @@ pub(crate) fn wheel_params_of(f: &File) -> WheelParams {
             radius: rmin,
             radius_min: Some(rmin),
             radius_max: Some(rmax),
-            packing: b.packing.clone(),
+            packing: Packing::from_name(&b.packing).expect("validated"),
             seed: b.seed,
         },
         wheel: WheelSpec {
@@ -274,7 +277,7 @@ pub(crate) fn wheel_params_of(f: &File) -> WheelParams {
             x0: w.x0,
         },
         control: ControlParams {
-            mode: c.mode.clone(),
+            mode: ControlMode::from_name(&c.mode).expect("validated"),
             omega: c.omega,
             slip: c.slip,
             traction_load: c.traction_load,
@@ -552,14 +555,9 @@ impl Scenario {
             Some(e) => Damping::from_restitution(e),
             None => Damping::absolute(m.cn.unwrap_or(0.0), m.ct.unwrap_or(0.0)),
         };
-        let params = LawParams {
-            kn: m.kn,
-            kt: m.kt,
-            young: m.young,
-            poisson: m.poisson,
-            damping,
-        };
-        let model = Model::from_name(&m.model, &params).expect("material.model was checked");
+        let model = ContactModel::from_name(&m.model)
+            .expect("resolved")
+            .law(m.kn, m.kt, m.young, m.poisson, damping);
         let wall = match (&self.spec.walls, m.wall_friction) {
             (Some(w), _) => w.friction,
             (None, Some(f)) => f,
@@ -722,7 +720,7 @@ impl Scenario {
         let w = self.spec.walls.as_ref().expect("resolved walls");
         let height = w.height.expect("resolved");
         let length = b.length.expect("resolved");
-        if w.kind == "segments" {
+        if WallKind::from_name(&w.kind).expect("resolved") == WallKind::Segments {
             for wall in walls::open_box(0.0, length, 0.0, height) {
                 world.add_wall(wall);
             }
@@ -779,25 +777,70 @@ impl Scenario {
             .collect();
         let name = b.name.clone().unwrap_or_else(|| format!("body{k}"));
         let mut body = Body::new(&name, com, mass, inertia, circles);
+        let named = |n: &str| dof_of(n).expect("resolved");
         let dof = |d: &DofSpec| match d {
-            DofSpec::Name(n) if n == "free" => Dof::Free,
-            DofSpec::Name(_) => Dof::fixed(),
+            DofSpec::Name(n) => named(n),
             DofSpec::Table(p) => Dof::Prescribed(Schedule {
                 points: p.iter().map(|q| (q[0], q[1])).collect(),
             }),
         };
         body.motion = match &b.motion {
-            MotionSpec::Name(n) if n == "free" => [Dof::Free, Dof::Free, Dof::Free],
-            MotionSpec::Name(_) => [Dof::fixed(), Dof::fixed(), Dof::fixed()],
+            MotionSpec::Name(n) => [named(n), named(n), named(n)],
             MotionSpec::Table(t) => [dof(&t.vx), dof(&t.vy), dof(&t.omega)],
         };
         body.vel = b.velocity;
         body.omega = b.omega;
         body.gravity = b.gravity;
-        if b.class == "wall" {
-            body.class = ElementClass::Wall;
-        }
+        body.class = body_class_of(&b.class).expect("resolved");
         body
+    }
+}
+
+/// `walls.kind` of a bed's box.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum WallKind {
+    /// `segments`: analytic wall segments.
+    Segments,
+    /// `circles`: fixed bodies of circles of the largest grain radius.
+    Circles,
+}
+
+impl Keyword for WallKind {
+    const NAMES: &'static [&'static str] = &WALL_KIND_NAMES;
+    fn name(self) -> &'static str {
+        match self {
+            WallKind::Segments => WALL_KIND_NAMES[0],
+            WallKind::Circles => WALL_KIND_NAMES[1],
+        }
+    }
+    fn from_name(s: &str) -> Option<Self> {
+        [WallKind::Segments, WallKind::Circles]
+            .into_iter()
+            .find(|k| k.name() == s)
+    }
+}
+
+/// Keywords of a custom body's `motion` and of each of its degrees of freedom.
+pub const DOF_NAMES: [&str; 2] = ["fixed", "free"];
+
+/// A degree of freedom by keyword (one of [`DOF_NAMES`]).
+pub fn dof_of(name: &str) -> Option<Dof> {
+    match name {
+        "fixed" => Some(Dof::fixed()),
+        "free" => Some(Dof::Free),
+        _ => None,
+    }
+}
+
+/// Keywords of a custom body's `class`.
+pub const BODY_CLASS_NAMES: [&str; 2] = ["body", "wall"];
+
+/// A custom body's element class by keyword (one of [`BODY_CLASS_NAMES`]).
+pub fn body_class_of(name: &str) -> Option<ElementClass> {
+    match name {
+        "body" => Some(ElementClass::Body),
+        "wall" => Some(ElementClass::Wall),
+        _ => None,
     }
 }
 
