@@ -1,4 +1,4 @@
-//! The `regolith` command-line tool (DESIGN "User-facing contract"). It owns files, progress
+//! The `regolith` command-line tool (README.md). It owns files, progress
 //! and exit codes: 0 success, 2 bad input (the message names the key), 1 runtime failure.
 
 #[macro_use]
@@ -52,7 +52,7 @@ enum Command {
         #[command(subcommand)]
         action: ScenarioAction,
     },
-    /// Time the peer benchmark bed (DESIGN "Performance").
+    /// Time the peer benchmark bed (the LAMMPS comparison bed of bench/).
     Bench {
         /// Number of grains (a sqrt(N) x sqrt(N) hexagonal bed).
         #[arg(long, default_value_t = 10_000)]

@@ -375,7 +375,7 @@ fn a_real_vtk_reader_opens_the_frames() {
 
 #[test]
 fn pendulum_time_series_get_their_figure() {
-    // The pendulum columns of DESIGN.md in a run directory (the frames of a custom run,
+    // The documented pendulum columns in a run directory (the frames of a custom run,
     // relabelled a pendulum run).
     let d = scratch("pendulum");
     small_run(&d, "custom", &[]);

@@ -1,4 +1,4 @@
-//! The world and its step pipeline (seed section 2, DESIGN "Data flow of one run"):
+//! The world and its step pipeline (seed section 2, ARCHITECTURE.md "Data flow of one step"):
 //! pre-force integration -> neighbour update -> contact forces -> sum onto grains and bodies ->
 //! drives -> post-force integration -> bodies and their circles -> time and events.
 //! State lives in the sets (`grains`, `bodies`, `walls`, `neighbors`); `step` is a list of

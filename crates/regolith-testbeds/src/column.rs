@@ -29,7 +29,7 @@
 //!   `rest_hold`).
 //!
 //! Material (the seed does not give it): glass-like disks, density 2500 kg/m^3, thickness
-//! 0.1 m (DESIGN default), K_n = 5e5 N/m (a grain under 100 grains of column overlaps by 0.3%
+//! 0.1 m (the default), K_n = 5e5 N/m (a grain under 100 grains of column overlaps by 0.3%
 //! of its radius), K_t = K_n / 3 (equal normal and tangential contact periods for a disk),
 //! restitution 0.5, friction 0.5 between grains and with the walls and floor, rolling
 //! resistance mu_r = 0.2. Disks without rolling resistance roll on for ever: measured with
@@ -479,7 +479,7 @@ impl ProfileRow {
     pub const COLUMNS: [&'static str; 3] = ["t", "x", "h"];
 }
 
-/// Summary of a column run (DESIGN keys first).
+/// Summary of a column run (the documented keys first).
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct ColumnSummary {
     /// a, as asked.
@@ -507,7 +507,7 @@ pub struct ColumnSummary {
 }
 
 impl ColumnSummary {
-    /// `summary.json` figures, DESIGN keys first.
+    /// `summary.json` figures, the documented keys first.
     pub fn entries(&self) -> Vec<(&'static str, f64)> {
         vec![
             ("aspect", self.aspect),

@@ -40,7 +40,7 @@ pub const EXPERIMENT_BED_LENGTH: f64 = 40.0 * 0.014 + 0.007;
 /// Depth of the experiment's bed [m]: 13 hexagonal rows of 14 mm disks, 2 r + 12 sqrt(3) r.
 pub const EXPERIMENT_BED_DEPTH: f64 = 0.014 + 12.0 * 1.732_050_807_568_877_2 * 0.007;
 
-/// Contact material of the rubber disks (DESIGN keys `material.{density, model, kn, kt, young,
+/// Contact material of the rubber disks (keys `material.{density, model, kn, kt, young,
 /// poisson, restitution, friction}` and `walls.friction`).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct PendulumMaterial {
@@ -505,7 +505,7 @@ pub fn pendulum_world(p: &PendulumParams) -> Result<PendulumSetup, ParamError> {
     })
 }
 
-/// One row of the pendulum's `timeseries.csv` (DESIGN columns).
+/// One row of the pendulum's `timeseries.csv` (the documented columns).
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct PendulumRow {
     /// Time since the drive started [s].
@@ -566,7 +566,7 @@ impl PendulumRow {
     }
 }
 
-/// Drive-phase summary (DESIGN pendulum keys). Computed from every step of the drive phase,
+/// Drive-phase summary (the documented pendulum keys). Computed from every step of the drive phase,
 /// not only the sampled rows, so that the short impact peak is never missed. The contact
 /// window runs from the first to the last step at which the bar touches a grain; the means are
 /// over its steps.
@@ -600,7 +600,7 @@ pub struct PendulumSummary {
 }
 
 impl PendulumSummary {
-    /// `summary.json` figures, DESIGN keys first.
+    /// `summary.json` figures, the documented keys first.
     pub fn entries(&self) -> Vec<(&'static str, f64)> {
         vec![
             ("impact_time", self.impact_time),

@@ -19,7 +19,8 @@
 //! - nylon: E = 3 GPa, nu = 0.4, K_n = E t / (2 (1 - nu^2)) = 7.1e6 N/m with t = 4 mm, K_t =
 //!   K_n 2 (1 - nu) / (2 - nu) = 0.75 K_n (Mindlin's ratio), restitution 0.8, friction
 //!   nylon-nylon 0.25, nylon-wall (glass plates) 0.3, nylon-steel 0.3. The contact stiffness is
-//!   shared by all pairs (DESIGN: one material), so the steel ball's stiffer contact is not
+//!   shared by all pairs (one material for all contacts), so the steel ball's stiffer contact
+//!   is not
 //!   modelled;
 //! - `material.model = "hertz_mindlin"` takes the nylon's E = 3 GPa and nu = 0.4 themselves
 //!   (the engine's sphere law, apt for the 6 mm spheres): at an overlap of 1% of the
@@ -423,7 +424,7 @@ impl ProjectileRow {
     }
 }
 
-/// Summary of a projectile run (DESIGN keys first).
+/// Summary of a projectile run (the documented keys first).
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct ProjectileSummary {
     /// Speed at the first step the ball touches a grain [m/s] (NaN when it never does).
@@ -445,7 +446,7 @@ pub struct ProjectileSummary {
 }
 
 impl ProjectileSummary {
-    /// `summary.json` figures, DESIGN keys first.
+    /// `summary.json` figures, the documented keys first.
     pub fn entries(&self) -> Vec<(&'static str, f64)> {
         vec![
             ("impact_speed", self.impact_speed),

@@ -191,7 +191,8 @@ impl Default for WheelMaterial {
     }
 }
 
-/// Every parameter of a wheel run, with the defaults of DESIGN.md / Tables 3.2-3.3.
+/// Every parameter of a wheel run, with the defaults of Tables 3.2-3.3 (ARCHITECTURE.md
+/// "Physics conventions").
 #[derive(Clone, Debug, PartialEq)]
 pub struct WheelParams {
     /// `dt` [s] (1e-4).

@@ -69,7 +69,7 @@ pub fn run(case: Option<&str>) -> Option<Vec<Check>> {
 // ---------------------------------------------------------------------------------------------
 // Helpers.
 
-/// Grain radius, mass and stiffnesses of Table 3.2 (DESIGN "Physics conventions").
+/// Grain radius, mass and stiffnesses of Table 3.2 (ARCHITECTURE.md "Physics conventions").
 const R: f64 = 0.002;
 const M: f64 = 4.02e-3;
 const KN: f64 = 1.0e4;

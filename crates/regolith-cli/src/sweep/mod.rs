@@ -1,4 +1,4 @@
-//! `regolith sweep`: parametric studies. A sweep file (DESIGN "User-facing contract") names a
+//! `regolith sweep`: parametric studies. A sweep file (README.md) names a
 //! base scenario, the keys to vary and fixed overrides; every case is a normal run directory
 //! under `cases/`, and `summary.csv` with the charts under `plots/` is rebuilt from those
 //! directories.

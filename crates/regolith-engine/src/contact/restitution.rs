@@ -76,7 +76,8 @@ mod tests {
 
     #[test]
     fn textbook_damping_rebounds_too_much_when_clamped() {
-        // The DESIGN.md figure: asked 0.3 gives about 0.40 with the textbook formula.
+        // ARCHITECTURE.md "Physics conventions": asked 0.3 gives about 0.40 with the textbook
+        // formula.
         let e = clamped_restitution(textbook_damping_ratio(0.3));
         assert!((e - 0.40).abs() < 0.02, "{e}");
     }

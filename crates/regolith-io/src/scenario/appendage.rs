@@ -817,7 +817,7 @@ pub struct AppendageRun {
     pub columns: Vec<&'static str>,
     /// Rows of `timeseries.csv`.
     pub rows: Vec<Vec<f64>>,
-    /// `summary.json` figures, DESIGN keys first.
+    /// `summary.json` figures, the documented keys first.
     pub summary: Vec<(&'static str, f64)>,
     /// `profile.csv` rows (t, x, h) of a column run.
     pub profile: Option<Vec<ProfileRow>>,

@@ -1,4 +1,4 @@
-//! Scenario files (DESIGN "User-facing contract"): the serde schema, validation with key paths,
+//! Scenario files (README.md): the serde schema, validation with key paths,
 //! and the world builders. This module serves the set-up before the first step.
 //!
 //! Pipeline: TOML text (file or built-in) -> `toml::Table` (syntax errors with line and column)

@@ -1,4 +1,4 @@
-//! The serde structs of a scenario file (DESIGN "Scenario keys"). Values that have one default
+//! The serde structs of a scenario file (README.md, scenario keys). Values that have one default
 //! for every kind are plain fields with a serde default; values whose default depends on the
 //! kind, or that exclude each other (`restitution` vs `cn`/`ct`, `radius` vs
 //! `radius_min`/`radius_max`), are options settled by [`super::Scenario::resolve`].

@@ -1,4 +1,4 @@
-//! Parametric studies (DESIGN "User-facing contract", sweep files): parsing a sweep file,
+//! Parametric studies (README.md "Parametric studies"): parsing a sweep file,
 //! checking its keys against the scenario schema, and planning its cases (grid or zip), their
 //! names and the shard each belongs to. Running the cases is the caller's business; this
 //! module serves the set-up before any case is built.

@@ -28,7 +28,7 @@ pub fn addable(name: &str) -> Option<(&'static str, Box<dyn Probe>)> {
         .map(|(n, make)| (*n, make()))
 }
 
-/// Soil metrics of seed section 3.3 (DESIGN "Soil metrics per sample").
+/// Soil metrics of seed section 3.3 (ARCHITECTURE.md "Physics conventions").
 pub mod soil {
     use regolith_engine::world::World;
 

@@ -1,4 +1,5 @@
-//! Wheel performance metrics (seed Eq. 3.4-3.8, DESIGN "Wheel metrics") sampled from the
+//! Wheel performance metrics (seed Eq. 3.4-3.8; ARCHITECTURE.md "Physics conventions") sampled
+//! from the
 //! world, the `timeseries.csv` row and the drive-phase summary computed from those rows.
 //!
 //! Angular quantities are in the forward sense of [`crate::control`]: `omega` > 0 turns the
@@ -93,7 +94,7 @@ pub fn surface_height(world: &World, exclude: Option<(f64, f64)>) -> f64 {
     }
 }
 
-/// Columns of the wheel's `timeseries.csv` (DESIGN), in order.
+/// Columns of the wheel's `timeseries.csv` (README.md), in order.
 pub const COLUMNS: [&str; 15] = [
     "t",
     "x",
@@ -242,7 +243,8 @@ impl WheelProbe {
     }
 }
 
-/// Drive-phase summary (DESIGN `summary.json` wheel keys), computed from the sampled rows so
+/// Drive-phase summary (the `summary.json` wheel keys of README.md), computed from the sampled
+/// rows so
 /// that every mean is the mean of its timeseries column.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct WheelSummary {
@@ -297,7 +299,7 @@ impl WheelSummary {
         }
     }
 
-    /// The DESIGN `summary.json` keys after `scenario`, in order, with their values.
+    /// The documented `summary.json` keys after `scenario`, in order, with their values.
     pub fn pairs(&self) -> Vec<(&'static str, f64)> {
         vec![
             ("grains", self.grains as f64),
