@@ -8,6 +8,7 @@
 pub mod bodies;
 pub mod contact;
 mod diagnose;
+pub mod energy;
 pub mod error;
 pub mod grains;
 pub mod integrate;
@@ -19,6 +20,7 @@ pub mod world;
 
 pub use bodies::{Body, BodyCircle, BodyId, Dof, Schedule};
 pub use contact::{Damping, Friction, HertzMindlin, Linear, Model, Rolling};
+pub use energy::EnergyBudget;
 pub use error::ParamError;
 pub use grains::{ElementClass, Grain, Grains};
 pub use integrate::Integrator;

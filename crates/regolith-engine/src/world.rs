@@ -133,6 +133,8 @@ pub struct World {
     built: bool,
     /// The fastest element at the first step, with its name (for a blow-up's cause).
     pub(crate) start_speed: Option<(f64, String)>,
+    /// Energy accounting, when switched on ([`World::track_energy`]).
+    pub(crate) energy: Option<Box<crate::energy::Tracker>>,
 }
 
 impl World {
@@ -154,6 +156,7 @@ impl World {
             domain: [0.0; 4],
             built: false,
             start_speed: None,
+            energy: None,
         }
     }
 
@@ -330,6 +333,9 @@ impl World {
             self.pending_motion = self.pending_motion.merge(grains);
         }
         self.update_neighbors()?;
+        if self.energy.is_some() {
+            self.energy_before_forces();
+        }
         let moved = self.forces(fused);
         for d in self.drives.iter_mut() {
             d.apply(self.time, dt, &mut self.bodies);
@@ -352,6 +358,9 @@ impl World {
         self.steps += 1;
         self.time = self.steps as f64 * dt;
         self.apply_events();
+        if self.energy.is_some() {
+            self.energy_after_step();
+        }
         Ok(())
     }
 

@@ -58,6 +58,13 @@ impl ContactLaw for HertzMindlin {
         }
     }
 
+    /// 8/15 E* sqrt(R*) d^(5/2), the integral of the Hertz force 4/3 E* sqrt(R* d) d
+    /// (Eq. 2.14 without the dashpot).
+    fn elastic_energy(&self, overlap: f64, reff: f64) -> f64 {
+        let d = overlap.max(0.0);
+        (8.0 / 15.0) * self.e_eff * (reff * d).sqrt() * d * d
+    }
+
     /// Local stiffness at an overlap of 1% of the effective radius, a generous bound for beds.
     fn stiffness_for_dt(&self, reff: f64) -> f64 {
         2.0 * self.e_eff * (reff * 0.01 * reff).sqrt()

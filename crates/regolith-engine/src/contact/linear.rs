@@ -41,6 +41,12 @@ impl ContactLaw for Linear {
         }
     }
 
+    /// 1/2 K_n d^2, the integral of K_n d (Eq. 2.6 without the dashpot).
+    fn elastic_energy(&self, overlap: f64, _reff: f64) -> f64 {
+        let d = overlap.max(0.0);
+        0.5 * self.kn * d * d
+    }
+
     fn stiffness_for_dt(&self, _reff: f64) -> f64 {
         self.kn
     }

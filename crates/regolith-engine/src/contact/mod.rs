@@ -37,6 +37,10 @@ pub trait ContactLaw: Sync + Send + Copy {
         meff: f64,
         reff: f64,
     ) -> NormalResponse;
+    /// Energy stored by the elastic part of the normal force at `overlap` [J]: the integral
+    /// of F_n(d) with no damping from 0 to `overlap` (0 when not touching). Used only by the
+    /// energy budget ([`crate::energy`]).
+    fn elastic_energy(&self, overlap: f64, reff: f64) -> f64;
     /// Whether the damping has a part scaled by sqrt(m_eff K).
     fn relative_damping(&self) -> bool;
     /// Normal stiffness used for the critical time step at a typical overlap [N/m].

@@ -3,6 +3,7 @@
 //! scenario kind can sample; `chains`: per-grain stress and force chains (Peters et al. 2005).
 
 pub mod chains;
+pub mod energy;
 pub mod probe;
 pub mod wheel;
 

@@ -1,0 +1,141 @@
+//! The energy observer: the world's energy budget ([`regolith_engine::EnergyBudget`]) as
+//! timeseries columns, and whether it closes. Columns (all [J]):
+//! `energy_kinetic`, `energy_rotational` (free grains and free body degrees of freedom; the
+//! prefix keeps them apart from the soil probe's grain-only `kinetic_energy`),
+//! `energy_gravitational` (-m g . x, zero at y = 0), `energy_elastic` (contact springs),
+//! `energy_dissipated_damping`, `energy_dissipated_friction`, `energy_work_drives`,
+//! `energy_work_loads` (cumulative since the observer started), and `energy_residual`
+//! (input - (change of mechanical energy + dissipated), see [`EnergyObserver::residual`]).
+
+use super::probe::Probe;
+use regolith_engine::energy::EnergyBudget;
+use regolith_engine::world::World;
+
+/// Samples the energy budget against the state when it started.
+#[derive(Clone, Copy, Debug)]
+pub struct EnergyObserver {
+    start: EnergyBudget,
+}
+
+/// The closure of a budget between two samples [J].
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Closure {
+    /// Work done on the system: drives + loads.
+    pub input: f64,
+    /// Change of kinetic + rotational + gravitational + elastic energy.
+    pub stored: f64,
+    /// Energy dissipated (damping + friction).
+    pub dissipated: f64,
+    /// input - (stored + dissipated): the energy the books do not explain.
+    pub residual: f64,
+    /// The largest of |input|, |stored|, |each term's change| and |dissipated|: the input when
+    /// work drives the system, the energy released when nothing does (a settling bed).
+    pub scale: f64,
+}
+
+impl Closure {
+    /// |residual| / scale (0 when nothing happened).
+    pub fn relative(&self) -> f64 {
+        if self.scale > 0.0 {
+            self.residual.abs() / self.scale
+        } else {
+            0.0
+        }
+    }
+}
+
+impl EnergyObserver {
+    /// Switches energy tracking on in `world` and takes its present state as the start.
+    pub fn start(world: &mut World) -> Self {
+        world.track_energy(true);
+        EnergyObserver {
+            start: world.energy(),
+        }
+    }
+
+    /// The budget when the observer started.
+    pub fn start_budget(&self) -> EnergyBudget {
+        self.start
+    }
+
+    /// The budget's closure from the start to the present state of `world`.
+    pub fn closure(&self, world: &World) -> Closure {
+        let (a, b) = (self.start, world.energy());
+        let input = b.input() - a.input();
+        let terms = [
+            b.kinetic - a.kinetic,
+            b.rotational - a.rotational,
+            b.gravitational - a.gravitational,
+            b.elastic - a.elastic,
+        ];
+        let stored: f64 = terms.iter().sum();
+        let dissipated = b.dissipated() - a.dissipated();
+        let scale = terms
+            .iter()
+            .chain(&[input, stored, dissipated])
+            .fold(0.0f64, |m, x| m.max(x.abs()));
+        Closure {
+            input,
+            stored,
+            dissipated,
+            residual: input - (stored + dissipated),
+            scale,
+        }
+    }
+
+    /// Relative budget residual: |input - (change + dissipated)| / scale ([`Closure`]).
+    pub fn residual(&self, world: &World) -> f64 {
+        self.closure(world).relative()
+    }
+
+    /// One row of the energy columns (without `t`).
+    pub fn values(&self, world: &World) -> Vec<f64> {
+        let b = world.energy();
+        vec![
+            b.kinetic,
+            b.rotational,
+            b.gravitational,
+            b.elastic,
+            b.dissipated_damping,
+            b.dissipated_friction,
+            b.work_drives,
+            b.work_loads,
+            self.closure(world).residual,
+        ]
+    }
+}
+
+/// Names of [`EnergyObserver::values`].
+pub const COLUMNS: [&str; 9] = [
+    "energy_kinetic",
+    "energy_rotational",
+    "energy_gravitational",
+    "energy_elastic",
+    "energy_dissipated_damping",
+    "energy_dissipated_friction",
+    "energy_work_drives",
+    "energy_work_loads",
+    "energy_residual",
+];
+
+impl Probe for EnergyObserver {
+    fn columns(&self) -> Vec<&'static str> {
+        std::iter::once("t").chain(COLUMNS).collect()
+    }
+
+    fn sample(&mut self, world: &World) -> Vec<f64> {
+        std::iter::once(world.time)
+            .chain(self.values(world))
+            .collect()
+    }
+
+    fn summary(&self, world: &World) -> Vec<(&'static str, f64)> {
+        let c = self.closure(world);
+        COLUMNS
+            .iter()
+            .copied()
+            .zip(self.values(world))
+            .chain([("energy_residual_relative", c.relative())])
+            .collect()
+    }
+}
