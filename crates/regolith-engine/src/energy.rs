@@ -18,8 +18,12 @@
 //! reads the state, so positions and forces are bit-identical with tracking on or off.
 
 use crate::bodies::{Body, Dof};
+use crate::contact::Friction;
 use crate::contact::{ContactKinematics, ContactLaw, Model, Rolling};
-use crate::grains::ElementClass;
+use crate::grains::{ElementClass, Grains};
+use crate::neighbor::{PairList, WallContacts};
+use crate::team;
+use crate::walls::Wall;
 use crate::world::World;
 
 /// The energies of a world [J]. State terms are of the present state; the cumulative terms
@@ -384,17 +388,131 @@ impl World {
     }
 
     fn account<L: ContactLaw, const ROLL: bool, const REL: bool>(&self, t: &mut Tracker, law: &L) {
-        let dt = self.dt;
-        let g = &self.grains;
-        let rolling = self.material.rolling;
-        let friction = self.material.friction;
-        let mid = |a: f64, b: f64| 0.5 * (a + b);
-        let (mut damping, mut lost, mut drives, mut elastic) = (0.0, 0.0, 0.0, 0.0);
-        let mut mismatched = 0u64;
+        let pass = Pass {
+            g: &self.grains,
+            t,
+            dt: self.dt,
+            rolling: self.material.rolling,
+            friction: self.material.friction,
+        };
+        let (pairs, wc, walls) = (
+            &self.neighbors.pairs,
+            &self.neighbors.walls,
+            &self.walls[..],
+        );
+        // Fixed chunks, their sums added in chunk order: the same bits for any thread count.
+        let chunks = |n: usize| -> Vec<std::ops::Range<usize>> {
+            (0..n.div_ceil(PASS_CHUNK))
+                .map(|c| c * PASS_CHUNK..((c + 1) * PASS_CHUNK).min(n))
+                .collect()
+        };
+        let total = |parts: Vec<Part>| parts.into_iter().fold(Part::default(), Part::add);
+        let a = total(team::map_items(chunks(pairs.i.len()), |r| {
+            pass.pairs::<L, ROLL, REL>(law, pairs, r)
+        }));
+        let b = total(team::map_items(chunks(wc.grain.len()), |r| {
+            pass.walls::<L, ROLL, REL>(law, wc, walls, r)
+        }));
+        let (drives, loads) = self.account_bodies(t);
+        let sum = a.add(b);
+        t.damping += sum.damping;
+        t.friction += sum.lost;
+        t.drives += sum.drives + drives;
+        t.loads += loads;
+        t.elastic = Some(sum.elastic);
+        t.mismatched += sum.mismatched;
+    }
 
-        // Element pairs, with the same kinematics as the kernel (kernel::block).
-        let p = &self.neighbors.pairs;
-        for k in 0..p.i.len() {
+    /// Work of applied loads on free degrees of freedom and of prescribed motion through the
+    /// contacts: (drives, loads) [J].
+    fn account_bodies(&self, t: &Tracker) -> (f64, f64) {
+        let dt = self.dt;
+        let mid = |a: f64, b: f64| 0.5 * (a + b);
+        let mut drives = 0.0;
+        let mut loads = 0.0;
+        for (b, &(pos0, vel0, omega0)) in self.bodies.iter().zip(&t.bodies) {
+            let v = [mid(vel0[0], b.vel[0]), mid(vel0[1], b.vel[1])];
+            let w = mid(omega0, b.omega);
+            if let Some(pv) = &b.pivot {
+                let free = matches!(b.motion[2], Dof::Free);
+                if free {
+                    let r = [pos0[0] - pv.point[0], pos0[1] - pv.point[1]];
+                    let f = b.applied_force;
+                    loads += (b.applied_torque + r[0] * f[1] - r[1] * f[0]) * w * dt;
+                } else {
+                    drives -= b.contact_torque_about(pv.point) * w * dt;
+                }
+                continue;
+            }
+            for (a, dof) in b.motion[..2].iter().enumerate() {
+                match dof {
+                    Dof::Free => loads += b.applied_force[a] * v[a] * dt,
+                    Dof::Prescribed(_) => drives -= b.contact_force[a] * v[a] * dt,
+                }
+            }
+            match b.motion[2] {
+                Dof::Free => loads += b.applied_torque * w * dt,
+                Dof::Prescribed(_) => drives -= b.contact_torque * w * dt,
+            }
+        }
+
+        (drives, loads)
+    }
+}
+
+/// Pairs or wall contacts per task of the accounting pass.
+const PASS_CHUNK: usize = 4096;
+
+/// One chunk's sums.
+#[derive(Clone, Copy, Default)]
+struct Part {
+    damping: f64,
+    lost: f64,
+    drives: f64,
+    elastic: f64,
+    mismatched: u64,
+}
+
+impl Part {
+    fn add(self, o: Part) -> Part {
+        Part {
+            damping: self.damping + o.damping,
+            lost: self.lost + o.lost,
+            drives: self.drives + o.drives,
+            elastic: self.elastic + o.elastic,
+            mismatched: self.mismatched + o.mismatched,
+        }
+    }
+}
+
+/// What the accounting pass reads: the state after the step and the tracker's copy of the
+/// state before it.
+struct Pass<'a> {
+    g: &'a Grains,
+    t: &'a Tracker,
+    dt: f64,
+    rolling: Rolling,
+    friction: Friction,
+}
+
+impl Pass<'_> {
+    /// Element pairs `range`, with the same kinematics as the kernel (kernel::block).
+    fn pairs<L: ContactLaw, const ROLL: bool, const REL: bool>(
+        &self,
+        law: &L,
+        p: &PairList,
+        range: std::ops::Range<usize>,
+    ) -> Part {
+        let Pass {
+            g,
+            t,
+            dt,
+            rolling,
+            friction,
+        } = *self;
+        let mid = |a: f64, b: f64| 0.5 * (a + b);
+        let (mut damping, mut lost, mut elastic, mut mismatched) = (0.0, 0.0, 0.0, 0u64);
+        for k in range {
             let (i, j) = (p.i[k] as usize, p.j[k] as usize);
             let (ri, rj) = (g.radius[i], g.radius[j]);
             let rsum = ri + rj;
@@ -447,13 +565,38 @@ impl World {
             lost += dropped;
         }
 
-        // Grain-wall contacts, as in kernel::reduce_and_advance.
-        let wc = &self.neighbors.walls;
+        Part {
+            damping,
+            lost,
+            drives: 0.0,
+            elastic,
+            mismatched,
+        }
+    }
+
+    /// Grain-wall contacts `range`, as in kernel::reduce_and_advance.
+    fn walls<L: ContactLaw, const ROLL: bool, const REL: bool>(
+        &self,
+        law: &L,
+        wc: &WallContacts,
+        walls: &[Wall],
+        range: std::ops::Range<usize>,
+    ) -> Part {
+        let Pass {
+            g,
+            t,
+            dt,
+            rolling,
+            friction,
+        } = *self;
+        let mid = |a: f64, b: f64| 0.5 * (a + b);
+        let (mut damping, mut lost, mut drives, mut elastic, mut mismatched) =
+            (0.0, 0.0, 0.0, 0.0, 0u64);
         let wall_mu = friction.wall;
-        for k in 0..wc.grain.len() {
+        for k in range {
             let e = wc.grain[k] as usize;
             let wi = wc.wall[k] as usize;
-            let wall = &self.walls[wi];
+            let wall = &walls[wi];
             let r = g.radius[e];
             let d_new = r - wall.distance([g.x[e], g.y[e]]);
             let was_active = t.wall_active[wi];
@@ -508,40 +651,13 @@ impl World {
             }
         }
 
-        // Bodies: applied loads on free degrees of freedom, contact work of prescribed ones.
-        let mut loads = 0.0;
-        for (b, &(pos0, vel0, omega0)) in self.bodies.iter().zip(&t.bodies) {
-            let v = [mid(vel0[0], b.vel[0]), mid(vel0[1], b.vel[1])];
-            let w = mid(omega0, b.omega);
-            if let Some(pv) = &b.pivot {
-                let free = matches!(b.motion[2], Dof::Free);
-                if free {
-                    let r = [pos0[0] - pv.point[0], pos0[1] - pv.point[1]];
-                    let f = b.applied_force;
-                    loads += (b.applied_torque + r[0] * f[1] - r[1] * f[0]) * w * dt;
-                } else {
-                    drives -= b.contact_torque_about(pv.point) * w * dt;
-                }
-                continue;
-            }
-            for (a, dof) in b.motion[..2].iter().enumerate() {
-                match dof {
-                    Dof::Free => loads += b.applied_force[a] * v[a] * dt,
-                    Dof::Prescribed(_) => drives -= b.contact_force[a] * v[a] * dt,
-                }
-            }
-            match b.motion[2] {
-                Dof::Free => loads += b.applied_torque * w * dt,
-                Dof::Prescribed(_) => drives -= b.contact_torque * w * dt,
-            }
+        Part {
+            damping,
+            lost,
+            drives,
+            elastic,
+            mismatched,
         }
-
-        t.damping += damping;
-        t.friction += lost;
-        t.drives += drives;
-        t.loads += loads;
-        t.elastic = Some(elastic);
-        t.mismatched += mismatched;
     }
 }
 

@@ -106,6 +106,11 @@ fn undamped_bounce_conserves_energy() {
 /// A loose square stack of grains in a box falls and settles: gravitational energy goes to
 /// the dashpots and friction.
 fn settling_bed() -> World {
+    bed_of(12, 10)
+}
+
+/// `nx` x `ny` grains of the settling bed.
+fn bed_of(nx: usize, ny: usize) -> World {
     let mut w = World::new(WorldConfig {
         dt: 1e-4,
         gravity: [0.0, -9.81],
@@ -113,7 +118,6 @@ fn settling_bed() -> World {
         integrator: Integrator::SymplecticEuler,
         skin: None,
     });
-    let (nx, ny) = (12, 10);
     let pitch = 2.4 * R;
     for row in 0..ny {
         for k in 0..nx {
@@ -233,9 +237,15 @@ fn tracking_changes_nothing_at_one_or_two_threads() {
             .build()
             .unwrap();
         pool.install(|| {
-            let mut w = settling_bed();
+            // Enough pairs for several chunks of the accounting pass.
+            let mut w = bed_of(60, 40);
             w.track_energy(track);
             w.run(1500).unwrap();
+            assert!(
+                w.neighbors.pairs.i.len() > 4096,
+                "{}",
+                w.neighbors.pairs.i.len()
+            );
             let e = w.energy();
             (
                 state(&w),
@@ -340,6 +350,40 @@ fn initial_overlap_is_counted() {
     w.run(3000).unwrap();
     let b = w.energy();
     let rel = obs.closure(&w).residual.abs() / e0;
-    println!("initial overlap: KE {:.6e} J of {e0:.6e} J, residual {rel:.2e}", b.kinetic);
+    println!(
+        "initial overlap: KE {:.6e} J of {e0:.6e} J, residual {rel:.2e}",
+        b.kinetic
+    );
     assert!(b.elastic == 0.0 && rel < 1e-3, "{rel}");
+}
+
+/// A free rigid body (three circles, under gravity) dropped onto the settling bed: its
+/// kinetic and potential energy belong to the system, so the budget still closes.
+#[test]
+fn free_body_dropped_on_a_bed_budget_closes() {
+    use regolith_engine::{Body, BodyCircle};
+    let mut w = settling_bed();
+    let circles = [-1.5, 0.0, 1.5]
+        .map(|x| BodyCircle {
+            local: [x * 2.0 * R, 0.0],
+            radius: 2.0 * R,
+        })
+        .to_vec();
+    let mut body = Body::new("clump", [0.03, 0.06], 0.05, 2e-6, circles);
+    body.vel = [0.1, 0.0];
+    body.omega = 5.0;
+    w.add_body(body);
+    let obs = EnergyObserver::start(&mut w);
+    w.run(4000).unwrap();
+    let c = obs.closure(&w);
+    let b = &w.bodies[0];
+    println!(
+        "free body on bed: body at y {:.4} m, released {:.4e} J, residual {:.2e}",
+        b.pos[1],
+        -c.stored,
+        c.relative()
+    );
+    assert!(b.pos[1] < 0.05, "the body fell onto the bed");
+    assert!(c.relative() < 0.01, "{c:?}");
+    assert_eq!(w.energy_mismatches(), 0);
 }
