@@ -40,7 +40,8 @@ pub struct EnergyBudget {
     pub elastic: f64,
     /// Lost to the normal, tangential and rolling dashpots since tracking started [J].
     pub dissipated_damping: f64,
-    /// Lost to Coulomb sliding, rolling slip and springs discarded at separation [J].
+    /// Lost to Coulomb sliding, rolling slip and springs discarded at separation, plus what
+    /// Hertz-Mindlin's overlap-dependent K_t adds to or takes from a held spring [J].
     pub dissipated_friction: f64,
     /// Work done on the system by prescribed body motion (and by walls that vanish) [J].
     pub work_drives: f64,
