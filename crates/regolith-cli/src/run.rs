@@ -135,7 +135,7 @@ const FRAME_BYTES_WARNING: f64 = 300e6;
 /// Warns when the frames of a run of `steps` steps (one every `every` steps and one at the
 /// start, of `grains` grains in `formats`) would take more than [`FRAME_BYTES_WARNING`] of
 /// disk. Sizes per grain measured on a settled bed of 1,036 grains: 177 B in CSV, 137 B in VTP
-/// (contacts included); rounded up.
+/// (contacts included), 401 B in the contact table (two contacts per grain); rounded up.
 fn warn_frame_disk(steps: u64, every: Option<u64>, grains: usize, formats: &[String], quiet: bool) {
     let count = every.map_or(0, |f| steps / f.max(1) + 1);
     let per_grain: f64 = formats
@@ -143,6 +143,7 @@ fn warn_frame_disk(steps: u64, every: Option<u64>, grains: usize, formats: &[Str
         .map(|f| match f.as_str() {
             "csv" => 180.0,
             "vtp" => 140.0,
+            "contacts" => 420.0,
             _ => 0.0,
         })
         .sum();

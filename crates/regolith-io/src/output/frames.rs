@@ -7,6 +7,7 @@
 //! counts the whole run as its drive: `t_drive` = `t`. The `.vtp` frames carry the drive time
 //! as the field `DRIVE_TIME`, NaN in frames written before the drive started (its start is
 //! not known then: the wheel's settle phase ends when the wheel rests).
+//! The `contacts` format adds `frames/NNNNNN_contacts.csv`, the table of [`super::contacts`].
 //! Every file is written through a temporary name and a rename, so an interrupted run leaves no
 //! truncated frame.
 
@@ -21,6 +22,8 @@ pub enum FrameFormat {
     Csv,
     /// `frames/NNNNNN.vtp`: ParaView PolyData of [`super::vtp`].
     Vtp,
+    /// `frames/NNNNNN_contacts.csv`: the contact table of [`super::contacts`].
+    Contacts,
 }
 
 impl FrameFormat {
@@ -29,6 +32,7 @@ impl FrameFormat {
         match s {
             "csv" => Some(FrameFormat::Csv),
             "vtp" => Some(FrameFormat::Vtp),
+            "contacts" => Some(FrameFormat::Contacts),
             _ => None,
         }
     }
@@ -123,6 +127,10 @@ impl FrameWriter {
                     let p = self.dir.join(&name);
                     super::vtp::write_frame_vtp(&p, world, drive_time).map_err(|e| (p, e))?;
                     self.vtp_frames.push((world.time, format!("frames/{name}")));
+                }
+                FrameFormat::Contacts => {
+                    let p = self.dir.join(format!("{k:06}_contacts.csv"));
+                    super::contacts::write_frame_contacts(&p, world).map_err(|e| (p, e))?;
                 }
             }
         }

@@ -5,6 +5,7 @@
 //! Numbers are written with Rust's shortest round-trip formatting, so equal values give equal
 //! bytes (runs with different thread counts compare byte for byte).
 
+pub mod contacts;
 pub mod csv;
 pub mod frames;
 pub mod json;

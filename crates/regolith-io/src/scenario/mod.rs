@@ -63,7 +63,7 @@ pub const MODEL_NAMES: [&str; 2] = ["linear", "hertz_mindlin"];
 pub const WALL_KIND_NAMES: [&str; 2] = ["segments", "circles"];
 
 /// `output.frame_formats` keywords.
-pub const FRAME_FORMAT_NAMES: [&str; 2] = ["csv", "vtp"];
+pub const FRAME_FORMAT_NAMES: [&str; 3] = ["csv", "vtp", "contacts"];
 
 impl Kind {
     /// Whether the kind's keys are one flat engine struct ([`appendage`]).
