@@ -192,6 +192,8 @@ pub fn render_run(dir: &Path, opts: &RenderOptions) -> Result<RenderReport, VizE
             .map(|rd| {
                 rd.filter_map(|e| e.ok())
                     .filter(|e| e.path().extension().is_some_and(|x| x == "csv"))
+                    // Contact tables are not grain frames.
+                    .filter(|e| !e.file_name().to_string_lossy().ends_with("_contacts.csv"))
                     .count()
             })
             .unwrap_or(0);

@@ -465,3 +465,24 @@ fn frames_written_before_the_new_arrays_still_render() {
         assert!((f.contact_sum[k] - 2.0 * want).abs() < 2e-4 * want, "{k}");
     }
 }
+
+#[test]
+fn a_run_without_vtp_frames_counts_its_grain_frames_not_its_contact_tables() {
+    let d = std::env::temp_dir().join(format!("regolith-viz-csvonly-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(d.join("frames")).unwrap();
+    std::fs::write(d.join("timeseries.csv"), "t\n").unwrap();
+    for f in [
+        "000000.csv",
+        "000000_contacts.csv",
+        "000001.csv",
+        "000001_contacts.csv",
+    ] {
+        std::fs::write(d.join("frames").join(f), "id\n").unwrap();
+    }
+    let e = render_run(&d, &RenderOptions::default())
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("it has 2 csv frames"), "{e}");
+    std::fs::remove_dir_all(&d).unwrap();
+}
