@@ -148,7 +148,7 @@ impl Timeseries {
         let mut all: Vec<String> = columns.iter().map(|c| c.to_string()).collect();
         for (name, o) in &observers {
             // Every probe's first column is `t`, which the bed's row already has.
-            all.extend(o.columns().iter().skip(1).map(|c| format!("{name}.{c}")));
+            all.extend(o.columns().iter().skip(1).map(|c| added_name(name, c)));
         }
         let all: Vec<&str> = all.iter().map(String::as_str).collect();
         let writer = CsvWriter::create(path, &all)
@@ -197,7 +197,7 @@ impl Sink for Timeseries {
             self.figures.extend(
                 o.summary(world)
                     .into_iter()
-                    .map(|(k, v)| (format!("{name}.{k}"), Figure::Value(v))),
+                    .map(|(k, v)| (added_name(name, k), Figure::Value(v))),
             );
         }
         self.pending.push_back(values);
@@ -219,6 +219,15 @@ impl Sink for Timeseries {
             w.row(&[values, &added].concat())
         };
         result.map_err(|e| write_error("file", &self.path, e))
+    }
+}
+
+/// The name of an added observer's column or figure: `OBSERVER.NAME`, unless the observer
+/// already starts its names with its own (`energy_kinetic`).
+fn added_name(observer: &str, name: &str) -> String {
+    match name.strip_prefix(observer) {
+        Some(rest) if rest.starts_with('_') => name.to_string(),
+        _ => format!("{observer}.{name}"),
     }
 }
 

@@ -53,6 +53,14 @@ impl EnergyObserver {
         }
     }
 
+    /// An observer that starts when it is attached to its world ([`Probe::attach`]): how a
+    /// run's `output.observers = ["energy"]` makes it.
+    pub fn unattached() -> Self {
+        EnergyObserver {
+            start: EnergyBudget::default(),
+        }
+    }
+
     /// The budget when the observer started.
     pub fn start_budget(&self) -> EnergyBudget {
         self.start
@@ -119,6 +127,10 @@ pub const COLUMNS: [&str; 9] = [
 ];
 
 impl Probe for EnergyObserver {
+    fn attach(&mut self, world: &mut World) {
+        *self = EnergyObserver::start(world);
+    }
+
     fn columns(&self) -> Vec<&'static str> {
         std::iter::once("t").chain(COLUMNS).collect()
     }

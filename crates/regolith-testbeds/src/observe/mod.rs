@@ -11,7 +11,10 @@ use probe::Probe;
 
 /// The observers any test bed can add to its time series (`output.observers`): one line per
 /// observer (ARCHITECTURE.md "Adding an observer").
-const ADDABLE: &[(&str, MakeProbe)] = &[("soil", || Box::new(probe::SoilProbe))];
+const ADDABLE: &[(&str, MakeProbe)] = &[
+    ("soil", || Box::new(probe::SoilProbe)),
+    ("energy", || Box::new(energy::EnergyObserver::unattached())),
+];
 
 /// Makes a fresh observer.
 type MakeProbe = fn() -> Box<dyn Probe>;
