@@ -4,7 +4,7 @@
 use crate::progress::Progress;
 use crate::CliError;
 use regolith_engine::World;
-use regolith_io::output::{atomic_write, write_json, RunDir};
+use regolith_io::output::{atomic_write, write_json, FrameFormat, RunDir};
 use regolith_io::run::FrameSpec;
 use regolith_io::scenario::Scenario;
 use regolith_testbeds::params::RunError;
@@ -116,18 +116,12 @@ const FRAME_BYTES_WARNING: f64 = 300e6;
 
 /// Warns when the frames of a run of `steps` steps (one every `every` steps and one at the
 /// start, of `grains` grains in `formats`) would take more than [`FRAME_BYTES_WARNING`] of
-/// disk. Sizes per grain measured on a settled bed of 1,036 grains: 177 B in CSV, 137 B in VTP
-/// (contacts included), 401 B in the contact table (two contacts per grain); rounded up.
+/// disk (each format's measured size per grain, [`FrameFormat::bytes_per_grain`]).
 fn warn_frame_disk(steps: u64, every: Option<u64>, grains: usize, formats: &[String], quiet: bool) {
     let count = every.map_or(0, |f| steps / f.max(1) + 1);
     let per_grain: f64 = formats
         .iter()
-        .map(|f| match f.as_str() {
-            "csv" => 180.0,
-            "vtp" => 140.0,
-            "contacts" => 420.0,
-            _ => 0.0,
-        })
+        .map(|f| FrameFormat::from_name(f).map_or(0.0, |f| f.bytes_per_grain))
         .sum();
     let bytes = count as f64 * grains as f64 * per_grain;
     if bytes > FRAME_BYTES_WARNING && !quiet {

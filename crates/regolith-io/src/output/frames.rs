@@ -15,26 +15,61 @@ use regolith_engine::world::World;
 use std::io;
 use std::path::{Path, PathBuf};
 
-/// Frame formats (`output.frame_formats` keywords).
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum FrameFormat {
-    /// `frames/NNNNNN.csv`: the grain table of [`super::csv::write_frame_csv`].
-    Csv,
-    /// `frames/NNNNNN.vtp`: ParaView PolyData of [`super::vtp`].
-    Vtp,
-    /// `frames/NNNNNN_contacts.csv`: the contact table of [`super::contacts`].
-    Contacts,
+/// One frame format (an `output.frame_formats` keyword): the file it writes per frame and
+/// how it writes it. [`FRAME_FORMATS`] is the registry: a new format is a writer in its own
+/// file and one line there (ARCHITECTURE.md "Adding an output sink").
+#[derive(Debug)]
+pub struct FrameFormat {
+    /// Keyword.
+    pub name: &'static str,
+    /// Ending of its file name after the frame number (`frames/000012.vtp`).
+    pub ending: &'static str,
+    /// Bytes per grain of one frame (the disk-space warning), measured on a settled bed of
+    /// 1,036 grains and rounded up.
+    pub bytes_per_grain: f64,
+    /// Whether `frames.pvd` lists its files (ParaView time series).
+    pub in_pvd: bool,
+    /// Writes `world` to the path, with the drive time of the frame [s].
+    pub write: fn(&Path, &World, f64) -> io::Result<()>,
 }
+
+/// Every frame format, in the order messages list them.
+pub const FRAME_FORMATS: &[FrameFormat] = &[
+    // The grain table of `csv::write_frame_csv`: 177 B per grain.
+    FrameFormat {
+        name: "csv",
+        ending: ".csv",
+        bytes_per_grain: 180.0,
+        in_pvd: false,
+        write: |p, w, _| super::csv::write_frame_csv(p, w),
+    },
+    // ParaView PolyData of `vtp` (contacts included): 137 B per grain.
+    FrameFormat {
+        name: "vtp",
+        ending: ".vtp",
+        bytes_per_grain: 140.0,
+        in_pvd: true,
+        write: super::vtp::write_frame_vtp,
+    },
+    // The contact table of `contacts`: 401 B per grain (two contacts per grain).
+    FrameFormat {
+        name: "contacts",
+        ending: "_contacts.csv",
+        bytes_per_grain: 420.0,
+        in_pvd: false,
+        write: |p, w, _| super::contacts::write_frame_contacts(p, w),
+    },
+];
 
 impl FrameFormat {
     /// Format by keyword.
-    pub fn from_name(s: &str) -> Option<Self> {
-        match s {
-            "csv" => Some(FrameFormat::Csv),
-            "vtp" => Some(FrameFormat::Vtp),
-            "contacts" => Some(FrameFormat::Contacts),
-            _ => None,
-        }
+    pub fn from_name(s: &str) -> Option<&'static FrameFormat> {
+        FRAME_FORMATS.iter().find(|f| f.name == s)
+    }
+
+    /// Every keyword.
+    pub fn names() -> Vec<&'static str> {
+        FRAME_FORMATS.iter().map(|f| f.name).collect()
     }
 }
 
@@ -42,7 +77,7 @@ impl FrameFormat {
 pub struct FrameWriter {
     run_dir: PathBuf,
     dir: PathBuf,
-    formats: Vec<FrameFormat>,
+    formats: Vec<&'static FrameFormat>,
     vtp_frames: Vec<(f64, String)>,
     /// World step and simulated time of each frame written.
     steps: Vec<(u64, f64)>,
@@ -61,11 +96,11 @@ impl FrameWriter {
         if !dir.is_dir() {
             std::fs::create_dir(&dir)?;
         }
-        let mut f: Vec<FrameFormat> = formats
+        let mut f: Vec<&'static FrameFormat> = formats
             .iter()
             .filter_map(|s| FrameFormat::from_name(s))
             .collect();
-        f.dedup();
+        f.dedup_by(|a, b| a.name == b.name);
         Ok(FrameWriter {
             run_dir: run_dir.to_path_buf(),
             dir,
@@ -117,21 +152,11 @@ impl FrameWriter {
         self.steps.push((world.steps, world.time));
         let drive_time = self.drive_time(world.steps);
         for f in &self.formats {
-            match f {
-                FrameFormat::Csv => {
-                    let p = self.dir.join(format!("{k:06}.csv"));
-                    super::csv::write_frame_csv(&p, world).map_err(|e| (p, e))?;
-                }
-                FrameFormat::Vtp => {
-                    let name = format!("{k:06}.vtp");
-                    let p = self.dir.join(&name);
-                    super::vtp::write_frame_vtp(&p, world, drive_time).map_err(|e| (p, e))?;
-                    self.vtp_frames.push((world.time, format!("frames/{name}")));
-                }
-                FrameFormat::Contacts => {
-                    let p = self.dir.join(format!("{k:06}_contacts.csv"));
-                    super::contacts::write_frame_contacts(&p, world).map_err(|e| (p, e))?;
-                }
+            let name = format!("{k:06}{}", f.ending);
+            let p = self.dir.join(&name);
+            (f.write)(&p, world, drive_time).map_err(|e| (p, e))?;
+            if f.in_pvd {
+                self.vtp_frames.push((world.time, format!("frames/{name}")));
             }
         }
         Ok(())
@@ -151,7 +176,7 @@ impl FrameWriter {
     pub fn finish(&self) -> Result<(), (PathBuf, io::Error)> {
         let p = self.run_dir.join("frame_times.csv");
         super::atomic_write(&p, self.times_csv().as_bytes()).map_err(|e| (p, e))?;
-        if !self.formats.contains(&FrameFormat::Vtp) {
+        if !self.formats.iter().any(|f| f.in_pvd) {
             return Ok(());
         }
         let p = self.run_dir.join("frames.pvd");

@@ -13,7 +13,7 @@ pub mod rundir;
 pub mod vtp;
 
 pub use csv::{write_frame_csv, CsvWriter, FRAME_COLUMNS};
-pub use frames::FrameWriter;
+pub use frames::{FrameFormat, FrameWriter, FRAME_FORMATS};
 pub use json::write_json;
 pub use rundir::{atomic_write, replace_file, RunDir};
 pub use vtp::write_frame_vtp;

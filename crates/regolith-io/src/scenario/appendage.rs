@@ -10,7 +10,8 @@
 
 use super::keys::levenshtein;
 use super::structure::{self, describe};
-use super::{Kind, ScenarioError, ScenarioErrors, FRAME_FORMAT_NAMES};
+use super::{Kind, ScenarioError, ScenarioErrors};
+use crate::output::FrameFormat;
 use regolith_testbeds::column::{self, ColumnParams, ColumnRow, ProfileRow};
 use regolith_testbeds::params::{
     ContactModel, IntegratorKind, Keyword, ParamError, Progress, RunError,
@@ -624,14 +625,14 @@ fn parse_with<P: Clone>(
                     out.frame_formats.clear();
                     for (k, item) in items.iter().enumerate() {
                         match item.as_str() {
-                            Some(s) if FRAME_FORMAT_NAMES.contains(&s) => {
+                            Some(s) if FrameFormat::from_name(s).is_some() => {
                                 out.frame_formats.push(s.to_string())
                             }
                             _ => errs.push(ScenarioError::new(
                                 &format!("{key}[{k}]"),
                                 format!(
                                     "= {item}: allowed one of {}",
-                                    FRAME_FORMAT_NAMES.join(", ")
+                                    FrameFormat::names().join(", ")
                                 ),
                             )),
                         }
@@ -774,7 +775,7 @@ fn write_fields<P>(
                 format!(
                     "{:<32} # {}",
                     format!("frame_formats = [{}]", formats.join(", ")),
-                    FRAME_FORMAT_NAMES.join(" | ")
+                    FrameFormat::names().join(" | ")
                 ),
             );
             push(

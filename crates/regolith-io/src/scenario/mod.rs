@@ -69,9 +69,6 @@ pub const MODEL_NAMES: &[&str] = regolith_engine::Model::NAMES;
 /// `walls.kind` keywords.
 pub const WALL_KIND_NAMES: [&str; 2] = ["segments", "circles"];
 
-/// `output.frame_formats` keywords.
-pub const FRAME_FORMAT_NAMES: [&str; 3] = ["csv", "vtp", "contacts"];
-
 impl Kind {
     /// Whether the kind's keys are one flat engine struct ([`appendage`]).
     pub fn is_appendage(self) -> bool {

@@ -7,8 +7,9 @@ use super::schema::{
 };
 use super::{
     body_mass_properties, wheel_params_of, Kind, Scenario, ScenarioError, ScenarioErrors,
-    BODY_CLASS_NAMES, DOF_NAMES, FRAME_FORMAT_NAMES, KIND_NAMES, MODEL_NAMES, WALL_KIND_NAMES,
+    BODY_CLASS_NAMES, DOF_NAMES, KIND_NAMES, MODEL_NAMES, WALL_KIND_NAMES,
 };
+use crate::output::FrameFormat;
 use regolith_engine::integrate::INTEGRATOR_NAMES;
 use regolith_testbeds::control::{ControlMode, CONTROL_MODES};
 use regolith_testbeds::params::Keyword;
@@ -121,7 +122,7 @@ pub fn resolve(mut f: ScenarioFile) -> Result<Scenario, ScenarioErrors> {
         c.one_of(
             &format!("output.frame_formats[{k}]"),
             fmt,
-            &FRAME_FORMAT_NAMES,
+            &FrameFormat::names(),
         );
     }
     observers(&mut c, &f.output.observers);
