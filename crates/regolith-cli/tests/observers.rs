@@ -89,3 +89,43 @@ fn unknown_or_repeated_observers_are_refused() {
     }
     let _ = fs::remove_dir_all(&d);
 }
+
+/// The energy observer on the built-ins whose budget the architecture issue asks to close: the
+/// work of drives and loads equals the change of kinetic, potential and elastic energy plus what
+/// damping and friction dissipated, within 1% (measured: bed 0.13%, pendulum 0.044%, wheel
+/// 0.10% at these lengths).
+#[test]
+fn energy_budget_closes_within_one_percent_on_bed_pendulum_and_wheel() {
+    let cases: [(&str, &[&str]); 3] = [
+        ("bed", &["settle_time=0.1"]),
+        ("pendulum", &["duration=0.1"]),
+        ("wheel", &["settle_time=0.05", "duration=0.1"]),
+    ];
+    for (name, short) in cases {
+        let d = scratch_in("observers", &format!("energy-{name}"));
+        let sets = [short, &["output.observers=[\"energy\"]"]].concat();
+        let o = run(&d, name, &sets, "run");
+        assert!(o.status.success(), "{name}: {}", stderr(&o));
+        let s: serde_json::Value =
+            serde_json::from_str(&fs::read_to_string(d.join("run/summary.json")).unwrap()).unwrap();
+        let residual = s["energy_residual_relative"].as_f64().unwrap();
+        assert!(residual < 0.01, "{name}: residual {residual} of the budget");
+        let dissipated = s["energy_dissipated_damping"].as_f64().unwrap();
+        assert!(dissipated > 0.0, "{name}: the dashpots dissipate");
+        let input =
+            s["energy_work_drives"].as_f64().unwrap() + s["energy_work_loads"].as_f64().unwrap();
+        if name != "bed" {
+            assert!(
+                input > 0.0,
+                "{name}: the drive or the load does work: {input}"
+            );
+        }
+        let header = fs::read_to_string(d.join("run/timeseries.csv")).unwrap();
+        let header = header.lines().next().unwrap();
+        assert!(
+            header.ends_with(",energy_work_loads,energy_residual"),
+            "{name}: {header}"
+        );
+        let _ = fs::remove_dir_all(&d);
+    }
+}
