@@ -90,16 +90,17 @@ fn unknown_or_repeated_observers_are_refused() {
     let _ = fs::remove_dir_all(&d);
 }
 
-/// The energy observer on the built-ins whose budget the architecture issue asks to close: the
-/// work of drives and loads equals the change of kinetic, potential and elastic energy plus what
-/// damping and friction dissipated, within 1% (measured: bed 0.13%, pendulum 0.044%, wheel
-/// 0.10% at these lengths).
+/// The energy observer on the built-ins whose budget closes: the work of drives and loads
+/// equals the change of kinetic, potential and elastic energy plus what damping and friction
+/// dissipated, within 1% (measured: bed 0.13%, pendulum 0.044%, wheel 0.10%, projectile
+/// 0.017% at these lengths; the projectile's launch is booked as work).
 #[test]
-fn energy_budget_closes_within_one_percent_on_bed_pendulum_and_wheel() {
-    let cases: [(&str, &[&str]); 3] = [
+fn energy_budget_closes_within_one_percent_on_bed_pendulum_wheel_and_projectile() {
+    let cases: [(&str, &[&str]); 4] = [
         ("bed", &["settle_time=0.1"]),
         ("pendulum", &["duration=0.1"]),
         ("wheel", &["settle_time=0.05", "duration=0.1"]),
+        ("projectile", &["duration=0.02"]),
     ];
     for (name, short) in cases {
         let d = scratch_in("observers", &format!("energy-{name}"));

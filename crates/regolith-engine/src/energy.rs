@@ -258,6 +258,21 @@ impl World {
         }
     }
 
+    /// Books a change of state made by hand between steps (a launch: a velocity set, gravity
+    /// switched on for a body) as work done by drives, so that the budget still closes.
+    /// `before` is [`World::energy`] taken just before the change. Does nothing when
+    /// tracking is off.
+    pub fn book_work_done_by_hand(&mut self, before: &EnergyBudget) {
+        if self.energy.is_none() {
+            return;
+        }
+        let after = self.energy();
+        let moved = |b: &EnergyBudget| b.kinetic + b.rotational + b.gravitational;
+        if let Some(t) = self.energy.as_deref_mut() {
+            t.drives += moved(&after) - moved(before);
+        }
+    }
+
     /// Contacts whose force the energy pass recomputed differently from the kernel (a check
     /// that the split describes the forces actually applied; 0 unless something is wrong).
     pub fn energy_mismatches(&self) -> u64 {

@@ -499,11 +499,16 @@ pub fn run_projectile(
     let every = setup.sample_every;
     let until = setup.world.steps + setup.settle_steps;
     params::settle_until(&mut setup.world, until, every, total, &mut on_sample)?;
+    // The launch is work done on the ball (its speed, and its weight switched on).
+    let before = setup.world.tracking_energy().then(|| setup.world.energy());
     {
         let b = &mut setup.world.bodies[setup.projectile.0];
         b.gravity = true;
         b.vel = [0.0, -setup.params.speed];
         b.omega = 0.0;
+    }
+    if let Some(before) = before {
+        setup.world.book_work_done_by_hand(&before);
     }
     let start = setup.world.steps;
     let dt = setup.params.dt;
