@@ -109,8 +109,9 @@ skin = 0.001                # neighbour-list skin [m] (default: half the smalles
 [output]
 interval = 0.01             # time between rows of timeseries.csv [s]
 frames = 0.5                # time between grain frames [s]; 0: none
-frame_formats = ["csv", "vtp"]  # csv: frames/NNNNNN.csv grain tables; vtp: ParaView frames + frames.pvd
+frame_formats = ["csv", "vtp"]  # csv: frames/NNNNNN.csv grain tables; vtp: ParaView frames + frames.pvd; contacts: frames/NNNNNN_contacts.csv
 render = false              # draw pictures (forces/, plots/, chains.csv) at the end, as `regolith render`
+# observers = []            # observers added to the time series: soil | energy (energy budget)
 
 [material]                  # Table 3.2; wall and wheel elements share stiffness and damping
 density = 3200.0            # grain density [kg/m^3] (lunar regolith grains: m = 4.02e-3 kg)
@@ -177,8 +178,9 @@ skin = 0.001                # neighbour-list skin [m] (default: half the smalles
 [output]
 interval = 0.01             # time between rows of timeseries.csv [s]
 frames = 0.1                # time between grain frames [s]; 0: none
-frame_formats = ["csv", "vtp"]  # csv: frames/NNNNNN.csv grain tables; vtp: ParaView frames + frames.pvd
+frame_formats = ["csv", "vtp"]  # csv: frames/NNNNNN.csv grain tables; vtp: ParaView frames + frames.pvd; contacts: frames/NNNNNN_contacts.csv
 render = false              # draw pictures (forces/, plots/, chains.csv) at the end, as `regolith render`
+# observers = []            # observers added to the time series: soil | energy (energy budget)
 
 [material]
 density = 3200.0            # grain density [kg/m^3] (lunar regolith grains)
@@ -222,8 +224,9 @@ skin = 0.001                # neighbour-list skin [m]
 [output]
 interval = 0.01             # time-series interval [s]
 frames = 0.1                # frame interval [s]; 0: none
-frame_formats = ["csv", "vtp"]
+frame_formats = ["csv", "vtp"]  # csv | vtp | contacts
 render = false
+# observers = []            # observers added to the time series: soil | energy
 
 [material]
 density = 3200.0            # [kg/m^3]
