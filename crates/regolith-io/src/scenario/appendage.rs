@@ -12,12 +12,12 @@ use super::keys::levenshtein;
 use super::structure::{self, describe};
 use super::{Kind, ScenarioError, ScenarioErrors};
 use crate::output::FrameFormat;
-use regolith_testbeds::column::{self, ColumnParams, ColumnRow, ProfileRow};
+use regolith_testbeds::column::{self, ColumnParams, ProfileRow};
 use regolith_testbeds::params::{
     ContactModel, IntegratorKind, Keyword, ParamError, Progress, RunError,
 };
-use regolith_testbeds::pendulum::{self, PendulumParams, PendulumRow};
-use regolith_testbeds::projectile::{self, ProjectileParams, ProjectileRow};
+use regolith_testbeds::pendulum::{self, PendulumParams};
+use regolith_testbeds::projectile::{self, ProjectileParams};
 use regolith_testbeds::shapes::Packing;
 use toml::Value;
 
@@ -814,9 +814,7 @@ fn write_fields<P>(
 /// A finished appendage run, in the shape the run directory takes.
 #[derive(Clone, Debug, PartialEq)]
 pub struct AppendageRun {
-    /// Columns of `timeseries.csv`.
-    pub columns: Vec<&'static str>,
-    /// Rows of `timeseries.csv`.
+    /// Rows of `timeseries.csv` (the kind's [`Kind::timeseries_columns`]).
     pub rows: Vec<Vec<f64>>,
     /// `summary.json` figures, the documented keys first.
     pub summary: Vec<(&'static str, f64)>,
@@ -825,15 +823,11 @@ pub struct AppendageRun {
 }
 
 impl Appendage {
-    /// Builds the world and runs it: settle, then the measured phase; `on_sample` sees every
-    /// sample of both phases (progress, frames). Bad parameters give [`RunError::Param`], a
-    /// failed simulation [`RunError::Sim`].
-    pub fn run(&self, on_sample: impl FnMut(&Progress)) -> Result<AppendageRun, RunError> {
-        self.run_with(|_| {}, on_sample)
-    }
-
-    /// As [`Appendage::run`]; `prepare` sees the world once it is built, before its first step.
-    pub fn run_with(
+    /// Builds the world and runs it: settle, then the measured phase. `prepare` sees the world
+    /// once it is built, before its first step; `on_sample` sees every sample of both phases
+    /// (progress, frames). Bad parameters give [`RunError::Param`], a failed simulation
+    /// [`RunError::Sim`].
+    pub fn run(
         &self,
         prepare: impl FnOnce(&mut regolith_engine::World),
         on_sample: impl FnMut(&Progress),
@@ -844,7 +838,6 @@ impl Appendage {
                 prepare(&mut setup.world);
                 let r = pendulum::run_pendulum(setup, on_sample)?;
                 AppendageRun {
-                    columns: PendulumRow::COLUMNS.to_vec(),
                     rows: r.rows.iter().map(|r| r.to_vec()).collect(),
                     summary: r.summary.entries(),
                     profile: None,
@@ -855,7 +848,6 @@ impl Appendage {
                 prepare(&mut setup.world);
                 let r = projectile::run_projectile(setup, on_sample)?;
                 AppendageRun {
-                    columns: ProjectileRow::COLUMNS.to_vec(),
                     rows: r.rows.iter().map(|r| r.to_vec()).collect(),
                     summary: r.summary.entries(),
                     profile: None,
@@ -866,7 +858,6 @@ impl Appendage {
                 prepare(&mut setup.world);
                 let r = column::run_column(setup, on_sample)?;
                 AppendageRun {
-                    columns: ColumnRow::COLUMNS.to_vec(),
                     rows: r.rows.iter().map(|r| r.to_vec()).collect(),
                     summary: r.summary.entries(),
                     profile: Some(r.profile),

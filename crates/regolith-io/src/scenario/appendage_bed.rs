@@ -3,10 +3,8 @@
 //! go to the sink at the end.
 
 use super::appendage::{Appendage, AppendageRun};
-use regolith_testbeds::column::{ColumnRow, ProfileRow};
+use regolith_testbeds::column::ProfileRow;
 use regolith_testbeds::params::{Phase, RunError};
-use regolith_testbeds::pendulum::PendulumRow;
-use regolith_testbeds::projectile::ProjectileRow;
 use regolith_testbeds::testbed::{rate, Figure, RunFacts, Sink, TestBed};
 
 /// An appendage kind ready to run.
@@ -30,11 +28,7 @@ impl AppendageBed {
 
 impl TestBed for AppendageBed {
     fn columns(&self) -> Vec<&'static str> {
-        match &self.appendage {
-            Appendage::Pendulum(_) => PendulumRow::COLUMNS.to_vec(),
-            Appendage::Projectile(_) => ProjectileRow::COLUMNS.to_vec(),
-            Appendage::Column(_) => ColumnRow::COLUMNS.to_vec(),
-        }
+        self.appendage.kind().timeseries_columns()
     }
 
     fn warnings(&self) -> Vec<String> {
@@ -45,7 +39,7 @@ impl TestBed for AppendageBed {
         let (mut grains, mut steps, mut started) = (0, 0, false);
         // Both closures need the sink: the first runs once, before the second ever does.
         let sink = std::cell::RefCell::new(sink);
-        let run = self.appendage.run_with(
+        let run = self.appendage.run(
             |world| sink.borrow_mut().prepare(world),
             |p| {
                 let mut sink = sink.borrow_mut();

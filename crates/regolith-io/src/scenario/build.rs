@@ -13,8 +13,6 @@ pub struct Built {
     pub total_steps: u64,
     /// Steps between time-series rows.
     pub sample_every: u64,
-    /// Steps between frames, when frames are written.
-    pub frame_every: Option<u64>,
     /// Critical time step of the world (seed Eq. 2.37) [s].
     pub critical_dt: f64,
     /// Non-fatal remarks (dt close to the stable bound).
@@ -31,8 +29,6 @@ pub struct WheelBuilt {
     pub settle_steps: u64,
     /// Steps of the drive phase.
     pub drive_steps: u64,
-    /// World steps between frames, when frames are written.
-    pub frame_every: Option<u64>,
     /// Critical time step of the world (seed Eq. 2.37) [s].
     pub critical_dt: f64,
     /// Non-fatal remarks (dt close to the stable bound).
@@ -167,7 +163,6 @@ impl Scenario {
             filter,
             settle_steps,
             drive_steps,
-            frame_every: self.frame_every(),
             critical_dt,
             warnings: [warnings, self.interval_warnings()].concat(),
         })
@@ -291,13 +286,11 @@ impl Scenario {
         let total = s.settle_time.unwrap_or(0.0) + s.duration.unwrap_or(0.0);
         let total_steps = (total / s.dt).round() as u64;
         let sample_every = ((s.output.interval / s.dt).round() as u64).max(1);
-        let frame_every = self.frame_every();
         Ok(Built {
             world,
             probe: Box::new(SoilProbe),
             total_steps,
             sample_every,
-            frame_every,
             critical_dt,
             warnings: [warnings, self.interval_warnings()].concat(),
         })
