@@ -30,7 +30,7 @@ pub fn check_threads(threads: Option<usize>) -> Result<(), CliError> {
 pub fn check_run_out(out: &Path) -> Result<(), CliError> {
     check_out(
         out,
-        is_run_dir,
+        regolith_io::output::rundir::is_run_dir,
         "a regolith run directory (no scenario.toml and summary.json)",
         "replaced",
     )
@@ -45,16 +45,6 @@ pub fn check_sweep_out(out: &Path) -> Result<(), CliError> {
         "a regolith sweep directory",
         "written into",
     )
-}
-
-/// A directory `regolith run` wrote: `scenario.toml` and a `summary.json` object with the
-/// `scenario` key (a run writes both; a user's folder rarely has that JSON).
-fn is_run_dir(dir: &Path) -> bool {
-    dir.join("scenario.toml").is_file()
-        && std::fs::read_to_string(dir.join("summary.json"))
-            .ok()
-            .and_then(|t| serde_json::from_str::<serde_json::Value>(&t).ok())
-            .is_some_and(|v| v.get("scenario").is_some_and(|s| s.is_string()))
 }
 
 /// A directory `regolith sweep` wrote: its `cases/` folder (shards write no `sweep.toml`).

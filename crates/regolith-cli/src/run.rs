@@ -77,20 +77,9 @@ pub fn continue_run(
     };
     let observers = scenario.observers();
     let text = scenario.to_toml();
-    let checkpoint = scenario.spec.output.checkpoint;
     let opts = RunOptions {
-        checkpoint_every: checkpoint.filter(|&c| c > 0.0),
-        auto_checkpoint: checkpoint.is_none(),
-        scenario: &text,
         resume,
-        save_state: scenario
-            .spec
-            .output
-            .save_state
-            .iter()
-            .filter_map(|s| regolith_io::checkpoint::SavePoint::parse(s))
-            .collect(),
-        stop_after_states: false,
+        ..RunOptions::of_scenario(scenario, &text)
     };
     let output = regolith_io::run::run_with(
         bed.as_mut(),
@@ -145,7 +134,7 @@ impl Sink for ProgressSink<'_> {
         self.bar = Some(Progress::new(total_steps, self.quiet));
     }
 
-    fn resumed(&mut self, world: &World, total_steps: u64, done: u64) {
+    fn resumed(&mut self, world: &mut World, total_steps: u64, done: u64) {
         let mut bar = Progress::new(total_steps, self.quiet);
         bar.update(done, world.time);
         self.bar = Some(bar);

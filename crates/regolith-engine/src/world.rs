@@ -30,6 +30,16 @@ pub trait Drive: Send {
     /// Sets `applied_force`/`applied_torque` or motion of the bodies for the step ending at
     /// `t + dt`.
     fn apply(&mut self, t: f64, dt: f64, bodies: &mut [Body]);
+    /// The set points this drive takes while it runs (a controller's target speed), for
+    /// [`World::set_point`].
+    fn set_points(&self) -> Vec<&'static str> {
+        Vec::new()
+    }
+    /// Changes set point `name` (one of [`Drive::set_points`]) to `value`; `Err` names the
+    /// allowed range.
+    fn set_point(&mut self, name: &str, _value: f64) -> Result<(), String> {
+        Err(format!("this drive has no set point `{name}`"))
+    }
     /// Writes what the drive changes as it runs (a controller's state), for a state file
     /// ([`World::save_state`]); stateless drives write nothing.
     fn save_state(&self, _w: &mut crate::state::StateWriter) {}
@@ -145,6 +155,8 @@ pub struct World {
     pub(crate) start_speed: Option<(f64, String)>,
     /// Energy accounting, when switched on ([`World::track_energy`]).
     pub(crate) energy: Option<Box<crate::energy::Tracker>>,
+    /// Called around every step ([`crate::hook::StepHook`]).
+    pub(crate) hook: Option<Box<dyn crate::hook::StepHook>>,
 }
 
 impl World {
@@ -167,6 +179,7 @@ impl World {
             built: false,
             start_speed: None,
             energy: None,
+            hook: None,
         }
     }
 
@@ -213,6 +226,30 @@ impl World {
         self.bodies.push(b);
         self.place_body_circles();
         BodyId(self.bodies.len() - 1)
+    }
+
+    /// The set points of every drive, in registration order ([`Drive::set_points`]).
+    pub fn set_points(&self) -> Vec<&'static str> {
+        self.drives.iter().flat_map(|d| d.set_points()).collect()
+    }
+
+    /// Changes set point `name` of the first drive that has it, from the next step on.
+    pub fn set_point(&mut self, name: &str, value: f64) -> Result<(), String> {
+        match self
+            .drives
+            .iter_mut()
+            .find(|d| d.set_points().contains(&name))
+        {
+            Some(d) => d.set_point(name, value),
+            None => {
+                let all = self.set_points();
+                Err(if all.is_empty() {
+                    format!("set point `{name}`: no drive of this run takes set points now")
+                } else {
+                    format!("set point `{name}`: not one of {}", all.join(", "))
+                })
+            }
+        }
     }
 
     /// Registers a drive, applied every step in registration order.
@@ -331,6 +368,9 @@ impl World {
 
     /// Advances the world by one time step.
     pub fn step(&mut self) -> Result<(), SimError> {
+        if self.hook.is_some() {
+            self.call_hook(true)?;
+        }
         self.prepare();
         let dt = self.dt;
         // Symplectic Euler moves grains only after the forces: it is fused into the force
@@ -349,6 +389,9 @@ impl World {
         let moved = self.forces(fused);
         for d in self.drives.iter_mut() {
             d.apply(self.time, dt, &mut self.bodies);
+        }
+        if let Some(h) = self.hook.as_mut() {
+            h.after_drives(&mut self.bodies);
         }
         if !fused {
             self.integrator
@@ -370,6 +413,9 @@ impl World {
         self.apply_events();
         if self.energy.is_some() {
             self.energy_after_step();
+        }
+        if self.hook.is_some() {
+            self.call_hook(false)?;
         }
         Ok(())
     }

@@ -6,4 +6,5 @@ pub mod checkpoint;
 pub mod output;
 pub mod run;
 pub mod scenario;
+pub mod session;
 pub mod sweep;

@@ -45,6 +45,28 @@ pub struct RunOptions<'a> {
     pub stop_after_states: bool,
 }
 
+impl<'a> RunOptions<'a> {
+    /// The options a scenario's own keys ask for (`output.checkpoint`, `output.save_state`);
+    /// `text` is its resolved TOML.
+    pub fn of_scenario(scenario: &crate::scenario::Scenario, text: &'a str) -> Self {
+        let checkpoint = scenario.spec.output.checkpoint;
+        RunOptions {
+            checkpoint_every: checkpoint.filter(|&c| c > 0.0),
+            auto_checkpoint: checkpoint.is_none(),
+            scenario: text,
+            resume: None,
+            save_state: scenario
+                .spec
+                .output
+                .save_state
+                .iter()
+                .filter_map(|s| SavePoint::parse(s))
+                .collect(),
+            stop_after_states: false,
+        }
+    }
+}
+
 /// The error of a run stopped after its states were saved ([`RunOptions::stop_after_states`]).
 pub const STOPPED: &str = "stopped: the states asked for are saved";
 
@@ -144,6 +166,9 @@ pub fn run_with(
             frames: &mut frame_sink,
             tables: &mut tables,
             ckpt: &mut ckpt,
+            extra_due: false,
+            ckpt_due: false,
+            extra_state: false,
         };
         bed.run(&mut all)?;
         all.check().map_err(RunError::Output)?;
@@ -244,6 +269,11 @@ struct Outputs<'a> {
     frames: &'a mut Frames,
     tables: &'a mut Tables<'a>,
     ckpt: &'a mut Checkpointer,
+    /// Which of the caller's sink and the checkpoint file asked for the checkpoint due now.
+    extra_due: bool,
+    ckpt_due: bool,
+    /// The caller's sink asked for the state due now ([`Sink::state_wanted`]).
+    extra_state: bool,
 }
 
 impl Outputs<'_> {
@@ -270,7 +300,7 @@ impl Sink for Outputs<'_> {
             .into_iter()
             .for_each(|s| s.start(world, total_steps));
     }
-    fn resumed(&mut self, world: &World, total_steps: u64, done: u64) {
+    fn resumed(&mut self, world: &mut World, total_steps: u64, done: u64) {
         self.ckpt.sized(world, total_steps);
         self.each()
             .into_iter()
@@ -302,10 +332,14 @@ impl Sink for Outputs<'_> {
         self.each().into_iter().try_for_each(|s| s.check())
     }
     fn state_wanted(&mut self, label: &str, time: f64) -> bool {
+        self.extra_state = self.extra.state_wanted(label, time);
         self.ckpt.due = self.ckpt.wanted_now(label, time).map(|k| (k, time));
-        self.ckpt.due.is_some()
+        self.extra_state || self.ckpt.due.is_some()
     }
     fn state(&mut self, label: &str, bed_state: &[u8]) -> Result<(), String> {
+        if std::mem::take(&mut self.extra_state) {
+            self.extra.state(label, bed_state)?;
+        }
         let Some((k, time)) = self.ckpt.due.take() else {
             return Ok(());
         };
@@ -325,13 +359,22 @@ impl Sink for Outputs<'_> {
         Ok(())
     }
     fn checkpoint_due(&mut self) -> bool {
-        self.ckpt
+        self.extra_due = self.extra.checkpoint_due();
+        self.ckpt_due = self
+            .ckpt
             .every
-            .is_some_and(|e| self.ckpt.last.elapsed().as_secs_f64() >= e)
+            .is_some_and(|e| self.ckpt.last.elapsed().as_secs_f64() >= e);
+        self.extra_due || self.ckpt_due
     }
     /// Writes `checkpoint.state` atomically (temporary name, disk sync, rename) after the
     /// time series it counts is on disk.
     fn checkpoint(&mut self, bed_state: &[u8]) -> Result<(), String> {
+        if std::mem::take(&mut self.extra_due) {
+            self.extra.checkpoint(bed_state)?;
+        }
+        if !std::mem::take(&mut self.ckpt_due) {
+            return Ok(());
+        }
         let t0 = Instant::now();
         let mut w = StateWriter::new();
         self.series.save_state(&mut w)?;
@@ -532,7 +575,7 @@ impl Sink for Timeseries {
 
 /// The name of an added observer's column or figure: `OBSERVER.NAME`, unless the observer
 /// already starts its names with its own (`energy_kinetic`).
-fn added_name(observer: &str, name: &str) -> String {
+pub(crate) fn added_name(observer: &str, name: &str) -> String {
     match name.strip_prefix(observer) {
         Some(rest) if rest.starts_with('_') => name.to_string(),
         _ => format!("{observer}.{name}"),

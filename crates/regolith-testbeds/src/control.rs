@@ -272,6 +272,58 @@ impl Drive for Control {
         }
     }
 
+    /// The keys of `[control]` that the running mode reads every step (none while settling).
+    fn set_points(&self) -> Vec<&'static str> {
+        match self {
+            Control::Settle(_) => vec![],
+            Control::AngularVelocity(_) => vec!["omega", "gain", "traction_load", "load"],
+            Control::Slip(_) => vec!["omega", "slip", "load"],
+            Control::Torque(_) => vec!["torque", "traction_load", "load"],
+        }
+    }
+
+    fn set_point(&mut self, name: &str, value: f64) -> Result<(), String> {
+        let range = |ok: bool, allowed: &str| {
+            if value.is_finite() && ok {
+                Ok(())
+            } else {
+                Err(format!("set point {name} = {value}: must be {allowed}"))
+            }
+        };
+        match (self, name) {
+            (Control::AngularVelocity(c), "omega") => {
+                range(true, "finite").map(|_| c.omega_target = value)
+            }
+            (Control::AngularVelocity(c), "gain") => {
+                range(value > 0.0, "> 0").map(|_| c.gain = value)
+            }
+            (Control::AngularVelocity(c), "traction_load") => {
+                range(true, "finite").map(|_| c.traction_load = value)
+            }
+            (Control::Slip(c), "omega") => range(true, "finite").map(|_| c.omega = value),
+            (Control::Slip(c), "slip") => {
+                range((0.0..1.0).contains(&value), "in [0, 1)").map(|_| c.slip = value)
+            }
+            (Control::Torque(c), "torque") => range(true, "finite").map(|_| c.torque = value),
+            (Control::Torque(c), "traction_load") => {
+                range(true, "finite").map(|_| c.traction_load = value)
+            }
+            (Control::AngularVelocity(c), "load") => {
+                range(value >= 0.0, ">= 0").map(|_| c.load = value)
+            }
+            (Control::Slip(c), "load") => range(value >= 0.0, ">= 0").map(|_| c.load = value),
+            (Control::Torque(c), "load") => range(value >= 0.0, ">= 0").map(|_| c.load = value),
+            (Control::Settle(_), _) => Err(format!(
+                "set point {name}: the wheel is settling; its drive takes set points once the \
+                 drive phase starts"
+            )),
+            (c, _) => Err(format!(
+                "set point {name}: not one of {}",
+                c.set_points().join(", ")
+            )),
+        }
+    }
+
     /// The phase (which controller) and every field of it, exactly.
     fn save_state(&self, w: &mut StateWriter) {
         match self {
@@ -377,6 +429,12 @@ impl<D> Shared<D> {
 impl<D: Drive> Drive for Shared<D> {
     fn apply(&mut self, t: f64, dt: f64, bodies: &mut [Body]) {
         self.lock().apply(t, dt, bodies);
+    }
+    fn set_points(&self) -> Vec<&'static str> {
+        self.lock().set_points()
+    }
+    fn set_point(&mut self, name: &str, value: f64) -> Result<(), String> {
+        self.lock().set_point(name, value)
     }
     fn save_state(&self, w: &mut StateWriter) {
         self.lock().save_state(w);

@@ -82,8 +82,9 @@ pub trait Sink {
         Ok(())
     }
     /// A resumed run continues from `world` (instead of [`Sink::start`]): `done` of
-    /// `total_steps` steps are done.
-    fn resumed(&mut self, _world: &World, _total_steps: u64, _done: u64) {}
+    /// `total_steps` steps are done. Mutable, as [`Sink::prepare`], for what a sink switches
+    /// on in the world (a step hook).
+    fn resumed(&mut self, _world: &mut World, _total_steps: u64, _done: u64) {}
     /// Whether the bed's state is wanted at this moment (`output.save_state`, `regolith
     /// state save`): `label` is `settled` (the settle phase has just ended), `end` (after the
     /// last step) or `time` (a safe point at simulated time `time`).
@@ -167,6 +168,11 @@ pub trait TestBed {
         Err(StateError(
             "this kind cannot start from a state (bed, custom and wheel can)".into(),
         ))
+    }
+    /// The bed's world, for kinds that keep it after their run (a session reads the final
+    /// state through it); `None` for kinds whose run consumes it.
+    fn world_mut(&mut self) -> Option<&mut World> {
+        None
     }
     /// Remarks about the finished run for the user (the wheel reached the end of its bed).
     fn notes(&self) -> Vec<String> {

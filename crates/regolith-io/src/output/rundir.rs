@@ -147,6 +147,16 @@ pub fn replace_file(path: &Path, bytes: &[u8]) -> io::Result<()> {
     result
 }
 
+/// A directory `regolith run` wrote: `scenario.toml` and a `summary.json` object with the
+/// `scenario` key (a run writes both; a user's folder rarely has that JSON).
+pub fn is_run_dir(dir: &Path) -> bool {
+    dir.join("scenario.toml").is_file()
+        && std::fs::read_to_string(dir.join("summary.json"))
+            .ok()
+            .and_then(|t| serde_json::from_str::<serde_json::Value>(&t).ok())
+            .is_some_and(|v| v.get("scenario").is_some_and(|s| s.is_string()))
+}
+
 /// A run directory being written. Files go to [`RunDir::path`] (a hidden sibling of the
 /// target); [`RunDir::commit`] renames it to the target, replacing an older run there. Dropped
 /// without a commit, it removes the temporary directory.

@@ -70,10 +70,10 @@ impl Runner {
         })
     }
 
-    fn world(&self) -> &regolith_engine::World {
+    fn world_mut(&mut self) -> &mut regolith_engine::World {
         match self {
-            Runner::Pendulum(r) => &r.setup.world,
-            Runner::Projectile(r) => &r.setup.world,
+            Runner::Pendulum(r) => &mut r.setup.world,
+            Runner::Projectile(r) => &mut r.setup.world,
         }
     }
 
@@ -155,10 +155,10 @@ impl AppendageBed {
         sink: &mut dyn Sink,
     ) -> Result<Option<(usize, u64, AppendageRun)>, RunError> {
         let (mut runner, mut calls) = match self.resumed.take() {
-            Some((runner, calls)) => {
+            Some((mut runner, calls)) => {
                 if calls.started {
                     let (total, done) = runner.progress();
-                    sink.resumed(runner.world(), total, done);
+                    sink.resumed(runner.world_mut(), total, done);
                 }
                 (runner, calls)
             }

@@ -78,10 +78,15 @@ impl TestBed for SteppedBed {
         self.world.take_free_grains(&mut r)
     }
 
+    fn world_mut(&mut self) -> Option<&mut World> {
+        Some(&mut self.world)
+    }
+
     fn run(&mut self, sink: &mut dyn Sink) -> Result<(), RunError> {
         let total = self.total_steps;
         if self.resumed {
-            sink.resumed(&self.world, total, self.world.steps);
+            let done = self.world.steps;
+            sink.resumed(&mut self.world, total, done);
         } else {
             sink.prepare(&mut self.world);
             sink.drive_started(0);

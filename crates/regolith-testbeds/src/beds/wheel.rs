@@ -99,6 +99,10 @@ impl TestBed for WheelBed {
         }
     }
 
+    fn world_mut(&mut self) -> Option<&mut regolith_engine::World> {
+        Some(&mut self.sim.world)
+    }
+
     fn run(&mut self, sink: &mut dyn Sink) -> Result<(), RunError> {
         let (settle_steps, total) = (self.settle_steps, self.settle_steps + self.drive_steps);
         let sim = &mut self.sim;
@@ -107,7 +111,7 @@ impl TestBed for WheelBed {
                 Some((s, _)) => settle_steps + (sim.world.steps - s),
                 None => sim.world.steps,
             };
-            sink.resumed(&sim.world, total, done);
+            sink.resumed(&mut sim.world, total, done);
         } else {
             sink.prepare(&mut sim.world);
             sink.start(&sim.world, total);

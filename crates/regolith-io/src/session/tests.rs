@@ -1,0 +1,219 @@
+use super::*;
+
+fn scenario(name: &str, sets: &[&str]) -> Scenario {
+    let sets: Vec<String> = sets.iter().map(|s| s.to_string()).collect();
+    Scenario::builtin(name, &sets).unwrap()
+}
+
+fn opts(threads: usize) -> SessionOptions {
+    SessionOptions {
+        threads,
+        name: "test".into(),
+        ..Default::default()
+    }
+}
+
+fn never() -> bool {
+    false
+}
+
+/// The whole run in one call.
+fn whole(s: &Scenario, threads: usize) -> (History, Finished) {
+    let mut run = Session::start(s, opts(threads)).unwrap();
+    let f = run.run_to_end(&mut never).unwrap();
+    (run.history(), f)
+}
+
+const BED: [&str; 2] = ["settle_time=0.02", "output.interval=0.002"];
+const WHEEL: [&str; 3] = ["settle_time=0.03", "duration=0.06", "output.interval=0.005"];
+
+#[test]
+fn pausing_every_few_steps_changes_no_result() {
+    for (name, sets) in [("bed", &BED[..]), ("wheel", &WHEEL[..])] {
+        let s = scenario(name, sets);
+        let (all, f_all) = whole(&s, 1);
+        let mut run = Session::start(&s, opts(1)).unwrap();
+        let mut pauses = 0;
+        while run.finished().is_none() {
+            let target = run.steps() + 37;
+            run.run_to(target, &mut never).unwrap();
+            if run.finished().is_none() {
+                assert_eq!(run.steps(), target, "{name}: pauses where asked");
+                pauses += 1;
+            }
+        }
+        assert!(pauses > 3, "{name}: {pauses} pauses");
+        assert!(all.rows.len() > 5, "{name}: {} rows", all.rows.len());
+        assert_eq!(run.history(), all, "{name}: the same rows");
+        let f = run.finished().unwrap().clone().unwrap();
+        assert_eq!(f.summary["steps"], f_all.summary["steps"]);
+        assert_eq!(f.summary["sim_time"], f_all.summary["sim_time"]);
+    }
+}
+
+#[test]
+fn a_session_gives_the_same_bits_at_one_and_two_threads() {
+    let s = scenario("wheel", &WHEEL);
+    let (one, _) = whole(&s, 1);
+    let (two, _) = whole(&s, 2);
+    assert_eq!(one, two);
+}
+
+#[test]
+fn a_run_split_around_its_saved_state_continues_bit_identically() {
+    for (name, sets) in [("bed", &BED[..]), ("wheel", &WHEEL[..])] {
+        let s = scenario(name, sets);
+        let total = whole(&s, 1).1.summary["steps"].as_u64().unwrap();
+        let mut first = Session::start(&s, opts(1)).unwrap();
+        first.run_to(total / 2, &mut never).unwrap();
+        let state = first.state().unwrap_or_else(|e| panic!("{name}: {e}"));
+        let at = (first.steps(), first.time());
+        assert!(
+            at.0 >= total / 2,
+            "{name}: the state is at or after the pause"
+        );
+        let positions = |r: &mut Session| r.with_world(|w| (w.grains.x.clone(), w.steps)).unwrap();
+        let here = positions(&mut first);
+        first.run_to_end(&mut never).unwrap();
+        let (all, _) = (first.history(), ());
+
+        let mut second = Session::start(
+            &s,
+            SessionOptions {
+                state: Some(state),
+                ..opts(1)
+            },
+        )
+        .unwrap();
+        assert_eq!((second.steps(), second.time()), at, "{name}");
+        assert_eq!(positions(&mut second), here, "{name}: the same world");
+        second.run_to_end(&mut never).unwrap();
+        let rest = second.history();
+        let later: Vec<Vec<f64>> = all
+            .rows
+            .iter()
+            .filter(|r| r[0] > at.1 + 1e-12)
+            .cloned()
+            .collect();
+        assert!(!later.is_empty(), "{name}");
+        let tail = &rest.rows[rest.rows.len() - later.len()..];
+        assert_eq!(tail, &later[..], "{name}: the same rows after the state");
+    }
+}
+
+#[test]
+fn a_state_of_another_scenario_is_refused_naming_the_key() {
+    let s = scenario("bed", &BED);
+    let mut run = Session::start(&s, opts(1)).unwrap();
+    run.run_to(10, &mut never).unwrap();
+    let state = run.state().unwrap();
+    let other = scenario("bed", &["settle_time=0.02", "material.friction=0.2"]);
+    let e = Session::start(
+        &other,
+        SessionOptions {
+            state: Some(state),
+            ..opts(1)
+        },
+    )
+    .err()
+    .unwrap();
+    match e {
+        SessionError::Input(m) => assert!(m.contains("friction"), "{m}"),
+        e => panic!("{e:?}"),
+    }
+}
+
+#[test]
+fn a_torque_set_from_outside_wins_over_the_drive() {
+    let s = scenario("wheel", &WHEEL);
+    let omega_after = |torque: Option<f64>| {
+        let mut run = Session::start(&s, opts(1)).unwrap();
+        while run.history().drive_start.is_none() {
+            let next = run.steps() + 10;
+            run.run_to(next, &mut never).unwrap();
+        }
+        let wheel = run
+            .with_world(|w| w.bodies.iter().position(|b| b.name == "wheel"))
+            .unwrap()
+            .unwrap();
+        run.set_torque(wheel, torque);
+        let next = run.steps() + 100;
+        run.run_to(next, &mut never).unwrap();
+        run.with_world(move |w| (w.bodies[wheel].applied_torque, w.bodies[wheel].omega))
+            .unwrap()
+    };
+    let (driven, omega_driven) = omega_after(None);
+    let (applied, omega_pushed) = omega_after(Some(5.0));
+    assert_ne!(driven, 5.0);
+    assert_eq!(applied, 5.0);
+    assert!(
+        omega_pushed > omega_driven + 0.1,
+        "a counter-clockwise torque turns it that way: {omega_driven} -> {omega_pushed}"
+    );
+}
+
+#[test]
+fn set_points_of_the_wheel_drive_are_checked_and_taken() {
+    let s = scenario("wheel", &WHEEL);
+    let mut run = Session::start(&s, opts(1)).unwrap();
+    let e = run.with_world(|w| w.set_point("omega", 1.0)).unwrap();
+    assert!(e.unwrap_err().contains("no drive"), "settling has none");
+    run.run_to(u64::MAX / 2, &mut || false).ok();
+    // Runs to the end: the finished wheel bed keeps its world.
+    let names = run.with_world(|w| w.set_points()).unwrap();
+    assert_eq!(names, ["omega", "gain", "traction_load", "load"]);
+    let bad = run.with_world(|w| w.set_point("gain", -1.0)).unwrap();
+    assert!(bad.unwrap_err().contains("> 0"));
+}
+
+#[test]
+fn an_interrupted_wait_pauses_after_the_current_step() {
+    let s = scenario("bed", &["settle_time=5"]);
+    let mut run = Session::start(&s, opts(1)).unwrap();
+    let mut polls = 0;
+    run.run_to(u64::MAX, &mut || {
+        polls += 1;
+        true
+    })
+    .unwrap();
+    assert!(run.finished().is_none(), "paused, not finished");
+    assert!(run.steps() > 0 && polls == 1);
+}
+
+#[test]
+fn a_batch_gives_each_case_what_a_session_gives() {
+    let cases: Vec<BatchCase> = ["0.3", "0.6"]
+        .iter()
+        .map(|mu| BatchCase {
+            scenario: scenario("bed", &[BED[0], BED[1], &format!("material.friction={mu}")]),
+            name: mu.to_string(),
+        })
+        .collect();
+    let batch = run_batch(&cases, 2, 1);
+    for (case, got) in cases.iter().zip(batch) {
+        let (h, _) = got.unwrap();
+        assert_eq!(h, whole(&case.scenario, 1).0, "{}", case.name);
+    }
+}
+
+#[test]
+fn a_session_writes_the_run_directory_of_the_cli() {
+    let dir = std::env::temp_dir().join(format!("regolith-session-{}", std::process::id()));
+    let out = dir.join("run");
+    let s = scenario("bed", &BED);
+    let mut run = Session::start(
+        &s,
+        SessionOptions {
+            out: Some(out.clone()),
+            ..opts(1)
+        },
+    )
+    .unwrap();
+    run.run_to(50, &mut never).unwrap();
+    let f = run.run_to_end(&mut never).unwrap();
+    assert_eq!(f.dir.as_deref(), Some(out.as_path()));
+    let csv = std::fs::read_to_string(out.join("timeseries.csv")).unwrap();
+    assert_eq!(csv.lines().count(), run.history().rows.len() + 1);
+    assert!(out.join("scenario.toml").is_file() && out.join("summary.json").is_file());
+    std::fs::remove_dir_all(&dir).unwrap();
+}
