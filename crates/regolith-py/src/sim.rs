@@ -153,16 +153,17 @@ impl PySim {
     fn new(
         py: Python<'_>,
         scenario: &PyScenario,
-        threads: usize,
+        threads: i64,
         out: Option<PathBuf>,
         name: Option<String>,
         state: Option<Vec<u8>>,
     ) -> PyResult<Self> {
-        if threads > 1024 {
+        if !(0..=1024).contains(&threads) {
             return Err(PyValueError::new_err(format!(
                 "threads = {threads}: allowed range [0, 1024] (0: all cores)"
             )));
         }
+        let threads = threads as usize;
         let opts = SessionOptions {
             threads,
             out,
@@ -181,14 +182,22 @@ impl PySim {
 
     /// Takes `n` steps (fewer if the run ends); returns the simulated time [s].
     #[pyo3(signature = (n = 1))]
-    fn step(&self, py: Python<'_>, n: u64) -> PyResult<f64> {
-        let target = self.session().steps().saturating_add(n);
+    fn step(&self, py: Python<'_>, n: i64) -> PyResult<f64> {
+        if n < 0 {
+            return Err(PyValueError::new_err(format!("n = {n}: must be >= 0")));
+        }
+        let target = self.session().steps().saturating_add(n as u64);
         self.go(py, target)
     }
 
     /// Steps until world step `steps` is done (or the run ends); returns the time [s].
-    fn step_to(&self, py: Python<'_>, steps: u64) -> PyResult<f64> {
-        self.go(py, steps)
+    fn step_to(&self, py: Python<'_>, steps: i64) -> PyResult<f64> {
+        if steps < 0 {
+            return Err(PyValueError::new_err(format!(
+                "steps = {steps}: must be >= 0"
+            )));
+        }
+        self.go(py, steps as u64)
     }
 
     /// Runs to the end; returns the summary (the figures of `summary.json`).

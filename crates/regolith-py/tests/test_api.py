@@ -38,7 +38,37 @@ def test_a_wrong_type_raises_type_error_naming_the_argument():
         bed().set("material.friction", object())
     with pytest.raises(ValueError, match="shape"):
         sim.positions(out=np.zeros((3, 2)))
+    with pytest.raises(ValueError, match="n = -5"):
+        sim.step(-5)
+    with pytest.raises(ValueError, match="threads = -1"):
+        regolith.Sim(bed(), threads=-1)
+    with pytest.raises(ValueError, match="not a regolith state"):
+        regolith.Sim(bed(), state=b"garbage")
     assert sim.step(5) > 0  # still usable
+
+
+def test_what_cannot_be_had_is_a_value_error_not_a_crash():
+    column = regolith.Sim(regolith.Scenario.builtin("column", {"duration": 0.01}))
+    column.step(10)
+    with pytest.raises(ValueError, match="column kind cannot save its state"):
+        column.get_state()
+    projectile = regolith.Sim(regolith.Scenario.builtin("projectile", {"duration": 0.002}))
+    projectile.run()
+    with pytest.raises(ValueError, match="keeps no world"):
+        projectile.positions()
+    done = regolith.Sim(bed())
+    done.run()
+    assert done.step(10) == done.time  # stepping a finished run does nothing
+    with pytest.raises(ValueError, match="has finished"):
+        done.get_state()
+
+    def failing(s):
+        raise KeyError("boom")
+
+    sim = regolith.Sim(bed())
+    with pytest.raises(KeyError):
+        sim.run_until(0.01, failing, every=0.001)
+    assert sim.step(5) > 0
 
 
 def test_the_gil_is_released_while_stepping():

@@ -91,6 +91,8 @@ pub struct Session {
     finished: Option<Result<Finished, SessionError>>,
     scenario: String,
     warnings: Vec<String>,
+    /// Whether the bed can save its state ([`TestBed::resumable`]).
+    resumable: bool,
 }
 
 /// Poll interval of a caller waiting for a run (to notice Ctrl-C).
@@ -145,9 +147,13 @@ impl Session {
             finished: None,
             scenario: text,
             warnings: Vec::new(),
+            resumable: false,
         };
         s.wait(&mut || false)?;
-        s.warnings = warn_rx.try_iter().collect();
+        for (resumable, w) in warn_rx.try_iter() {
+            s.resumable |= resumable;
+            s.warnings.extend(w);
+        }
         if let Some(Err(e)) = &s.finished {
             return Err(e.clone());
         }
@@ -221,6 +227,13 @@ impl Session {
     /// next safe point: now for `bed` and `custom` (every step is one), otherwise within the
     /// next 256 steps; the session moves on to that point.
     pub fn state(&mut self) -> Result<Vec<u8>, SessionError> {
+        if !self.resumable {
+            let kind = self.scenario_kind();
+            return Err(SessionError::Input(format!(
+                "the {kind} kind cannot save its state (bed, custom, wheel, pendulum and \
+                 projectile can)"
+            )));
+        }
         if self.finished.is_none() {
             self.send(Command::WantState)?;
             self.send(Command::Go(u64::MAX))?;
@@ -296,6 +309,13 @@ impl Session {
         change(&mut c.overrides[k]);
         c.overrides
             .retain(|o| o.torque.is_some() || o.force.is_some());
+    }
+
+    fn scenario_kind(&self) -> String {
+        self.scenario
+            .lines()
+            .find_map(|l| l.strip_prefix("scenario = "))
+            .map_or("this".into(), |k| k.trim_matches('"').to_string())
     }
 
     fn run_result(&self) -> Result<(), SessionError> {
@@ -418,7 +438,8 @@ struct Job {
 }
 
 impl Job {
-    fn work(self, warnings: Sender<String>) {
+    /// Runs the bed; `facts` gets whether it can save its state and its builder's remarks.
+    fn work(self, facts: Sender<(bool, Vec<String>)>) {
         let pool = rayon::ThreadPoolBuilder::new()
             .num_threads(self.opts.threads)
             .build();
@@ -438,9 +459,7 @@ impl Job {
                     return;
                 }
             };
-            for w in bed.warnings() {
-                let _ = warnings.send(w);
-            }
+            let _ = facts.send((bed.resumable(), bed.warnings()));
             let result = self.run(bed.as_mut());
             let _ = self.link.replies.send(Reply::Finished(result.clone()));
             // Finished: serve reads of the world the bed keeps, until the caller goes.
