@@ -18,6 +18,11 @@ const BUILTINS: &[(&str, &str, &str)] = &[
         "an example of a custom scenario: grains, wall segments and a fixed bar",
         CUSTOM,
     ),
+    (
+        "pendulum_experiment",
+        "the seed's pendulum rig (4.3): 520 14 mm disks in 40 x 13 hcp, omega = 0.818 rad/s",
+        PENDULUM_EXPERIMENT,
+    ),
 ];
 
 /// Names of the built-in scenarios.
@@ -312,4 +317,59 @@ velocity = [0.0, 0.0]       # initial velocity [m/s]
 omega = 0.0                 # initial angular velocity [rad/s]
 gravity = true              # whether gravity acts on it
 class = "body"              # body (friction mu_w) | wall (friction mu_b)
+"#;
+
+const PENDULUM_EXPERIMENT: &str = r#"# regolith built-in scenario `pendulum_experiment`: the photoelastic pendulum rig of seed
+# section 4.3, at the rig's own sizes and speeds (the `pendulum` built-in is the seed's DEM,
+# with disks of half the size and faster). An aluminium bar 160 x 15 x 3 mm turns about the
+# motor shaft 132 mm above the surface (reaching 28 mm deep) through 520 polyurethane disks of
+# 14 mm (40 x 13, hexagonal packing) cut from a 4.76 mm sheet (section 4.1). The motor speeds
+# of the experiments are 0.409, 0.818, 1.636 and 2.454 rad/s after the 128:1 gearhead; the
+# seed reports its torque (Eq. 4.1) at 0.818 rad/s. Rows come at the camera's 1000 fps; for
+# photoelastic frames at the same rate set output.frames = 0.001 with
+# output.frame_formats = ["vtp", "contacts"] (about 2,400 frames for the whole sweep).
+# Outputs: timeseries.csv (torque, reaction force, power, contacts, forces), summary.json.
+scenario = "pendulum"
+dt = 0.00004                     # time step [s] (0.15 of the critical step sqrt(m/K_n) = 2.8e-4 s of a 7 mm disk)
+integrator = "symplectic_euler"  # symplectic_euler | velocity_verlet | forward_euler | gear
+settle_time = 0.1                # bed settles, bar at rest above it [s]
+thickness = 0.00476              # disk thickness [m] (4.76 mm sheet, seed 4.1)
+
+[output]
+interval = 0.001                 # time between rows of timeseries.csv [s] (the camera's 1000 fps, seed 4.1)
+frames = 0.0                     # time between grain frames [s]; 0: none (0.001: the camera's rate)
+frame_formats = ["vtp", "contacts"]  # what photoelastic pictures need
+render = false                   # pictures of the run at its end (regolith render)
+photoelastic = false             # photoelastic pictures at its end (needs frames)
+
+[observe]
+high_force = 0.05                # a grain whose contact-force resultant exceeds this is high-force [N]
+
+[pendulum]
+length = 0.16                    # bar length from the shaft to its tip [m] (seed 4.3: L_p = 0.16 m)
+width = 0.015                    # bar width [m] (160 x 15 x 3 mm aluminium bar, seed 4.3)
+pivot_height = 0.132             # shaft above the bed surface [m] (28 mm deepest reach)
+omega = 0.818                    # motor speed after the gearhead [rad/s] (seed: 0.409, 0.818, 1.636, 2.454)
+start_angle = -1.0               # bar angle from the downward vertical at the drive's start [rad]; must clear the bed
+bar_thickness = 0.003            # bar thickness [m] (mass only)
+bar_density = 2700.0             # bar density [kg/m^3] (aluminium)
+
+[bed]
+length = 0.567                   # box length [m]: 40 disks of 14 mm in every row, rows offset by half a disk
+depth = 0.1594922678357857       # filled depth [m]: 13 hcp rows of 14 mm disks (14 mm + 12 x 12.12 mm)
+radius = 0.007                   # disk radius [m] (14 mm dies, seed 4.1)
+
+[material]
+density = 1200.0                 # polyurethane rubber [kg/m^3] (not in the seed; typical of 60A polyurethane)
+model = "linear"                 # contact law: linear (kn, kt) | hertz_mindlin (young, poisson)
+kn = 11424.0                     # normal stiffness [N/m]: E* t, E = 3.6 MPa (60A), nu = 0.5
+kt = 7616.0                      # tangential stiffness [N/m]: Mindlin's 2(1-nu)/(2-nu) K_n
+young = 3600000.0                # Young's modulus [Pa]: 60A polyurethane (the seed gives hardness 60A only)
+poisson = 0.5                    # Poisson's ratio: rubber
+restitution = 0.6                # head-on restitution (60A rebound resilience ~40%)
+friction = 0.7                   # rubber on rubber (not in the seed)
+body_friction = 0.5              # rubber on the aluminium bar (not in the seed)
+
+[walls]
+friction = 0.5                   # rubber on the acrylic walls (not in the seed)
 "#;
