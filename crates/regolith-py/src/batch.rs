@@ -11,7 +11,8 @@ use regolith_io::session::{run_batch as run_cases, BatchCase};
 /// Runs one case per row of `params` (`names[k] = params[case][k]`) on `workers` workers of
 /// `threads` threads each; returns (cases, observables, samples), NaN-padded.
 #[pyfunction]
-#[pyo3(signature = (scenario, params, names, observe, workers = None, threads = 1))]
+#[pyo3(signature = (scenario, params, names, observe, workers = None, threads = 1, errors = "raise"))]
+#[allow(clippy::too_many_arguments)]
 pub fn run_batch<'py>(
     py: Python<'py>,
     scenario: &PyScenario,
@@ -20,7 +21,18 @@ pub fn run_batch<'py>(
     observe: Vec<String>,
     workers: Option<usize>,
     threads: usize,
+    errors: &str,
 ) -> PyResult<Bound<'py, PyArray3<f64>>> {
+    let keep_going = match errors {
+        "raise" => false,
+        "nan" => true,
+        e => {
+            return Err(PyValueError::new_err(format!(
+                "errors = {e:?}: one of \"raise\" (the first failed case raises) or \"nan\" \
+                 (a failed case's series stay NaN, with a warning)"
+            )))
+        }
+    };
     let rows: Vec<Bound<'py, PyAny>> = params.try_iter()?.collect::<PyResult<_>>()?;
     let mut cases = Vec::with_capacity(rows.len());
     for (c, row) in rows.iter().enumerate() {
@@ -51,10 +63,27 @@ pub fn run_batch<'py>(
     let results = py.detach(|| run_cases(&cases, workers.max(1), threads));
     let mut series = Vec::with_capacity(results.len());
     for (c, r) in results.into_iter().enumerate() {
-        let (h, _) = r.map_err(|e| {
-            let e = session_err(e);
-            PyErr::from_type(e.get_type(py), format!("case {c}: {}", e.value(py)))
-        })?;
+        let h = match r {
+            Ok((h, _)) => h,
+            Err(e) if keep_going => {
+                let msg = format!("run_batch: case {c} failed, its series are NaN: {e}");
+                PyErr::warn(
+                    py,
+                    &py.get_type::<pyo3::exceptions::PyRuntimeWarning>(),
+                    &std::ffi::CString::new(msg).unwrap_or_default(),
+                    1,
+                )?;
+                series.push((Vec::new(), Vec::new()));
+                continue;
+            }
+            Err(e) => {
+                let e = session_err(e);
+                return Err(PyErr::from_type(
+                    e.get_type(py),
+                    format!("case {c}: {}", e.value(py)),
+                ));
+            }
+        };
         let idx = observe
             .iter()
             .map(|o| {
@@ -71,6 +100,9 @@ pub fn run_batch<'py>(
     let samples = series.iter().map(|(_, r)| r.len()).max().unwrap_or(0);
     let mut out = Array3::from_elem((series.len(), observe.len(), samples), f64::NAN);
     for (c, (idx, rows)) in series.iter().enumerate() {
+        if idx.is_empty() {
+            continue;
+        }
         for (s, row) in rows.iter().enumerate() {
             for (o, &k) in idx.iter().enumerate() {
                 out[[c, o, s]] = row[k];

@@ -178,3 +178,14 @@ def test_a_batch_gives_what_one_sim_each_gives():
         np.testing.assert_array_equal(out[k, 1], sim.history()["kinetic_energy"])
     with pytest.raises(ValueError, match="params\\[0\\]"):
         regolith.run_batch(bed(), [[-1.0]], ["material.friction"], ["t"])
+
+
+def test_a_failed_case_of_a_batch_raises_or_stays_nan():
+    params = [[1e-4], [0.01]]  # the second dt is above the stable step: its bed is refused
+    with pytest.raises(ValueError, match="case 1: dt = 0.01"):
+        regolith.run_batch(bed(), params, ["dt"], ["t"])
+    with pytest.warns(RuntimeWarning, match="case 1 failed"):
+        out = regolith.run_batch(bed(), params, ["dt"], ["t"], errors="nan")
+    assert not np.isnan(out[0, 0]).any() and np.isnan(out[1, 0]).all()
+    with pytest.raises(ValueError, match="errors"):
+        regolith.run_batch(bed(), params, ["dt"], ["t"], errors="ignore")

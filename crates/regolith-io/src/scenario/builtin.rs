@@ -353,6 +353,7 @@ omega = 0.818                    # motor speed after the gearhead [rad/s] (seed:
 start_angle = -1.0               # bar angle from the downward vertical at the drive's start [rad]; must clear the bed
 bar_thickness = 0.003            # bar thickness [m] (mass only)
 bar_density = 2700.0             # bar density [kg/m^3] (aluminium)
+circle_radius = 0.0035           # circles lining the bar [m]: half a disk radius, for the bar's flat faces (7 mm circles on a 15 mm bar leave notches a disk wedges into)
 
 [bed]
 length = 0.567                   # box length [m]: 40 disks of 14 mm in every row, rows offset by half a disk
@@ -361,9 +362,15 @@ radius = 0.007                   # disk radius [m] (14 mm dies, seed 4.1)
 
 [material]
 density = 1200.0                 # polyurethane rubber [kg/m^3] (not in the seed; typical of 60A polyurethane)
-model = "linear"                 # contact law: linear (kn, kt) | hertz_mindlin (young, poisson)
-kn = 11424.0                     # normal stiffness [N/m]: E* t, E = 3.6 MPa (60A), nu = 0.5
-kt = 7616.0                      # tangential stiffness [N/m]: Mindlin's 2(1-nu)/(2-nu) K_n
+# Contact law: two rubber disks pressed together are a line contact, whose compliance grows
+# with ln(4R/a) (Johnson 1985, Contact Mechanics, sec. 5.6; the approach of a disk between two
+# contacts, Puttock & Thwaite 1969): its secant stiffness at these sizes is 4.1e3 N/m at 1 N and
+# 5.0e3 N/m at 3.5 N, and it softens towards small loads. The Hertz law below gives 3.3e3 and
+# 5.0e3 N/m at the same loads and softens the same way; the linear K_n = E* t = 11,424 N/m is
+# 2.3-2.8x stiffer at every load of the experiment.
+model = "hertz_mindlin"          # contact law: hertz_mindlin (young, poisson) | linear (kn, kt)
+kn = 11424.0                     # normal stiffness [N/m] (linear only): E* t, E = 3.6 MPa (60A), nu = 0.5
+kt = 7616.0                      # tangential stiffness [N/m] (linear only): Mindlin's 2(1-nu)/(2-nu) K_n
 young = 3600000.0                # Young's modulus [Pa]: 60A polyurethane (the seed gives hardness 60A only)
 poisson = 0.5                    # Poisson's ratio: rubber
 restitution = 0.6                # head-on restitution (60A rebound resilience ~40%)

@@ -359,12 +359,17 @@ def run_batch(
     observe: Sequence[str],
     workers: int | None = None,
     threads: int = 1,
+    errors: str = "raise",
 ) -> np.ndarray:
     """Runs one case per row of `params` (`names[k] = params[case][k]`, as `Scenario.set`)
     on `workers` native threads of `threads` threads each, the GIL released.
 
     Returns an array of shape (cases, len(observe), samples): the `timeseries.csv` columns
-    `observe` of each case (cases shorter than the longest are padded with NaN).
+    `observe` of each case (cases shorter than the longest are padded with NaN). `errors`:
+    "raise" (the first failed case raises) or "nan" (a failed case stays NaN, with a
+    RuntimeWarning), for optimisers that should go on.
     """
-    return _regolith.run_batch(scenario, params, list(names), list(observe), workers, threads)
+    return _regolith.run_batch(
+        scenario, params, list(names), list(observe), workers, threads, errors
+    )
 

@@ -18,6 +18,7 @@ def run_batch(
     observe: list[str],
     workers: int | None = None,
     threads: int = 1,
+    errors: str = "raise",
 ) -> npt.NDArray[np.float64]: ...
 
 @final
