@@ -3,6 +3,7 @@
 #![warn(missing_docs)]
 
 pub mod checkpoint;
+pub mod experiment;
 pub mod output;
 pub mod run;
 pub mod scenario;

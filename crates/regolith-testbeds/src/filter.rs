@@ -91,6 +91,43 @@ pub fn savitzky_golay(data: &[f64], window: usize, order: usize) -> Result<Vec<f
     Ok(SavitzkyGolay::new(window, order)?.apply(data))
 }
 
+/// The derivative of `data` sampled every `dt` (uniform), from the same local polynomial fits
+/// as [`SavitzkyGolay::apply`] (edges from the first / last window's fit; a series shorter
+/// than the window is fitted as a whole).
+pub fn savitzky_golay_derivative(
+    data: &[f64],
+    window: usize,
+    order: usize,
+    dt: f64,
+) -> Result<Vec<f64>, FilterError> {
+    SavitzkyGolay::new(window, order)?;
+    if !(dt.is_finite() && dt > 0.0) {
+        return Err(FilterError(format!("sample step {dt} must be > 0")));
+    }
+    let n = data.len();
+    if n < 2 {
+        return Ok(vec![0.0; n]);
+    }
+    let w = window.min(n);
+    let order = order.min(w - 1);
+    // du/di of the fit's scaled positions.
+    let per_sample = 1.0 / (((w - 1) as f64 / 2.0).max(1.0) * dt);
+    let weights: Vec<Vec<f64>> = (0..w).map(|j| fit_weights_d(w, order, j, true)).collect();
+    let h = w / 2;
+    Ok((0..n)
+        .map(|i| {
+            let v = if i < h {
+                dot(&weights[i], &data[..w])
+            } else if i + h >= n {
+                dot(&weights[i + w - n], &data[n - w..])
+            } else {
+                dot(&weights[h], &data[i - h..i + h + 1])
+            };
+            v * per_sample
+        })
+        .collect())
+}
+
 fn dot(a: &[f64], b: &[f64]) -> f64 {
     a.iter().zip(b).map(|(x, y)| x * y).sum()
 }
@@ -99,6 +136,12 @@ fn dot(a: &[f64], b: &[f64]) -> f64 {
 /// polynomial of degree `order` through samples y_0..y_{n-1}: w = e(at)^T (A^T A)^{-1} A^T
 /// with A_ik = u_i^k, u the sample positions scaled to [-1, 1] for conditioning.
 fn fit_weights(n: usize, order: usize, at: usize) -> Vec<f64> {
+    fit_weights_d(n, order, at, false)
+}
+
+/// As [`fit_weights`], or with `slope` the weights of the polynomial's derivative d/du
+/// (u: the positions scaled to [-1, 1], `(n - 1) / 2` samples per unit).
+fn fit_weights_d(n: usize, order: usize, at: usize, slope: bool) -> Vec<f64> {
     let p = order + 1;
     let half = ((n - 1) as f64 / 2.0).max(1.0);
     let u = |i: usize| (i as f64 - (n - 1) as f64 / 2.0) / half;
@@ -113,7 +156,13 @@ fn fit_weights(n: usize, order: usize, at: usize) -> Vec<f64> {
         }
     }
     let ua = u(at);
-    let mut e: Vec<f64> = (0..p).map(|k| ua.powi(k as i32)).collect();
+    let mut e: Vec<f64> = (0..p)
+        .map(|k| match (slope, k) {
+            (false, _) => ua.powi(k as i32),
+            (true, 0) => 0.0,
+            (true, _) => k as f64 * ua.powi(k as i32 - 1),
+        })
+        .collect();
     // Solve G z = e (G symmetric positive definite): Gaussian elimination with pivoting.
     for c in 0..p {
         let piv = (c..p)
@@ -196,6 +245,22 @@ mod tests {
         };
         let (before, after) = (rms(&noisy), rms(&out));
         assert!(after < 0.3 * before, "{before} -> {after}");
+    }
+
+    #[test]
+    fn derivative_of_polynomials_is_exact_including_edges() {
+        let dt = 0.01;
+        let poly = |t: f64| 0.3 - 1.2 * t + 0.5 * t * t - 0.7 * t * t * t;
+        let slope = |t: f64| -1.2 + t - 2.1 * t * t;
+        let data: Vec<f64> = (0..60).map(|i| poly(i as f64 * dt)).collect();
+        for (window, order) in [(7, 3), (21, 4), (101, 3)] {
+            let d = savitzky_golay_derivative(&data, window, order, dt).unwrap();
+            for (i, v) in d.iter().enumerate() {
+                let want = slope(i as f64 * dt);
+                assert!((v - want).abs() < 1e-8, "w={window} i={i}: {v} vs {want}");
+            }
+        }
+        assert!(savitzky_golay_derivative(&data, 7, 3, 0.0).is_err());
     }
 
     #[test]

@@ -1,0 +1,194 @@
+//! Forces solved from photoelastic frames (`regolith photoelastic solve`: `particles.csv` and
+//! `contacts.csv`) as series per frame, in the DEM's soil metrics: the largest contact force
+//! and the number of disks whose contact-force resultant exceeds a threshold.
+
+use super::series::Series;
+use super::Result;
+use serde_json::{json, Value};
+use std::collections::BTreeMap;
+
+/// Options of a photoelastic import.
+#[derive(Clone, Debug, PartialEq)]
+pub struct PhotoOptions {
+    /// Threshold of a high-force disk [N] (the DEM's `observe.high_force`).
+    pub threshold: f64,
+    /// Time between frames [s].
+    pub frame_interval: f64,
+}
+
+/// Default threshold [N]: the DEM's `observe.high_force` default, so the counts compare.
+pub const DEFAULT_THRESHOLD: f64 = 0.05;
+/// Default frame interval [s]: the seed's cameras at 1000 fps (section 4.3).
+pub const DEFAULT_FRAME_INTERVAL: f64 = 1e-3;
+
+/// Fields of a CSV with a header, by name.
+fn rows<'a>(file: &str, text: &'a str, need: &[&str]) -> Result<Vec<BTreeMap<String, &'a str>>> {
+    let mut lines = text.lines().filter(|l| !l.trim().is_empty());
+    let header: Vec<String> = lines
+        .next()
+        .ok_or_else(|| format!("{file} is empty"))?
+        .split(',')
+        .map(|s| s.trim().to_string())
+        .collect();
+    for n in need {
+        if !header.iter().any(|h| h == n) {
+            return Err(format!(
+                "{file}: no column `{n}` (expected the output of `regolith photoelastic solve`: {})",
+                need.join(", ")
+            ));
+        }
+    }
+    Ok(lines
+        .map(|l| {
+            header
+                .iter()
+                .cloned()
+                .zip(l.split(',').map(str::trim))
+                .collect()
+        })
+        .collect())
+}
+
+fn num(file: &str, r: &BTreeMap<String, &str>, k: &str) -> Result<f64> {
+    let v = r.get(k).copied().unwrap_or("");
+    v.parse::<f64>()
+        .ok()
+        .filter(|x| x.is_finite())
+        .ok_or_else(|| format!("{file}: column `{k}` = `{v}`: expected a finite number"))
+}
+
+/// The series of one solve output: `particles` and `contacts` are the texts of its two files
+/// (named `pfile`, `cfile` in messages). Frames are the images in the order `particles.csv`
+/// lists them; their time is the image's number (a rendered frame `000012.png`) times the
+/// frame interval where every image name is a number, else their order times it.
+pub fn import(
+    pfile: &str,
+    particles: &str,
+    cfile: &str,
+    contacts: &str,
+    o: &PhotoOptions,
+) -> Result<(Series, Value)> {
+    if !(o.threshold.is_finite() && o.threshold >= 0.0) {
+        return Err(format!("--threshold = {}: allowed >= 0 [N]", o.threshold));
+    }
+    if !(o.frame_interval.is_finite() && o.frame_interval > 0.0) {
+        return Err(format!(
+            "--frame-interval = {}: allowed > 0 [s]",
+            o.frame_interval
+        ));
+    }
+    let mut images: Vec<String> = Vec::new();
+    for r in rows(pfile, particles, &["image", "disk"])? {
+        let im = r["image"].to_string();
+        if !images.contains(&im) {
+            images.push(im);
+        }
+    }
+    if images.is_empty() {
+        return Err(format!("{pfile}: no disks"));
+    }
+    let stem = |s: &str| {
+        std::path::Path::new(s)
+            .file_stem()
+            .and_then(|x| x.to_str())
+            .and_then(|x| x.parse::<u64>().ok())
+    };
+    let numbered = images.iter().all(|i| stem(i).is_some());
+    let mut max_force = vec![0.0f64; images.len()];
+    let mut resultant: Vec<BTreeMap<String, [f64; 2]>> = vec![BTreeMap::new(); images.len()];
+    for r in rows(
+        cfile,
+        contacts,
+        &[
+            "image",
+            "i",
+            "j",
+            "beta",
+            "normal_force",
+            "tangential_force",
+        ],
+    )? {
+        let Some(f) = images.iter().position(|i| i == r["image"]) else {
+            return Err(format!("{cfile}: image `{}` is not in {pfile}", r["image"]));
+        };
+        let (beta, n, t) = (
+            num(cfile, &r, "beta")?,
+            num(cfile, &r, "normal_force")?,
+            num(cfile, &r, "tangential_force")?,
+        );
+        max_force[f] = max_force[f].max(n.hypot(t));
+        // On disk i: compression along the inward normal, tangential counter-clockwise.
+        let (c, s) = (beta.cos(), beta.sin());
+        let fi = [-n * c - t * s, -n * s + t * c];
+        for (disk, sign) in [(r["i"], 1.0), (r["j"], -1.0)] {
+            let e = resultant[f].entry(disk.to_string()).or_insert([0.0, 0.0]);
+            e[0] += sign * fi[0];
+            e[1] += sign * fi[1];
+        }
+    }
+    let t: Vec<f64> = images
+        .iter()
+        .enumerate()
+        .map(|(k, i)| match (numbered, stem(i)) {
+            (true, Some(n)) => n as f64 * o.frame_interval,
+            _ => k as f64 * o.frame_interval,
+        })
+        .collect();
+    if let Some(k) = t.windows(2).position(|w| w[1] <= w[0]) {
+        return Err(format!(
+            "{pfile}: image `{}` comes after `{}` but its number is not larger (time would go \
+             backwards)",
+            images[k + 1],
+            images[k]
+        ));
+    }
+    let high: Vec<f64> = resultant
+        .iter()
+        .map(|m| {
+            m.values()
+                .filter(|v| v[0].hypot(v[1]) > o.threshold)
+                .count() as f64
+        })
+        .collect();
+    let mut series = Series::default();
+    series.push("t", t);
+    series.push("max_contact_force", max_force);
+    series.push("high_force_grains", high);
+    let source = json!({
+        "kind": "photoelastic",
+        "files": [pfile, cfile],
+        "frames": images,
+        "time_from": if numbered { "image number x frame interval" } else { "image order x frame interval" },
+        "constants": {"threshold_n": o.threshold, "frame_interval_s": o.frame_interval},
+        "equation": "max_contact_force: largest |(normal, tangential)| of a frame's contacts; \
+                     high_force_grains: disks whose contact-force resultant exceeds the threshold",
+        "impact_time": Value::Null,
+        "units": {"t": "s", "max_contact_force": "N", "high_force_grains": "count"},
+    });
+    Ok((series, source))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn per_frame_maximum_and_high_force_disks() {
+        let p = "image,disk,id\n000002.png,1,7\n000002.png,2,8\n000003.png,1,7\n";
+        // Frame 2: disks 7 and 8 pressed together by 0.3 N (resultants 0.3 each); frame 3:
+        // a 0.01 N contact.
+        let c = "image,i,j,beta,normal_force,tangential_force\n\
+                 000002.png,7,8,0,0.3,0\n000003.png,7,8,1.0,0.01,0\n";
+        let o = PhotoOptions {
+            threshold: 0.05,
+            frame_interval: 1e-3,
+        };
+        let (s, _) = import("p.csv", p, "c.csv", c, &o).unwrap();
+        assert_eq!(s.get("t").unwrap(), [0.002, 0.003]);
+        assert_eq!(s.get("max_contact_force").unwrap(), [0.3, 0.01]);
+        assert_eq!(s.get("high_force_grains").unwrap(), [2.0, 0.0]);
+        assert!(import("p.csv", p, "c.csv", "image,i\n", &o)
+            .unwrap_err()
+            .contains("beta"));
+    }
+}
