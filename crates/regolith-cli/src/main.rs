@@ -3,6 +3,8 @@
 
 #[macro_use]
 mod interrupt;
+mod compare;
+mod experiment;
 mod outdir;
 mod photo_solve;
 mod photoelastic;
@@ -97,6 +99,13 @@ enum Command {
         #[command(subcommand)]
         action: Box<photoelastic::PhotoAction>,
     },
+    /// Measured data: import motor logs, tracked positions and solved photoelastic forces.
+    Experiment {
+        #[command(subcommand)]
+        action: Box<experiment::ExperimentAction>,
+    },
+    /// A run or sweep beside imported experiments: compare.png, compare.json, compare.csv.
+    Compare(compare::CompareArgs),
 }
 
 /// `regolith render` arguments.
@@ -201,6 +210,8 @@ fn dispatch(cli: Cli) -> Result<(), CliError> {
         Command::Validate { case, threads } => cmd_validate(case.as_deref(), threads),
         Command::Render(args) => cmd_render(&args),
         Command::Photoelastic { action } => photoelastic::cmd_photoelastic(&action),
+        Command::Experiment { action } => experiment::cmd_experiment(&action),
+        Command::Compare(args) => compare::cmd_compare(&args),
     }
 }
 

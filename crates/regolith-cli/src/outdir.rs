@@ -47,9 +47,31 @@ pub fn check_sweep_out(out: &Path) -> Result<(), CliError> {
     )
 }
 
+/// Checks the directory `out` of `regolith experiment import`: missing, empty, or a previous
+/// experiment directory (replaced at the end).
+pub fn check_experiment_out(out: &Path) -> Result<(), CliError> {
+    check_out(
+        out,
+        |d| d.join("source.json").is_file() && d.join("timeseries.csv").is_file(),
+        "an experiment directory (no source.json and timeseries.csv)",
+        "replaced",
+    )
+}
+
+/// Checks the directory `out` of `regolith compare`: missing, empty, or a previous compare
+/// directory (replaced at the end).
+pub fn check_compare_out(out: &Path) -> Result<(), CliError> {
+    check_out(
+        out,
+        |d| d.join("compare.json").is_file(),
+        "a compare directory (no compare.json)",
+        "replaced",
+    )
+}
+
 /// A directory `regolith run` wrote: `scenario.toml` and a `summary.json` object with the
 /// `scenario` key (a run writes both; a user's folder rarely has that JSON).
-fn is_run_dir(dir: &Path) -> bool {
+pub fn is_run_dir(dir: &Path) -> bool {
     dir.join("scenario.toml").is_file()
         && std::fs::read_to_string(dir.join("summary.json"))
             .ok()

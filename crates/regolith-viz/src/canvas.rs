@@ -97,6 +97,29 @@ impl Canvas {
             .stroke_path(path, &paint, stroke, Transform::identity(), None);
     }
 
+    /// A filled polygon (closed), translucent by `alpha`.
+    pub fn polygon(&mut self, pts: &[[f32; 2]], color: Rgb, alpha: f32) {
+        if pts.len() < 3 {
+            return;
+        }
+        let mut pb = PathBuilder::new();
+        pb.move_to(pts[0][0], pts[0][1]);
+        for p in &pts[1..] {
+            pb.line_to(p[0], p[1]);
+        }
+        pb.close();
+        if let Some(path) = pb.finish() {
+            let paint = color.paint(alpha);
+            self.pixmap.fill_path(
+                &path,
+                &paint,
+                FillRule::Winding,
+                Transform::identity(),
+                None,
+            );
+        }
+    }
+
     /// A filled disk.
     pub fn disk(&mut self, cx: f32, cy: f32, r: f32, color: Rgb) {
         if let Some(path) = PathBuilder::from_circle(cx, cy, r.max(0.3)) {

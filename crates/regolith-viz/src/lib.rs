@@ -18,6 +18,7 @@
 pub mod axis;
 pub mod canvas;
 pub mod colormap;
+pub mod compare_plot;
 pub mod frame;
 pub mod pictures;
 pub mod plot;

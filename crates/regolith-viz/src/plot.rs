@@ -144,8 +144,32 @@ pub struct Series<'a> {
     pub label: &'a str,
 }
 
+/// A shaded band between two curves of one panel (an experiment's mean +- std).
+pub struct Band<'a> {
+    /// x values.
+    pub x: &'a [f64],
+    /// Lower edge.
+    pub lo: &'a [f64],
+    /// Upper edge.
+    pub hi: &'a [f64],
+    /// Colour (drawn translucent).
+    pub color: Rgb,
+}
+
 /// Draws a panel of `series` in the canvas rectangle `[x, y, w, h]` [px].
 pub fn panel(c: &mut Canvas, rect: [f32; 4], series: &[Series], xlabel: &str, ylabel: &str) {
+    panel_with_bands(c, rect, series, &[], xlabel, ylabel);
+}
+
+/// As [`panel`], with `bands` shaded under the lines (their edges count in the axis ranges).
+pub fn panel_with_bands(
+    c: &mut Canvas,
+    rect: [f32; 4],
+    series: &[Series],
+    bands: &[Band],
+    xlabel: &str,
+    ylabel: &str,
+) {
     let [px, py, pw, ph] = rect;
     let size = 19.0;
     // Plot area inside the panel: room for tick labels left and below, label above.
@@ -157,6 +181,14 @@ pub fn panel(c: &mut Canvas, rect: [f32; 4], series: &[Series], xlabel: &str, yl
             if x.is_finite() && y.is_finite() {
                 xr = [xr[0].min(x), xr[1].max(x)];
                 yr = [yr[0].min(y), yr[1].max(y)];
+            }
+        }
+    }
+    for b in bands {
+        for (&x, (&lo, &hi)) in b.x.iter().zip(b.lo.iter().zip(b.hi)) {
+            if x.is_finite() && lo.is_finite() && hi.is_finite() {
+                xr = [xr[0].min(x), xr[1].max(x)];
+                yr = [yr[0].min(lo), yr[1].max(hi)];
             }
         }
     }
@@ -205,6 +237,20 @@ pub fn panel(c: &mut Canvas, rect: [f32; 4], series: &[Series], xlabel: &str, yl
         c.line([l, p[1]], [r, p[1]], 1.0, grid, 1.0);
         c.line([l - 6.0, p[1]], [l, p[1]], 1.2, Rgb::BLACK, 1.0);
         c.text(label, l - 10.0, p[1] + 7.0, size, Align::Right, Rgb::BLACK);
+    }
+    for b in bands {
+        // The band as one polygon: the upper edge forward, the lower edge back.
+        let mut pts: Vec<[f32; 2]> = Vec::new();
+        let ok = |k: usize| b.x[k].is_finite() && b.lo[k].is_finite() && b.hi[k].is_finite();
+        let n = b.x.len().min(b.lo.len()).min(b.hi.len());
+        pts.extend((0..n).filter(|&k| ok(k)).map(|k| map(b.x[k], b.hi[k])));
+        pts.extend(
+            (0..n)
+                .rev()
+                .filter(|&k| ok(k))
+                .map(|k| map(b.x[k], b.lo[k])),
+        );
+        c.polygon(&pts, b.color, 0.3);
     }
     for s in series {
         // Split at non-finite values; thin long series to about 2 points per pixel.

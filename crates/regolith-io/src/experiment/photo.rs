@@ -2,6 +2,7 @@
 //! `contacts.csv`) as series per frame, in the DEM's soil metrics: the largest contact force
 //! and the number of disks whose contact-force resultant exceeds a threshold.
 
+use super::average::{average, Run};
 use super::series::Series;
 use super::Result;
 use serde_json::{json, Value};
@@ -61,7 +62,7 @@ fn num(file: &str, r: &BTreeMap<String, &str>, k: &str) -> Result<f64> {
 /// (named `pfile`, `cfile` in messages). Frames are the images in the order `particles.csv`
 /// lists them; their time is the image's number (a rendered frame `000012.png`) times the
 /// frame interval where every image name is a number, else their order times it.
-pub fn import(
+pub fn frames(
     pfile: &str,
     particles: &str,
     cfile: &str,
@@ -168,6 +169,47 @@ pub fn import(
     Ok((series, source))
 }
 
+/// One solve output (file names and texts of `particles.csv` and `contacts.csv`).
+pub struct Solved<'a> {
+    /// `particles.csv`: name, text.
+    pub particles: (&'a str, &'a str),
+    /// `contacts.csv`: name, text.
+    pub contacts: (&'a str, &'a str),
+}
+
+/// Imports one or more solve outputs ([`frames`]); several are repeats, aligned at their first
+/// frames and averaged (mean and `_std` columns).
+pub fn import(inputs: &[Solved], o: &PhotoOptions) -> Result<(Series, Value)> {
+    let mut runs = Vec::new();
+    let mut sources = Vec::new();
+    for i in inputs {
+        let (s, src) = frames(i.particles.0, i.particles.1, i.contacts.0, i.contacts.1, o)?;
+        runs.push(Run {
+            t: s.data[0].clone(),
+            impact: None,
+            columns: s.data[1..].to_vec(),
+        });
+        sources.push(src);
+    }
+    let avg = average(&runs)?;
+    let mut series = Series::default();
+    series.push("t", avg.t);
+    for (k, name) in ["max_contact_force", "high_force_grains"]
+        .iter()
+        .enumerate()
+    {
+        series.push(name, avg.mean[k].clone());
+        series.push(&format!("{name}_std"), avg.std[k].clone());
+    }
+    let Some(mut source) = sources.first().cloned() else {
+        return Err("no solve outputs".into());
+    };
+    source["files"] = Value::Array(sources.iter().map(|s| s["files"].clone()).collect());
+    source["frames"] = Value::Array(sources.iter().map(|s| s["frames"].clone()).collect());
+    source["runs"] = inputs.len().into();
+    Ok((series, source))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -183,11 +225,11 @@ mod tests {
             threshold: 0.05,
             frame_interval: 1e-3,
         };
-        let (s, _) = import("p.csv", p, "c.csv", c, &o).unwrap();
+        let (s, _) = frames("p.csv", p, "c.csv", c, &o).unwrap();
         assert_eq!(s.get("t").unwrap(), [0.002, 0.003]);
         assert_eq!(s.get("max_contact_force").unwrap(), [0.3, 0.01]);
         assert_eq!(s.get("high_force_grains").unwrap(), [2.0, 0.0]);
-        assert!(import("p.csv", p, "c.csv", "image,i\n", &o)
+        assert!(frames("p.csv", p, "c.csv", "image,i\n", &o)
             .unwrap_err()
             .contains("beta"));
     }
