@@ -266,14 +266,15 @@ fn cmd_import(a: &ImportArgs) -> Result<(), CliError> {
     if !a.quiet {
         let impact = source["impact_time"]
             .as_f64()
-            .map_or(String::new(), |t| format!(", impact at {t} s"));
-        let peak = source["peak"]["value"].as_f64().map_or(String::new(), |p| {
-            format!(
-                ", peak {} {p:.4} N m at {} s",
-                source["peak"]["column"].as_str().unwrap_or(""),
-                source["peak"]["time"].as_f64().unwrap_or(f64::NAN)
-            )
-        });
+            .map_or(String::new(), |t| format!(", impact at {t:.4} s"));
+        let peak = &source["peak"];
+        let peak = match (peak["value"].as_f64(), peak["time"].as_f64()) {
+            (Some(p), Some(t)) => format!(
+                ", peak {} {p:.4} N m at {t:.4} s",
+                peak["column"].as_str().unwrap_or("")
+            ),
+            _ => String::new(),
+        };
         outln!(
             "imported {} file{} ({} rows: {}){impact}{peak}",
             a.files.len(),
