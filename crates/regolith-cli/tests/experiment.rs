@@ -121,7 +121,11 @@ fn motor_import_reproduces_eq_4_1_and_averages_repeats() {
     let src = json(&d.join("rep/source.json"));
     for (k, at) in [(0, 0.3), (1, 0.45)] {
         let t = src["files"][k]["impact_time"].as_f64().unwrap();
-        assert!((t - at).abs() <= 1.5e-3, "run {k}: impact {t}, true {at}");
+        // Within one sample (1 ms) of the true impact.
+        assert!(
+            (t - at).abs() <= 1e-3 + 1e-9,
+            "run {k}: impact {t}, true {at}"
+        );
     }
     // The mean peak is that of the mean of 7.0 and 8.0 through Eq. 4.1, at the first run's.
     let peak = src["peak"]["value"].as_f64().unwrap();

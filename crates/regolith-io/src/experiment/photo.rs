@@ -39,15 +39,21 @@ fn rows<'a>(file: &str, text: &'a str, need: &[&str]) -> Result<Vec<BTreeMap<Str
             ));
         }
     }
-    Ok(lines
-        .map(|l| {
-            header
-                .iter()
-                .cloned()
-                .zip(l.split(',').map(str::trim))
-                .collect()
+    lines
+        .enumerate()
+        .map(|(n, l)| {
+            let fields: Vec<&str> = l.split(',').map(str::trim).collect();
+            if fields.len() != header.len() {
+                return Err(format!(
+                    "{file} line {}: {} fields, expected {} as in the header",
+                    n + 2,
+                    fields.len(),
+                    header.len()
+                ));
+            }
+            Ok(header.iter().cloned().zip(fields).collect())
         })
-        .collect())
+        .collect()
 }
 
 fn num(file: &str, r: &BTreeMap<String, &str>, k: &str) -> Result<f64> {
@@ -229,6 +235,10 @@ mod tests {
         assert_eq!(s.get("t").unwrap(), [0.002, 0.003]);
         assert_eq!(s.get("max_contact_force").unwrap(), [0.3, 0.01]);
         assert_eq!(s.get("high_force_grains").unwrap(), [2.0, 0.0]);
+        let short = "image,i,j,beta,normal_force,tangential_force\n000002.png,7,8\n";
+        assert!(frames("p.csv", p, "c.csv", short, &o)
+            .unwrap_err()
+            .contains("line 2: 3 fields"));
         assert!(frames("p.csv", p, "c.csv", "image,i\n", &o)
             .unwrap_err()
             .contains("beta"));
