@@ -208,6 +208,13 @@ fn import(a: &ImportArgs) -> Result<(Series, serde_json::Value, Option<Bed>), Cl
         ImportKind::Photoelastic => {
             let mut texts = Vec::new();
             for f in &a.files {
+                if !f.exists() {
+                    return Err(input(format!(
+                        "{}: no such file or directory (expected an output directory of \
+                         `regolith photoelastic solve`, or its particles.csv)",
+                        f.display()
+                    )));
+                }
                 let dir = if f.is_dir() {
                     f.clone()
                 } else {

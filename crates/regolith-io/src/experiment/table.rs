@@ -31,6 +31,8 @@ pub struct Column {
 impl Log {
     /// Parses `text` of `file`.
     pub fn parse(file: &str, text: &str) -> Result<Log> {
+        // A byte-order mark (spreadsheet exports) is not part of the first name.
+        let text = text.strip_prefix('\u{feff}').unwrap_or(text);
         let mut lines = text
             .lines()
             .enumerate()
