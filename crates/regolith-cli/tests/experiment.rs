@@ -133,6 +133,41 @@ fn motor_import_reproduces_eq_4_1_and_averages_repeats() {
     assert!((peak / want - 1.0).abs() < 0.02, "{peak} vs {want}");
     assert!((src["peak"]["time"].as_f64().unwrap() - 0.305).abs() < 2.5e-3);
     assert_eq!(src["runs"], 2);
+
+    // A wheel's current log (Fig. 4.12): torque constant, no impact, `torque_input`.
+    fs::write(
+        d.join("cur.csv"),
+        "t [ms],current [mA]\n0,100\n10,150\n20,120\n",
+    )
+    .unwrap();
+    let args = [
+        "experiment",
+        "import",
+        "motor",
+        "cur.csv",
+        "--bed",
+        "wheel",
+        "--no-impact",
+        "--torque-constant",
+        "0.0123",
+        "--out",
+        "wheel",
+        "-q",
+    ];
+    let o = regolith(&args, &d);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let ts = fs::read_to_string(d.join("wheel/timeseries.csv")).unwrap();
+    assert!(ts.starts_with("t,torque_input,torque_input_std\n"), "{ts}");
+    let v: f64 = ts
+        .lines()
+        .nth(2)
+        .unwrap()
+        .split(',')
+        .nth(1)
+        .unwrap()
+        .parse()
+        .unwrap();
+    assert!((v - 0.150 * 0.0123 * 0.59 * 128.0).abs() < 1e-12, "{v}");
     fs::remove_dir_all(&d).unwrap();
 }
 

@@ -84,7 +84,16 @@ pub fn compare(
     let sxy: f64 = xs.iter().zip(&ys).map(|(a, b)| (a - mx) * (b - my)).sum();
     let sxx: f64 = xs.iter().map(|a| (a - mx).powi(2)).sum();
     let syy: f64 = ys.iter().map(|b| (b - my).powi(2)).sum();
-    let pearson_r = if sxx > 0.0 && syy > 0.0 {
+    // A constant series (to rounding: the mean of equal values need not equal them) has no r.
+    let varies = |v: &[f64]| {
+        let (lo, hi) = v
+            .iter()
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &x| {
+                (a.min(x), b.max(x))
+            });
+        hi - lo > 1e-12 * lo.abs().max(hi.abs())
+    };
+    let pearson_r = if varies(&xs) && varies(&ys) && sxx > 0.0 && syy > 0.0 {
         (sxy / (sxx * syy).sqrt()).clamp(-1.0, 1.0)
     } else {
         f64::NAN
@@ -146,6 +155,12 @@ mod tests {
         assert!((m.peak_ratio - 2.5).abs() < 1e-3, "{m:?}");
         assert!((m.peak_offset - 0.037).abs() < 1e-6, "{m:?}");
         assert!(m.rms > 0.1 && m.pearson_r < 0.9);
+        // A constant DEM series (a driven omega) has no correlation.
+        let flat = vec![0.818; te.len()];
+        assert!(compare(&te, &flat, &te, &exp, None)
+            .unwrap()
+            .pearson_r
+            .is_nan());
         // Scaled only: r stays 1.
         let dem2: Vec<f64> = te
             .iter()
