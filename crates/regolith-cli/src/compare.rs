@@ -97,7 +97,7 @@ fn load_case(name: String, dir: &Path) -> Result<Case, CliError> {
 
 /// The run, or the finished cases of a sweep in `summary.csv` order.
 fn cases(run: &Path) -> Result<Vec<Case>, CliError> {
-    if crate::outdir::is_run_dir(run) {
+    if regolith_io::output::rundir::is_run_dir(run) {
         return Ok(vec![load_case(String::new(), run)?]);
     }
     let cases = run.join("cases");
@@ -112,7 +112,7 @@ fn cases(run: &Path) -> Result<Vec<Case>, CliError> {
         .map_err(|e| input(format!("cannot read {}: {e}", cases.display())))?
         .filter_map(|e| e.ok())
         .map(|e| e.file_name().to_string_lossy().into_owned())
-        .filter(|n| !n.starts_with('.') && crate::outdir::is_run_dir(&cases.join(n)))
+        .filter(|n| !n.starts_with('.') && regolith_io::output::rundir::is_run_dir(&cases.join(n)))
         .collect();
     names.sort();
     // Plan order: the last field of summary.csv's rows.

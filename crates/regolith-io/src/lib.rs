@@ -7,4 +7,5 @@ pub mod experiment;
 pub mod output;
 pub mod run;
 pub mod scenario;
+pub mod session;
 pub mod sweep;
