@@ -47,6 +47,28 @@ pub fn check_sweep_out(out: &Path) -> Result<(), CliError> {
     )
 }
 
+/// Checks the directory `out` of `regolith experiment import`: missing, empty, or a previous
+/// experiment directory (replaced at the end).
+pub fn check_experiment_out(out: &Path) -> Result<(), CliError> {
+    check_out(
+        out,
+        |d| d.join("source.json").is_file() && d.join("timeseries.csv").is_file(),
+        "an experiment directory (no source.json and timeseries.csv)",
+        "replaced",
+    )
+}
+
+/// Checks the directory `out` of `regolith compare`: missing, empty, or a previous compare
+/// directory (replaced at the end).
+pub fn check_compare_out(out: &Path) -> Result<(), CliError> {
+    check_out(
+        out,
+        |d| d.join("compare.json").is_file(),
+        "a compare directory (no compare.json)",
+        "replaced",
+    )
+}
+
 /// A directory `regolith sweep` wrote: its `cases/` folder (shards write no `sweep.toml`).
 fn is_sweep_dir(dir: &Path) -> bool {
     dir.join("cases").is_dir() || dir.join("sweep.toml").is_file()
