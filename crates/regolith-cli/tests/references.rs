@@ -15,13 +15,15 @@ use std::fs;
 use std::path::Path;
 
 /// The built-ins and the overrides that shorten them (no frames: the figures are the point).
-const CASES: [(&str, &[&str]); 6] = [
+const CASES: [(&str, &[&str]); 8] = [
     ("wheel", &["settle_time=0.05", "duration=0.1"]),
     ("pendulum", &["duration=0.05"]),
     ("projectile", &["duration=0.005"]),
     ("column", &["duration=0.05"]),
     ("bed", &["settle_time=0.1"]),
     ("custom", &["duration=0.1"]),
+    ("pendulum_experiment", &["settle_time=0.02", "duration=0.5"]),
+    ("wheel_experiment", &["settle_time=0.05", "duration=0.1"]),
 ];
 
 /// Summary keys that depend on how a run was made, not on its physics.

@@ -46,6 +46,9 @@ pub struct AngularVelocity {
     pub load: f64,
     /// Torque input of the last step [N m], forward sense.
     pub torque_input: f64,
+    /// The hub is held at its height (vertical velocity prescribed zero, the seed's rail cart
+    /// of section 4.2); `load` then acts only while settling.
+    pub hold_height: bool,
 }
 
 impl AngularVelocity {
@@ -58,7 +61,14 @@ impl AngularVelocity {
             traction_load,
             load,
             torque_input: 0.0,
+            hold_height: false,
         }
+    }
+
+    /// The same controller holding the hub at its height ([`AngularVelocity::hold_height`]).
+    pub fn held(mut self, hold: bool) -> Self {
+        self.hold_height = hold;
+        self
     }
 }
 
@@ -67,6 +77,9 @@ impl Drive for AngularVelocity {
         let b = &mut bodies[self.body.0];
         free(b);
         b.applied_force = [-self.traction_load, -self.load];
+        if self.hold_height {
+            set_dof(&mut b.motion[1], Some(0.0));
+        }
         // Forward sense: omega_f = -omega, tau_R,f = -contact_torque. With the end-of-step
         // omega_f' = omega_f + dt / I (tau_R,f + tau_in), tau_in = gain (omega* - omega_f')
         // solves to the expression below.
@@ -333,7 +346,8 @@ impl Drive for Control {
                 w.f64(c.load);
             }
             Control::AngularVelocity(c) => {
-                w.u8(1);
+                // Tag 4 marks a held hub; states without one read as before.
+                w.u8(if c.hold_height { 4 } else { 1 });
                 w.usize(c.body.0);
                 w.f64n(&[
                     c.omega_target,
@@ -371,7 +385,7 @@ impl Drive for Control {
                 body,
                 load: r.f64()?,
             }),
-            1 => {
+            1 | 4 => {
                 let [omega_target, gain, traction_load, load, torque_input] = r.f64n()?;
                 Control::AngularVelocity(AngularVelocity {
                     body,
@@ -380,6 +394,7 @@ impl Drive for Control {
                     traction_load,
                     load,
                     torque_input,
+                    hold_height: tag == 4,
                 })
             }
             2 => {
@@ -448,6 +463,30 @@ impl<D: Drive> Drive for Shared<D> {
 mod tests {
     use super::*;
 
+    #[test]
+    fn a_held_hub_keeps_its_height_under_its_load_and_survives_a_state() {
+        let mut b = wheel();
+        let mut c = Control::AngularVelocity(
+            AngularVelocity::new(BodyId(0), 2.0, 100.0, 0.0, 19.6).held(true),
+        );
+        let y0 = b[0].pos[1];
+        for k in 0..2000 {
+            c.apply(k as f64 * 1e-4, 1e-4, &mut b);
+            b[0].advance((k + 1) as f64 * 1e-4, 1e-4, [0.0, -9.81]);
+        }
+        assert_eq!(b[0].pos[1], y0);
+        assert!((-b[0].omega - 2.0).abs() < 1e-6, "the speed is still held");
+        let mut w = StateWriter::new();
+        c.save_state(&mut w);
+        let bytes = w.into_bytes();
+        let mut back = Control::Settle(Settle {
+            body: BodyId(0),
+            load: 0.0,
+        });
+        back.load_state(&mut StateReader::new(&bytes)).unwrap();
+        assert_eq!(back, c);
+    }
+
     fn wheel() -> Vec<Body> {
         vec![Body::new(
             "wheel",
@@ -471,6 +510,11 @@ mod tests {
             b[0].advance((k + 1) as f64 * 1e-4, 1e-4, [0.0, 0.0]);
         }
         let omega_f = -b[0].omega;
+        assert!(
+            b[0].vel[1] < -1.0,
+            "W pulls the free hub down: {}",
+            b[0].vel[1]
+        );
         // Steady: tau_in = -tau_R,f = 1.5, omega = omega* - 1.5 / gain.
         assert!((omega_f - (2.0 - 1.5 / 100.0)).abs() < 1e-9, "{omega_f}");
         assert!((c.torque_input - 1.5).abs() < 1e-9);

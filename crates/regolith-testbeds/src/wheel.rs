@@ -143,6 +143,9 @@ pub struct ControlParams {
     pub gain: f64,
     /// `control.torque` input torque of `torque` mode [N m] (2.0).
     pub torque: f64,
+    /// `control.hold_height`: `angular_velocity` mode holds the hub at its settled height
+    /// (the seed's rail cart, section 4.2) instead of loading it with W (false).
+    pub hold_height: bool,
 }
 
 impl Default for ControlParams {
@@ -154,6 +157,7 @@ impl Default for ControlParams {
             traction_load: 4.9,
             gain: control::DEFAULT_GAIN,
             torque: 2.0,
+            hold_height: false,
         }
     }
 }
@@ -701,13 +705,10 @@ impl WheelSim {
                 traction_load: c.traction_load,
                 load: w.load,
             }),
-            ControlMode::AngularVelocity => Control::AngularVelocity(AngularVelocity::new(
-                id,
-                c.omega,
-                c.gain,
-                c.traction_load,
-                w.load,
-            )),
+            ControlMode::AngularVelocity => Control::AngularVelocity(
+                AngularVelocity::new(id, c.omega, c.gain, c.traction_load, w.load)
+                    .held(c.hold_height),
+            ),
         };
         *self.handles.control.lock() = control;
         self.drive_start = Some((self.world.steps, self.wheel().pos[0]));

@@ -92,6 +92,7 @@ pub(crate) fn wheel_params_of(f: &File) -> WheelParams {
             traction_load: c.traction_load,
             gain: c.gain,
             torque: c.torque,
+            hold_height: c.hold_height,
         },
         high_force: f.observe.as_ref().map_or(d.high_force, |o| o.high_force),
     }

@@ -23,6 +23,11 @@ const BUILTINS: &[(&str, &str, &str)] = &[
         "the seed's pendulum rig (4.3): 520 14 mm disks in 40 x 13 hcp, omega = 0.818 rad/s",
         PENDULUM_EXPERIMENT,
     ),
+    (
+        "wheel_experiment",
+        "the seed's wheel rig (4.2): 228 mm wheel, 18 lugs of 25 mm, 520 14 mm disks, 0.409 rad/s",
+        WHEEL_EXPERIMENT,
+    ),
 ];
 
 /// Names of the built-in scenarios.
@@ -173,6 +178,7 @@ slip = 0.2                  # set slip s* in [0, 1) (slip mode)
 traction_load = 4.9         # traction load T_l opposing travel [N] (angular_velocity, torque)
 gain = 100.0                # torque = gain (omega* - omega) [N m s/rad] (angular_velocity)
 torque = 2.0                # constant input torque [N m] (torque mode)
+hold_height = false         # hold the hub at its settled height while driving (angular_velocity; the seed's rail cart, 4.2)
 
 [observe]
 high_force = 0.1            # a grain whose contact-force resultant exceeds this [N] is "high force"
@@ -379,4 +385,76 @@ body_friction = 0.5              # rubber on the aluminium bar (not in the seed)
 
 [walls]
 friction = 0.5                   # rubber on the acrylic walls (not in the seed)
+"#;
+
+const WHEEL_EXPERIMENT: &str = r#"# regolith built-in scenario `wheel_experiment`: the photoelastic lugged-wheel rig of seed
+# section 4.2. An aluminium wheel of 228 mm inner diameter with 18 lugs of 25 mm sinks under its
+# weight into 520 polyurethane disks of 14 mm (40 x 13, hexagonal packing) cut from a 4.76 mm
+# sheet (section 4.1); then a motor turns it at a constant speed (0.409-2.454 rad/s after the
+# 128:1 gearhead) while a rail cart holds its height and lets it travel freely. The series are
+# the torque needed to hold the speed and the travel speed, at the camera's 1000 fps.
+scenario = "wheel"          # kind: wheel | pendulum | projectile | column | bed | custom
+dt = 0.00004               # time step [s] (0.15 of the critical step sqrt(m/K) of a 7 mm disk)
+settle_time = 0.5           # longest settle phase [s]: the static sinkage under wheel.load (seed 4.2)
+duration = 5.0              # drive phase [s] (the seed films 0-4 s at 0.409 rad/s, Fig. 4.6)
+thickness = 0.00476         # disk thickness [m] (4.76 mm polyurethane sheet, seed 4.1)
+gravity = [0.0, -9.81]      # [m/s^2]; acts on the grains; the wheel carries wheel.load instead
+integrator = "symplectic_euler"  # symplectic_euler | velocity_verlet | forward_euler | gear
+skin = 0.0035               # neighbour-list skin [m] (half a disk radius)
+
+[output]
+interval = 0.001            # time between rows of timeseries.csv [s] (the camera's 1000 fps, seed 4.1)
+frames = 0.0                # time between grain frames [s]; 0: none (0.001: the camera's rate, with frame_formats vtp + contacts)
+frame_formats = ["vtp", "contacts"]  # what photoelastic pictures need
+render = false              # draw pictures (forces/, plots/, chains.csv) at the end, as `regolith render`
+photoelastic = false        # photoelastic pictures of the frames at the end ([photoelastic]; needs vtp and contacts frames)
+
+[material]                  # 60A polyurethane disks (seed 4.1); wall and wheel elements share the law
+density = 1200.0            # polyurethane rubber [kg/m^3] (not in the seed; typical of 60A polyurethane)
+model = "hertz_mindlin"     # line contacts of rubber disks: see the pendulum_experiment built-in for why Hertz
+kn = 11424.0                # normal stiffness [N/m] (linear only): E* t
+kt = 7616.0                 # tangential stiffness [N/m] (linear only)
+restitution = 0.6           # head-on restitution (60A rebound resilience ~40%)
+young = 3600000.0           # Young's modulus [Pa]: 60A polyurethane (the seed gives hardness 60A only)
+poisson = 0.49              # rubber, nearly incompressible (the wheel kind takes poisson < 0.5)
+friction = 0.7              # rubber on rubber (not in the seed)
+rolling_friction = 0.0      # rolling friction mu_r (0: none)
+
+[bed]
+length = 0.574              # box length [m]: 40 disks of 14 mm in every row (rows offset by half a disk)
+depth = 0.16                # filled depth [m]: 13 hcp rows of 14 mm disks, 520 disks, as the pendulum rig
+radius_min = 0.007          # disk radius [m] (14 mm dies, seed 4.1)
+radius_max = 0.007          # largest disk radius [m]; also the wheel's circle radius
+packing = "hcp"             # hexagonal packing (seed 4.2)
+seed = 1                    # random seed (random packing, polydisperse radii)
+
+[walls]
+friction = 0.5              # rubber on the acrylic walls (not in the seed)
+kind = "segments"           # analytic walls at x = 0, x = bed.length and y = 0
+
+[wheel]                     # the rig's aluminium wheel (seed 4.2)
+radius = 0.114              # rim radius R [m] (inner diameter 228 mm)
+lugs = 18                   # number of lugs L_n (0: smooth wheel)
+lug_length = 0.025          # lug length [m] (25 mm)
+lug_width = 0.006           # lug width [m] (not in the seed)
+mass = 0.35                 # wheel mass [kg] (not in the seed: a 3 mm aluminium disk of 228 mm)
+load = 3.43                 # vertical load W while settling [N] (the wheel's weight); then the rail holds the hub
+friction = 0.5              # rubber on aluminium (not in the seed)
+x0 = 0.15                   # initial hub x [m]
+
+[control]                   # seed 4.2: constant motor speed, the cart free along the rails
+mode = "angular_velocity"   # angular_velocity | slip | torque
+omega = 0.409               # motor speed after the 128:1 gearhead [rad/s] (seed: 0.409-2.454)
+slip = 0.2                  # set slip s* in [0, 1) (slip mode)
+traction_load = 0.0         # traction load [N]: the cart runs free on its rails
+gain = 100.0                # torque = gain (omega* - omega) [N m s/rad] (angular_velocity)
+torque = 2.0                # constant input torque [N m] (torque mode)
+hold_height = true          # the rail cart holds the hub at its height after the static sinkage
+
+[observe]
+high_force = 0.05           # a disk whose contact-force resultant exceeds this [N] is "high force"
+
+[filter]                    # Savitzky-Golay smoothing of timeseries_filtered.csv, same for all runs
+window = 21                 # window [samples of output.interval], odd, >= 3
+order = 3                   # polynomial order, < window
 "#;

@@ -96,7 +96,15 @@ pub const TABLES: &[(&str, &[&str])] = &[
     ),
     (
         "control",
-        &["mode", "omega", "slip", "traction_load", "gain", "torque"],
+        &[
+            "mode",
+            "omega",
+            "slip",
+            "traction_load",
+            "gain",
+            "torque",
+            "hold_height",
+        ],
     ),
     ("observe", &["high_force"]),
     ("filter", &["window", "order"]),

@@ -186,6 +186,9 @@ pub struct ControlSection {
     /// Input torque [N m] (`torque`).
     #[serde(default = "ControlSection::d_torque")]
     pub torque: f64,
+    /// Hold the hub at its settled height during the drive (`angular_velocity`).
+    #[serde(default = "ControlSection::d_hold_height")]
+    pub hold_height: bool,
 }
 
 impl ControlSection {
@@ -210,6 +213,9 @@ impl ControlSection {
     }
     fn d_torque() -> f64 {
         Self::c().torque
+    }
+    fn d_hold_height() -> bool {
+        Self::c().hold_height
     }
 }
 

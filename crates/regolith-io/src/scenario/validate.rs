@@ -490,12 +490,21 @@ fn resolve_wheel(c: &mut Checker, f: &mut ScenarioFile) -> f64 {
             wheel.radius,
         ));
     }
-    let mode = &f.control.get_or_insert_with(ControlSection::default).mode;
+    let control = f.control.get_or_insert_with(ControlSection::default);
+    let mode = &control.mode;
     if ControlMode::from_name(mode).is_none() {
         // The wording of the wheel's own checks (`= "x": allowed one of ...`).
         c.err(
             "control.mode",
             format!("= \"{mode}\": allowed one of {}", CONTROL_MODES.join(", ")),
+        );
+    } else if control.hold_height && mode != "angular_velocity" {
+        c.err(
+            "control.hold_height",
+            format!(
+                "= true: only with control.mode = \"angular_velocity\" (here \"{mode}\"); slip \
+                 mode leaves the height free under the load, torque mode has no rail"
+            ),
         );
     }
     f.observe.get_or_insert_with(ObserveSection::default);
