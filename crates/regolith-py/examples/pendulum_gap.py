@@ -1,6 +1,7 @@
 """Why the DEM pendulum's torque is about 3x the seed's measured 0.48 N m (issue: experiments,
 section 4): the built-in `pendulum_experiment` at the four motor speeds, then one modelling
-choice changed at a time at 0.818 rad/s. One `run_batch`, a table on stdout, JSON with --json.
+choice changed at a time at 0.818 rad/s (the built-in's contact law is Hertz; the first two
+variants are the linear law it replaced, at E* t and at the line contact's secant stiffness). One `run_batch`, a table on stdout, JSON with --json.
 
     python examples/pendulum_gap.py [--workers 2] [--json gap.json]
 
@@ -29,8 +30,9 @@ LINE_CONTACT_KN = 4.5e3
 CASES: list[tuple[str, dict[str, object]]] = [
     (f"omega={w}", {"pendulum.omega": w}) for w in SPEEDS
 ] + [
-    ("line-contact stiffness", {"material.kn": LINE_CONTACT_KN, "material.kt": LINE_CONTACT_KN * 2 / 3}),
-    ("hertz_mindlin law", {"material.model": "hertz_mindlin"}),
+    ("linear law, K_n = E* t", {"material.model": "linear"}),
+    ("linear, line-contact K_n", {"material.model": "linear", "material.kn": LINE_CONTACT_KN,
+                                  "material.kt": LINE_CONTACT_KN * 2 / 3}),
     ("grain friction 0.4", {"material.friction": 0.4}),
     ("grain friction 1.0", {"material.friction": 1.0}),
     ("bar friction 0.2", {"material.body_friction": 0.2}),
