@@ -4,6 +4,8 @@
 //! pytest suite against this build's `regolith` binary and checks the type stubs with
 //! `mypy.stubtest`. `REGOLITH_PYTHON` names another Python to use.
 
+mod common;
+
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
@@ -23,43 +25,15 @@ fn run(cmd: &mut Command) -> Output {
     o
 }
 
-const PACKAGES: [&str; 4] = ["numpy", "pytest", "mypy", "matplotlib"];
-
-/// A Python with the test dependencies, made once.
+/// A Python with the test dependencies: `REGOLITH_PYTHON`, else `~/.cache/regolith/pyvenv`
+/// (made once, [`common::cached_python`]).
 fn python() -> PathBuf {
-    if let Ok(p) = std::env::var("REGOLITH_PYTHON") {
-        return PathBuf::from(p);
-    }
-    let home = std::env::var("HOME").unwrap_or_else(|_| "/tmp".into());
-    let venv = Path::new(&home).join(".cache/regolith/pyvenv");
-    let python = venv.join("bin/python");
-    let ready = |py: &Path| {
-        Command::new(py)
-            .args(["-c", "import numpy, pytest, mypy, matplotlib"])
-            .output()
-            .is_ok_and(|o| o.status.success())
-    };
-    if ready(&python) {
-        return python;
-    }
-    // A half-made environment (an interrupted install) is made again from scratch.
-    let _ = std::fs::remove_dir_all(&venv);
-    run(Command::new("python3").arg("-m").arg("venv").arg(&venv));
-    run(Command::new(&python)
-        .args([
-            "-m",
-            "pip",
-            "install",
-            "--quiet",
-            "--disable-pip-version-check",
-        ])
-        .args(PACKAGES));
-    assert!(
-        ready(&python),
-        "{} still lacks {PACKAGES:?}",
-        python.display()
-    );
-    python
+    common::cached_python(
+        "REGOLITH_PYTHON",
+        "pyvenv",
+        "numpy, pytest, mypy, matplotlib",
+        &["numpy", "pytest", "mypy", "matplotlib"],
+    )
 }
 
 #[test]
@@ -67,16 +41,26 @@ fn the_python_package_installs_passes_its_tests_and_matches_its_stubs() {
     let py = python();
     let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
     let package = root.join("crates/regolith-py");
+    // Built with this test's own cargo profile (its binary's folder names it), so that the
+    // extension reuses the crates the test command has just compiled.
+    let profile = Path::new(env!("CARGO_BIN_EXE_regolith"))
+        .parent()
+        .and_then(|d| d.file_name())
+        .map_or("release".into(), |n| n.to_string_lossy().into_owned());
+    let profile = if profile == "debug" {
+        "dev".into()
+    } else {
+        profile
+    };
     run(Command::new(&py)
+        .args(["-m", "pip", "install", "--quiet"])
         .args([
-            "-m",
-            "pip",
-            "install",
-            "--quiet",
             "--disable-pip-version-check",
+            "--force-reinstall",
+            "--no-deps",
         ])
-        .args(["--force-reinstall", "--no-deps"])
-        .arg(&package));
+        .arg(&package)
+        .env("MATURIN_PEP517_ARGS", format!("--profile {profile}")));
     let tests = run(Command::new(&py)
         .args(["-m", "pytest", "-q", "-p", "no:cacheprovider"])
         .arg(package.join("tests"))

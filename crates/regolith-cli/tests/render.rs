@@ -240,49 +240,15 @@ fn render_refuses_a_corrupt_time_series_and_leaves_nothing() {
     let _ = fs::remove_dir_all(&d);
 }
 
-/// A Python that has VTK: `REGOLITH_VTK_PYTHON` when set, else a virtual environment under
-/// `~/.cache/regolith/venv` that this test makes once (`python3 -m venv`, then `pip install vtk
-/// numpy` from PyPI) and reuses, so the README's test command needs nothing set up by hand.
+/// A Python that has VTK: `REGOLITH_VTK_PYTHON`, else `~/.cache/regolith/venv` with vtk and
+/// numpy (made once, [`common::cached_python`]).
 fn vtk_python() -> PathBuf {
-    if let Ok(p) = std::env::var("REGOLITH_VTK_PYTHON") {
-        return PathBuf::from(p);
-    }
-    let home = std::env::var("HOME").unwrap_or_else(|_| "/tmp".into());
-    let venv = Path::new(&home).join(".cache/regolith/venv");
-    let python = venv.join("bin/python");
-    let has_vtk = |py: &Path| {
-        Command::new(py)
-            .args(["-c", "import vtkmodules.vtkIOXML, numpy"])
-            .output()
-            .is_ok_and(|o| o.status.success())
-    };
-    if has_vtk(&python) {
-        return python;
-    }
-    // A half-made environment (an interrupted install) is made again from scratch.
-    let _ = fs::remove_dir_all(&venv);
-    let run = |cmd: &mut Command| {
-        let o = cmd
-            .output()
-            .unwrap_or_else(|e| panic!("cannot start {cmd:?}: {e} (python3 is needed)"));
-        assert!(o.status.success(), "{cmd:?} failed: {}", stderr(&o));
-    };
-    run(Command::new("python3").arg("-m").arg("venv").arg(&venv));
-    run(Command::new(&python).args([
-        "-m",
-        "pip",
-        "install",
-        "--quiet",
-        "--disable-pip-version-check",
-        "vtk",
-        "numpy",
-    ]));
-    assert!(
-        has_vtk(&python),
-        "{} still cannot import vtk",
-        python.display()
-    );
-    python
+    common::cached_python(
+        "REGOLITH_VTK_PYTHON",
+        "venv",
+        "vtkmodules.vtkIOXML, numpy",
+        &["vtk", "numpy"],
+    )
 }
 
 const VTK_CHECK: &str = r#"

@@ -541,16 +541,8 @@ impl Sink for Timeseries {
         if self.observers.is_empty() {
             return;
         }
-        let mut values = Vec::new();
-        self.figures.clear();
-        for (name, o) in self.observers.iter_mut() {
-            values.extend(o.sample(world).into_iter().skip(1));
-            self.figures.extend(
-                o.summary(world)
-                    .into_iter()
-                    .map(|(k, v)| (added_name(name, k), Figure::Value(v))),
-            );
-        }
+        let (values, figures) = sample_added(&mut self.observers, world);
+        self.figures = figures;
         self.pending.push_back(values);
     }
 
@@ -571,6 +563,25 @@ impl Sink for Timeseries {
         };
         result.map_err(|e| write_error("file", &self.path, e))
     }
+}
+
+/// One sample of the observers added to a run: their values after `t`, in order, and their
+/// summary figures now (`OBSERVER.KEY`).
+pub(crate) fn sample_added(
+    observers: &mut [(&'static str, Box<dyn Probe>)],
+    world: &World,
+) -> (Vec<f64>, Vec<(String, Figure)>) {
+    let mut values = Vec::new();
+    let mut figures = Vec::new();
+    for (name, o) in observers.iter_mut() {
+        values.extend(o.sample(world).into_iter().skip(1));
+        figures.extend(
+            o.summary(world)
+                .into_iter()
+                .map(|(k, v)| (added_name(name, k), Figure::Value(v))),
+        );
+    }
+    (values, figures)
 }
 
 /// The name of an added observer's column or figure: `OBSERVER.NAME`, unless the observer

@@ -31,3 +31,48 @@ pub fn stderr(o: &Output) -> String {
 pub fn stdout(o: &Output) -> String {
     String::from_utf8_lossy(&o.stdout).into_owned()
 }
+
+/// A Python whose `imports` work: the one `env_var` names when set, else a virtual environment
+/// `~/.cache/regolith/VENV` made once (`python3 -m venv`, then `pip install PACKAGES` from PyPI)
+/// and reused, so that the README's test command needs nothing set up by hand.
+pub fn cached_python(env_var: &str, venv: &str, imports: &str, packages: &[&str]) -> PathBuf {
+    if let Ok(p) = std::env::var(env_var) {
+        return PathBuf::from(p);
+    }
+    let home = std::env::var("HOME").unwrap_or_else(|_| "/tmp".into());
+    let venv = Path::new(&home).join(".cache/regolith").join(venv);
+    let python = venv.join("bin/python");
+    let ready = |py: &Path| {
+        Command::new(py)
+            .args(["-c", &format!("import {imports}")])
+            .output()
+            .is_ok_and(|o| o.status.success())
+    };
+    if ready(&python) {
+        return python;
+    }
+    // A half-made environment (an interrupted install) is made again from scratch.
+    let _ = fs::remove_dir_all(&venv);
+    let run = |cmd: &mut Command| {
+        let o = cmd
+            .output()
+            .unwrap_or_else(|e| panic!("cannot start {cmd:?}: {e} (python3 is needed)"));
+        assert!(o.status.success(), "{cmd:?} failed: {}", stderr(&o));
+    };
+    run(Command::new("python3").arg("-m").arg("venv").arg(&venv));
+    run(Command::new(&python)
+        .args([
+            "-m",
+            "pip",
+            "install",
+            "--quiet",
+            "--disable-pip-version-check",
+        ])
+        .args(packages));
+    assert!(
+        ready(&python),
+        "{} still cannot import {imports}",
+        python.display()
+    );
+    python
+}

@@ -438,6 +438,7 @@ lugs = 18                   # number of lugs L_n (0: smooth wheel)
 lug_length = 0.025          # lug length [m] (25 mm)
 lug_width = 0.006           # lug width [m] (not in the seed)
 mass = 0.35                 # wheel mass [kg] (not in the seed: a 3 mm aluminium disk of 228 mm)
+inertia = 0.002274           # moment of inertia [kg m^2]: M R^2 / 2 (not in the seed)
 load = 3.43                 # vertical load W while settling [N] (the wheel's weight); then the rail holds the hub
 friction = 0.5              # rubber on aluminium (not in the seed)
 x0 = 0.15                   # initial hub x [m]

@@ -1,7 +1,7 @@
 //! The rows a session keeps in memory: the bed's `timeseries.csv` columns, then those of the
 //! scenario's added observers, exactly as the run loop's `timeseries.csv` writer joins them.
 
-use crate::run::added_name;
+use crate::run::{added_name, sample_added};
 use regolith_engine::World;
 use regolith_testbeds::observe::probe::Probe;
 use regolith_testbeds::testbed::Figure;
@@ -61,16 +61,8 @@ impl Recorder {
         if self.observers.is_empty() {
             return;
         }
-        let mut values = Vec::new();
-        self.figures.clear();
-        for (name, o) in self.observers.iter_mut() {
-            values.extend(o.sample(world).into_iter().skip(1));
-            self.figures.extend(
-                o.summary(world)
-                    .into_iter()
-                    .map(|(k, v)| (added_name(name, k), Figure::Value(v))),
-            );
-        }
+        let (values, figures) = sample_added(&mut self.observers, world);
+        self.figures = figures;
         self.pending.push_back(values);
     }
 
