@@ -1,14 +1,15 @@
 //! Reproducibility of the built-ins: a minimal file `scenario = "KIND"` is the built-in of its
 //! kind, key for key and bit for bit (defaults computed from other keys included).
 
-use regolith_io::scenario::{builtin, Scenario};
+use regolith_io::scenario::{builtin, Kind, Scenario};
 
-/// Built-ins that state their kind's defaults. The `custom` built-in is an example of parts
-/// (grains, walls, a bar), not the defaults of an empty custom file.
+/// Built-ins that state their kind's defaults: those named after their kind. The `custom`
+/// built-in is an example of parts (grains, walls, a bar), not the defaults of an empty custom
+/// file; the rigs (`pendulum_experiment`, `wheel_experiment`) are variants of their kinds.
 fn default_builtins() -> Vec<&'static str> {
     builtin::names()
         .into_iter()
-        .filter(|n| *n != "custom")
+        .filter(|n| *n != "custom" && Kind::from_name(n).is_some())
         .collect()
 }
 
