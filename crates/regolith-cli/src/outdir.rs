@@ -8,7 +8,6 @@
 //! is refused and left untouched. Every existing folder above it must be a directory.
 
 use crate::CliError;
-use std::io::ErrorKind;
 use std::path::Path;
 
 /// Most worker threads `--threads` accepts. A cap keeps a typo (`--threads 100000`) from
@@ -79,63 +78,5 @@ fn refuse(out: &Path, why: impl std::fmt::Display) -> CliError {
 }
 
 fn check_out(out: &Path, ours: fn(&Path) -> bool, kind: &str, verb: &str) -> Result<(), CliError> {
-    if out.file_name().is_none() {
-        return Err(refuse(
-            out,
-            "must end in a directory name (not `.`, `..` or `/`)",
-        ));
-    }
-    // The nearest existing folder above `out` must be a directory (links to one are fine).
-    for above in out.ancestors().skip(1) {
-        if above.as_os_str().is_empty() {
-            break;
-        }
-        match std::fs::metadata(above) {
-            Ok(m) if m.is_dir() => break,
-            Ok(_) => {
-                return Err(refuse(
-                    out,
-                    format!("`{}` exists and is not a directory", above.display()),
-                ))
-            }
-            Err(e) if matches!(e.kind(), ErrorKind::NotFound | ErrorKind::NotADirectory) => {}
-            Err(e) => {
-                return Err(refuse(
-                    out,
-                    format!("cannot inspect `{}`: {e}", above.display()),
-                ))
-            }
-        }
-    }
-    let meta = match std::fs::symlink_metadata(out) {
-        Ok(m) => m,
-        Err(e) if e.kind() == ErrorKind::NotFound => return Ok(()),
-        Err(e) => return Err(refuse(out, format!("cannot inspect it: {e}"))),
-    };
-    if meta.file_type().is_symlink() {
-        return Err(refuse(
-            out,
-            "is a symbolic link; links are not followed or replaced (give its target or \
-             another path)",
-        ));
-    }
-    if !meta.is_dir() {
-        return Err(refuse(
-            out,
-            "exists and is not a directory; it is left as it is (choose another --out)",
-        ));
-    }
-    let empty = std::fs::read_dir(out)
-        .map_err(|e| refuse(out, format!("cannot read it: {e}")))?
-        .next()
-        .is_none();
-    if empty || ours(out) {
-        return Ok(());
-    }
-    Err(refuse(
-        out,
-        format!(
-            "exists and is not {kind}, so it is not {verb} (choose another --out or remove it)"
-        ),
-    ))
+    regolith_io::output::rundir::check_target(out, ours, kind, verb).map_err(|why| refuse(out, why))
 }

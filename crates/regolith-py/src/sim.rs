@@ -26,6 +26,11 @@ fn by_id(w: &World, f: impl Fn(usize) -> [f64; 2]) -> Vec<[f64; 2]> {
     w.grains.index_by_id().into_iter().map(f).collect()
 }
 
+/// One value per free grain in stable-id order.
+fn by_id1(w: &World, f: impl Fn(usize) -> f64) -> Vec<f64> {
+    w.grains.index_by_id().into_iter().map(f).collect()
+}
+
 /// `n x 2` values as an array, or copied into `out` (checked shape).
 fn pairs<'py>(
     py: Python<'py>,
@@ -284,6 +289,11 @@ impl PySim {
         self.session().scenario().to_string()
     }
 
+    /// `timeseries.csv`'s columns.
+    fn columns(&self) -> Vec<String> {
+        self.session().columns()
+    }
+
     /// `timeseries.csv`'s columns and its rows so far, as (names, n x columns array).
     fn history_table<'py>(
         &self,
@@ -346,20 +356,20 @@ impl PySim {
         py: Python<'py>,
         out: Option<Bound<'py, PyArray1<f64>>>,
     ) -> PyResult<Bound<'py, PyArray1<f64>>> {
-        let v = self.world(|w| Ok(by_id(w, |i| [w.grains.omega[i], 0.0])))?;
-        singles(py, v.into_iter().map(|p| p[0]).collect(), out)
+        let v = self.world(|w| Ok(by_id1(w, |i| w.grains.omega[i])))?;
+        singles(py, v, out)
     }
 
     /// Grain radii [m].
     fn radii<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray1<f64>>> {
-        let v = self.world(|w| Ok(by_id(w, |i| [w.grains.radius[i], 0.0])))?;
-        singles(py, v.into_iter().map(|p| p[0]).collect(), None)
+        let v = self.world(|w| Ok(by_id1(w, |i| w.grains.radius[i])))?;
+        singles(py, v, None)
     }
 
     /// Grain masses [kg].
     fn masses<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray1<f64>>> {
-        let v = self.world(|w| Ok(by_id(w, |i| [w.grains.mass[i], 0.0])))?;
-        singles(py, v.into_iter().map(|p| p[0]).collect(), None)
+        let v = self.world(|w| Ok(by_id1(w, |i| w.grains.mass[i])))?;
+        singles(py, v, None)
     }
 
     /// Gravity [m/s^2].

@@ -157,6 +157,79 @@ pub fn is_run_dir(dir: &Path) -> bool {
             .is_some_and(|v| v.get("scenario").is_some_and(|s| s.is_string()))
 }
 
+/// Checks an output directory before anything is written: it may be missing, empty, or one
+/// that `ours` recognises (a run directory, a sweep); a file, a symbolic link, a foreign
+/// directory or a non-directory above it is refused. `Err` is why, for the caller to prefix
+/// with the flag or argument it came from.
+pub fn check_target(
+    out: &Path,
+    ours: fn(&Path) -> bool,
+    kind: &str,
+    verb: &str,
+) -> Result<(), String> {
+    if out.file_name().is_none() {
+        return Err("must end in a directory name (not `.`, `..` or `/`)".into());
+    }
+    // The nearest existing folder above `out` must be a directory (links to one are fine).
+    for above in out.ancestors().skip(1) {
+        if above.as_os_str().is_empty() {
+            break;
+        }
+        match fs::metadata(above) {
+            Ok(m) if m.is_dir() => break,
+            Ok(_) => {
+                return Err(format!(
+                    "`{}` exists and is not a directory",
+                    above.display()
+                ))
+            }
+            Err(e)
+                if matches!(
+                    e.kind(),
+                    io::ErrorKind::NotFound | io::ErrorKind::NotADirectory
+                ) => {}
+            Err(e) => return Err(format!("cannot inspect `{}`: {e}", above.display())),
+        }
+    }
+    let meta = match fs::symlink_metadata(out) {
+        Ok(m) => m,
+        Err(e) if e.kind() == io::ErrorKind::NotFound => return Ok(()),
+        Err(e) => return Err(format!("cannot inspect it: {e}")),
+    };
+    if meta.file_type().is_symlink() {
+        return Err(
+            "is a symbolic link; links are not followed or replaced (give its target or \
+                    another path)"
+                .into(),
+        );
+    }
+    if !meta.is_dir() {
+        return Err(
+            "exists and is not a directory; it is left as it is (choose another --out)".into(),
+        );
+    }
+    let empty = fs::read_dir(out)
+        .map_err(|e| format!("cannot read it: {e}"))?
+        .next()
+        .is_none();
+    if empty || ours(out) {
+        return Ok(());
+    }
+    Err(format!(
+        "exists and is not {kind}, so it is not {verb} (choose another --out or remove it)"
+    ))
+}
+
+/// [`check_target`] for a run directory (replaced at the end of the run).
+pub fn check_run_target(out: &Path) -> Result<(), String> {
+    check_target(
+        out,
+        is_run_dir,
+        "a regolith run directory (no scenario.toml and summary.json)",
+        "replaced",
+    )
+}
+
 /// A run directory being written. Files go to [`RunDir::path`] (a hidden sibling of the
 /// target); [`RunDir::commit`] renames it to the target, replacing an older run there. Dropped
 /// without a commit, it removes the temporary directory.

@@ -108,7 +108,8 @@ impl Session {
             None => None,
         };
         if let Some(out) = &opts.out {
-            check_out(out)?;
+            crate::output::rundir::check_run_target(out)
+                .map_err(|why| SessionError::Input(format!("out = {}: {why}", out.display())))?;
         }
         let (commands, worker_commands) = channel();
         let (worker_replies, replies) = channel();
@@ -119,7 +120,7 @@ impl Session {
             replies: worker_replies,
             control: control.clone(),
         });
-        let (warn_tx, warn_rx) = channel();
+        let (facts_tx, facts_rx) = channel();
         let job = Job {
             scenario: scenario.clone(),
             text: text.clone(),
@@ -130,7 +131,7 @@ impl Session {
         };
         let worker = std::thread::Builder::new()
             .name("regolith-session".into())
-            .spawn(move || job.work(warn_tx))
+            .spawn(move || job.work(facts_tx))
             .map_err(|e| SessionError::Run(format!("cannot start the run's thread: {e}")))?;
         let mut s = Session {
             commands: Some(commands),
@@ -150,7 +151,7 @@ impl Session {
             resumable: false,
         };
         s.wait(&mut || false)?;
-        for (resumable, w) in warn_rx.try_iter() {
+        for (resumable, w) in facts_rx.try_iter() {
             s.resumable |= resumable;
             s.warnings.extend(w);
         }
@@ -194,6 +195,11 @@ impl Session {
     /// pendulum, projectile and column at the end of their run).
     pub fn history(&self) -> History {
         lock(&self.history).clone()
+    }
+
+    /// The history's column names (without copying its rows).
+    pub fn columns(&self) -> Vec<String> {
+        lock(&self.history).columns.clone()
     }
 
     /// Steps on until `steps` world steps are done or the run ends; `interrupted` is polled
@@ -403,28 +409,6 @@ fn decode_state(bytes: &[u8], scenario: &str) -> Result<SavedState, SessionError
         )));
     }
     Ok(s)
-}
-
-/// The run directory may be missing, empty, or an earlier run directory (replaced).
-fn check_out(out: &std::path::Path) -> Result<(), SessionError> {
-    let bad = |why: &str| SessionError::Input(format!("out = {}: {why}", out.display()));
-    if out.file_name().is_none() {
-        return Err(bad("must end in a directory name"));
-    }
-    match std::fs::symlink_metadata(out) {
-        Err(_) => Ok(()),
-        Ok(m) if !m.is_dir() => Err(bad("exists and is not a directory")),
-        Ok(_) => {
-            let empty = std::fs::read_dir(out).map(|mut d| d.next().is_none());
-            if empty.unwrap_or(false) || crate::output::rundir::is_run_dir(out) {
-                Ok(())
-            } else {
-                Err(bad(
-                    "exists and is not a regolith run directory, so it is not replaced",
-                ))
-            }
-        }
-    }
 }
 
 /// The worker's part of a session.

@@ -302,7 +302,7 @@ class Sim:
         return {c: rows[:, names.index(c)].copy() for c in wanted}
 
     def _columns(self) -> list[str]:
-        return self._native.history_table()[0]
+        return self._native.columns()
 
     def _table(self) -> tuple[list[str], np.ndarray]:
         names, rows = self._native.history_table()
