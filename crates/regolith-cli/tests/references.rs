@@ -15,7 +15,7 @@ use std::fs;
 use std::path::Path;
 
 /// The built-ins and the overrides that shorten them (no frames: the figures are the point).
-const CASES: [(&str, &[&str]); 8] = [
+const CASES: [(&str, &[&str]); 9] = [
     ("wheel", &["settle_time=0.05", "duration=0.1"]),
     ("pendulum", &["duration=0.05"]),
     ("projectile", &["duration=0.005"]),
@@ -24,6 +24,15 @@ const CASES: [(&str, &[&str]); 8] = [
     ("custom", &["duration=0.1"]),
     ("pendulum_experiment", &["settle_time=0.02", "duration=0.5"]),
     ("wheel_experiment", &["settle_time=0.05", "duration=0.1"]),
+    (
+        "impact",
+        &[
+            "bed.columns=20",
+            "bed.rows=20",
+            "settle_time=0.2",
+            "duration=0.01",
+        ],
+    ),
 ];
 
 /// Summary keys that depend on how a run was made, not on its physics.

@@ -17,7 +17,7 @@ use crate::world::World;
 pub const MAGIC: &[u8; 8] = b"RGLSTATE";
 /// Version of the state format this build writes and reads; bump it whenever the encoding of
 /// any section changes.
-pub const FORMAT_VERSION: u32 = 1;
+pub const FORMAT_VERSION: u32 = 2;
 
 /// Why a state could not be read or does not fit.
 #[derive(Clone, Debug, PartialEq)]

@@ -60,6 +60,9 @@ pub struct ProjectileParams {
     pub radius_min: Option<f64>,
     /// `bed.seed` of the radii (1).
     pub seed: u64,
+    /// `bed.bidisperse`: with [`Packing::Random`], radii are `radius_min` or `grain_radius`,
+    /// equally likely (false: uniform between them).
+    pub bidisperse: bool,
     /// `material.density` of the grains [kg/m^3] (1140, nylon).
     pub grain_density: f64,
     /// `thickness` of the grain disks [m] (0.004 = 4r/3: a disk has the sphere's mass).
@@ -69,6 +72,9 @@ pub struct ProjectileParams {
     /// `projectile.density` [kg/m^3] (7850, steel); the mass is that of a sphere of the
     /// radius, the inertia 2/5 m r^2.
     pub projectile_density: f64,
+    /// `projectile.thickness` [m]: the ball is a disk of this thickness (mass rho pi r^2 t,
+    /// inertia m r^2 / 2), as the intruders of 2D impact experiments are; `None`: a sphere.
+    pub projectile_thickness: Option<f64>,
     /// `projectile.speed` at release, downwards [m/s] (3.0).
     pub speed: f64,
     /// `projectile.gap` between the ball and the surface at release [m] (5e-4).
@@ -99,6 +105,12 @@ pub struct ProjectileParams {
     pub duration: f64,
     /// `output.interval` between rows [s] (2e-4).
     pub output_interval: f64,
+    /// `projectile.drag_from`, `projectile.drag_to`: the depths of the ball's lowest point
+    /// between which the summary's `drag_force` and `drag_speed` are averaged [m] (0.006 and
+    /// 0.018: one to three grain diameters).
+    pub drag_from: f64,
+    /// See `drag_from`.
+    pub drag_to: f64,
 }
 
 impl Default for ProjectileParams {
@@ -112,10 +124,12 @@ impl Default for ProjectileParams {
             grain_radius: 0.003,
             radius_min: None,
             seed: 1,
+            bidisperse: false,
             grain_density: 1140.0,
             thickness: 0.004,
             projectile_radius: 0.005,
             projectile_density: 7850.0,
+            projectile_thickness: None,
             speed: 3.0,
             gap: 5e-4,
             x: None,
@@ -135,6 +149,8 @@ impl Default for ProjectileParams {
             settle_time: 0.005,
             duration: 0.04,
             output_interval: 2e-4,
+            drag_from: 0.006,
+            drag_to: 0.018,
         }
     }
 }
@@ -182,7 +198,21 @@ impl ProjectileParams {
 
     /// Mass of the projectile [kg] (a sphere).
     pub fn projectile_mass(&self) -> f64 {
-        self.projectile_density * 4.0 / 3.0 * std::f64::consts::PI * self.projectile_radius.powi(3)
+        let r = self.projectile_radius;
+        match self.projectile_thickness {
+            Some(t) => self.projectile_density * std::f64::consts::PI * r * r * t,
+            None => self.projectile_density * 4.0 / 3.0 * std::f64::consts::PI * r.powi(3),
+        }
+    }
+
+    /// Moment of inertia of the projectile [kg m^2]: a sphere's 2/5 m r^2 or a disk's 1/2.
+    pub fn projectile_inertia(&self) -> f64 {
+        let shape = if self.projectile_thickness.is_some() {
+            0.5
+        } else {
+            0.4
+        };
+        shape * self.projectile_mass() * self.projectile_radius.powi(2)
     }
 
     /// Mass of a grain [kg].
@@ -192,11 +222,11 @@ impl ProjectileParams {
 
     /// Checks every key; the first problem names its key, value and allowed range.
     pub fn validate(&self) -> Result<(), ParamError> {
-        if self.packing == Packing::Random {
+        if self.bidisperse && self.packing != Packing::Random {
             return Err(ParamError::new(
-                "bed.packing",
-                "random",
-                "allowed: square or hcp (the seed's bed is a closely packed lattice)",
+                "bed.bidisperse",
+                true,
+                "allowed only with bed.packing = \"random\" (a lattice's sites fit one size)",
             ));
         }
         if self.columns < 2 {
@@ -245,6 +275,9 @@ impl ProjectileParams {
             ));
         }
         params::positive("projectile.density", self.projectile_density)?;
+        if let Some(t) = self.projectile_thickness {
+            params::positive("projectile.thickness", t)?;
+        }
         params::non_negative("projectile.speed", self.speed)?;
         params::non_negative("projectile.gap", self.gap)?;
         if let Some(x) = self.x {
@@ -274,6 +307,14 @@ impl ProjectileParams {
         params::non_negative("settle_time", self.settle_time)?;
         params::positive("duration", self.duration)?;
         params::positive("output.interval", self.output_interval)?;
+        params::non_negative("projectile.drag_from", self.drag_from)?;
+        if !(self.drag_to.is_finite() && self.drag_to > self.drag_from) {
+            return Err(ParamError::new(
+                "projectile.drag_to",
+                self.drag_to,
+                format!("allowed: > projectile.drag_from = {}", self.drag_from),
+            ));
+        }
         Ok(())
     }
 }
@@ -294,6 +335,34 @@ pub struct ProjectileSetup {
     pub sample_every: u64,
     /// The parameters.
     pub params: ProjectileParams,
+}
+
+/// Grains of a random (poured) bed: random sequential addition of disks into the box, `rows`
+/// grain diameters tall (about half the area filled; the bed settles to a disordered packing
+/// in the settle phase). Bidisperse beds are placed at the large radius and half of them,
+/// chosen by `bed.seed`, shrunk to `radius_min`, so no two overlap.
+fn poured_bed(p: &ProjectileParams) -> Vec<([f64; 2], f64)> {
+    let r = p.grain_radius;
+    let rmin = p.radius_min.unwrap_or(r);
+    let spec = crate::shapes::BedSpec {
+        length: p.box_width(),
+        depth: 2.0 * r * p.rows as f64,
+        radius_min: if p.bidisperse { r } else { rmin },
+        radius_max: r,
+        packing: Packing::Random,
+        gap: 0.0,
+        seed: p.seed,
+    };
+    let mut grains = crate::shapes::bed(&spec);
+    if p.bidisperse {
+        let mut rng = crate::shapes::SplitMix::new(p.seed ^ 0x9e37_79b9_7f4a_7c15);
+        for g in grains.iter_mut() {
+            if rng.uniform() < 0.5 {
+                g.1 = rmin;
+            }
+        }
+    }
+    grains
 }
 
 /// Validates `p` and builds the world: the lattice bed in an open box of analytic walls
@@ -320,7 +389,18 @@ pub fn projectile_world(p: &ProjectileParams) -> Result<ProjectileSetup, ParamEr
     let r = p.grain_radius;
     let rmin = p.radius_min.unwrap_or(r);
     let mut rng = crate::shapes::SplitMix::new(p.seed);
-    for row in 0..p.rows {
+    if p.packing == Packing::Random {
+        for (pos, radius) in poured_bed(p) {
+            world.add_grain(Grain {
+                pos,
+                vel: [0.0; 2],
+                omega: 0.0,
+                radius,
+                mass: p.grain_density * std::f64::consts::PI * radius * radius * p.thickness,
+            });
+        }
+    }
+    for row in 0..p.rows * usize::from(p.packing != Packing::Random) {
         let (x0, n) = if row % 2 == 1 && p.packing == Packing::Hexagonal {
             (2.0 * r, p.columns - 1)
         } else {
@@ -355,7 +435,7 @@ pub fn projectile_world(p: &ProjectileParams) -> Result<ProjectileSetup, ParamEr
         "projectile",
         [p.x.unwrap_or(0.5 * width), surface + p.gap + rp],
         mp,
-        0.4 * mp * rp * rp,
+        p.projectile_inertia(),
         vec![BodyCircle {
             local: [0.0, 0.0],
             radius: rp,
@@ -458,6 +538,19 @@ pub struct ProjectileSummary {
     pub max_penetration: f64,
     /// Time of the first contact since the release [s].
     pub impact_time: f64,
+    /// Largest contact force on the ball over the run [N] (the early peak of an impact).
+    pub peak_force: f64,
+    /// When it came, after the first contact [s].
+    pub peak_time: f64,
+    /// Mean contact force on the ball while its lowest point was between `drag_from` and
+    /// `drag_to` below the surface, moving down [N] (NaN if it never was).
+    pub drag_force: f64,
+    /// Root-mean-square speed of the ball over the same steps [m/s].
+    pub drag_speed: f64,
+    /// Steps averaged into `drag_force`.
+    pub drag_steps: f64,
+    /// Initial surface height [m] (a poured bed's after it settled).
+    pub surface: f64,
     /// Free grains.
     pub grains: usize,
     /// Steps taken (settle and drive).
@@ -475,6 +568,12 @@ impl ProjectileSummary {
             ("penetration", self.penetration),
             ("max_penetration", self.max_penetration),
             ("impact_time", self.impact_time),
+            ("peak_force", self.peak_force),
+            ("peak_time", self.peak_time),
+            ("drag_force", self.drag_force),
+            ("drag_speed", self.drag_speed),
+            ("drag_steps", self.drag_steps),
+            ("surface", self.surface),
             ("grains", self.grains as f64),
             ("steps", self.steps as f64),
             ("wall_seconds", self.wall_seconds),
@@ -551,6 +650,7 @@ impl ProjectileRunner {
                 impact_speed: f64::NAN,
                 impact_time: f64::NAN,
                 max_penetration: f64::NEG_INFINITY,
+                peak_time: f64::NAN,
                 ..Default::default()
             },
         }
@@ -604,6 +704,18 @@ impl ProjectileRunner {
                 s.impact_speed = (b.vel[0].powi(2) + b.vel[1].powi(2)).sqrt();
                 s.impact_time = t;
             }
+            let [fx, fy] = b.contact_force;
+            let force = (fx * fx + fy * fy).sqrt();
+            if force > s.peak_force {
+                s.peak_force = force;
+                s.peak_time = t;
+            }
+            let p = &setup.params;
+            if (p.drag_from..=p.drag_to).contains(&depth) && b.vel[1] < 0.0 {
+                s.drag_force += force;
+                s.drag_speed += b.vel[0].powi(2) + b.vel[1].powi(2);
+                s.drag_steps += 1.0;
+            }
             if k.is_multiple_of(every) {
                 let row = sample(setup, t);
                 let values = row.to_vec();
@@ -623,6 +735,12 @@ impl ProjectileRunner {
     /// The launch: the ball gets its speed and its weight (work done on it).
     fn launch(&mut self) {
         let setup = &mut self.setup;
+        if setup.params.packing == Packing::Random {
+            // A poured bed's surface is where it settled; the ball starts the same gap above.
+            setup.surface = crate::observe::wheel::surface_height(&setup.world, None);
+            let b = &mut setup.world.bodies[setup.projectile.0];
+            b.pos[1] = setup.surface + setup.params.gap + setup.params.projectile_radius;
+        }
         let before = setup.world.tracking_energy().then(|| setup.world.energy());
         {
             let b = &mut setup.world.bodies[setup.projectile.0];
@@ -645,6 +763,15 @@ impl ProjectileRunner {
         let last = sample(setup, (setup.world.steps - start) as f64 * dt);
         s.final_speed = last.speed;
         s.penetration = last.penetration;
+        s.peak_time -= s.impact_time;
+        s.surface = setup.surface;
+        if s.drag_steps > 0.0 {
+            s.drag_force /= s.drag_steps;
+            s.drag_speed = (s.drag_speed / s.drag_steps).sqrt();
+        } else {
+            s.drag_force = f64::NAN;
+            s.drag_speed = f64::NAN;
+        }
         s.grains = setup.world.grain_count();
         s.steps = setup.world.steps;
         s.wall_seconds = self.clock.elapsed().as_secs_f64();
@@ -666,7 +793,17 @@ impl ProjectileRunner {
             w.f64s(&r.to_vec());
         }
         let s = &self.s;
-        w.f64n(&[s.impact_speed, s.impact_time, s.max_penetration]);
+        w.f64n(&[
+            s.impact_speed,
+            s.impact_time,
+            s.max_penetration,
+            s.peak_force,
+            s.peak_time,
+            s.drag_force,
+            s.drag_speed,
+            s.drag_steps,
+            self.setup.surface,
+        ]);
     }
 
     /// Reads what [`ProjectileRunner::save_state`] wrote into a runner of a set-up freshly
@@ -683,7 +820,17 @@ impl ProjectileRunner {
             .map(|_| ProjectileRow::from_vec(&r.f64s()?))
             .collect::<Result<_, StateError>>()?;
         let s = &mut self.s;
-        [s.impact_speed, s.impact_time, s.max_penetration] = r.f64n()?;
+        [
+            s.impact_speed,
+            s.impact_time,
+            s.max_penetration,
+            s.peak_force,
+            s.peak_time,
+            s.drag_force,
+            s.drag_speed,
+            s.drag_steps,
+            self.setup.surface,
+        ] = r.f64n()?;
         Ok(())
     }
 }

@@ -527,6 +527,8 @@ pub struct WheelSim {
     pub handles: WheelHandles,
     settle: Option<SettleReport>,
     drive_start: Option<(u64, f64)>,
+    /// Wheel centre y when the drive started [m] (the drive sinkage's zero).
+    start_y: f64,
     rows: Vec<WheelRow>,
     sample_every: u64,
     drive_steps: u64,
@@ -554,6 +556,7 @@ impl WheelSim {
             handles,
             settle: None,
             drive_start: None,
+            start_y: 0.0,
             rows: Vec::new(),
             sample_every,
             drive_steps,
@@ -643,6 +646,7 @@ impl WheelSim {
         if let Some((step, x)) = self.drive_start {
             w.u64(step);
             w.f64(x);
+            w.f64(self.start_y);
         }
         w.usize(self.rows.len());
         for r in &self.rows {
@@ -668,7 +672,9 @@ impl WheelSim {
             None
         };
         self.drive_start = if r.bool()? {
-            Some((r.u64()?, r.f64()?))
+            let start = (r.u64()?, r.f64()?);
+            self.start_y = r.f64()?;
+            Some(start)
         } else {
             None
         };
@@ -712,6 +718,7 @@ impl WheelSim {
         };
         *self.handles.control.lock() = control;
         self.drive_start = Some((self.world.steps, self.wheel().pos[0]));
+        self.start_y = self.wheel().pos[1];
     }
 
     /// The probe of the drive phase (after [`WheelSim::settle`]).
@@ -720,6 +727,12 @@ impl WheelSim {
             radius: self.params.wheel.radius,
             surface: self.settle.map_or(self.handles.bed_top, |s| s.surface),
             high_force: self.params.high_force,
+            start: [
+                self.drive_start.map_or(self.params.wheel.x0, |s| s.1),
+                self.start_y,
+            ],
+            reach: self.params.wheel.reach(),
+            rim_circle: self.params.circle_radius(),
         }
     }
 

@@ -45,6 +45,9 @@ fn smooth_wheel_on_floor(traction_load: f64, seconds: f64) -> Vec<WheelRow> {
         radius: R,
         surface: r,
         high_force: 0.1,
+        start: [0.0, r + R],
+        reach: R,
+        rim_circle: r,
     };
     let mut rows = Vec::new();
     let steps = (seconds / 1e-4).round() as u64;

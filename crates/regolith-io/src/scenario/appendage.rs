@@ -342,7 +342,7 @@ fn projectile_fields() -> Vec<Field<ProjectileParams>> {
         real!("output.interval", "time between rows [s]", output_interval),
         Field {
             key: "bed.packing",
-            doc: "square | hcp (closely packed rectangular bed)",
+            doc: "square | hcp (closely packed rectangular bed) | random (poured: settles for settle_time)",
             get: |p| Value::String(p.packing.name().into()),
             set: |p, v| match v.as_str() {
                 Some("square") => {
@@ -353,7 +353,24 @@ fn projectile_fields() -> Vec<Field<ProjectileParams>> {
                     p.packing = Packing::Hexagonal;
                     Ok(())
                 }
-                _ => Err(format!("= {v}: allowed one of square, hcp")),
+                Some("random") => {
+                    p.packing = Packing::Random;
+                    Ok(())
+                }
+                _ => Err(format!("= {v}: allowed one of square, hcp, random")),
+            },
+            computed: false,
+        },
+        Field {
+            key: "bed.bidisperse",
+            doc: "random packing: radii are radius_min or radius, equally likely (else uniform)",
+            get: |p| Value::Boolean(p.bidisperse),
+            set: |p, v| match v.as_bool() {
+                Some(b) => {
+                    p.bidisperse = b;
+                    Ok(())
+                }
+                None => Err(format!("expected true or false, found {}", describe(v))),
             },
             computed: false,
         },
@@ -412,6 +429,17 @@ fn projectile_fields() -> Vec<Field<ProjectileParams>> {
             "ball density [kg/m^3] (mass of a sphere)",
             projectile_density
         ),
+        Field {
+            key: "projectile.thickness",
+            doc: "ball thickness [m]: a disk of it (2D intruders); 0 or unset: a sphere's mass",
+            get: |p| Value::Float(p.projectile_thickness.unwrap_or(0.0)),
+            set: |p, v| {
+                let t = num(v)?;
+                p.projectile_thickness = (t != 0.0).then_some(t);
+                Ok(())
+            },
+            computed: false,
+        },
         real!(
             "projectile.speed",
             "speed at release, downwards [m/s]",
@@ -426,6 +454,16 @@ fn projectile_fields() -> Vec<Field<ProjectileParams>> {
             "projectile.x",
             "release x from the left wall [m] (default: the box's middle)",
             x => |p: &ProjectileParams| p.x.unwrap_or(0.5 * p.box_width())
+        ),
+        real!(
+            "projectile.drag_from",
+            "drag window: from this depth of the ball's lowest point [m] (summary drag_force)",
+            drag_from
+        ),
+        real!(
+            "projectile.drag_to",
+            "drag window: to this depth [m]",
+            drag_to
         ),
     ]
 }

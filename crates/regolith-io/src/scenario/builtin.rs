@@ -24,6 +24,11 @@ const BUILTINS: &[(&str, &str, &str)] = &[
         PENDULUM_EXPERIMENT,
     ),
     (
+        "impact",
+        "a steel disk shot at 3 m/s into ~2,260 poured bidisperse photoelastic disks (2D impact)",
+        IMPACT,
+    ),
+    (
         "wheel_experiment",
         "the seed's wheel rig (4.2): 228 mm wheel, 18 lugs of 25 mm, 520 14 mm disks, 0.409 rad/s",
         WHEEL_EXPERIMENT,
@@ -458,4 +463,59 @@ high_force = 0.05           # a disk whose contact-force resultant exceeds this 
 [filter]                    # Savitzky-Golay smoothing of timeseries_filtered.csv, same for all runs
 window = 21                 # window [samples of output.interval], odd, >= 3
 order = 3                   # polynomial order, < window
+"#;
+
+const IMPACT: &str = r#"# regolith built-in scenario `impact`: granular impact on a disordered 2D bed, the set-up of
+# the photoelastic impact experiments (Clark, Petersen & Behringer 2014; Krizou & Clark 2020):
+# a steel disk of the disks' thickness falls at projectile.speed into a poured, settled bed of
+# bidisperse polyurethane disks (radii 2.5 and 3.5 mm, the seed's 60A sheet of section 4.1).
+# The `projectile` built-in is the seed's ordered (lattice) bed, which the ball bounces off.
+# Outputs: timeseries.csv (ball position, speed, penetration, contact force), summary.json
+# (peak_force, peak_time, drag_force and drag_speed over the drag window, penetration).
+scenario = "projectile"
+dt = 0.000015                    # time step [s] (0.15 of sqrt(m/K_n) = 1.0e-4 s of a small disk)
+integrator = "symplectic_euler"  # symplectic_euler | velocity_verlet | forward_euler | gear
+settle_time = 0.8                # the poured disks fall and come to rest before the release [s]
+duration = 0.08                  # time after the release [s]
+thickness = 0.00476              # disk thickness [m] (4.76 mm sheet, seed 4.1)
+
+[output]
+interval = 0.0002                # time between rows [s]
+frames = 0.0                     # time between grain frames [s]; 0: none
+frame_formats = ["csv", "vtp"]   # csv | vtp | contacts
+render = false                   # pictures of the run at its end (regolith render)
+photoelastic = false             # photoelastic pictures at its end (regolith photoelastic render)
+
+[bed]
+packing = "random"               # poured: random placement in a box 60 disks wide, 60 tall, then settling
+bidisperse = true                # radii radius_min and radius, equally likely (size ratio 1.4: no crystals)
+columns = 60                     # box width in large-disk diameters
+rows = 60                        # height of the pour in large-disk diameters (settles to ~28)
+play = 0.0                       # no play: the box is the bed's
+radius = 0.0035                  # large disks [m]
+radius_min = 0.0025              # small disks [m]
+seed = 1                         # seed of the placement and the sizes
+
+[material]                       # 60A polyurethane disks (as the pendulum_experiment built-in)
+density = 1200.0                 # polyurethane rubber [kg/m^3] (typical of 60A; not in the seed)
+model = "linear"                 # contact law: linear (kn, kt) | hertz_mindlin (young, poisson)
+kn = 11424.0                     # normal stiffness [N/m]: E* t, E = 3.6 MPa (60A), nu = 0.5
+kt = 7616.0                      # tangential stiffness [N/m]: Mindlin's 2(1-nu)/(2-nu) K_n
+young = 3600000.0                # Young's modulus [Pa] (hertz_mindlin): 60A polyurethane
+poisson = 0.5                    # Poisson's ratio (hertz_mindlin): rubber
+restitution = 0.6                # head-on restitution (60A rebound resilience ~40%)
+friction = 0.7                   # rubber on rubber (not in the seed)
+body_friction = 0.5              # rubber on steel (not in the seed)
+
+[walls]
+friction = 0.5                   # rubber on the acrylic walls (not in the seed)
+
+[projectile]
+radius = 0.01                    # intruder radius [m] (20 mm: about three large disks)
+density = 7850.0                 # steel [kg/m^3]
+thickness = 0.00476              # a disk as thick as the grains (mass 11.7 g)
+speed = 3.0                      # speed at release, downwards [m/s]
+gap = 0.0005                     # gap between the intruder and the settled surface at release [m]
+drag_from = 0.007                # drag window: from one large-disk diameter deep [m]
+drag_to = 0.021                  # ... to three [m]
 "#;

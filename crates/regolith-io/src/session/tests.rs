@@ -17,6 +17,19 @@ fn never() -> bool {
     false
 }
 
+/// Rows as bits: a value that is not defined yet (NaN, e.g. a rut depth before the wheel
+/// moved) equals itself.
+fn bits(rows: &[Vec<f64>]) -> Vec<Vec<u64>> {
+    rows.iter()
+        .map(|r| r.iter().map(|v| v.to_bits()).collect())
+        .collect()
+}
+
+/// A history's columns, drive start and row bits.
+fn same(h: &History) -> (Vec<String>, Option<u64>, Vec<Vec<u64>>) {
+    (h.columns.clone(), h.drive_start, bits(&h.rows))
+}
+
 /// The whole run in one call.
 fn whole(s: &Scenario, threads: usize) -> (History, Finished) {
     let mut run = Session::start(s, opts(threads)).unwrap();
@@ -44,7 +57,7 @@ fn pausing_every_few_steps_changes_no_result() {
         }
         assert!(pauses > 3, "{name}: {pauses} pauses");
         assert!(all.rows.len() > 5, "{name}: {} rows", all.rows.len());
-        assert_eq!(run.history(), all, "{name}: the same rows");
+        assert_eq!(same(&run.history()), same(&all), "{name}: the same rows");
         let f = run.finished().unwrap().clone().unwrap();
         assert_eq!(f.summary["steps"], f_all.summary["steps"]);
         assert_eq!(f.summary["sim_time"], f_all.summary["sim_time"]);
@@ -56,7 +69,7 @@ fn a_session_gives_the_same_bits_at_one_and_two_threads() {
     let s = scenario("wheel", &WHEEL);
     let (one, _) = whole(&s, 1);
     let (two, _) = whole(&s, 2);
-    assert_eq!(one, two);
+    assert_eq!(same(&one), same(&two));
 }
 
 #[test]
@@ -97,7 +110,7 @@ fn a_run_split_around_its_saved_state_continues_bit_identically() {
             .collect();
         assert!(!later.is_empty(), "{name}");
         let tail = &rest.rows[rest.rows.len() - later.len()..];
-        assert_eq!(tail, &later[..], "{name}: the same rows after the state");
+        assert_eq!(bits(tail), bits(&later), "{name}: the same rows after the state");
     }
 }
 

@@ -49,19 +49,13 @@ pub fn surface_height(world: &World, exclude: Option<(f64, f64)>) -> f64 {
     if n == 0 {
         return 0.0;
     }
-    let rmax = g.radius[..n].iter().cloned().fold(0.0f64, f64::max);
-    let (x0, x1) = g.x[..n]
-        .iter()
-        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &x| {
-            (a.min(x), b.max(x))
-        });
-    let width = 4.0 * rmax;
-    let bins = (((x1 - x0) / width).floor() as usize + 1).max(1);
-    let mut top = vec![f64::NEG_INFINITY; bins];
-    for i in 0..n {
-        let b = (((g.x[i] - x0) / width) as usize).min(bins - 1);
-        top[b] = top[b].max(g.y[i] + g.radius[i]);
-    }
+    let Columns {
+        x0,
+        width,
+        top,
+        rmax,
+    } = column_tops(world);
+    let bins = top.len();
     let keep = |b: usize| -> bool {
         let c = x0 + (b as f64 + 0.5) * width;
         let inner = bins < 3 || (b > 0 && b + 1 < bins);
@@ -94,8 +88,79 @@ pub fn surface_height(world: &World, exclude: Option<(f64, f64)>) -> f64 {
     }
 }
 
+/// The bed's grains binned by centre x into columns four largest radii wide, from the
+/// leftmost grain: each column's highest grain top (y + r; -inf where empty).
+struct Columns {
+    x0: f64,
+    width: f64,
+    top: Vec<f64>,
+    rmax: f64,
+}
+
+fn column_tops(world: &World) -> Columns {
+    let g = &world.grains;
+    let n = g.n_free;
+    let rmax = g.radius[..n].iter().cloned().fold(0.0f64, f64::max);
+    let (x0, x1) = g.x[..n]
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &x| {
+            (a.min(x), b.max(x))
+        });
+    let width = 4.0 * rmax;
+    let bins = (((x1 - x0) / width).floor() as usize + 1).max(1);
+    let mut top = vec![f64::NEG_INFINITY; bins];
+    for i in 0..n {
+        let b = (((g.x[i] - x0) / width) as usize).min(bins - 1);
+        top[b] = top[b].max(g.y[i] + g.radius[i]);
+    }
+    Columns {
+        x0,
+        width,
+        top,
+        rmax,
+    }
+}
+
+/// Rut depth [m]: the initial surface height `surface` minus the mean height of the columns
+/// (see [`surface_height`]) whose centres lie in `[from, to]`, the ground the wheel has passed
+/// over and left; grains more than 10 radii above `surface` (ejected) are ignored. NaN while
+/// the stretch holds no column (the wheel has not yet cleared its start).
+pub fn rut_depth(world: &World, surface: f64, from: f64, to: f64) -> f64 {
+    if world.grains.n_free == 0 || to < from {
+        return f64::NAN;
+    }
+    let Columns {
+        x0,
+        width,
+        top,
+        rmax,
+    } = column_tops(world);
+    let (mut sum, mut count) = (0.0, 0usize);
+    for (b, &h) in top.iter().enumerate() {
+        let c = x0 + (b as f64 + 0.5) * width;
+        if (from..=to).contains(&c) && h.is_finite() && h <= surface + 10.0 * rmax {
+            sum += h;
+            count += 1;
+        }
+    }
+    if count == 0 {
+        f64::NAN
+    } else {
+        surface - sum / count as f64
+    }
+}
+
+/// Depth of the body's lowest point below `surface` [m]: for a lugged wheel the tip of the
+/// lowest lug (the rim when no lug points down), for a smooth wheel the rim.
+pub fn lowest_point_depth(body: &Body, surface: f64) -> f64 {
+    let low = (0..body.circles.len())
+        .map(|k| body.circle_world(k)[1] - body.circles[k].radius)
+        .fold(f64::INFINITY, f64::min);
+    surface - low
+}
+
 /// Columns of the wheel's `timeseries.csv` (README.md), in order.
-pub const COLUMNS: [&str; 15] = [
+pub const COLUMNS: [&str; 19] = [
     "t",
     "x",
     "y",
@@ -111,6 +176,10 @@ pub const COLUMNS: [&str; 15] = [
     "power",
     "max_contact_force",
     "high_force_grains",
+    "lug_sinkage",
+    "drive_sinkage",
+    "rut_depth",
+    "lug_traction",
 ];
 
 /// One sample of the wheel and the soil; fields are the [`COLUMNS`].
@@ -146,11 +215,20 @@ pub struct WheelRow {
     pub max_contact_force: f64,
     /// Grains whose contact-force resultant exceeds `observe.high_force`.
     pub high_force_grains: f64,
+    /// Initial surface height - the wheel's lowest point (the lowest lug tip) [m].
+    pub lug_sinkage: f64,
+    /// How far the centre has dropped since the drive started (dynamic, slip sinkage) [m].
+    pub drive_sinkage: f64,
+    /// Rut left behind the wheel ([`rut_depth`]) [m]; NaN until the wheel has cleared its
+    /// start.
+    pub rut_depth: f64,
+    /// The part of `gross_traction` carried by the lugs' circles (the rest by the rim) [N].
+    pub lug_traction: f64,
 }
 
 impl WheelRow {
     /// Values in [`COLUMNS`] order.
-    pub fn values(&self) -> [f64; 15] {
+    pub fn values(&self) -> [f64; 19] {
         [
             self.t,
             self.x,
@@ -167,11 +245,15 @@ impl WheelRow {
             self.power,
             self.max_contact_force,
             self.high_force_grains,
+            self.lug_sinkage,
+            self.drive_sinkage,
+            self.rut_depth,
+            self.lug_traction,
         ]
     }
 
     /// A row from values in [`COLUMNS`] order.
-    pub fn from_values(v: [f64; 15]) -> Self {
+    pub fn from_values(v: [f64; 19]) -> Self {
         WheelRow {
             t: v[0],
             x: v[1],
@@ -188,6 +270,10 @@ impl WheelRow {
             power: v[12],
             max_contact_force: v[13],
             high_force_grains: v[14],
+            lug_sinkage: v[15],
+            drive_sinkage: v[16],
+            rut_depth: v[17],
+            lug_traction: v[18],
         }
     }
 }
@@ -201,14 +287,39 @@ pub struct WheelProbe {
     pub surface: f64,
     /// `observe.high_force` [N].
     pub high_force: f64,
+    /// Where the drive started: the centre's (x, y) [m] (the rut is measured from that x,
+    /// the drive sinkage from that y).
+    pub start: [f64; 2],
+    /// Outer reach of the wheel R + L_h [m]: the rut ends this far, plus two grain
+    /// diameters, behind the centre.
+    pub reach: f64,
+    /// Radius of the rim's circles [m] (circles beyond R - r/2 from the hub are lug circles).
+    pub rim_circle: f64,
 }
 
 /// Gross traction (seed Eq. 3.6): the sum of the positive x components of the contact forces
 /// on the body's circles, from the pair forces of the last force evaluation [N].
 pub fn gross_traction(world: &World, body: &Body) -> f64 {
+    traction_of(world, body, |_| true)
+}
+
+/// The part of [`gross_traction`] carried by the circles whose centres lie farther than
+/// `rim` from the body's reference point: a wheel's lugs, given the rim's inner radius (the
+/// rim circles' centres lie on R - r).
+pub fn lug_traction(world: &World, body: &Body, rim: f64) -> f64 {
+    traction_of(world, body, |k| {
+        let [x, y] = body.circles[k].local;
+        x.hypot(y) > rim
+    })
+}
+
+fn traction_of(world: &World, body: &Body, include: impl Fn(usize) -> bool) -> f64 {
     let p = &world.neighbors.pairs;
     let mut sum = 0.0;
-    for e in body.elements() {
+    for (c, e) in body.elements().enumerate() {
+        if !include(c) {
+            continue;
+        }
         for (k, is_i) in p.pairs_of(e) {
             let f = if is_i { p.fx[k] } else { -p.fx[k] };
             sum += f.max(0.0);
@@ -218,6 +329,18 @@ pub fn gross_traction(world: &World, body: &Body) -> f64 {
 }
 
 impl WheelProbe {
+    /// [`rut_depth`] behind a wheel travelling forward (+x) or backward.
+    fn rut(&self, world: &World, body: &Body) -> f64 {
+        let g = &world.grains;
+        let d = 4.0 * g.radius[..g.n_free].iter().cloned().fold(0.0f64, f64::max);
+        let (x, x0) = (body.pos[0], self.start[0]);
+        if x >= x0 {
+            rut_depth(world, self.surface, x0, x - self.reach - d)
+        } else {
+            rut_depth(world, self.surface, x + self.reach + d, x0)
+        }
+    }
+
     /// Samples the wheel `body` at time `t` (since the drive started) with the drive's torque
     /// input `torque_input` (forward sense).
     pub fn sample(&self, world: &World, body: &Body, t: f64, torque_input: f64) -> WheelRow {
@@ -239,6 +362,10 @@ impl WheelProbe {
             power: tau_r * omega,
             max_contact_force: soil::max_contact_force(world),
             high_force_grains: soil::high_force_grains(world, self.high_force) as f64,
+            lug_sinkage: lowest_point_depth(body, self.surface),
+            drive_sinkage: self.start[1] - body.pos[1],
+            rut_depth: self.rut(world, body),
+            lug_traction: lug_traction(world, body, self.radius - 0.5 * self.rim_circle),
         }
     }
 }
@@ -260,6 +387,14 @@ pub struct WheelSummary {
     pub mean_slip: f64,
     /// Mean of `sinkage` [m].
     pub mean_sinkage: f64,
+    /// Mean of `lug_traction` [N].
+    pub mean_lug_traction: f64,
+    /// Mean of `lug_sinkage` [m].
+    pub mean_lug_sinkage: f64,
+    /// Mean of `drive_sinkage` [m].
+    pub mean_drive_sinkage: f64,
+    /// `rut_depth` of the last row [m] (NaN when the wheel never cleared its start).
+    pub rut_depth: f64,
     /// Mean of `gross_traction` [N].
     pub mean_gross_traction: f64,
     /// Mean of `drawbar_pull` [N].
@@ -285,6 +420,10 @@ impl WheelSummary {
         WheelSummary {
             mean_slip: mean(|r| r.slip),
             mean_sinkage: mean(|r| r.sinkage),
+            mean_lug_traction: mean(|r| r.lug_traction),
+            mean_lug_sinkage: mean(|r| r.lug_sinkage),
+            mean_drive_sinkage: mean(|r| r.drive_sinkage),
+            rut_depth: rows.last().map_or(f64::NAN, |r| r.rut_depth),
             mean_gross_traction: mean(|r| r.gross_traction),
             mean_drawbar_pull: mean(|r| r.drawbar_pull),
             mean_torque: mean(|r| r.torque_input),
@@ -314,6 +453,10 @@ impl WheelSummary {
             ("mean_power", self.mean_power),
             ("tractive_efficiency", self.tractive_efficiency),
             ("distance", self.distance),
+            ("mean_lug_traction", self.mean_lug_traction),
+            ("mean_lug_sinkage", self.mean_lug_sinkage),
+            ("mean_drive_sinkage", self.mean_drive_sinkage),
+            ("rut_depth", self.rut_depth),
         ]
     }
 }
@@ -326,7 +469,7 @@ pub fn filter_rows(
     order: usize,
 ) -> Result<Vec<WheelRow>, crate::filter::FilterError> {
     let f = crate::filter::SavitzkyGolay::new(window, order)?;
-    let mut out: Vec<[f64; 15]> = rows.iter().map(|r| r.values()).collect();
+    let mut out: Vec<[f64; 19]> = rows.iter().map(|r| r.values()).collect();
     for c in 1..COLUMNS.len() {
         let col: Vec<f64> = rows.iter().map(|r| r.values()[c]).collect();
         for (o, v) in out.iter_mut().zip(f.apply(&col)) {
@@ -385,6 +528,70 @@ mod tests {
         assert!((s.mean_power + 4.0).abs() < 1e-12);
         assert!((s.distance - 0.014).abs() < 1e-12);
         assert!((s.tractive_efficiency - (0.2 * 14.0) / 28.0).abs() < 1e-12);
+    }
+
+    /// A flat layer of grains of radius `r` with tops at `top`, every 2r from x = r to 0.4 m,
+    /// and, between x = 0.1 and 0.2 m, the layer `dug` lower (a rut).
+    fn layer(r: f64, top: f64, dug: f64) -> World {
+        use regolith_engine::grains::Grain;
+        use regolith_engine::integrate::Integrator;
+        use regolith_engine::world::WorldConfig;
+        let mut w = World::new(WorldConfig {
+            dt: 1e-4,
+            gravity: [0.0, -9.81],
+            material: crate::params::table_3_2_material(),
+            integrator: Integrator::SymplecticEuler,
+            skin: Some(r),
+        });
+        let mut x = r;
+        while x < 0.4 {
+            let low = if (0.1..=0.2).contains(&x) { dug } else { 0.0 };
+            w.add_grain(Grain {
+                pos: [x, top - r - low],
+                vel: [0.0; 2],
+                omega: 0.0,
+                radius: r,
+                mass: 1e-3,
+            });
+            x += 2.0 * r;
+        }
+        w
+    }
+
+    #[test]
+    fn rut_depth_is_the_dug_depth_and_nan_before_the_wheel_moved() {
+        let w = layer(0.002, 0.05, 0.006);
+        // Columns wholly inside the dug stretch: the rut is 6 mm deep.
+        let d = rut_depth(&w, 0.05, 0.11, 0.19);
+        assert!((d - 0.006).abs() < 1e-12, "{d}");
+        // Undisturbed ground: no rut; a stretch with no column centre: NaN.
+        assert!(rut_depth(&w, 0.05, 0.25, 0.35).abs() < 1e-12);
+        assert!(rut_depth(&w, 0.05, 0.3, 0.29).is_nan());
+        // The surface height sees the same layer (away from the rut) at 50 mm.
+        assert!((surface_height(&w, Some((0.15, 0.07))) - 0.05).abs() < 1e-12);
+    }
+
+    #[test]
+    fn lowest_point_is_the_lug_tip_below_the_surface() {
+        use crate::shapes::lugged_wheel;
+        let (radius, lug) = (0.1, 0.01);
+        // Four lugs: one points straight down at angle -pi/2 after a quarter turn.
+        let circles = lugged_wheel(radius, 4, lug, 0.005, 0.002);
+        let mut b = Body::new("wheel", [0.0, 0.2], 1.0, 1.0, circles);
+        b.angle = -std::f64::consts::FRAC_PI_2;
+        let depth = lowest_point_depth(&b, 0.12);
+        // Rim bottom at 0.2 - 0.1 = 0.1 m, lug tip L_h lower (within the lug's tolerance).
+        let want = 0.12 - (0.2 - radius - lug);
+        assert!(
+            (depth - want).abs() <= crate::shapes::LUG_TOLERANCE,
+            "{depth} vs {want}"
+        );
+        // Turned by half a lug pitch the lugs point 45 degrees from down and reach only
+        // 0.11 cos 45 = 78 mm below the hub: the rim (100 mm, less its bumps of 0.13 r) is
+        // the lowest point.
+        b.angle = -std::f64::consts::FRAC_PI_2 + std::f64::consts::FRAC_PI_4;
+        let d = lowest_point_depth(&b, 0.12);
+        assert!((0.02 - 0.14 * 0.002..=0.02 + 1e-12).contains(&d), "{d}");
     }
 
     #[test]
