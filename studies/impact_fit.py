@@ -3,7 +3,7 @@
     python3 studies/impact_fit.py sweeps/impact_speed sweeps/impact_scaling
 
 Drag: F = f0 + c v^alpha over (drag_speed, drag_force) of every case, alpha by a grid search
-with (f0, c) by linear least squares at each alpha; then the Poncelet fit F = f0 + h v^2 and h
+with (f0 >= 0, c) by linear least squares at each alpha; then the Poncelet fit F = f0 + h v^2 and h
 over rho_A D (rho_A: the settled bed's areal mass density, D: the intruder's diameter).
 Peak force: log-log slopes of peak_force (and peak_time) against each quantity varied alone.
 Needs numpy only.
@@ -41,6 +41,8 @@ def power_fit(v, F):
     for a in np.arange(0.5, 4.0001, 0.01):
         A = np.column_stack([np.ones_like(v), v**a])
         coef, *_ = np.linalg.lstsq(A, F, rcond=None)
+        if coef[0] < 0:  # a negative quasi-static force is unphysical: f0 = 0
+            coef = np.array([0.0, float(v**a @ F / (v**a @ v**a))])
         res = float(np.sum((A @ coef - F) ** 2))
         if best is None or res < best[0]:
             best = (res, a, coef)
@@ -48,7 +50,9 @@ def power_fit(v, F):
 
 
 def slope(x, y):
-    return float(np.polyfit(np.log(x), np.log(y), 1)[0])
+    x, y = np.asarray(x, float), np.asarray(y, float)
+    ok = (x > 0) & (y > 0)
+    return float(np.polyfit(np.log(x[ok]), np.log(y[ok]), 1)[0]) if ok.sum() > 1 else float("nan")
 
 
 def drag(sweep):

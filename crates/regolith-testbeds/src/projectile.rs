@@ -736,10 +736,20 @@ impl ProjectileRunner {
     fn launch(&mut self) {
         let setup = &mut self.setup;
         if setup.params.packing == Packing::Random {
-            // A poured bed's surface is where it settled; the ball starts the same gap above.
+            // A poured bed's surface is where it settled (the mean of its columns); the ball
+            // starts `gap` above the highest grain under it, so it touches none at release.
             setup.surface = crate::observe::wheel::surface_height(&setup.world, None);
-            let b = &mut setup.world.bodies[setup.projectile.0];
-            b.pos[1] = setup.surface + setup.params.gap + setup.params.projectile_radius;
+            let (rb, gap) = (setup.params.projectile_radius, setup.params.gap);
+            let xb = setup.world.bodies[setup.projectile.0].pos[0];
+            let g = &setup.world.grains;
+            let clear = (0..g.n_free)
+                .filter_map(|i| {
+                    let reach = rb + g.radius[i];
+                    let dx = g.x[i] - xb;
+                    (dx.abs() < reach).then(|| g.y[i] + (reach * reach - dx * dx).sqrt())
+                })
+                .fold(setup.surface + rb, f64::max);
+            setup.world.bodies[setup.projectile.0].pos[1] = clear + gap;
         }
         let before = setup.world.tracking_energy().then(|| setup.world.energy());
         {
