@@ -335,3 +335,25 @@ fn a_huge_traction_load_is_named_as_the_cause() {
     assert!(e.contains("[-1.0000e4, -1.9600e1] N"), "{e}");
     assert!(e.contains("left of the walls"), "{e}");
 }
+
+#[test]
+fn impact_keys_are_refused_naming_the_key_and_the_allowed_values() {
+    let file = "scenario = \"projectile\"\n";
+    for (set, needle) in [
+        (
+            "bed.bidisperse=true",
+            "allowed only with bed.packing = \"random\"",
+        ),
+        ("bed.bidisperse=3", "bed.bidisperse: expected true or false"),
+        (
+            "projectile.drag_to=0.001",
+            "projectile.drag_to = 0.001: allowed: > projectile.drag_from",
+        ),
+        ("projectile.thickness=-1", "projectile.thickness = -1"),
+        ("bed.packing=\"foo\"", "allowed one of square, hcp, random"),
+    ] {
+        let lines = error_lines("impact_keys", file, &[set]);
+        assert_eq!(lines.len(), 1, "{set}: {lines:?}");
+        assert!(lines[0].contains(needle), "{set}: {}", lines[0]);
+    }
+}

@@ -75,7 +75,10 @@ fn impact_drag_grows_about_as_the_speed_squared() {
         .collect();
         let s = summary("impact", &format!("impact-{speed}"), &sets);
         let (v, f) = (num(&s, "drag_speed"), num(&s, "drag_force"));
-        assert!(v.is_finite() && f > 0.0, "{speed} m/s: drag window not reached: {s}");
+        assert!(
+            v.is_finite() && f > 0.0,
+            "{speed} m/s: drag window not reached: {s}"
+        );
         points.push((v, f));
     }
     let alpha = drag_exponent(&points);
@@ -110,7 +113,10 @@ fn sinkage_measures_follow_the_studies_trends() {
     }
     let short = wheel("lug-5", &["wheel.lug_length=0.005".into()]);
     let long = wheel("lug-17", &["wheel.lug_length=0.017".into()]);
-    let (a, b) = (num(&short, "mean_lug_sinkage"), num(&long, "mean_lug_sinkage"));
+    let (a, b) = (
+        num(&short, "mean_lug_sinkage"),
+        num(&long, "mean_lug_sinkage"),
+    );
     println!("lug length 5 -> 17 mm: mean_lug_sinkage {a:.5} -> {b:.5}");
     assert!(b > a, "mean_lug_sinkage: {a} at 5 mm, {b} at 17 mm");
 }

@@ -27,6 +27,20 @@
 //!   effective radius its stiffness is 5.4e5 N/m, softer than the linear K_n;
 //! - dt = 8e-7 s, 0.19 of the critical step sqrt(m/K_n) = 4.3e-6 s.
 //!
+//! The ball bounces off this bed (3 m/s in, 2.44 m/s out) and that is the lattice's physics,
+//! not a model defect (README "Granular impact"): it still rebounds with contact restitution
+//! 0.1 (1.96 m/s), a disk's mass instead of a sphere's, one row or twenty, 10x its mass or 20
+//! m/s, while the same grains poured at random (`bed.packing = "random"`) take the ball in
+//! (6-43 mm deep, no rebound). A defect-free crystal on a rigid floor carries the impulse
+//! down straight columns and back within the contact time, long before any grain can move
+//! aside.
+//!
+//! `bed.packing = "random"` pours the bed instead (random sequential addition in the box,
+//! `rows` large diameters tall, settling for `settle_time`; `bed.bidisperse` for two sizes);
+//! its surface is measured at the launch. The summary's `peak_force`/`peak_time` (the early
+//! impact peak) and `drag_force`/`drag_speed` (means over the depths `drag_from`..`drag_to`)
+//! are the quantities of the 2D impact literature (Clark et al. 2014, Krizou & Clark 2020).
+//!
 //! Entry points for the CLI: [`ProjectileParams`], [`projectile_world`], [`run_projectile`].
 
 use crate::params::{

@@ -110,7 +110,11 @@ fn a_run_split_around_its_saved_state_continues_bit_identically() {
             .collect();
         assert!(!later.is_empty(), "{name}");
         let tail = &rest.rows[rest.rows.len() - later.len()..];
-        assert_eq!(bits(tail), bits(&later), "{name}: the same rows after the state");
+        assert_eq!(
+            bits(tail),
+            bits(&later),
+            "{name}: the same rows after the state"
+        );
     }
 }
 
