@@ -36,6 +36,14 @@ pub struct SolveArgs {
     /// disk G^2 on both disks.
     #[arg(long = "contact-g2", default_value_t = 0.05)]
     contact_g2: f64,
+    /// Find wall and body contacts: peaks of the contact-disc G^2 along a disk's rim of at
+    /// least this many times the disk's G^2, away from its disks ("off": none).
+    #[arg(long = "wall-g2", default_value = "1.0")]
+    wall_g2: String,
+    /// Which way the disks' weight pulls in the picture (a vertical cell: down), a force the
+    /// contacts balance besides each other; off: they balance alone (a table-top cell).
+    #[arg(long, default_value = "down")]
+    gravity: String,
     /// Fringe channel: auto, red, green, blue or grey.
     #[arg(long, default_value = "auto")]
     pub channel: String,
@@ -48,6 +56,19 @@ pub struct SolveArgs {
     /// No progress or summary output.
     #[arg(long, short)]
     pub quiet: bool,
+}
+
+/// `--wall-g2`: a threshold > 0, or off (infinite).
+fn wall_g2(s: &str) -> Result<f64, CliError> {
+    if s == "off" {
+        return Ok(f64::INFINITY);
+    }
+    match s.parse::<f64>() {
+        Ok(v) if v.is_finite() && v > 0.0 => Ok(v),
+        _ => Err(CliError::Input(format!(
+            "--wall-g2 = {s}: allowed a number > 0, or off"
+        ))),
+    }
 }
 
 /// Runs `regolith photoelastic solve`.
@@ -105,6 +126,17 @@ pub fn cmd_solve(a: &SolveArgs) -> Result<(), CliError> {
             supersample: a.supersample,
             contact_gap: a.contact_gap.unwrap_or(0.15 * mean_r),
             contact_g2: a.contact_g2,
+            wall_g2: wall_g2(&a.wall_g2)?,
+            body: match a.gravity.as_str() {
+                "down" => Some([0.0, 1.0]),
+                "up" => Some([0.0, -1.0]),
+                "off" => None,
+                g => {
+                    return Err(CliError::Input(format!(
+                        "--gravity = {g}: allowed down, up or off"
+                    )))
+                }
+            },
         };
         let pairs = find_contacts(&centres, &plane, w, h, &opts);
         let net = solve_network(&centres, &pairs, &plane, w, h, &opts);
@@ -139,32 +171,33 @@ pub fn cmd_solve(a: &SolveArgs) -> Result<(), CliError> {
                 .map_or(String::new(), |s| format!("{:.6e}", s.residual))
         };
         for ct in &net.contacts {
-            let label = |d: usize| {
-                centres[d]
+            let label = |d: Option<usize>| match d {
+                Some(d) => centres[d]
                     .id
-                    .map_or(format!("disk{}", d + 1), |i| i.to_string())
+                    .map_or(format!("disk{}", d + 1), |i| i.to_string()),
+                None => "wall".to_string(),
             };
             let _ = writeln!(
                 contacts,
                 "{name},{},{},{:.6},{:.6e},{:.6e},{:.6e},{},{}",
-                label(ct.i),
+                label(Some(ct.i)),
                 label(ct.j),
                 ct.beta,
                 ct.normal,
                 ct.tangential,
                 ct.mismatch,
                 residual(ct.i),
-                residual(ct.j)
+                ct.j.map_or(String::new(), residual)
             );
             if ct.mismatch.is_finite() {
                 mismatches.push(ct.mismatch);
             }
         }
         if let Some(t) = &truth {
-            if let Some((e, j, f)) = score(&net, &centres, t) {
-                all_errors.extend(e);
-                judged += j;
-                failed += f;
+            if let Some(sc) = score(&net, &centres, t) {
+                all_errors.extend(sc.errors);
+                judged += sc.judged;
+                failed += sc.failed;
             }
         }
         files.push((
@@ -230,13 +263,17 @@ fn overlay(
         if !(c.normal.is_finite() && c.normal > 0.0) {
             continue;
         }
-        let (a, b) = (&centres[c.i], &centres[c.j]);
+        let a = &centres[c.i];
+        let b = match c.j {
+            Some(j) => [centres[j].x, centres[j].y],
+            None => [a.x + a.r * (-c.beta).cos(), a.y + a.r * (-c.beta).sin()],
+        };
         let half = 0.5 + 2.5 * c.normal / max;
-        let len = (b.x - a.x).hypot(b.y - a.y).max(1.0);
+        let len = (b[0] - a.x).hypot(b[1] - a.y).max(1.0);
         let steps = (2.0 * len) as usize;
         for s in 0..=steps {
             let t = s as f64 / steps as f64;
-            let (x, y) = (a.x + t * (b.x - a.x), a.y + t * (b.y - a.y));
+            let (x, y) = (a.x + t * (b[0] - a.x), a.y + t * (b[1] - a.y));
             let r = half.ceil() as i64;
             for dy in -r..=r {
                 for dx in -r..=r {

@@ -4,7 +4,7 @@
 
 use crate::centres::Centre;
 use crate::gradient::{contact_g2, disk_g2};
-use crate::solve::{solve_disk_auto, DiskProblem, DiskSolution};
+use crate::solve::{solve_disk, DiskProblem, DiskSolution};
 use rayon::prelude::*;
 
 /// How contacts are found and disks fitted.
@@ -21,6 +21,12 @@ pub struct SolveOptions {
     /// A candidate contact is kept where the G^2 near it, on both disks, is at least this
     /// fraction of the mean disk G^2 (over-detect: the fit can zero a force, not create one).
     pub contact_g2: f64,
+    /// A wall or body contact is a peak of the contact-disc G^2 along a disk's rim of at least
+    /// this many times the disk's G^2 (infinite: no wall contacts).
+    pub wall_g2: f64,
+    /// Direction (pixel frame) of the disks' weight, which the contacts balance besides each
+    /// other (`None`: they balance alone).
+    pub body: Option<[f64; 2]>,
 }
 
 /// One contact of the network.
@@ -28,15 +34,16 @@ pub struct SolveOptions {
 pub struct NetworkContact {
     /// Index of the first disk.
     pub i: usize,
-    /// Index of the second disk.
-    pub j: usize,
+    /// Index of the second disk; `None`: a wall or body (a contact found on disk i's rim that no
+    /// disk explains).
+    pub j: Option<usize>,
     /// Angle of the contact on disk i's rim, physical frame (y up) [rad].
     pub beta: f64,
     /// Normal force, the mean of both sides [N].
     pub normal: f64,
     /// Tangential force on disk i, counter-clockwise positive, the mean of both sides [N].
     pub tangential: f64,
-    /// Both-sides mismatch of the normal force, over the mean disk force.
+    /// Both-sides mismatch of the normal force, over the mean disk force (NaN for walls).
     pub mismatch: f64,
 }
 
@@ -49,6 +56,8 @@ pub struct NetworkDisk {
     pub solution: Option<DiskSolution>,
     /// Indices into the contact list, in the order of the fit's unknowns.
     pub contacts: Vec<usize>,
+    /// The contacts' angles on this disk's rim, pixel frame (row down) [rad].
+    pub betas: Vec<f64>,
 }
 
 /// The network of an image.
@@ -60,79 +69,184 @@ pub struct Network {
     pub contacts: Vec<NetworkContact>,
 }
 
-/// Candidate contacts between disks: pairs whose rim gap is below the tolerance and whose
-/// contact discs are bright enough on both sides.
+/// A candidate contact: disk `i` and disk `j` (or a wall or body where `None`), at angle `beta`
+/// on disk i's rim (pixel frame, row down) [rad].
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Candidate {
+    /// First disk.
+    pub i: usize,
+    /// Second disk, or `None` for a wall or body.
+    pub j: Option<usize>,
+    /// Angle on disk i's rim, pixel frame [rad].
+    pub beta: f64,
+}
+
+/// Angular step of the rim scan for wall and body contacts [rad] (2 degrees).
+const RIM_STEP: f64 = std::f64::consts::PI / 90.0;
+
+/// Candidate contacts: disk pairs whose rim gap is below the tolerance and whose contact discs
+/// are bright enough on both sides, then, on each disk, wall and body contacts: peaks of the
+/// contact-disc G^2 along the rim, away from the disk contacts and from any disk close enough
+/// to stand between the rim and a wall.
 pub fn find_contacts(
     centres: &[Centre],
     plane: &[f32],
     w: usize,
     h: usize,
     opts: &SolveOptions,
-) -> Vec<(usize, usize)> {
+) -> Vec<Candidate> {
     let g2: Vec<f64> = centres.iter().map(|c| disk_g2(plane, w, h, c).g2).collect();
     let mean = g2.iter().sum::<f64>() / g2.len().max(1) as f64;
     let mut out = Vec::new();
+    // Directions on each disk's rim where a wall cannot be: towards close disks.
+    let mut blocked: Vec<Vec<f64>> = vec![Vec::new(); centres.len()];
     for i in 0..centres.len() {
         for j in i + 1..centres.len() {
             let (a, b) = (&centres[i], &centres[j]);
             let d = (b.x - a.x).hypot(b.y - a.y);
+            let ai = (b.y - a.y).atan2(b.x - a.x);
+            let bi = (a.y - b.y).atan2(a.x - b.x);
+            if d - a.r - b.r <= 0.5 * a.r.min(b.r) {
+                blocked[i].push(ai);
+                blocked[j].push(bi);
+            }
             if d - a.r - b.r > opts.contact_gap {
                 continue;
             }
-            let ai = (b.y - a.y).atan2(b.x - a.x);
-            let bi = (a.y - b.y).atan2(a.x - b.x);
             let ga = contact_g2(plane, w, h, a, ai).g2;
             let gb = contact_g2(plane, w, h, b, bi).g2;
             if ga >= opts.contact_g2 * mean && gb >= opts.contact_g2 * mean {
-                out.push((i, j));
+                out.push(Candidate {
+                    i,
+                    j: Some(j),
+                    beta: ai,
+                });
             }
+        }
+    }
+    if opts.wall_g2.is_finite() {
+        let walls: Vec<Vec<f64>> = centres
+            .par_iter()
+            .enumerate()
+            .map(|(i, c)| rim_peaks(plane, w, h, c, g2[i], &blocked[i], opts.wall_g2))
+            .collect();
+        for (i, betas) in walls.into_iter().enumerate() {
+            out.extend(betas.into_iter().map(|beta| Candidate { i, j: None, beta }));
         }
     }
     out
 }
 
-/// Solves every disk of `plane` with the contacts `pairs`, then reconciles each contact.
+/// Angles (pixel frame) of the peaks of the contact-disc G^2 along a disk's rim that stand above
+/// `threshold` times the disk's G^2 and lie at least 40 degrees from every `blocked` direction;
+/// each peak refined by a parabola through its neighbours.
+fn rim_peaks(
+    plane: &[f32],
+    w: usize,
+    h: usize,
+    c: &Centre,
+    disk: f64,
+    blocked: &[f64],
+    threshold: f64,
+) -> Vec<f64> {
+    use std::f64::consts::PI;
+    if disk <= 0.0 {
+        return Vec::new();
+    }
+    let n = (2.0 * PI / RIM_STEP).round() as usize;
+    let g: Vec<f64> = (0..n)
+        .map(|k| contact_g2(plane, w, h, c, k as f64 * RIM_STEP).g2 / disk)
+        .collect();
+    let gap = |a: f64, b: f64| {
+        let d = (a - b).rem_euclid(2.0 * PI);
+        d.min(2.0 * PI - d)
+    };
+    // A peak is the largest value within 20 degrees either side.
+    let reach = 10;
+    let mut out = Vec::new();
+    for k in 0..n {
+        let v = g[k];
+        if v < threshold {
+            continue;
+        }
+        let is_peak = (1..=reach).all(|d| v > g[(k + n - d) % n] && v >= g[(k + d) % n]);
+        if !is_peak {
+            continue;
+        }
+        let (l, r) = (g[(k + n - 1) % n], g[(k + 1) % n]);
+        let curv = l - 2.0 * v + r;
+        let shift = if curv < 0.0 {
+            (0.5 * (l - r) / curv).clamp(-0.5, 0.5)
+        } else {
+            0.0
+        };
+        let beta = (k as f64 + shift) * RIM_STEP;
+        if blocked.iter().all(|&b| gap(beta, b) > 40f64.to_radians()) {
+            out.push(beta);
+        }
+    }
+    out
+}
+
+/// Solves every disk of `plane` with the contacts `candidates`, then reconciles each contact.
 pub fn solve_network(
     centres: &[Centre],
-    pairs: &[(usize, usize)],
+    candidates: &[Candidate],
     plane: &[f32],
     w: usize,
     h: usize,
     opts: &SolveOptions,
 ) -> Network {
-    let mut per_disk: Vec<Vec<usize>> = vec![Vec::new(); centres.len()];
-    for (k, &(i, j)) in pairs.iter().enumerate() {
-        per_disk[i].push(k);
-        per_disk[j].push(k);
+    let mut per_disk: Vec<Vec<(usize, f64)>> = vec![Vec::new(); centres.len()];
+    for (k, c) in candidates.iter().enumerate() {
+        per_disk[c.i].push((k, c.beta));
+        if let Some(j) = c.j {
+            let (a, b) = (&centres[c.i], &centres[j]);
+            per_disk[j].push((k, (a.y - b.y).atan2(a.x - b.x)));
+        }
     }
-    let angle = |from: &Centre, to: &Centre| (to.y - from.y).atan2(to.x - from.x);
     let disks: Vec<NetworkDisk> = centres
         .par_iter()
         .enumerate()
         .map(|(d, c)| {
-            let contacts = per_disk[d].clone();
-            let betas: Vec<f64> = contacts
+            let contacts: Vec<usize> = per_disk[d].iter().map(|p| p.0).collect();
+            let betas: Vec<f64> = per_disk[d].iter().map(|p| p.1).collect();
+            let mut shape: Vec<f64> = betas
                 .iter()
-                .map(|&k| {
-                    let (i, j) = pairs[k];
-                    let other = if i == d { j } else { i };
-                    angle(c, &centres[other])
-                })
+                .map(|&b| contact_g2(plane, w, h, c, b).g2.max(0.0).sqrt())
                 .collect();
+            let mean = shape.iter().sum::<f64>() / shape.len().max(1) as f64;
+            if mean > 0.0 {
+                shape.iter_mut().for_each(|v| *v /= mean);
+            } else {
+                shape.clear();
+            }
             let problem = DiskProblem {
                 centre: [c.x, c.y],
                 radius: c.r,
                 betas,
+                shape,
+                body: opts.body,
                 fsigma: opts.fsigma,
                 px_per_m: opts.px_per_m,
                 supersample: opts.supersample,
+                free: contacts
+                    .iter()
+                    .map(|&k| candidates[k].j.is_none())
+                    .collect(),
+            };
+            let solved = (contacts.len() >= 2)
+                .then(|| solve_disk(&problem, plane, w, h))
+                .flatten();
+            let (betas, solution) = match solved {
+                Some((p, s)) => (p.betas, Some(s)),
+                None => (problem.betas, None),
             };
             NetworkDisk {
                 g2: disk_g2(plane, w, h, c).g2,
-                solution: (contacts.len() >= 2)
-                    .then(|| solve_disk_auto(&problem, plane, w, h))
-                    .flatten(),
+                solution,
                 contacts,
+                betas,
             }
         })
         .collect();
@@ -150,12 +264,12 @@ pub fn solve_network(
             .collect();
         (all.iter().sum::<f64>() / all.len().max(1) as f64).max(1e-300)
     };
-    let contacts = pairs
+    let contacts = candidates
         .iter()
         .enumerate()
-        .map(|(k, &(i, j))| {
-            let beta_px = angle(&centres[i], &centres[j]);
-            let (a, b) = (side(i, k), side(j, k));
+        .map(|(k, c)| {
+            let a = side(c.i, k);
+            let b = c.j.and_then(|j| side(j, k));
             // Pixel frame tangential (counter-clockwise on screen) is clockwise with y up.
             let (normal, tangential, mismatch) = match (a, b) {
                 (Some(a), Some(b)) => (
@@ -163,13 +277,25 @@ pub fn solve_network(
                     -0.5 * (a.1 + b.1),
                     (a.0 - b.0).abs() / mean_force,
                 ),
-                (Some(a), None) | (None, Some(a)) => (a.0, -a.1, f64::NAN),
+                (Some(a), None) => (a.0, -a.1, f64::NAN),
+                // Disk j's view of the force on i: the same normal, the opposite tangential
+                // turn seen from j is the same sense on i.
+                (None, Some(b)) => (b.0, -b.1, f64::NAN),
                 (None, None) => (f64::NAN, f64::NAN, f64::NAN),
             };
+            // A wall contact's angle as its disk's fit refined it.
+            let beta = match c.j {
+                Some(_) => c.beta,
+                None => disks[c.i]
+                    .contacts
+                    .iter()
+                    .position(|&q| q == k)
+                    .map_or(c.beta, |slot| disks[c.i].betas[slot]),
+            };
             NetworkContact {
-                i,
-                j,
-                beta: -beta_px,
+                i: c.i,
+                j: c.j,
+                beta: -beta,
                 normal,
                 tangential,
                 mismatch,
@@ -180,18 +306,20 @@ pub fn solve_network(
 }
 
 /// Errors of a network against a rendered frame's ground truth (its `NNNNNN.json`): for each
-/// contact between two disks the truth lists, `|dF| / mean disk force` of the normal and
-/// tangential parts; and the share of disks whose worst contact is off by more than 25%.
-pub fn score(
-    network: &Network,
-    centres: &[Centre],
-    truth: &serde_json::Value,
-) -> Option<(Vec<f64>, usize, usize)> {
+/// contact a solved disk has, `|dF| / mean disk force` of its force (a contact the truth does
+/// not have should carry none); a contact found on the rim (a wall, a body, or a disk without a
+/// centre) is matched to the truth's nearest such one within 20 degrees. Also the disks judged and those failed: worst contact off by more than
+/// 25%, or a contact of the truth not found.
+pub fn score(network: &Network, centres: &[Centre], truth: &serde_json::Value) -> Option<Score> {
     let disks = truth.get("disks")?.as_array()?;
     let id_of: Vec<Option<usize>> = centres.iter().map(|c| c.id).collect();
-    let index_of = |id: usize| id_of.iter().position(|&x| x == Some(id));
     let mut errors = Vec::new();
+    let mut worst_of = vec![f64::NAN; network.disks.len()];
     let (mut judged, mut failed) = (0, 0);
+    let gap = |a: f64, b: f64| {
+        let d = (a - b).rem_euclid(std::f64::consts::TAU);
+        d.min(std::f64::consts::TAU - d)
+    };
     for (d, nd) in network.disks.iter().enumerate() {
         let Some(sol) = &nd.solution else {
             continue;
@@ -208,46 +336,78 @@ pub fn score(
         if mean <= 0.0 {
             continue;
         }
+        let mut matched = vec![false; tcs.len()];
         let mut worst: f64 = 0.0;
         for (slot, &k) in nd.contacts.iter().enumerate() {
             let c = &network.contacts[k];
-            let other = if c.i == d { c.j } else { c.i };
-            let Some(other_id) = id_of[other] else {
-                continue;
-            };
-            let Some(tc) = tcs
-                .iter()
-                .find(|t| t["partner"].as_str() == Some(other_id.to_string().as_str()))
-            else {
-                // A detected contact the truth does not have: its force should be zero.
-                let e = sol.normal[slot].hypot(sol.tangential[slot]) / mean;
-                errors.push(e);
-                worst = worst.max(e);
-                continue;
+            let other = c.j.map(|j| if c.i == d { j } else { c.i });
+            let found = match other {
+                Some(o) => id_of[o].and_then(|oid| {
+                    tcs.iter()
+                        .position(|t| t["partner"].as_str() == Some(oid.to_string().as_str()))
+                }),
+                None => {
+                    // Truth angles are physical (y up): negate for the pixel frame.
+                    let beta = nd.betas[slot];
+                    tcs.iter()
+                        .enumerate()
+                        .filter(|(_, t)| {
+                            // Walls, bodies, and disks the picture does not have a centre of.
+                            t["partner"].as_str().is_some_and(|p| {
+                                p.parse::<usize>()
+                                    .map_or(true, |id| !id_of.contains(&Some(id)))
+                            })
+                        })
+                        .filter_map(|(q, t)| Some((q, gap(-t["beta"].as_f64()?, beta))))
+                        .filter(|&(_, g)| g < 20f64.to_radians())
+                        .min_by(|a, b| a.1.total_cmp(&b.1))
+                        .map(|(q, _)| q)
+                }
             };
             let (n, t) = (sol.normal[slot], -sol.tangential[slot]);
-            let e = (n - tc["normal_force"].as_f64()?).hypot(t - tc["tangential_force"].as_f64()?)
-                / mean;
+            let e = match found {
+                Some(q) => {
+                    matched[q] = true;
+                    let tc = &tcs[q];
+                    (n - tc["normal_force"].as_f64()?).hypot(t - tc["tangential_force"].as_f64()?)
+                        / mean
+                }
+                // A detected contact the truth does not have: its force should be zero.
+                None => n.hypot(t) / mean,
+            };
             errors.push(e);
             worst = worst.max(e);
         }
-        // Truth contacts the fit did not have (walls, bodies, missed pairs) count as failures.
-        let missing = tcs.iter().any(|t| {
-            t["partner"]
-                .as_str()
-                .and_then(|p| p.parse::<usize>().ok())
-                .and_then(index_of)
-                .is_none_or(|o| {
-                    !nd.contacts.iter().any(|&k| {
-                        let c = &network.contacts[k];
-                        c.i == o || c.j == o
-                    })
-                })
-        });
+        // Truth contacts the fit did not have: their whole force is the error.
+        for (t, _) in tcs.iter().zip(&matched).filter(|(_, &m)| !m) {
+            let e = t["force"].as_f64().unwrap_or(0.0) / mean;
+            errors.push(e);
+            worst = worst.max(e);
+        }
         judged += 1;
-        if worst > 0.25 || missing {
+        worst_of[d] = worst;
+        if worst > 0.25 {
             failed += 1;
         }
     }
-    Some((errors, judged, failed))
+    Some(Score {
+        errors,
+        judged,
+        failed,
+        worst: worst_of,
+    })
+}
+
+/// A network scored against its ground truth.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Score {
+    /// `|dF| / mean disk force` of each contact of the solved disks and of each contact of the
+    /// truth they missed.
+    pub errors: Vec<f64>,
+    /// Disks judged (solved, in the truth).
+    pub judged: usize,
+    /// Of those, disks whose worst contact is off by more than 25%.
+    pub failed: usize,
+    /// Worst error per disk (NaN: not judged).
+    pub worst: Vec<f64>,
 }

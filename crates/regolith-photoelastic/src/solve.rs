@@ -38,6 +38,16 @@ pub struct DiskProblem {
     pub px_per_m: f64,
     /// Samples per pixel along each axis in the model (as the camera's supersampling).
     pub supersample: usize,
+    /// Contacts whose angle the fit may refine (found on the rim, not between centres); empty:
+    /// none.
+    pub free: Vec<bool>,
+    /// A guess of each contact's share of the normal force (the square root of its contact
+    /// G^2: the gradient grows as the force), mean 1; empty: equal shares.
+    pub shape: Vec<f64>,
+    /// Direction (pixel frame, unit) of a body force the contacts balance besides each other:
+    /// gravity in a vertical cell (`[0, 1]`: down the picture). `None`: the contacts balance
+    /// alone.
+    pub body: Option<[f64; 2]>,
 }
 
 /// The forces found for one disk.
@@ -60,14 +70,27 @@ pub struct DiskSolution {
     pub spread: f64,
     /// Levenberg-Marquardt iterations of the kept start.
     pub iterations: usize,
+    /// The body force along [`DiskProblem::body`] [N] (0 without one).
+    pub body: f64,
 }
 
 /// An orthonormal basis of the null space of the 3 x 2z balance matrix (columns), as rows of
 /// length 2z: `x = sum_m y_m v_m`. Unknown 2k is the normal force of contact k, 2k + 1 its
 /// tangential force.
 pub fn balance_null_space(betas: &[f64]) -> Vec<Vec<f64>> {
-    let n = 2 * betas.len();
+    balance_null_space_with(betas, None)
+}
+
+/// As [`balance_null_space`], with one more unknown where `body` is given: a force along the
+/// unit vector `body` (pixel frame) on the disk that no contact carries, the disk's weight (and
+/// inertia) in a vertical cell; its coordinate is the last of each row.
+pub fn balance_null_space_with(betas: &[f64], body: Option<[f64; 2]>) -> Vec<Vec<f64>> {
+    let n = 2 * betas.len() + usize::from(body.is_some());
     let mut rows: Vec<Vec<f64>> = vec![vec![0.0; n]; 3];
+    if let Some(g) = body {
+        rows[0][n - 1] = g[0];
+        rows[1][n - 1] = g[1];
+    }
     for (k, b) in betas.iter().enumerate() {
         let (s, c) = b.sin_cos();
         // Force on the disk: n (-e) + t (e rotated +90 deg), e = (cos b, sin b).
@@ -110,14 +133,19 @@ pub fn balance_null_space(betas: &[f64]) -> Vec<Vec<f64>> {
     null
 }
 
+/// Pixels nearer a contact point than this many radii get the model's supersampling (the
+/// fringes crowd there); the rest, where a fringe spans many pixels, one sample at the centre.
+pub const SUPERSAMPLE_REACH: f64 = 0.5;
+
 /// Per-sample linear responses of A = sxx - syy and B = 2 sxy to each null-space unknown, in
 /// pixel units (the field of a 1 N force at pixel distances, without the factor 2/pi).
 struct Responses {
-    /// Samples of each fitted pixel: `supersample^2` consecutive entries per pixel.
+    /// `params` consecutive entries per sample.
     alpha: Vec<f64>,
     beta: Vec<f64>,
     params: usize,
-    per_pixel: usize,
+    /// Samples of pixel p: `start[p] .. start[p + 1]`.
+    start: Vec<usize>,
     observed: Vec<f64>,
 }
 
@@ -127,9 +155,10 @@ fn responses(
     plane: &[f32],
     w: usize,
     h: usize,
+    stride: usize,
 ) -> Responses {
     let params = basis.len();
-    let ss = problem.supersample.max(1);
+    let fine = problem.supersample.max(1);
     let r = problem.radius;
     let contacts: Vec<[f64; 2]> = problem
         .betas
@@ -142,33 +171,40 @@ fn responses(
         })
         .collect();
     let (mut alpha, mut beta, mut observed) = (Vec::new(), Vec::new(), Vec::new());
+    let mut start = vec![0];
     let x0 = (problem.centre[0] - r).floor().max(0.0) as usize;
     let x1 = ((problem.centre[0] + r).ceil() as usize).min(w.saturating_sub(1));
     let y0 = (problem.centre[1] - r).floor().max(0.0) as usize;
     let y1 = ((problem.centre[1] + r).ceil() as usize).min(h.saturating_sub(1));
     let mut unit = vec![[0.0f64; 2]; 2 * contacts.len()];
-    for y in y0..=y1 {
-        for x in x0..=x1 {
+    let trig: Vec<(f64, f64)> = problem.betas.iter().map(|b| b.sin_cos()).collect();
+    for y in (y0..=y1).step_by(stride.max(1)) {
+        for x in (x0..=x1).step_by(stride.max(1)) {
             let (px, py) = (x as f64 + 0.5, y as f64 + 0.5);
             let d = (px - problem.centre[0]).hypot(py - problem.centre[1]);
             if d > FIT_MASK * r {
                 continue;
             }
-            if contacts
+            let nearest = contacts
                 .iter()
-                .any(|c| (px - c[0]).hypot(py - c[1]) < CONTACT_EXCLUSION * r)
-            {
+                .map(|c| (px - c[0]).hypot(py - c[1]))
+                .fold(f64::INFINITY, f64::min);
+            if nearest < CONTACT_EXCLUSION * r {
                 continue;
             }
             observed.push(plane[y * w + x] as f64);
+            let ss = if nearest < SUPERSAMPLE_REACH * r {
+                fine
+            } else {
+                1
+            };
             for sy in 0..ss {
                 for sx in 0..ss {
                     let qx = x as f64 + (sx as f64 + 0.5) / ss as f64;
                     let qy = y as f64 + (sy as f64 + 0.5) / ss as f64;
-                    for (k, (c, b)) in contacts.iter().zip(&problem.betas).enumerate() {
+                    for (k, (c, &(s, co))) in contacts.iter().zip(&trig).enumerate() {
                         let (rx, ry) = (qx - c[0], qy - c[1]);
                         let r2 = rx * rx + ry * ry;
-                        let (s, co) = b.sin_cos();
                         for (slot, f) in [(2 * k, [-co, -s]), (2 * k + 1, [-s, co])] {
                             let fr = f[0] * rx + f[1] * ry;
                             let k0 = -fr / (r2 * r2);
@@ -186,20 +222,48 @@ fn responses(
                     }
                 }
             }
+            start.push(alpha.len() / params.max(1));
         }
     }
     Responses {
         alpha,
         beta,
         params,
-        per_pixel: ss * ss,
+        start,
         observed,
     }
 }
 
-/// Model intensities per pixel and their derivatives for `y`.
+/// `sin(2 pi t)` and `cos(2 pi t)` by reduction to the nearest whole turn and Taylor series to
+/// degree 14 (error below 1e-8 on |2 pi r| <= pi): several times faster than the library's, and
+/// the model evaluates one per sample per iteration.
+#[inline]
+fn sin_cos_turns(t: f64) -> (f64, f64) {
+    use std::f64::consts::TAU;
+    let r = t - t.round();
+    // Halve the angle, then double: the series on |x| <= pi / 2 converges fast.
+    let x = 0.5 * TAU * r;
+    let x2 = x * x;
+    let s = x
+        * (1.0
+            + x2 * (-1.0 / 6.0
+                + x2 * (1.0 / 120.0
+                    + x2 * (-1.0 / 5040.0
+                        + x2 * (1.0 / 362_880.0
+                            + x2 * (-1.0 / 39_916_800.0 + x2 * (1.0 / 6_227_020_800.0)))))));
+    let c = 1.0
+        + x2 * (-0.5
+            + x2 * (1.0 / 24.0
+                + x2 * (-1.0 / 720.0
+                    + x2 * (1.0 / 40_320.0
+                        + x2 * (-1.0 / 3_628_800.0
+                            + x2 * (1.0 / 479_001_600.0 + x2 * (-1.0 / 87_178_291_200.0)))))));
+    (2.0 * s * c, c * c - s * s)
+}
+
+/// Model intensities per pixel and, where asked, their derivatives for `y` (pixel-major).
 fn model(resp: &Responses, y: &[f64], kappa: f64, jac: Option<&mut Vec<f64>>) -> Vec<f64> {
-    let (m, per) = (resp.params, resp.per_pixel);
+    let m = resp.params;
     let pixels = resp.observed.len();
     let mut out = vec![0.0; pixels];
     let mut jac = jac;
@@ -207,31 +271,35 @@ fn model(resp: &Responses, y: &[f64], kappa: f64, jac: Option<&mut Vec<f64>>) ->
         j.clear();
         j.resize(pixels * m, 0.0);
     }
-    let pi = std::f64::consts::PI;
+    let pk = std::f64::consts::PI * kappa;
     for p in 0..pixels {
+        let (s0, s1) = (resp.start[p], resp.start[p + 1]);
+        let inv = 1.0 / (s1 - s0) as f64;
         let mut acc = 0.0;
-        for s in 0..per {
-            let base = (p * per + s) * m;
+        for s in s0..s1 {
+            let al = &resp.alpha[s * m..(s + 1) * m];
+            let be = &resp.beta[s * m..(s + 1) * m];
             let (mut a, mut b) = (0.0, 0.0);
             for q in 0..m {
-                a += resp.alpha[base + q] * y[q];
-                b += resp.beta[base + q] * y[q];
+                a += al[q] * y[q];
+                b += be[q] * y[q];
             }
             let d = (a * a + b * b).sqrt();
-            let phase = pi * kappa * d;
-            let sn = phase.sin();
-            acc += sn * sn;
+            // sin^2(pi k d) = (1 - cos(2 pi k d)) / 2.
+            let (s2, c2) = sin_cos_turns(kappa * d);
+            acc += 0.5 * (1.0 - c2);
             if let Some(j) = jac.as_deref_mut() {
                 if d > 0.0 {
-                    let f = (2.0 * phase).sin() * pi * kappa / d;
+                    // d sin^2(pi k d) = sin(2 pi k d) pi k dd, dd = (a da + b db) / d.
+                    let f = s2 * pk / d * inv;
+                    let row = &mut j[p * m..(p + 1) * m];
                     for q in 0..m {
-                        j[p * m + q] +=
-                            f * (a * resp.alpha[base + q] + b * resp.beta[base + q]) / per as f64;
+                        row[q] += f * (a * al[q] + b * be[q]);
                     }
                 }
             }
         }
-        out[p] = acc / per as f64;
+        out[p] = acc * inv;
     }
     out
 }
@@ -281,94 +349,93 @@ fn solve_linear(mut m: Vec<Vec<f64>>, mut v: Vec<f64>) -> Option<Vec<f64>> {
     Some(x)
 }
 
-/// Solves one disk of `plane` (`w` x `h`, the fringe channel, values 0..1) from the starting
-/// force scales `scales` [N per contact, all normal], descending from the `descents` best starts.
-pub fn solve_disk_from(
-    problem: &DiskProblem,
-    plane: &[f32],
-    w: usize,
-    h: usize,
-    scales: &[f64],
-    descents: usize,
-) -> Option<DiskSolution> {
-    let z = problem.betas.len();
-    if z < 2 {
-        return None;
-    }
-    let basis = balance_null_space(&problem.betas);
-    if basis.is_empty() {
-        return None;
-    }
-    let resp = responses(problem, &basis, plane, w, h);
-    if resp.observed.len() < 4 * basis.len() + 8 {
-        return None;
-    }
-    // N = kappa sqrt(A^2 + B^2) with A, B in pixel units of a 1 N force.
-    let kappa = (2.0 / std::f64::consts::PI) * problem.px_per_m / problem.fsigma;
-    let m = basis.len();
-    let to_forces = |y: &[f64]| -> Vec<f64> {
-        (0..2 * z)
-            .map(|j| (0..m).map(|q| basis[q][j] * y[q]).sum())
-            .collect()
-    };
-    let compressive = |y: &[f64]| to_forces(y).chunks(2).all(|p| p[0] >= -1e-9);
-    let mut best: Option<(f64, Vec<f64>, usize)> = None;
-    let mut jac = Vec::new();
-    // The cost is wavy in the force scale (each fringe order is a valley): try a fine ladder
-    // of all-normal starts, projected onto the balanced forces, and descend from the best few.
-    let start_of = |scale: f64| -> Vec<f64> {
-        let guess: Vec<f64> = (0..2 * z)
-            .map(|j| if j % 2 == 0 { scale } else { 0.0 })
-            .collect();
-        basis
-            .iter()
-            .map(|v| v.iter().zip(&guess).map(|(a, b)| a * b).sum())
-            .collect()
-    };
-    // Each scale also in a few other balanced shapes: the all-normal shape turned by a seeded
-    // random direction of the null space (fixed seed: the same disk gives the same answer).
-    let mut rng = regolith_testbeds::shapes::SplitMix::new(0x5EED ^ z as u64);
-    let mut ladder: Vec<(f64, Vec<f64>)> = Vec::new();
-    for &s in scales {
-        let y0 = start_of(s);
-        let norm = y0.iter().map(|v| v * v).sum::<f64>().sqrt();
-        for shape in 0..SHAPES {
-            let y: Vec<f64> = y0
-                .iter()
-                .map(|v| {
-                    if shape == 0 {
-                        *v
-                    } else {
-                        v + 0.5 * norm * (rng.uniform() - 0.5)
-                    }
-                })
-                .collect();
-            if shape > 0 && !compressive(&y) {
-                continue;
-            }
-            let (_, _, c) = gain_offset(&resp.observed, &model(&resp, &y, kappa, None));
-            ladder.push((c, y));
+/// One disk's fit, prepared: its balanced basis, its pixels' responses and the optics.
+struct Fit {
+    basis: Vec<Vec<f64>>,
+    resp: Responses,
+    kappa: f64,
+    z: usize,
+}
+
+impl Fit {
+    fn new(problem: &DiskProblem, plane: &[f32], w: usize, h: usize, stride: usize) -> Option<Fit> {
+        let z = problem.betas.len();
+        if z < 2 {
+            return None;
         }
+        let basis = balance_null_space_with(&problem.betas, problem.body);
+        if basis.is_empty() {
+            return None;
+        }
+        let resp = responses(problem, &basis, plane, w, h, stride);
+        if resp.observed.len() < 4 * basis.len() + 8 {
+            return None;
+        }
+        // N = kappa sqrt(A^2 + B^2) with A, B in pixel units of a 1 N force.
+        let kappa = (2.0 / std::f64::consts::PI) * problem.px_per_m / problem.fsigma;
+        Some(Fit {
+            basis,
+            resp,
+            kappa,
+            z,
+        })
     }
-    ladder.sort_by(|a, b| a.0.total_cmp(&b.0));
-    for (_, start) in ladder.into_iter().take(descents) {
+
+    /// Forces (normal, tangential interleaved) of null-space coordinates.
+    fn to_forces(&self, y: &[f64]) -> Vec<f64> {
+        (0..2 * self.z)
+            .map(|j| self.basis.iter().zip(y).map(|(v, c)| v[j] * c).sum())
+            .collect()
+    }
+
+    /// Null-space coordinates of forces (their balanced part).
+    fn of_forces(&self, x: &[f64]) -> Vec<f64> {
+        self.basis
+            .iter()
+            .map(|v| v.iter().zip(x).map(|(a, b)| a * b).sum())
+            .collect()
+    }
+
+    /// The body force of null-space coordinates (0 without one).
+    fn body_force(&self, y: &[f64]) -> f64 {
+        let n = 2 * self.z;
+        self.basis
+            .iter()
+            .zip(y)
+            .map(|(v, c)| v.get(n).map_or(0.0, |b| b * c))
+            .sum()
+    }
+
+    fn compressive(&self, y: &[f64]) -> bool {
+        self.to_forces(y).chunks(2).all(|p| p[0] >= -1e-9)
+    }
+
+    fn cost(&self, y: &[f64]) -> f64 {
+        gain_offset(&self.resp.observed, &model(&self.resp, y, self.kappa, None)).2
+    }
+
+    /// Levenberg-Marquardt from `y`: the cost, the coordinates and the iterations taken.
+    fn descend(&self, start: Vec<f64>) -> (f64, Vec<f64>, usize) {
+        let (resp, kappa, m) = (&self.resp, self.kappa, self.basis.len());
+        let mut jac = Vec::new();
         let mut y = start;
-        let mut i_model = model(&resp, &y, kappa, Some(&mut jac));
+        let mut i_model = model(resp, &y, kappa, Some(&mut jac));
         let (mut a, mut b, mut cost) = gain_offset(&resp.observed, &i_model);
         let mut lambda = 1e-3;
         let mut iterations = 0;
-        for it in 0..60 {
+        for it in 0..MAX_ITERATIONS {
             iterations = it + 1;
             // Normal equations of the Gauss-Newton step with b fixed.
             let mut jtj = vec![vec![0.0; m]; m];
             let mut jtr = vec![0.0; m];
             for (p, o) in resp.observed.iter().enumerate() {
                 let r = o - a - b * i_model[p];
+                let row = &jac[p * m..(p + 1) * m];
                 for q in 0..m {
-                    let jq = b * jac[p * m + q];
+                    let jq = b * row[q];
                     jtr[q] += jq * r;
                     for s in 0..=q {
-                        jtj[q][s] += jq * b * jac[p * m + s];
+                        jtj[q][s] += jq * b * row[s];
                     }
                 }
             }
@@ -388,19 +455,19 @@ pub fn solve_disk_from(
                     continue;
                 };
                 let trial: Vec<f64> = y.iter().zip(&step).map(|(u, d)| u + d).collect();
-                if !compressive(&trial) {
+                if !self.compressive(&trial) {
                     lambda *= 10.0;
                     continue;
                 }
-                let ti = model(&resp, &trial, kappa, None);
+                let ti = model(resp, &trial, kappa, None);
                 let (ta, tb, tc) = gain_offset(&resp.observed, &ti);
                 if tc < cost {
                     let rel = (cost - tc) / cost.max(1e-300);
                     y = trial;
                     (a, b, cost) = (ta, tb, tc);
-                    i_model = model(&resp, &y, kappa, Some(&mut jac));
+                    i_model = model(resp, &y, kappa, Some(&mut jac));
                     lambda = (lambda * 0.3).max(1e-9);
-                    improved = rel > 1e-10;
+                    improved = rel > 1e-8;
                     break;
                 }
                 lambda *= 10.0;
@@ -409,38 +476,223 @@ pub fn solve_disk_from(
                 break;
             }
         }
+        (cost, y, iterations)
+    }
+
+    fn solution(&self, cost: f64, y: &[f64], iterations: usize) -> DiskSolution {
+        let resp = &self.resp;
+        let i_model = model(resp, y, self.kappa, None);
+        let (a, b, _) = gain_offset(&resp.observed, &i_model);
+        let x = self.to_forces(y);
+        let n = resp.observed.len() as f64;
+        let mean = resp.observed.iter().sum::<f64>() / n;
+        let spread = (resp
+            .observed
+            .iter()
+            .map(|v| (v - mean).powi(2))
+            .sum::<f64>()
+            / n)
+            .sqrt();
+        DiskSolution {
+            normal: x.iter().step_by(2).copied().collect(),
+            tangential: x.iter().skip(1).step_by(2).copied().collect(),
+            residual: (cost / n).sqrt(),
+            gain: b,
+            offset: a,
+            pixels: resp.observed.len(),
+            spread,
+            iterations,
+            body: self.body_force(y),
+        }
+    }
+}
+
+/// Most Levenberg-Marquardt iterations of one descent.
+const MAX_ITERATIONS: usize = 60;
+
+/// Solves one disk of `plane` (`w` x `h`, the fringe channel, values 0..1) from the starting
+/// force scales `scales` [N per contact, all normal], descending from the `descents` best starts.
+pub fn solve_disk_from(
+    problem: &DiskProblem,
+    plane: &[f32],
+    w: usize,
+    h: usize,
+    scales: &[f64],
+    descents: usize,
+) -> Option<DiskSolution> {
+    let fit = Fit::new(problem, plane, w, h, 1)?;
+    let (cost, y, iterations) = search(&fit, problem, scales, descents)?;
+    Some(fit.solution(cost, &y, iterations))
+}
+
+/// The global search of [`solve_disk_from`] on a prepared fit: cost, coordinates, iterations.
+fn search(
+    fit: &Fit,
+    problem: &DiskProblem,
+    scales: &[f64],
+    descents: usize,
+) -> Option<(f64, Vec<f64>, usize)> {
+    let z = fit.z;
+    // The cost is wavy in the force scale (each fringe order is a valley): try a ladder of
+    // all-normal starts, projected onto the balanced forces, and descend from the best few.
+    let start_of = |scale: f64, shaped: bool| -> Vec<f64> {
+        let guess: Vec<f64> = (0..2 * z)
+            .map(|j| match (j % 2, shaped) {
+                (0, true) => scale * problem.shape[j / 2],
+                (0, false) => scale,
+                _ => 0.0,
+            })
+            .collect();
+        fit.of_forces(&guess)
+    };
+    let shaped = problem.shape.len() == z;
+    // Each scale also in a few other balanced shapes: the all-normal shape turned by a seeded
+    // random direction of the null space (fixed seed: the same disk gives the same answer).
+    let mut rng = regolith_testbeds::shapes::SplitMix::new(0x5EED ^ z as u64);
+    let mut ladder: Vec<(f64, Vec<f64>)> = Vec::new();
+    for &s in scales {
+        if shaped {
+            let y = start_of(s, true);
+            ladder.push((fit.cost(&y), y));
+        }
+        let y0 = start_of(s, false);
+        let norm = y0.iter().map(|v| v * v).sum::<f64>().sqrt();
+        for shape in 0..SHAPES {
+            let y: Vec<f64> = y0
+                .iter()
+                .map(|v| {
+                    if shape == 0 {
+                        *v
+                    } else {
+                        v + 0.5 * norm * (rng.uniform() - 0.5)
+                    }
+                })
+                .collect();
+            if shape > 0 && !fit.compressive(&y) {
+                continue;
+            }
+            ladder.push((fit.cost(&y), y));
+        }
+    }
+    ladder.sort_by(|a, b| a.0.total_cmp(&b.0));
+    let mut best: Option<(f64, Vec<f64>, usize)> = None;
+    for (_, start) in ladder.into_iter().take(descents) {
+        let (cost, y, iterations) = fit.descend(start);
         if best.as_ref().is_none_or(|(c, _, _)| cost < *c) {
             best = Some((cost, y, iterations));
         }
     }
-    let (cost, y, iterations) = best?;
-    let i_model = model(&resp, &y, kappa, None);
-    let (a, b, _) = gain_offset(&resp.observed, &i_model);
-    let x = to_forces(&y);
-    let n = resp.observed.len() as f64;
-    let mean = resp.observed.iter().sum::<f64>() / n;
-    let spread = (resp
-        .observed
-        .iter()
-        .map(|v| (v - mean).powi(2))
-        .sum::<f64>()
-        / n)
-        .sqrt();
-    Some(DiskSolution {
-        normal: x.iter().step_by(2).copied().collect(),
-        tangential: x.iter().skip(1).step_by(2).copied().collect(),
-        residual: (cost / resp.observed.len() as f64).sqrt(),
-        gain: b,
-        offset: a,
-        pixels: resp.observed.len(),
-        spread,
-        iterations,
-    })
+    best
+}
+
+/// Solves one disk from given forces (normal, tangential interleaved, pixel frame: a previous
+/// frame's or a nearby answer), one descent.
+pub fn solve_disk_warm(
+    problem: &DiskProblem,
+    plane: &[f32],
+    w: usize,
+    h: usize,
+    forces: &[f64],
+) -> Option<DiskSolution> {
+    solve_disk_warm_at(problem, plane, w, h, forces, 1)
+}
+
+/// [`solve_disk_warm`] on every `stride`-th pixel of each row and column.
+fn solve_disk_warm_at(
+    problem: &DiskProblem,
+    plane: &[f32],
+    w: usize,
+    h: usize,
+    forces: &[f64],
+    stride: usize,
+) -> Option<DiskSolution> {
+    let fit = Fit::new(problem, plane, w, h, stride)?;
+    if forces.len() != 2 * fit.z {
+        return None;
+    }
+    let mut y0 = fit.of_forces(forces);
+    if !fit.compressive(&y0) {
+        // Balanced anew (moved angles, a body force) a small force may pull: add uniform
+        // compression until none does.
+        let mean = forces.iter().step_by(2).sum::<f64>() / fit.z as f64;
+        let even: Vec<f64> = (0..2 * fit.z)
+            .map(|j| if j % 2 == 0 { mean } else { 0.0 })
+            .collect();
+        let push = fit.of_forces(&even);
+        let y = [0.05, 0.1, 0.2, 0.5, 1.0].iter().find_map(|t| {
+            let y: Vec<f64> = y0.iter().zip(&push).map(|(a, b)| a + t * b).collect();
+            fit.compressive(&y).then_some(y)
+        })?;
+        y0 = y;
+    }
+    let (cost, y, iterations) = fit.descend(y0);
+    Some(fit.solution(cost, &y, iterations))
+}
+
+/// Refines the angles of the contacts marked `free` (found on the rim, not between two disk
+/// centres): a pattern search on each angle in turn, steps of 4 down to 1/4 degree, each trial
+/// a warm fit; keeps any trial that lowers the residual.
+pub fn refine_angles(
+    problem: &DiskProblem,
+    plane: &[f32],
+    w: usize,
+    h: usize,
+    first: DiskSolution,
+    stride: usize,
+) -> (DiskProblem, DiskSolution) {
+    let mut p = problem.clone();
+    let mut best = first;
+    let free: Vec<usize> = (0..p.betas.len())
+        .filter(|&k| p.free.get(k) == Some(&true))
+        .collect();
+    if free.is_empty() {
+        return (p, best);
+    }
+    let forces = |s: &DiskSolution| -> Vec<f64> {
+        s.normal
+            .iter()
+            .zip(&s.tangential)
+            .flat_map(|(n, t)| [*n, *t])
+            .collect()
+    };
+    let mut step = 4f64.to_radians();
+    while step >= 0.25f64.to_radians() - 1e-12 {
+        for &k in &free {
+            for dir in [1.0, -1.0] {
+                loop {
+                    let mut trial = p.clone();
+                    trial.betas[k] += dir * step;
+                    match solve_disk_warm_at(&trial, plane, w, h, &forces(&best), stride) {
+                        Some(s) if s.residual < best.residual => {
+                            p = trial;
+                            best = s;
+                        }
+                        _ => break,
+                    }
+                }
+            }
+        }
+        step *= 0.5;
+    }
+    (p, best)
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_fast_sine_and_cosine_are_the_library_ones() {
+        for k in -2000..2000 {
+            let t = k as f64 * 0.00731 + 0.1234;
+            let (s, c) = sin_cos_turns(t);
+            let (es, ec) = (std::f64::consts::TAU * t).sin_cos();
+            assert!(
+                (s - es).abs() < 1e-8 && (c - ec).abs() < 1e-8,
+                "{t}: {s} {es} {c} {ec}"
+            );
+        }
+    }
 
     #[test]
     fn null_space_vectors_balance_force_and_torque() {
@@ -527,9 +779,12 @@ mod model_tests {
             fsigma: fs,
             px_per_m: ppm,
             supersample: 1,
+            free: Vec::new(),
+            shape: Vec::new(),
+            body: None,
         };
         let basis = balance_null_space(&problem.betas);
-        let resp = responses(&problem, &basis, &plane, 112, 112);
+        let resp = responses(&problem, &basis, &plane, 112, 112, 1);
         let x = [1.0, 0.0, 1.0, 0.0];
         let y: Vec<f64> = basis
             .iter()
@@ -624,34 +879,85 @@ fn calibration(radius_px: f64, supersample: usize) -> Vec<(f64, f64)> {
     table
 }
 
-/// Solves a disk the way a user would: Levenberg-Marquardt from 0.5 to 2 times the G^2 force
-/// scale; where that leaves a residual above half the spread of the observed pixels (a fringe
-/// order missed), again from the whole ladder of [`fringe_scales`].
+/// Solves a disk the way a user would ([`solve_disk`]), returning the fit only.
 pub fn solve_disk_auto(
     problem: &DiskProblem,
     plane: &[f32],
     w: usize,
     h: usize,
 ) -> Option<DiskSolution> {
-    let radius_m = problem.radius / problem.px_per_m;
-    let first = g2_scale(problem, plane, w, h).and_then(|s| {
-        let scales: Vec<f64> = [0.5, 0.7, 1.0, 1.4, 2.0].iter().map(|k| k * s).collect();
-        solve_disk_from(problem, plane, w, h, &scales, scales.len())
-    });
-    match first {
-        Some(s) if s.residual <= 0.5 * s.spread => Some(s),
+    solve_disk(problem, plane, w, h).map(|(_, s)| s)
+}
+
+/// Pixels of the coarse fits: every `COARSE`-th of each row and column.
+pub const COARSE: usize = 3;
+
+/// Solves a disk the way a user would, coarse to fine. On every [`COARSE`]-th pixel:
+/// Levenberg-Marquardt from 0.5 to 2 times the G^2 force scale; where that leaves a residual
+/// above half the spread of the observed pixels (a fringe order missed), again from the whole
+/// ladder of [`fringe_scales`]; then the angles of the contacts found on the rim refined
+/// ([`refine_angles`]) and, where they moved, the search repeated. Last, one descent on every
+/// pixel from the coarse answer. Returns the problem with its refined angles and the fit.
+pub fn solve_disk(
+    problem: &DiskProblem,
+    plane: &[f32],
+    w: usize,
+    h: usize,
+) -> Option<(DiskProblem, DiskSolution)> {
+    let coarse = |p: &DiskProblem| -> Option<DiskSolution> {
+        let fit = Fit::new(p, plane, w, h, COARSE)?;
+        let radius_m = p.radius / p.px_per_m;
+        let first = g2_scale(p, plane, w, h).and_then(|s| {
+            let scales: Vec<f64> = [0.5, 0.7, 1.0, 1.4, 2.0].iter().map(|k| k * s).collect();
+            search(&fit, p, &scales, scales.len())
+        });
+        let spread = fit.solution(0.0, &vec![0.0; fit.basis.len()], 0).spread;
+        let n = fit.resp.observed.len() as f64;
+        let best = match first {
+            Some(f) if (f.0 / n).sqrt() <= 0.5 * spread => Some(f),
+            other => {
+                let ladder = search(&fit, p, &fringe_scales(p.fsigma, radius_m), 8);
+                match (other, ladder) {
+                    (Some(a), Some(b)) => Some(if a.0 <= b.0 { a } else { b }),
+                    (a, b) => a.or(b),
+                }
+            }
+        }?;
+        Some(fit.solution(best.0, &best.1, best.2))
+    };
+    let first = coarse(problem)?;
+    let (mut p, mut s) = refine_angles(problem, plane, w, h, first, COARSE);
+    if p.betas != problem.betas {
+        // Angles found on the rim were rough: with the refined ones, search again.
+        if let Some(t) = coarse(&p) {
+            if t.residual < s.residual {
+                s = t;
+            }
+        }
+        (p, s) = refine_angles(&p, plane, w, h, s, COARSE);
+    }
+    let forces: Vec<f64> = s
+        .normal
+        .iter()
+        .zip(&s.tangential)
+        .flat_map(|(n, t)| [*n, *t])
+        .collect();
+    let fine = solve_disk_warm(&p, plane, w, h, &forces);
+    match fine {
+        Some(f) if f.residual <= 0.5 * f.spread => Some((p, f)),
+        // The coarse pixels missed a fringe order: the whole search on every pixel.
         other => {
-            let ladder = solve_disk_from(
-                problem,
+            let full = solve_disk_from(
+                &p,
                 plane,
                 w,
                 h,
-                &fringe_scales(problem.fsigma, radius_m),
+                &fringe_scales(p.fsigma, p.radius / p.px_per_m),
                 8,
             );
-            match (other, ladder) {
-                (Some(a), Some(b)) => Some(if a.residual <= b.residual { a } else { b }),
-                (a, b) => a.or(b),
+            match (other, full) {
+                (Some(a), Some(b)) => Some((p, if a.residual <= b.residual { a } else { b })),
+                (a, b) => a.or(b).map(|s| (p, s)),
             }
         }
     }

@@ -117,6 +117,9 @@ fn noise_free_disks_are_solved_to_within_a_percent() {
             fsigma: fs,
             px_per_m: ppm,
             supersample: 2,
+            free: Vec::new(),
+            shape: Vec::new(),
+            body: None,
         };
         let sol = solve_disk_auto(&problem, &plane, 112, 112).expect("solved");
         let mean_force = contacts.iter().map(|c| c.force).sum::<f64>() / z as f64;
