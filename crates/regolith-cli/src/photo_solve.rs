@@ -88,6 +88,8 @@ pub fn cmd_solve(a: &SolveArgs) -> Result<(), CliError> {
     let start = Instant::now();
     let (mut all_errors, mut judged, mut failed, mut solved) = (Vec::new(), 0, 0, 0);
     let mut mismatches = Vec::new();
+    // The same scores over the disks the border does not cut.
+    let mut whole: (Vec<f64>, usize, usize) = (Vec::new(), 0, 0);
     let mut disk_count = 0;
     for (n, image) in a.images.iter().enumerate() {
         let pic = read_image(image).map_err(input)?;
@@ -194,10 +196,15 @@ pub fn cmd_solve(a: &SolveArgs) -> Result<(), CliError> {
             }
         }
         if let Some(t) = &truth {
-            if let Some(sc) = score(&net, &centres, t) {
+            if let Some(sc) = score(&net, &centres, t, false) {
                 all_errors.extend(sc.errors);
                 judged += sc.judged;
                 failed += sc.failed;
+            }
+            if let Some(sc) = score(&net, &centres, t, true) {
+                whole.0.extend(sc.errors);
+                whole.1 += sc.judged;
+                whole.2 += sc.failed;
             }
         }
         files.push((
@@ -229,6 +236,16 @@ pub fn cmd_solve(a: &SolveArgs) -> Result<(), CliError> {
         summary.insert("truth_p90_error".into(), stat(&mut all_errors, 0.9).into());
         summary.insert("truth_disks_judged".into(), judged.into());
         summary.insert("truth_disks_failed".into(), failed.into());
+        summary.insert(
+            "truth_whole_median_error".into(),
+            stat(&mut whole.0, 0.5).into(),
+        );
+        summary.insert(
+            "truth_whole_p90_error".into(),
+            stat(&mut whole.0, 0.9).into(),
+        );
+        summary.insert("truth_whole_disks_judged".into(), whole.1.into());
+        summary.insert("truth_whole_disks_failed".into(), whole.2.into());
     }
     let json = serde_json::to_string_pretty(&serde_json::Value::Object(summary.clone()))
         .unwrap_or_default();

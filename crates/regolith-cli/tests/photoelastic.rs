@@ -277,3 +277,84 @@ fn bad_input_exits_2_with_one_line_and_leaves_nothing_half_written() {
     );
     fails_with(&["photoelastic", "g2", img], &d, "--centers");
 }
+
+/// Acceptance on a DEM frame: the bottom-left corner of a pendulum bed (floor and side wall,
+/// 2 to 6 contacts a disk) at 40 px per radius, solved against its ground truth, noise-free and
+/// with Gaussian noise of 0.05 of full scale.
+#[test]
+fn a_dem_frame_is_solved_against_its_ground_truth_with_walls_and_weight() {
+    let d = scratch_in("photoelastic", "solve");
+    let o = regolith(
+        &[
+            "run",
+            "pendulum",
+            "-q",
+            "--out",
+            "pend",
+            "--set",
+            "settle_time=0.02",
+            "--set",
+            "duration=0.03",
+            "--set",
+            "output.frames=0.02",
+            "--set",
+            r#"output.frame_formats=["vtp", "contacts"]"#,
+        ],
+        &d,
+    );
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    // Failures (worst contact off by > 25%) are bounded noise-free only: with noise the solver
+    // does not yet meet the 5% target (README).
+    for (noise, median_max, whole_failed_max) in [("0", 0.01, 1), ("0.05", 0.03, u64::MAX)] {
+        let o = regolith(
+            &[
+                "photoelastic",
+                "render",
+                "pend",
+                "--frames",
+                "1",
+                "--px-per-radius",
+                "40",
+                "--fsigma",
+                "20",
+                "--noise",
+                noise,
+                "--view=-0.002,0.04,-0.002,0.03",
+                "-q",
+            ],
+            &d,
+        );
+        assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+        let out = format!("solved_{noise}");
+        let o = regolith(
+            &[
+                "photoelastic",
+                "solve",
+                "pend/photoelastic/000001.png",
+                "--out",
+                &out,
+                "-q",
+            ],
+            &d,
+        );
+        assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+        let s: serde_json::Value =
+            serde_json::from_str(&fs::read_to_string(d.join(&out).join("summary.json")).unwrap())
+                .unwrap();
+        eprintln!("noise {noise}: {s}");
+        let judged = s["truth_whole_disks_judged"].as_u64().unwrap();
+        assert!(judged >= 15, "{s}");
+        let median = s["truth_whole_median_error"].as_f64().unwrap();
+        assert!(median <= median_max, "noise {noise}: median {median}");
+        let failed = s["truth_whole_disks_failed"].as_u64().unwrap();
+        assert!(
+            failed <= whole_failed_max,
+            "noise {noise}: {failed} of {judged} failed"
+        );
+        let contacts = fs::read_to_string(d.join(&out).join("contacts.csv")).unwrap();
+        assert!(
+            contacts.lines().any(|l| l.contains(",wall,")),
+            "wall contacts found"
+        );
+    }
+}

@@ -309,8 +309,13 @@ pub fn solve_network(
 /// contact a solved disk has, `|dF| / mean disk force` of its force (a contact the truth does
 /// not have should carry none); a contact found on the rim (a wall, a body, or a disk without a
 /// centre) is matched to the truth's nearest such one within 20 degrees. Also the disks judged and those failed: worst contact off by more than
-/// 25%, or a contact of the truth not found.
-pub fn score(network: &Network, centres: &[Centre], truth: &serde_json::Value) -> Option<Score> {
+/// 25%, or a contact of the truth not found. `whole_only`: only disks the border does not cut.
+pub fn score(
+    network: &Network,
+    centres: &[Centre],
+    truth: &serde_json::Value,
+    whole_only: bool,
+) -> Option<Score> {
     let disks = truth.get("disks")?.as_array()?;
     let id_of: Vec<Option<usize>> = centres.iter().map(|c| c.id).collect();
     let mut errors = Vec::new();
@@ -324,6 +329,9 @@ pub fn score(network: &Network, centres: &[Centre], truth: &serde_json::Value) -
         let Some(sol) = &nd.solution else {
             continue;
         };
+        if whole_only && centres[d].edge {
+            continue;
+        }
         let Some(td) = disks
             .iter()
             .find(|t| t["id"].as_u64().map(|v| v as usize) == id_of[d])
