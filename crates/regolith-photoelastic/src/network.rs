@@ -58,6 +58,8 @@ pub struct NetworkDisk {
     pub contacts: Vec<usize>,
     /// The contacts' angles on this disk's rim, pixel frame (row down) [rad].
     pub betas: Vec<f64>,
+    /// Time its fit took [s] (for benchmarks; not part of any result).
+    pub seconds: f64,
 }
 
 /// The network of an image.
@@ -235,6 +237,7 @@ pub fn solve_network(
                     .map(|&k| candidates[k].j.is_none())
                     .collect(),
             };
+            let started = std::time::Instant::now();
             let solved = (contacts.len() >= 2)
                 .then(|| solve_disk(&problem, plane, w, h))
                 .flatten();
@@ -247,6 +250,7 @@ pub fn solve_network(
                 solution,
                 contacts,
                 betas,
+                seconds: started.elapsed().as_secs_f64(),
             }
         })
         .collect();

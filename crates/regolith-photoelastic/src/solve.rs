@@ -351,6 +351,10 @@ fn solve_linear(mut m: Vec<Vec<f64>>, mut v: Vec<f64>) -> Option<Vec<f64>> {
 
 /// One disk's fit, prepared: its balanced basis, its pixels' responses and the optics.
 struct Fit {
+    /// Relative decrease of the cost below which a descent stops, and its most iterations
+    /// (looser on the coarse pixels, whose minima only seed the fine fit).
+    tolerance: f64,
+    iterations: usize,
     basis: Vec<Vec<f64>>,
     resp: Responses,
     kappa: f64,
@@ -373,7 +377,10 @@ impl Fit {
         }
         // N = kappa sqrt(A^2 + B^2) with A, B in pixel units of a 1 N force.
         let kappa = (2.0 / std::f64::consts::PI) * problem.px_per_m / problem.fsigma;
+        let coarse = stride > 1;
         Some(Fit {
+            tolerance: if coarse { 1e-6 } else { 1e-9 },
+            iterations: if coarse { 30 } else { MAX_ITERATIONS },
             basis,
             resp,
             kappa,
@@ -423,7 +430,7 @@ impl Fit {
         let (mut a, mut b, mut cost) = gain_offset(&resp.observed, &i_model);
         let mut lambda = 1e-3;
         let mut iterations = 0;
-        for it in 0..MAX_ITERATIONS {
+        for it in 0..self.iterations {
             iterations = it + 1;
             // Normal equations of the Gauss-Newton step with b fixed.
             let mut jtj = vec![vec![0.0; m]; m];
@@ -467,7 +474,7 @@ impl Fit {
                     (a, b, cost) = (ta, tb, tc);
                     i_model = model(resp, &y, kappa, Some(&mut jac));
                     lambda = (lambda * 0.3).max(1e-9);
-                    improved = rel > 1e-8;
+                    improved = rel > self.tolerance;
                     break;
                 }
                 lambda *= 10.0;
@@ -532,6 +539,14 @@ fn search(
     scales: &[f64],
     descents: usize,
 ) -> Option<(f64, Vec<f64>, usize)> {
+    search_all(fit, ladder(fit, problem, scales), descents)
+        .into_iter()
+        .next()
+}
+
+/// Starts at each of `scales`: all-normal, shaped by the contacts' G^2, and random balanced
+/// shapes; with their costs.
+fn ladder(fit: &Fit, problem: &DiskProblem, scales: &[f64]) -> Vec<(f64, Vec<f64>)> {
     let z = fit.z;
     // The cost is wavy in the force scale (each fringe order is a valley): try a ladder of
     // all-normal starts, projected onto the balanced forces, and descend from the best few.
@@ -574,15 +589,23 @@ fn search(
             ladder.push((fit.cost(&y), y));
         }
     }
+    ladder
+}
+
+/// Descents from the `descents` cheapest `ladder` starts, best first.
+fn search_all(
+    fit: &Fit,
+    mut ladder: Vec<(f64, Vec<f64>)>,
+    descents: usize,
+) -> Vec<(f64, Vec<f64>, usize)> {
     ladder.sort_by(|a, b| a.0.total_cmp(&b.0));
-    let mut best: Option<(f64, Vec<f64>, usize)> = None;
-    for (_, start) in ladder.into_iter().take(descents) {
-        let (cost, y, iterations) = fit.descend(start);
-        if best.as_ref().is_none_or(|(c, _, _)| cost < *c) {
-            best = Some((cost, y, iterations));
-        }
-    }
-    best
+    let mut out: Vec<(f64, Vec<f64>, usize)> = ladder
+        .into_iter()
+        .take(descents)
+        .map(|(_, start)| fit.descend(start))
+        .collect();
+    out.sort_by(|a, b| a.0.total_cmp(&b.0));
+    out
 }
 
 /// Solves one disk from given forces (normal, tangential interleaved, pixel frame: a previous
@@ -904,61 +927,77 @@ pub fn solve_disk(
     w: usize,
     h: usize,
 ) -> Option<(DiskProblem, DiskSolution)> {
-    let coarse = |p: &DiskProblem| -> Option<DiskSolution> {
-        let fit = Fit::new(p, plane, w, h, COARSE)?;
+    // Every minimum the coarse search found, best first.
+    let coarse = |p: &DiskProblem, whole_ladder: bool| -> Vec<DiskSolution> {
+        // The whole ladder on every other pixel: every third can alias a fringe order away.
+        let stride = if whole_ladder { 2 } else { COARSE };
+        let Some(fit) = Fit::new(p, plane, w, h, stride) else {
+            return Vec::new();
+        };
         let radius_m = p.radius / p.px_per_m;
-        let first = g2_scale(p, plane, w, h).and_then(|s| {
+        let mut found = g2_scale(p, plane, w, h).map_or(Vec::new(), |s| {
             let scales: Vec<f64> = [0.5, 0.7, 1.0, 1.4, 2.0].iter().map(|k| k * s).collect();
-            search(&fit, p, &scales, scales.len())
+            search_all(&fit, ladder(&fit, p, &scales), 4)
         });
         let spread = fit.solution(0.0, &vec![0.0; fit.basis.len()], 0).spread;
         let n = fit.resp.observed.len() as f64;
-        let best = match first {
-            Some(f) if (f.0 / n).sqrt() <= 0.5 * spread => Some(f),
-            other => {
-                let ladder = search(&fit, p, &fringe_scales(p.fsigma, radius_m), 8);
-                match (other, ladder) {
-                    (Some(a), Some(b)) => Some(if a.0 <= b.0 { a } else { b }),
-                    (a, b) => a.or(b),
-                }
-            }
-        }?;
-        Some(fit.solution(best.0, &best.1, best.2))
+        if whole_ladder
+            || found
+                .first()
+                .is_none_or(|f| (f.0 / n).sqrt() > 0.5 * spread)
+        {
+            let scales = fringe_scales(p.fsigma, radius_m);
+            found.extend(search_all(&fit, ladder(&fit, p, &scales), 8));
+            found.sort_by(|a, b| a.0.total_cmp(&b.0));
+        }
+        found.iter().map(|f| fit.solution(f.0, &f.1, f.2)).collect()
     };
-    let first = coarse(problem)?;
+    let forces_of = |s: &DiskSolution| -> Vec<f64> {
+        s.normal
+            .iter()
+            .zip(&s.tangential)
+            .flat_map(|(n, t)| [*n, *t])
+            .collect()
+    };
+    let minima = coarse(problem, false);
+    let first = minima.first()?.clone();
     let (mut p, mut s) = refine_angles(problem, plane, w, h, first, COARSE);
     if p.betas != problem.betas {
         // Angles found on the rim were rough: with the refined ones, search again.
-        if let Some(t) = coarse(&p) {
+        if let Some(t) = coarse(&p, false).into_iter().next() {
             if t.residual < s.residual {
                 s = t;
             }
         }
         (p, s) = refine_angles(&p, plane, w, h, s, COARSE);
     }
-    let forces: Vec<f64> = s
-        .normal
-        .iter()
-        .zip(&s.tangential)
-        .flat_map(|(n, t)| [*n, *t])
-        .collect();
-    let fine = solve_disk_warm(&p, plane, w, h, &forces);
-    match fine {
-        Some(f) if f.residual <= 0.5 * f.spread => Some((p, f)),
-        // The coarse pixels missed a fringe order: the whole search on every pixel.
-        other => {
-            let full = solve_disk_from(
-                &p,
-                plane,
-                w,
-                h,
-                &fringe_scales(p.fsigma, p.radius / p.px_per_m),
-                8,
-            );
-            match (other, full) {
-                (Some(a), Some(b)) => Some((p, if a.residual <= b.residual { a } else { b })),
-                (a, b) => a.or(b).map(|s| (p, s)),
+    let mut fine = solve_disk_warm(&p, plane, w, h, &forces_of(&s));
+    // Where the best coarse minimum is not the best fine one, the next few.
+    for other in minima.iter().skip(1).take(3) {
+        if fine.as_ref().is_some_and(|f| f.residual <= 0.5 * f.spread) {
+            break;
+        }
+        if let Some(t) = solve_disk_warm(&p, plane, w, h, &forces_of(other)) {
+            if fine.as_ref().is_none_or(|f| t.residual < f.residual) {
+                fine = Some(t);
             }
         }
     }
+
+    let good = |f: &Option<DiskSolution>| f.as_ref().is_some_and(|f| f.residual <= 0.5 * f.spread);
+    if !good(&fine) {
+        // The coarse pixels' best minima are not the fine one: the whole ladder, coarse, and
+        // its best few polished on every pixel.
+        for other in coarse(&p, true).iter().take(4) {
+            if let Some(t) = solve_disk_warm(&p, plane, w, h, &forces_of(other)) {
+                if fine.as_ref().is_none_or(|f| t.residual < f.residual) {
+                    fine = Some(t);
+                }
+            }
+            if good(&fine) {
+                break;
+            }
+        }
+    }
+    fine.map(|f| (p, f))
 }
