@@ -4,6 +4,7 @@
 
 use crate::photoelastic::{input, load_centres, write_all};
 use crate::CliError;
+use regolith_photoelastic::detect::detect_disks;
 use regolith_photoelastic::images::{fringe_plane, png_bytes, read_image};
 use regolith_photoelastic::network::{find_contacts, score, solve_network, SolveOptions};
 use regolith_photoelastic::render::Picture;
@@ -20,6 +21,10 @@ pub struct SolveArgs {
     /// Disk centres in pixels (PEGS's text, CSV or JSON; default: the JSON beside each image).
     #[arg(long = "centers")]
     pub centers: Option<PathBuf>,
+    /// Find the disks by the circular Hough transform with radii MIN to MAX [px] (repeat for
+    /// each size class); without it, the centres come from --centers or the JSON beside.
+    #[arg(long = "radius-range", value_name = "MIN,MAX")]
+    pub radius_range: Vec<String>,
     /// Fringe value [N/m per fringe] (default: the ground truth's, else 140).
     #[arg(long)]
     pub fsigma: Option<f64>,
@@ -71,17 +76,82 @@ fn wall_g2(s: &str) -> Result<f64, CliError> {
     }
 }
 
+/// `--radius-range MIN,MAX`: 0 < MIN <= MAX.
+fn radius_range(s: &str) -> Result<(f64, f64), CliError> {
+    let bad = || {
+        CliError::Input(format!(
+            "--radius-range = {s}: allowed MIN,MAX in pixels with 0 < MIN <= MAX"
+        ))
+    };
+    let (lo, hi) = s.split_once(',').ok_or_else(bad)?;
+    let (lo, hi): (f64, f64) = (
+        lo.trim().parse().map_err(|_| bad())?,
+        hi.trim().parse().map_err(|_| bad())?,
+    );
+    if !(lo.is_finite() && hi.is_finite() && lo > 0.0 && lo <= hi) {
+        return Err(bad());
+    }
+    Ok((lo, hi))
+}
+
+/// The disks of `image`: from --centers, else by the Hough transform where --radius-range is
+/// given, else from the JSON beside it. Detected disks take the grain ids of a ground truth
+/// beside the image where one lies within a third of a radius (so they can be scored).
+fn disks_of(
+    image: &std::path::Path,
+    a: &SolveArgs,
+    ranges: &[(f64, f64)],
+    pic: &Picture,
+    truth: Option<&serde_json::Value>,
+) -> Result<Vec<regolith_photoelastic::centres::Centre>, CliError> {
+    if a.centers.is_some() || ranges.is_empty() {
+        return Ok(load_centres(image, a.centers.as_ref(), pic)?.0);
+    }
+    // Transmitted light (red) where the picture has colour: the disks' outlines, not fringes.
+    let plane = regolith_photoelastic::images::channel(pic, 0);
+    let mut found = detect_disks(&plane, pic.width as usize, pic.height as usize, ranges);
+    if found.is_empty() {
+        return Err(CliError::Input(format!(
+            "{}: no disks found with --radius-range {}",
+            image.display(),
+            a.radius_range.join(" --radius-range ")
+        )));
+    }
+    if let Some(disks) = truth.and_then(|t| t["disks"].as_array()) {
+        for c in &mut found {
+            c.id = disks
+                .iter()
+                .filter_map(|d| {
+                    let (x, y, r) = (
+                        d["x_px"].as_f64()?,
+                        d["y_px"].as_f64()?,
+                        d["r_px"].as_f64()?,
+                    );
+                    ((x - c.x).hypot(y - c.y) < r / 3.0).then(|| d["id"].as_u64())?
+                })
+                .next()
+                .map(|v| v as usize);
+        }
+    }
+    Ok(found)
+}
+
 /// Runs `regolith photoelastic solve`.
 pub fn cmd_solve(a: &SolveArgs) -> Result<(), CliError> {
+    let ranges = a
+        .radius_range
+        .iter()
+        .map(|s| radius_range(s))
+        .collect::<Result<Vec<_>, _>>()?;
     if !(1..=8).contains(&a.supersample) {
         return Err(CliError::Input(format!(
             "--supersample = {}: allowed 1 .. 8",
             a.supersample
         )));
     }
-    let mut particles = String::from("image,disk,id,x_px,y_px,r_px,edge,g2,residual,flags\n");
+    let mut particles = String::from("frame,image,disk,id,x_px,y_px,r_px,edge,g2,residual,flags\n");
     let mut contacts = String::from(
-        "image,i,j,beta,normal_force,tangential_force,mismatch,residual_i,residual_j\n",
+        "frame,image,i,j,beta,normal_force,tangential_force,mismatch,residual_i,residual_j\n",
     );
     let mut summary = serde_json::Map::new();
     let mut files: Vec<(String, Vec<u8>)> = Vec::new();
@@ -93,11 +163,11 @@ pub fn cmd_solve(a: &SolveArgs) -> Result<(), CliError> {
     let mut disk_count = 0;
     for (n, image) in a.images.iter().enumerate() {
         let pic = read_image(image).map_err(input)?;
-        let (centres, _) = load_centres(image, a.centers.as_ref(), &pic)?;
         let beside = image.with_extension("json");
         let truth: Option<serde_json::Value> = std::fs::read_to_string(&beside)
             .ok()
             .and_then(|t| serde_json::from_str(&t).ok());
+        let centres = disks_of(image, a, &ranges, &pic, truth.as_ref())?;
         let from_truth = |key: &str| truth.as_ref().and_then(|t| t[key].as_f64());
         let fsigma = a
             .fsigma
@@ -153,7 +223,7 @@ pub fn cmd_solve(a: &SolveArgs) -> Result<(), CliError> {
             solved += usize::from(nd.solution.is_some());
             let _ = writeln!(
                 particles,
-                "{name},{},{},{:.3},{:.3},{:.3},{},{:.6e},{},{flag}",
+                "{n},{name},{},{},{:.3},{:.3},{:.3},{},{:.6e},{},{flag}",
                 k + 1,
                 d.id.map_or(String::new(), |i| i.to_string()),
                 d.x,
@@ -181,7 +251,7 @@ pub fn cmd_solve(a: &SolveArgs) -> Result<(), CliError> {
             };
             let _ = writeln!(
                 contacts,
-                "{name},{},{},{:.6},{:.6e},{:.6e},{:.6e},{},{}",
+                "{n},{name},{},{},{:.6},{:.6e},{:.6e},{:.6e},{},{}",
                 label(Some(ct.i)),
                 label(ct.j),
                 ct.beta,

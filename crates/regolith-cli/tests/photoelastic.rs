@@ -276,6 +276,26 @@ fn bad_input_exits_2_with_one_line_and_leaves_nothing_half_written() {
         "outside",
     );
     fails_with(&["photoelastic", "g2", img], &d, "--centers");
+    // Solving: an unreadable image, an inverted radius range, a frame without disks, a fringe
+    // value <= 0, centres outside; nothing written.
+    let solve = |extra: &[&str], needle: &str| {
+        let mut args = vec![
+            "photoelastic",
+            "solve",
+            "--px-per-m",
+            "8000",
+            "--out",
+            "sol",
+        ];
+        args.extend_from_slice(extra);
+        fails_with(&args, &d, needle);
+    };
+    solve(&["cut.jpg", "--radius-range", "45,58"], "cut.jpg");
+    solve(&[img, "--radius-range", "58,45"], "--radius-range = 58,45");
+    solve(&[img, "--radius-range", "200,210"], "no disks found");
+    solve(&[img, "--centers", "c.txt", "--fsigma=0"], "--fsigma");
+    solve(&[img, "--centers", "out.txt"], "outside");
+    assert!(!d.join("sol").exists());
 }
 
 /// Acceptance on a DEM frame: the bottom-left corner of a pendulum bed (floor and side wall,

@@ -7,11 +7,13 @@
 //! - [`gradient`]: G^2 per disk and per contact of an image;
 //! - [`images`]: reading PNG, JPEG and TIFF, writing PNG and the animation;
 //! - [`centres`]: disk centres from PEGS's text, our CSV or our JSON sidecars;
+//! - [`detect`]: disks by the circular Hough transform;
 //! - [`calibrate`]: the G^2 = a F + b line of diametric loads.
 #![warn(missing_docs)]
 
 pub mod calibrate;
 pub mod centres;
+pub mod detect;
 pub mod gradient;
 pub mod images;
 pub mod network;
