@@ -6,7 +6,9 @@ use crate::photoelastic::{input, load_centres, write_all};
 use crate::CliError;
 use regolith_photoelastic::detect::detect_disks;
 use regolith_photoelastic::images::{fringe_plane, png_bytes, read_image};
-use regolith_photoelastic::network::{find_contacts, score, solve_network, SolveOptions};
+use regolith_photoelastic::network::{
+    find_contacts, score, solve_network_from, Network, SolveOptions, Warm,
+};
 use regolith_photoelastic::render::Picture;
 use std::fmt::Write as _;
 use std::path::PathBuf;
@@ -149,7 +151,15 @@ pub fn cmd_solve(a: &SolveArgs) -> Result<(), CliError> {
             a.supersample
         )));
     }
-    let mut particles = String::from("frame,image,disk,id,x_px,y_px,r_px,edge,g2,residual,flags\n");
+    let mut particles =
+        String::from("frame,image,disk,track,id,x_px,y_px,r_px,edge,g2,residual,flags\n");
+    // The last frame's disks, their tracks and answers (a sequence: each frame warm-started).
+    let mut last: Option<(
+        Vec<regolith_photoelastic::centres::Centre>,
+        Vec<usize>,
+        Network,
+    )> = None;
+    let mut next_track = 1usize;
     let mut contacts = String::from(
         "frame,image,i,j,beta,normal_force,tangential_force,mismatch,residual_i,residual_j\n",
     );
@@ -211,7 +221,37 @@ pub fn cmd_solve(a: &SolveArgs) -> Result<(), CliError> {
             },
         };
         let pairs = find_contacts(&centres, &plane, w, h, &opts);
-        let net = solve_network(&centres, &pairs, &plane, w, h, &opts);
+        // Each disk follows the last frame's nearest centre within half a radius.
+        let followed: Vec<Option<usize>> = centres
+            .iter()
+            .map(|c| {
+                let (prev, _, _) = last.as_ref()?;
+                prev.iter()
+                    .enumerate()
+                    .map(|(k, p)| (k, (p.x - c.x).hypot(p.y - c.y)))
+                    .filter(|&(_, d)| d < 0.5 * c.r)
+                    .min_by(|a, b| a.1.total_cmp(&b.1))
+                    .map(|(k, _)| k)
+            })
+            .collect();
+        let warm: Vec<Option<Warm>> = followed
+            .iter()
+            .map(|f| {
+                let (_, _, net) = last.as_ref()?;
+                Warm::of(net, (*f)?)
+            })
+            .collect();
+        let tracks: Vec<usize> = followed
+            .iter()
+            .map(|f| match (f, &last) {
+                (Some(k), Some((_, t, _))) => t[*k],
+                _ => {
+                    next_track += 1;
+                    next_track - 1
+                }
+            })
+            .collect();
+        let net = solve_network_from(&centres, &pairs, &plane, w, h, &opts, &warm);
         let name = image.display().to_string().replace(',', "_");
         disk_count += centres.len();
         for (k, (d, nd)) in centres.iter().zip(&net.disks).enumerate() {
@@ -223,8 +263,9 @@ pub fn cmd_solve(a: &SolveArgs) -> Result<(), CliError> {
             solved += usize::from(nd.solution.is_some());
             let _ = writeln!(
                 particles,
-                "{n},{name},{},{},{:.3},{:.3},{:.3},{},{:.6e},{},{flag}",
+                "{n},{name},{},{},{},{:.3},{:.3},{:.3},{},{:.6e},{},{flag}",
                 k + 1,
+                tracks[k],
                 d.id.map_or(String::new(), |i| i.to_string()),
                 d.x,
                 d.y,
@@ -281,6 +322,7 @@ pub fn cmd_solve(a: &SolveArgs) -> Result<(), CliError> {
             format!("overlay_{n:03}.png"),
             overlay(&pic, &centres, &net)?,
         ));
+        last = Some((centres, tracks, net));
     }
     let seconds = start.elapsed().as_secs_f64();
     let stat = |v: &mut Vec<f64>, q: f64| -> Option<f64> {

@@ -377,4 +377,45 @@ fn a_dem_frame_is_solved_against_its_ground_truth_with_walls_and_weight() {
             "wall contacts found"
         );
     }
+    // A sequence: the same frame twice. The second is warm-started from the first and tracked
+    // to it: the same tracks, the same forces.
+    let img = "pend/photoelastic/000001.png";
+    let o = regolith(
+        &["photoelastic", "solve", img, img, "--out", "seq", "-q"],
+        &d,
+    );
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let particles = fs::read_to_string(d.join("seq/particles.csv")).unwrap();
+    let tracks = |frame: &str| -> Vec<String> {
+        particles
+            .lines()
+            .skip(1)
+            .filter(|l| l.starts_with(&format!("{frame},")))
+            .map(|l| l.split(',').nth(3).unwrap().to_string())
+            .collect()
+    };
+    assert_eq!(tracks("0"), tracks("1"));
+    assert!(tracks("0").len() >= 20);
+    let contacts = fs::read_to_string(d.join("seq/contacts.csv")).unwrap();
+    let normal = |frame: &str| -> Vec<f64> {
+        contacts
+            .lines()
+            .skip(1)
+            .filter(|l| l.starts_with(&format!("{frame},")))
+            .map(|l| l.split(',').nth(5).unwrap().parse().unwrap())
+            .collect()
+    };
+    let (a, b) = (normal("0"), normal("1"));
+    assert_eq!(a.len(), b.len());
+    let scale = a
+        .iter()
+        .copied()
+        .filter(|v| v.is_finite())
+        .fold(0.0, f64::max);
+    for (x, y) in a.iter().zip(&b) {
+        assert!(
+            (x - y).abs() <= 0.01 * scale || !(x.is_finite() && y.is_finite()),
+            "{x} vs {y}"
+        );
+    }
 }

@@ -4,7 +4,7 @@
 
 use crate::centres::Centre;
 use crate::gradient::{contact_g2, disk_g2};
-use crate::solve::{solve_disk, DiskProblem, DiskSolution};
+use crate::solve::{solve_disk, solve_disk_warm, DiskProblem, DiskSolution};
 use rayon::prelude::*;
 
 /// How contacts are found and disks fitted.
@@ -199,6 +199,87 @@ pub fn solve_network(
     h: usize,
     opts: &SolveOptions,
 ) -> Network {
+    solve_network_from(centres, candidates, plane, w, h, opts, &[])
+}
+
+/// A disk's answer in the previous frame of a sequence: its contacts' angles (pixel frame) and
+/// forces, to start the next frame's fit from.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Warm {
+    /// Angle, normal and tangential force of each contact.
+    pub contacts: Vec<(f64, f64, f64)>,
+}
+
+impl Warm {
+    /// The previous answer of a network's disk `d` (None: not solved).
+    pub fn of(network: &Network, d: usize) -> Option<Warm> {
+        let nd = &network.disks[d];
+        let s = nd.solution.as_ref()?;
+        Some(Warm {
+            contacts: nd
+                .betas
+                .iter()
+                .zip(s.normal.iter().zip(&s.tangential))
+                .map(|(&b, (&n, &t))| (b, n, t))
+                .collect(),
+        })
+    }
+
+    /// The previous angle of the contact within 15 degrees of `beta`.
+    fn angle_near(&self, beta: f64) -> Option<f64> {
+        let gap = |a: f64, b: f64| {
+            let d = (a - b).rem_euclid(std::f64::consts::TAU);
+            d.min(std::f64::consts::TAU - d)
+        };
+        self.contacts
+            .iter()
+            .map(|c| c.0)
+            .filter(|&c| gap(c, beta) < 15f64.to_radians())
+            .min_by(|a, b| gap(*a, beta).total_cmp(&gap(*b, beta)))
+    }
+
+    /// Forces (normal, tangential interleaved) for contacts at `betas`: each the previous
+    /// contact within 15 degrees, a new one none; None where a previous contact is gone (the
+    /// network changed: search afresh).
+    fn forces_for(&self, betas: &[f64]) -> Option<Vec<f64>> {
+        let gap = |a: f64, b: f64| {
+            let d = (a - b).rem_euclid(std::f64::consts::TAU);
+            d.min(std::f64::consts::TAU - d)
+        };
+        let near = |b: f64, c: f64| gap(b, c) < 15f64.to_radians();
+        if !self
+            .contacts
+            .iter()
+            .all(|c| betas.iter().any(|&b| near(b, c.0)))
+        {
+            return None;
+        }
+        Some(
+            betas
+                .iter()
+                .flat_map(|&b| {
+                    self.contacts
+                        .iter()
+                        .find(|c| near(b, c.0))
+                        .map_or([0.0, 0.0], |c| [c.1, c.2])
+                })
+                .collect(),
+        )
+    }
+}
+
+/// [`solve_network`] with each disk's previous answer (`warm[d]`, a sequence's last frame):
+/// where one fits its new contacts, one descent from it, kept if it fits (residual within half
+/// the spread of the pixels), else the full search.
+pub fn solve_network_from(
+    centres: &[Centre],
+    candidates: &[Candidate],
+    plane: &[f32],
+    w: usize,
+    h: usize,
+    opts: &SolveOptions,
+    warm: &[Option<Warm>],
+) -> Network {
     let mut per_disk: Vec<Vec<(usize, f64)>> = vec![Vec::new(); centres.len()];
     for (k, c) in candidates.iter().enumerate() {
         per_disk[c.i].push((k, c.beta));
@@ -238,9 +319,24 @@ pub fn solve_network(
                     .collect(),
             };
             let started = std::time::Instant::now();
-            let solved = (contacts.len() >= 2)
-                .then(|| solve_disk(&problem, plane, w, h))
-                .flatten();
+            let from_last = warm.get(d).and_then(|last| last.as_ref()).and_then(|last| {
+                let f = last.forces_for(&problem.betas)?;
+                // Rim contacts keep the angles the last frame refined.
+                let mut p = problem.clone();
+                for (b, &free) in p.betas.iter_mut().zip(&problem.free) {
+                    if free {
+                        *b = last.angle_near(*b)?;
+                    }
+                }
+                let s = solve_disk_warm(&p, plane, w, h, &f)?;
+                (s.residual <= 0.5 * s.spread).then_some((p, s))
+            });
+            let solved = match from_last {
+                Some(ps) => Some(ps),
+                None => (contacts.len() >= 2)
+                    .then(|| solve_disk(&problem, plane, w, h))
+                    .flatten(),
+            };
             let (betas, solution) = match solved {
                 Some((p, s)) => (p.betas, Some(s)),
                 None => (problem.betas, None),

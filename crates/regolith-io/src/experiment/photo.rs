@@ -127,7 +127,11 @@ pub fn frames(
         // On disk i: compression along the inward normal, tangential counter-clockwise.
         let (c, s) = (beta.cos(), beta.sin());
         let fi = [-n * c - t * s, -n * s + t * c];
+        // A wall or body (`wall`) is not a grain: only its grain side counts.
         for (disk, sign) in [(r["i"], 1.0), (r["j"], -1.0)] {
+            if disk == "wall" {
+                continue;
+            }
             let e = resultant[f].entry(disk.to_string()).or_insert([0.0, 0.0]);
             e[0] += sign * fi[0];
             e[1] += sign * fi[1];
