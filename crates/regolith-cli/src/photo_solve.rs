@@ -171,6 +171,8 @@ pub fn cmd_solve(a: &SolveArgs) -> Result<(), CliError> {
     // The same scores over the disks the border does not cut.
     let mut whole: (Vec<f64>, usize, usize) = (Vec::new(), 0, 0);
     let mut disk_count = 0;
+    // A bar over the frames (the disks of a frame are solved in parallel).
+    let mut progress = crate::progress::Progress::new(a.images.len() as u64, a.quiet);
     for (n, image) in a.images.iter().enumerate() {
         let pic = read_image(image).map_err(input)?;
         let beside = image.with_extension("json");
@@ -323,7 +325,9 @@ pub fn cmd_solve(a: &SolveArgs) -> Result<(), CliError> {
             overlay(&pic, &centres, &net)?,
         ));
         last = Some((centres, tracks, net));
+        progress.update_now(n as u64 + 1, n as f64);
     }
+    progress.finish();
     let seconds = start.elapsed().as_secs_f64();
     let stat = |v: &mut Vec<f64>, q: f64| -> Option<f64> {
         v.sort_by(|a, b| a.total_cmp(b));
