@@ -4,8 +4,11 @@
 
 use crate::photoelastic::{input, load_centres, write_all};
 use crate::CliError;
+use regolith_photoelastic::detect::detect_disks;
 use regolith_photoelastic::images::{fringe_plane, png_bytes, read_image};
-use regolith_photoelastic::network::{find_contacts, score, solve_network, SolveOptions};
+use regolith_photoelastic::network::{
+    find_contacts, score, solve_network_from, Network, SolveOptions, Warm,
+};
 use regolith_photoelastic::render::Picture;
 use std::fmt::Write as _;
 use std::path::PathBuf;
@@ -20,6 +23,10 @@ pub struct SolveArgs {
     /// Disk centres in pixels (PEGS's text, CSV or JSON; default: the JSON beside each image).
     #[arg(long = "centers")]
     pub centers: Option<PathBuf>,
+    /// Find the disks by the circular Hough transform with radii MIN to MAX [px] (repeat for
+    /// each size class); without it, the centres come from --centers or the JSON beside.
+    #[arg(long = "radius-range", value_name = "MIN,MAX")]
+    pub radius_range: Vec<String>,
     /// Fringe value [N/m per fringe] (default: the ground truth's, else 140).
     #[arg(long)]
     pub fsigma: Option<f64>,
@@ -36,6 +43,14 @@ pub struct SolveArgs {
     /// disk G^2 on both disks.
     #[arg(long = "contact-g2", default_value_t = 0.05)]
     contact_g2: f64,
+    /// Find wall and body contacts: peaks of the contact-disc G^2 along a disk's rim of at
+    /// least this many times the disk's G^2, away from its disks ("off": none).
+    #[arg(long = "wall-g2", default_value = "1.0")]
+    wall_g2: String,
+    /// Which way the disks' weight pulls in the picture (a vertical cell: down), a force the
+    /// contacts balance besides each other; off: they balance alone (a table-top cell).
+    #[arg(long, default_value = "down")]
+    gravity: String,
     /// Fringe channel: auto, red, green, blue or grey.
     #[arg(long, default_value = "auto")]
     pub channel: String,
@@ -50,31 +65,121 @@ pub struct SolveArgs {
     pub quiet: bool,
 }
 
+/// `--wall-g2`: a threshold > 0, or off (infinite).
+fn wall_g2(s: &str) -> Result<f64, CliError> {
+    if s == "off" {
+        return Ok(f64::INFINITY);
+    }
+    match s.parse::<f64>() {
+        Ok(v) if v.is_finite() && v > 0.0 => Ok(v),
+        _ => Err(CliError::Input(format!(
+            "--wall-g2 = {s}: allowed a number > 0, or off"
+        ))),
+    }
+}
+
+/// `--radius-range MIN,MAX`: 0 < MIN <= MAX.
+fn radius_range(s: &str) -> Result<(f64, f64), CliError> {
+    let bad = || {
+        CliError::Input(format!(
+            "--radius-range = {s}: allowed MIN,MAX in pixels with 0 < MIN <= MAX"
+        ))
+    };
+    let (lo, hi) = s.split_once(',').ok_or_else(bad)?;
+    let (lo, hi): (f64, f64) = (
+        lo.trim().parse().map_err(|_| bad())?,
+        hi.trim().parse().map_err(|_| bad())?,
+    );
+    if !(lo.is_finite() && hi.is_finite() && lo > 0.0 && lo <= hi) {
+        return Err(bad());
+    }
+    Ok((lo, hi))
+}
+
+/// The disks of `image`: from --centers, else by the Hough transform where --radius-range is
+/// given, else from the JSON beside it. Detected disks take the grain ids of a ground truth
+/// beside the image where one lies within a third of a radius (so they can be scored).
+fn disks_of(
+    image: &std::path::Path,
+    a: &SolveArgs,
+    ranges: &[(f64, f64)],
+    pic: &Picture,
+    truth: Option<&serde_json::Value>,
+) -> Result<Vec<regolith_photoelastic::centres::Centre>, CliError> {
+    if a.centers.is_some() || ranges.is_empty() {
+        return Ok(load_centres(image, a.centers.as_ref(), pic)?.0);
+    }
+    // Transmitted light (red) where the picture has colour: the disks' outlines, not fringes.
+    let plane = regolith_photoelastic::images::channel(pic, 0);
+    let mut found = detect_disks(&plane, pic.width as usize, pic.height as usize, ranges);
+    if found.is_empty() {
+        return Err(CliError::Input(format!(
+            "{}: no disks found with --radius-range {}",
+            image.display(),
+            a.radius_range.join(" --radius-range ")
+        )));
+    }
+    if let Some(disks) = truth.and_then(|t| t["disks"].as_array()) {
+        for c in &mut found {
+            c.id = disks
+                .iter()
+                .filter_map(|d| {
+                    let (x, y, r) = (
+                        d["x_px"].as_f64()?,
+                        d["y_px"].as_f64()?,
+                        d["r_px"].as_f64()?,
+                    );
+                    ((x - c.x).hypot(y - c.y) < r / 3.0).then(|| d["id"].as_u64())?
+                })
+                .next()
+                .map(|v| v as usize);
+        }
+    }
+    Ok(found)
+}
+
 /// Runs `regolith photoelastic solve`.
 pub fn cmd_solve(a: &SolveArgs) -> Result<(), CliError> {
+    let ranges = a
+        .radius_range
+        .iter()
+        .map(|s| radius_range(s))
+        .collect::<Result<Vec<_>, _>>()?;
     if !(1..=8).contains(&a.supersample) {
         return Err(CliError::Input(format!(
             "--supersample = {}: allowed 1 .. 8",
             a.supersample
         )));
     }
-    let mut particles = String::from("image,disk,id,x_px,y_px,r_px,edge,g2,residual,flags\n");
+    let mut particles =
+        String::from("frame,image,disk,track,id,x_px,y_px,r_px,edge,g2,residual,flags\n");
+    // The last frame's disks, their tracks and answers (a sequence: each frame warm-started).
+    let mut last: Option<(
+        Vec<regolith_photoelastic::centres::Centre>,
+        Vec<usize>,
+        Network,
+    )> = None;
+    let mut next_track = 1usize;
     let mut contacts = String::from(
-        "image,i,j,beta,normal_force,tangential_force,mismatch,residual_i,residual_j\n",
+        "frame,image,i,j,beta,normal_force,tangential_force,mismatch,residual_i,residual_j\n",
     );
     let mut summary = serde_json::Map::new();
     let mut files: Vec<(String, Vec<u8>)> = Vec::new();
     let start = Instant::now();
     let (mut all_errors, mut judged, mut failed, mut solved) = (Vec::new(), 0, 0, 0);
     let mut mismatches = Vec::new();
+    // The same scores over the disks the border does not cut.
+    let mut whole: (Vec<f64>, usize, usize) = (Vec::new(), 0, 0);
     let mut disk_count = 0;
+    // A bar over the frames (the disks of a frame are solved in parallel).
+    let mut progress = crate::progress::Progress::new(a.images.len() as u64, a.quiet);
     for (n, image) in a.images.iter().enumerate() {
         let pic = read_image(image).map_err(input)?;
-        let (centres, _) = load_centres(image, a.centers.as_ref(), &pic)?;
         let beside = image.with_extension("json");
         let truth: Option<serde_json::Value> = std::fs::read_to_string(&beside)
             .ok()
             .and_then(|t| serde_json::from_str(&t).ok());
+        let centres = disks_of(image, a, &ranges, &pic, truth.as_ref())?;
         let from_truth = |key: &str| truth.as_ref().and_then(|t| t[key].as_f64());
         let fsigma = a
             .fsigma
@@ -105,9 +210,50 @@ pub fn cmd_solve(a: &SolveArgs) -> Result<(), CliError> {
             supersample: a.supersample,
             contact_gap: a.contact_gap.unwrap_or(0.15 * mean_r),
             contact_g2: a.contact_g2,
+            wall_g2: wall_g2(&a.wall_g2)?,
+            body: match a.gravity.as_str() {
+                "down" => Some([0.0, 1.0]),
+                "up" => Some([0.0, -1.0]),
+                "off" => None,
+                g => {
+                    return Err(CliError::Input(format!(
+                        "--gravity = {g}: allowed down, up or off"
+                    )))
+                }
+            },
         };
         let pairs = find_contacts(&centres, &plane, w, h, &opts);
-        let net = solve_network(&centres, &pairs, &plane, w, h, &opts);
+        // Each disk follows the last frame's nearest centre within half a radius.
+        let followed: Vec<Option<usize>> = centres
+            .iter()
+            .map(|c| {
+                let (prev, _, _) = last.as_ref()?;
+                prev.iter()
+                    .enumerate()
+                    .map(|(k, p)| (k, (p.x - c.x).hypot(p.y - c.y)))
+                    .filter(|&(_, d)| d < 0.5 * c.r)
+                    .min_by(|a, b| a.1.total_cmp(&b.1))
+                    .map(|(k, _)| k)
+            })
+            .collect();
+        let warm: Vec<Option<Warm>> = followed
+            .iter()
+            .map(|f| {
+                let (_, _, net) = last.as_ref()?;
+                Warm::of(net, (*f)?)
+            })
+            .collect();
+        let tracks: Vec<usize> = followed
+            .iter()
+            .map(|f| match (f, &last) {
+                (Some(k), Some((_, t, _))) => t[*k],
+                _ => {
+                    next_track += 1;
+                    next_track - 1
+                }
+            })
+            .collect();
+        let net = solve_network_from(&centres, &pairs, &plane, w, h, &opts, &warm);
         let name = image.display().to_string().replace(',', "_");
         disk_count += centres.len();
         for (k, (d, nd)) in centres.iter().zip(&net.disks).enumerate() {
@@ -119,8 +265,9 @@ pub fn cmd_solve(a: &SolveArgs) -> Result<(), CliError> {
             solved += usize::from(nd.solution.is_some());
             let _ = writeln!(
                 particles,
-                "{name},{},{},{:.3},{:.3},{:.3},{},{:.6e},{},{flag}",
+                "{n},{name},{},{},{},{:.3},{:.3},{:.3},{},{:.6e},{},{flag}",
                 k + 1,
+                tracks[k],
                 d.id.map_or(String::new(), |i| i.to_string()),
                 d.x,
                 d.y,
@@ -139,39 +286,48 @@ pub fn cmd_solve(a: &SolveArgs) -> Result<(), CliError> {
                 .map_or(String::new(), |s| format!("{:.6e}", s.residual))
         };
         for ct in &net.contacts {
-            let label = |d: usize| {
-                centres[d]
+            let label = |d: Option<usize>| match d {
+                Some(d) => centres[d]
                     .id
-                    .map_or(format!("disk{}", d + 1), |i| i.to_string())
+                    .map_or(format!("disk{}", d + 1), |i| i.to_string()),
+                None => "wall".to_string(),
             };
             let _ = writeln!(
                 contacts,
-                "{name},{},{},{:.6},{:.6e},{:.6e},{:.6e},{},{}",
-                label(ct.i),
+                "{n},{name},{},{},{:.6},{:.6e},{:.6e},{:.6e},{},{}",
+                label(Some(ct.i)),
                 label(ct.j),
                 ct.beta,
                 ct.normal,
                 ct.tangential,
                 ct.mismatch,
                 residual(ct.i),
-                residual(ct.j)
+                ct.j.map_or(String::new(), residual)
             );
             if ct.mismatch.is_finite() {
                 mismatches.push(ct.mismatch);
             }
         }
         if let Some(t) = &truth {
-            if let Some((e, j, f)) = score(&net, &centres, t) {
-                all_errors.extend(e);
-                judged += j;
-                failed += f;
+            if let Some(sc) = score(&net, &centres, t, false) {
+                all_errors.extend(sc.errors);
+                judged += sc.judged;
+                failed += sc.failed;
+            }
+            if let Some(sc) = score(&net, &centres, t, true) {
+                whole.0.extend(sc.errors);
+                whole.1 += sc.judged;
+                whole.2 += sc.failed;
             }
         }
         files.push((
             format!("overlay_{n:03}.png"),
             overlay(&pic, &centres, &net)?,
         ));
+        last = Some((centres, tracks, net));
+        progress.update_now(n as u64 + 1, n as f64);
     }
+    progress.finish();
     let seconds = start.elapsed().as_secs_f64();
     let stat = |v: &mut Vec<f64>, q: f64| -> Option<f64> {
         v.sort_by(|a, b| a.total_cmp(b));
@@ -196,6 +352,16 @@ pub fn cmd_solve(a: &SolveArgs) -> Result<(), CliError> {
         summary.insert("truth_p90_error".into(), stat(&mut all_errors, 0.9).into());
         summary.insert("truth_disks_judged".into(), judged.into());
         summary.insert("truth_disks_failed".into(), failed.into());
+        summary.insert(
+            "truth_whole_median_error".into(),
+            stat(&mut whole.0, 0.5).into(),
+        );
+        summary.insert(
+            "truth_whole_p90_error".into(),
+            stat(&mut whole.0, 0.9).into(),
+        );
+        summary.insert("truth_whole_disks_judged".into(), whole.1.into());
+        summary.insert("truth_whole_disks_failed".into(), whole.2.into());
     }
     let json = serde_json::to_string_pretty(&serde_json::Value::Object(summary.clone()))
         .unwrap_or_default();
@@ -230,13 +396,17 @@ fn overlay(
         if !(c.normal.is_finite() && c.normal > 0.0) {
             continue;
         }
-        let (a, b) = (&centres[c.i], &centres[c.j]);
+        let a = &centres[c.i];
+        let b = match c.j {
+            Some(j) => [centres[j].x, centres[j].y],
+            None => [a.x + a.r * (-c.beta).cos(), a.y + a.r * (-c.beta).sin()],
+        };
         let half = 0.5 + 2.5 * c.normal / max;
-        let len = (b.x - a.x).hypot(b.y - a.y).max(1.0);
+        let len = (b[0] - a.x).hypot(b[1] - a.y).max(1.0);
         let steps = (2.0 * len) as usize;
         for s in 0..=steps {
             let t = s as f64 / steps as f64;
-            let (x, y) = (a.x + t * (b.x - a.x), a.y + t * (b.y - a.y));
+            let (x, y) = (a.x + t * (b[0] - a.x), a.y + t * (b[1] - a.y));
             let r = half.ceil() as i64;
             for dy in -r..=r {
                 for dx in -r..=r {
