@@ -2,6 +2,7 @@
 //! Built on regolith-testbeds and regolith-engine. See ARCHITECTURE.md.
 #![warn(missing_docs)]
 
+pub mod calibrate;
 pub mod checkpoint;
 pub mod experiment;
 pub mod output;
