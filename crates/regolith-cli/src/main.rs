@@ -3,6 +3,7 @@
 
 #[macro_use]
 mod interrupt;
+mod calibrate;
 mod compare;
 mod experiment;
 mod outdir;
@@ -61,6 +62,10 @@ enum Command {
     },
     /// Run a parametric study: one case per combination of a sweep file's values.
     Sweep(sweep::SweepArgs),
+    /// Fit scenario parameters to measured targets (Sobol screening, then CMA-ES).
+    Calibrate(calibrate::CalibrateArgs),
+    /// Search a design: an objective from summary figures under constraints (CMA-ES).
+    Optimize(calibrate::CalibrateArgs),
     /// List or print the built-in scenarios.
     Scenario {
         #[command(subcommand)]
@@ -199,6 +204,12 @@ fn dispatch(cli: Cli) -> Result<(), CliError> {
         },
         Command::State { action } => state::cmd_state(&action),
         Command::Sweep(args) => sweep::cmd_sweep(&args),
+        Command::Calibrate(args) => {
+            calibrate::cmd_calibrate(&args, regolith_io::calibrate::plan::Command::Calibrate)
+        }
+        Command::Optimize(args) => {
+            calibrate::cmd_calibrate(&args, regolith_io::calibrate::plan::Command::Optimize)
+        }
         Command::Scenario { action } => cmd_scenario(action),
         Command::Bench {
             grains,

@@ -80,3 +80,14 @@ fn refuse(out: &Path, why: impl std::fmt::Display) -> CliError {
 fn check_out(out: &Path, ours: fn(&Path) -> bool, kind: &str, verb: &str) -> Result<(), CliError> {
     regolith_io::output::rundir::check_target(out, ours, kind, verb).map_err(|why| refuse(out, why))
 }
+
+/// Checks the output directory `out` of `regolith calibrate` / `optimize`: missing, empty, or
+/// a previous calibration's (its `state.json`), which is resumed.
+pub fn check_calibrate_out(out: &Path) -> Result<(), CliError> {
+    check_out(
+        out,
+        |d| d.join("state.json").is_file() || d.join("plan.toml").is_file(),
+        "a regolith calibration directory (no state.json)",
+        "written into",
+    )
+}

@@ -16,6 +16,7 @@
 #![warn(missing_docs)]
 
 pub mod axis;
+pub mod calibrate_plot;
 pub mod canvas;
 pub mod colormap;
 pub mod compare_plot;

@@ -12,7 +12,7 @@
 //! - Clusters: `--shard I/N` runs every N-th case (plan positions I-1, I-1+N, ...) and writes
 //!   no summary; `--collect` rebuilds `summary.csv` and the plots from what the shards wrote.
 
-mod lock;
+pub(crate) mod lock;
 mod summary;
 
 use crate::progress::clock;
@@ -96,7 +96,7 @@ fn input(e: impl std::fmt::Display) -> CliError {
 
 /// The base scenario's text and its name in messages: a file (relative to the sweep file's
 /// folder) or a built-in.
-fn base_text(base: &str, sweep_dir: &Path) -> Result<(String, String), CliError> {
+pub(crate) fn base_text(base: &str, sweep_dir: &Path) -> Result<(String, String), CliError> {
     let path = sweep_dir.join(base);
     if path.is_file() || base.ends_with(".toml") || base.contains('/') {
         let text = std::fs::read_to_string(&path).map_err(|e| {
