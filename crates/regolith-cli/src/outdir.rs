@@ -86,7 +86,11 @@ fn check_out(out: &Path, ours: fn(&Path) -> bool, kind: &str, verb: &str) -> Res
 pub fn check_calibrate_out(out: &Path) -> Result<(), CliError> {
     check_out(
         out,
-        |d| d.join("state.json").is_file() || d.join("plan.toml").is_file(),
+        |d| {
+            d.join("state.json").is_file()
+                || d.join("plan.toml").is_file()
+                || d.join("gen-001").is_dir()
+        },
         "a regolith calibration directory (no state.json)",
         "written into",
     )
