@@ -411,7 +411,7 @@ pub fn cmd_calibrate(args: &CalibrateArgs, command: Command) -> Result<(), CliEr
         let g = match state.next(&l.plan) {
             Ok(g) => g,
             Err(why) => {
-                if shard.is_some() || args.collect {
+                if shard.is_some() {
                     outln!("nothing to run: the calibration has stopped ({why})");
                     return Ok(());
                 }
