@@ -53,6 +53,8 @@ fn rt(what: &str, path: &Path, e: impl std::fmt::Display) -> CliError {
 /// The plan, its text, the base (as the generated sweep files name it) and the base's text.
 struct Loaded {
     plan: Plan,
+    /// The plan file's name in messages.
+    origin: String,
     text: String,
     base_ref: String,
     base_text: String,
@@ -95,6 +97,7 @@ fn load(args: &CalibrateArgs, command: Command) -> Result<Loaded, CliError> {
     };
     let loaded = Loaded {
         plan,
+        origin: origin.clone(),
         text,
         base_ref,
         base_text,
@@ -142,14 +145,10 @@ fn load_state(out: &Path, l: &Loaded) -> Result<State, CliError> {
             "--out = {}: its calibration was made from another version of {}; give a new \
              --out (or restore the plan file)",
             out.display(),
-            plan_name(l)
+            l.origin
         )));
     }
     Ok(state)
-}
-
-fn plan_name(l: &Loaded) -> &str {
-    &l.plan.base
 }
 
 /// Scores of a finished generation, `[point][seed]`, read from its case directories.

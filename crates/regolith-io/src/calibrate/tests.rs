@@ -162,3 +162,55 @@ fn the_sweep_file_of_a_generation_parses() {
     let v = crate::sweep::value_number(&cases[2].values[0].1).unwrap();
     assert_eq!(v, g.points[1][0]);
 }
+
+const OPT: &str = r#"
+base = "wheel"
+[[parameter]]
+key = "wheel.lugs"
+min = 6
+max = 24
+integer = true
+[[parameter]]
+key = "wheel.lug_length"
+min = 0.004
+max = 0.02
+[objective]
+summary = "tractive_efficiency"
+[[constraint]]
+summary = "mean_sinkage"
+max = 0.01
+[stop]
+budget = 400
+"#;
+
+#[test]
+fn a_design_search_keeps_to_its_constraint_and_whole_numbers() {
+    // Efficiency grows with lug length and count; sinkage too: the best feasible design sits
+    // on the constraint, sinkage = 0.01, i.e. lugs * length = 0.2 (so the unconstrained
+    // corner, 24 x 0.02, is infeasible).
+    let p = Plan::from_toml(OPT, "opt.toml", Path::new("."), Command::Optimize).unwrap();
+    let mut st = State::new(&p, OPT);
+    let goal = p.goal.clone();
+    while let Ok(g) = st.next(&p) {
+        let s: Vec<Vec<RunScore>> = g
+            .points
+            .iter()
+            .map(|v| {
+                let mut m = serde_json::Map::new();
+                let eff = v[0] * v[1] + 0.001 * v[1];
+                m.insert("tractive_efficiency".into(), eff.into());
+                m.insert("mean_sinkage".into(), (0.05 * v[0] * v[1]).into());
+                vec![loss::score(&goal, &m, None).unwrap()]
+            })
+            .collect();
+        st.tell(&p, g, &s);
+    }
+    let b = st.best().unwrap();
+    assert_eq!(b.violation, 0.0);
+    assert_eq!(b.values[0].fract(), 0.0, "{:?}", b.values);
+    assert!(st.history.iter().all(|e| e.values[0].fract() == 0.0));
+    let product = b.values[0] * b.values[1];
+    assert!((product - 0.2).abs() < 0.005, "{:?}: {product}", b.values);
+    // Some candidates were infeasible, and none of those is the best.
+    assert!(st.history.iter().any(|e| e.violation > 0.0));
+}
