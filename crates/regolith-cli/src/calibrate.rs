@@ -298,6 +298,8 @@ fn write_outputs(l: &Loaded, state: &State, out: &Path) -> Result<String, CliErr
                     pr.points
                         .iter()
                         .map(|q| match l.plan.goal {
+                            // f64::max drops a NaN: an empty slice stays a gap.
+                            _ if q.1.is_nan() => f64::NAN,
                             Goal::Fit(_) => q.1.max(1e-300).log10(),
                             Goal::Design(..) => sign * q.1,
                         })
@@ -341,10 +343,15 @@ fn write_outputs(l: &Loaded, state: &State, out: &Path) -> Result<String, CliErr
         let _ = writeln!(r, "stopped: {why}");
     }
     if let Some(sens) = &state.sensitivity {
+        let n = l.plan.method.screening;
         let _ = writeln!(
             r,
-            "Sobol screening ({} base samples): first-order S, total ST",
-            l.plan.method.screening
+            "Sobol screening ({n} base samples): first-order S, total ST{}",
+            if n < 16 {
+                " (fewer than 16 samples: rough; such a design mainly spreads the first points)"
+            } else {
+                ""
+            }
         );
         for (p, (s1, st)) in l.plan.parameters.iter().zip(sens) {
             let _ = writeln!(r, "  {}: S = {s1:.3}, ST = {st:.3}", p.key);
