@@ -331,6 +331,20 @@ fn write_outputs(l: &Loaded, state: &State, out: &Path) -> Result<String, CliErr
     for (p, v) in l.plan.parameters.iter().zip(&best.values) {
         let _ = writeln!(r, "  {} = {v}", p.key);
     }
+    if let Some(dir) = best_case(l, best, out) {
+        let _ = writeln!(r, "its run (seed {}): {}", l.plan.seeds[0], dir.display());
+        if let Goal::Design(o, cons) = &l.plan.goal {
+            let text = std::fs::read_to_string(dir.join("summary.json")).unwrap_or_default();
+            let sum: serde_json::Value = serde_json::from_str(&text).unwrap_or_default();
+            for key in std::iter::once(&o.key).chain(cons.iter().map(|c| &c.key)) {
+                let _ = writeln!(
+                    r,
+                    "  {key} = {}",
+                    sum.get(key).unwrap_or(&serde_json::Value::Null)
+                );
+            }
+        }
+    }
     let _ = writeln!(
         r,
         "evaluations {}, runs {} of the budget of {}, generations {}",
@@ -381,6 +395,26 @@ fn write_outputs(l: &Loaded, state: &State, out: &Path) -> Result<String, CliErr
     let p = out.join("report.txt");
     atomic_write(&p, r.as_bytes()).map_err(|e| rt("write", &p, e))?;
     Ok(r)
+}
+
+/// The case directory of `best` on the first seed, found by its values in its generation's
+/// sweep file.
+fn best_case(l: &Loaded, best: &regolith_io::calibrate::Eval, out: &Path) -> Option<PathBuf> {
+    let gen_dir = out.join(format!("gen-{:03}", best.generation + 1));
+    let text = std::fs::read_to_string(gen_dir.join("sweep.toml")).ok()?;
+    let spec = SweepSpec::from_toml(&text, "sweep.toml").ok()?;
+    let seed = l.plan.seeds[0] as f64;
+    let case = spec.cases().ok()?.into_iter().find(|c| {
+        let nums: Vec<f64> = c
+            .values
+            .iter()
+            .filter_map(|(_, v)| regolith_io::sweep::value_number(v))
+            .collect();
+        nums.len() == best.values.len() + 1
+            && nums[..best.values.len()] == best.values[..]
+            && nums[best.values.len()] == seed
+    })?;
+    Some(gen_dir.join("cases").join(case.name))
 }
 
 /// `regolith calibrate` (`Command::Calibrate`) and `regolith optimize`.
