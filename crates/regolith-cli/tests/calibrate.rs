@@ -104,6 +104,18 @@ fn bad_plans_exit_2_naming_the_key() {
     );
 }
 
+#[test]
+fn a_design_file_takes_an_objective_not_targets() {
+    let d = scratch_in("calibrate", "opt_bad");
+    fs::write(d.join("opt.toml"), CAL).unwrap();
+    let o = regolith(&["optimize", "opt.toml", "--out", "o"], &d);
+    let e = stderr(&o);
+    assert_eq!(o.status.code(), Some(2), "{e}");
+    assert!(e.contains("target: unknown key"), "{e}");
+    assert!(e.contains("objective: missing"), "{e}");
+    assert!(!d.join("o").exists());
+}
+
 fn history(d: &Path, out: &str) -> String {
     fs::read_to_string(d.join(out).join("history.csv")).unwrap()
 }
