@@ -54,12 +54,16 @@ pub struct Eval {
     /// Parameter values.
     pub values: Vec<f64>,
     /// Loss of each seed's run.
+    #[serde(deserialize_with = "nan::vec")]
     pub seed_losses: Vec<f64>,
     /// Mean loss over the seeds.
+    #[serde(deserialize_with = "nan::one")]
     pub loss: f64,
     /// Standard error of that mean (sample std / sqrt(seeds)); NaN with one seed.
+    #[serde(deserialize_with = "nan::one")]
     pub noise: f64,
     /// Mean constraint violation (0: feasible).
+    #[serde(deserialize_with = "nan::one")]
     pub violation: f64,
 }
 
@@ -115,6 +119,7 @@ pub struct State {
     /// Whether the screening pass is done (or not asked for).
     pub screening_done: bool,
     /// (S_i, S_Ti) of each parameter from the screening.
+    #[serde(deserialize_with = "nan::pairs")]
     pub sensitivity: Option<Vec<(f64, f64)>>,
     /// CMA-ES state after the last scored generation.
     pub cma: Option<CmaEs>,
@@ -122,6 +127,30 @@ pub struct State {
     pub history: Vec<Eval>,
     /// Why it stopped, once it has.
     pub stopped: Option<String>,
+}
+
+/// JSON has no NaN: serde_json writes it as `null`; these read `null` back as NaN, so a
+/// state with a NaN (the noise of a one-seed candidate) loads again.
+mod nan {
+    use serde::{Deserialize, Deserializer};
+
+    fn f(x: Option<f64>) -> f64 {
+        x.unwrap_or(f64::NAN)
+    }
+
+    pub fn one<'de, D: Deserializer<'de>>(d: D) -> Result<f64, D::Error> {
+        Option::<f64>::deserialize(d).map(f)
+    }
+
+    pub fn vec<'de, D: Deserializer<'de>>(d: D) -> Result<Vec<f64>, D::Error> {
+        Vec::<Option<f64>>::deserialize(d).map(|v| v.into_iter().map(f).collect())
+    }
+
+    #[allow(clippy::type_complexity)]
+    pub fn pairs<'de, D: Deserializer<'de>>(d: D) -> Result<Option<Vec<(f64, f64)>>, D::Error> {
+        Option::<Vec<(Option<f64>, Option<f64>)>>::deserialize(d)
+            .map(|o| o.map(|v| v.into_iter().map(|(a, b)| (f(a), f(b))).collect()))
+    }
 }
 
 /// Mirrors `u` into [0, 1] (a triangle wave), the bound handling of the CMA-ES samples.

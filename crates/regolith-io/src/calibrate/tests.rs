@@ -85,6 +85,22 @@ fn a_saved_state_asks_for_the_same_generation() {
 }
 
 #[test]
+fn a_one_seed_state_with_nan_noise_loads_again() {
+    let text = PLAN.replace("seeds = [1, 2]", "seeds = [1]");
+    let p = plan(&text).unwrap();
+    let mut st = State::new(&p, &text);
+    let g = st.next(&p).unwrap();
+    let s = fake_scores(&p, &g);
+    st.tell(&p, g, &s);
+    assert!(st.history[0].noise.is_nan());
+    let json = serde_json::to_string(&st).unwrap();
+    let back: State = serde_json::from_str(&json).unwrap();
+    assert!(back.history[0].noise.is_nan());
+    assert_eq!(back.history_csv(&p), st.history_csv(&p));
+    assert_eq!(back.next(&p).unwrap(), st.next(&p).unwrap());
+}
+
+#[test]
 fn a_flat_parameter_is_reported_not_identifiable() {
     // The loss ignores kn; seed noise of 0.05.
     let p = plan(PLAN).unwrap();
