@@ -230,3 +230,17 @@ fn a_design_search_keeps_to_its_constraint_and_whole_numbers() {
     // Some candidates were infeasible, and none of those is the best.
     assert!(st.history.iter().any(|e| e.violation > 0.0));
 }
+
+#[test]
+fn the_shipped_studies_parse() {
+    let studies = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../studies");
+    for (file, cmd) in [
+        ("calibrate_column.toml", Command::Calibrate),
+        ("lug_geometry_opt.toml", Command::Optimize),
+    ] {
+        let text = std::fs::read_to_string(studies.join(file)).unwrap();
+        let p =
+            Plan::from_toml(&text, file, &studies, cmd).unwrap_or_else(|e| panic!("{file}: {e}"));
+        assert!(p.stop.budget > 0);
+    }
+}
