@@ -210,8 +210,14 @@ fn a_generation_run_as_a_slurm_array_equals_the_local_one() {
     let (daemons, conf) = match start(&d) {
         Ok(x) => x,
         Err(why) => {
-            println!("SKIPPED: Slurm cannot start here: {why}");
-            eprintln!("SKIPPED: Slurm cannot start here: {why}");
+            // Straight to the stream: the harness captures println!/eprintln! of a test that
+            // passes, and a skip must be seen.
+            use std::io::Write;
+            let _ = writeln!(
+                std::io::stderr(),
+                "SKIPPED a_generation_run_as_a_slurm_array_equals_the_local_one: Slurm cannot \
+                 start here: {why}"
+            );
             return;
         }
     };
