@@ -137,7 +137,8 @@ fn short_wheel_run_writes_series_filtered_series_and_summary() {
     assert_eq!(
         header,
         "t,x,y,vx,vy,omega,slip,sinkage,gross_traction,drawbar_pull,torque_input,\
-         torque_reaction,power,max_contact_force,high_force_grains"
+         torque_reaction,power,max_contact_force,high_force_grains,lug_sinkage,drive_sinkage,\
+         rut_depth,lug_traction"
     );
     assert_eq!(
         ts.lines().count(),
