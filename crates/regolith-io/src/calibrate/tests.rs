@@ -236,6 +236,7 @@ fn the_shipped_studies_parse() {
     let studies = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../studies");
     for (file, cmd) in [
         ("calibrate_column.toml", Command::Calibrate),
+        ("calibrate_bed.toml", Command::Calibrate),
         ("lug_geometry_opt.toml", Command::Optimize),
     ] {
         let text = std::fs::read_to_string(studies.join(file)).unwrap();
