@@ -139,13 +139,20 @@ pub const SUPERSAMPLE_REACH: f64 = 0.5;
 
 /// Per-sample linear responses of A = sxx - syy and B = 2 sxy to each null-space unknown, in
 /// pixel units (the field of a 1 N force at pixel distances, without the factor 2/pi).
+///
+/// Stored unknown-major (`alpha[q * samples + s]`) in `f32`: the model's loops then run over
+/// samples with no reduction, which the compiler turns into wide vector arithmetic; single
+/// precision keeps the intensity to about 1e-6 at the fringe orders fitted (see the tests).
 struct Responses {
-    /// `params` consecutive entries per sample.
-    alpha: Vec<f64>,
-    beta: Vec<f64>,
+    alpha: Vec<f32>,
+    beta: Vec<f32>,
     params: usize,
-    /// Samples of pixel p: `start[p] .. start[p + 1]`.
-    start: Vec<usize>,
+    samples: usize,
+    /// Pixels `0..single` have one sample each (samples `0..single`); every later pixel has
+    /// `group` consecutive samples (the supersampled pixels near contacts).
+    single: usize,
+    group: usize,
+    /// Observed values, in the same pixel order.
     observed: Vec<f64>,
 }
 
@@ -170,8 +177,9 @@ fn responses(
             ]
         })
         .collect();
-    let (mut alpha, mut beta, mut observed) = (Vec::new(), Vec::new(), Vec::new());
-    let mut start = vec![0];
+    // Sample-major rows while scanning: the pixels of one sample, then the supersampled ones.
+    let mut rows: [Vec<[f64; 2]>; 2] = [Vec::new(), Vec::new()];
+    let mut observed: [Vec<f64>; 2] = [Vec::new(), Vec::new()];
     let x0 = (problem.centre[0] - r).floor().max(0.0) as usize;
     let x1 = ((problem.centre[0] + r).ceil() as usize).min(w.saturating_sub(1));
     let y0 = (problem.centre[1] - r).floor().max(0.0) as usize;
@@ -192,12 +200,13 @@ fn responses(
             if nearest < CONTACT_EXCLUSION * r {
                 continue;
             }
-            observed.push(plane[y * w + x] as f64);
             let ss = if nearest < SUPERSAMPLE_REACH * r {
                 fine
             } else {
                 1
             };
+            let kind = usize::from(ss > 1);
+            observed[kind].push(plane[y * w + x] as f64);
             for sy in 0..ss {
                 for sx in 0..ss {
                     let qx = x as f64 + (sx as f64 + 0.5) / ss as f64;
@@ -217,91 +226,161 @@ fn responses(
                             a += v[j] * u[0];
                             bb += v[j] * u[1];
                         }
-                        alpha.push(a);
-                        beta.push(bb);
+                        rows[kind].push([a, bb]);
                     }
                 }
             }
-            start.push(alpha.len() / params.max(1));
         }
     }
+    let single = observed[0].len();
+    let [first, second] = rows;
+    let all: Vec<[f64; 2]> = first.into_iter().chain(second).collect();
+    let samples = all.len() / params.max(1);
+    let (mut alpha, mut beta) = (vec![0f32; params * samples], vec![0f32; params * samples]);
+    for (i, v) in all.iter().enumerate() {
+        let (s, q) = (i / params, i % params);
+        alpha[q * samples + s] = v[0] as f32;
+        beta[q * samples + s] = v[1] as f32;
+    }
+    let [mut obs, grouped] = observed;
+    obs.extend(grouped);
     Responses {
         alpha,
         beta,
         params,
-        start,
-        observed,
+        samples,
+        single,
+        group: fine * fine,
+        observed: obs,
     }
 }
 
-/// `sin(2 pi t)` and `cos(2 pi t)` by reduction to the nearest whole turn and Taylor series to
-/// degree 14 (error below 1e-8 on |2 pi r| <= pi): several times faster than the library's, and
-/// the model evaluates one per sample per iteration.
+/// `sin(2 pi t)` and `cos(2 pi t)` in single precision, by reduction to the nearest whole turn
+/// and Taylor series of the half angle (|x| <= pi / 2; series error below 1e-7), then the
+/// double-angle formulas: branch-free, so the model's loop over samples vectorises.
 #[inline]
-fn sin_cos_turns(t: f64) -> (f64, f64) {
-    use std::f64::consts::TAU;
-    let r = t - t.round();
-    // Halve the angle, then double: the series on |x| <= pi / 2 converges fast.
-    let x = 0.5 * TAU * r;
+fn sin_cos_turns(t: f32) -> (f32, f32) {
+    let r = t - (t + 0.5).floor();
+    let x = std::f32::consts::PI * r;
     let x2 = x * x;
     let s = x
         * (1.0
             + x2 * (-1.0 / 6.0
                 + x2 * (1.0 / 120.0
-                    + x2 * (-1.0 / 5040.0
-                        + x2 * (1.0 / 362_880.0
-                            + x2 * (-1.0 / 39_916_800.0 + x2 * (1.0 / 6_227_020_800.0)))))));
+                    + x2 * (-1.0 / 5040.0 + x2 * (1.0 / 362_880.0 + x2 * (-1.0 / 39_916_800.0))))));
     let c = 1.0
         + x2 * (-0.5
             + x2 * (1.0 / 24.0
                 + x2 * (-1.0 / 720.0
                     + x2 * (1.0 / 40_320.0
-                        + x2 * (-1.0 / 3_628_800.0
-                            + x2 * (1.0 / 479_001_600.0 + x2 * (-1.0 / 87_178_291_200.0)))))));
+                        + x2 * (-1.0 / 3_628_800.0 + x2 * (1.0 / 479_001_600.0))))));
     (2.0 * s * c, c * c - s * s)
 }
 
-/// Model intensities per pixel and, where asked, their derivatives for `y` (pixel-major).
-fn model(resp: &Responses, y: &[f64], kappa: f64, jac: Option<&mut Vec<f64>>) -> Vec<f64> {
-    let m = resp.params;
-    let pixels = resp.observed.len();
-    let mut out = vec![0.0; pixels];
-    let mut jac = jac;
-    if let Some(j) = jac.as_deref_mut() {
-        j.clear();
-        j.resize(pixels * m, 0.0);
+/// Per-sample slopes of the intensity along A and B (`dI/dA`, `dI/dB`, the pixel's averaging
+/// included), kept by [`model`] so that [`jacobian`] needs no second pass over the field.
+#[derive(Default)]
+struct Slopes {
+    ga: Vec<f32>,
+    gb: Vec<f32>,
+}
+
+/// Model intensities per pixel; where asked, the per-sample slopes for [`jacobian`].
+fn model(resp: &Responses, y: &[f64], kappa: f64, slopes: Option<&mut Slopes>) -> Vec<f64> {
+    let (m, n) = (resp.params, resp.samples);
+    // A and B in fringe orders: N = sqrt(A^2 + B^2).
+    let (mut a, mut b) = (vec![0f32; n], vec![0f32; n]);
+    for q in 0..m {
+        let yq = (kappa * y[q]) as f32;
+        let (al, be) = (
+            &resp.alpha[q * n..(q + 1) * n],
+            &resp.beta[q * n..(q + 1) * n],
+        );
+        for (((a, b), al), be) in a.iter_mut().zip(b.iter_mut()).zip(al).zip(be) {
+            *a += al * yq;
+            *b += be * yq;
+        }
     }
-    let pk = std::f64::consts::PI * kappa;
-    for p in 0..pixels {
-        let (s0, s1) = (resp.start[p], resp.start[p + 1]);
-        let inv = 1.0 / (s1 - s0) as f64;
-        let mut acc = 0.0;
-        for s in s0..s1 {
-            let al = &resp.alpha[s * m..(s + 1) * m];
-            let be = &resp.beta[s * m..(s + 1) * m];
-            let (mut a, mut b) = (0.0, 0.0);
-            for q in 0..m {
-                a += al[q] * y[q];
-                b += be[q] * y[q];
-            }
-            let d = (a * a + b * b).sqrt();
-            // sin^2(pi k d) = (1 - cos(2 pi k d)) / 2.
-            let (s2, c2) = sin_cos_turns(kappa * d);
-            acc += 0.5 * (1.0 - c2);
-            if let Some(j) = jac.as_deref_mut() {
-                if d > 0.0 {
-                    // d sin^2(pi k d) = sin(2 pi k d) pi k dd, dd = (a da + b db) / d.
-                    let f = s2 * pk / d * inv;
-                    let row = &mut j[p * m..(p + 1) * m];
-                    for q in 0..m {
-                        row[q] += f * (a * al[q] + b * be[q]);
-                    }
-                }
+    let mut i = vec![0f32; n];
+    match slopes {
+        None => {
+            for ((i, a), b) in i.iter_mut().zip(&a).zip(&b) {
+                let t = (a * a + b * b).sqrt();
+                // sin^2(pi N) = (1 - cos(2 pi N)) / 2.
+                *i = 0.5 * (1.0 - sin_cos_turns(t).1);
             }
         }
-        out[p] = acc * inv;
+        Some(sl) => {
+            sl.ga.resize(n, 0.0);
+            sl.gb.resize(n, 0.0);
+            let pk = (std::f64::consts::PI * kappa) as f32;
+            for s in 0..n {
+                let t = (a[s] * a[s] + b[s] * b[s]).sqrt();
+                let (s2, c2) = sin_cos_turns(t);
+                i[s] = 0.5 * (1.0 - c2);
+                // d sin^2(pi N) = sin(2 pi N) pi dN, dN = kappa (A dA + B dB) / N.
+                let f = if t > 0.0 { s2 * pk / t } else { 0.0 };
+                sl.ga[s] = f * a[s];
+                sl.gb[s] = f * b[s];
+            }
+            let inv = 1.0 / resp.group as f32;
+            sl.ga[resp.single..].iter_mut().for_each(|v| *v *= inv);
+            sl.gb[resp.single..].iter_mut().for_each(|v| *v *= inv);
+        }
     }
+    let mut out: Vec<f64> = i[..resp.single].iter().map(|&v| v as f64).collect();
+    let inv = 1.0 / resp.group as f64;
+    out.extend(
+        i[resp.single..]
+            .chunks_exact(resp.group)
+            .map(|c| c.iter().map(|&v| v as f64).sum::<f64>() * inv),
+    );
     out
+}
+
+/// The Jacobian `dI_p / dy_q` from [`model`]'s slopes, unknown-major (`jac[q * pixels + p]`).
+fn jacobian(resp: &Responses, sl: &Slopes, jac: &mut Vec<f32>) {
+    let (m, n) = (resp.params, resp.samples);
+    let pixels = resp.observed.len();
+    jac.clear();
+    jac.resize(m * pixels, 0.0);
+    let mut per = vec![0f32; n];
+    for q in 0..m {
+        let (al, be) = (
+            &resp.alpha[q * n..(q + 1) * n],
+            &resp.beta[q * n..(q + 1) * n],
+        );
+        for ((((p, ga), gb), al), be) in per.iter_mut().zip(&sl.ga).zip(&sl.gb).zip(al).zip(be) {
+            *p = ga * al + gb * be;
+        }
+        let row = &mut jac[q * pixels..(q + 1) * pixels];
+        row[..resp.single].copy_from_slice(&per[..resp.single]);
+        for (r, c) in row[resp.single..]
+            .iter_mut()
+            .zip(per[resp.single..].chunks_exact(resp.group))
+        {
+            *r = c.iter().sum();
+        }
+    }
+}
+
+/// `sum x_i y_i` in double precision, in eight running sums (a reduction the compiler can
+/// vectorise; the order is fixed, so the result is too).
+fn dot<T: Copy + Into<f64>>(x: &[f32], y: &[T]) -> f64 {
+    let mut acc = [0f64; 8];
+    let (xc, yc) = (x.chunks_exact(8), y.chunks_exact(8));
+    let (xr, yr) = (xc.remainder(), yc.remainder());
+    for (a, b) in xc.zip(yc) {
+        for k in 0..8 {
+            acc[k] += a[k] as f64 * b[k].into();
+        }
+    }
+    let tail: f64 = xr
+        .iter()
+        .zip(yr)
+        .map(|(a, b)| *a as f64 * (*b).into())
+        .sum();
+    acc.iter().sum::<f64>() + tail
 }
 
 /// `a` and `b` of `O ~ a + b I` by least squares, and the sum of squared residuals.
@@ -424,31 +503,31 @@ impl Fit {
     /// Levenberg-Marquardt from `y`: the cost, the coordinates and the iterations taken.
     fn descend(&self, start: Vec<f64>) -> (f64, Vec<f64>, usize) {
         let (resp, kappa, m) = (&self.resp, self.kappa, self.basis.len());
+        let pixels = resp.observed.len();
+        let (mut slopes, mut trial_slopes) = (Slopes::default(), Slopes::default());
         let mut jac = Vec::new();
         let mut y = start;
-        let mut i_model = model(resp, &y, kappa, Some(&mut jac));
+        let mut i_model = model(resp, &y, kappa, Some(&mut slopes));
         let (mut a, mut b, mut cost) = gain_offset(&resp.observed, &i_model);
         let mut lambda = 1e-3;
         let mut iterations = 0;
+        let mut residual = vec![0.0; pixels];
         for it in 0..self.iterations {
             iterations = it + 1;
             // Normal equations of the Gauss-Newton step with b fixed.
+            jacobian(resp, &slopes, &mut jac);
+            for ((r, o), i) in residual.iter_mut().zip(&resp.observed).zip(&i_model) {
+                *r = o - a - b * i;
+            }
             let mut jtj = vec![vec![0.0; m]; m];
             let mut jtr = vec![0.0; m];
-            for (p, o) in resp.observed.iter().enumerate() {
-                let r = o - a - b * i_model[p];
-                let row = &jac[p * m..(p + 1) * m];
-                for q in 0..m {
-                    let jq = b * row[q];
-                    jtr[q] += jq * r;
-                    for s in 0..=q {
-                        jtj[q][s] += jq * b * row[s];
-                    }
-                }
-            }
             for q in 0..m {
-                for s in 0..q {
-                    jtj[s][q] = jtj[q][s];
+                let jq = &jac[q * pixels..(q + 1) * pixels];
+                jtr[q] = b * dot(jq, &residual);
+                for s in 0..=q {
+                    let v = b * b * dot(jq, &jac[s * pixels..(s + 1) * pixels]);
+                    jtj[q][s] = v;
+                    jtj[s][q] = v;
                 }
             }
             let mut improved = false;
@@ -466,13 +545,14 @@ impl Fit {
                     lambda *= 10.0;
                     continue;
                 }
-                let ti = model(resp, &trial, kappa, None);
+                let ti = model(resp, &trial, kappa, Some(&mut trial_slopes));
                 let (ta, tb, tc) = gain_offset(&resp.observed, &ti);
                 if tc < cost {
                     let rel = (cost - tc) / cost.max(1e-300);
                     y = trial;
                     (a, b, cost) = (ta, tb, tc);
-                    i_model = model(resp, &y, kappa, Some(&mut jac));
+                    i_model = ti;
+                    std::mem::swap(&mut slopes, &mut trial_slopes);
                     lambda = (lambda * 0.3).max(1e-9);
                     improved = rel > self.tolerance;
                     break;
@@ -707,11 +787,12 @@ mod tests {
     #[test]
     fn the_fast_sine_and_cosine_are_the_library_ones() {
         for k in -2000..2000 {
-            let t = k as f64 * 0.00731 + 0.1234;
+            // Single precision: compare at the argument as stored.
+            let t = (k as f64 * 0.00731 + 0.1234) as f32;
             let (s, c) = sin_cos_turns(t);
-            let (es, ec) = (std::f64::consts::TAU * t).sin_cos();
+            let (es, ec) = (std::f64::consts::TAU * t as f64).sin_cos();
             assert!(
-                (s - es).abs() < 1e-8 && (c - ec).abs() < 1e-8,
+                (s as f64 - es).abs() < 1e-6 && (c as f64 - ec).abs() < 1e-6,
                 "{t}: {s} {es} {c} {ec}"
             );
         }
