@@ -177,70 +177,78 @@ fn responses(
             ]
         })
         .collect();
-    // Sample-major rows while scanning: the pixels of one sample, then the supersampled ones.
-    let mut rows: [Vec<[f64; 2]>; 2] = [Vec::new(), Vec::new()];
+    // Sample positions while scanning: the pixels of one sample, then the supersampled ones.
+    let mut points: [Vec<[f64; 2]>; 2] = [Vec::new(), Vec::new()];
     let mut observed: [Vec<f64>; 2] = [Vec::new(), Vec::new()];
     let x0 = (problem.centre[0] - r).floor().max(0.0) as usize;
     let x1 = ((problem.centre[0] + r).ceil() as usize).min(w.saturating_sub(1));
     let y0 = (problem.centre[1] - r).floor().max(0.0) as usize;
     let y1 = ((problem.centre[1] + r).ceil() as usize).min(h.saturating_sub(1));
-    let mut unit = vec![[0.0f64; 2]; 2 * contacts.len()];
-    let trig: Vec<(f64, f64)> = problem.betas.iter().map(|b| b.sin_cos()).collect();
+    let (mask2, exclude2, reach2) = (
+        (FIT_MASK * r).powi(2),
+        (CONTACT_EXCLUSION * r).powi(2),
+        (SUPERSAMPLE_REACH * r).powi(2),
+    );
     for y in (y0..=y1).step_by(stride.max(1)) {
         for x in (x0..=x1).step_by(stride.max(1)) {
             let (px, py) = (x as f64 + 0.5, y as f64 + 0.5);
-            let d = (px - problem.centre[0]).hypot(py - problem.centre[1]);
-            if d > FIT_MASK * r {
+            let d2 = (px - problem.centre[0]).powi(2) + (py - problem.centre[1]).powi(2);
+            if d2 > mask2 {
                 continue;
             }
-            let nearest = contacts
+            let nearest2 = contacts
                 .iter()
-                .map(|c| (px - c[0]).hypot(py - c[1]))
+                .map(|c| (px - c[0]).powi(2) + (py - c[1]).powi(2))
                 .fold(f64::INFINITY, f64::min);
-            if nearest < CONTACT_EXCLUSION * r {
+            if nearest2 < exclude2 {
                 continue;
             }
-            let ss = if nearest < SUPERSAMPLE_REACH * r {
-                fine
-            } else {
-                1
-            };
+            let ss = if nearest2 < reach2 { fine } else { 1 };
             let kind = usize::from(ss > 1);
             observed[kind].push(plane[y * w + x] as f64);
             for sy in 0..ss {
                 for sx in 0..ss {
                     let qx = x as f64 + (sx as f64 + 0.5) / ss as f64;
                     let qy = y as f64 + (sy as f64 + 0.5) / ss as f64;
-                    for (k, (c, &(s, co))) in contacts.iter().zip(&trig).enumerate() {
-                        let (rx, ry) = (qx - c[0], qy - c[1]);
-                        let r2 = rx * rx + ry * ry;
-                        for (slot, f) in [(2 * k, [-co, -s]), (2 * k + 1, [-s, co])] {
-                            let fr = f[0] * rx + f[1] * ry;
-                            let k0 = -fr / (r2 * r2);
-                            unit[slot] = [k0 * (rx * rx - ry * ry), k0 * 2.0 * rx * ry];
-                        }
-                    }
-                    for v in basis {
-                        let (mut a, mut bb) = (0.0, 0.0);
-                        for (j, u) in unit.iter().enumerate() {
-                            a += v[j] * u[0];
-                            bb += v[j] * u[1];
-                        }
-                        rows[kind].push([a, bb]);
-                    }
+                    points[kind].push([qx, qy]);
                 }
             }
         }
     }
     let single = observed[0].len();
-    let [first, second] = rows;
-    let all: Vec<[f64; 2]> = first.into_iter().chain(second).collect();
-    let samples = all.len() / params.max(1);
-    let (mut alpha, mut beta) = (vec![0f32; params * samples], vec![0f32; params * samples]);
-    for (i, v) in all.iter().enumerate() {
-        let (s, q) = (i / params, i % params);
-        alpha[q * samples + s] = v[0] as f32;
-        beta[q * samples + s] = v[1] as f32;
+    let [first, second] = points;
+    let points: Vec<[f64; 2]> = first.into_iter().chain(second).collect();
+    let samples = points.len();
+    // Each contact's unit normal and tangential fields over all samples, then their balanced
+    // combinations: loops over samples, which vectorise.
+    let mut acc = vec![0f64; 2 * params * samples];
+    let (mut ua, mut ub) = (vec![0f64; samples], vec![0f64; samples]);
+    for (k, (c, b)) in contacts.iter().zip(&problem.betas).enumerate() {
+        let (s, co) = b.sin_cos();
+        for (slot, f) in [(2 * k, [-co, -s]), (2 * k + 1, [-s, co])] {
+            for ((p, ua), ub) in points.iter().zip(ua.iter_mut()).zip(ub.iter_mut()) {
+                let (rx, ry) = (p[0] - c[0], p[1] - c[1]);
+                let r2 = rx * rx + ry * ry;
+                let k0 = -(f[0] * rx + f[1] * ry) / (r2 * r2);
+                *ua = k0 * (rx * rx - ry * ry);
+                *ub = k0 * 2.0 * rx * ry;
+            }
+            for (q, v) in basis.iter().enumerate() {
+                let vj = v[slot];
+                let (ra, rb) = acc[2 * q * samples..2 * (q + 1) * samples].split_at_mut(samples);
+                for (((ra, rb), ua), ub) in ra.iter_mut().zip(rb.iter_mut()).zip(&ua).zip(&ub) {
+                    *ra += vj * ua;
+                    *rb += vj * ub;
+                }
+            }
+        }
+    }
+    let (mut alpha, mut beta) = (Vec::with_capacity(params * samples), Vec::new());
+    beta.reserve(params * samples);
+    for q in 0..params {
+        let (ra, rb) = acc[2 * q * samples..2 * (q + 1) * samples].split_at(samples);
+        alpha.extend(ra.iter().map(|&v| v as f32));
+        beta.extend(rb.iter().map(|&v| v as f32));
     }
     let [mut obs, grouped] = observed;
     obs.extend(grouped);
@@ -386,21 +394,32 @@ fn dot<T: Copy + Into<f64>>(x: &[f32], y: &[T]) -> f64 {
 /// `a` and `b` of `O ~ a + b I` by least squares, and the sum of squared residuals.
 fn gain_offset(observed: &[f64], i: &[f64]) -> (f64, f64, f64) {
     let n = observed.len() as f64;
-    let (mi, mo) = (i.iter().sum::<f64>() / n, observed.iter().sum::<f64>() / n);
-    let sii: f64 = i.iter().map(|v| (v - mi) * (v - mi)).sum();
-    let sio: f64 = i
-        .iter()
-        .zip(observed)
-        .map(|(v, o)| (v - mi) * (o - mo))
-        .sum();
+    let (mi, mo) = (
+        sum_by(i, i, |v, _| v) / n,
+        sum_by(observed, i, |o, _| o) / n,
+    );
+    let sii = sum_by(i, i, |v, _| (v - mi) * (v - mi));
+    let sio = sum_by(i, observed, |v, o| (v - mi) * (o - mo));
     let b = if sii > 1e-300 { sio / sii } else { 0.0 };
     let a = mo - b * mi;
-    let ss: f64 = observed
-        .iter()
-        .zip(i)
-        .map(|(o, v)| (o - a - b * v).powi(2))
-        .sum();
+    let ss = sum_by(observed, i, |o, v| (o - a - b * v).powi(2));
     (a, b, ss)
+}
+
+/// `sum f(x_i, y_i)` in eight running sums (a reduction the compiler can vectorise; the order
+/// is fixed, so the result is too).
+#[inline]
+fn sum_by(x: &[f64], y: &[f64], f: impl Fn(f64, f64) -> f64) -> f64 {
+    let mut acc = [0f64; 8];
+    let (xc, yc) = (x.chunks_exact(8), y.chunks_exact(8));
+    let (xr, yr) = (xc.remainder(), yc.remainder());
+    for (a, b) in xc.zip(yc) {
+        for k in 0..8 {
+            acc[k] += f(a[k], b[k]);
+        }
+    }
+    let tail: f64 = xr.iter().zip(yr).map(|(a, b)| f(*a, *b)).sum();
+    acc.iter().sum::<f64>() + tail
 }
 
 fn solve_linear(mut m: Vec<Vec<f64>>, mut v: Vec<f64>) -> Option<Vec<f64>> {
