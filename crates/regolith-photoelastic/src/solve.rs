@@ -149,7 +149,9 @@ struct Responses {
     params: usize,
     samples: usize,
     /// Pixels `0..single` have one sample each (samples `0..single`); every later pixel has
-    /// `group` consecutive samples (the supersampled pixels near contacts).
+    /// `group` samples (the supersampled pixels near contacts), sample `k` of grouped pixel
+    /// `g` at `single + k * (pixels - single) + g`: a pixel's mean is then a sum of `group`
+    /// contiguous runs, which vectorises.
     single: usize,
     group: usize,
     /// Observed values, in the same pixel order.
@@ -178,7 +180,7 @@ fn responses(
         })
         .collect();
     // Sample positions while scanning: the pixels of one sample, then the supersampled ones.
-    let mut points: [Vec<[f64; 2]>; 2] = [Vec::new(), Vec::new()];
+    let mut points: Vec<Vec<[f64; 2]>> = vec![Vec::new(); 1 + fine * fine];
     let mut observed: [Vec<f64>; 2] = [Vec::new(), Vec::new()];
     let x0 = (problem.centre[0] - r).floor().max(0.0) as usize;
     let x1 = ((problem.centre[0] + r).ceil() as usize).min(w.saturating_sub(1));
@@ -210,14 +212,13 @@ fn responses(
                 for sx in 0..ss {
                     let qx = x as f64 + (sx as f64 + 0.5) / ss as f64;
                     let qy = y as f64 + (sy as f64 + 0.5) / ss as f64;
-                    points[kind].push([qx, qy]);
+                    points[kind * (1 + sy * ss + sx)].push([qx, qy]);
                 }
             }
         }
     }
     let single = observed[0].len();
-    let [first, second] = points;
-    let points: Vec<[f64; 2]> = first.into_iter().chain(second).collect();
+    let points: Vec<[f64; 2]> = points.into_iter().flatten().collect();
     let samples = points.len();
     // Each contact's unit normal and tangential fields over all samples, then their balanced
     // combinations: loops over samples, which vectorise.
@@ -337,12 +338,13 @@ fn model(resp: &Responses, y: &[f64], kappa: f64, slopes: Option<&mut Slopes>) -
         }
     }
     let mut out: Vec<f64> = i[..resp.single].iter().map(|&v| v as f64).collect();
+    let grouped = resp.observed.len() - resp.single;
+    let mut sum = vec![0f64; grouped];
+    for run in i[resp.single..].chunks_exact(grouped.max(1)) {
+        sum.iter_mut().zip(run).for_each(|(s, &v)| *s += v as f64);
+    }
     let inv = 1.0 / resp.group as f64;
-    out.extend(
-        i[resp.single..]
-            .chunks_exact(resp.group)
-            .map(|c| c.iter().map(|&v| v as f64).sum::<f64>() * inv),
-    );
+    out.extend(sum.iter().map(|s| s * inv));
     out
 }
 
@@ -363,11 +365,12 @@ fn jacobian(resp: &Responses, sl: &Slopes, jac: &mut Vec<f32>) {
         }
         let row = &mut jac[q * pixels..(q + 1) * pixels];
         row[..resp.single].copy_from_slice(&per[..resp.single]);
-        for (r, c) in row[resp.single..]
-            .iter_mut()
-            .zip(per[resp.single..].chunks_exact(resp.group))
-        {
-            *r = c.iter().sum();
+        let grouped = pixels - resp.single;
+        for run in per[resp.single..].chunks_exact(grouped.max(1)) {
+            row[resp.single..]
+                .iter_mut()
+                .zip(run)
+                .for_each(|(r, &v)| *r += v);
         }
     }
 }
@@ -728,7 +731,11 @@ fn solve_disk_warm_at(
     forces: &[f64],
     stride: usize,
 ) -> Option<DiskSolution> {
-    let fit = Fit::new(problem, plane, w, h, stride)?;
+    warm_on(&Fit::new(problem, plane, w, h, stride)?, forces)
+}
+
+/// One descent of a prepared fit from given forces (as [`solve_disk_warm`]).
+fn warm_on(fit: &Fit, forces: &[f64]) -> Option<DiskSolution> {
     if forces.len() != 2 * fit.z {
         return None;
     }
@@ -1071,13 +1078,18 @@ pub fn solve_disk(
         }
         (p, s) = refine_angles(&p, plane, w, h, s, COARSE);
     }
-    let mut fine = solve_disk_warm(&p, plane, w, h, &forces_of(&s));
+    // Every pixel's fit, prepared once for all the polishing descents.
+    let fine_fit = Fit::new(&p, plane, w, h, 1);
+    let mut fine = fine_fit.as_ref().and_then(|f| warm_on(f, &forces_of(&s)));
     // Where the best coarse minimum is not the best fine one, the next few.
     for other in minima.iter().skip(1).take(3) {
         if fine.as_ref().is_some_and(|f| f.residual <= 0.5 * f.spread) {
             break;
         }
-        if let Some(t) = solve_disk_warm(&p, plane, w, h, &forces_of(other)) {
+        if let Some(t) = fine_fit
+            .as_ref()
+            .and_then(|f| warm_on(f, &forces_of(other)))
+        {
             if fine.as_ref().is_none_or(|f| t.residual < f.residual) {
                 fine = Some(t);
             }
@@ -1089,7 +1101,10 @@ pub fn solve_disk(
         // The coarse pixels' best minima are not the fine one: the whole ladder, coarse, and
         // its best few polished on every pixel.
         for other in coarse(&p, true).iter().take(4) {
-            if let Some(t) = solve_disk_warm(&p, plane, w, h, &forces_of(other)) {
+            if let Some(t) = fine_fit
+                .as_ref()
+                .and_then(|f| warm_on(f, &forces_of(other)))
+            {
                 if fine.as_ref().is_none_or(|f| t.residual < f.residual) {
                     fine = Some(t);
                 }
