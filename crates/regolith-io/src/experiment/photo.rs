@@ -103,6 +103,9 @@ pub fn frames(
     let numbered = images.iter().all(|i| stem(i).is_some());
     let mut max_force = vec![0.0f64; images.len()];
     let mut resultant: Vec<BTreeMap<String, [f64; 2]>> = vec![BTreeMap::new(); images.len()];
+    // Contacts neither of whose disks was solved: `photoelastic solve` writes their forces as
+    // NaN. They carry no measurement: skipped, and counted in the source.
+    let mut unsolved = 0usize;
     for r in rows(
         cfile,
         contacts,
@@ -118,6 +121,11 @@ pub fn frames(
         let Some(f) = images.iter().position(|i| i == r["image"]) else {
             return Err(format!("{cfile}: image `{}` is not in {pfile}", r["image"]));
         };
+        let nan = |k: &str| r.get(k).is_some_and(|v| v.eq_ignore_ascii_case("nan"));
+        if nan("normal_force") && nan("tangential_force") {
+            unsolved += 1;
+            continue;
+        }
         let (beta, n, t) = (
             num(cfile, &r, "beta")?,
             num(cfile, &r, "normal_force")?,
@@ -171,6 +179,7 @@ pub fn frames(
         "frames": images,
         "time_from": if numbered { "image number x frame interval" } else { "image order x frame interval" },
         "constants": {"threshold_n": o.threshold, "frame_interval_s": o.frame_interval},
+        "unsolved_contacts_skipped": unsolved,
         "equation": "max_contact_force: largest |(normal, tangential)| of a frame's contacts; \
                      high_force_grains: disks whose contact-force resultant exceeds the threshold",
         "impact_time": Value::Null,
@@ -246,5 +255,14 @@ mod tests {
         assert!(frames("p.csv", p, "c.csv", "image,i\n", &o)
             .unwrap_err()
             .contains("beta"));
+        // An unsolved contact (NaN forces) is skipped and counted; another bad number is not.
+        let unsolved = format!("{c}000003.png,7,8,2.0,NaN,NaN\n");
+        let (s, src) = frames("p.csv", p, "c.csv", &unsolved, &o).unwrap();
+        assert_eq!(s.get("max_contact_force").unwrap(), [0.3, 0.01]);
+        assert_eq!(src["unsolved_contacts_skipped"], 1);
+        let half = format!("{c}000003.png,7,8,2.0,NaN,0\n");
+        assert!(frames("p.csv", p, "c.csv", &half, &o)
+            .unwrap_err()
+            .contains("normal_force"));
     }
 }
