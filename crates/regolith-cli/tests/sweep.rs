@@ -383,8 +383,10 @@ fn the_seed_studies_parse_and_plan() {
         ("lug_length.toml", 6),
         ("lug_width.toml", 6),
         ("traction_load.toml", 5),
-        ("slip_lug_length.toml", 14),
+        ("slip_lug_length.toml", 18),
         ("pendulum_speed.toml", 8),
+        ("impact_speed.toml", 21),
+        ("impact_scaling.toml", 30),
     ];
     for (file, n) in expected {
         if file.starts_with("pendulum") && !has_pendulum {
