@@ -351,6 +351,33 @@ pub struct ProjectileSetup {
     pub params: ProjectileParams,
 }
 
+/// Grains of the lattice bed (square or hexagonal rows from the floor, `play` shared by the two
+/// sides), radii drawn from `bed.seed` where `radius_min` is set.
+fn lattice_bed(p: &ProjectileParams) -> Vec<([f64; 2], f64)> {
+    let r = p.grain_radius;
+    let rmin = p.radius_min.unwrap_or(r);
+    let mut rng = crate::shapes::SplitMix::new(p.seed);
+    let mut out = Vec::with_capacity(p.grain_count());
+    for row in 0..p.rows {
+        let (x0, n) = if row % 2 == 1 && p.packing == Packing::Hexagonal {
+            (2.0 * r, p.columns - 1)
+        } else {
+            (r, p.columns)
+        };
+        let y = r + row as f64 * p.row_pitch();
+        let x0 = x0 + 0.5 * p.play;
+        for k in 0..n {
+            let ri = if rmin < r {
+                rmin + (r - rmin) * rng.uniform()
+            } else {
+                r
+            };
+            out.push(([x0 + 2.0 * r * k as f64, y], ri));
+        }
+    }
+    out
+}
+
 /// Grains of a random (poured) bed: random sequential addition of disks into the box, `rows`
 /// grain diameters tall (about half the area filled; the bed settles to a disordered packing
 /// in the settle phase). Bidisperse beds are placed at the large radius and half of them,
@@ -400,42 +427,19 @@ pub fn projectile_world(p: &ProjectileParams) -> Result<ProjectileSetup, ParamEr
         integrator: p.integrator.integrator(),
         skin: None,
     });
-    let r = p.grain_radius;
-    let rmin = p.radius_min.unwrap_or(r);
-    let mut rng = crate::shapes::SplitMix::new(p.seed);
-    if p.packing == Packing::Random {
-        for (pos, radius) in poured_bed(p) {
-            world.add_grain(Grain {
-                pos,
-                vel: [0.0; 2],
-                omega: 0.0,
-                radius,
-                mass: p.grain_density * std::f64::consts::PI * radius * radius * p.thickness,
-            });
-        }
-    }
-    for row in 0..p.rows * usize::from(p.packing != Packing::Random) {
-        let (x0, n) = if row % 2 == 1 && p.packing == Packing::Hexagonal {
-            (2.0 * r, p.columns - 1)
-        } else {
-            (r, p.columns)
-        };
-        let y = r + row as f64 * p.row_pitch();
-        let x0 = x0 + 0.5 * p.play;
-        for k in 0..n {
-            let ri = if rmin < r {
-                rmin + (r - rmin) * rng.uniform()
-            } else {
-                r
-            };
-            world.add_grain(Grain {
-                pos: [x0 + 2.0 * r * k as f64, y],
-                vel: [0.0; 2],
-                omega: 0.0,
-                radius: ri,
-                mass: p.grain_density * std::f64::consts::PI * ri * ri * p.thickness,
-            });
-        }
+    let grains = if p.packing == Packing::Random {
+        poured_bed(p)
+    } else {
+        lattice_bed(p)
+    };
+    for (pos, radius) in grains {
+        world.add_grain(Grain {
+            pos,
+            vel: [0.0; 2],
+            omega: 0.0,
+            radius,
+            mass: p.grain_density * std::f64::consts::PI * radius * radius * p.thickness,
+        });
     }
     let width = p.box_width();
     let surface = p.surface_height();

@@ -2,23 +2,23 @@
 //! regolith-testbeds `shapes.rs`) with normal deviates by Box-Muller. Its whole state is one
 //! `u64`, so a saved calibration restarts the same stream.
 
-/// SplitMix64 stream.
+use regolith_testbeds::shapes::SplitMix;
+
+/// SplitMix64 stream: the bed fills' generator, started at the raw `seed`.
 #[derive(Clone, Debug)]
-pub struct Rng(u64);
+pub struct Rng(SplitMix);
 
 impl Rng {
     /// A stream from `seed`.
     pub fn new(seed: u64) -> Rng {
-        Rng(seed)
+        // SplitMix::new mixes its seed with the golden-ratio increment; undo it so the stream
+        // starts at `seed` itself (the streams of saved calibrations stay the same).
+        Rng(SplitMix::new(seed ^ 0x9E37_79B9_7F4A_7C15))
     }
 
     /// Next 64 random bits.
     pub fn next_u64(&mut self) -> u64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        z ^ (z >> 31)
+        self.0.next_u64()
     }
 
     /// Uniform in (0, 1): 53 bits, never 0 (the logarithm of Box-Muller).
