@@ -54,6 +54,10 @@ pub struct SolveArgs {
     /// Fringe channel: auto, red, green, blue or grey.
     #[arg(long, default_value = "auto")]
     pub channel: String,
+    /// The images are separate pictures, not frames of one sequence: no tracking and no warm
+    /// start from the image before.
+    #[arg(long)]
+    pub independent: bool,
     /// Output directory.
     #[arg(long, default_value = "photoelastic_solve")]
     pub out: PathBuf,
@@ -168,6 +172,8 @@ pub fn cmd_solve(a: &SolveArgs) -> Result<(), CliError> {
     let start = Instant::now();
     let (mut all_errors, mut judged, mut failed, mut solved) = (Vec::new(), 0, 0, 0);
     let mut mismatches = Vec::new();
+    // Per judged disk, where a ground truth lies beside the image: its worst contact error.
+    let mut truth_rows = String::from("frame,image,disk,id,edge,contacts,worst_error\n");
     // The same scores over the disks the border does not cut.
     let mut whole: (Vec<f64>, usize, usize) = (Vec::new(), 0, 0);
     let mut disk_count = 0;
@@ -310,6 +316,18 @@ pub fn cmd_solve(a: &SolveArgs) -> Result<(), CliError> {
         }
         if let Some(t) = &truth {
             if let Some(sc) = score(&net, &centres, t, false) {
+                for (k, worst) in sc.worst.iter().enumerate() {
+                    if worst.is_finite() {
+                        let _ = writeln!(
+                            truth_rows,
+                            "{n},{name},{},{},{},{},{worst:.6e}",
+                            k + 1,
+                            centres[k].id.map_or(String::new(), |i| i.to_string()),
+                            u8::from(centres[k].edge),
+                            net.disks[k].contacts.len()
+                        );
+                    }
+                }
                 all_errors.extend(sc.errors);
                 judged += sc.judged;
                 failed += sc.failed;
@@ -324,7 +342,9 @@ pub fn cmd_solve(a: &SolveArgs) -> Result<(), CliError> {
             format!("overlay_{n:03}.png"),
             overlay(&pic, &centres, &net)?,
         ));
-        last = Some((centres, tracks, net));
+        if !a.independent {
+            last = Some((centres, tracks, net));
+        }
         progress.update_now(n as u64 + 1, n as f64);
     }
     progress.finish();
@@ -368,6 +388,9 @@ pub fn cmd_solve(a: &SolveArgs) -> Result<(), CliError> {
     files.push(("particles.csv".into(), particles.into_bytes()));
     files.push(("contacts.csv".into(), contacts.into_bytes()));
     files.push(("summary.json".into(), json.clone().into_bytes()));
+    if judged > 0 {
+        files.push(("truth.csv".into(), truth_rows.into_bytes()));
+    }
     let refs: Vec<(&str, Vec<u8>)> = files.iter().map(|(n, b)| (n.as_str(), b.clone())).collect();
     write_all(&a.out, &refs)?;
     if !a.quiet {

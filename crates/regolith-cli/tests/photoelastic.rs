@@ -323,9 +323,11 @@ fn a_dem_frame_is_solved_against_its_ground_truth_with_walls_and_weight() {
         &d,
     );
     assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
-    // Failures (worst contact off by > 25%) are bounded noise-free only: with noise the solver
-    // does not yet meet the 5% target (README).
-    for (noise, median_max, whole_failed_max) in [("0", 0.01, 1), ("0.05", 0.03, u64::MAX)] {
+    // The targets on whole disks: median 1% noise-free and 3% at noise 0.05, P90 5%
+    // noise-free, failures (worst contact off by > 25%) in at most 5% of disks (1 of 20).
+    for (noise, median_max, p90_max, whole_failed_max) in
+        [("0", 0.01, 0.05, 1), ("0.05", 0.03, f64::INFINITY, 1)]
+    {
         let o = regolith(
             &[
                 "photoelastic",
@@ -366,6 +368,8 @@ fn a_dem_frame_is_solved_against_its_ground_truth_with_walls_and_weight() {
         assert!(judged >= 15, "{s}");
         let median = s["truth_whole_median_error"].as_f64().unwrap();
         assert!(median <= median_max, "noise {noise}: median {median}");
+        let p90 = s["truth_whole_p90_error"].as_f64().unwrap();
+        assert!(p90 <= p90_max, "noise {noise}: P90 {p90}");
         let failed = s["truth_whole_disks_failed"].as_u64().unwrap();
         assert!(
             failed <= whole_failed_max,

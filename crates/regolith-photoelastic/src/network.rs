@@ -139,9 +139,36 @@ pub fn find_contacts(
     out
 }
 
+/// Where, in steps of the rim scan `g` (periodic), the peak at step `k` is centred: midway
+/// between the points either side where `g` falls below [`PEAK_LEVEL`] of the peak, found
+/// within 30 degrees (linearly interpolated). A point load's G^2 is a plateau along the rim,
+/// noisy where its fringes crowd more than the pixels resolve, so the largest sample can lie
+/// several degrees off the contact; the plateau's middle does not. `k` itself where a side
+/// does not fall.
+fn peak_centre(g: &[f64], k: usize) -> f64 {
+    let n = g.len();
+    let level = PEAK_LEVEL * g[k];
+    let reach = (30f64.to_radians() / RIM_STEP).round() as usize;
+    // Distance in steps (fractional) from k to where g crosses the level, going `dir`.
+    let side = |dir: isize| -> Option<f64> {
+        let at = |d: usize| g[((k as isize + dir * d as isize).rem_euclid(n as isize)) as usize];
+        (1..=reach).find_map(|d| {
+            let (inner, outer) = (at(d - 1), at(d));
+            (outer < level).then(|| d as f64 - 1.0 + (inner - level) / (inner - outer))
+        })
+    };
+    match (side(-1), side(1)) {
+        (Some(l), Some(r)) => k as f64 + 0.5 * (r - l),
+        _ => k as f64,
+    }
+}
+
+/// Fraction of a rim peak's G^2 whose crossings either side centre it ([`peak_centre`]).
+const PEAK_LEVEL: f64 = 0.75;
+
 /// Angles (pixel frame) of the peaks of the contact-disc G^2 along a disk's rim that stand above
 /// `threshold` times the disk's G^2 and lie at least 40 degrees from every `blocked` direction;
-/// each peak refined by a parabola through its neighbours.
+/// each centred on its plateau ([`peak_centre`]).
 fn rim_peaks(
     plane: &[f32],
     w: usize,
@@ -175,15 +202,11 @@ fn rim_peaks(
         if !is_peak {
             continue;
         }
-        let (l, r) = (g[(k + n - 1) % n], g[(k + 1) % n]);
-        let curv = l - 2.0 * v + r;
-        let shift = if curv < 0.0 {
-            (0.5 * (l - r) / curv).clamp(-0.5, 0.5)
-        } else {
-            0.0
-        };
-        let beta = (k as f64 + shift) * RIM_STEP;
-        if blocked.iter().all(|&b| gap(beta, b) > 40f64.to_radians()) {
+        let beta = peak_centre(&g, k) * RIM_STEP;
+        let apart = |b: f64| gap(beta, b) > 10f64.to_radians();
+        if blocked.iter().all(|&b| gap(beta, b) > 40f64.to_radians())
+            && out.iter().all(|&b| apart(b))
+        {
             out.push(beta);
         }
     }
@@ -268,9 +291,13 @@ impl Warm {
     }
 }
 
+/// Passes of [`reconcile`] after the disks' own fits: enough for a right answer to reach a
+/// neighbour and the neighbour's neighbour.
+pub const RECONCILE_PASSES: usize = 3;
+
 /// [`solve_network`] with each disk's previous answer (`warm[d]`, a sequence's last frame):
 /// where one fits its new contacts, one descent from it, kept if it fits (residual within half
-/// the spread of the pixels), else the full search.
+/// the spread of the pixels), else the full search. Then [`reconcile`].
 pub fn solve_network_from(
     centres: &[Centre],
     candidates: &[Candidate],
@@ -288,7 +315,7 @@ pub fn solve_network_from(
             per_disk[j].push((k, (a.y - b.y).atan2(a.x - b.x)));
         }
     }
-    let disks: Vec<NetworkDisk> = centres
+    let fitted: Vec<(DiskProblem, NetworkDisk)> = centres
         .par_iter()
         .enumerate()
         .map(|(d, c)| {
@@ -337,33 +364,33 @@ pub fn solve_network_from(
                     .then(|| solve_disk(&problem, plane, w, h))
                     .flatten(),
             };
-            let (betas, solution) = match solved {
-                Some((p, s)) => (p.betas, Some(s)),
-                None => (problem.betas, None),
+            let (problem, solution) = match solved {
+                Some((p, s)) => (p, Some(s)),
+                None => (problem, None),
             };
-            NetworkDisk {
+            let disk = NetworkDisk {
                 g2: disk_g2(plane, w, h, c).g2,
                 solution,
                 contacts,
-                betas,
+                betas: problem.betas.clone(),
                 seconds: started.elapsed().as_secs_f64(),
-            }
+            };
+            (problem, disk)
         })
         .collect();
+    let (problems, mut disks): (Vec<DiskProblem>, Vec<NetworkDisk>) = fitted.into_iter().unzip();
+    for _ in 0..RECONCILE_PASSES {
+        if !reconcile(&problems, &mut disks, candidates, plane, w, h) {
+            break;
+        }
+    }
     let side = |d: usize, k: usize| -> Option<(f64, f64)> {
         let disk = &disks[d];
         let s = disk.solution.as_ref()?;
         let slot = disk.contacts.iter().position(|&c| c == k)?;
         Some((s.normal[slot], s.tangential[slot]))
     };
-    let mean_force = {
-        let all: Vec<f64> = disks
-            .iter()
-            .filter_map(|d| d.solution.as_ref())
-            .flat_map(|s| s.normal.iter().copied())
-            .collect();
-        (all.iter().sum::<f64>() / all.len().max(1) as f64).max(1e-300)
-    };
+    let mean_force = mean_normal(&disks);
     let contacts = candidates
         .iter()
         .enumerate()
@@ -403,6 +430,84 @@ pub fn solve_network_from(
         })
         .collect();
     Network { disks, contacts }
+}
+
+/// Mean normal force over every solved disk's contacts (the scale of a mismatch).
+fn mean_normal(disks: &[NetworkDisk]) -> f64 {
+    let all: Vec<f64> = disks
+        .iter()
+        .filter_map(|d| d.solution.as_ref())
+        .flat_map(|s| s.normal.iter().copied())
+        .collect();
+    (all.iter().sum::<f64>() / all.len().max(1) as f64).max(1e-300)
+}
+
+/// Newton's third law as a start: a contact's force is the same seen from both disks, so where
+/// a neighbour's answer for a shared contact differs from this disk's by more than a tenth of
+/// the mean force, the disk is descended once more from its neighbours' values (its own where
+/// a contact has no solved partner) and the answer kept where it fits the pixels better. A
+/// per-disk fit can settle in another fringe basin (the tangential forces turned the other
+/// way) that its neighbours did not. All disks read the last pass's answers (so the result does
+/// not depend on the order or the threads). Returns whether any disk changed.
+fn reconcile(
+    problems: &[DiskProblem],
+    disks: &mut [NetworkDisk],
+    candidates: &[Candidate],
+    plane: &[f32],
+    w: usize,
+    h: usize,
+) -> bool {
+    let scale = mean_normal(disks);
+    let seen: &[NetworkDisk] = disks;
+    // The other side's (normal, tangential) of contact k, seen from disk d.
+    let other_side = |d: usize, k: usize| -> Option<(f64, f64)> {
+        let c = &candidates[k];
+        let o = c.j.map(|j| if c.i == d { j } else { c.i })?;
+        let od = &seen[o];
+        let slot = od.contacts.iter().position(|&q| q == k)?;
+        let s = od.solution.as_ref()?;
+        Some((s.normal[slot], s.tangential[slot]))
+    };
+    let better: Vec<Option<(DiskSolution, f64)>> = (0..seen.len())
+        .into_par_iter()
+        .map(|d| {
+            let nd = &seen[d];
+            if nd.contacts.len() < 2 {
+                return None;
+            }
+            let own = nd.solution.as_ref();
+            let mut start = Vec::with_capacity(2 * nd.contacts.len());
+            let mut differs = own.is_none();
+            let mut any_partner = false;
+            for (slot, &k) in nd.contacts.iter().enumerate() {
+                let mine = own.map(|s| (s.normal[slot], s.tangential[slot]));
+                let theirs = other_side(d, k);
+                any_partner |= theirs.is_some();
+                if let (Some(m), Some(t)) = (mine, theirs) {
+                    differs |= (m.0 - t.0).hypot(m.1 - t.1) > 0.1 * scale;
+                }
+                let (n, t) = theirs.or(mine).unwrap_or((0.0, 0.0));
+                start.extend([n, t]);
+            }
+            start.push(own.map_or(0.0, |s| s.body));
+            if !(differs && any_partner) {
+                return None;
+            }
+            let started = std::time::Instant::now();
+            let s = solve_disk_warm(&problems[d], plane, w, h, &start)?;
+            let keep = own.is_none_or(|o| s.residual < o.residual * (1.0 - 1e-3));
+            keep.then(|| (s, started.elapsed().as_secs_f64()))
+        })
+        .collect();
+    let mut changed = false;
+    for (nd, b) in disks.iter_mut().zip(better) {
+        if let Some((s, seconds)) = b {
+            nd.solution = Some(s);
+            nd.seconds += seconds;
+            changed = true;
+        }
+    }
+    changed
 }
 
 /// Errors of a network against a rendered frame's ground truth (its `NNNNNN.json`): for each

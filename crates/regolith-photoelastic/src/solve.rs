@@ -74,6 +74,19 @@ pub struct DiskSolution {
     pub body: f64,
 }
 
+impl DiskSolution {
+    /// Normal and tangential force of each contact interleaved, then the body force: a start
+    /// for [`solve_disk_warm`] that keeps the whole balance.
+    pub fn forces(&self) -> Vec<f64> {
+        self.normal
+            .iter()
+            .zip(&self.tangential)
+            .flat_map(|(n, t)| [*n, *t])
+            .chain([self.body])
+            .collect()
+    }
+}
+
 /// An orthonormal basis of the null space of the 3 x 2z balance matrix (columns), as rows of
 /// length 2z: `x = sum_m y_m v_m`. Unknown 2k is the normal force of contact k, 2k + 1 its
 /// tangential force.
@@ -514,8 +527,9 @@ impl Fit {
             .sum()
     }
 
+    /// Normal forces push, and the body force (a weight) pulls the way it is given.
     fn compressive(&self, y: &[f64]) -> bool {
-        self.to_forces(y).chunks(2).all(|p| p[0] >= -1e-9)
+        self.to_forces(y).chunks(2).all(|p| p[0] >= -1e-9) && self.body_force(y) >= -1e-9
     }
 
     fn cost(&self, y: &[f64]) -> f64 {
@@ -710,8 +724,9 @@ fn search_all(
     out
 }
 
-/// Solves one disk from given forces (normal, tangential interleaved, pixel frame: a previous
-/// frame's or a nearby answer), one descent.
+/// Solves one disk from given forces (normal, tangential interleaved, pixel frame, and
+/// optionally the body force last, as [`DiskSolution::forces`]: a previous frame's or a nearby
+/// answer), one descent.
 pub fn solve_disk_warm(
     problem: &DiskProblem,
     plane: &[f32],
@@ -736,14 +751,15 @@ fn solve_disk_warm_at(
 
 /// One descent of a prepared fit from given forces (as [`solve_disk_warm`]).
 fn warm_on(fit: &Fit, forces: &[f64]) -> Option<DiskSolution> {
-    if forces.len() != 2 * fit.z {
+    // With or without the body force last.
+    if forces.len() != 2 * fit.z && forces.len() != 2 * fit.z + 1 {
         return None;
     }
     let mut y0 = fit.of_forces(forces);
     if !fit.compressive(&y0) {
         // Balanced anew (moved angles, a body force) a small force may pull: add uniform
         // compression until none does.
-        let mean = forces.iter().step_by(2).sum::<f64>() / fit.z as f64;
+        let mean = forces.iter().take(2 * fit.z).step_by(2).sum::<f64>() / fit.z as f64;
         let even: Vec<f64> = (0..2 * fit.z)
             .map(|j| if j % 2 == 0 { mean } else { 0.0 })
             .collect();
@@ -777,13 +793,6 @@ pub fn refine_angles(
     if free.is_empty() {
         return (p, best);
     }
-    let forces = |s: &DiskSolution| -> Vec<f64> {
-        s.normal
-            .iter()
-            .zip(&s.tangential)
-            .flat_map(|(n, t)| [*n, *t])
-            .collect()
-    };
     let mut step = 4f64.to_radians();
     while step >= 0.25f64.to_radians() - 1e-12 {
         for &k in &free {
@@ -791,7 +800,7 @@ pub fn refine_angles(
                 loop {
                     let mut trial = p.clone();
                     trial.betas[k] += dir * step;
-                    match solve_disk_warm_at(&trial, plane, w, h, &forces(&best), stride) {
+                    match solve_disk_warm_at(&trial, plane, w, h, &best.forces(), stride) {
                         Some(s) if s.residual < best.residual => {
                             p = trial;
                             best = s;
@@ -1019,6 +1028,69 @@ pub fn solve_disk_auto(
     solve_disk(problem, plane, w, h).map(|(_, s)| s)
 }
 
+/// A contact whose G^2 shape (see [`DiskProblem::shape`], mean 1) is below this is weak: perhaps
+/// a neighbour that touches without force.
+pub const WEAK_SHAPE: f64 = 0.6;
+
+/// Minima of `fit` (the whole problem `p`) found without its weak contacts: over-detected
+/// contacts (neighbours touching without force, as the issue asks to keep) give the fit minima
+/// that spread force onto them, away from the one that gives them none. The problem without
+/// them is searched (its own G^2 scale, or the whole ladder), and its best answers, with zero
+/// force on the weak contacts, descended in the whole problem. Empty where no contact is weak
+/// or fewer than two are not.
+fn sparse_minima(
+    fit: &Fit,
+    p: &DiskProblem,
+    plane: &[f32],
+    w: usize,
+    h: usize,
+    stride: usize,
+    whole_ladder: bool,
+) -> Vec<(f64, Vec<f64>, usize)> {
+    if p.shape.len() != p.betas.len() {
+        return Vec::new();
+    }
+    let strong: Vec<usize> = (0..p.betas.len())
+        .filter(|&k| p.shape[k] >= WEAK_SHAPE)
+        .collect();
+    if strong.len() == p.betas.len() || strong.len() < 2 {
+        return Vec::new();
+    }
+    let pick = |v: &[f64]| -> Vec<f64> { strong.iter().map(|&k| v[k]).collect() };
+    let mean = strong.iter().map(|&k| p.shape[k]).sum::<f64>() / strong.len() as f64;
+    let sub = DiskProblem {
+        betas: pick(&p.betas),
+        free: if p.free.is_empty() {
+            Vec::new()
+        } else {
+            strong.iter().map(|&k| p.free[k]).collect()
+        },
+        shape: strong.iter().map(|&k| p.shape[k] / mean).collect(),
+        ..p.clone()
+    };
+    let Some(sub_fit) = Fit::new(&sub, plane, w, h, stride) else {
+        return Vec::new();
+    };
+    let scales: Vec<f64> = match g2_scale(&sub, plane, w, h) {
+        Some(s) if !whole_ladder => [0.5, 0.7, 1.0, 1.4, 2.0].iter().map(|k| k * s).collect(),
+        _ => fringe_scales(sub.fsigma, sub.radius / sub.px_per_m),
+    };
+    search_all(&sub_fit, ladder(&sub_fit, &sub, &scales), 2)
+        .into_iter()
+        .map(|(_, y, _)| {
+            let forces = sub_fit.to_forces(&y);
+            let mut whole = vec![0.0; 2 * p.betas.len()];
+            for (slot, &k) in strong.iter().enumerate() {
+                whole[2 * k] = forces[2 * slot];
+                whole[2 * k + 1] = forces[2 * slot + 1];
+            }
+            // The body force is the last coordinate where there is one.
+            whole.push(sub_fit.body_force(&y));
+            fit.descend(fit.of_forces(&whole))
+        })
+        .collect()
+}
+
 /// Pixels of the coarse fits: every `COARSE`-th of each row and column.
 pub const COARSE: usize = 3;
 
@@ -1057,14 +1129,9 @@ pub fn solve_disk(
             found.extend(search_all(&fit, ladder(&fit, p, &scales), 8));
             found.sort_by(|a, b| a.0.total_cmp(&b.0));
         }
+        found.extend(sparse_minima(&fit, p, plane, w, h, stride, whole_ladder));
+        found.sort_by(|a, b| a.0.total_cmp(&b.0));
         found.iter().map(|f| fit.solution(f.0, &f.1, f.2)).collect()
-    };
-    let forces_of = |s: &DiskSolution| -> Vec<f64> {
-        s.normal
-            .iter()
-            .zip(&s.tangential)
-            .flat_map(|(n, t)| [*n, *t])
-            .collect()
     };
     let minima = coarse(problem, false);
     let first = minima.first()?.clone();
@@ -1080,16 +1147,13 @@ pub fn solve_disk(
     }
     // Every pixel's fit, prepared once for all the polishing descents.
     let fine_fit = Fit::new(&p, plane, w, h, 1);
-    let mut fine = fine_fit.as_ref().and_then(|f| warm_on(f, &forces_of(&s)));
+    let mut fine = fine_fit.as_ref().and_then(|f| warm_on(f, &s.forces()));
     // Where the best coarse minimum is not the best fine one, the next few.
     for other in minima.iter().skip(1).take(3) {
         if fine.as_ref().is_some_and(|f| f.residual <= 0.5 * f.spread) {
             break;
         }
-        if let Some(t) = fine_fit
-            .as_ref()
-            .and_then(|f| warm_on(f, &forces_of(other)))
-        {
+        if let Some(t) = fine_fit.as_ref().and_then(|f| warm_on(f, &other.forces())) {
             if fine.as_ref().is_none_or(|f| t.residual < f.residual) {
                 fine = Some(t);
             }
@@ -1101,10 +1165,7 @@ pub fn solve_disk(
         // The coarse pixels' best minima are not the fine one: the whole ladder, coarse, and
         // its best few polished on every pixel.
         for other in coarse(&p, true).iter().take(4) {
-            if let Some(t) = fine_fit
-                .as_ref()
-                .and_then(|f| warm_on(f, &forces_of(other)))
-            {
+            if let Some(t) = fine_fit.as_ref().and_then(|f| warm_on(f, &other.forces())) {
                 if fine.as_ref().is_none_or(|f| t.residual < f.residual) {
                     fine = Some(t);
                 }
