@@ -54,6 +54,11 @@ pub struct SolveArgs {
     /// Fringe channel: auto, red, green, blue or grey.
     #[arg(long, default_value = "auto")]
     pub channel: String,
+    /// Which disk's fit to picture beside its pixels in each frame (`disk_fit_NNN.png`:
+    /// observed, fitted, difference): its number in particles.csv's `disk` column, `worst`
+    /// (the largest residual) or `none`.
+    #[arg(long = "show-disk", default_value = "worst")]
+    pub show_disk: String,
     /// The images are separate pictures, not frames of one sequence: no tracking and no warm
     /// start from the image before.
     #[arg(long)]
@@ -80,6 +85,80 @@ fn wall_g2(s: &str) -> Result<f64, CliError> {
             "--wall-g2 = {s}: allowed a number > 0, or off"
         ))),
     }
+}
+
+/// `--show-disk`: which disk of each frame is pictured beside its fit.
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum ShowDisk {
+    None,
+    Worst,
+    /// 1-based, as particles.csv's `disk`.
+    Number(usize),
+}
+
+fn show_disk(s: &str) -> Result<ShowDisk, CliError> {
+    match s {
+        "none" => Ok(ShowDisk::None),
+        "worst" => Ok(ShowDisk::Worst),
+        _ => match s.parse::<usize>() {
+            Ok(n) if n >= 1 => Ok(ShowDisk::Number(n)),
+            _ => Err(CliError::Input(format!(
+                "--show-disk = {s}: allowed a disk number >= 1 (particles.csv's disk), worst or none"
+            ))),
+        },
+    }
+}
+
+/// The comparison picture of the disk `--show-disk` names in a frame: None where that disk
+/// was not solved (or there is none). Returns its number and the PNG.
+#[allow(clippy::too_many_arguments)]
+fn disk_picture(
+    which: ShowDisk,
+    centres: &[regolith_photoelastic::centres::Centre],
+    net: &Network,
+    plane: &[f32],
+    w: usize,
+    h: usize,
+    opts: &SolveOptions,
+) -> Result<Option<(usize, Vec<u8>)>, CliError> {
+    let ratio = |d: usize| {
+        net.disks[d]
+            .solution
+            .as_ref()
+            .map_or(f64::NAN, |s| s.residual)
+    };
+    let d = match which {
+        ShowDisk::None => return Ok(None),
+        ShowDisk::Number(n) => n - 1,
+        ShowDisk::Worst => match (0..net.disks.len())
+            .filter(|&d| !ratio(d).is_nan())
+            .max_by(|&a, &b| ratio(a).total_cmp(&ratio(b)))
+        {
+            Some(d) => d,
+            None => return Ok(None),
+        },
+    };
+    let (Some(c), Some(nd)) = (centres.get(d), net.disks.get(d)) else {
+        return Ok(None);
+    };
+    let Some(sol) = &nd.solution else {
+        return Ok(None);
+    };
+    let problem = regolith_photoelastic::solve::DiskProblem {
+        centre: [c.x, c.y],
+        radius: c.r,
+        betas: nd.betas.clone(),
+        fsigma: opts.fsigma,
+        px_per_m: opts.px_per_m,
+        supersample: opts.supersample,
+        free: Vec::new(),
+        shape: Vec::new(),
+        body: opts.body,
+    };
+    // About 300 px per panel whatever the disk's size.
+    let zoom = (300.0 / (2.0 * c.r)).round().clamp(1.0, 8.0) as usize;
+    let pic = regolith_photoelastic::compare::disk_comparison(plane, w, h, &problem, sol, zoom);
+    Ok(Some((d + 1, png_bytes(&pic).map_err(input)?)))
 }
 
 /// `--radius-range MIN,MAX`: 0 < MIN <= MAX.
@@ -149,6 +228,7 @@ pub fn cmd_solve(a: &SolveArgs) -> Result<(), CliError> {
         .iter()
         .map(|s| radius_range(s))
         .collect::<Result<Vec<_>, _>>()?;
+    let which_disk = show_disk(&a.show_disk)?;
     if !(1..=8).contains(&a.supersample) {
         return Err(CliError::Input(format!(
             "--supersample = {}: allowed 1 .. 8",
@@ -177,6 +257,8 @@ pub fn cmd_solve(a: &SolveArgs) -> Result<(), CliError> {
     // The same scores over the disks the border does not cut.
     let mut whole: (Vec<f64>, usize, usize) = (Vec::new(), 0, 0);
     let mut disk_count = 0;
+    // Per frame, the disk pictured beside its fit (null: none).
+    let mut pictured: Vec<Option<usize>> = Vec::new();
     // A bar over the frames (the disks of a frame are solved in parallel).
     let mut progress = crate::progress::Progress::new(a.images.len() as u64, a.quiet);
     for (n, image) in a.images.iter().enumerate() {
@@ -317,7 +399,7 @@ pub fn cmd_solve(a: &SolveArgs) -> Result<(), CliError> {
         if let Some(t) = &truth {
             if let Some(sc) = score(&net, &centres, t, false) {
                 for (k, worst) in sc.worst.iter().enumerate() {
-                    if worst.is_finite() {
+                    if !worst.is_nan() {
                         let _ = writeln!(
                             truth_rows,
                             "{n},{name},{},{},{},{},{worst:.6e}",
@@ -342,6 +424,11 @@ pub fn cmd_solve(a: &SolveArgs) -> Result<(), CliError> {
             format!("overlay_{n:03}.png"),
             overlay(&pic, &centres, &net)?,
         ));
+        let shown = disk_picture(which_disk, &centres, &net, &plane, w, h, &opts)?;
+        pictured.push(shown.as_ref().map(|s| s.0));
+        if let Some((_, png)) = shown {
+            files.push((format!("disk_fit_{n:03}.png"), png));
+        }
         if !a.independent {
             last = Some((centres, tracks, net));
         }
@@ -364,6 +451,7 @@ pub fn cmd_solve(a: &SolveArgs) -> Result<(), CliError> {
         (seconds / disk_count.max(1) as f64).into(),
     );
     summary.insert("threads".into(), rayon::current_num_threads().into());
+    summary.insert("pictured_disks".into(), pictured.into());
     if judged > 0 {
         summary.insert(
             "truth_median_error".into(),

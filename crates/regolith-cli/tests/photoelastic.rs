@@ -295,6 +295,10 @@ fn bad_input_exits_2_with_one_line_and_leaves_nothing_half_written() {
     solve(&[img, "--radius-range", "200,210"], "no disks found");
     solve(&[img, "--centers", "c.txt", "--fsigma=0"], "--fsigma");
     solve(&[img, "--centers", "out.txt"], "outside");
+    solve(
+        &[img, "--centers", "c.txt", "--show-disk", "0"],
+        "--show-disk = 0",
+    );
     assert!(!d.join("sol").exists());
 }
 
@@ -422,4 +426,43 @@ fn a_dem_frame_is_solved_against_its_ground_truth_with_walls_and_weight() {
             "{x} vs {y}"
         );
     }
+    // Separate pictures: each disk its own track, no warm start; the chosen disk pictured
+    // beside its fit, with each judged disk's worst error in truth.csv.
+    let o = regolith(
+        &[
+            "photoelastic",
+            "solve",
+            img,
+            img,
+            "--independent",
+            "--show-disk",
+            "3",
+            "--out",
+            "apart",
+            "-q",
+        ],
+        &d,
+    );
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let particles = fs::read_to_string(d.join("apart/particles.csv")).unwrap();
+    let tracks: Vec<&str> = particles
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').nth(3).unwrap())
+        .collect();
+    let mut unique = tracks.clone();
+    unique.sort_unstable();
+    unique.dedup();
+    assert_eq!(unique.len(), tracks.len(), "a new track for every disk");
+    let s: serde_json::Value =
+        serde_json::from_str(&fs::read_to_string(d.join("apart/summary.json")).unwrap()).unwrap();
+    assert_eq!(s["pictured_disks"], serde_json::json!([3, 3]));
+    // PNG: width and height are the big-endian words at bytes 16 and 20.
+    let png = fs::read(d.join("apart/disk_fit_001.png")).unwrap();
+    let word = |at: usize| u32::from_be_bytes(png[at..at + 4].try_into().unwrap());
+    assert!(word(16) > 2 * word(20), "three panels side by side");
+    let truth = fs::read_to_string(d.join("apart/truth.csv")).unwrap();
+    assert!(truth.starts_with("frame,image,disk,id,edge,contacts,worst_error\n"));
+    let judged = s["truth_disks_judged"].as_u64().unwrap() as usize;
+    assert_eq!(truth.lines().count() - 1, judged);
 }

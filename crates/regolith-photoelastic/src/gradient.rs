@@ -103,6 +103,15 @@ pub fn contact_g2(plane: &[f32], w: usize, h: usize, c: &Centre, beta_image: f64
     }
 }
 
+/// The least contact G^2 along a disk's rim (sampled every 4 degrees, pixel frame): the floor
+/// that image noise and the disk's gentlest fringes give every contact disc, to be taken off
+/// a contact's G^2 before it is read as that contact's force.
+pub fn rim_floor(plane: &[f32], w: usize, h: usize, c: &Centre) -> f64 {
+    (0..90)
+        .map(|k| contact_g2(plane, w, h, c, (4.0 * k as f64).to_radians()).g2)
+        .fold(f64::INFINITY, f64::min)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -8,11 +8,14 @@
 //! - [`images`]: reading PNG, JPEG and TIFF, writing PNG and the animation;
 //! - [`centres`]: disk centres from PEGS's text, our CSV or our JSON sidecars;
 //! - [`detect`]: disks by the circular Hough transform;
-//! - [`calibrate`]: the G^2 = a F + b line of diametric loads.
+//! - [`calibrate`]: the G^2 = a F + b line of diametric loads;
+//! - [`solve`] and [`network`]: contact forces from the fringes, disk by disk and per image;
+//! - [`compare`]: a disk's fit beside its pixels.
 #![warn(missing_docs)]
 
 pub mod calibrate;
 pub mod centres;
+pub mod compare;
 pub mod detect;
 pub mod gradient;
 pub mod images;

@@ -3,7 +3,7 @@
 //! scored against its ground truth.
 
 use crate::centres::Centre;
-use crate::gradient::{contact_g2, disk_g2};
+use crate::gradient::{contact_g2, disk_g2, rim_floor};
 use crate::solve::{solve_disk, solve_disk_warm, DiskProblem, DiskSolution};
 use rayon::prelude::*;
 
@@ -321,9 +321,12 @@ pub fn solve_network_from(
         .map(|(d, c)| {
             let contacts: Vec<usize> = per_disk[d].iter().map(|p| p.0).collect();
             let betas: Vec<f64> = per_disk[d].iter().map(|p| p.1).collect();
+            // Each contact's share from its G^2 above the rim's floor (noise lifts every
+            // contact disc alike and would make a contact without force look loaded).
+            let floor = rim_floor(plane, w, h, c);
             let mut shape: Vec<f64> = betas
                 .iter()
-                .map(|&b| contact_g2(plane, w, h, c, b).g2.max(0.0).sqrt())
+                .map(|&b| (contact_g2(plane, w, h, c, b).g2 - floor).max(0.0).sqrt())
                 .collect();
             let mean = shape.iter().sum::<f64>() / shape.len().max(1) as f64;
             if mean > 0.0 {
@@ -513,8 +516,10 @@ fn reconcile(
 /// Errors of a network against a rendered frame's ground truth (its `NNNNNN.json`): for each
 /// contact a solved disk has, `|dF| / mean disk force` of its force (a contact the truth does
 /// not have should carry none); a contact found on the rim (a wall, a body, or a disk without a
-/// centre) is matched to the truth's nearest such one within 20 degrees. Also the disks judged and those failed: worst contact off by more than
-/// 25%, or a contact of the truth not found. `whole_only`: only disks the border does not cut.
+/// centre) is matched to the truth's nearest such one within 20 degrees. Also the disks judged
+/// (every loaded disk of the truth that was found) and those failed: worst contact off by more
+/// than 25%, a contact of the truth not found, or the disk left unsolved (its worst error is
+/// then infinite). `whole_only`: only disks the border does not cut.
 pub fn score(
     network: &Network,
     centres: &[Centre],
@@ -531,9 +536,6 @@ pub fn score(
         d.min(std::f64::consts::TAU - d)
     };
     for (d, nd) in network.disks.iter().enumerate() {
-        let Some(sol) = &nd.solution else {
-            continue;
-        };
         if whole_only && centres[d].edge {
             continue;
         }
@@ -549,6 +551,17 @@ pub fn score(
         if mean <= 0.0 {
             continue;
         }
+        let Some(sol) = &nd.solution else {
+            // A loaded disk left unsolved has missed every force it carries.
+            errors.extend(
+                tcs.iter()
+                    .map(|t| t["force"].as_f64().unwrap_or(0.0) / mean),
+            );
+            judged += 1;
+            failed += 1;
+            worst_of[d] = f64::INFINITY;
+            continue;
+        };
         let mut matched = vec![false; tcs.len()];
         let mut worst: f64 = 0.0;
         for (slot, &k) in nd.contacts.iter().enumerate() {
@@ -617,10 +630,10 @@ pub struct Score {
     /// `|dF| / mean disk force` of each contact of the solved disks and of each contact of the
     /// truth they missed.
     pub errors: Vec<f64>,
-    /// Disks judged (solved, in the truth).
+    /// Disks judged (found, and loaded in the truth).
     pub judged: usize,
     /// Of those, disks whose worst contact is off by more than 25%.
     pub failed: usize,
-    /// Worst error per disk (NaN: not judged).
+    /// Worst error per disk (NaN: not judged; infinite: judged but not solved).
     pub worst: Vec<f64>,
 }

@@ -42,7 +42,8 @@ pub struct DiskProblem {
     /// none.
     pub free: Vec<bool>,
     /// A guess of each contact's share of the normal force (the square root of its contact
-    /// G^2: the gradient grows as the force), mean 1; empty: equal shares.
+    /// G^2 above the rim's floor: the gradient grows as the force), mean 1; empty: equal
+    /// shares.
     pub shape: Vec<f64>,
     /// Direction (pixel frame, unit) of a body force the contacts balance besides each other:
     /// gravity in a vertical cell (`[0, 1]`: down the picture). `None`: the contacts balance
@@ -527,9 +528,9 @@ impl Fit {
             .sum()
     }
 
-    /// Normal forces push, and the body force (a weight) pulls the way it is given.
+    /// Normal forces push (the body force, weight and inertia together, may take either sign).
     fn compressive(&self, y: &[f64]) -> bool {
-        self.to_forces(y).chunks(2).all(|p| p[0] >= -1e-9) && self.body_force(y) >= -1e-9
+        self.to_forces(y).chunks(2).all(|p| p[0] >= -1e-9)
     }
 
     fn cost(&self, y: &[f64]) -> f64 {
@@ -1091,15 +1092,45 @@ fn sparse_minima(
         .collect()
 }
 
+/// Coarse minima worth polishing on every pixel: those within [`POLISH_REACH`] of `best` (the
+/// best coarse residual), each differing from every one kept before it by more than 2% of its
+/// forces (starts that fell into the same minimum are polished once). In the order given.
+fn distinct(minima: &[DiskSolution], best: f64) -> Vec<&DiskSolution> {
+    let mut kept: Vec<&DiskSolution> = Vec::new();
+    for m in minima.iter().filter(|m| m.residual <= POLISH_REACH * best) {
+        let f = m.forces();
+        let norm = f.iter().map(|v| v * v).sum::<f64>().sqrt();
+        let new = kept.iter().all(|k| {
+            let d = k
+                .forces()
+                .iter()
+                .zip(&f)
+                .map(|(a, b)| (a - b).powi(2))
+                .sum::<f64>();
+            d.sqrt() > 0.02 * norm
+        });
+        if new {
+            kept.push(m);
+        }
+    }
+    kept
+}
+
+/// How much worse than the best coarse residual a coarse minimum may fit and still be polished
+/// on every pixel: the coarse pixels rank minima well, if not perfectly.
+pub const POLISH_REACH: f64 = 1.25;
+
 /// Pixels of the coarse fits: every `COARSE`-th of each row and column.
 pub const COARSE: usize = 3;
 
 /// Solves a disk the way a user would, coarse to fine. On every [`COARSE`]-th pixel:
-/// Levenberg-Marquardt from 0.5 to 2 times the G^2 force scale; where that leaves a residual
-/// above half the spread of the observed pixels (a fringe order missed), again from the whole
-/// ladder of [`fringe_scales`]; then the angles of the contacts found on the rim refined
-/// ([`refine_angles`]) and, where they moved, the search repeated. Last, one descent on every
-/// pixel from the coarse answer. Returns the problem with its refined angles and the fit.
+/// Levenberg-Marquardt from 0.5 to 2 times the G^2 force scale, also without the weak contacts
+/// ([`sparse_minima`]); where that leaves a residual above half the spread of the observed
+/// pixels (a fringe order missed), again from the whole ladder of [`fringe_scales`]; then the
+/// angles of the contacts found on the rim refined ([`refine_angles`]) and, where they moved,
+/// the other minima descended again at the new angles. Last, descents on every pixel from the
+/// coarse answer and the next few distinct minima ([`distinct`]); the whole ladder where none
+/// fits. Returns the problem with its refined angles and the fit.
 pub fn solve_disk(
     problem: &DiskProblem,
     plane: &[f32],
@@ -1137,10 +1168,18 @@ pub fn solve_disk(
     let first = minima.first()?.clone();
     let (mut p, mut s) = refine_angles(problem, plane, w, h, first, COARSE);
     if p.betas != problem.betas {
-        // Angles found on the rim were rough: with the refined ones, search again.
-        if let Some(t) = coarse(&p, false).into_iter().next() {
-            if t.residual < s.residual {
-                s = t;
+        // Angles found on the rim were rough: with the refined ones, the other minima again.
+        if let Some(fit) = Fit::new(&p, plane, w, h, COARSE) {
+            for other in distinct(&minima, minima[0].residual)
+                .into_iter()
+                .skip(1)
+                .take(3)
+            {
+                if let Some(t) = warm_on(&fit, &other.forces()) {
+                    if t.residual < s.residual {
+                        s = t;
+                    }
+                }
             }
         }
         (p, s) = refine_angles(&p, plane, w, h, s, COARSE);
@@ -1148,8 +1187,10 @@ pub fn solve_disk(
     // Every pixel's fit, prepared once for all the polishing descents.
     let fine_fit = Fit::new(&p, plane, w, h, 1);
     let mut fine = fine_fit.as_ref().and_then(|f| warm_on(f, &s.forces()));
-    // Where the best coarse minimum is not the best fine one, the next few.
-    for other in minima.iter().skip(1).take(3) {
+    // Where the best coarse minimum is not the best fine one, the next few distinct ones
+    // that fit the coarse pixels nearly as well.
+    let best_coarse = minima[0].residual;
+    for other in distinct(&minima, best_coarse).into_iter().skip(1).take(3) {
         if fine.as_ref().is_some_and(|f| f.residual <= 0.5 * f.spread) {
             break;
         }
@@ -1164,7 +1205,8 @@ pub fn solve_disk(
     if !good(&fine) {
         // The coarse pixels' best minima are not the fine one: the whole ladder, coarse, and
         // its best few polished on every pixel.
-        for other in coarse(&p, true).iter().take(4) {
+        let more = coarse(&p, true);
+        for other in distinct(&more, best_coarse).into_iter().take(4) {
             if let Some(t) = fine_fit.as_ref().and_then(|f| warm_on(f, &other.forces())) {
                 if fine.as_ref().is_none_or(|f| t.residual < f.residual) {
                     fine = Some(t);
