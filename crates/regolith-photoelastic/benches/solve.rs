@@ -1,8 +1,9 @@
 //! Benchmark of the force solver (`cargo bench -p regolith-photoelastic --bench solve`): PEGS's
 //! real test image (29 disks of 51.5 and 73.5 px radius, centres from its centres file),
-//! contacts found and every disk solved, at 1 and 2 threads; prints the time per disk (mean
-//! and median of the disks' own fit times) and the whole image's time. No criterion: one
-//! image is one sample, and the figure wanted is the time of that job.
+//! contacts found and every disk solved, at 1 and 2 threads interleaved (`REPEATS` rounds,
+//! default 3); prints the time per disk (mean and median of the disks' own fit times) and the
+//! whole image's time, each round and the best. No criterion: one image is one sample, and the
+//! figure wanted is the time of that job.
 
 use regolith_photoelastic::centres::read_centres;
 use regolith_photoelastic::images::{fringe_plane, read_image};
@@ -27,29 +28,51 @@ fn main() {
         wall_g2: 1.0,
         body: None,
     };
-    for threads in [1, 2] {
-        let pool = rayon::ThreadPoolBuilder::new()
-            .num_threads(threads)
-            .build()
-            .expect("thread pool");
-        let start = Instant::now();
-        let net = pool.install(|| {
-            let candidates = find_contacts(&centres, &plane, w, h, &opts);
-            solve_network(&centres, &candidates, &plane, w, h, &opts)
-        });
-        let whole = start.elapsed().as_secs_f64();
-        let mut per: Vec<f64> = net.disks.iter().map(|d| d.seconds).collect();
-        per.sort_by(|a, b| a.total_cmp(b));
-        let mean = per.iter().sum::<f64>() / per.len() as f64;
-        println!(
-            "{threads} thread(s): {} disks, whole image {:.2} s ({:.0} ms per disk wall-clock), \
-             fit per disk mean {:.0} ms, median {:.0} ms, max {:.0} ms",
-            per.len(),
-            whole,
-            1e3 * whole / per.len() as f64,
-            1e3 * mean,
-            1e3 * per[per.len() / 2],
-            1e3 * per[per.len() - 1]
-        );
+    // Interleaved repeats (1, 2, 1, 2, ... threads): a shared machine's noise shows as their
+    // spread; the best of each is the figure least disturbed by other jobs.
+    let repeats: usize = std::env::var("REPEATS")
+        .ok()
+        .and_then(|v| v.parse().ok())
+        .unwrap_or(3);
+    let mut best: [Option<(f64, f64, f64)>; 2] = [None, None];
+    for round in 0..repeats {
+        for (slot, threads) in [1, 2].into_iter().enumerate() {
+            let pool = rayon::ThreadPoolBuilder::new()
+                .num_threads(threads)
+                .build()
+                .expect("thread pool");
+            let start = Instant::now();
+            let net = pool.install(|| {
+                let candidates = find_contacts(&centres, &plane, w, h, &opts);
+                solve_network(&centres, &candidates, &plane, w, h, &opts)
+            });
+            let whole = start.elapsed().as_secs_f64();
+            let mut per: Vec<f64> = net.disks.iter().map(|d| d.seconds).collect();
+            per.sort_by(|a, b| a.total_cmp(b));
+            let mean = per.iter().sum::<f64>() / per.len() as f64;
+            let median = per[per.len() / 2];
+            println!(
+                "round {round}, {threads} thread(s): {} disks, whole image {:.2} s ({:.0} ms per \
+                 disk wall-clock), fit per disk mean {:.0} ms, median {:.0} ms, max {:.0} ms",
+                per.len(),
+                whole,
+                1e3 * whole / per.len() as f64,
+                1e3 * mean,
+                1e3 * median,
+                1e3 * per[per.len() - 1]
+            );
+            let b = best[slot].get_or_insert((whole, mean, median));
+            *b = (b.0.min(whole), b.1.min(mean), b.2.min(median));
+        }
+    }
+    for (slot, threads) in [1, 2].into_iter().enumerate() {
+        if let Some((whole, mean, median)) = best[slot] {
+            println!(
+                "best of {repeats}, {threads} thread(s): whole image {whole:.2} s, fit per disk \
+                 mean {:.0} ms, median {:.0} ms",
+                1e3 * mean,
+                1e3 * median
+            );
+        }
     }
 }

@@ -291,13 +291,9 @@ impl Warm {
     }
 }
 
-/// Passes of [`reconcile`] after the disks' own fits: enough for a right answer to reach a
-/// neighbour and the neighbour's neighbour.
-pub const RECONCILE_PASSES: usize = 3;
-
 /// [`solve_network`] with each disk's previous answer (`warm[d]`, a sequence's last frame):
 /// where one fits its new contacts, one descent from it, kept if it fits (residual within half
-/// the spread of the pixels), else the full search. Then [`reconcile`].
+/// the spread of the pixels), else the full search.
 pub fn solve_network_from(
     centres: &[Centre],
     candidates: &[Candidate],
@@ -315,7 +311,7 @@ pub fn solve_network_from(
             per_disk[j].push((k, (a.y - b.y).atan2(a.x - b.x)));
         }
     }
-    let fitted: Vec<(DiskProblem, NetworkDisk)> = centres
+    let disks: Vec<NetworkDisk> = centres
         .par_iter()
         .enumerate()
         .map(|(d, c)| {
@@ -367,26 +363,19 @@ pub fn solve_network_from(
                     .then(|| solve_disk(&problem, plane, w, h))
                     .flatten(),
             };
-            let (problem, solution) = match solved {
-                Some((p, s)) => (p, Some(s)),
-                None => (problem, None),
+            let (betas, solution) = match solved {
+                Some((p, s)) => (p.betas, Some(s)),
+                None => (problem.betas, None),
             };
-            let disk = NetworkDisk {
+            NetworkDisk {
                 g2: disk_g2(plane, w, h, c).g2,
                 solution,
                 contacts,
-                betas: problem.betas.clone(),
+                betas,
                 seconds: started.elapsed().as_secs_f64(),
-            };
-            (problem, disk)
+            }
         })
         .collect();
-    let (problems, mut disks): (Vec<DiskProblem>, Vec<NetworkDisk>) = fitted.into_iter().unzip();
-    for _ in 0..RECONCILE_PASSES {
-        if !reconcile(&problems, &mut disks, candidates, plane, w, h) {
-            break;
-        }
-    }
     let side = |d: usize, k: usize| -> Option<(f64, f64)> {
         let disk = &disks[d];
         let s = disk.solution.as_ref()?;
@@ -443,74 +432,6 @@ fn mean_normal(disks: &[NetworkDisk]) -> f64 {
         .flat_map(|s| s.normal.iter().copied())
         .collect();
     (all.iter().sum::<f64>() / all.len().max(1) as f64).max(1e-300)
-}
-
-/// Newton's third law as a start: a contact's force is the same seen from both disks, so where
-/// a neighbour's answer for a shared contact differs from this disk's by more than a tenth of
-/// the mean force, the disk is descended once more from its neighbours' values (its own where
-/// a contact has no solved partner) and the answer kept where it fits the pixels better. A
-/// per-disk fit can settle in another fringe basin (the tangential forces turned the other
-/// way) that its neighbours did not. All disks read the last pass's answers (so the result does
-/// not depend on the order or the threads). Returns whether any disk changed.
-fn reconcile(
-    problems: &[DiskProblem],
-    disks: &mut [NetworkDisk],
-    candidates: &[Candidate],
-    plane: &[f32],
-    w: usize,
-    h: usize,
-) -> bool {
-    let scale = mean_normal(disks);
-    let seen: &[NetworkDisk] = disks;
-    // The other side's (normal, tangential) of contact k, seen from disk d.
-    let other_side = |d: usize, k: usize| -> Option<(f64, f64)> {
-        let c = &candidates[k];
-        let o = c.j.map(|j| if c.i == d { j } else { c.i })?;
-        let od = &seen[o];
-        let slot = od.contacts.iter().position(|&q| q == k)?;
-        let s = od.solution.as_ref()?;
-        Some((s.normal[slot], s.tangential[slot]))
-    };
-    let better: Vec<Option<(DiskSolution, f64)>> = (0..seen.len())
-        .into_par_iter()
-        .map(|d| {
-            let nd = &seen[d];
-            if nd.contacts.len() < 2 {
-                return None;
-            }
-            let own = nd.solution.as_ref();
-            let mut start = Vec::with_capacity(2 * nd.contacts.len());
-            let mut differs = own.is_none();
-            let mut any_partner = false;
-            for (slot, &k) in nd.contacts.iter().enumerate() {
-                let mine = own.map(|s| (s.normal[slot], s.tangential[slot]));
-                let theirs = other_side(d, k);
-                any_partner |= theirs.is_some();
-                if let (Some(m), Some(t)) = (mine, theirs) {
-                    differs |= (m.0 - t.0).hypot(m.1 - t.1) > 0.1 * scale;
-                }
-                let (n, t) = theirs.or(mine).unwrap_or((0.0, 0.0));
-                start.extend([n, t]);
-            }
-            start.push(own.map_or(0.0, |s| s.body));
-            if !(differs && any_partner) {
-                return None;
-            }
-            let started = std::time::Instant::now();
-            let s = solve_disk_warm(&problems[d], plane, w, h, &start)?;
-            let keep = own.is_none_or(|o| s.residual < o.residual * (1.0 - 1e-3));
-            keep.then(|| (s, started.elapsed().as_secs_f64()))
-        })
-        .collect();
-    let mut changed = false;
-    for (nd, b) in disks.iter_mut().zip(better) {
-        if let Some((s, seconds)) = b {
-            nd.solution = Some(s);
-            nd.seconds += seconds;
-            changed = true;
-        }
-    }
-    changed
 }
 
 /// Errors of a network against a rendered frame's ground truth (its `NNNNNN.json`): for each
@@ -636,4 +557,25 @@ pub struct Score {
     pub failed: usize,
     /// Worst error per disk (NaN: not judged; infinite: judged but not solved).
     pub worst: Vec<f64>,
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_noisy_plateau_is_centred_on_its_middle_not_on_its_largest_sample() {
+        // A plateau symmetric about step 45 whose largest sample, by noise, is step 47.
+        let mut g: Vec<f64> = (0..180)
+            .map(|k| (3.0 - 0.05 * (k as f64 - 45.0).powi(2)).max(0.2))
+            .collect();
+        g[47] += 0.3;
+        assert!(g[47] > g[45]);
+        let c = peak_centre(&g, 47);
+        assert!((c - 45.0).abs() < 0.2, "centred at step {c}");
+        // Across the wrap of the rim too: the plateau about step 0.
+        g.rotate_left(45);
+        let c = peak_centre(&g, 2);
+        assert!(c.abs() < 0.2, "centred at step {c}");
+    }
 }

@@ -1120,8 +1120,25 @@ fn distinct(minima: &[DiskSolution], best: f64) -> Vec<&DiskSolution> {
 /// on every pixel: the coarse pixels rank minima well, if not perfectly.
 pub const POLISH_REACH: f64 = 1.25;
 
-/// Pixels of the coarse fits: every `COARSE`-th of each row and column.
+/// Pixels of the coarse fits: every `COARSE`-th of each row and column of a disk of up to
+/// [`COARSE_RADIUS`] pixels.
 pub const COARSE: usize = 3;
+
+/// Radius [px] up to which the coarse fits take every [`COARSE`]-th pixel; larger disks a
+/// sparser grid of about as many pixels (their fringes are as many pixels wider).
+pub const COARSE_RADIUS: f64 = 50.0;
+
+/// The coarse stride of a disk of `radius` pixels, and the whole ladder's (one finer).
+fn coarse_stride(radius: f64, whole_ladder: bool) -> usize {
+    let s = ((radius / COARSE_RADIUS) * COARSE as f64)
+        .round()
+        .max(COARSE as f64) as usize;
+    if whole_ladder {
+        s - 1
+    } else {
+        s
+    }
+}
 
 /// Solves a disk the way a user would, coarse to fine. On every [`COARSE`]-th pixel:
 /// Levenberg-Marquardt from 0.5 to 2 times the G^2 force scale, also without the weak contacts
@@ -1139,8 +1156,8 @@ pub fn solve_disk(
 ) -> Option<(DiskProblem, DiskSolution)> {
     // Every minimum the coarse search found, best first.
     let coarse = |p: &DiskProblem, whole_ladder: bool| -> Vec<DiskSolution> {
-        // The whole ladder on every other pixel: every third can alias a fringe order away.
-        let stride = if whole_ladder { 2 } else { COARSE };
+        // The whole ladder on a finer grid: the coarse one can alias a fringe order away.
+        let stride = coarse_stride(p.radius, whole_ladder);
         let Some(fit) = Fit::new(p, plane, w, h, stride) else {
             return Vec::new();
         };
@@ -1157,7 +1174,7 @@ pub fn solve_disk(
                 .is_none_or(|f| (f.0 / n).sqrt() > 0.5 * spread)
         {
             let scales = fringe_scales(p.fsigma, radius_m);
-            found.extend(search_all(&fit, ladder(&fit, p, &scales), 8));
+            found.extend(search_all(&fit, ladder(&fit, p, &scales), 4));
             found.sort_by(|a, b| a.0.total_cmp(&b.0));
         }
         found.extend(sparse_minima(&fit, p, plane, w, h, stride, whole_ladder));
@@ -1166,10 +1183,11 @@ pub fn solve_disk(
     };
     let minima = coarse(problem, false);
     let first = minima.first()?.clone();
-    let (mut p, mut s) = refine_angles(problem, plane, w, h, first, COARSE);
+    let stride = coarse_stride(problem.radius, false);
+    let (mut p, mut s) = refine_angles(problem, plane, w, h, first, stride);
     if p.betas != problem.betas {
         // Angles found on the rim were rough: with the refined ones, the other minima again.
-        if let Some(fit) = Fit::new(&p, plane, w, h, COARSE) {
+        if let Some(fit) = Fit::new(&p, plane, w, h, stride) {
             for other in distinct(&minima, minima[0].residual)
                 .into_iter()
                 .skip(1)
@@ -1182,7 +1200,7 @@ pub fn solve_disk(
                 }
             }
         }
-        (p, s) = refine_angles(&p, plane, w, h, s, COARSE);
+        (p, s) = refine_angles(&p, plane, w, h, s, stride);
     }
     // Every pixel's fit, prepared once for all the polishing descents.
     let fine_fit = Fit::new(&p, plane, w, h, 1);
@@ -1206,7 +1224,7 @@ pub fn solve_disk(
         // The coarse pixels' best minima are not the fine one: the whole ladder, coarse, and
         // its best few polished on every pixel.
         let more = coarse(&p, true);
-        for other in distinct(&more, best_coarse).into_iter().take(4) {
+        for other in distinct(&more, best_coarse).into_iter().take(2) {
             if let Some(t) = fine_fit.as_ref().and_then(|f| warm_on(f, &other.forces())) {
                 if fine.as_ref().is_none_or(|f| t.residual < f.residual) {
                     fine = Some(t);
