@@ -466,3 +466,40 @@ fn a_dem_frame_is_solved_against_its_ground_truth_with_walls_and_weight() {
     let judged = s["truth_disks_judged"].as_u64().unwrap() as usize;
     assert_eq!(truth.lines().count() - 1, judged);
 }
+
+/// The accuracy study at 40 px: six DEM pictures per noise level (115 whole disks), every
+/// issue target checked on its table (median 1%, 3%, 10%; P90 5% noise-free; at most 5% of the
+/// whole disks failed).
+#[test]
+fn the_accuracy_study_meets_the_targets_on_rendered_dem_frames() {
+    let d = scratch_in("photoelastic", "accuracy");
+    let script =
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("../../studies/photoelastic_accuracy.sh");
+    let o = std::process::Command::new("bash")
+        .arg(&script)
+        .arg(d.join("study"))
+        .arg("40")
+        .env("REGOLITH", env!("CARGO_BIN_EXE_regolith"))
+        .env("THREADS", "2")
+        .output()
+        .unwrap();
+    let table = String::from_utf8_lossy(&o.stdout).to_string();
+    assert!(o.status.success(), "{table}{}", stderr(&o));
+    eprintln!("{table}");
+    let rows: Vec<Vec<String>> = table
+        .lines()
+        .skip(2)
+        .map(|l| l.split('|').map(|c| c.trim().to_string()).collect())
+        .collect();
+    assert_eq!(rows.len(), 3, "{table}");
+    let pct = |c: &str| c.trim_end_matches('%').parse::<f64>().unwrap() / 100.0;
+    for (row, (median_max, p90_max)) in rows.iter().zip([(0.01, 0.05), (0.03, 1.0), (0.10, 1.0)]) {
+        let whole: f64 = row[3].parse().unwrap();
+        assert!(whole >= 100.0, "{table}");
+        assert!(pct(&row[4]) <= median_max, "median: {table}");
+        assert!(pct(&row[5]) <= p90_max, "P90: {table}");
+        let failed: f64 = row[6].split_whitespace().next().unwrap().parse().unwrap();
+        assert!(failed <= 0.05 * whole, "failures: {table}");
+    }
+    fs::remove_dir_all(&d).unwrap();
+}

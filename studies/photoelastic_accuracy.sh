@@ -1,0 +1,54 @@
+#!/bin/bash
+# The photoelastic solver against DEM ground truth (issue 16's acceptance set).
+#
+#   studies/photoelastic_accuracy.sh [OUT_DIR] [RADII_PX...]      (default: pe_accuracy 40 50 75)
+#
+# One pendulum run; frames 1 and 3 seen through three windows (both corners and the middle of
+# the floor: walls, floor, 2-6 contacts a disk); each rendered at every radius in pixels with
+# fsigma 20 N/m and camera noise 0, 0.05 and 0.11 of full scale (SNR 3: the fringes' pixel
+# spread is about 0.33), then all six pictures of a set solved in one call (--independent:
+# they are not a sequence). Prints a table of |dF| / mean disk force over the disks the border
+# does not cut (median, P90, failed = worst contact off by more than 25% or left unsolved) and
+# the time per disk. REGOLITH (default: regolith on the PATH) names the binary; THREADS
+# (default 1) the solver's threads.
+set -euo pipefail
+B=${REGOLITH:-regolith}
+OUT=${1:-pe_accuracy}
+shift || true
+RADII=${*:-40 50 75}
+mkdir -p "$OUT"
+cd "$OUT"
+[ -d pend ] || "$B" run pendulum -q --out pend --set settle_time=0.02 --set duration=0.03 \
+    --set output.frames=0.01 --set 'output.frame_formats=["vtp", "contacts"]' >/dev/null
+echo "| radius [px] | noise | whole disks | median | P90 | failed | all disks failed | ms per disk (threads: ${THREADS:-1}) |"
+echo "|---|---|---|---|---|---|---|---|"
+for r in $RADII; do
+  for noise in 0 0.05 0.11; do
+    set_dir="img_${r}_${noise}"
+    rm -rf "$set_dir" "solved_${r}_${noise}"
+    mkdir -p "$set_dir"
+    w=0
+    for x in -0.002,0.04 0.26,0.30 0.525,0.567; do
+      w=$((w + 1))
+      "$B" photoelastic render pend --frames 1,3 --px-per-radius "$r" --fsigma 20 \
+          --noise "$noise" --seed 7 "--view=$x,-0.002,0.03" -q >/dev/null
+      for f in pend/photoelastic/*.png; do
+        b=$(basename "$f" .png)
+        cp "$f" "$set_dir/w${w}_$b.png"
+        cp "pend/photoelastic/$b.json" "$set_dir/w${w}_$b.json"
+      done
+    done
+    "$B" photoelastic solve "$set_dir"/*.png --independent --threads "${THREADS:-1}" \
+        --out "solved_${r}_${noise}" -q
+    python3 - "solved_${r}_${noise}/summary.json" "$r" "$noise" <<'EOF'
+import json, sys
+s = json.load(open(sys.argv[1]))
+print("| %s | %s | %d | %.2f%% | %.2f%% | %d (%.1f%%) | %d of %d | %.1f |" % (
+    sys.argv[2], sys.argv[3], s["truth_whole_disks_judged"],
+    100 * s["truth_whole_median_error"], 100 * s["truth_whole_p90_error"],
+    s["truth_whole_disks_failed"],
+    100 * s["truth_whole_disks_failed"] / max(1, s["truth_whole_disks_judged"]),
+    s["truth_disks_failed"], s["truth_disks_judged"], 1000 * s["seconds_per_disk"]))
+EOF
+  done
+done
