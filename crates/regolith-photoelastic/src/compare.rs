@@ -101,8 +101,6 @@ pub fn disk_comparison(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::render::{render, Camera, Colour, Disk, Optics, Scene, View};
-    use crate::stress::{Field, RimContact};
 
     #[test]
     fn the_fitted_panel_of_the_true_forces_is_the_rendered_disk() {
@@ -110,60 +108,7 @@ mod tests {
         // sample a pixel); the comparison at the true forces (gain 1, offset 0) shows the
         // rendered pixels again and a flat difference.
         const ALPHA: f64 = 0.3;
-        let (r, fs, rp) = (0.007, 140.0, 50.0);
-        let ppm = rp / r;
-        let c = [
-            RimContact {
-                beta: 0.5,
-                force: 1.0,
-                alpha: ALPHA,
-            },
-            RimContact {
-                beta: 0.5 + std::f64::consts::PI,
-                force: 1.0,
-                alpha: ALPHA,
-            },
-        ];
-        let disk = Disk {
-            centre: [0.0, 0.0],
-            radius: r,
-            loads: c.iter().map(|k| k.load([0.0, 0.0], r)).collect(),
-        };
-        let half = 56.0 / ppm;
-        let view = View {
-            top_left: [-half, half],
-            px_per_m: ppm,
-            width: 112,
-            height: 112,
-        };
-        let pic = render(
-            &Scene {
-                disks: vec![disk],
-                ..Scene::default()
-            },
-            &view,
-            &Optics {
-                fsigma: [fs; 3],
-                field: Field::Dark,
-                colour: Colour::Mono,
-            },
-            &Camera {
-                supersample: 1,
-                ..Camera::default()
-            },
-        );
-        let plane = crate::images::channel(&pic, 0);
-        let problem = DiskProblem {
-            centre: [56.0, 56.0],
-            radius: rp,
-            betas: c.iter().map(|k| -k.beta).collect(),
-            fsigma: fs,
-            px_per_m: ppm,
-            supersample: 1,
-            free: Vec::new(),
-            shape: Vec::new(),
-            body: None,
-        };
+        let (plane, problem) = crate::solve::rendered_pair(ALPHA);
         // Physical tangential -F sin(alpha) (y up) is +F sin(alpha) in the pixel frame.
         let solution = DiskSolution {
             normal: vec![ALPHA.cos(); 2],

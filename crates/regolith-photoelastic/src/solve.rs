@@ -861,68 +861,71 @@ pub fn fringe_scales(fsigma: f64, radius_m: f64) -> Vec<f64> {
     (0..40).map(|k| 0.1 * one * 1.1166f64.powi(k)).collect()
 }
 
+/// A test disk: a pair of forces of 1 N at `alpha` from the normals, at 0.5 rad and opposite
+/// on a 7 mm disk of 50 px, rendered dark-field with one sample a pixel (fsigma 140) in a
+/// 112 px square; the plane and the matching problem (pixel frame, no body force).
+#[cfg(test)]
+pub(crate) fn rendered_pair(alpha: f64) -> (Vec<f32>, DiskProblem) {
+    use crate::render::{render, Camera, Colour, Disk, Optics, Scene, View};
+    use crate::stress::{Field, RimContact};
+    let (r, fs, rp) = (0.007, 140.0, 50.0);
+    let ppm = rp / r;
+    let c = [0.5, 0.5 + std::f64::consts::PI].map(|beta| RimContact {
+        beta,
+        force: 1.0,
+        alpha,
+    });
+    let disk = Disk {
+        centre: [0.0, 0.0],
+        radius: r,
+        loads: c.iter().map(|k| k.load([0.0, 0.0], r)).collect(),
+    };
+    let half = 56.0 / ppm;
+    let view = View {
+        top_left: [-half, half],
+        px_per_m: ppm,
+        width: 112,
+        height: 112,
+    };
+    let pic = render(
+        &Scene {
+            disks: vec![disk],
+            ..Scene::default()
+        },
+        &view,
+        &Optics {
+            fsigma: [fs; 3],
+            field: Field::Dark,
+            colour: Colour::Mono,
+        },
+        &Camera {
+            supersample: 1,
+            ..Camera::default()
+        },
+    );
+    let problem = DiskProblem {
+        centre: [56.0, 56.0],
+        radius: rp,
+        betas: c.iter().map(|k| -k.beta).collect(),
+        fsigma: fs,
+        px_per_m: ppm,
+        supersample: 1,
+        free: Vec::new(),
+        shape: Vec::new(),
+        body: None,
+    };
+    (crate::images::channel(&pic, 0), problem)
+}
+
 #[cfg(test)]
 mod model_tests {
     use super::*;
-    use crate::render::{render, Camera, Colour, Disk, Optics, Scene, View};
-    use crate::stress::{Field, RimContact};
 
     #[test]
     fn the_model_at_the_true_forces_is_the_rendered_picture() {
-        let (r, fs, rp) = (0.007, 140.0, 50.0);
-        let ppm = rp / r;
-        let c = [
-            RimContact {
-                beta: 0.5,
-                force: 1.0,
-                alpha: 0.0,
-            },
-            RimContact {
-                beta: 0.5 + std::f64::consts::PI,
-                force: 1.0,
-                alpha: 0.0,
-            },
-        ];
-        let disk = Disk {
-            centre: [0.0, 0.0],
-            radius: r,
-            loads: c.iter().map(|k| k.load([0.0, 0.0], r)).collect(),
-        };
-        let half = 56.0 / ppm;
-        let view = View {
-            top_left: [-half, half],
-            px_per_m: ppm,
-            width: 112,
-            height: 112,
-        };
-        let pic = render(
-            &Scene {
-                disks: vec![disk],
-                ..Scene::default()
-            },
-            &view,
-            &Optics {
-                fsigma: [fs; 3],
-                field: Field::Dark,
-                colour: Colour::Mono,
-            },
-            &Camera {
-                supersample: 1,
-                ..Camera::default()
-            },
-        );
-        let plane = crate::images::channel(&pic, 0);
-        let problem = DiskProblem {
-            centre: [56.0, 56.0],
-            radius: rp,
-            betas: c.iter().map(|k| -k.beta).collect(),
-            fsigma: fs,
-            px_per_m: ppm,
-            supersample: 1,
-            free: Vec::new(),
-            shape: Vec::new(),
-            body: None,
-        };
+        let (plane, problem) = rendered_pair(0.0);
+        let ppm = problem.px_per_m;
+        let fs = problem.fsigma;
         let basis = balance_null_space(&problem.betas);
         let resp = responses(&problem, &basis, &plane, 112, 112, 1);
         let x = [1.0, 0.0, 1.0, 0.0];
