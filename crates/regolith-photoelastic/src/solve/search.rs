@@ -1,0 +1,359 @@
+//! The global search of one disk: ladders of starts, starts without the weak contacts,
+//! rim angles refined, coarse to fine.
+
+use super::fit::{solve_disk_warm_at, warm_on, Fit};
+use super::*;
+
+/// Shapes tried at each starting scale (the all-normal one and perturbations of it).
+pub const SHAPES: usize = 6;
+
+/// Solves a disk the way a user would ([`solve_disk`]), returning the fit only.
+pub fn solve_disk_auto(
+    problem: &DiskProblem,
+    plane: &[f32],
+    w: usize,
+    h: usize,
+) -> Option<DiskSolution> {
+    solve_disk(problem, plane, w, h).map(|(_, s)| s)
+}
+
+/// Solves a disk the way a user would, coarse to fine. On every [`COARSE`]-th pixel:
+/// Levenberg-Marquardt from 0.5 to 2 times the G^2 force scale, also without the weak contacts
+/// ([`sparse_minima`]); where that leaves a residual above half the spread of the observed
+/// pixels (a fringe order missed), again from the whole ladder of [`fringe_scales`]; then the
+/// angles of the contacts found on the rim refined ([`refine_angles`]) and, where they moved,
+/// the other minima descended again at the new angles. Last, descents on every pixel from the
+/// coarse answer and the next few distinct minima ([`distinct`]); the whole ladder where none
+/// fits. Returns the problem with its refined angles and the fit.
+pub fn solve_disk(
+    problem: &DiskProblem,
+    plane: &[f32],
+    w: usize,
+    h: usize,
+) -> Option<(DiskProblem, DiskSolution)> {
+    // Every minimum the coarse search found, best first.
+    let coarse = |p: &DiskProblem, whole_ladder: bool| -> Vec<DiskSolution> {
+        // The whole ladder on a finer grid: the coarse one can alias a fringe order away.
+        let stride = coarse_stride(p.radius, whole_ladder);
+        let Some(fit) = Fit::new(p, plane, w, h, stride) else {
+            return Vec::new();
+        };
+        let radius_m = p.radius / p.px_per_m;
+        let mut found = g2_scale(p, plane, w, h).map_or(Vec::new(), |s| {
+            let scales: Vec<f64> = [0.5, 0.7, 1.0, 1.4, 2.0].iter().map(|k| k * s).collect();
+            search_all(&fit, ladder(&fit, p, &scales), 4)
+        });
+        let spread = fit.solution(0.0, &vec![0.0; fit.basis.len()], 0).spread;
+        let n = fit.resp.observed.len() as f64;
+        if whole_ladder
+            || found
+                .first()
+                .is_none_or(|f| (f.0 / n).sqrt() > 0.5 * spread)
+        {
+            let scales = fringe_scales(p.fsigma, radius_m);
+            found.extend(search_all(&fit, ladder(&fit, p, &scales), 4));
+            found.sort_by(|a, b| a.0.total_cmp(&b.0));
+        }
+        found.extend(sparse_minima(&fit, p, plane, w, h, stride, whole_ladder));
+        found.sort_by(|a, b| a.0.total_cmp(&b.0));
+        found.iter().map(|f| fit.solution(f.0, &f.1, f.2)).collect()
+    };
+    let minima = coarse(problem, false);
+    let first = minima.first()?.clone();
+    let stride = coarse_stride(problem.radius, false);
+    let (mut p, mut s) = refine_angles(problem, plane, w, h, first, stride);
+    if p.betas != problem.betas {
+        // Angles found on the rim were rough: with the refined ones, the other minima again.
+        if let Some(fit) = Fit::new(&p, plane, w, h, stride) {
+            for other in distinct(&minima, minima[0].residual)
+                .into_iter()
+                .skip(1)
+                .take(3)
+            {
+                if let Some(t) = warm_on(&fit, &other.forces()) {
+                    if t.residual < s.residual {
+                        s = t;
+                    }
+                }
+            }
+        }
+        (p, s) = refine_angles(&p, plane, w, h, s, stride);
+    }
+    // Every pixel's fit, prepared once for all the polishing descents.
+    let fine_fit = Fit::new(&p, plane, w, h, 1);
+    let mut fine = fine_fit.as_ref().and_then(|f| warm_on(f, &s.forces()));
+    // Where the best coarse minimum is not the best fine one, the next few distinct ones
+    // that fit the coarse pixels nearly as well.
+    let best_coarse = minima[0].residual;
+    for other in distinct(&minima, best_coarse).into_iter().skip(1).take(3) {
+        if fine.as_ref().is_some_and(|f| f.residual <= 0.5 * f.spread) {
+            break;
+        }
+        if let Some(t) = fine_fit.as_ref().and_then(|f| warm_on(f, &other.forces())) {
+            if fine.as_ref().is_none_or(|f| t.residual < f.residual) {
+                fine = Some(t);
+            }
+        }
+    }
+
+    let good = |f: &Option<DiskSolution>| f.as_ref().is_some_and(|f| f.residual <= 0.5 * f.spread);
+    if !good(&fine) {
+        // The coarse pixels' best minima are not the fine one: the whole ladder, coarse, and
+        // its best few polished on every pixel.
+        let more = coarse(&p, true);
+        for other in distinct(&more, best_coarse).into_iter().take(2) {
+            if let Some(t) = fine_fit.as_ref().and_then(|f| warm_on(f, &other.forces())) {
+                if fine.as_ref().is_none_or(|f| t.residual < f.residual) {
+                    fine = Some(t);
+                }
+            }
+            if good(&fine) {
+                break;
+            }
+        }
+    }
+    fine.map(|f| (p, f))
+}
+
+/// Solves one disk of `plane` (`w` x `h`, the fringe channel, values 0..1) from the starting
+/// force scales `scales` [N per contact, all normal], descending from the `descents` best starts.
+pub fn solve_disk_from(
+    problem: &DiskProblem,
+    plane: &[f32],
+    w: usize,
+    h: usize,
+    scales: &[f64],
+    descents: usize,
+) -> Option<DiskSolution> {
+    let fit = Fit::new(problem, plane, w, h, 1)?;
+    let (cost, y, iterations) = search(&fit, problem, scales, descents)?;
+    Some(fit.solution(cost, &y, iterations))
+}
+
+/// The global search of [`solve_disk_from`] on a prepared fit: cost, coordinates, iterations.
+pub(super) fn search(
+    fit: &Fit,
+    problem: &DiskProblem,
+    scales: &[f64],
+    descents: usize,
+) -> Option<(f64, Vec<f64>, usize)> {
+    search_all(fit, ladder(fit, problem, scales), descents)
+        .into_iter()
+        .next()
+}
+
+/// Starts at each of `scales`: all-normal, shaped by the contacts' G^2, and random balanced
+/// shapes; with their costs.
+pub(super) fn ladder(fit: &Fit, problem: &DiskProblem, scales: &[f64]) -> Vec<(f64, Vec<f64>)> {
+    let z = fit.z;
+    // The cost is wavy in the force scale (each fringe order is a valley): try a ladder of
+    // all-normal starts, projected onto the balanced forces, and descend from the best few.
+    let start_of = |scale: f64, shaped: bool| -> Vec<f64> {
+        let guess: Vec<f64> = (0..2 * z)
+            .map(|j| match (j % 2, shaped) {
+                (0, true) => scale * problem.shape[j / 2],
+                (0, false) => scale,
+                _ => 0.0,
+            })
+            .collect();
+        fit.of_forces(&guess)
+    };
+    let shaped = problem.shape.len() == z;
+    // Each scale also in a few other balanced shapes: the all-normal shape turned by a seeded
+    // random direction of the null space (fixed seed: the same disk gives the same answer).
+    let mut rng = regolith_testbeds::shapes::SplitMix::new(0x5EED ^ z as u64);
+    let mut ladder: Vec<(f64, Vec<f64>)> = Vec::new();
+    for &s in scales {
+        if shaped {
+            let y = start_of(s, true);
+            ladder.push((fit.cost(&y), y));
+        }
+        let y0 = start_of(s, false);
+        let norm = y0.iter().map(|v| v * v).sum::<f64>().sqrt();
+        for shape in 0..SHAPES {
+            let y: Vec<f64> = y0
+                .iter()
+                .map(|v| {
+                    if shape == 0 {
+                        *v
+                    } else {
+                        v + 0.5 * norm * (rng.uniform() - 0.5)
+                    }
+                })
+                .collect();
+            if shape > 0 && !fit.compressive(&y) {
+                continue;
+            }
+            ladder.push((fit.cost(&y), y));
+        }
+    }
+    ladder
+}
+
+/// Descents from the `descents` cheapest `ladder` starts, best first.
+pub(super) fn search_all(
+    fit: &Fit,
+    mut ladder: Vec<(f64, Vec<f64>)>,
+    descents: usize,
+) -> Vec<(f64, Vec<f64>, usize)> {
+    ladder.sort_by(|a, b| a.0.total_cmp(&b.0));
+    let mut out: Vec<(f64, Vec<f64>, usize)> = ladder
+        .into_iter()
+        .take(descents)
+        .map(|(_, start)| fit.descend(start))
+        .collect();
+    out.sort_by(|a, b| a.0.total_cmp(&b.0));
+    out
+}
+
+/// Refines the angles of the contacts marked `free` (found on the rim, not between two disk
+/// centres): a pattern search on each angle in turn, steps of 4 down to 1/4 degree, each trial
+/// a warm fit; keeps any trial that lowers the residual.
+pub fn refine_angles(
+    problem: &DiskProblem,
+    plane: &[f32],
+    w: usize,
+    h: usize,
+    first: DiskSolution,
+    stride: usize,
+) -> (DiskProblem, DiskSolution) {
+    let mut p = problem.clone();
+    let mut best = first;
+    let free: Vec<usize> = (0..p.betas.len())
+        .filter(|&k| p.free.get(k) == Some(&true))
+        .collect();
+    if free.is_empty() {
+        return (p, best);
+    }
+    let mut step = 4f64.to_radians();
+    while step >= 0.25f64.to_radians() - 1e-12 {
+        for &k in &free {
+            for dir in [1.0, -1.0] {
+                loop {
+                    let mut trial = p.clone();
+                    trial.betas[k] += dir * step;
+                    match solve_disk_warm_at(&trial, plane, w, h, &best.forces(), stride) {
+                        Some(s) if s.residual < best.residual => {
+                            p = trial;
+                            best = s;
+                        }
+                        _ => break,
+                    }
+                }
+            }
+        }
+        step *= 0.5;
+    }
+    (p, best)
+}
+
+/// A contact whose G^2 shape (see [`DiskProblem::shape`], mean 1) is below this is weak: perhaps
+/// a neighbour that touches without force.
+pub const WEAK_SHAPE: f64 = 0.6;
+
+/// Minima of `fit` (the whole problem `p`) found without its weak contacts: over-detected
+/// contacts (neighbours touching without force, as the issue asks to keep) give the fit minima
+/// that spread force onto them, away from the one that gives them none. The problem without
+/// them is searched (its own G^2 scale, or the whole ladder), and its best answers, with zero
+/// force on the weak contacts, descended in the whole problem. Empty where no contact is weak
+/// or fewer than two are not.
+pub(super) fn sparse_minima(
+    fit: &Fit,
+    p: &DiskProblem,
+    plane: &[f32],
+    w: usize,
+    h: usize,
+    stride: usize,
+    whole_ladder: bool,
+) -> Vec<(f64, Vec<f64>, usize)> {
+    if p.shape.len() != p.betas.len() {
+        return Vec::new();
+    }
+    let strong: Vec<usize> = (0..p.betas.len())
+        .filter(|&k| p.shape[k] >= WEAK_SHAPE)
+        .collect();
+    if strong.len() == p.betas.len() || strong.len() < 2 {
+        return Vec::new();
+    }
+    let pick = |v: &[f64]| -> Vec<f64> { strong.iter().map(|&k| v[k]).collect() };
+    let mean = strong.iter().map(|&k| p.shape[k]).sum::<f64>() / strong.len() as f64;
+    let sub = DiskProblem {
+        betas: pick(&p.betas),
+        free: if p.free.is_empty() {
+            Vec::new()
+        } else {
+            strong.iter().map(|&k| p.free[k]).collect()
+        },
+        shape: strong.iter().map(|&k| p.shape[k] / mean).collect(),
+        ..p.clone()
+    };
+    let Some(sub_fit) = Fit::new(&sub, plane, w, h, stride) else {
+        return Vec::new();
+    };
+    let scales: Vec<f64> = match g2_scale(&sub, plane, w, h) {
+        Some(s) if !whole_ladder => [0.5, 0.7, 1.0, 1.4, 2.0].iter().map(|k| k * s).collect(),
+        _ => fringe_scales(sub.fsigma, sub.radius / sub.px_per_m),
+    };
+    search_all(&sub_fit, ladder(&sub_fit, &sub, &scales), 2)
+        .into_iter()
+        .map(|(_, y, _)| {
+            let forces = sub_fit.to_forces(&y);
+            let mut whole = vec![0.0; 2 * p.betas.len()];
+            for (slot, &k) in strong.iter().enumerate() {
+                whole[2 * k] = forces[2 * slot];
+                whole[2 * k + 1] = forces[2 * slot + 1];
+            }
+            // The body force is the last coordinate where there is one.
+            whole.push(sub_fit.body_force(&y));
+            fit.descend(fit.of_forces(&whole))
+        })
+        .collect()
+}
+
+/// Coarse minima worth polishing on every pixel: those within [`POLISH_REACH`] of `best` (the
+/// best coarse residual), each differing from every one kept before it by more than 2% of its
+/// forces (starts that fell into the same minimum are polished once). In the order given.
+pub(super) fn distinct(minima: &[DiskSolution], best: f64) -> Vec<&DiskSolution> {
+    let mut kept: Vec<&DiskSolution> = Vec::new();
+    for m in minima.iter().filter(|m| m.residual <= POLISH_REACH * best) {
+        let f = m.forces();
+        let norm = f.iter().map(|v| v * v).sum::<f64>().sqrt();
+        let new = kept.iter().all(|k| {
+            let d = k
+                .forces()
+                .iter()
+                .zip(&f)
+                .map(|(a, b)| (a - b).powi(2))
+                .sum::<f64>();
+            d.sqrt() > 0.02 * norm
+        });
+        if new {
+            kept.push(m);
+        }
+    }
+    kept
+}
+
+/// How much worse than the best coarse residual a coarse minimum may fit and still be polished
+/// on every pixel: the coarse pixels rank minima well, if not perfectly.
+pub const POLISH_REACH: f64 = 1.25;
+
+/// Pixels of the coarse fits: every `COARSE`-th of each row and column of a disk of up to
+/// [`COARSE_RADIUS`] pixels.
+pub const COARSE: usize = 3;
+
+/// Radius [px] up to which the coarse fits take every [`COARSE`]-th pixel; larger disks a
+/// sparser grid of about as many pixels (their fringes are as many pixels wider).
+pub const COARSE_RADIUS: f64 = 50.0;
+
+/// The coarse stride of a disk of `radius` pixels, and the whole ladder's (one finer).
+pub(super) fn coarse_stride(radius: f64, whole_ladder: bool) -> usize {
+    let s = ((radius / COARSE_RADIUS) * COARSE as f64)
+        .round()
+        .max(COARSE as f64) as usize;
+    if whole_ladder {
+        s - 1
+    } else {
+        s
+    }
+}
