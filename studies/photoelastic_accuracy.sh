@@ -3,14 +3,18 @@
 #
 #   studies/photoelastic_accuracy.sh [OUT_DIR] [RADII_PX...]      (default: pe_accuracy 40 50 75)
 #
-# One pendulum run; frames 1 and 3 seen through three windows (both corners and the middle of
-# the floor: walls, floor, 2-6 contacts a disk); each rendered at every radius in pixels with
-# fsigma 20 N/m and camera noise 0, 0.05 and 0.11 of full scale (SNR 3: the fringes' pixel
-# spread is about 0.33), then all six pictures of a set solved in one call (--independent:
-# they are not a sequence). Prints a table of |dF| / mean disk force over the disks the border
-# does not cut (median, P90, failed = worst contact off by more than 25% or left unsolved) and
-# the time per disk. REGOLITH (default: regolith on the PATH) names the binary; THREADS
-# (default 1) the solver's threads.
+# BED=pendulum (default): one pendulum run (a lattice bed); frames 1 and 3 seen through three
+# windows (both corners and the middle of the floor: walls, floor, 2-6 contacts a disk), fsigma
+# 20 N/m (FSIGMA): fringe orders at the disks' centres up to about 0.3.
+# BED=impact: the impact built-in's poured bidisperse bed (2.5 and 3.5 mm disks) at rest,
+# frames 152 and 162, windows at the left floor corner, the middle of the floor and 8 cm up;
+# fsigma 60 N/m: orders at the centres median 0.5, up to about 4 (radii: the mean grain's).
+# Each set is rendered at every radius in pixels with camera noise 0, 0.05 and 0.11 of full
+# scale (SNR 3: the fringes' pixel spread is about 0.33), then all six pictures of a set solved
+# in one call (--independent: they are not a sequence). Prints a table of |dF| / mean disk
+# force over the disks the border does not cut (median, P90, failed = worst contact off by more
+# than 25% or left unsolved) and the time per disk. REGOLITH (default: regolith on the PATH)
+# names the binary; THREADS (default 1) the solver's threads.
 set -euo pipefail
 B=${REGOLITH:-regolith}
 OUT=${1:-pe_accuracy}
@@ -18,8 +22,20 @@ shift || true
 RADII=${*:-40 50 75}
 mkdir -p "$OUT"
 cd "$OUT"
-[ -d pend ] || "$B" run pendulum -q --out pend --set settle_time=0.02 --set duration=0.03 \
-    --set output.frames=0.01 --set 'output.frame_formats=["vtp", "contacts"]' >/dev/null
+BED=${BED:-pendulum}
+case "$BED" in
+  pendulum)
+    [ -d pend ] || "$B" run pendulum -q --out pend --set settle_time=0.02 --set duration=0.03 \
+        --set output.frames=0.01 --set 'output.frame_formats=["vtp", "contacts"]' >/dev/null
+    FRAMES=1,3; FSIGMA=${FSIGMA:-20}
+    VIEWS="-0.002,0.04,-0.002,0.03 0.26,0.30,-0.002,0.03 0.525,0.567,-0.002,0.03" ;;
+  impact)
+    [ -d pend ] || "$B" run impact -q --out pend --set duration=0.01 --set output.frames=0.005 \
+        --set 'output.frame_formats=["vtp", "contacts"]' >/dev/null
+    FRAMES=152,162; FSIGMA=${FSIGMA:-60}
+    VIEWS="-0.002,0.04,-0.002,0.03 0.19,0.23,-0.002,0.03 0.19,0.23,0.08,0.11" ;;
+  *) echo "BED=$BED: allowed pendulum or impact" >&2; exit 2 ;;
+esac
 echo "| radius [px] | noise | whole disks | median | P90 | failed | all disks failed | ms per disk (threads: ${THREADS:-1}) |"
 echo "|---|---|---|---|---|---|---|---|"
 for r in $RADII; do
@@ -28,10 +44,10 @@ for r in $RADII; do
     rm -rf "$set_dir" "solved_${r}_${noise}"
     mkdir -p "$set_dir"
     w=0
-    for x in -0.002,0.04 0.26,0.30 0.525,0.567; do
+    for view in $VIEWS; do
       w=$((w + 1))
-      "$B" photoelastic render pend --frames 1,3 --px-per-radius "$r" --fsigma 20 \
-          --noise "$noise" --seed 7 "--view=$x,-0.002,0.03" -q >/dev/null
+      "$B" photoelastic render pend --frames "$FRAMES" --px-per-radius "$r" --fsigma "$FSIGMA" \
+          --noise "$noise" --seed 7 "--view=$view" -q >/dev/null
       for f in pend/photoelastic/*.png; do
         b=$(basename "$f" .png)
         cp "$f" "$set_dir/w${w}_$b.png"
