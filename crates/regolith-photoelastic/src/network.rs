@@ -438,7 +438,7 @@ fn mean_normal(disks: &[NetworkDisk]) -> f64 {
 /// contact a solved disk has, `|dF| / mean disk force` of its force (a contact the truth does
 /// not have should carry none); a contact found on the rim (a wall, a body, or a disk without a
 /// centre) is matched to the truth's nearest such one within 20 degrees. Also the disks judged
-/// (every loaded disk of the truth that was found) and those failed: worst contact off by more
+/// (every disk of the truth with two or more loaded contacts that was found) and those failed: worst contact off by more
 /// than 25%, a contact of the truth not found, or the disk left unsolved (its worst error is
 /// then infinite). `whole_only`: only disks the border does not cut.
 pub fn score(
@@ -467,6 +467,10 @@ pub fn score(
             continue;
         };
         let tcs = td["contacts"].as_array()?;
+        // A disk held by one contact (and its weight) is not a force-balance problem.
+        if tcs.len() < 2 {
+            continue;
+        }
         let mean =
             tcs.iter().filter_map(|c| c["force"].as_f64()).sum::<f64>() / tcs.len().max(1) as f64;
         if mean <= 0.0 {
@@ -551,7 +555,7 @@ pub struct Score {
     /// `|dF| / mean disk force` of each contact of the solved disks and of each contact of the
     /// truth they missed.
     pub errors: Vec<f64>,
-    /// Disks judged (found, and loaded in the truth).
+    /// Disks judged (found, and held by two or more contacts in the truth).
     pub judged: usize,
     /// Of those, disks whose worst contact is off by more than 25%.
     pub failed: usize,
