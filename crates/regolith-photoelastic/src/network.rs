@@ -83,6 +83,12 @@ pub struct Candidate {
     pub beta: f64,
 }
 
+/// The angle between two directions [rad], 0 to pi (either way round the rim).
+pub fn angle_gap(a: f64, b: f64) -> f64 {
+    let d = (a - b).rem_euclid(std::f64::consts::TAU);
+    d.min(std::f64::consts::TAU - d)
+}
+
 /// Angular step of the rim scan for wall and body contacts [rad] (2 degrees).
 const RIM_STEP: f64 = std::f64::consts::PI / 90.0;
 
@@ -186,10 +192,6 @@ fn rim_peaks(
     let g: Vec<f64> = (0..n)
         .map(|k| contact_g2(plane, w, h, c, k as f64 * RIM_STEP).g2 / disk)
         .collect();
-    let gap = |a: f64, b: f64| {
-        let d = (a - b).rem_euclid(2.0 * PI);
-        d.min(2.0 * PI - d)
-    };
     // A peak is the largest value within 20 degrees either side.
     let reach = 10;
     let mut out = Vec::new();
@@ -203,8 +205,10 @@ fn rim_peaks(
             continue;
         }
         let beta = peak_centre(&g, k) * RIM_STEP;
-        let apart = |b: f64| gap(beta, b) > 10f64.to_radians();
-        if blocked.iter().all(|&b| gap(beta, b) > 40f64.to_radians())
+        let apart = |b: f64| angle_gap(beta, b) > 10f64.to_radians();
+        if blocked
+            .iter()
+            .all(|&b| angle_gap(beta, b) > 40f64.to_radians())
             && out.iter().all(|&b| apart(b))
         {
             out.push(beta);
@@ -250,26 +254,18 @@ impl Warm {
 
     /// The previous angle of the contact within 15 degrees of `beta`.
     fn angle_near(&self, beta: f64) -> Option<f64> {
-        let gap = |a: f64, b: f64| {
-            let d = (a - b).rem_euclid(std::f64::consts::TAU);
-            d.min(std::f64::consts::TAU - d)
-        };
         self.contacts
             .iter()
             .map(|c| c.0)
-            .filter(|&c| gap(c, beta) < 15f64.to_radians())
-            .min_by(|a, b| gap(*a, beta).total_cmp(&gap(*b, beta)))
+            .filter(|&c| angle_gap(c, beta) < 15f64.to_radians())
+            .min_by(|a, b| angle_gap(*a, beta).total_cmp(&angle_gap(*b, beta)))
     }
 
     /// Forces (normal, tangential interleaved) for contacts at `betas`: each the previous
     /// contact within 15 degrees, a new one none; None where a previous contact is gone (the
     /// network changed: search afresh).
     fn forces_for(&self, betas: &[f64]) -> Option<Vec<f64>> {
-        let gap = |a: f64, b: f64| {
-            let d = (a - b).rem_euclid(std::f64::consts::TAU);
-            d.min(std::f64::consts::TAU - d)
-        };
-        let near = |b: f64, c: f64| gap(b, c) < 15f64.to_radians();
+        let near = |b: f64, c: f64| angle_gap(b, c) < 15f64.to_radians();
         if !self
             .contacts
             .iter()
@@ -452,10 +448,6 @@ pub fn score(
     let mut errors = Vec::new();
     let mut worst_of = vec![f64::NAN; network.disks.len()];
     let (mut judged, mut failed) = (0, 0);
-    let gap = |a: f64, b: f64| {
-        let d = (a - b).rem_euclid(std::f64::consts::TAU);
-        d.min(std::f64::consts::TAU - d)
-    };
     for (d, nd) in network.disks.iter().enumerate() {
         if whole_only && centres[d].edge {
             continue;
@@ -509,7 +501,7 @@ pub fn score(
                                     .map_or(true, |id| !id_of.contains(&Some(id)))
                             })
                         })
-                        .filter_map(|(q, t)| Some((q, gap(-t["beta"].as_f64()?, beta))))
+                        .filter_map(|(q, t)| Some((q, angle_gap(-t["beta"].as_f64()?, beta))))
                         .filter(|&(_, g)| g < 20f64.to_radians())
                         .min_by(|a, b| a.1.total_cmp(&b.1))
                         .map(|(q, _)| q)

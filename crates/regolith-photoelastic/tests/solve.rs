@@ -15,10 +15,10 @@ fn random_disk(rng: &mut SplitMix, z: usize) -> Option<Vec<RimContact>> {
     let mut betas: Vec<f64> = Vec::new();
     while betas.len() < z {
         let b = 2.0 * PI * rng.uniform();
-        if betas.iter().all(|&c| {
-            let d = (b - c).rem_euclid(2.0 * PI);
-            d.min(2.0 * PI - d) > 0.7
-        }) {
+        if betas
+            .iter()
+            .all(|&c| regolith_photoelastic::network::angle_gap(b, c) > 0.7)
+        {
             betas.push(b);
         }
     }

@@ -314,24 +314,20 @@ pub(super) fn sparse_minima(
 /// best coarse residual), each differing from every one kept before it by more than 2% of its
 /// forces (starts that fell into the same minimum are polished once). In the order given.
 pub(super) fn distinct(minima: &[DiskSolution], best: f64) -> Vec<&DiskSolution> {
-    let mut kept: Vec<&DiskSolution> = Vec::new();
+    // Each kept minimum with its forces, built once.
+    let mut kept: Vec<(&DiskSolution, Vec<f64>)> = Vec::new();
     for m in minima.iter().filter(|m| m.residual <= POLISH_REACH * best) {
         let f = m.forces();
         let norm = f.iter().map(|v| v * v).sum::<f64>().sqrt();
-        let new = kept.iter().all(|k| {
-            let d = k
-                .forces()
-                .iter()
-                .zip(&f)
-                .map(|(a, b)| (a - b).powi(2))
-                .sum::<f64>();
+        let new = kept.iter().all(|(_, k)| {
+            let d = k.iter().zip(&f).map(|(a, b)| (a - b).powi(2)).sum::<f64>();
             d.sqrt() > 0.02 * norm
         });
         if new {
-            kept.push(m);
+            kept.push((m, f));
         }
     }
-    kept
+    kept.into_iter().map(|(m, _)| m).collect()
 }
 
 /// How much worse than the best coarse residual a coarse minimum may fit and still be polished
