@@ -4,7 +4,7 @@
 
 use crate::centres::Centre;
 use crate::gradient::{contact_g2, disk_g2, rim_floor};
-use crate::solve::{solve_disk, solve_disk_warm, DiskProblem, DiskSolution};
+use crate::solve::{solve_disk, solve_disk_at_gain, solve_disk_warm, DiskProblem, DiskSolution};
 use rayon::prelude::*;
 
 /// How contacts are found and disks fitted.
@@ -372,6 +372,7 @@ pub fn solve_network_from(
             }
         })
         .collect();
+    let disks = at_image_gain(disks, centres, plane, w, h, opts);
     let side = |d: usize, k: usize| -> Option<(f64, f64)> {
         let disk = &disks[d];
         let s = disk.solution.as_ref()?;
@@ -418,6 +419,74 @@ pub fn solve_network_from(
         })
         .collect();
     Network { disks, contacts }
+}
+
+/// A disk whose pixels spread less than this share of the image's gain is dim: below a fringe
+/// its own gain trades against its forces (the intensity grows as `b F^2`).
+pub const DIM_SPREAD: f64 = 0.1;
+
+/// The image's gain: the median gain of the disks that fix their own (pixels spread at least
+/// [`DIM_SPREAD`] of full scale, residual within a quarter of that spread); `None` where no
+/// disk does.
+pub fn image_gain(disks: &[NetworkDisk]) -> Option<f64> {
+    let mut gains: Vec<f64> = disks
+        .iter()
+        .filter_map(|d| d.solution.as_ref())
+        .filter(|s| s.spread >= DIM_SPREAD && s.residual <= 0.25 * s.spread && s.gain > 0.0)
+        .map(|s| s.gain)
+        .collect();
+    if gains.is_empty() {
+        return None;
+    }
+    gains.sort_by(f64::total_cmp);
+    Some(gains[gains.len() / 2])
+}
+
+/// The dim disks fitted again with the image's gain ([`image_gain`]) held, from their own
+/// answer rescaled to it (forces as the root of the gains' ratio); the others as they were.
+fn at_image_gain(
+    mut disks: Vec<NetworkDisk>,
+    centres: &[Centre],
+    plane: &[f32],
+    w: usize,
+    h: usize,
+    opts: &SolveOptions,
+) -> Vec<NetworkDisk> {
+    let Some(gain) = image_gain(&disks) else {
+        return disks;
+    };
+    disks.par_iter_mut().enumerate().for_each(|(d, nd)| {
+        let Some(own) = nd.solution.as_ref() else {
+            return;
+        };
+        if own.spread >= DIM_SPREAD * gain {
+            return;
+        }
+        let started = std::time::Instant::now();
+        let c = &centres[d];
+        let problem = DiskProblem {
+            centre: [c.x, c.y],
+            radius: c.r,
+            betas: nd.betas.clone(),
+            shape: Vec::new(),
+            body: opts.body,
+            fsigma: opts.fsigma,
+            px_per_m: opts.px_per_m,
+            supersample: opts.supersample,
+            free: Vec::new(),
+        };
+        let scale = if own.gain > 0.0 {
+            (own.gain / gain).sqrt()
+        } else {
+            1.0
+        };
+        let start: Vec<f64> = own.forces().iter().map(|f| f * scale).collect();
+        if let Some(s) = solve_disk_at_gain(&problem, plane, w, h, &start, gain) {
+            nd.solution = Some(s);
+        }
+        nd.seconds += started.elapsed().as_secs_f64();
+    });
+    disks
 }
 
 /// Mean normal force over every solved disk's contacts (the scale of a mismatch).

@@ -73,6 +73,9 @@ pub(super) struct Fit {
     pub(super) resp: Responses,
     pub(super) kappa: f64,
     pub(super) z: usize,
+    /// The gain `b` held fixed (the image's, for a disk too dim to fix its own: see
+    /// [`solve_disk_at_gain`]); `None`: each disk's own, in closed form.
+    pub(super) gain: Option<f64>,
 }
 
 impl Fit {
@@ -105,7 +108,23 @@ impl Fit {
             resp,
             kappa,
             z,
+            gain: None,
         })
+    }
+
+    /// `a` and `b` of `O ~ a + b I` (b fixed where [`Fit::gain`] is given) and the sum of
+    /// squared residuals.
+    pub(super) fn gain_offset(&self, i: &[f64]) -> (f64, f64, f64) {
+        let observed = &self.resp.observed;
+        match self.gain {
+            None => gain_offset(observed, i),
+            Some(b) => {
+                let n = observed.len() as f64;
+                let a = sum_by(observed, i, |o, v| o - b * v) / n;
+                let ss = sum_by(observed, i, |o, v| (o - a - b * v).powi(2));
+                (a, b, ss)
+            }
+        }
     }
 
     /// Forces (normal, tangential interleaved) of null-space coordinates.
@@ -139,7 +158,7 @@ impl Fit {
     }
 
     pub(super) fn cost(&self, y: &[f64]) -> f64 {
-        gain_offset(&self.resp.observed, &model(&self.resp, y, self.kappa, None)).2
+        self.gain_offset(&model(&self.resp, y, self.kappa, None)).2
     }
 
     /// Levenberg-Marquardt from `y`: the cost, the coordinates and the iterations taken.
@@ -150,7 +169,7 @@ impl Fit {
         let mut jac = Vec::new();
         let mut y = start;
         let mut i_model = model(resp, &y, kappa, Some(&mut slopes));
-        let (mut a, mut b, mut cost) = gain_offset(&resp.observed, &i_model);
+        let (mut a, mut b, mut cost) = self.gain_offset(&i_model);
         let mut lambda = 1e-3;
         let mut iterations = 0;
         let mut residual = vec![0.0; pixels];
@@ -188,7 +207,7 @@ impl Fit {
                     continue;
                 }
                 let ti = model(resp, &trial, kappa, Some(&mut trial_slopes));
-                let (ta, tb, tc) = gain_offset(&resp.observed, &ti);
+                let (ta, tb, tc) = self.gain_offset(&ti);
                 if tc < cost {
                     let rel = (cost - tc) / cost.max(1e-300);
                     y = trial;
@@ -211,7 +230,7 @@ impl Fit {
     pub(super) fn solution(&self, cost: f64, y: &[f64], iterations: usize) -> DiskSolution {
         let resp = &self.resp;
         let i_model = model(resp, y, self.kappa, None);
-        let (a, b, _) = gain_offset(&resp.observed, &i_model);
+        let (a, b, _) = self.gain_offset(&i_model);
         let x = self.to_forces(y);
         let n = resp.observed.len() as f64;
         let mean = resp.observed.iter().sum::<f64>() / n;
@@ -262,6 +281,22 @@ pub(super) fn solve_disk_warm_at(
     stride: usize,
 ) -> Option<DiskSolution> {
     warm_on(&Fit::new(problem, plane, w, h, stride)?, forces)
+}
+
+/// [`solve_disk_warm`] with the gain `b` of `a + b I` held at `gain` (the offset still free): for
+/// a disk too dim to fix its own. Below a fringe the intensity grows as `b F^2`, so a disk's
+/// own gain trades against its forces; the image's gain, from its bright disks, does not.
+pub fn solve_disk_at_gain(
+    problem: &DiskProblem,
+    plane: &[f32],
+    w: usize,
+    h: usize,
+    forces: &[f64],
+    gain: f64,
+) -> Option<DiskSolution> {
+    let mut fit = Fit::new(problem, plane, w, h, 1)?;
+    fit.gain = Some(gain);
+    warm_on(&fit, forces)
 }
 
 /// One descent of a prepared fit from given forces (as [`solve_disk_warm`]).

@@ -10,12 +10,14 @@
 //!
 //! Coordinates are pixels (x right, y down); the caller turns angles into the physical frame.
 
+mod count;
 mod fit;
 mod model;
 mod scale;
 mod search;
 
-pub use fit::solve_disk_warm;
+pub use count::{counted_forces, FRINGE_SPACING, PROFILE_REACH};
+pub use fit::{solve_disk_at_gain, solve_disk_warm};
 pub use model::SUPERSAMPLE_REACH;
 pub use scale::{fringe_scales, g2_scale};
 pub use search::{
@@ -159,9 +161,15 @@ pub fn balance_null_space_with(betas: &[f64], body: Option<[f64; 2]>) -> Vec<Vec
 /// 112 px square; the plane and the matching problem (pixel frame, no body force).
 #[cfg(test)]
 pub(crate) fn rendered_pair(alpha: f64) -> (Vec<f32>, DiskProblem) {
+    rendered_pair_at(alpha, 140.0)
+}
+
+/// [`rendered_pair`] with fringe value `fs` [N/m per fringe].
+#[cfg(test)]
+pub(crate) fn rendered_pair_at(alpha: f64, fs: f64) -> (Vec<f32>, DiskProblem) {
     use crate::render::{render, Camera, Colour, Disk, Optics, Scene, View};
     use crate::stress::{Field, RimContact};
-    let (r, fs, rp) = (0.007, 140.0, 50.0);
+    let (r, rp) = (0.007, 50.0);
     let ppm = rp / r;
     let c = [0.5, 0.5 + std::f64::consts::PI].map(|beta| RimContact {
         beta,
@@ -226,6 +234,24 @@ mod tests {
                 (s as f64 - es).abs() < 1e-6 && (c as f64 - ec).abs() < 1e-6,
                 "{t}: {s} {es} {c} {ec}"
             );
+        }
+    }
+
+    #[test]
+    fn a_dim_disks_forces_are_found_at_the_images_gain_not_at_its_own() {
+        // 1 N pairs with fsigma 3000: 0.06 fringes at the centre, the intensity as F^2.
+        let (plane, problem) = rendered_pair_at(0.0, 3000.0);
+        let start = [2.0, 0.0, 2.0, 0.0];
+        let own = solve_disk_warm(&problem, &plane, 112, 112, &start).expect("fit");
+        let held = solve_disk_at_gain(&problem, &plane, 112, 112, &start, 1.0).expect("fit");
+        // Its own gain trades against the force: the start's scale stays wrong.
+        assert!(
+            (own.normal[0] - 1.0).abs() > 0.3,
+            "own gain: {:?}",
+            own.normal
+        );
+        for f in &held.normal {
+            assert!((f - 1.0).abs() < 0.02, "image gain: {:?}", held.normal);
         }
     }
 

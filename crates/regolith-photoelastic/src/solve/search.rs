@@ -31,12 +31,13 @@ pub fn solve_disk(
     w: usize,
     h: usize,
 ) -> Option<(DiskProblem, DiskSolution)> {
-    // Every minimum the coarse search found, best first.
-    let coarse = |p: &DiskProblem, whole_ladder: bool| -> Vec<DiskSolution> {
+    // Every minimum the coarse search found, best first, and the counted starts where it
+    // counted.
+    let coarse = |p: &DiskProblem, whole_ladder: bool| -> (Vec<DiskSolution>, Vec<Vec<f64>>) {
         // The whole ladder on a finer grid: the coarse one can alias a fringe order away.
         let stride = coarse_stride(p.radius, whole_ladder);
         let Some(fit) = Fit::new(p, plane, w, h, stride) else {
-            return Vec::new();
+            return (Vec::new(), Vec::new());
         };
         let radius_m = p.radius / p.px_per_m;
         let mut found = g2_scale(p, plane, w, h).map_or(Vec::new(), |s| {
@@ -45,6 +46,7 @@ pub fn solve_disk(
         });
         let spread = fit.solution(0.0, &vec![0.0; fit.basis.len()], 0).spread;
         let n = fit.resp.observed.len() as f64;
+        let mut counted = Vec::new();
         if whole_ladder
             || found
                 .first()
@@ -52,13 +54,25 @@ pub fn solve_disk(
         {
             let scales = fringe_scales(p.fsigma, radius_m);
             found.extend(search_all(&fit, ladder(&fit, p, &scales), 4));
+            if !whole_ladder {
+                // Fringes the G^2 shapes do not rank: each contact's force counted.
+                counted = counted_forces(p, plane, w, h);
+                let starts = counted
+                    .iter()
+                    .map(|x| fit.of_forces(x))
+                    .filter(|y| fit.compressive(y))
+                    .map(|y| (fit.cost(&y), y))
+                    .collect();
+                found.extend(search_all(&fit, starts, 2));
+            }
             found.sort_by(|a, b| a.0.total_cmp(&b.0));
         }
         found.extend(sparse_minima(&fit, p, plane, w, h, stride, whole_ladder));
         found.sort_by(|a, b| a.0.total_cmp(&b.0));
-        found.iter().map(|f| fit.solution(f.0, &f.1, f.2)).collect()
+        let minima = found.iter().map(|f| fit.solution(f.0, &f.1, f.2)).collect();
+        (minima, counted)
     };
-    let minima = coarse(problem, false);
+    let (minima, counted) = coarse(problem, false);
     let first = minima.first()?.clone();
     let stride = coarse_stride(problem.radius, false);
     let (mut p, mut s) = refine_angles(problem, plane, w, h, first, stride);
@@ -98,9 +112,23 @@ pub fn solve_disk(
 
     let good = |f: &Option<DiskSolution>| f.as_ref().is_some_and(|f| f.residual <= 0.5 * f.spread);
     if !good(&fine) {
+        // Fringes too dense for the coarse pixels and the G^2 shapes: each contact's force
+        // counted along its normal, descended on every pixel.
+        for start in &counted {
+            if let Some(t) = fine_fit.as_ref().and_then(|f| warm_on(f, start)) {
+                if fine.as_ref().is_none_or(|f| t.residual < f.residual) {
+                    fine = Some(t);
+                }
+            }
+            if good(&fine) {
+                break;
+            }
+        }
+    }
+    if !good(&fine) {
         // The coarse pixels' best minima are not the fine one: the whole ladder, coarse, and
         // its best few polished on every pixel.
-        let more = coarse(&p, true);
+        let (more, _) = coarse(&p, true);
         for other in distinct(&more, best_coarse).into_iter().take(2) {
             if let Some(t) = fine_fit.as_ref().and_then(|f| warm_on(f, &other.forces())) {
                 if fine.as_ref().is_none_or(|f| t.residual < f.residual) {
