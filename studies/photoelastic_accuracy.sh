@@ -13,8 +13,9 @@
 # scale (SNR 3: the fringes' pixel spread is about 0.33), then all six pictures of a set solved
 # in one call (--independent: they are not a sequence). Prints a table of |dF| / mean disk
 # force over the disks the border does not cut (median, P90, failed = worst contact off by more
-# than 25% or left unsolved) and the time per disk. REGOLITH (default: regolith on the PATH)
-# names the binary; THREADS (default 1) the solver's threads.
+# than 25% or left unsolved), each disk's errors over its own mean force and, "of packing",
+# over the mean disk force of its picture, and the time per disk. REGOLITH (default: regolith
+# on the PATH) names the binary; THREADS (default 1) the solver's threads.
 set -euo pipefail
 B=${REGOLITH:-regolith}
 OUT=${1:-pe_accuracy}
@@ -36,8 +37,8 @@ case "$BED" in
     VIEWS="-0.002,0.04,-0.002,0.03 0.19,0.23,-0.002,0.03 0.19,0.23,0.08,0.11" ;;
   *) echo "BED=$BED: allowed pendulum or impact" >&2; exit 2 ;;
 esac
-echo "| radius [px] | noise | whole disks | median | P90 | failed | all disks failed | ms per disk (threads: ${THREADS:-1}) |"
-echo "|---|---|---|---|---|---|---|---|"
+echo "| radius [px] | noise | whole disks | median | P90 | failed | all disks failed | of packing: median | P90 | failed | ms per disk (threads: ${THREADS:-1}) |"
+echo "|---|---|---|---|---|---|---|---|---|---|---|"
 for r in $RADII; do
   for noise in 0 0.05 0.11; do
     set_dir="img_${r}_${noise}"
@@ -59,12 +60,15 @@ for r in $RADII; do
     python3 - "solved_${r}_${noise}/summary.json" "$r" "$noise" <<'EOF'
 import json, sys
 s = json.load(open(sys.argv[1]))
-print("| %s | %s | %d | %.2f%% | %.2f%% | %d (%.1f%%) | %d of %d | %.1f |" % (
+n = max(1, s["truth_whole_disks_judged"])
+print("| %s | %s | %d | %.2f%% | %.2f%% | %d (%.1f%%) | %d of %d | %.2f%% | %.2f%% | %d (%.1f%%) | %.1f |" % (
     sys.argv[2], sys.argv[3], s["truth_whole_disks_judged"],
     100 * s["truth_whole_median_error"], 100 * s["truth_whole_p90_error"],
-    s["truth_whole_disks_failed"],
-    100 * s["truth_whole_disks_failed"] / max(1, s["truth_whole_disks_judged"]),
-    s["truth_disks_failed"], s["truth_disks_judged"], 1000 * s["seconds_per_disk"]))
+    s["truth_whole_disks_failed"], 100 * s["truth_whole_disks_failed"] / n,
+    s["truth_disks_failed"], s["truth_disks_judged"],
+    100 * s["truth_whole_median_error_of_packing"], 100 * s["truth_whole_p90_error_of_packing"],
+    s["truth_whole_disks_failed_of_packing"], 100 * s["truth_whole_disks_failed_of_packing"] / n,
+    1000 * s["seconds_per_disk"]))
 EOF
   done
 done

@@ -256,6 +256,8 @@ pub fn cmd_solve(a: &SolveArgs) -> Result<(), CliError> {
     let mut truth_rows = String::from("frame,image,disk,id,edge,contacts,worst_error\n");
     // The same scores over the disks the border does not cut.
     let mut whole: (Vec<f64>, usize, usize) = (Vec::new(), 0, 0);
+    // Those errors over the packing's mean disk force, and the disks they fail.
+    let mut packing: (Vec<f64>, usize) = (Vec::new(), 0);
     let mut disk_count = 0;
     // Per frame, the disk pictured beside its fit (null: none).
     let mut pictured: Vec<Option<usize>> = Vec::new();
@@ -418,6 +420,8 @@ pub fn cmd_solve(a: &SolveArgs) -> Result<(), CliError> {
                 whole.0.extend(sc.errors);
                 whole.1 += sc.judged;
                 whole.2 += sc.failed;
+                packing.0.extend(sc.packing_errors);
+                packing.1 += sc.packing_failed;
             }
         }
         files.push((
@@ -470,6 +474,18 @@ pub fn cmd_solve(a: &SolveArgs) -> Result<(), CliError> {
         );
         summary.insert("truth_whole_disks_judged".into(), whole.1.into());
         summary.insert("truth_whole_disks_failed".into(), whole.2.into());
+        summary.insert(
+            "truth_whole_median_error_of_packing".into(),
+            stat(&mut packing.0, 0.5).into(),
+        );
+        summary.insert(
+            "truth_whole_p90_error_of_packing".into(),
+            stat(&mut packing.0, 0.9).into(),
+        );
+        summary.insert(
+            "truth_whole_disks_failed_of_packing".into(),
+            packing.1.into(),
+        );
     }
     let json = serde_json::to_string_pretty(&serde_json::Value::Object(summary.clone()))
         .unwrap_or_default();

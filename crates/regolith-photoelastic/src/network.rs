@@ -517,26 +517,32 @@ pub fn score(
     let mut errors = Vec::new();
     let mut worst_of = vec![f64::NAN; network.disks.len()];
     let (mut judged, mut failed) = (0, 0);
+    // The truth's disks held by two or more contacts, each its mean contact force.
+    let truth_of = |d: usize| -> Option<(&serde_json::Value, &Vec<serde_json::Value>, f64)> {
+        let td = disks
+            .iter()
+            .find(|t| t["id"].as_u64().map(|v| v as usize) == id_of[d])?;
+        let tcs = td["contacts"].as_array()?;
+        let mean =
+            tcs.iter().filter_map(|c| c["force"].as_f64()).sum::<f64>() / tcs.len().max(1) as f64;
+        (tcs.len() >= 2 && mean > 0.0).then_some((td, tcs, mean))
+    };
+    // The packing's scale: the mean of those disks' forces over the whole picture.
+    let means: Vec<f64> = (0..network.disks.len())
+        .filter_map(|d| truth_of(d).map(|t| t.2))
+        .collect();
+    let packing = means.iter().sum::<f64>() / means.len().max(1) as f64;
+    let mut packing_errors = Vec::new();
+    let mut packing_failed = 0;
     for (d, nd) in network.disks.iter().enumerate() {
         if whole_only && centres[d].edge {
             continue;
         }
-        let Some(td) = disks
-            .iter()
-            .find(|t| t["id"].as_u64().map(|v| v as usize) == id_of[d])
-        else {
+        // A disk held by one contact (and its weight) is not a force-balance problem.
+        let Some((_, tcs, mean)) = truth_of(d) else {
             continue;
         };
-        let tcs = td["contacts"].as_array()?;
-        // A disk held by one contact (and its weight) is not a force-balance problem.
-        if tcs.len() < 2 {
-            continue;
-        }
-        let mean =
-            tcs.iter().filter_map(|c| c["force"].as_f64()).sum::<f64>() / tcs.len().max(1) as f64;
-        if mean <= 0.0 {
-            continue;
-        }
+        let first = errors.len();
         let Some(sol) = &nd.solution else {
             // A loaded disk left unsolved has missed every force it carries.
             errors.extend(
@@ -546,6 +552,11 @@ pub fn score(
             judged += 1;
             failed += 1;
             worst_of[d] = f64::INFINITY;
+            let share = mean / packing;
+            packing_errors.extend(errors[first..].iter().map(|e| e * share));
+            if errors[first..].iter().any(|e| e * share > 0.25) {
+                packing_failed += 1;
+            }
             continue;
         };
         let mut matched = vec![false; tcs.len()];
@@ -601,12 +612,19 @@ pub fn score(
         if worst > 0.25 {
             failed += 1;
         }
+        let share = mean / packing;
+        packing_errors.extend(errors[first..].iter().map(|e| e * share));
+        if worst * share > 0.25 {
+            packing_failed += 1;
+        }
     }
     Some(Score {
         errors,
         judged,
         failed,
         worst: worst_of,
+        packing_errors,
+        packing_failed,
     })
 }
 
@@ -622,6 +640,12 @@ pub struct Score {
     pub failed: usize,
     /// Worst error per disk (NaN: not judged; infinite: judged but not solved).
     pub worst: Vec<f64>,
+    /// [`Score::errors`] over the packing's mean disk force instead of each disk's own (the
+    /// mean over the picture's disks held by two or more contacts): a nearly unloaded disk's error then weighs as
+    /// the force it misses, not as a share of its own.
+    pub packing_errors: Vec<f64>,
+    /// Disks whose worst contact is off by more than 25% of the packing's mean disk force.
+    pub packing_failed: usize,
 }
 
 #[cfg(test)]

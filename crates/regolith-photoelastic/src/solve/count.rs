@@ -40,20 +40,29 @@ struct Profile {
 
 /// Starts for [`solve_disk_warm`] from each contact's fringes (normal, tangential interleaved,
 /// the body force last where the problem has one); empty where no contact's normal can be
-/// read. First each profile's own count ([`free_phase_count`]), then after sweeps of one force
-/// at a time against the others' fields ([`best_force`], the most loaded contact first), the
-/// tangential forces between sweeps those that balance the normal ones ([`balancing`]). Both:
-/// the sweeps mend a count the others' fields bent, or, from a count gone wrong, wander.
+/// read. First each normal profile's own count ([`free_phase_count`]) with the tangential
+/// forces that balance it ([`balancing`]); then, after sweeps over the contacts (the most
+/// loaded first) that scan each normal force along its normal and each tangential force along
+/// rays [`SIDE_RAYS`] either side, against the others' fields ([`best_value`]), balanced
+/// again after each sweep. Both: the sweeps mend a count the others' fields bent, or, from a
+/// count gone wrong, wander.
 pub fn counted_forces(problem: &DiskProblem, plane: &[f32], w: usize, h: usize) -> Vec<Vec<f64>> {
     let z = problem.betas.len();
     let kappa = (2.0 / std::f64::consts::PI) * problem.px_per_m / problem.fsigma;
-    let profiles: Vec<Option<Profile>> = (0..z)
-        .map(|k| profile(problem, k, kappa, plane, w, h))
-        .collect();
-    if profiles.iter().all(Option::is_none) {
+    let read = |k: usize, offset: f64| profile(problem, k, offset, kappa, plane, w, h);
+    let normals: Vec<Option<Profile>> = (0..z).map(|k| read(k, 0.0)).collect();
+    if normals.iter().all(Option::is_none) {
         return Vec::new();
     }
-    let normal: Vec<f64> = profiles
+    let sides: Vec<Vec<Profile>> = (0..z)
+        .map(|k| {
+            [-SIDE_RAYS, SIDE_RAYS]
+                .into_iter()
+                .filter_map(|o| read(k, o))
+                .collect()
+        })
+        .collect();
+    let normal: Vec<f64> = normals
         .iter()
         .map(|p| {
             p.as_ref()
@@ -67,18 +76,36 @@ pub fn counted_forces(problem: &DiskProblem, plane: &[f32], w: usize, h: usize) 
     let mut starts = vec![forces.clone()];
     // Up to eight fringes at the centre of a diametric pair (one: kappa F = R / 2).
     let top = 4.0 * problem.radius / kappa;
+    let basis = balance_null_space_with(&problem.betas, problem.body);
     for _ in 0..SWEEPS {
         for &k in &order {
-            if let Some(p) = &profiles[k] {
-                forces[2 * k] = best_force(p, k, &forces, kappa, top);
+            if let Some(p) = &normals[k] {
+                let trials = normal_trials(top, kappa, p.r[0]);
+                forces[2 * k] = best_value(&[p], 2 * k, &forces, trials);
+            }
+            if !sides[k].is_empty() {
+                let n = forces[2 * k];
+                let trials = (-14..=14).map(|i| i as f64 * 0.05 * n);
+                let views: Vec<&Profile> = sides[k].iter().collect();
+                forces[2 * k + 1] = best_value(&views, 2 * k + 1, &forces, trials);
             }
         }
-        let normal: Vec<f64> = forces.iter().step_by(2).take(z).copied().collect();
-        forces = balancing(problem, &normal);
+        // The nearest balanced forces.
+        let coordinates: Vec<f64> = basis
+            .iter()
+            .map(|v| v.iter().zip(&forces).map(|(a, b)| a * b).sum())
+            .collect();
+        forces = (0..forces.len())
+            .map(|j| basis.iter().zip(&coordinates).map(|(v, c)| v[j] * c).sum())
+            .collect();
     }
     starts.push(forces);
     starts
 }
+
+/// Angle of the rays either side of a contact's normal that read its tangential force [rad]
+/// (25 degrees: there the order is `kappa |F_n cos 25 + F_t sin 25| / r`).
+const SIDE_RAYS: f64 = 25.0 * std::f64::consts::PI / 180.0;
 
 /// Forces for [`solve_disk_warm`] with the given normal forces: the tangential forces and the
 /// body force that balance them with the least sum of squares (normal, tangential
@@ -125,12 +152,14 @@ fn balancing(problem: &DiskProblem, n: &[f64]) -> Vec<f64> {
     out
 }
 
-/// Samples along contact `k`'s inward normal, every half pixel from the edge of its excluded
-/// disc to [`PROFILE_REACH`], each the mean of three rays, without those near another contact;
-/// `None` where a sample falls outside the picture or fewer than 12 remain.
+/// Samples along a ray from contact `k` at `offset` from its inward normal [rad], every half
+/// pixel from the edge of its excluded disc to [`PROFILE_REACH`], each the mean of three rays,
+/// without those near another contact or outside the fitted disc; `None` where a sample falls
+/// outside the picture or fewer than 12 remain.
 fn profile(
     problem: &DiskProblem,
     k: usize,
+    offset: f64,
     kappa: f64,
     plane: &[f32],
     w: usize,
@@ -156,7 +185,7 @@ fn profile(
     while r <= r1 {
         let at = |a: f64| [contacts[k][0] + r * a.cos(), contacts[k][1] + r * a.sin()];
         // Inward: from the contact point towards (and past) the centre.
-        let inward = beta + std::f64::consts::PI;
+        let inward = beta + std::f64::consts::PI + offset;
         let mut sum = 0.0;
         for spread in [-RAY_SPREAD, 0.0, RAY_SPREAD] {
             sum += bilinear(plane, w, h, at(inward + spread))?;
@@ -204,51 +233,90 @@ fn bilinear(plane: &[f32], w: usize, h: usize, p: [f64; 2]) -> Option<f64> {
     )
 }
 
-/// Contact `k`'s normal force, 0 to `top`, whose profile fits best with every other force as
-/// in `normal`: the smallest share of the resolved samples' variance left unexplained by
-/// `a + b I` (b > 0). Steps of a twentieth of a fringe at the nearest resolved sample.
-fn best_force(p: &Profile, k: usize, forces: &[f64], kappa: f64, top: f64) -> f64 {
-    let n = p.r.len();
-    // The other contacts' field along the profile.
-    let (mut ba, mut bb) = (vec![0.0; n], vec![0.0; n]);
-    for q in 0..p.fields.len() {
-        // Every force but this contact's normal one.
-        let (fn_, ft) = (if q == k { 0.0 } else { forces[2 * q] }, forces[2 * q + 1]);
-        for s in 0..n {
-            let f = &p.fields[q][s];
-            ba[s] += fn_ * f[0] + ft * f[2];
-            bb[s] += fn_ * f[1] + ft * f[3];
+/// The value of force `slot` (2k: contact k's normal force, 2k + 1: its tangential one) among
+/// `trials` whose profiles fit best with every other force as in `forces`: the least sum of
+/// squares left by `a + b I` (b > 0) over the samples of all `profiles` (one gain and offset);
+/// `forces[slot]` where none fits better than a constant.
+fn best_value(
+    profiles: &[&Profile],
+    slot: usize,
+    forces: &[f64],
+    trials: impl Iterator<Item = f64>,
+) -> f64 {
+    let k = slot / 2;
+    // The other forces' field along the profiles, and this contact's other force's.
+    let (mut ba, mut bb, mut own, mut r) = (Vec::new(), Vec::new(), Vec::new(), Vec::new());
+    let mut observed = Vec::new();
+    for p in profiles {
+        for s in 0..p.r.len() {
+            let (mut a, mut b) = (0.0, 0.0);
+            for (q, field) in p.fields.iter().enumerate() {
+                let f = &field[s];
+                let fn_ = if 2 * q == slot { 0.0 } else { forces[2 * q] };
+                let ft = if 2 * q + 1 == slot {
+                    0.0
+                } else {
+                    forces[2 * q + 1]
+                };
+                a += fn_ * f[0] + ft * f[2];
+                b += fn_ * f[1] + ft * f[3];
+            }
+            let f = &p.fields[k][s];
+            let normal = slot.is_multiple_of(2);
+            let (own_a, own_b) = if normal {
+                (f[0], f[1])
+            } else {
+                (f[2], f[3])
+            };
+            // This contact's field without the scanned force (for the fringes' crowding).
+            let other = forces[slot ^ 1];
+            let (ka, kb) = if normal {
+                (other * f[2], other * f[3])
+            } else {
+                (other * f[0], other * f[1])
+            };
+            ba.push(a);
+            bb.push(b);
+            own.push([own_a, own_b, ka, kb]);
+            r.push(p.r[s]);
+            observed.push(p.observed[s]);
         }
     }
-    let own = &p.fields[k];
-    let mut force = 0.0;
-    let mut model = Vec::with_capacity(n);
-    let mean = p.observed.iter().sum::<f64>() / n as f64;
-    let total: f64 = p.observed.iter().map(|v| (v - mean).powi(2)).sum();
+    let n = observed.len();
+    let mean = observed.iter().sum::<f64>() / n.max(1) as f64;
+    let total: f64 = observed.iter().map(|v| (v - mean).powi(2)).sum();
+    let (mut best, mut best_value) = (total, forces[slot]);
     if total <= 1e-12 {
-        return forces[2 * k];
+        return best_value;
     }
-    let (mut best, mut best_force) = (total, forces[2 * k]);
-    while force <= top {
-        model.clear();
+    let mut model = vec![0.0; n];
+    for value in trials {
         for s in 0..n {
-            let (a, b) = (force * own[s][0] + ba[s], force * own[s][1] + bb[s]);
+            let o = &own[s];
+            let (a, b) = (value * o[0] + ba[s], value * o[1] + bb[s]);
             let order = a.hypot(b);
+            // The contact's own order falls as 1 / r, so its fringes per pixel are order / r.
             // The pixel and the interpolation average a fringe (a box and a triangle along
-            // the ray): the contrast falls as sinc^3 of the fringes per pixel.
-            let nu = kappa * force / (p.r[s] * p.r[s]);
+            // the ray): the contrast falls as sinc^3 of that.
+            let nu = (value * o[0] + o[2]).hypot(value * o[1] + o[3]) / r[s];
             let contrast = sinc(nu).powi(3);
-            model.push(0.5 * (1.0 - contrast * (std::f64::consts::TAU * order).cos()));
+            model[s] = 0.5 * (1.0 - contrast * (std::f64::consts::TAU * order).cos());
         }
-        let (_, gain, ss) = super::fit::gain_offset(&p.observed, &model);
+        let (_, gain, ss) = super::fit::gain_offset(&observed, &model);
         if gain > 0.0 && ss < best {
-            (best, best_force) = (ss, force);
+            (best, best_value) = (ss, value);
         }
-        // A twentieth of a fringe at the nearest resolved sample.
-        let nearest = (FRINGE_SPACING * kappa * force).sqrt().max(p.r[0]);
-        force += 0.05 * nearest / kappa;
     }
-    best_force
+    best_value
+}
+
+/// Trial normal forces from 0 to `top` [N], in steps of a twentieth of a fringe where the
+/// fringes of the contact's own field are first resolved along a profile starting at `r0` px.
+fn normal_trials(top: f64, kappa: f64, r0: f64) -> impl Iterator<Item = f64> {
+    std::iter::successors(Some(0.0), move |&f: &f64| {
+        let nearest = (FRINGE_SPACING * kappa * f).sqrt().max(r0);
+        Some(f + 0.05 * nearest / kappa).filter(|&next| next <= top)
+    })
 }
 
 /// A profile's normal force counted as if the other contacts only shifted its phase: in
