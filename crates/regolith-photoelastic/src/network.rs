@@ -4,7 +4,9 @@
 
 use crate::centres::Centre;
 use crate::gradient::{contact_g2, disk_g2, rim_floor};
-use crate::solve::{solve_disk, solve_disk_at_gain, solve_disk_warm, DiskProblem, DiskSolution};
+use crate::solve::{
+    solve_disk, solve_disk_at_gain, solve_disk_warm, DiskProblem, DiskSolution, DIM_SPREAD,
+};
 use rayon::prelude::*;
 
 /// How contacts are found and disks fitted.
@@ -357,7 +359,8 @@ pub fn solve_network_from(
                 Some(ps) => Some(ps),
                 None => (contacts.len() >= 2)
                     .then(|| solve_disk(&problem, plane, w, h))
-                    .flatten(),
+                    .flatten()
+                    .map(|ps| merged_split_peaks(&problem, ps, plane, w, h)),
             };
             let (betas, solution) = match solved {
                 Some((p, s)) => (p.betas, Some(s)),
@@ -421,9 +424,71 @@ pub fn solve_network_from(
     Network { disks, contacts }
 }
 
-/// A disk whose pixels spread less than this share of the image's gain is dim: below a fringe
-/// its own gain trades against its forces (the intensity grows as `b F^2`).
-pub const DIM_SPREAD: f64 = 0.1;
+/// Largest angle between two rim contacts that may be one contact's split G^2 peak [rad]: a
+/// heavily loaded contact's fringes crowd past what the pixels resolve, so its G^2 dips at the
+/// contact and peaks either side.
+pub const SPLIT_PEAKS: f64 = 75.0 * std::f64::consts::PI / 180.0;
+
+/// Where a disk's fit leaves more than half its pixels' spread, the disk is not dim (see
+/// [`DIM_SPREAD`]: there noise, not a missed contact, leaves the residual) and two of its rim
+/// contacts lie within [`SPLIT_PEAKS`]: the disk solved again with the two as one contact midway (its angle
+/// refined by the fit), kept where it fits better. The second keeps its slot with no force.
+fn merged_split_peaks(
+    problem: &DiskProblem,
+    solved: (DiskProblem, DiskSolution),
+    plane: &[f32],
+    w: usize,
+    h: usize,
+) -> (DiskProblem, DiskSolution) {
+    let mut best = solved;
+    if best.1.residual <= 0.5 * best.1.spread
+        || best.1.spread < DIM_SPREAD
+        || problem.free.len() != problem.betas.len()
+    {
+        return best;
+    }
+    let z = problem.betas.len();
+    for a in 0..z {
+        for b in a + 1..z {
+            let (ba, bb) = (problem.betas[a], problem.betas[b]);
+            if !(problem.free[a] && problem.free[b]) || angle_gap(ba, bb) > SPLIT_PEAKS {
+                continue;
+            }
+            let d = (bb - ba + std::f64::consts::PI).rem_euclid(std::f64::consts::TAU)
+                - std::f64::consts::PI;
+            let keep: Vec<usize> = (0..z).filter(|&k| k != b).collect();
+            let mut merged = DiskProblem {
+                betas: keep.iter().map(|&k| problem.betas[k]).collect(),
+                free: keep.iter().map(|&k| problem.free[k]).collect(),
+                shape: Vec::new(),
+                ..problem.clone()
+            };
+            merged.betas[a] = ba + 0.5 * d;
+            let Some((mp, ms)) = solve_disk(&merged, plane, w, h) else {
+                continue;
+            };
+            if ms.residual >= best.1.residual {
+                continue;
+            }
+            // Back to every slot: the second contact where it was found, with no force.
+            let widen = |v: &[f64], at_b: f64| -> Vec<f64> {
+                let mut out = v.to_vec();
+                out.insert(b, at_b);
+                out
+            };
+            let mut p = mp.clone();
+            p.betas = widen(&mp.betas, bb);
+            p.free = problem.free.clone();
+            let s = DiskSolution {
+                normal: widen(&ms.normal, 0.0),
+                tangential: widen(&ms.tangential, 0.0),
+                ..ms
+            };
+            best = (p, s);
+        }
+    }
+    best
+}
 
 /// The image's gain: the median gain of the disks that fix their own (pixels spread at least
 /// [`DIM_SPREAD`] of full scale, residual within a quarter of that spread); `None` where no

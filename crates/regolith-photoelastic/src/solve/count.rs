@@ -10,6 +10,7 @@
 //! over the contacts. One-dimensional scans see every fringe order, where a descent over the
 //! whole disk is caught by the nearest.
 
+use super::model::sin_cos_turns;
 use super::*;
 
 /// Distance from the contact along its normal to which the profile is read, in disk radii
@@ -70,24 +71,65 @@ pub fn counted_forces(problem: &DiskProblem, plane: &[f32], w: usize, h: usize) 
                 .unwrap_or(0.0)
         })
         .collect();
+    let mut starts = vec![balancing(problem, &normal)];
+    // Sweeps from the own counts and from every contact alike at a ladder of forces (0.25 to
+    // 3 times the one that gives a fringe at the centre of a diametric pair): the sweeps can
+    // settle where a start leaves them, so the one whose profiles fit best is kept.
+    let one = 0.5 * problem.radius / kappa;
+    let mut swept: Option<(f64, Vec<f64>)> = None;
+    for level in std::iter::once(None).chain(LADDER.iter().map(|l| Some(l * one))) {
+        let from: Vec<f64> = match level {
+            None => normal.clone(),
+            Some(f) => vec![f; z],
+        };
+        let (cost, forces) = sweep(problem, &normals, &sides, kappa, &from);
+        if swept.as_ref().is_none_or(|s| cost < s.0) {
+            swept = Some((cost, forces));
+        }
+    }
+    starts.extend(swept.map(|s| s.1));
+    starts
+}
+
+/// Levels of the ladder of [`counted_forces`]'s sweeps, in forces of one fringe at the centre.
+const LADDER: [f64; 6] = [0.25, 0.5, 0.85, 1.3, 2.0, 3.0];
+
+/// [`SWEEPS`] sweeps over the contacts (the most loaded of `normal` first) from the normal
+/// forces `normal` (their tangential forces those that balance them): each normal force
+/// scanned along its normal profile, each tangential one along its side profiles, against
+/// the others' fields ([`best_value`]), balanced again after each sweep. The forces, and the
+/// sum of squares their profiles leave in the last sweep.
+fn sweep(
+    problem: &DiskProblem,
+    normals: &[Option<Profile>],
+    sides: &[Vec<Profile>],
+    kappa: f64,
+    normal: &[f64],
+) -> (f64, Vec<f64>) {
+    let z = problem.betas.len();
     let mut order: Vec<usize> = (0..z).collect();
     order.sort_by(|&a, &b| normal[b].total_cmp(&normal[a]));
-    let mut forces = balancing(problem, &normal);
-    let mut starts = vec![forces.clone()];
+    let mut forces = balancing(problem, normal);
     // Up to eight fringes at the centre of a diametric pair (one: kappa F = R / 2).
     let top = 4.0 * problem.radius / kappa;
     let basis = balance_null_space_with(&problem.betas, problem.body);
+    let mut cost = 0.0;
     for _ in 0..SWEEPS {
+        cost = 0.0;
         for &k in &order {
             if let Some(p) = &normals[k] {
                 let trials = normal_trials(top, kappa, p.r[0]);
-                forces[2 * k] = best_value(&[p], 2 * k, &forces, trials);
+                let (v, ss) = best_value(&[p], 2 * k, &forces, trials);
+                forces[2 * k] = v;
+                cost += ss;
             }
             if !sides[k].is_empty() {
                 let n = forces[2 * k];
                 let trials = (-14..=14).map(|i| i as f64 * 0.05 * n);
                 let views: Vec<&Profile> = sides[k].iter().collect();
-                forces[2 * k + 1] = best_value(&views, 2 * k + 1, &forces, trials);
+                let (v, ss) = best_value(&views, 2 * k + 1, &forces, trials);
+                forces[2 * k + 1] = v;
+                cost += ss;
             }
         }
         // The nearest balanced forces.
@@ -99,8 +141,7 @@ pub fn counted_forces(problem: &DiskProblem, plane: &[f32], w: usize, h: usize) 
             .map(|j| basis.iter().zip(&coordinates).map(|(v, c)| v[j] * c).sum())
             .collect();
     }
-    starts.push(forces);
-    starts
+    (cost, forces)
 }
 
 /// Angle of the rays either side of a contact's normal that read its tangential force [rad]
@@ -236,13 +277,13 @@ fn bilinear(plane: &[f32], w: usize, h: usize, p: [f64; 2]) -> Option<f64> {
 /// The value of force `slot` (2k: contact k's normal force, 2k + 1: its tangential one) among
 /// `trials` whose profiles fit best with every other force as in `forces`: the least sum of
 /// squares left by `a + b I` (b > 0) over the samples of all `profiles` (one gain and offset);
-/// `forces[slot]` where none fits better than a constant.
+/// `forces[slot]` where none fits better than a constant. With that sum of squares.
 fn best_value(
     profiles: &[&Profile],
     slot: usize,
     forces: &[f64],
     trials: impl Iterator<Item = f64>,
-) -> f64 {
+) -> (f64, f64) {
     let k = slot / 2;
     // The other forces' field along the profiles, and this contact's other force's.
     let (mut ba, mut bb, mut own, mut r) = (Vec::new(), Vec::new(), Vec::new(), Vec::new());
@@ -263,11 +304,7 @@ fn best_value(
             }
             let f = &p.fields[k][s];
             let normal = slot.is_multiple_of(2);
-            let (own_a, own_b) = if normal {
-                (f[0], f[1])
-            } else {
-                (f[2], f[3])
-            };
+            let (own_a, own_b) = if normal { (f[0], f[1]) } else { (f[2], f[3]) };
             // This contact's field without the scanned force (for the fringes' crowding).
             let other = forces[slot ^ 1];
             let (ka, kb) = if normal {
@@ -287,27 +324,30 @@ fn best_value(
     let total: f64 = observed.iter().map(|v| (v - mean).powi(2)).sum();
     let (mut best, mut best_value) = (total, forces[slot]);
     if total <= 1e-12 {
-        return best_value;
+        return (best_value, 0.0);
     }
     let mut model = vec![0.0; n];
     for value in trials {
         for s in 0..n {
             let o = &own[s];
             let (a, b) = (value * o[0] + ba[s], value * o[1] + bb[s]);
-            let order = a.hypot(b);
+            let order = (a * a + b * b).sqrt();
             // The contact's own order falls as 1 / r, so its fringes per pixel are order / r.
             // The pixel and the interpolation average a fringe (a box and a triangle along
             // the ray): the contrast falls as sinc^3 of that.
-            let nu = (value * o[0] + o[2]).hypot(value * o[1] + o[3]) / r[s];
+            let (oa, ob) = (value * o[0] + o[2], value * o[1] + o[3]);
+            let nu = (oa * oa + ob * ob).sqrt() / r[s];
             let contrast = sinc(nu).powi(3);
-            model[s] = 0.5 * (1.0 - contrast * (std::f64::consts::TAU * order).cos());
+            // cos(2 pi N), in the model's fast single precision (the scan only ranks trials).
+            let cos = sin_cos_turns(order as f32).1 as f64;
+            model[s] = 0.5 * (1.0 - contrast * cos);
         }
         let (_, gain, ss) = super::fit::gain_offset(&observed, &model);
         if gain > 0.0 && ss < best {
             (best, best_value) = (ss, value);
         }
     }
-    best_value
+    (best_value, best)
 }
 
 /// Trial normal forces from 0 to `top` [N], in steps of a twentieth of a fringe where the
@@ -390,13 +430,12 @@ fn explained_by_cosine(samples: &[(f64, f64)], f: f64) -> Option<f64> {
     Some(1.0 - ss / total)
 }
 
-/// `sin(pi x) / (pi x)`.
+/// `sin(pi x) / (pi x)`, in single precision.
 fn sinc(x: f64) -> f64 {
     if x.abs() < 1e-9 {
         1.0
     } else {
-        let px = std::f64::consts::PI * x;
-        px.sin() / px
+        sin_cos_turns((0.5 * x) as f32).0 as f64 / (std::f64::consts::PI * x)
     }
 }
 
@@ -418,6 +457,17 @@ mod tests {
                     assert!((f - alpha.cos()).abs() < within, "alpha {alpha}: {f}");
                 }
             }
+        }
+    }
+
+    #[test]
+    fn three_heavy_contacts_are_counted_within_a_few_percent() {
+        // About three fringes at the centre: the G^2 shapes no longer rank these.
+        let (plane, problem, truth) = super::super::tests::heavy_three();
+        let counted = counted_forces(&problem, &plane, 112, 112);
+        let swept = counted.last().expect("counted");
+        for (f, t) in swept.iter().zip(&truth).step_by(2) {
+            assert!((f - t).abs() < 0.04 * t, "{counted:?}");
         }
     }
 

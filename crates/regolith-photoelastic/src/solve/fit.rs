@@ -86,6 +86,19 @@ impl Fit {
         h: usize,
         stride: usize,
     ) -> Option<Fit> {
+        Fit::within(problem, plane, w, h, stride, None)
+    }
+
+    /// [`Fit::new`] on the pixels within a circle (centre, radius [px]) only: one contact's
+    /// neighbourhood, in the same unknowns as the whole disk's fit.
+    pub(super) fn within(
+        problem: &DiskProblem,
+        plane: &[f32],
+        w: usize,
+        h: usize,
+        stride: usize,
+        within: Option<([f64; 2], f64)>,
+    ) -> Option<Fit> {
         let z = problem.betas.len();
         if z < 2 {
             return None;
@@ -94,7 +107,7 @@ impl Fit {
         if basis.is_empty() {
             return None;
         }
-        let resp = responses(problem, &basis, plane, w, h, stride);
+        let resp = responses(problem, &basis, plane, w, h, stride, within);
         if resp.observed.len() < 4 * basis.len() + 8 {
             return None;
         }

@@ -25,6 +25,12 @@ pub use search::{
     POLISH_REACH, SHAPES, WEAK_SHAPE,
 };
 
+/// A disk whose pixels spread less than this (of full scale, times the image's gain where it
+/// is known) is dim: below a fringe its own gain trades against its forces (the intensity grows
+/// as `b F^2`), and noise, not a fringe order missed, sets its residual, so the searches for
+/// heavily loaded disks are not run on it.
+pub const DIM_SPREAD: f64 = 0.1;
+
 /// Fraction of the radius inside which pixels are fitted.
 pub const FIT_MASK: f64 = 0.96;
 
@@ -167,15 +173,22 @@ pub(crate) fn rendered_pair(alpha: f64) -> (Vec<f32>, DiskProblem) {
 /// [`rendered_pair`] with fringe value `fs` [N/m per fringe].
 #[cfg(test)]
 pub(crate) fn rendered_pair_at(alpha: f64, fs: f64) -> (Vec<f32>, DiskProblem) {
+    let c = [0.5, 0.5 + std::f64::consts::PI].map(|beta| (beta, 1.0, alpha));
+    rendered_disk(&c, fs)
+}
+
+/// A test disk as [`rendered_pair`] loaded by `contacts` (physical angle on the rim [rad],
+/// force [N], its angle from the normal [rad]) at fringe value `fs`.
+#[cfg(test)]
+pub(crate) fn rendered_disk(contacts: &[(f64, f64, f64)], fs: f64) -> (Vec<f32>, DiskProblem) {
     use crate::render::{render, Camera, Colour, Disk, Optics, Scene, View};
     use crate::stress::{Field, RimContact};
     let (r, rp) = (0.007, 50.0);
     let ppm = rp / r;
-    let c = [0.5, 0.5 + std::f64::consts::PI].map(|beta| RimContact {
-        beta,
-        force: 1.0,
-        alpha,
-    });
+    let c: Vec<RimContact> = contacts
+        .iter()
+        .map(|&(beta, force, alpha)| RimContact { beta, force, alpha })
+        .collect();
     let disk = Disk {
         centre: [0.0, 0.0],
         radius: r,
@@ -222,6 +235,20 @@ pub(crate) fn rendered_pair_at(alpha: f64, fs: f64) -> (Vec<f32>, DiskProblem) {
 mod tests {
     use super::model::sin_cos_turns;
     use super::*;
+
+    /// Three normal loads that balance (1 N at the top, 1.462 N at 200 and 340 degrees) at
+    /// fsigma 50: about three fringes at the centre, the poured bed's heaviest disks.
+    pub(crate) fn heavy_three() -> (Vec<f32>, DiskProblem, Vec<f64>) {
+        let d = std::f64::consts::PI / 180.0;
+        let loads = [
+            (90.0 * d, 1.0, 0.0),
+            (200.0 * d, 1.4619, 0.0),
+            (340.0 * d, 1.4619, 0.0),
+        ];
+        let (plane, problem) = rendered_disk(&loads, 50.0);
+        let truth = loads.iter().flat_map(|l| [l.1, 0.0]).collect();
+        (plane, problem, truth)
+    }
 
     #[test]
     fn the_fast_sine_and_cosine_are_the_library_ones() {

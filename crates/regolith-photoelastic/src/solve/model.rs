@@ -38,6 +38,7 @@ pub(super) fn responses(
     w: usize,
     h: usize,
     stride: usize,
+    within: Option<([f64; 2], f64)>,
 ) -> Responses {
     let params = basis.len();
     let fine = problem.supersample.max(1);
@@ -75,7 +76,9 @@ pub(super) fn responses(
                 .iter()
                 .map(|c| (px - c[0]).powi(2) + (py - c[1]).powi(2))
                 .fold(f64::INFINITY, f64::min);
-            if nearest2 < exclude2 {
+            if nearest2 < exclude2
+                || within.is_some_and(|(c, r)| (px - c[0]).powi(2) + (py - c[1]).powi(2) > r * r)
+            {
                 continue;
             }
             let ss = if nearest2 < reach2 { fine } else { 1 };
@@ -282,7 +285,7 @@ mod model_tests {
         let ppm = problem.px_per_m;
         let fs = problem.fsigma;
         let basis = balance_null_space(&problem.betas);
-        let resp = responses(&problem, &basis, &plane, 112, 112, 1);
+        let resp = responses(&problem, &basis, &plane, 112, 112, 1, None);
         let x = [1.0, 0.0, 1.0, 0.0];
         let y: Vec<f64> = basis
             .iter()

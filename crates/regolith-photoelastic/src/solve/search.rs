@@ -2,6 +2,7 @@
 //! rim angles refined, coarse to fine.
 
 use super::fit::{solve_disk_warm_at, warm_on, Fit};
+use super::model::model;
 use super::*;
 
 /// Shapes tried at each starting scale (the all-normal one and perturbations of it).
@@ -54,7 +55,7 @@ pub fn solve_disk(
         {
             let scales = fringe_scales(p.fsigma, radius_m);
             found.extend(search_all(&fit, ladder(&fit, p, &scales), 4));
-            if !whole_ladder {
+            if !whole_ladder && spread >= DIM_SPREAD {
                 // Fringes the G^2 shapes do not rank: each contact's force counted.
                 counted = counted_forces(p, plane, w, h);
                 let starts = counted
@@ -111,11 +112,18 @@ pub fn solve_disk(
     }
 
     let good = |f: &Option<DiskSolution>| f.as_ref().is_some_and(|f| f.residual <= 0.5 * f.spread);
-    if !good(&fine) {
-        // Fringes too dense for the coarse pixels and the G^2 shapes: each contact's force
-        // counted along its normal, descended on every pixel.
-        for start in &counted {
-            if let Some(t) = fine_fit.as_ref().and_then(|f| warm_on(f, start)) {
+    if !good(&fine) && !counted.is_empty() {
+        // Fringes too dense for the coarse pixels and the G^2 shapes (a disk that is not dim):
+        // each contact's force counted along its normal, and from those and the best answer
+        // yet, scans of each force on its contact's pixels ([`scanned`]), descended on every
+        // pixel.
+        let scan_fit = Fit::new(&p, plane, w, h, SCAN_STRIDE);
+        let best_yet = fine.as_ref().map(|f| f.forces());
+        for start in counted.iter().chain(&best_yet) {
+            let start = scan_fit
+                .as_ref()
+                .map_or(start.clone(), |f| scanned(&p, plane, w, h, f, start));
+            if let Some(t) = fine_fit.as_ref().and_then(|f| warm_on(f, &start)) {
                 if fine.as_ref().is_none_or(|f| t.residual < f.residual) {
                     fine = Some(t);
                 }
@@ -379,5 +387,145 @@ pub(super) fn coarse_stride(radius: f64, whole_ladder: bool) -> usize {
         s - 1
     } else {
         s
+    }
+}
+
+/// Pixels of the scans of [`scanned`]: every second of each row and column (finer than the
+/// coarse grid: the fringes near a heavily loaded contact are a few pixels apart).
+pub const SCAN_STRIDE: usize = 2;
+
+/// `forces` (as [`DiskSolution::forces`]) after sweeps of one-dimensional scans, each judged
+/// by the pixels near its contact alone (within [`SCAN_REACH`]; gain and offset their own,
+/// the gain positive): each contact's normal force (the most loaded first) from 0.5 to 1.5
+/// times its own, then its tangential force within half the mean normal force, each along the
+/// balanced direction that changes only it before balancing. A descent of the whole disk moves
+/// every force a little at once and, while some are fringes off, every change looks as bad; a
+/// contact's own pixels see its fringes line up.
+pub(super) fn scanned(
+    p: &DiskProblem,
+    plane: &[f32],
+    w: usize,
+    h: usize,
+    fit: &Fit,
+    forces: &[f64],
+) -> Vec<f64> {
+    let z = fit.z;
+    let width = forces.len();
+    let mut y = fit.of_forces(forces);
+    if !fit.compressive(&y) {
+        return forces.to_vec();
+    }
+    let local: Vec<Option<Fit>> = p
+        .betas
+        .iter()
+        .map(|b| {
+            let c = [
+                p.centre[0] + p.radius * b.cos(),
+                p.centre[1] + p.radius * b.sin(),
+            ];
+            Fit::within(
+                p,
+                plane,
+                w,
+                h,
+                SCAN_STRIDE,
+                Some((c, SCAN_REACH * p.radius)),
+            )
+        })
+        .collect();
+    // A local fit's cost, where its gain comes out positive.
+    let judged = |f: &Fit, y: &[f64]| -> f64 {
+        let (_, b, ss) = f.gain_offset(&model(&f.resp, y, f.kappa, None));
+        if b > 0.0 {
+            ss
+        } else {
+            f64::INFINITY
+        }
+    };
+    // The balanced direction of unknown j, scaled to change it by one.
+    let direction = |j: usize| -> Option<Vec<f64>> {
+        let mut e = vec![0.0; width];
+        e[j] = 1.0;
+        let d = fit.of_forces(&e);
+        let along = fit.to_forces(&d)[j];
+        (along > 1e-6).then(|| d.iter().map(|v| v / along).collect())
+    };
+    let start = fit.to_forces(&y);
+    let mut order: Vec<usize> = (0..z).collect();
+    order.sort_by(|&a, &b| start[2 * b].total_cmp(&start[2 * a]));
+    for _ in 0..SCAN_SWEEPS {
+        for &k in &order {
+            let Some(lf) = &local[k] else { continue };
+            for slot in [2 * k, 2 * k + 1] {
+                let Some(d) = direction(slot) else { continue };
+                let x = fit.to_forces(&y);
+                let mean = x.iter().step_by(2).sum::<f64>() / z as f64;
+                // Steps to try: the normal force within half its own (or a tenth of the mean)
+                // either side; the tangential force from -half to +half the mean normal force.
+                let (centre, half) = if slot % 2 == 0 {
+                    (0.0, 0.5 * x[slot].max(0.2 * mean))
+                } else {
+                    (-x[slot], 0.5 * mean)
+                };
+                let mut best = (judged(lf, &y), 0.0);
+                for i in -SCAN_STEPS..=SCAN_STEPS {
+                    let step = centre + half * i as f64 / SCAN_STEPS as f64;
+                    let trial: Vec<f64> = y.iter().zip(&d).map(|(a, b)| a + step * b).collect();
+                    if !fit.compressive(&trial) {
+                        continue;
+                    }
+                    let c = judged(lf, &trial);
+                    if c < best.0 {
+                        best = (c, step);
+                    }
+                }
+                y.iter_mut().zip(&d).for_each(|(a, b)| *a += best.1 * b);
+            }
+        }
+    }
+    let mut out = fit.to_forces(&y);
+    if width > 2 * z {
+        out.push(fit.body_force(&y));
+    }
+    out
+}
+
+/// Reach of a contact's own pixels in [`scanned`], in disk radii.
+pub const SCAN_REACH: f64 = 0.5;
+
+/// Sweeps of [`scanned`] over the contacts.
+const SCAN_SWEEPS: usize = 2;
+
+/// Steps either side of the current force in each scan of [`scanned`].
+const SCAN_STEPS: i32 = 20;
+
+#[cfg(test)]
+mod tests {
+    use super::super::tests::heavy_three;
+    use super::*;
+
+    #[test]
+    fn scans_on_each_contacts_pixels_find_the_fringe_order_a_descent_misses() {
+        let (plane, problem, truth) = heavy_three();
+        // One contact a quarter too heavy: near it, its fringes a whole order off.
+        let mut start = truth.clone();
+        start[2] *= 1.25;
+        let descended = solve_disk_warm(&problem, &plane, 112, 112, &start).expect("fit");
+        let fit = Fit::new(&problem, &plane, 112, 112, SCAN_STRIDE).expect("fit");
+        let scanned = scanned(&problem, &plane, 112, 112, &fit, &start);
+        let found = solve_disk_warm(&problem, &plane, 112, 112, &scanned).expect("fit");
+        let off = |s: &DiskSolution| {
+            s.normal
+                .iter()
+                .zip(truth.iter().step_by(2))
+                .map(|(a, b)| (a - b).abs())
+                .fold(0.0, f64::max)
+        };
+        assert!(
+            off(&descended) > 0.1,
+            "the descent alone: {:?}",
+            descended.normal
+        );
+        assert!(off(&found) < 0.01, "scanned: {:?}", found.normal);
     }
 }
