@@ -32,13 +32,12 @@ pub fn solve_disk(
     w: usize,
     h: usize,
 ) -> Option<(DiskProblem, DiskSolution)> {
-    // Every minimum the coarse search found, best first, and the counted starts where it
-    // counted.
-    let coarse = |p: &DiskProblem, whole_ladder: bool| -> (Vec<DiskSolution>, Vec<Vec<f64>>) {
+    // Every minimum the coarse search found, best first.
+    let coarse = |p: &DiskProblem, whole_ladder: bool| -> Vec<DiskSolution> {
         // The whole ladder on a finer grid: the coarse one can alias a fringe order away.
         let stride = coarse_stride(p.radius, whole_ladder);
         let Some(fit) = Fit::new(p, plane, w, h, stride) else {
-            return (Vec::new(), Vec::new());
+            return Vec::new();
         };
         let radius_m = p.radius / p.px_per_m;
         let mut found = g2_scale(p, plane, w, h).map_or(Vec::new(), |s| {
@@ -47,7 +46,6 @@ pub fn solve_disk(
         });
         let spread = fit.solution(0.0, &vec![0.0; fit.basis.len()], 0).spread;
         let n = fit.resp.observed.len() as f64;
-        let mut counted = Vec::new();
         if whole_ladder
             || found
                 .first()
@@ -55,25 +53,13 @@ pub fn solve_disk(
         {
             let scales = fringe_scales(p.fsigma, radius_m);
             found.extend(search_all(&fit, ladder(&fit, p, &scales), 4));
-            if !whole_ladder && spread >= DIM_SPREAD {
-                // Fringes the G^2 shapes do not rank: each contact's force counted.
-                counted = counted_forces(p, plane, w, h);
-                let starts = counted
-                    .iter()
-                    .map(|x| fit.of_forces(x))
-                    .filter(|y| fit.compressive(y))
-                    .map(|y| (fit.cost(&y), y))
-                    .collect();
-                found.extend(search_all(&fit, starts, 2));
-            }
             found.sort_by(|a, b| a.0.total_cmp(&b.0));
         }
         found.extend(sparse_minima(&fit, p, plane, w, h, stride, whole_ladder));
         found.sort_by(|a, b| a.0.total_cmp(&b.0));
-        let minima = found.iter().map(|f| fit.solution(f.0, &f.1, f.2)).collect();
-        (minima, counted)
+        found.iter().map(|f| fit.solution(f.0, &f.1, f.2)).collect()
     };
-    let (minima, counted) = coarse(problem, false);
+    let minima = coarse(problem, false);
     let first = minima.first()?.clone();
     let stride = coarse_stride(problem.radius, false);
     let (mut p, mut s) = refine_angles(problem, plane, w, h, first, stride);
@@ -112,18 +98,12 @@ pub fn solve_disk(
     }
 
     let good = |f: &Option<DiskSolution>| f.as_ref().is_some_and(|f| f.residual <= 0.5 * f.spread);
-    if !good(&fine) && !counted.is_empty() {
-        // Fringes too dense for the coarse pixels and the G^2 shapes (a disk that is not dim):
-        // each contact's force counted along its normal, and from those and the best answer
-        // yet, scans of each force on its contact's pixels ([`scanned`]), descended on every
-        // pixel.
-        let scan_fit = Fit::new(&p, plane, w, h, SCAN_STRIDE);
-        let best_yet = fine.as_ref().map(|f| f.forces());
-        for start in counted.iter().chain(&best_yet) {
-            let start = scan_fit
-                .as_ref()
-                .map_or(start.clone(), |f| scanned(&p, plane, w, h, f, start));
-            if let Some(t) = fine_fit.as_ref().and_then(|f| warm_on(f, &start)) {
+    if !good(&fine) {
+        // The coarse pixels' best minima are not the fine one: the whole ladder, coarse, and
+        // its best few polished on every pixel.
+        let more = coarse(&p, true);
+        for other in distinct(&more, best_coarse).into_iter().take(2) {
+            if let Some(t) = fine_fit.as_ref().and_then(|f| warm_on(f, &other.forces())) {
                 if fine.as_ref().is_none_or(|f| t.residual < f.residual) {
                     fine = Some(t);
                 }
@@ -133,12 +113,19 @@ pub fn solve_disk(
             }
         }
     }
-    if !good(&fine) {
-        // The coarse pixels' best minima are not the fine one: the whole ladder, coarse, and
-        // its best few polished on every pixel.
-        let (more, _) = coarse(&p, true);
-        for other in distinct(&more, best_coarse).into_iter().take(2) {
-            if let Some(t) = fine_fit.as_ref().and_then(|f| warm_on(f, &other.forces())) {
+    let loaded = fine.as_ref().is_some_and(|f| f.spread >= DIM_SPREAD);
+    if !good(&fine) && loaded {
+        // Fringes too dense for the coarse pixels and the G^2 shapes (on a disk that is not
+        // dim): each contact's force counted along its normal ([`counted_forces`]), and from
+        // those and the best answer yet, scans of each force on its contact's pixels
+        // ([`scanned`]), descended on every pixel.
+        let scan_fit = Fit::new(&p, plane, w, h, SCAN_STRIDE);
+        let best_yet = fine.as_ref().map(|f| f.forces());
+        for start in counted_forces(&p, plane, w, h).iter().chain(&best_yet) {
+            let start = scan_fit
+                .as_ref()
+                .map_or(start.clone(), |f| scanned(&p, plane, w, h, f, start));
+            if let Some(t) = fine_fit.as_ref().and_then(|f| warm_on(f, &start)) {
                 if fine.as_ref().is_none_or(|f| t.residual < f.residual) {
                     fine = Some(t);
                 }
