@@ -6,6 +6,7 @@ use crate::centres::Centre;
 use crate::gradient::{contact_g2, disk_g2, rim_floor};
 use crate::solve::{
     solve_disk, solve_disk_at_gain, solve_disk_warm, DiskProblem, DiskSolution, DIM_SPREAD,
+    LOADED_SPREAD,
 };
 use rayon::prelude::*;
 
@@ -429,8 +430,9 @@ pub fn solve_network_from(
 /// contact and peaks either side.
 pub const SPLIT_PEAKS: f64 = 75.0 * std::f64::consts::PI / 180.0;
 
-/// Where a disk's fit leaves more than half its pixels' spread, the disk is not dim (see
-/// [`DIM_SPREAD`]: there noise, not a missed contact, leaves the residual) and two of its rim
+/// Where a disk's fit leaves more than half its pixels' spread, its fringes span the scale (see
+/// [`LOADED_SPREAD`]: on a dim disk noise, not a missed contact, leaves the residual) and two
+/// of its rim
 /// contacts lie within [`SPLIT_PEAKS`]: the disk solved again with the two as one contact midway (its angle
 /// refined by the fit), kept where it fits better. The second keeps its slot with no force.
 fn merged_split_peaks(
@@ -442,7 +444,7 @@ fn merged_split_peaks(
 ) -> (DiskProblem, DiskSolution) {
     let mut best = solved;
     if best.1.residual <= 0.5 * best.1.spread
-        || best.1.spread < DIM_SPREAD
+        || best.1.spread < LOADED_SPREAD
         || problem.free.len() != problem.betas.len()
     {
         return best;

@@ -27,9 +27,14 @@ pub use search::{
 
 /// A disk whose pixels spread less than this (of full scale, times the image's gain where it
 /// is known) is dim: below a fringe its own gain trades against its forces (the intensity grows
-/// as `b F^2`), and noise, not a fringe order missed, sets its residual, so the searches for
-/// heavily loaded disks are not run on it.
+/// as `b F^2`).
 pub const DIM_SPREAD: f64 = 0.1;
+
+/// A disk whose pixels spread at least this (of full scale) shows a fringe or more (the
+/// spread of `sin^2` over whole fringes is about 0.35 of the gain; camera noise of 0.11, SNR 3,
+/// lifts a dim disk to about that): only there do the searches for heavily loaded disks run
+/// ([`counted_forces`], split rim peaks), where noise would otherwise send every dim disk there.
+pub const LOADED_SPREAD: f64 = 0.2;
 
 /// Fraction of the radius inside which pixels are fitted.
 pub const FIT_MASK: f64 = 0.96;

@@ -113,10 +113,10 @@ pub fn solve_disk(
             }
         }
     }
-    let loaded = fine.as_ref().is_some_and(|f| f.spread >= DIM_SPREAD);
+    let loaded = fine.as_ref().is_some_and(|f| f.spread >= LOADED_SPREAD);
     if !good(&fine) && loaded {
-        // Fringes too dense for the coarse pixels and the G^2 shapes (on a disk that is not
-        // dim): each contact's force counted along its normal ([`counted_forces`]), and from
+        // Fringes too dense for the coarse pixels and the G^2 shapes (on a disk whose fringes
+        // span the scale, see [`LOADED_SPREAD`]): each contact's force counted along its normal ([`counted_forces`]), and from
         // those and the best answer yet, scans of each force on its contact's pixels
         // ([`scanned`]), descended on every pixel.
         let scan_fit = Fit::new(&p, plane, w, h, SCAN_STRIDE);
