@@ -17,9 +17,9 @@ use super::*;
 /// (past the centre: a heavily loaded small disk shows its first fringes only there).
 pub const PROFILE_REACH: f64 = 0.9;
 
-/// Fewest pixels between fringes for them to count: nearer the contact, where a trial force's
-/// fringes crowd closer than this, its samples are left out (the camera's pixels average them
-/// away).
+/// Fewest pixels between fringes for the camera to resolve them: a scan's trial normal forces
+/// step by a twentieth of a fringe where the contact's own fringes are first this far apart
+/// (nearer, the pixels average them away, as the scan's model does).
 pub const FRINGE_SPACING: f64 = 2.5;
 
 /// Sweeps over the contacts.
@@ -42,11 +42,10 @@ struct Profile {
 /// Starts for [`solve_disk_warm`] from each contact's fringes (normal, tangential interleaved,
 /// the body force last where the problem has one); empty where no contact's normal can be
 /// read. First each normal profile's own count ([`free_phase_count`]) with the tangential
-/// forces that balance it ([`balancing`]); then, after sweeps over the contacts (the most
-/// loaded first) that scan each normal force along its normal and each tangential force along
-/// rays [`SIDE_RAYS`] either side, against the others' fields ([`best_value`]), balanced
-/// again after each sweep. Both: the sweeps mend a count the others' fields bent, or, from a
-/// count gone wrong, wander.
+/// forces that balance it ([`balancing`]); then the best of the [`sweep`]s from that count and
+/// from every contact alike at each force of [`LADDER`] (the least sum of squares left along
+/// the profiles). Both: the sweeps mend a count the others' fields bent, or, from a count gone
+/// wrong, wander.
 pub fn counted_forces(problem: &DiskProblem, plane: &[f32], w: usize, h: usize) -> Vec<Vec<f64>> {
     let z = problem.betas.len();
     let kappa = (2.0 / std::f64::consts::PI) * problem.px_per_m / problem.fsigma;
