@@ -144,17 +144,7 @@ fn disk_picture(
     let Some(sol) = &nd.solution else {
         return Ok(None);
     };
-    let problem = regolith_photoelastic::solve::DiskProblem {
-        centre: [c.x, c.y],
-        radius: c.r,
-        betas: nd.betas.clone(),
-        fsigma: opts.fsigma,
-        px_per_m: opts.px_per_m,
-        supersample: opts.supersample,
-        free: Vec::new(),
-        shape: Vec::new(),
-        body: opts.body,
-    };
+    let problem = regolith_photoelastic::network::solved_problem(c, nd, opts);
     // About 300 px per panel whatever the disk's size.
     let zoom = (300.0 / (2.0 * c.r)).round().clamp(1.0, 8.0) as usize;
     let pic = regolith_photoelastic::compare::disk_comparison(plane, w, h, &problem, sol, zoom);

@@ -531,17 +531,7 @@ fn at_image_gain(
         }
         let started = std::time::Instant::now();
         let c = &centres[d];
-        let problem = DiskProblem {
-            centre: [c.x, c.y],
-            radius: c.r,
-            betas: nd.betas.clone(),
-            shape: Vec::new(),
-            body: opts.body,
-            fsigma: opts.fsigma,
-            px_per_m: opts.px_per_m,
-            supersample: opts.supersample,
-            free: Vec::new(),
-        };
+        let problem = solved_problem(c, nd, opts);
         let scale = if own.gain > 0.0 {
             (own.gain / gain).sqrt()
         } else {
@@ -554,6 +544,22 @@ fn at_image_gain(
         nd.seconds += started.elapsed().as_secs_f64();
     });
     disks
+}
+
+/// The fit problem of a network's disk `nd` (centre `c`) at the angles its fit ended with:
+/// to refit or picture it (no angle left free, no G^2 shapes).
+pub fn solved_problem(c: &Centre, nd: &NetworkDisk, opts: &SolveOptions) -> DiskProblem {
+    DiskProblem {
+        centre: [c.x, c.y],
+        radius: c.r,
+        betas: nd.betas.clone(),
+        shape: Vec::new(),
+        body: opts.body,
+        fsigma: opts.fsigma,
+        px_per_m: opts.px_per_m,
+        supersample: opts.supersample,
+        free: Vec::new(),
+    }
 }
 
 /// Mean normal force over every solved disk's contacts (the scale of a mismatch).

@@ -116,15 +116,17 @@ pub fn solve_disk(
     let loaded = fine.as_ref().is_some_and(|f| f.spread >= LOADED_SPREAD);
     if !good(&fine) && loaded {
         // Fringes too dense for the coarse pixels and the G^2 shapes (on a disk whose fringes
-        // span the scale, see [`LOADED_SPREAD`]): each contact's force counted along its normal ([`counted_forces`]), and from
-        // those and the best answer yet, scans of each force on its contact's pixels
-        // ([`scanned`]), descended on every pixel.
+        // span the scale, see [`LOADED_SPREAD`]): each contact's force counted along its
+        // normal ([`counted_forces`]), and from those and the best answer yet, scans of each
+        // force on its contact's pixels ([`scanned`]), descended on every pixel.
         let scan_fit = Fit::new(&p, plane, w, h, SCAN_STRIDE);
+        // Each contact's pixels, prepared once for every start's scans.
+        let local = contact_fits(&p, plane, w, h);
         let best_yet = fine.as_ref().map(|f| f.forces());
         for start in counted_forces(&p, plane, w, h).iter().chain(&best_yet) {
             let start = scan_fit
                 .as_ref()
-                .map_or(start.clone(), |f| scanned(&p, plane, w, h, f, start));
+                .map_or(start.clone(), |f| scanned(f, &local, start));
             if let Some(t) = fine_fit.as_ref().and_then(|f| warm_on(f, &start)) {
                 if fine.as_ref().is_none_or(|f| t.residual < f.residual) {
                     fine = Some(t);
@@ -381,45 +383,36 @@ pub(super) fn coarse_stride(radius: f64, whole_ladder: bool) -> usize {
 /// coarse grid: the fringes near a heavily loaded contact are a few pixels apart).
 pub const SCAN_STRIDE: usize = 2;
 
-/// `forces` (as [`DiskSolution::forces`]) after sweeps of one-dimensional scans, each judged
-/// by the pixels near its contact alone (within [`SCAN_REACH`]; gain and offset their own,
-/// the gain positive): each contact's normal force (the most loaded first) from 0.5 to 1.5
-/// times its own, then its tangential force within half the mean normal force, each along the
-/// balanced direction that changes only it before balancing. A descent of the whole disk moves
-/// every force a little at once and, while some are fringes off, every change looks as bad; a
-/// contact's own pixels see its fringes line up.
-pub(super) fn scanned(
-    p: &DiskProblem,
-    plane: &[f32],
-    w: usize,
-    h: usize,
-    fit: &Fit,
-    forces: &[f64],
-) -> Vec<f64> {
-    let z = fit.z;
-    let width = forces.len();
-    let mut y = fit.of_forces(forces);
-    if !fit.compressive(&y) {
-        return forces.to_vec();
-    }
-    let local: Vec<Option<Fit>> = p
-        .betas
+/// Each contact's fit on the pixels within [`SCAN_REACH`] of it (every [`SCAN_STRIDE`]-th),
+/// in the whole disk's unknowns: what [`scanned`] judges that contact's forces by.
+pub(super) fn contact_fits(p: &DiskProblem, plane: &[f32], w: usize, h: usize) -> Vec<Option<Fit>> {
+    p.betas
         .iter()
         .map(|b| {
             let c = [
                 p.centre[0] + p.radius * b.cos(),
                 p.centre[1] + p.radius * b.sin(),
             ];
-            Fit::within(
-                p,
-                plane,
-                w,
-                h,
-                SCAN_STRIDE,
-                Some((c, SCAN_REACH * p.radius)),
-            )
+            let near = Some((c, SCAN_REACH * p.radius));
+            Fit::within(p, plane, w, h, SCAN_STRIDE, near)
         })
-        .collect();
+        .collect()
+}
+
+/// `forces` (as [`DiskSolution::forces`]) after sweeps of one-dimensional scans of `fit`, each
+/// judged by the pixels near its contact alone (`local`, from [`contact_fits`]; gain and offset their own,
+/// the gain positive): each contact's normal force (the most loaded first) from 0.5 to 1.5
+/// times its own, then its tangential force within half the mean normal force, each along the
+/// balanced direction that changes only it before balancing. A descent of the whole disk moves
+/// every force a little at once and, while some are fringes off, every change looks as bad; a
+/// contact's own pixels see its fringes line up.
+pub(super) fn scanned(fit: &Fit, local: &[Option<Fit>], forces: &[f64]) -> Vec<f64> {
+    let z = fit.z;
+    let width = forces.len();
+    let mut y = fit.of_forces(forces);
+    if !fit.compressive(&y) {
+        return forces.to_vec();
+    }
     // A local fit's cost, where its gain comes out positive.
     let judged = |f: &Fit, y: &[f64]| -> f64 {
         let (_, b, ss) = f.gain_offset(&model(&f.resp, y, f.kappa, None));
@@ -499,7 +492,8 @@ mod tests {
         start[2] *= 1.25;
         let descended = solve_disk_warm(&problem, &plane, 112, 112, &start).expect("fit");
         let fit = Fit::new(&problem, &plane, 112, 112, SCAN_STRIDE).expect("fit");
-        let scanned = scanned(&problem, &plane, 112, 112, &fit, &start);
+        let local = contact_fits(&problem, &plane, 112, 112);
+        let scanned = scanned(&fit, &local, &start);
         let found = solve_disk_warm(&problem, &plane, 112, 112, &scanned).expect("fit");
         let off = |s: &DiskSolution| {
             s.normal
