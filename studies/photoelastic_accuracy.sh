@@ -6,8 +6,10 @@
 # BED=pendulum (default): one pendulum run (a lattice bed); frames 1 and 3 seen through three
 # windows (both corners and the middle of the floor: walls, floor, 2-6 contacts a disk), fsigma
 # 20 N/m (FSIGMA): fringe orders at the disks' centres up to about 0.3.
-# BED=impact: the impact built-in's poured bidisperse bed (2.5 and 3.5 mm disks) at rest,
-# frames 152 and 162, windows at the left floor corner, the middle of the floor and 8 cm up;
+# BED=impact: the impact built-in's poured bidisperse bed (2.5 and 3.5 mm disks), frames 152
+# (at rest, 41 ms before the release) and 162 (8 ms after the impact: the bed loaded by the
+# projectile, some disks still accelerating, out of balance), windows at the left floor
+# corner, the middle of the floor and 8 cm up;
 # fsigma 60 N/m: orders at the centres median 0.5, up to about 4 (radii: the mean grain's).
 # Each set is rendered at every radius in pixels with camera noise 0, 0.05 and 0.11 of full
 # scale (SNR 3: the fringes' pixel spread is about 0.33), then all six pictures of a set solved

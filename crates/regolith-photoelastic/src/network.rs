@@ -5,8 +5,8 @@
 use crate::centres::Centre;
 use crate::gradient::{contact_g2, disk_g2, rim_floor};
 use crate::solve::{
-    solve_disk, solve_disk_at_gain, solve_disk_warm, DiskProblem, DiskSolution, DIM_SPREAD,
-    LOADED_SPREAD,
+    solve_disk, solve_disk_at_gain, solve_disk_held, solve_disk_warm, DiskProblem, DiskSolution,
+    DIM_SPREAD, LOADED_SPREAD,
 };
 use rayon::prelude::*;
 
@@ -526,20 +526,33 @@ fn at_image_gain(
         let Some(own) = nd.solution.as_ref() else {
             return;
         };
-        if own.spread >= DIM_SPREAD * gain {
-            return;
-        }
         let started = std::time::Instant::now();
         let c = &centres[d];
         let problem = solved_problem(c, nd, opts);
+        if own.spread >= DIM_SPREAD * gain {
+            // A loaded disk that fits badly: searched again at the image's gain.
+            if own.spread >= LOADED_SPREAD * gain && own.residual > 0.5 * own.spread {
+                if let Some(s) = solve_disk_held(&problem, plane, w, h, &own.forces(), gain) {
+                    if s.residual < own.residual {
+                        nd.solution = Some(s);
+                    }
+                }
+                nd.seconds += started.elapsed().as_secs_f64();
+            }
+            return;
+        }
         let scale = if own.gain > 0.0 {
             (own.gain / gain).sqrt()
         } else {
             1.0
         };
         let start: Vec<f64> = own.forces().iter().map(|f| f * scale).collect();
+        // Kept unless it fits worse than no fringes at all (by more than the 5% that noise
+        // alone scatters a dim disk's residual about its spread).
         if let Some(s) = solve_disk_at_gain(&problem, plane, w, h, &start, gain) {
-            nd.solution = Some(s);
+            if s.residual <= 1.05 * s.spread {
+                nd.solution = Some(s);
+            }
         }
         nd.seconds += started.elapsed().as_secs_f64();
     });
@@ -575,7 +588,8 @@ fn mean_normal(disks: &[NetworkDisk]) -> f64 {
 /// Errors of a network against a rendered frame's ground truth (its `NNNNNN.json`): for each
 /// contact a solved disk has, `|dF| / mean disk force` of its force (a contact the truth does
 /// not have should carry none); a contact found on the rim (a wall, a body, or a disk without a
-/// centre) is matched to the truth's nearest such one within 20 degrees. Also the disks judged
+/// centre) is matched to the truth's nearest such one within 20 degrees (two found ones matched to the
+/// same one are judged by their summed force: one wall contact whose rim peaks split). Also the disks judged
 /// (every disk of the truth with two or more loaded contacts that was found) and those failed: worst contact off by more
 /// than 25%, a contact of the truth not found, or the disk left unsolved (its worst error is
 /// then infinite). `whole_only`: only disks the border does not cut.
@@ -633,6 +647,8 @@ pub fn score(
             continue;
         };
         let mut matched = vec![false; tcs.len()];
+        // The found rim contacts matched to each contact of the truth.
+        let mut rim_of: Vec<Vec<usize>> = vec![Vec::new(); tcs.len()];
         let mut worst: f64 = 0.0;
         for (slot, &k) in nd.contacts.iter().enumerate() {
             let c = &network.contacts[k];
@@ -662,6 +678,12 @@ pub fn score(
             };
             let (n, t) = (sol.normal[slot], -sol.tangential[slot]);
             let e = match found {
+                Some(q) if other.is_none() => {
+                    // Judged below, with any other rim contact matched to the same one.
+                    rim_of[q].push(slot);
+                    matched[q] = true;
+                    continue;
+                }
                 Some(q) => {
                     matched[q] = true;
                     let tc = &tcs[q];
@@ -670,6 +692,30 @@ pub fn score(
                 }
                 // A detected contact the truth does not have: its force should be zero.
                 None => n.hypot(t) / mean,
+            };
+            errors.push(e);
+            worst = worst.max(e);
+        }
+        // Rim contacts: where two found ones (split peaks of one wall contact) match the same
+        // contact of the truth, their summed force is that contact's.
+        for (q, slots) in rim_of.iter().enumerate().filter(|(_, s)| !s.is_empty()) {
+            let tc = &tcs[q];
+            let (tn, tt) = (
+                tc["normal_force"].as_f64()?,
+                tc["tangential_force"].as_f64()?,
+            );
+            let e = if let [slot] = slots[..] {
+                (sol.normal[slot] - tn).hypot(-sol.tangential[slot] - tt) / mean
+            } else {
+                // Vectors in the pixel frame (the truth's y up: angle and tangent negated).
+                let vector =
+                    |n: f64, t: f64, b: f64| [n * b.cos() - t * b.sin(), n * b.sin() + t * b.cos()];
+                let truth = vector(tn, -tt, -tc["beta"].as_f64()?);
+                let sum = slots.iter().fold([0.0, 0.0], |a, &s| {
+                    let v = vector(sol.normal[s], sol.tangential[s], nd.betas[s]);
+                    [a[0] + v[0], a[1] + v[1]]
+                });
+                (sum[0] - truth[0]).hypot(sum[1] - truth[1]) / mean
             };
             errors.push(e);
             worst = worst.max(e);
@@ -724,6 +770,92 @@ pub struct Score {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// One disk (id 7) held by a disk of the picture (id 8, at 90 degrees, pixel frame) and a
+    /// wall found as two rim contacts at -95 and -85 degrees with `split` of the wall's force
+    /// on the first and the rest on the second; the truth: 1 N from each side.
+    fn split_wall(split: f64) -> (Network, Vec<Centre>, serde_json::Value) {
+        let d = std::f64::consts::PI / 180.0;
+        let centre = |x, id| Centre {
+            x,
+            y: 50.0,
+            r: 10.0,
+            edge: false,
+            id: Some(id),
+        };
+        let contact = |j, beta| NetworkContact {
+            i: 0,
+            j,
+            beta,
+            normal: 0.0,
+            tangential: 0.0,
+            mismatch: f64::NAN,
+        };
+        // Each half the wall's force (1 N along -90 degrees) in its own contact's frame.
+        let betas = [90.0 * d, -95.0 * d, -85.0 * d];
+        let half = |k: usize, share: f64| {
+            let (sin, cos) = betas[k].sin_cos();
+            let v = [0.0, -share];
+            (v[0] * cos + v[1] * sin, -v[0] * sin + v[1] * cos)
+        };
+        let (h1, h2) = (half(1, split), half(2, 1.0 - split));
+        let solution = DiskSolution {
+            normal: vec![1.0, h1.0, h2.0],
+            tangential: vec![0.0, h1.1, h2.1],
+            residual: 0.0,
+            gain: 1.0,
+            offset: 0.0,
+            pixels: 100,
+            spread: 0.3,
+            iterations: 1,
+            body: 0.0,
+        };
+        let network = Network {
+            disks: vec![NetworkDisk {
+                g2: 1.0,
+                solution: Some(solution),
+                contacts: vec![0, 1, 2],
+                betas: betas.to_vec(),
+                seconds: 0.0,
+            }],
+            contacts: vec![
+                contact(Some(1), 0.0),
+                contact(None, 0.0),
+                contact(None, 0.0),
+            ],
+        };
+        let truth = serde_json::json!({ "disks": [{ "id": 7, "contacts": [
+            { "partner": "8", "beta": -90.0 * d, "force": 1.0,
+              "normal_force": 1.0, "tangential_force": 0.0 },
+            { "partner": "wall:0", "beta": 90.0 * d, "force": 1.0,
+              "normal_force": 1.0, "tangential_force": 0.0 } ] }] });
+        (network, vec![centre(50.0, 7), centre(70.0, 8)], truth)
+    }
+
+    #[test]
+    fn two_rim_contacts_of_one_wall_contact_are_judged_by_their_summed_force() {
+        for split in [0.0, 0.4, 1.0] {
+            let (network, centres, truth) = split_wall(split);
+            let s = score(&network, &centres, &truth, true).expect("score");
+            assert_eq!(
+                (s.judged, s.failed),
+                (1, 0),
+                "split {split}: {:?}",
+                s.errors
+            );
+            assert!(s.worst[0] < 1e-9, "split {split}: {:?}", s.errors);
+        }
+        // Twice the wall's force between them is an error of one whole force.
+        let (mut network, centres, truth) = split_wall(0.5);
+        if let Some(sol) = network.disks[0].solution.as_mut() {
+            for k in [1, 2] {
+                sol.normal[k] *= 2.0;
+                sol.tangential[k] *= 2.0;
+            }
+        }
+        let s = score(&network, &centres, &truth, true).expect("score");
+        assert!((s.worst[0] - 1.0).abs() < 1e-9, "{:?}", s.errors);
+    }
 
     #[test]
     fn a_noisy_plateau_is_centred_on_its_middle_not_on_its_largest_sample() {

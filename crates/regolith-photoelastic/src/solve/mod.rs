@@ -21,8 +21,8 @@ pub use fit::{solve_disk_at_gain, solve_disk_warm};
 pub use model::SUPERSAMPLE_REACH;
 pub use scale::{fringe_scales, g2_scale};
 pub use search::{
-    refine_angles, solve_disk, solve_disk_auto, solve_disk_from, COARSE, COARSE_RADIUS,
-    POLISH_REACH, SHAPES, WEAK_SHAPE,
+    refine_angles, solve_disk, solve_disk_auto, solve_disk_from, solve_disk_held, COARSE,
+    COARSE_RADIUS, POLISH_REACH, SHAPES, WEAK_SHAPE,
 };
 
 /// A disk whose pixels spread less than this (of full scale, times the image's gain where it

@@ -140,6 +140,48 @@ pub fn solve_disk(
     fine.map(|f| (p, f))
 }
 
+/// A loaded disk searched again with the gain `b` of `a + b I` held at `gain` (the image's):
+/// from each contact's counted force ([`counted_forces`]) and from `start` (the disk's own
+/// answer), scans on each contact's pixels ([`scanned`]) and a descent, all at the held gain;
+/// then the best released (a descent with its own gain again). A free gain lets a search settle
+/// where the model hardly correlates with the fringes (a small or negative gain): the fringes'
+/// contrast, which the image's other disks fix, rules those minima out.
+pub fn solve_disk_held(
+    problem: &DiskProblem,
+    plane: &[f32],
+    w: usize,
+    h: usize,
+    start: &[f64],
+    gain: f64,
+) -> Option<DiskSolution> {
+    let held = |f: Fit| Fit {
+        gain: Some(gain),
+        ..f
+    };
+    let fine = held(Fit::new(problem, plane, w, h, 1)?);
+    let scan = held(Fit::new(problem, plane, w, h, SCAN_STRIDE)?);
+    let local: Vec<Option<Fit>> = contact_fits(problem, plane, w, h)
+        .into_iter()
+        .map(|f| f.map(held))
+        .collect();
+    let mut best: Option<DiskSolution> = None;
+    for s in counted_forces(problem, plane, w, h)
+        .iter()
+        .chain(std::iter::once(&start.to_vec()))
+    {
+        // Each start as it is and after the scans (which noise can mislead).
+        for start in [s.clone(), scanned(&scan, &local, s)] {
+            if let Some(t) = warm_on(&fine, &start) {
+                if best.as_ref().is_none_or(|b| t.residual < b.residual) {
+                    best = Some(t);
+                }
+            }
+        }
+    }
+    let free = Fit::new(problem, plane, w, h, 1)?;
+    warm_on(&free, &best?.forces())
+}
+
 /// Solves one disk of `plane` (`w` x `h`, the fringe channel, values 0..1) from the starting
 /// force scales `scales` [N per contact, all normal], descending from the `descents` best starts.
 pub fn solve_disk_from(
@@ -508,5 +550,25 @@ mod tests {
             descended.normal
         );
         assert!(off(&found) < 0.01, "scanned: {:?}", found.normal);
+    }
+
+    #[test]
+    fn a_search_at_the_images_gain_leaves_a_minimum_without_fringe_contrast() {
+        let (plane, problem, truth) = heavy_three();
+        // Every force 40% light: a descent settles where the model's fringes hardly match
+        // (gain near zero or negative), and its forces stay off.
+        let start: Vec<f64> = truth.iter().map(|v| v * 0.6).collect();
+        let own = solve_disk_warm(&problem, &plane, 112, 112, &start).expect("fit");
+        assert!(own.gain.abs() < 0.3, "own gain {}", own.gain);
+        assert!((own.normal[1] - truth[2]).abs() > 0.3, "{:?}", own.normal);
+        let held = solve_disk_held(&problem, &plane, 112, 112, &start, 1.0).expect("fit");
+        for (f, t) in held.normal.iter().zip(truth.iter().step_by(2)) {
+            assert!((f - t).abs() < 0.01 * t, "held: {:?}", held.normal);
+        }
+        assert!(
+            (held.gain - 1.0).abs() < 0.01,
+            "released gain {}",
+            held.gain
+        );
     }
 }
