@@ -10,6 +10,7 @@
 //! - [`detect`]: disks by the circular Hough transform;
 //! - [`calibrate`]: the G^2 = a F + b line of diametric loads;
 //! - [`solve`] and [`network`]: contact forces from the fringes, disk by disk and per image;
+//! - [`noise`]: an image's camera noise, from its disks' pixels;
 //! - [`compare`]: a disk's fit beside its pixels.
 #![warn(missing_docs)]
 
@@ -20,6 +21,7 @@ pub mod detect;
 pub mod gradient;
 pub mod images;
 pub mod network;
+pub mod noise;
 pub mod render;
 pub mod run;
 pub mod scene;

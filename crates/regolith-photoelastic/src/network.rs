@@ -4,6 +4,7 @@
 
 use crate::centres::Centre;
 use crate::gradient::{contact_g2, disk_g2, rim_floor};
+use crate::noise::noise_level;
 use crate::solve::{
     solve_disk, solve_disk_at_gain, solve_disk_held, solve_disk_warm, DiskProblem, DiskSolution,
     DIM_SPREAD, LOADED_SPREAD,
@@ -493,13 +494,15 @@ fn merged_split_peaks(
 }
 
 /// The image's gain: the median gain of the disks that fix their own (pixels spread at least
-/// [`DIM_SPREAD`] of full scale, residual within a quarter of that spread); `None` where no
-/// disk does.
-pub fn image_gain(disks: &[NetworkDisk]) -> Option<f64> {
+/// [`DIM_SPREAD`] of full scale, residual within a quarter of that spread besides the image's
+/// `noise`, see [`noise_level`]); `None` where no disk does.
+pub fn image_gain(disks: &[NetworkDisk], noise: f64) -> Option<f64> {
     let mut gains: Vec<f64> = disks
         .iter()
         .filter_map(|d| d.solution.as_ref())
-        .filter(|s| s.spread >= DIM_SPREAD && s.residual <= 0.25 * s.spread && s.gain > 0.0)
+        .filter(|s| {
+            s.spread >= DIM_SPREAD && s.residual <= noise.hypot(0.25 * s.spread) && s.gain > 0.0
+        })
         .map(|s| s.gain)
         .collect();
     if gains.is_empty() {
@@ -519,7 +522,7 @@ fn at_image_gain(
     h: usize,
     opts: &SolveOptions,
 ) -> Vec<NetworkDisk> {
-    let Some(gain) = image_gain(&disks) else {
+    let Some(gain) = image_gain(&disks, noise_level(plane, w, h, centres)) else {
         return disks;
     };
     disks.par_iter_mut().enumerate().for_each(|(d, nd)| {
@@ -546,10 +549,25 @@ fn at_image_gain(
         } else {
             1.0
         };
-        let start: Vec<f64> = own.forces().iter().map(|f| f * scale).collect();
+        let rescaled: Vec<f64> = own.forces().iter().map(|f| f * scale).collect();
+        // Also from small even loads (a few and a tenth of a fringe's worth at the centre):
+        // where noise led the own fit to dense fringes of little gain, the rescaled answer
+        // still holds fringes the image's gain cannot hide.
+        let one = std::f64::consts::PI * c.r / opts.px_per_m * opts.fsigma / 4.0;
+        let even = |f: f64| -> Vec<f64> {
+            let z = nd.betas.len();
+            (0..2 * z)
+                .map(|j| if j % 2 == 0 { f } else { 0.0 })
+                .collect()
+        };
+        let starts = [rescaled, even(0.02 * one), even(0.1 * one)];
+        let best = starts
+            .iter()
+            .filter_map(|start| solve_disk_at_gain(&problem, plane, w, h, start, gain))
+            .min_by(|a, b| a.residual.total_cmp(&b.residual));
         // Kept unless it fits worse than no fringes at all (by more than the 5% that noise
         // alone scatters a dim disk's residual about its spread).
-        if let Some(s) = solve_disk_at_gain(&problem, plane, w, h, &start, gain) {
+        if let Some(s) = best {
             if s.residual <= 1.05 * s.spread {
                 nd.solution = Some(s);
             }
