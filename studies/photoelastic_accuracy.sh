@@ -16,7 +16,8 @@
 # in one call (--independent: they are not a sequence). Prints a table of |dF| / mean disk
 # force over the disks the border does not cut (median, P90, failed = worst contact off by more
 # than 25% or left unsolved), each disk's errors over its own mean force and, "of packing",
-# over the mean disk force of its picture, and the time per disk. REGOLITH (default: regolith
+# over the mean disk force of its picture, and the time per disk. studies/photoelastic_failures.py
+# OUT/solved_R_NOISE tells the failed disks apart: dim, out of balance (accelerating), other. REGOLITH (default: regolith
 # on the PATH) names the binary; THREADS (default 1) the solver's threads.
 set -euo pipefail
 B=${REGOLITH:-regolith}
