@@ -512,8 +512,9 @@ pub fn image_gain(disks: &[NetworkDisk], noise: f64) -> Option<f64> {
     Some(gains[gains.len() / 2])
 }
 
-/// The dim disks fitted again with the image's gain ([`image_gain`]) held, from their own
-/// answer rescaled to it (forces as the root of the gains' ratio); the others as they were.
+/// Disks fitted again with the image's gain ([`image_gain`]) held: the dim ones
+/// ([`dim_at_gain`]) and the loaded ones that fit badly ([`solve_disk_held`], kept where it fits
+/// better); the others as they were.
 fn at_image_gain(
     mut disks: Vec<NetworkDisk>,
     centres: &[Centre],
@@ -530,51 +531,57 @@ fn at_image_gain(
             return;
         };
         let started = std::time::Instant::now();
-        let c = &centres[d];
-        let problem = solved_problem(c, nd, opts);
-        if own.spread >= DIM_SPREAD * gain {
-            // A loaded disk that fits badly: searched again at the image's gain.
-            if own.spread >= LOADED_SPREAD * gain && own.residual > 0.5 * own.spread {
-                if let Some(s) = solve_disk_held(&problem, plane, w, h, &own.forces(), gain) {
-                    if s.residual < own.residual {
-                        nd.solution = Some(s);
-                    }
-                }
-                nd.seconds += started.elapsed().as_secs_f64();
-            }
-            return;
-        }
-        let scale = if own.gain > 0.0 {
-            (own.gain / gain).sqrt()
+        let problem = solved_problem(&centres[d], nd, opts);
+        let dim = own.spread < DIM_SPREAD * gain;
+        let loaded_and_bad = own.spread >= LOADED_SPREAD * gain && own.residual > 0.5 * own.spread;
+        let refit = if dim {
+            dim_at_gain(&problem, own, plane, w, h, gain)
+        } else if loaded_and_bad {
+            solve_disk_held(&problem, plane, w, h, &own.forces(), gain)
+                .filter(|s| s.residual < own.residual)
         } else {
-            1.0
+            return;
         };
-        let rescaled: Vec<f64> = own.forces().iter().map(|f| f * scale).collect();
-        // Also from small even loads (a few and a tenth of a fringe's worth at the centre):
-        // where noise led the own fit to dense fringes of little gain, the rescaled answer
-        // still holds fringes the image's gain cannot hide.
-        let one = std::f64::consts::PI * c.r / opts.px_per_m * opts.fsigma / 4.0;
-        let even = |f: f64| -> Vec<f64> {
-            let z = nd.betas.len();
-            (0..2 * z)
-                .map(|j| if j % 2 == 0 { f } else { 0.0 })
-                .collect()
-        };
-        let starts = [rescaled, even(0.02 * one), even(0.1 * one)];
-        let best = starts
-            .iter()
-            .filter_map(|start| solve_disk_at_gain(&problem, plane, w, h, start, gain))
-            .min_by(|a, b| a.residual.total_cmp(&b.residual));
-        // Kept unless it fits worse than no fringes at all (by more than the 5% that noise
-        // alone scatters a dim disk's residual about its spread).
-        if let Some(s) = best {
-            if s.residual <= 1.05 * s.spread {
-                nd.solution = Some(s);
-            }
+        if let Some(s) = refit {
+            nd.solution = Some(s);
         }
         nd.seconds += started.elapsed().as_secs_f64();
     });
     disks
+}
+
+/// A dim disk (its `own` fit) fitted with the image's `gain` held: from its own answer rescaled
+/// to that gain (forces as the root of the gains' ratio) and from small even loads (a tenth and
+/// a fiftieth of a fringe's worth at the centre: where noise led its own fit to dense fringes of
+/// little gain, the rescaled answer still holds fringes the image's gain cannot hide); the best,
+/// unless it fits worse than no fringes at all (by more than the 5% that noise alone scatters a
+/// dim disk's residual about its spread).
+fn dim_at_gain(
+    problem: &DiskProblem,
+    own: &DiskSolution,
+    plane: &[f32],
+    w: usize,
+    h: usize,
+    gain: f64,
+) -> Option<DiskSolution> {
+    let scale = if own.gain > 0.0 {
+        (own.gain / gain).sqrt()
+    } else {
+        1.0
+    };
+    let rescaled: Vec<f64> = own.forces().iter().map(|f| f * scale).collect();
+    let one = std::f64::consts::PI * problem.radius / problem.px_per_m * problem.fsigma / 4.0;
+    let z = problem.betas.len();
+    let even = |f: f64| -> Vec<f64> {
+        (0..2 * z)
+            .map(|j| if j % 2 == 0 { f } else { 0.0 })
+            .collect()
+    };
+    [rescaled, even(0.02 * one), even(0.1 * one)]
+        .iter()
+        .filter_map(|start| solve_disk_at_gain(problem, plane, w, h, start, gain))
+        .min_by(|a, b| a.residual.total_cmp(&b.residual))
+        .filter(|s| s.residual <= 1.05 * s.spread)
 }
 
 /// The fit problem of a network's disk `nd` (centre `c`) at the angles its fit ended with:
@@ -606,11 +613,12 @@ fn mean_normal(disks: &[NetworkDisk]) -> f64 {
 /// Errors of a network against a rendered frame's ground truth (its `NNNNNN.json`): for each
 /// contact a solved disk has, `|dF| / mean disk force` of its force (a contact the truth does
 /// not have should carry none); a contact found on the rim (a wall, a body, or a disk without a
-/// centre) is matched to the truth's nearest such one within 20 degrees (two found ones matched to the
-/// same one are judged by their summed force: one wall contact whose rim peaks split). Also the disks judged
-/// (every disk of the truth with two or more loaded contacts that was found) and those failed: worst contact off by more
-/// than 25%, a contact of the truth not found, or the disk left unsolved (its worst error is
-/// then infinite). `whole_only`: only disks the border does not cut.
+/// centre) is matched to the truth's nearest such one within 20 degrees (two found ones matched
+/// to the same one are judged by their summed force: one wall contact whose rim peaks split).
+/// Also the disks judged (every disk of the truth with two or more loaded contacts that was
+/// found) and those failed: worst contact off by more than 25%, a contact of the truth not
+/// found, or the disk left unsolved (its worst error is then infinite). `whole_only`: only
+/// disks the border does not cut.
 pub fn score(
     network: &Network,
     centres: &[Centre],

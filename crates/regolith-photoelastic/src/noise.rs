@@ -25,13 +25,10 @@ pub fn noise_level(plane: &[f32], w: usize, h: usize, centres: &[Centre]) -> f64
             // Columns with two neighbours either side in the picture.
             let x0 = (c.x - half).ceil().max(2.0) as usize;
             let x1 = ((c.x + half).floor().max(0.0) as usize).min(w.saturating_sub(3));
-            let row: Vec<f64> = plane[y * w..(y + 1) * w]
-                .iter()
-                .map(|&v| v as f64)
-                .collect();
+            let at = |x: usize| plane[y * w + x] as f64;
             for x in x0..=x1 {
                 let fourth =
-                    row[x - 2] - 4.0 * row[x - 1] + 6.0 * row[x] - 4.0 * row[x + 1] + row[x + 2];
+                    at(x - 2) - 4.0 * at(x - 1) + 6.0 * at(x) - 4.0 * at(x + 1) + at(x + 2);
                 d.push(fourth.abs());
             }
         }
