@@ -144,7 +144,7 @@ fn disk_picture(
     let Some(sol) = &nd.solution else {
         return Ok(None);
     };
-    let problem = regolith_photoelastic::network::solved_problem(c, nd, opts);
+    let problem = regolith_photoelastic::network::solved_problem(c, nd, opts, net.noise);
     // About 300 px per panel whatever the disk's size.
     let zoom = (300.0 / (2.0 * c.r)).round().clamp(1.0, 8.0) as usize;
     let pic = regolith_photoelastic::compare::disk_comparison(plane, w, h, &problem, sol, zoom);

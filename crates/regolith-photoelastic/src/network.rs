@@ -6,8 +6,8 @@ use crate::centres::Centre;
 use crate::gradient::{contact_g2, disk_g2, rim_floor};
 use crate::noise::noise_level;
 use crate::solve::{
-    solve_disk, solve_disk_at_gain, solve_disk_held, solve_disk_warm, DiskProblem, DiskSolution,
-    DIM_SPREAD, LOADED_SPREAD,
+    fits_well, solve_disk, solve_disk_at_gain, solve_disk_held, solve_disk_warm, DiskProblem,
+    DiskSolution, DIM_SPREAD, LOADED_SPREAD,
 };
 use rayon::prelude::*;
 
@@ -73,6 +73,8 @@ pub struct Network {
     pub disks: Vec<NetworkDisk>,
     /// Per contact.
     pub contacts: Vec<NetworkContact>,
+    /// The image's pixel noise ([`noise_level`]), which the fits were judged against.
+    pub noise: f64,
 }
 
 /// A candidate contact: disk `i` and disk `j` (or a wall or body where `None`), at angle `beta`
@@ -303,6 +305,7 @@ pub fn solve_network_from(
     opts: &SolveOptions,
     warm: &[Option<Warm>],
 ) -> Network {
+    let noise = noise_level(plane, w, h, centres);
     let mut per_disk: Vec<Vec<(usize, f64)>> = vec![Vec::new(); centres.len()];
     for (k, c) in candidates.iter().enumerate() {
         per_disk[c.i].push((k, c.beta));
@@ -336,6 +339,7 @@ pub fn solve_network_from(
                 betas,
                 shape,
                 body: opts.body,
+                noise,
                 fsigma: opts.fsigma,
                 px_per_m: opts.px_per_m,
                 supersample: opts.supersample,
@@ -355,7 +359,7 @@ pub fn solve_network_from(
                     }
                 }
                 let s = solve_disk_warm(&p, plane, w, h, &f)?;
-                (s.residual <= 0.5 * s.spread).then_some((p, s))
+                fits_well(&s, noise).then_some((p, s))
             });
             let solved = match from_last {
                 Some(ps) => Some(ps),
@@ -377,7 +381,7 @@ pub fn solve_network_from(
             }
         })
         .collect();
-    let disks = at_image_gain(disks, centres, plane, w, h, opts);
+    let disks = at_image_gain(disks, centres, plane, w, h, opts, noise);
     let side = |d: usize, k: usize| -> Option<(f64, f64)> {
         let disk = &disks[d];
         let s = disk.solution.as_ref()?;
@@ -423,7 +427,11 @@ pub fn solve_network_from(
             }
         })
         .collect();
-    Network { disks, contacts }
+    Network {
+        disks,
+        contacts,
+        noise,
+    }
 }
 
 /// Largest angle between two rim contacts that may be one contact's split G^2 peak [rad]: a
@@ -444,7 +452,7 @@ fn merged_split_peaks(
     h: usize,
 ) -> (DiskProblem, DiskSolution) {
     let mut best = solved;
-    if best.1.residual <= 0.5 * best.1.spread
+    if fits_well(&best.1, problem.noise)
         || best.1.spread < LOADED_SPREAD
         || problem.free.len() != problem.betas.len()
     {
@@ -522,8 +530,9 @@ fn at_image_gain(
     w: usize,
     h: usize,
     opts: &SolveOptions,
+    noise: f64,
 ) -> Vec<NetworkDisk> {
-    let Some(gain) = image_gain(&disks, noise_level(plane, w, h, centres)) else {
+    let Some(gain) = image_gain(&disks, noise) else {
         return disks;
     };
     disks.par_iter_mut().enumerate().for_each(|(d, nd)| {
@@ -531,9 +540,9 @@ fn at_image_gain(
             return;
         };
         let started = std::time::Instant::now();
-        let problem = solved_problem(&centres[d], nd, opts);
+        let problem = solved_problem(&centres[d], nd, opts, noise);
         let dim = own.spread < DIM_SPREAD * gain;
-        let loaded_and_bad = own.spread >= LOADED_SPREAD * gain && own.residual > 0.5 * own.spread;
+        let loaded_and_bad = own.spread >= LOADED_SPREAD * gain && !fits_well(own, noise);
         let refit = if dim {
             dim_at_gain(&problem, own, plane, w, h, gain)
         } else if loaded_and_bad {
@@ -586,13 +595,19 @@ fn dim_at_gain(
 
 /// The fit problem of a network's disk `nd` (centre `c`) at the angles its fit ended with:
 /// to refit or picture it (no angle left free, no G^2 shapes).
-pub fn solved_problem(c: &Centre, nd: &NetworkDisk, opts: &SolveOptions) -> DiskProblem {
+pub fn solved_problem(
+    c: &Centre,
+    nd: &NetworkDisk,
+    opts: &SolveOptions,
+    noise: f64,
+) -> DiskProblem {
     DiskProblem {
         centre: [c.x, c.y],
         radius: c.r,
         betas: nd.betas.clone(),
         shape: Vec::new(),
         body: opts.body,
+        noise,
         fsigma: opts.fsigma,
         px_per_m: opts.px_per_m,
         supersample: opts.supersample,
@@ -849,6 +864,7 @@ mod tests {
                 contact(None, 0.0),
                 contact(None, 0.0),
             ],
+            noise: 0.0,
         };
         let truth = serde_json::json!({ "disks": [{ "id": 7, "contacts": [
             { "partner": "8", "beta": -90.0 * d, "force": 1.0,

@@ -120,6 +120,7 @@ fn noise_free_disks_are_solved_to_within_a_percent() {
             free: Vec::new(),
             shape: Vec::new(),
             body: None,
+            noise: 0.0,
         };
         let sol = solve_disk_auto(&problem, &plane, 112, 112).expect("solved");
         let mean_force = contacts.iter().map(|c| c.force).sum::<f64>() / z as f64;

@@ -69,6 +69,16 @@ pub struct DiskProblem {
     /// gravity in a vertical cell (`[0, 1]`: down the picture). `None`: the contacts balance
     /// alone.
     pub body: Option<[f64; 2]>,
+    /// The image's pixel noise (standard deviation, see [`crate::noise::noise_level`]): the
+    /// residual a fit that matches the fringes still leaves; 0 where unknown.
+    pub noise: f64,
+}
+
+/// Whether a fit is good enough to stop searching: its residual within half its pixels'
+/// spread besides the image's `noise` (a fit that misses a fringe order leaves more; on a disk
+/// whose fringes are below the noise, the spread is the noise and every fit is as good).
+pub fn fits_well(s: &DiskSolution, noise: f64) -> bool {
+    s.residual <= noise.hypot(0.5 * s.spread)
 }
 
 /// The forces found for one disk.
@@ -232,6 +242,7 @@ pub(crate) fn rendered_disk(contacts: &[(f64, f64, f64)], fs: f64) -> (Vec<f32>,
         free: Vec::new(),
         shape: Vec::new(),
         body: None,
+        noise: 0.0,
     };
     (crate::images::channel(&pic, 0), problem)
 }
@@ -285,6 +296,27 @@ mod tests {
         for f in &held.normal {
             assert!((f - 1.0).abs() < 0.02, "image gain: {:?}", held.normal);
         }
+    }
+
+    #[test]
+    fn a_fit_is_judged_against_the_images_noise() {
+        let fit = |residual: f64, spread: f64| DiskSolution {
+            normal: Vec::new(),
+            tangential: Vec::new(),
+            residual,
+            gain: 1.0,
+            offset: 0.0,
+            pixels: 100,
+            spread,
+            iterations: 1,
+            body: 0.0,
+        };
+        // A disk whose fringes are below noise of 0.09: every fit leaves the spread.
+        assert!(fits_well(&fit(0.064, 0.064), 0.09));
+        assert!(!fits_well(&fit(0.064, 0.064), 0.0));
+        // A loaded disk's fit that missed a fringe order stays bad under the same noise.
+        assert!(!fits_well(&fit(0.30, 0.34), 0.09));
+        assert!(fits_well(&fit(0.10, 0.34), 0.09));
     }
 
     #[test]

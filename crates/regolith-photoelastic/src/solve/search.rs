@@ -49,7 +49,7 @@ pub fn solve_disk(
         if whole_ladder
             || found
                 .first()
-                .is_none_or(|f| (f.0 / n).sqrt() > 0.5 * spread)
+                .is_none_or(|f| (f.0 / n).sqrt() > p.noise.hypot(0.5 * spread))
         {
             let scales = fringe_scales(p.fsigma, radius_m);
             found.extend(search_all(&fit, ladder(&fit, p, &scales), 4));
@@ -87,7 +87,7 @@ pub fn solve_disk(
     // that fit the coarse pixels nearly as well.
     let best_coarse = minima[0].residual;
     for other in distinct(&minima, best_coarse).into_iter().skip(1).take(3) {
-        if fine.as_ref().is_some_and(|f| f.residual <= 0.5 * f.spread) {
+        if fine.as_ref().is_some_and(|f| fits_well(f, problem.noise)) {
             break;
         }
         if let Some(t) = fine_fit.as_ref().and_then(|f| warm_on(f, &other.forces())) {
@@ -97,7 +97,7 @@ pub fn solve_disk(
         }
     }
 
-    let good = |f: &Option<DiskSolution>| f.as_ref().is_some_and(|f| f.residual <= 0.5 * f.spread);
+    let good = |f: &Option<DiskSolution>| f.as_ref().is_some_and(|f| fits_well(f, problem.noise));
     if !good(&fine) {
         // The coarse pixels' best minima are not the fine one: the whole ladder, coarse, and
         // its best few polished on every pixel.
