@@ -6,8 +6,8 @@ use crate::centres::Centre;
 use crate::gradient::{contact_g2, disk_g2, rim_floor};
 use crate::noise::noise_level;
 use crate::solve::{
-    fits_well, solve_disk, solve_disk_at_gain, solve_disk_held, solve_disk_warm, DiskProblem,
-    DiskSolution, DIM_SPREAD, LOADED_SPREAD,
+    fits_well, one_fringe_force, solve_disk, solve_disk_at_gain, solve_disk_held, solve_disk_warm,
+    DiskProblem, DiskSolution, DIM_SPREAD, LOADED_SPREAD,
 };
 use rayon::prelude::*;
 
@@ -579,7 +579,7 @@ fn dim_at_gain(
         1.0
     };
     let rescaled: Vec<f64> = own.forces().iter().map(|f| f * scale).collect();
-    let one = std::f64::consts::PI * problem.radius / problem.px_per_m * problem.fsigma / 4.0;
+    let one = one_fringe_force(problem.fsigma, problem.radius / problem.px_per_m);
     let z = problem.betas.len();
     let even = |f: f64| -> Vec<f64> {
         (0..2 * z)

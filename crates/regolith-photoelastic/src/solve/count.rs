@@ -206,13 +206,7 @@ fn profile(
     h: usize,
 ) -> Option<Profile> {
     let radius = problem.radius;
-    let on_rim = |b: f64| {
-        [
-            problem.centre[0] + radius * b.cos(),
-            problem.centre[1] + radius * b.sin(),
-        ]
-    };
-    let contacts: Vec<[f64; 2]> = problem.betas.iter().map(|&b| on_rim(b)).collect();
+    let contacts = problem.contact_points();
     let beta = problem.betas[k];
     let exclude = CONTACT_EXCLUSION * radius;
     let (r0, r1) = (exclude.max(2.0), PROFILE_REACH * radius);

@@ -19,7 +19,7 @@ mod search;
 pub use count::{counted_forces, FRINGE_SPACING, PROFILE_REACH};
 pub use fit::{solve_disk_at_gain, solve_disk_warm};
 pub use model::SUPERSAMPLE_REACH;
-pub use scale::{fringe_scales, g2_scale};
+pub use scale::{fringe_scales, g2_scale, one_fringe_force};
 pub use search::{
     refine_angles, solve_disk, solve_disk_auto, solve_disk_from, solve_disk_held, COARSE,
     COARSE_RADIUS, POLISH_REACH, SHAPES, WEAK_SHAPE,
@@ -72,6 +72,21 @@ pub struct DiskProblem {
     /// The image's pixel noise (standard deviation, see [`crate::noise::noise_level`]): the
     /// residual a fit that matches the fringes still leaves; 0 where unknown.
     pub noise: f64,
+}
+
+impl DiskProblem {
+    /// Each contact's point on the rim [px].
+    pub fn contact_points(&self) -> Vec<[f64; 2]> {
+        self.betas
+            .iter()
+            .map(|b| {
+                [
+                    self.centre[0] + self.radius * b.cos(),
+                    self.centre[1] + self.radius * b.sin(),
+                ]
+            })
+            .collect()
+    }
 }
 
 /// Whether a fit is good enough to stop searching: its residual within half its pixels'

@@ -43,16 +43,7 @@ pub(super) fn responses(
     let params = basis.len();
     let fine = problem.supersample.max(1);
     let r = problem.radius;
-    let contacts: Vec<[f64; 2]> = problem
-        .betas
-        .iter()
-        .map(|b| {
-            [
-                problem.centre[0] + r * b.cos(),
-                problem.centre[1] + r * b.sin(),
-            ]
-        })
-        .collect();
+    let contacts = problem.contact_points();
     // Sample positions while scanning: the pixels of one sample, then the supersampled ones.
     let mut points: Vec<Vec<[f64; 2]>> = vec![Vec::new(); 1 + fine * fine];
     let mut observed: [Vec<f64>; 2] = [Vec::new(), Vec::new()];

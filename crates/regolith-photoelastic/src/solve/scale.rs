@@ -2,11 +2,17 @@
 
 use super::*;
 
+/// The diametric force [N] that gives one fringe at the centre of a disk of radius `radius_m`
+/// [m] and fringe value `fsigma` [N/m per fringe]: `pi R f_sigma / 4`.
+pub fn one_fringe_force(fsigma: f64, radius_m: f64) -> f64 {
+    std::f64::consts::PI * radius_m * fsigma / 4.0
+}
+
 /// Starting force scales per contact [N]: 0.1 to 8 times the diametric force that gives one
 /// fringe at the centre of a disk of radius `radius_m` (`pi R f_sigma / 4`), 40 steps of 12%
 /// (fringe orders make the cost wavy in the force scale).
 pub fn fringe_scales(fsigma: f64, radius_m: f64) -> Vec<f64> {
-    let one = std::f64::consts::PI * radius_m * fsigma / 4.0;
+    let one = one_fringe_force(fsigma, radius_m);
     (0..40).map(|k| 0.1 * one * 1.1166f64.powi(k)).collect()
 }
 
@@ -24,7 +30,7 @@ pub fn g2_scale(problem: &DiskProblem, plane: &[f32], w: usize, h: usize) -> Opt
     };
     let g = crate::gradient::disk_g2(plane, w, h, &c).g2_per_radius;
     let radius_m = problem.radius / problem.px_per_m;
-    let one = std::f64::consts::PI * radius_m * problem.fsigma / 4.0;
+    let one = one_fringe_force(problem.fsigma, radius_m);
     // G^2 per radius depends on the force only through F / (R f_sigma): one calibration in
     // units of `one` serves every disk of the same size in pixels (rounded to whole pixels, so
     // the answer does not depend on which disk asked first).
@@ -64,7 +70,7 @@ pub(super) fn calibration(radius_px: f64, supersample: usize) -> Vec<(f64, f64)>
     }
     // Any radius and fringe value will do: the curve depends on F / (R f_sigma) only.
     let (radius_m, fsigma) = (0.007, 140.0);
-    let one = std::f64::consts::PI * radius_m * fsigma / 4.0;
+    let one = one_fringe_force(fsigma, radius_m);
     let ks: Vec<f64> = (1..=16).map(|k| 0.4 * k as f64).collect();
     let forces: Vec<f64> = ks.iter().map(|k| k * one).collect();
     let optics = Optics {

@@ -90,11 +90,10 @@ pub fn solve_disk(
         if fine.as_ref().is_some_and(|f| fits_well(f, problem.noise)) {
             break;
         }
-        if let Some(t) = fine_fit.as_ref().and_then(|f| warm_on(f, &other.forces())) {
-            if fine.as_ref().is_none_or(|f| t.residual < f.residual) {
-                fine = Some(t);
-            }
-        }
+        keep_better(
+            &mut fine,
+            fine_fit.as_ref().and_then(|f| warm_on(f, &other.forces())),
+        );
     }
 
     let good = |f: &Option<DiskSolution>| f.as_ref().is_some_and(|f| fits_well(f, problem.noise));
@@ -103,11 +102,10 @@ pub fn solve_disk(
         // its best few polished on every pixel.
         let more = coarse(&p, true);
         for other in distinct(&more, best_coarse).into_iter().take(2) {
-            if let Some(t) = fine_fit.as_ref().and_then(|f| warm_on(f, &other.forces())) {
-                if fine.as_ref().is_none_or(|f| t.residual < f.residual) {
-                    fine = Some(t);
-                }
-            }
+            keep_better(
+                &mut fine,
+                fine_fit.as_ref().and_then(|f| warm_on(f, &other.forces())),
+            );
             if good(&fine) {
                 break;
             }
@@ -127,11 +125,10 @@ pub fn solve_disk(
             let start = scan_fit
                 .as_ref()
                 .map_or(start.clone(), |f| scanned(f, &local, start));
-            if let Some(t) = fine_fit.as_ref().and_then(|f| warm_on(f, &start)) {
-                if fine.as_ref().is_none_or(|f| t.residual < f.residual) {
-                    fine = Some(t);
-                }
-            }
+            keep_better(
+                &mut fine,
+                fine_fit.as_ref().and_then(|f| warm_on(f, &start)),
+            );
             if good(&fine) {
                 break;
             }
@@ -171,15 +168,20 @@ pub fn solve_disk_held(
     {
         // Each start as it is and after the scans (which noise can mislead).
         for start in [s.clone(), scanned(&scan, &local, s)] {
-            if let Some(t) = warm_on(&fine, &start) {
-                if best.as_ref().is_none_or(|b| t.residual < b.residual) {
-                    best = Some(t);
-                }
-            }
+            keep_better(&mut best, warm_on(&fine, &start));
         }
     }
     let free = Fit::new(problem, plane, w, h, 1)?;
     warm_on(&free, &best?.forces())
+}
+
+/// `trial` in place of `best` where it fits better (the first where there is none yet).
+fn keep_better(best: &mut Option<DiskSolution>, trial: Option<DiskSolution>) {
+    if let Some(t) = trial {
+        if best.as_ref().is_none_or(|b| t.residual < b.residual) {
+            *best = Some(t);
+        }
+    }
 }
 
 /// Solves one disk of `plane` (`w` x `h`, the fringe channel, values 0..1) from the starting
@@ -428,15 +430,17 @@ pub const SCAN_STRIDE: usize = 2;
 /// Each contact's fit on the pixels within [`SCAN_REACH`] of it (every [`SCAN_STRIDE`]-th),
 /// in the whole disk's unknowns: what [`scanned`] judges that contact's forces by.
 pub(super) fn contact_fits(p: &DiskProblem, plane: &[f32], w: usize, h: usize) -> Vec<Option<Fit>> {
-    p.betas
-        .iter()
-        .map(|b| {
-            let c = [
-                p.centre[0] + p.radius * b.cos(),
-                p.centre[1] + p.radius * b.sin(),
-            ];
-            let near = Some((c, SCAN_REACH * p.radius));
-            Fit::within(p, plane, w, h, SCAN_STRIDE, near)
+    p.contact_points()
+        .into_iter()
+        .map(|c| {
+            Fit::within(
+                p,
+                plane,
+                w,
+                h,
+                SCAN_STRIDE,
+                Some((c, SCAN_REACH * p.radius)),
+            )
         })
         .collect()
 }
