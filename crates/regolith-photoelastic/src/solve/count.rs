@@ -278,8 +278,9 @@ fn best_value(
     trials: impl Iterator<Item = f64>,
 ) -> (f64, f64) {
     let k = slot / 2;
-    // The other forces' field along the profiles, and this contact's other force's.
-    let (mut ba, mut bb, mut own, mut r) = (Vec::new(), Vec::new(), Vec::new(), Vec::new());
+    // The other forces' field along the profiles, and this contact's own fields: per sample,
+    // in columns (the loop over samples below vectorises).
+    let [mut ba, mut bb, mut o0, mut o1, mut o2, mut o3, mut r] = [(); 7].map(|_| Vec::new());
     let mut observed = Vec::new();
     for p in profiles {
         for s in 0..p.r.len() {
@@ -307,7 +308,10 @@ fn best_value(
             };
             ba.push(a);
             bb.push(b);
-            own.push([own_a, own_b, ka, kb]);
+            o0.push(own_a);
+            o1.push(own_b);
+            o2.push(ka);
+            o3.push(kb);
             r.push(p.r[s]);
             observed.push(p.observed[s]);
         }
@@ -319,21 +323,26 @@ fn best_value(
     if total <= 1e-12 {
         return (best_value, 0.0);
     }
+    // The trials' model in single precision, as the fit's (the scan only ranks trials; eight
+    // or sixteen samples a vector).
+    let single = |v: &[f64]| -> Vec<f32> { v.iter().map(|&x| x as f32).collect() };
+    let [ba, bb, o0, o1, o2, o3] = [&ba, &bb, &o0, &o1, &o2, &o3].map(|v| single(v));
+    let inv_r: Vec<f32> = r.iter().map(|&x| (1.0 / x) as f32).collect();
     let mut model = vec![0.0; n];
     for value in trials {
+        let v = value as f32;
         for s in 0..n {
-            let o = &own[s];
-            let (a, b) = (value * o[0] + ba[s], value * o[1] + bb[s]);
+            let (a, b) = (v * o0[s] + ba[s], v * o1[s] + bb[s]);
             let order = (a * a + b * b).sqrt();
             // The contact's own order falls as 1 / r, so its fringes per pixel are order / r.
             // The pixel and the interpolation average a fringe (a box and a triangle along
             // the ray): the contrast falls as sinc^3 of that.
-            let (oa, ob) = (value * o[0] + o[2], value * o[1] + o[3]);
-            let nu = (oa * oa + ob * ob).sqrt() / r[s];
-            let contrast = sinc(nu).powi(3);
-            // cos(2 pi N), in the model's fast single precision (the scan only ranks trials).
-            let cos = sin_cos_turns(order as f32).1 as f64;
-            model[s] = 0.5 * (1.0 - contrast * cos);
+            let (oa, ob) = (v * o0[s] + o2[s], v * o1[s] + o3[s]);
+            let nu = (oa * oa + ob * ob).sqrt() * inv_r[s];
+            let sinc = sinc(nu);
+            // cos(2 pi N), in the model's fast single precision.
+            let cos = sin_cos_turns(order).1;
+            model[s] = (0.5 * (1.0 - sinc * sinc * sinc * cos)) as f64;
         }
         let (_, gain, ss) = super::fit::gain_offset(&observed, &model);
         if gain > 0.0 && ss < best {
@@ -402,8 +411,12 @@ fn explained_by_cosine(samples: &[(f64, f64)], f: f64) -> Option<f64> {
     }
     let mut m = vec![vec![0.0; 3]; 3];
     let mut rhs = vec![0.0; 3];
-    for &(u, v) in samples {
-        let (s, c) = (std::f64::consts::TAU * f * u).sin_cos();
+    // Each sample's sine and cosine, once for both passes.
+    let turns: Vec<(f64, f64)> = samples
+        .iter()
+        .map(|&(u, _)| (std::f64::consts::TAU * f * u).sin_cos())
+        .collect();
+    for (&(_, v), &(s, c)) in samples.iter().zip(&turns) {
         let row = [1.0, c, s];
         for i in 0..3 {
             rhs[i] += row[i] * v;
@@ -415,20 +428,21 @@ fn explained_by_cosine(samples: &[(f64, f64)], f: f64) -> Option<f64> {
     let x = super::fit::solve_linear(m, rhs)?;
     let ss: f64 = samples
         .iter()
-        .map(|&(u, v)| {
-            let (s, c) = (std::f64::consts::TAU * f * u).sin_cos();
-            (v - x[0] - x[1] * c - x[2] * s).powi(2)
-        })
+        .zip(&turns)
+        .map(|(&(_, v), &(s, c))| (v - x[0] - x[1] * c - x[2] * s).powi(2))
         .sum();
     Some(1.0 - ss / total)
 }
 
 /// `sin(pi x) / (pi x)`, in single precision.
-fn sinc(x: f64) -> f64 {
+#[inline]
+fn sinc(x: f32) -> f32 {
+    // Both sides evaluated, then chosen: branch-free, so the scans' loops vectorise.
+    let v = sin_cos_turns(0.5 * x).0 / (std::f32::consts::PI * x);
     if x.abs() < 1e-9 {
         1.0
     } else {
-        sin_cos_turns((0.5 * x) as f32).0 as f64 / (std::f64::consts::PI * x)
+        v
     }
 }
 

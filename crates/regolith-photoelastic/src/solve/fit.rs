@@ -4,7 +4,7 @@
 // Small dense linear algebra reads best with indices.
 #![allow(clippy::needless_range_loop)]
 
-use super::model::{dot, jacobian, model, responses, Responses, Slopes};
+use super::model::{model, normal_equations, responses, Responses, Slopes};
 use super::*;
 
 /// `a` and `b` of `O ~ a + b I` by least squares, and the sum of squared residuals.
@@ -66,7 +66,7 @@ pub(super) fn solve_linear(mut m: Vec<Vec<f64>>, mut v: Vec<f64>) -> Option<Vec<
 /// One disk's fit, prepared: its balanced basis, its pixels' responses and the optics.
 pub(super) struct Fit {
     /// Relative decrease of the cost below which a descent stops, and its most iterations
-    /// (looser on the coarse pixels, whose minima only seed the fine fit).
+    /// (fewer on the coarse pixels, whose minima only seed the fine fit).
     pub(super) tolerance: f64,
     pub(super) iterations: usize,
     pub(super) basis: Vec<Vec<f64>>,
@@ -115,7 +115,7 @@ impl Fit {
         let kappa = (2.0 / std::f64::consts::PI) * problem.px_per_m / problem.fsigma;
         let coarse = stride > 1;
         Some(Fit {
-            tolerance: if coarse { 1e-6 } else { 1e-9 },
+            tolerance: DESCENT_TOLERANCE,
             iterations: if coarse { 30 } else { MAX_ITERATIONS },
             basis,
             resp,
@@ -177,33 +177,16 @@ impl Fit {
     /// Levenberg-Marquardt from `y`: the cost, the coordinates and the iterations taken.
     pub(super) fn descend(&self, start: Vec<f64>) -> (f64, Vec<f64>, usize) {
         let (resp, kappa, m) = (&self.resp, self.kappa, self.basis.len());
-        let pixels = resp.observed.len();
         let (mut slopes, mut trial_slopes) = (Slopes::default(), Slopes::default());
-        let mut jac = Vec::new();
         let mut y = start;
         let mut i_model = model(resp, &y, kappa, Some(&mut slopes));
         let (mut a, mut b, mut cost) = self.gain_offset(&i_model);
         let mut lambda = 1e-3;
         let mut iterations = 0;
-        let mut residual = vec![0.0; pixels];
         for it in 0..self.iterations {
             iterations = it + 1;
             // Normal equations of the Gauss-Newton step with b fixed.
-            jacobian(resp, &slopes, &mut jac);
-            for ((r, o), i) in residual.iter_mut().zip(&resp.observed).zip(&i_model) {
-                *r = o - a - b * i;
-            }
-            let mut jtj = vec![vec![0.0; m]; m];
-            let mut jtr = vec![0.0; m];
-            for q in 0..m {
-                let jq = &jac[q * pixels..(q + 1) * pixels];
-                jtr[q] = b * dot(jq, &residual);
-                for s in 0..=q {
-                    let v = b * b * dot(jq, &jac[s * pixels..(s + 1) * pixels]);
-                    jtj[q][s] = v;
-                    jtj[s][q] = v;
-                }
-            }
+            let (jtj, jtr) = normal_equations(resp, &slopes, &i_model, a, b);
             let mut improved = false;
             for _ in 0..12 {
                 let mut damped = jtj.clone();
@@ -267,6 +250,13 @@ impl Fit {
         }
     }
 }
+
+/// Relative decrease of the cost below which a descent stops. Under camera noise a descent
+/// that has found its valley crawls along it, each step a few parts in a million: on the
+/// poured bed at 75 px (SNR 3), 13% of the fine descents ran to their last iteration, the
+/// residual changing in its sixth digit. Stopping there (10^-5 rather than 10^-9) leaves every
+/// error table unchanged within a disk and halves the fine descents' work.
+pub(super) const DESCENT_TOLERANCE: f64 = 1e-5;
 
 /// Most Levenberg-Marquardt iterations of one descent.
 pub(super) const MAX_ITERATIONS: usize = 60;
