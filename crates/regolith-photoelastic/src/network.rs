@@ -3,7 +3,7 @@
 //! scored against its ground truth.
 
 use crate::centres::Centre;
-use crate::gradient::{contact_g2, disk_g2, rim_floor};
+use crate::gradient::{contact_g2, disk_g2, rim_floor, DiskG2};
 use crate::noise::noise_level;
 use crate::solve::{
     fits_well, one_fringe_force, solve_disk, solve_disk_at_gain, solve_disk_held, solve_disk_warm,
@@ -139,10 +139,18 @@ pub fn find_contacts(
         }
     }
     if opts.wall_g2.is_finite() {
+        let noise_g2 = NOISE_G2 * noise_level(plane, w, h, centres).powi(2);
         let walls: Vec<Vec<f64>> = centres
             .par_iter()
             .enumerate()
-            .map(|(i, c)| rim_peaks(plane, w, h, c, g2[i], &blocked[i], opts.wall_g2))
+            .map(|(i, c)| {
+                let floor = RimFloor {
+                    disk: g2[i],
+                    noise: noise_g2,
+                    threshold: opts.wall_g2,
+                };
+                rim_peaks(plane, w, h, c, floor, &blocked[i])
+            })
             .collect();
         for (i, betas) in walls.into_iter().enumerate() {
             out.extend(betas.into_iter().map(|beta| Candidate { i, j: None, beta }));
@@ -178,32 +186,54 @@ fn peak_centre(g: &[f64], k: usize) -> f64 {
 /// Fraction of a rim peak's G^2 whose crossings either side centre it ([`peak_centre`]).
 const PEAK_LEVEL: f64 = 0.75;
 
-/// Angles (pixel frame) of the peaks of the contact-disc G^2 along a disk's rim that stand above
-/// `threshold` times the disk's G^2 and lie at least 40 degrees from every `blocked` direction;
-/// each centred on its plateau ([`peak_centre`]).
+/// G^2 that white pixel noise of unit standard deviation gives (the four-direction stencil's
+/// differences have variances 1/2, 1/2, 1/4 and 1/4, averaged by a quarter: 3/8).
+pub const NOISE_G2: f64 = 0.375;
+
+/// How far above the noise's G^2 a contact disc of `n` pixels must stand to be a rim peak:
+/// `RIM_NOISE_EXCESS / sqrt(n)` of it. On pure Gaussian noise the largest contact-disc G^2
+/// along a rim (180 discs, 33 to 75 px disks, 300 each) exceeded the noise's by 5.6 to 6.0 /
+/// sqrt(n) in one disk of a hundred: without this, every dim disk under noise had walls.
+pub const RIM_NOISE_EXCESS: f64 = 6.0;
+
+/// What a rim peak must stand above: `threshold` times the disk's G^2 (`disk`), and the
+/// image noise's G^2 (`noise`, [`NOISE_G2`] times its variance) by more than chance.
+#[derive(Clone, Copy, Debug)]
+struct RimFloor {
+    disk: f64,
+    noise: f64,
+    threshold: f64,
+}
+
+/// Angles (pixel frame) of the peaks of the contact-disc G^2 along a disk's rim that stand
+/// above `floor` and lie at least 40 degrees from every `blocked` direction; each centred on
+/// its plateau ([`peak_centre`]).
 fn rim_peaks(
     plane: &[f32],
     w: usize,
     h: usize,
     c: &Centre,
-    disk: f64,
+    floor: RimFloor,
     blocked: &[f64],
-    threshold: f64,
 ) -> Vec<f64> {
     use std::f64::consts::PI;
-    if disk <= 0.0 {
+    if floor.disk <= 0.0 {
         return Vec::new();
     }
     let n = (2.0 * PI / RIM_STEP).round() as usize;
-    let g: Vec<f64> = (0..n)
-        .map(|k| contact_g2(plane, w, h, c, k as f64 * RIM_STEP).g2 / disk)
+    let discs: Vec<DiskG2> = (0..n)
+        .map(|k| contact_g2(plane, w, h, c, k as f64 * RIM_STEP))
         .collect();
+    let g: Vec<f64> = discs.iter().map(|d| d.g2 / floor.disk).collect();
+    let above_noise = |d: &DiskG2| {
+        d.g2 > floor.noise * (1.0 + RIM_NOISE_EXCESS / (d.pixels.max(1) as f64).sqrt())
+    };
     // A peak is the largest value within 20 degrees either side.
     let reach = 10;
     let mut out = Vec::new();
     for k in 0..n {
         let v = g[k];
-        if v < threshold {
+        if v < floor.threshold || !above_noise(&discs[k]) {
             continue;
         }
         let is_peak = (1..=reach).all(|d| v > g[(k + n - d) % n] && v >= g[(k + d) % n]);
@@ -811,6 +841,61 @@ pub struct Score {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// `plane` with Gaussian noise of `sigma` (Box-Muller, seeded).
+    fn noisy(plane: &[f32], sigma: f64, seed: u64) -> Vec<f32> {
+        let mut rng = regolith_testbeds::shapes::SplitMix::new(seed);
+        plane
+            .iter()
+            .map(|&v| {
+                let (u, t) = (rng.uniform().max(1e-12), rng.uniform());
+                let g = (-2.0 * u.ln()).sqrt() * (std::f64::consts::TAU * t).cos();
+                (v as f64 + sigma * g) as f32
+            })
+            .collect()
+    }
+
+    #[test]
+    fn noise_alone_makes_no_wall_contacts_and_hides_no_loaded_one() {
+        let (plane, problem) = crate::solve::rendered_pair(0.0);
+        let centre = Centre {
+            x: problem.centre[0],
+            y: problem.centre[1],
+            r: problem.radius,
+            edge: false,
+            id: None,
+        };
+        let opts = SolveOptions {
+            fsigma: problem.fsigma,
+            px_per_m: problem.px_per_m,
+            supersample: 1,
+            contact_gap: 5.0,
+            contact_g2: 0.05,
+            wall_g2: 1.0,
+            body: None,
+        };
+        let walls = |plane: &[f32]| -> Vec<f64> {
+            find_contacts(&[centre.clone()], plane, 112, 112, &opts)
+                .iter()
+                .map(|c| c.beta)
+                .collect()
+        };
+        for seed in 1..=5 {
+            // A disk without load: its rim's G^2 is the noise's, whose peaks pass the disk's.
+            let blank = noisy(&vec![0.3f32; 112 * 112], 0.05, seed);
+            assert!(walls(&blank).is_empty(), "seed {seed}: {:?}", walls(&blank));
+            // The loaded pair under the same noise: both loads, each within 5 degrees.
+            let found = walls(&noisy(&plane, 0.05, seed));
+            assert_eq!(found.len(), 2, "seed {seed}: {found:?}");
+            for b in &problem.betas {
+                assert!(
+                    found.iter().any(|f| angle_gap(*f, *b) < 5f64.to_radians()),
+                    "seed {seed}: {found:?} against {:?}",
+                    problem.betas
+                );
+            }
+        }
+    }
 
     /// One disk (id 7) held by a disk of the picture (id 8, at 90 degrees, pixel frame) and a
     /// wall found as two rim contacts at -95 and -85 degrees with `split` of the wall's force
