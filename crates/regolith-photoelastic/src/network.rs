@@ -875,7 +875,7 @@ mod tests {
             body: None,
         };
         let walls = |plane: &[f32]| -> Vec<f64> {
-            find_contacts(&[centre.clone()], plane, 112, 112, &opts)
+            find_contacts(std::slice::from_ref(&centre), plane, 112, 112, &opts)
                 .iter()
                 .map(|c| c.beta)
                 .collect()
