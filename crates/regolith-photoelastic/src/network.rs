@@ -111,6 +111,7 @@ pub fn find_contacts(
 ) -> Vec<Candidate> {
     let g2: Vec<f64> = centres.iter().map(|c| disk_g2(plane, w, h, c).g2).collect();
     let mean = g2.iter().sum::<f64>() / g2.len().max(1) as f64;
+    let noise_g2 = NOISE_G2 * noise_level(plane, w, h, centres).powi(2);
     let mut out = Vec::new();
     // Directions on each disk's rim where a wall cannot be: towards close disks.
     let mut blocked: Vec<Vec<f64>> = vec![Vec::new(); centres.len()];
@@ -127,9 +128,15 @@ pub fn find_contacts(
             if d - a.r - b.r > opts.contact_gap {
                 continue;
             }
-            let ga = contact_g2(plane, w, h, a, ai).g2;
-            let gb = contact_g2(plane, w, h, b, bi).g2;
-            if ga >= opts.contact_g2 * mean && gb >= opts.contact_g2 * mean {
+            // Each side bright beside the packing's mean, or, standing above the noise, beside
+            // its own disk's G^2: a light disk's contacts are faint beside the packing's.
+            let bright = |d: DiskG2, k: usize| {
+                d.g2 >= opts.contact_g2 * mean
+                    || (d.g2 >= opts.contact_g2 * g2[k] && above_noise(noise_g2, &d))
+            };
+            if bright(contact_g2(plane, w, h, a, ai), i)
+                && bright(contact_g2(plane, w, h, b, bi), j)
+            {
                 out.push(Candidate {
                     i,
                     j: Some(j),
@@ -139,7 +146,6 @@ pub fn find_contacts(
         }
     }
     if opts.wall_g2.is_finite() {
-        let noise_g2 = NOISE_G2 * noise_level(plane, w, h, centres).powi(2);
         let walls: Vec<Vec<f64>> = centres
             .par_iter()
             .enumerate()
@@ -196,6 +202,12 @@ pub const NOISE_G2: f64 = 0.375;
 /// sqrt(n) in one disk of a hundred: without this, every dim disk under noise had walls.
 pub const RIM_NOISE_EXCESS: f64 = 6.0;
 
+/// Whether a contact disc's G^2 stands above the noise's (`noise_g2`) by more than chance
+/// ([`RIM_NOISE_EXCESS`]).
+fn above_noise(noise_g2: f64, d: &DiskG2) -> bool {
+    d.g2 > noise_g2 * (1.0 + RIM_NOISE_EXCESS / (d.pixels.max(1) as f64).sqrt())
+}
+
 /// What a rim peak must stand above: `threshold` times the disk's G^2 (`disk`), and the
 /// image noise's G^2 (`noise`, [`NOISE_G2`] times its variance) by more than chance.
 #[derive(Clone, Copy, Debug)]
@@ -225,9 +237,7 @@ fn rim_peaks(
         .map(|k| contact_g2(plane, w, h, c, k as f64 * RIM_STEP))
         .collect();
     let g: Vec<f64> = discs.iter().map(|d| d.g2 / floor.disk).collect();
-    let above_noise = |d: &DiskG2| {
-        d.g2 > floor.noise * (1.0 + RIM_NOISE_EXCESS / (d.pixels.max(1) as f64).sqrt())
-    };
+    let above_noise = |d: &DiskG2| above_noise(floor.noise, d);
     // A peak is the largest value within 20 degrees either side.
     let reach = 10;
     let mut out = Vec::new();
@@ -853,6 +863,84 @@ mod tests {
                 (v as f64 + sigma * g) as f32
             })
             .collect()
+    }
+
+    #[test]
+    fn a_light_disks_contact_is_kept_beside_a_heavy_neighbour() {
+        use crate::render::{render, Camera, Colour, Disk, Optics, Scene, View};
+        use crate::stress::{Field, RimContact};
+        // Disk A (left) under a 2 N vertical pair, touching disk B (right), which a 0.01 N
+        // horizontal pair holds: B's side of the contact has a tiny fraction of the mean G^2.
+        let (r, ppm) = (0.007, 50.0 / 0.007);
+        let disk = |x: f64, loads: &[(f64, f64)]| Disk {
+            centre: [x, 0.0],
+            radius: r,
+            loads: loads
+                .iter()
+                .map(|&(beta, force)| {
+                    RimContact {
+                        beta,
+                        force,
+                        alpha: 0.0,
+                    }
+                    .load([x, 0.0], r)
+                })
+                .collect(),
+        };
+        use std::f64::consts::{FRAC_PI_2, PI};
+        let scene = Scene {
+            disks: vec![
+                disk(0.0, &[(FRAC_PI_2, 2.0), (-FRAC_PI_2, 2.0), (0.0, 0.01)]),
+                disk(2.0 * r, &[(PI, 0.01), (0.0, 0.01)]),
+            ],
+            ..Scene::default()
+        };
+        let (w, h) = (216, 116);
+        let view = View {
+            top_left: [-0.008, 0.008],
+            px_per_m: ppm,
+            width: w as u32,
+            height: h as u32,
+        };
+        let optics = Optics {
+            fsigma: [140.0; 3],
+            field: Field::Dark,
+            colour: Colour::Mono,
+        };
+        let camera = Camera {
+            supersample: 1,
+            ..Camera::default()
+        };
+        let plane = crate::images::channel(&render(&scene, &view, &optics, &camera), 0);
+        let centre = |x: f64| Centre {
+            x: (x + 0.008) * ppm,
+            y: 0.008 * ppm,
+            r: 50.0,
+            edge: false,
+            id: None,
+        };
+        let centres = [centre(0.0), centre(2.0 * r)];
+        let opts = SolveOptions {
+            fsigma: 140.0,
+            px_per_m: ppm,
+            supersample: 1,
+            contact_gap: 5.0,
+            contact_g2: 0.05,
+            wall_g2: f64::INFINITY,
+            body: None,
+        };
+        let mean = centres
+            .iter()
+            .map(|c| disk_g2(&plane, w, h, c).g2)
+            .sum::<f64>()
+            / 2.0;
+        let b_side = contact_g2(&plane, w, h, &centres[1], PI).g2;
+        assert!(b_side < 0.05 * mean, "B's side {b_side}, mean {mean}");
+        let found = find_contacts(&centres, &plane, w, h, &opts);
+        assert!(
+            found.iter().any(|c| c.i == 0 && c.j == Some(1)),
+            "{found:?}"
+        );
     }
 
     #[test]
