@@ -12,6 +12,8 @@ studies/photoelastic_accuracy.sh leaves them). Each whole disk judged (edge 0) i
 - out of balance: its contact forces and its weight (density x pi r^2 x thickness x g; the
   defaults are the impact built-in's nylon disks) leave a net force above 25% of its mean
   contact force: it is accelerating, and no force-balanced fit can give its forces;
+- faint: its fringes are fainter than the picture's noise: the spread of its fitted pixels
+  (particles.csv) less the noise (summary.json), sqrt(spread^2 - noise^2), below the noise;
 - other: what the solver itself got wrong.
 
 Prints the counts of each class among the disks judged and among those failed (worst contact
@@ -25,7 +27,7 @@ import os
 import sys
 
 
-def classify(disk, packing_mean, density, thickness):
+def classify(disk, packing_mean, density, thickness, spread, noise):
     contacts = disk["contacts"]
     mean = sum(c["force"] for c in contacts) / len(contacts)
     if mean < 0.05 * packing_mean:
@@ -38,6 +40,8 @@ def classify(disk, packing_mean, density, thickness):
     weight = density * math.pi * disk["r"] ** 2 * thickness * 9.81
     if math.hypot(fx, fy - weight) > 0.25 * mean:
         return "out of balance"
+    if spread is not None and math.sqrt(max(0.0, spread**2 - noise**2)) < noise:
+        return "faint"
     return "other"
 
 
@@ -57,7 +61,13 @@ def main():
         path = os.path.join(base, os.path.splitext(r["image"])[0] + ".json")
         if path not in frames:
             frames[path] = {d["id"]: d for d in json.load(open(path))["disks"]}
-    judged = {"dim": 0, "out of balance": 0, "other": 0}
+    # Each disk's fitted pixels' spread, and each frame's noise.
+    noise = json.load(open(os.path.join(a.solved_dir, "summary.json"))).get("noise", [])
+    spreads = {}
+    for p in csv.DictReader(open(os.path.join(a.solved_dir, "particles.csv"))):
+        if p.get("spread"):
+            spreads[(p["image"], p["id"])] = (float(p["spread"]), noise[int(p["frame"])])
+    judged = {"dim": 0, "out of balance": 0, "faint": 0, "other": 0}
     failed = dict(judged)
     by_image = {}
     for r in rows:
@@ -68,7 +78,8 @@ def main():
         means = [sum(c["force"] for c in d["contacts"]) / len(d["contacts"]) for d in chosen]
         packing = sum(means) / len(means)
         for r, d in zip(image_rows, chosen):
-            kind = classify(d, packing, a.density, a.thickness)
+            spread, level = spreads.get((image, r["id"]), (None, 0.0))
+            kind = classify(d, packing, a.density, a.thickness, spread, level)
             judged[kind] += 1
             if float(r["worst_error"]) > 0.25:
                 failed[kind] += 1

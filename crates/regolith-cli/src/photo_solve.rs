@@ -226,7 +226,7 @@ pub fn cmd_solve(a: &SolveArgs) -> Result<(), CliError> {
         )));
     }
     let mut particles =
-        String::from("frame,image,disk,track,id,x_px,y_px,r_px,edge,g2,residual,flags\n");
+        String::from("frame,image,disk,track,id,x_px,y_px,r_px,edge,g2,residual,spread,flags\n");
     // The last frame's disks, their tracks and answers (a sequence: each frame warm-started).
     let mut last: Option<(
         Vec<regolith_photoelastic::centres::Centre>,
@@ -251,6 +251,8 @@ pub fn cmd_solve(a: &SolveArgs) -> Result<(), CliError> {
     let mut disk_count = 0;
     // Per frame, the disk pictured beside its fit (null: none).
     let mut pictured: Vec<Option<usize>> = Vec::new();
+    // Per frame, the pixel noise the fits were judged against.
+    let mut noise: Vec<f64> = Vec::new();
     // A bar over the frames (the disks of a frame are solved in parallel).
     let mut progress = crate::progress::Progress::new(a.images.len() as u64, a.quiet);
     for (n, image) in a.images.iter().enumerate() {
@@ -334,6 +336,7 @@ pub fn cmd_solve(a: &SolveArgs) -> Result<(), CliError> {
             })
             .collect();
         let net = solve_network_from(&centres, &pairs, &plane, w, h, &opts, &warm);
+        noise.push(net.noise);
         let name = image.display().to_string().replace(',', "_");
         disk_count += centres.len();
         for (k, (d, nd)) in centres.iter().zip(&net.disks).enumerate() {
@@ -345,7 +348,7 @@ pub fn cmd_solve(a: &SolveArgs) -> Result<(), CliError> {
             solved += usize::from(nd.solution.is_some());
             let _ = writeln!(
                 particles,
-                "{n},{name},{},{},{},{:.3},{:.3},{:.3},{},{:.6e},{},{flag}",
+                "{n},{name},{},{},{},{:.3},{:.3},{:.3},{},{:.6e},{},{},{flag}",
                 k + 1,
                 tracks[k],
                 d.id.map_or(String::new(), |i| i.to_string()),
@@ -356,7 +359,10 @@ pub fn cmd_solve(a: &SolveArgs) -> Result<(), CliError> {
                 nd.g2,
                 nd.solution
                     .as_ref()
-                    .map_or(String::new(), |s| format!("{:.6e}", s.residual))
+                    .map_or(String::new(), |s| format!("{:.6e}", s.residual)),
+                nd.solution
+                    .as_ref()
+                    .map_or(String::new(), |s| format!("{:.6e}", s.spread))
             );
         }
         let residual = |d: usize| {
@@ -446,6 +452,7 @@ pub fn cmd_solve(a: &SolveArgs) -> Result<(), CliError> {
     );
     summary.insert("threads".into(), rayon::current_num_threads().into());
     summary.insert("pictured_disks".into(), pictured.into());
+    summary.insert("noise".into(), noise.into());
     if judged > 0 {
         summary.insert(
             "truth_median_error".into(),

@@ -384,6 +384,24 @@ fn a_dem_frame_is_solved_against_its_ground_truth_with_walls_and_weight() {
             contacts.lines().any(|l| l.contains(",wall,")),
             "wall contacts found"
         );
+        // The noise the fits were judged against, per image, and each solved disk's spread
+        // (its fringes besides that noise).
+        let rendered: f64 = noise.parse().unwrap();
+        let measured = s["noise"][0].as_f64().unwrap();
+        assert!(
+            (measured - rendered).abs() <= 0.2 * rendered + 0.005,
+            "noise {noise}: measured {measured}"
+        );
+        let particles = fs::read_to_string(d.join(&out).join("particles.csv")).unwrap();
+        let header: Vec<&str> = particles.lines().next().unwrap().split(',').collect();
+        let col = header.iter().position(|c| *c == "spread").expect("spread");
+        let spreads: Vec<f64> = particles
+            .lines()
+            .skip(1)
+            .filter(|l| l.ends_with(",solved"))
+            .map(|l| l.split(',').nth(col).unwrap().parse().unwrap())
+            .collect();
+        assert!(!spreads.is_empty() && spreads.iter().all(|v| *v > 0.0 && *v < 0.6));
     }
     // A sequence: the same frame twice. The second is warm-started from the first and tracked
     // to it: the same tracks, the same forces.
