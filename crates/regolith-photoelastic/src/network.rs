@@ -3,7 +3,7 @@
 //! scored against its ground truth.
 
 use crate::centres::Centre;
-use crate::gradient::{contact_g2, disk_g2, rim_floor, DiskG2};
+use crate::gradient::{contact_g2, disk_g2, rim_floor, DiskG2, CONTACT_DISC};
 use crate::noise::noise_level;
 use crate::solve::{
     fits_well, one_fringe_force, solve_disk, solve_disk_at_gain, solve_disk_held, solve_disk_warm,
@@ -132,7 +132,8 @@ pub fn find_contacts(
             // its own disk's G^2: a light disk's contacts are faint beside the packing's.
             let bright = |d: DiskG2, k: usize| {
                 d.g2 >= opts.contact_g2 * mean
-                    || (d.g2 >= opts.contact_g2 * g2[k] && above_noise(noise_g2, &d))
+                    || (d.g2 >= opts.contact_g2 * g2[k]
+                        && above_noise(noise_g2, d.g2, centres[k].r))
             };
             if bright(contact_g2(plane, w, h, a, ai), i)
                 && bright(contact_g2(plane, w, h, b, bi), j)
@@ -202,10 +203,13 @@ pub const NOISE_G2: f64 = 0.375;
 /// sqrt(n) in one disk of a hundred: without this, every dim disk under noise had walls.
 pub const RIM_NOISE_EXCESS: f64 = 6.0;
 
-/// Whether a contact disc's G^2 stands above the noise's (`noise_g2`) by more than chance
-/// ([`RIM_NOISE_EXCESS`]).
-fn above_noise(noise_g2: f64, d: &DiskG2) -> bool {
-    d.g2 > noise_g2 * (1.0 + RIM_NOISE_EXCESS / (d.pixels.max(1) as f64).sqrt())
+/// Whether a contact disc's G^2 (`g2`, on a disk of `radius` px) stands above the noise's
+/// (`noise_g2`) by more than chance ([`RIM_NOISE_EXCESS`]), judged as for a whole disc: one the
+/// border cuts keeps few pixels, and a contact beside a neighbour outside the picture is seen
+/// there or nowhere.
+fn above_noise(noise_g2: f64, g2: f64, radius: f64) -> bool {
+    let pixels = std::f64::consts::PI * (CONTACT_DISC * radius).powi(2);
+    g2 > noise_g2 * (1.0 + RIM_NOISE_EXCESS / pixels.max(1.0).sqrt())
 }
 
 /// What a rim peak must stand above: `threshold` times the disk's G^2 (`disk`), and the
@@ -237,7 +241,7 @@ fn rim_peaks(
         .map(|k| contact_g2(plane, w, h, c, k as f64 * RIM_STEP))
         .collect();
     let g: Vec<f64> = discs.iter().map(|d| d.g2 / floor.disk).collect();
-    let above_noise = |d: &DiskG2| above_noise(floor.noise, d);
+    let above_noise = |d: &DiskG2| above_noise(floor.noise, d.g2, c.r);
     // A peak is the largest value within 20 degrees either side.
     let reach = 10;
     let mut out = Vec::new();
