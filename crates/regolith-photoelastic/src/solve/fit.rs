@@ -254,8 +254,9 @@ impl Fit {
 /// Relative decrease of the cost below which a descent stops. Under camera noise a descent
 /// that has found its valley crawls along it, each step a few parts in a million: on the
 /// poured bed at 75 px (SNR 3), 13% of the fine descents ran to their last iteration, the
-/// residual changing in its sixth digit. Stopping there (10^-5 rather than 10^-9) leaves every
-/// error table unchanged within a disk and halves the fine descents' work.
+/// residual changing in its sixth digit. Stopping there (10^-5 rather than 10^-9 on every
+/// pixel and 10^-6 on the coarse grid) left every error table within a disk of before and took
+/// that set from 74 to 53 ms per disk on one core.
 pub(super) const DESCENT_TOLERANCE: f64 = 1e-5;
 
 /// Most Levenberg-Marquardt iterations of one descent.
