@@ -950,13 +950,7 @@ mod tests {
     #[test]
     fn noise_alone_makes_no_wall_contacts_and_hides_no_loaded_one() {
         let (plane, problem) = crate::solve::rendered_pair(0.0);
-        let centre = Centre {
-            x: problem.centre[0],
-            y: problem.centre[1],
-            r: problem.radius,
-            edge: false,
-            id: None,
-        };
+        let centre = problem.disk();
         let opts = SolveOptions {
             fsigma: problem.fsigma,
             px_per_m: problem.px_per_m,

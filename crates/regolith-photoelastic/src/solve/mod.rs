@@ -75,6 +75,17 @@ pub struct DiskProblem {
 }
 
 impl DiskProblem {
+    /// The disk as a centres-file entry (for the G^2 of its pixels).
+    pub fn disk(&self) -> crate::centres::Centre {
+        crate::centres::Centre {
+            x: self.centre[0],
+            y: self.centre[1],
+            r: self.radius,
+            edge: false,
+            id: None,
+        }
+    }
+
     /// Each contact's point on the rim [px].
     pub fn contact_points(&self) -> Vec<[f64; 2]> {
         self.betas

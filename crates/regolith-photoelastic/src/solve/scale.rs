@@ -20,14 +20,7 @@ pub fn fringe_scales(fsigma: f64, radius_m: f64) -> Vec<f64> {
 /// (per radius), from a calibration rendered at its radius in pixels, divided over its
 /// contacts; `None` where the G^2 is off the calibration's rising part.
 pub fn g2_scale(problem: &DiskProblem, plane: &[f32], w: usize, h: usize) -> Option<f64> {
-    use crate::centres::Centre;
-    let c = Centre {
-        x: problem.centre[0],
-        y: problem.centre[1],
-        r: problem.radius,
-        edge: false,
-        id: None,
-    };
+    let c = problem.disk();
     let g = crate::gradient::disk_g2(plane, w, h, &c).g2_per_radius;
     let radius_m = problem.radius / problem.px_per_m;
     let one = one_fringe_force(problem.fsigma, radius_m);
