@@ -65,9 +65,8 @@ pub(super) fn solve_linear(mut m: Vec<Vec<f64>>, mut v: Vec<f64>) -> Option<Vec<
 
 /// One disk's fit, prepared: its balanced basis, its pixels' responses and the optics.
 pub(super) struct Fit {
-    /// Relative decrease of the cost below which a descent stops, and its most iterations
-    /// (fewer on the coarse pixels, whose minima only seed the fine fit).
-    pub(super) tolerance: f64,
+    /// Most iterations of a descent (fewer on the coarse pixels, whose minima only seed the
+    /// fine fit).
     pub(super) iterations: usize,
     pub(super) basis: Vec<Vec<f64>>,
     pub(super) resp: Responses,
@@ -115,7 +114,6 @@ impl Fit {
         let kappa = (2.0 / std::f64::consts::PI) * problem.px_per_m / problem.fsigma;
         let coarse = stride > 1;
         Some(Fit {
-            tolerance: DESCENT_TOLERANCE,
             iterations: if coarse { 30 } else { MAX_ITERATIONS },
             basis,
             resp,
@@ -211,7 +209,7 @@ impl Fit {
                     i_model = ti;
                     std::mem::swap(&mut slopes, &mut trial_slopes);
                     lambda = (lambda * 0.3).max(1e-9);
-                    improved = rel > self.tolerance;
+                    improved = rel > DESCENT_TOLERANCE;
                     break;
                 }
                 lambda *= 10.0;

@@ -104,7 +104,12 @@ impl DiskProblem {
 /// spread besides the image's `noise` (a fit that misses a fringe order leaves more; on a disk
 /// whose fringes are below the noise, the spread is the noise and every fit is as good).
 pub fn fits_well(s: &DiskSolution, noise: f64) -> bool {
-    s.residual <= noise.hypot(0.5 * s.spread)
+    residual_fits(s.residual, s.spread, noise)
+}
+
+/// [`fits_well`] of a residual and a spread (a search's cost before it is a solution).
+pub(super) fn residual_fits(residual: f64, spread: f64, noise: f64) -> bool {
+    residual <= noise.hypot(0.5 * spread)
 }
 
 /// The forces found for one disk.

@@ -199,13 +199,12 @@ pub(super) fn model(
     resp: &Responses,
     y: &[f64],
     kappa: f64,
-    slopes: Option<&mut Slopes>,
+    mut slopes: Option<&mut Slopes>,
 ) -> Vec<f64> {
     let (m, n) = (resp.params, resp.samples);
     let yq: Vec<f32> = y.iter().take(m).map(|v| (kappa * v) as f32).collect();
     let pk = (std::f64::consts::PI * kappa) as f32;
     let mut i = vec![0f32; n];
-    let mut slopes = slopes;
     if let Some(sl) = slopes.as_deref_mut() {
         sl.ga.resize(n, 0.0);
         sl.gb.resize(n, 0.0);

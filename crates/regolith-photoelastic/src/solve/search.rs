@@ -49,7 +49,7 @@ pub fn solve_disk(
         if whole_ladder
             || found
                 .first()
-                .is_none_or(|f| (f.0 / n).sqrt() > p.noise.hypot(0.5 * spread))
+                .is_none_or(|f| !residual_fits((f.0 / n).sqrt(), spread, p.noise))
         {
             let scales = fringe_scales(p.fsigma, radius_m);
             found.extend(search_all(&fit, ladder(&fit, p, &scales), 4));
