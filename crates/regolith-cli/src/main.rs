@@ -10,6 +10,7 @@ mod outdir;
 mod photo_solve;
 mod photoelastic;
 mod progress;
+mod report;
 mod resume;
 mod run;
 mod state;
@@ -111,6 +112,8 @@ enum Command {
     },
     /// A run or sweep beside imported experiments: compare.png, compare.json, compare.csv.
     Compare(compare::CompareArgs),
+    /// The browser page of a run, sweep, calibration or comparison: DIR/report.html.
+    Report(report::ReportArgs),
 }
 
 /// `regolith render` arguments.
@@ -223,6 +226,7 @@ fn dispatch(cli: Cli) -> Result<(), CliError> {
         Command::Photoelastic { action } => photoelastic::cmd_photoelastic(&action),
         Command::Experiment { action } => experiment::cmd_experiment(&action),
         Command::Compare(args) => compare::cmd_compare(&args),
+        Command::Report(args) => report::cmd_report(&args),
     }
 }
 

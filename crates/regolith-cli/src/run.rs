@@ -212,13 +212,18 @@ fn finish_run(
 }
 
 /// `output.render = true`: pictures of the finished run (as `regolith render`);
-/// `output.photoelastic = true`: its photoelastic pictures (as `regolith photoelastic render`).
+/// `output.photoelastic = true`: its photoelastic pictures (as `regolith photoelastic render`);
+/// `output.report = true`: its browser page (as `regolith report`).
 fn render_at_end(scenario: &Scenario, dir: &Path, quiet: bool) -> Result<(), CliError> {
     if scenario.spec.output.render {
         crate::cmd_render_dir(dir, quiet)?;
     }
     if scenario.spec.output.photoelastic {
         crate::photoelastic::render_dir(dir, "all", &scenario.photoelastic(), quiet)?;
+    }
+    // Last, so that the page shows the pictures drawn above.
+    if scenario.spec.output.report {
+        crate::report::write_dir(dir, quiet)?;
     }
     Ok(())
 }

@@ -42,6 +42,7 @@ pub const TABLES: &[(&str, &[&str])] = &[
             "frame_formats",
             "render",
             "photoelastic",
+            "report",
             "observers",
             "checkpoint",
             "save_state",

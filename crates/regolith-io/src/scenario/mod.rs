@@ -306,6 +306,7 @@ impl Scenario {
             Some(v) => Some(photoelastic::parse(&v).map_err(ScenarioErrors)?),
             None => None,
         };
+        let report = take_report(&mut table).map_err(|e| ScenarioErrors(vec![e]))?;
         let (a, out) = appendage::parse(kind, &table)?;
         let mut base = toml::Table::new();
         base.insert("scenario".into(), toml::Value::String(kind.name().into()));
@@ -319,6 +320,7 @@ impl Scenario {
         spec.output.frame_formats = out.frame_formats;
         spec.output.render = out.render;
         spec.output.photoelastic = out.photoelastic;
+        spec.output.report = report;
         spec.output.observers = out.observers;
         spec.output.checkpoint = out.checkpoint;
         spec.photoelastic = Some(photo.unwrap_or_default().resolved());
@@ -405,6 +407,22 @@ impl Scenario {
     /// The `[photoelastic]` table, defaults filled in.
     pub fn photoelastic(&self) -> photoelastic::PhotoelasticSection {
         self.spec.photoelastic.clone().unwrap_or_default()
+    }
+}
+
+/// `output.report` of an appendage kind, taken out of its table before the kind's key table
+/// reads the rest (the page is no part of the run's results, so the kind need not know it).
+fn take_report(table: &mut toml::Table) -> Result<bool, ScenarioError> {
+    let Some(toml::Value::Table(out)) = table.get_mut("output") else {
+        return Ok(false);
+    };
+    match out.remove("report") {
+        None => Ok(false),
+        Some(toml::Value::Boolean(b)) => Ok(b),
+        Some(v) => Err(ScenarioError::new(
+            "output.report",
+            format!("expected true or false, found {v} ({})", v.type_str()),
+        )),
     }
 }
 

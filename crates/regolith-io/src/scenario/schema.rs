@@ -297,6 +297,9 @@ pub struct OutputSection {
     /// Render photoelastic pictures of the frames at the end (`regolith photoelastic render`).
     #[serde(default)]
     pub photoelastic: bool,
+    /// Write the run's browser page `report.html` at the end (`regolith report`).
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    pub report: bool,
     /// Observers added to the time series (`soil`, `energy`): their columns follow the
     /// kind's, named `OBSERVER.COLUMN`.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
@@ -331,6 +334,7 @@ impl Default for OutputSection {
             frame_formats: Self::d_formats(),
             render: false,
             photoelastic: false,
+            report: false,
             observers: Vec::new(),
             checkpoint: None,
             save_state: Vec::new(),
