@@ -417,7 +417,7 @@
       name: c,
       cells: T.data[k],
       text: T.data[k].some((v) => typeof v === 'string'),
-      link: c === 'case' ? (v) => (pages.has(v) ? 'cases/' + encodeURIComponent(v) + '/report.html' : null) : null,
+      link: c === 'case' ? (v) => (pages.has(v) ? 'cases/' + encodeURI(v) + '/report.html' : null) : null,
     }));
     box.append(el('p', { class: 'note', text: 'Click a heading to sort; click a case to open its page.' }));
     sortableTable(box, 'cases', cols);
