@@ -18,7 +18,12 @@ fn ok(cmd: &mut Command) -> std::process::Output {
     let o = cmd
         .output()
         .unwrap_or_else(|e| panic!("cannot start {cmd:?}: {e}"));
-    assert!(o.status.success(), "{cmd:?} failed:\n{}{}", stdout(&o), stderr(&o));
+    assert!(
+        o.status.success(),
+        "{cmd:?} failed:\n{}{}",
+        stdout(&o),
+        stderr(&o)
+    );
     o
 }
 
@@ -200,7 +205,10 @@ fn a_run_page_holds_its_numbers_and_the_slider_moves_the_frames() {
     assert_eq!(v["time"]["t"].as_f64().unwrap(), times[1][k]);
     assert!(v["painted"].as_u64().unwrap() > 1000, "{}", v["painted"]);
     let label = v["label"].as_str().unwrap();
-    assert!(label.starts_with(&format!("frame {} of {frames}", k + 1)), "{label}");
+    assert!(
+        label.starts_with(&format!("frame {} of {frames}", k + 1)),
+        "{label}"
+    );
     fs::remove_dir_all(&dir).ok();
 }
 
@@ -220,8 +228,14 @@ fn missing_and_damaged_files_are_named_on_the_page() {
     let o = regolith(&["report", run.to_str().unwrap()], &dir);
     assert!(o.status.success(), "{}", stderr(&o));
     let err = stderr(&o);
-    assert!(err.contains("warning: report: summary.json: is missing"), "{err}");
-    assert!(err.contains("timeseries.csv: line 3: 1 fields, expected 2"), "{err}");
+    assert!(
+        err.contains("warning: report: summary.json: is missing"),
+        "{err}"
+    );
+    assert!(
+        err.contains("timeseries.csv: line 3: 1 fields, expected 2"),
+        "{err}"
+    );
     let (errors, v) = open(
         &run.join("report.html"),
         "return {problems: [...document.querySelectorAll('.problem')].map(e => e.textContent),
@@ -238,7 +252,10 @@ fn missing_and_damaged_files_are_named_on_the_page() {
     let has = |s: &str| problems.iter().any(|p| p.contains(s));
     assert!(has("summary.json: is missing"), "{problems:?}");
     assert!(has("timeseries.csv: line 3"), "{problems:?}");
-    let bad = format!("frames/{}", frames[1].file_name().unwrap().to_string_lossy());
+    let bad = format!(
+        "frames/{}",
+        frames[1].file_name().unwrap().to_string_lossy()
+    );
     assert!(has(&bad), "{problems:?}");
     // The rest of the run is still shown: the frames that read well.
     assert_eq!(v["canvas"], true);
@@ -290,7 +307,45 @@ fn a_directory_of_nothing_known_is_bad_input() {
     assert_eq!(o.status.code(), Some(2));
     let err = stderr(&o);
     assert_eq!(err.lines().count(), 1, "{err}");
-    assert!(err.contains("not a run, sweep, calibration or comparison directory"), "{err}");
+    assert!(
+        err.contains("not a run, sweep, calibration or comparison directory"),
+        "{err}"
+    );
     assert!(!dir.join("report.html").exists());
+    fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn output_report_is_a_key_of_every_kind() {
+    let dir = scratch_in("report", "key");
+    // An appendage kind (its own key table) writes the page too.
+    let o = regolith(
+        &[
+            "run",
+            "projectile",
+            "-q",
+            "--out",
+            "p",
+            "--set",
+            "duration=0.005",
+        ]
+        .into_iter()
+        .chain(["--set", "output.report=true"])
+        .collect::<Vec<_>>(),
+        &dir,
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    let page = fs::read_to_string(dir.join("p/report.html")).unwrap();
+    assert!(page.contains("<title>regolith run: p</title>"));
+    for kind in ["bed", "projectile"] {
+        let o = regolith(
+            &["run", kind, "--out", "x", "--set", "output.report=1"],
+            &dir,
+        );
+        assert_eq!(o.status.code(), Some(2), "{kind}");
+        let err = stderr(&o);
+        assert!(err.contains("output.report"), "{kind}: {err}");
+        assert_eq!(err.lines().count(), 1, "{kind}: {err}");
+    }
     fs::remove_dir_all(&dir).ok();
 }

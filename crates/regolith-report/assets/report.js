@@ -38,6 +38,7 @@
     const a = Math.abs(v);
     return a !== 0 && (a < 1e-3 || a >= 1e6) ? v.toExponential(4) : String(+v.toPrecision(6));
   }
+  const legend = (u, v) => (v === null || v === undefined ? '-' : fmt(v));
   const COLORS = ['#1f77b4', '#d62728', '#2ca02c', '#ff7f0e', '#9467bd', '#8c564b', '#e377c2', '#17becf'];
   function plotWidth(box) {
     return Math.max(340, Math.min(box.clientWidth || 560, 1160));
@@ -57,14 +58,14 @@
       height: 240,
       scales: { x: { time: false } },
       cursor: extra.sync ? { sync: { key: extra.sync } } : {},
-      series: [{ label: xlabel, value: (u, v) => fmt(v) }].concat(
+      series: [{ label: xlabel, value: legend }].concat(
         series.map((s, i) => ({
           label: s.label,
           stroke: s.color || COLORS[i % COLORS.length],
           width: 1.5,
           spanGaps: true,
           dash: s.dash,
-          value: (u, v) => fmt(v),
+          value: legend,
           paths: s.points ? () => null : undefined,
           points: s.points || s.dots ? { show: true, size: 5, fill: s.color || COLORS[i % COLORS.length] } : { show: false },
         }))
@@ -231,10 +232,18 @@
   });
 
   function decodeFrames() {
+    const t0 = performance.now();
     const text = document.getElementById('report-frames').textContent.trim();
+    // Native decoding where the browser has it (Chromium 140+, Firefox 133+), else atob.
+    if (typeof Uint8Array.fromBase64 === 'function') {
+      const b = Uint8Array.fromBase64(text);
+      R.decodeMs = performance.now() - t0;
+      return b;
+    }
     const bin = atob(text);
     const bytes = new Uint8Array(bin.length);
     for (let i = 0; i < bin.length; i++) bytes[i] = bin.charCodeAt(i);
+    R.decodeMs = performance.now() - t0;
     return bytes;
   }
   const pad4 = (n) => Math.ceil(n / 4) * 4;
@@ -564,6 +573,7 @@
 
   // ---- start ----
   function start() {
+    R.startMs = performance.now();
     let page;
     try {
       page = JSON.parse(document.getElementById('report-data').textContent);
