@@ -39,7 +39,7 @@ pub fn write_dir(dir: &Path, quiet: bool) -> Result<(), CliError> {
             if w.problems.is_empty() {
                 String::new()
             } else {
-                format!(", {} files not read: see the page", w.problems.len())
+                format!(", {} warnings: see the page", w.problems.len())
             }
         );
     }

@@ -349,3 +349,111 @@ fn output_report_is_a_key_of_every_kind() {
     }
     fs::remove_dir_all(&dir).ok();
 }
+
+fn write(dir: &Path, name: &str, text: &str) {
+    let p = dir.join(name);
+    fs::create_dir_all(p.parent().unwrap()).unwrap();
+    fs::write(p, text).unwrap();
+}
+
+#[test]
+fn calibration_and_comparison_pages_draw_their_files() {
+    let dir = scratch_in("report", "cal");
+    // A calibration as `regolith calibrate` leaves it (numbers chosen exact in binary).
+    let cal = dir.join("cal");
+    write(
+        &cal,
+        "history.csv",
+        "generation,candidate,phase,material.friction,loss,noise,violation,loss_seed_1\n\
+         0,0,screening,0.25,4,0,0,4\n0,1,screening,0.5,1,0,0,1\n1,0,cmaes,0.75,2,0,0,2\n",
+    );
+    write(
+        &cal,
+        "plan.toml",
+        "[[target]]\nsummary = \"runout\"\nvalue = 3.0\n\
+         [[target]]\nexperiment = \"exp\"\ncolumn = \"front\"\n",
+    );
+    write(&cal, "report.txt", "best loss 1\n");
+    write(&cal, "best.toml", "x = 1\n");
+    write(&cal, "gen-001/cases/a/scenario.toml", "x = 2\n");
+    write(&cal, "gen-002/cases/b/scenario.toml", "x = 1\n");
+    write(&cal, "gen-002/cases/b/summary.json", "{\"runout\": 3.5}\n");
+    write(
+        &cal,
+        "gen-002/cases/b/timeseries.csv",
+        "t,front\n0,1\n1,2\n",
+    );
+    write(&cal, "exp/timeseries.csv", "t,front\n0,1.5\n1,2.5\n");
+    let o = regolith(&["report", "cal"], &dir);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert_eq!(stderr(&o), "", "no warnings");
+    let (errors, v) = open(
+        &cal.join("report.html"),
+        "const P = window.regolithReport.plots;
+         return {conv: P.convergence.data, profile: P['profile:material.friction'].data,
+           target: P['target:0'].data, table: window.regolithReport.tables.targets.column(2),
+           text: document.getElementById('main').textContent};",
+    );
+    assert!(errors.is_empty(), "{errors:?}");
+    assert_eq!(
+        v["conv"],
+        serde_json::json!([[1, 2, 3], [4, 1, 2], [4, 1, 1]])
+    );
+    assert_eq!(v["profile"][0], serde_json::json!([0.25, 0.5, 0.75]));
+    assert_eq!(v["target"], serde_json::json!([[0, 1], [1.5, 2.5], [1, 2]]));
+    assert_eq!(v["table"], serde_json::json!([3.5]));
+    assert!(v["text"]
+        .as_str()
+        .unwrap()
+        .contains("best case: gen-002/cases/b"));
+
+    // A comparison: a run and an experiment aligned at their impacts (0.25 s and 0.75 s).
+    write(
+        &dir,
+        "run/timeseries.csv",
+        "t,torque\n0,1\n0.25,2\n0.5,1.5\n",
+    );
+    write(
+        &dir,
+        "exp/timeseries.csv",
+        "t,torque,torque_std\n0.5,1,0.125\n0.75,1.5,0.25\n1,1.25,0.125\n",
+    );
+    let entry = |k: &str, name: &str, impact: f64| {
+        format!(
+            "{{\"{k}\": \"{name}\", \"impact_time\": {impact}, \"dir\": \"{}\"}}",
+            dir.join(name).display()
+        )
+    };
+    write(
+        &dir,
+        "cmp/compare.json",
+        &format!(
+            "{{\"cases\": [{}], \"experiments\": [{}], \"align\": \"impact\", \
+             \"window\": [0, 0.25], \"metrics\": [{{\"case\": \"run\", \"experiment\": \"exp\", \
+             \"quantity\": \"torque\", \"peak_ratio\": 1.25, \"rms\": 0.5}}]}}",
+            entry("case", "run", 0.25),
+            entry("name", "exp", 0.75)
+        ),
+    );
+    let o = regolith(&["report", "cmp"], &dir);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let (errors, v) = open(
+        &dir.join("cmp/report.html"),
+        "return {plot: window.regolithReport.plots['compare:torque'].data,
+           ratio: window.regolithReport.tables.metrics.column(3)};",
+    );
+    assert!(errors.is_empty(), "{errors:?}");
+    // x; DEM; experiment mean, mean + std, mean - std.
+    assert_eq!(
+        v["plot"],
+        serde_json::json!([
+            [-0.25, 0, 0.25],
+            [1, 2, 1.5],
+            [1, 1.5, 1.25],
+            [1.125, 1.75, 1.375],
+            [0.875, 1.25, 1.125]
+        ])
+    );
+    assert_eq!(v["ratio"], serde_json::json!([1.25]));
+    fs::remove_dir_all(&dir).ok();
+}

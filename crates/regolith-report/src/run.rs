@@ -102,12 +102,12 @@ fn read_frames(dir: &Path, problems: &mut Vec<Problem>) -> (Option<Layout>, Vec<
     }
     let mut scales = Scales::default();
     let mut good = Vec::new();
-    let mut biggest = 0;
+    let mut sizes = Vec::new();
     for p in &files {
         match regolith_viz::frame::read_frame(p) {
             Ok(f) => {
                 scales.add(&f);
-                biggest = biggest.max(frames::frame_bytes(f.len(), f.lines.len(), 4));
+                sizes.push((f.len(), f.lines.len()));
                 good.push(p.clone());
             }
             Err(m) => problems.push(Problem::new(&rel(dir, p), m)),
@@ -116,17 +116,22 @@ fn read_frames(dir: &Path, problems: &mut Vec<Problem>) -> (Option<Layout>, Vec<
     if good.is_empty() {
         return (None, Vec::new());
     }
-    let stride = (biggest * good.len()).div_ceil(FRAME_BUDGET).max(1);
+    let mut layout = scales.layout();
+    let total: usize = sizes
+        .iter()
+        .map(|&(n, l)| frames::frame_bytes(n, l, layout.index_bytes))
+        .sum();
+    let stride = total.div_ceil(FRAME_BUDGET).max(1);
     if stride > 1 {
         problems.push(Problem::new(
             "frames/",
             format!(
-                "{} frames are too many for one page: every {stride}th is shown",
-                good.len()
+                "{} frames ({:.0} MB) are too many for one page: one in {stride} is shown",
+                good.len(),
+                total as f64 / 1e6
             ),
         ));
     }
-    let mut layout = scales.layout();
     let mut bytes = Vec::new();
     for p in good.iter().step_by(stride) {
         // Read well a moment ago; a file changed since is named, not fatal.
