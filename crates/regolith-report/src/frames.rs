@@ -1,8 +1,7 @@
 //! The grain frames as compact bytes for the page's canvas (ARCHITECTURE.md "Report page").
 //!
 //! Every frame is quantised on scales shared by the whole run, so the animation compares
-//! frames and the bytes stay small (10,000 grains with 20,000 contacts take about 170 kB a
-//! frame). Layout of one frame, little-endian, each part starting on a 4-byte boundary:
+//! frames and the bytes stay small (10,000 grains with 20,000 contacts take 200 kB a frame). Layout of one frame, little-endian, each part starting on a 4-byte boundary:
 //!
 //! | part | type | count |
 //! |---|---|---|
