@@ -70,7 +70,7 @@
           points: s.points || s.dots ? { show: true, size: 5, fill: s.color || COLORS[i % COLORS.length] } : { show: false },
         }))
       ),
-      axes: [{ label: xlabel }, { label: ylabel, size: 70 }],
+      axes: [Object.assign({ label: xlabel }, extra.xvalues ? { values: extra.xvalues } : {}), { label: ylabel, size: 70 }],
       bands: extra.bands,
       hooks: { draw: [(u) => extra.markers && extra.markers(u)] },
     };
@@ -444,16 +444,20 @@
       const xk = xSel.value, yk = ySel.value;
       const xv = col(xk), yv = col(yk);
       const others = keys.filter((k) => k !== xk);
-      const xs = [...new Set(xv.filter((v) => typeof v === 'number'))].sort((a, b) => a - b);
+      // A key of names (control.mode) is drawn at 0, 1, 2, ... labelled with its names.
+      const names = xv.some((v) => typeof v === 'string') ? [...new Set(xv.map(String))] : null;
+      const xs = names ? names.map((_, i) => i) : [...new Set(xv.filter((v) => typeof v === 'number'))].sort((a, b) => a - b);
       const groups = new Map();
-      xv.forEach((x, r) => {
+      xv.forEach((x0, r) => {
+        const x = names ? names.indexOf(String(x0)) : x0;
         const g = others.map((k) => k + ' = ' + fmt(col(k)[r])).join(', ') || yk;
         if (!groups.has(g)) groups.set(g, xs.map(() => null));
         const i = xs.indexOf(x);
         if (i >= 0) groups.get(g)[i] = typeof yv[r] === 'number' ? yv[r] : null;
       });
       const series = [...groups].map(([g, ys]) => ({ label: g, ys: ys, dots: true }));
-      linePlot(holder, 'trend', yk + ' against ' + xk, xk, yk, xs, series, { width: plotWidth(holder) });
+      const xvalues = names ? (_, splits) => splits.map((v) => (Number.isInteger(v) && names[v] !== undefined ? names[v] : '')) : null;
+      linePlot(holder, 'trend', yk + ' against ' + xk, xk, yk, xs, series, { width: plotWidth(holder), xvalues: xvalues });
     }
     xSel.addEventListener('change', draw);
     ySel.addEventListener('change', draw);
@@ -472,17 +476,18 @@
     const loss = col(d.what);
     const viol = H.columns.includes('violation') ? col('violation') : loss.map(() => 0);
     const idx = loss.map((_, i) => i + 1);
-    let best = Infinity;
+    // Better: lower, or higher for a maximised objective; infeasible candidates never best.
+    const better = (a, b) => (d.maximise ? a > b : a < b);
+    let best = null;
     const bestSoFar = loss.map((v, i) => {
-      if (typeof v === 'number' && !(viol[i] > 0)) best = Math.min(best, v);
-      return isFinite(best) ? best : null;
+      if (typeof v === 'number' && !(viol[i] > 0) && (best === null || better(v, best))) best = v;
+      return best;
     });
-    const minimise = d.what === 'loss';
     const holder = el('div', { class: 'plots' });
     conv.append(holder);
     linePlot(holder, 'convergence', 'convergence', 'evaluation', d.what, idx, [
       { label: d.what, ys: loss, points: true },
-      { label: 'best so far', ys: minimise ? bestSoFar : bestSoFar, color: '#000' },
+      { label: 'best so far', ys: bestSoFar, color: '#000' },
     ]);
     for (const p of d.parameters) {
       linePlot(holder, 'path:' + p, 'path of ' + p, 'evaluation', p, idx, [{ label: p, ys: col(p), points: true }]);
@@ -497,11 +502,11 @@
         let k = -1;
         pairs.forEach((q, i) => {
           const slice = hi > lo ? Math.min(7, Math.floor(((q[0] - lo) / (hi - lo)) * 8)) : 0;
-          if (slice === s && typeof q[1] === 'number' && (k < 0 || q[1] < pairs[k][1])) k = i;
+          if (slice === s && typeof q[1] === 'number' && (k < 0 || better(q[1], pairs[k][1]))) k = i;
         });
         if (k >= 0) env[k] = pairs[k][1];
       }
-      linePlot(holder, 'profile:' + p, 'loss profile of ' + p, p, d.what, xs, [
+      linePlot(holder, 'profile:' + p, d.what + ' profile of ' + p, p, d.what, xs, [
         { label: d.what, ys: pairs.map((q) => q[1]), points: true },
         { label: 'best in each eighth', ys: env, color: '#000' },
       ]);

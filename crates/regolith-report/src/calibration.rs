@@ -33,8 +33,20 @@ pub fn page(dir: &Path, problems: &mut Vec<Problem>) -> (Value, String) {
         .as_ref()
         .map(|p| targets(dir, p, best.as_deref(), problems))
         .unwrap_or_default();
+    // A design's objective is maximised unless `[objective] sense = "min"`.
+    let maximise = what == "objective"
+        && plan
+            .as_ref()
+            .and_then(|p| {
+                p.get("objective")?
+                    .get("sense")?
+                    .as_str()
+                    .map(|s| s != "min")
+            })
+            .unwrap_or(true);
     let data = json!({
         "what": what,
+        "maximise": maximise,
         "parameters": parameters,
         "history": history.map(|h| h.to_json()),
         "report_txt": report,
