@@ -196,9 +196,18 @@
       const b = bases[+select.value];
       const xs = t.map((v) => v + b.shift);
       R.timeBase = b.name;
+      const F = d.filtered;
+      const ft = F && F.columns.indexOf('t');
       cols.forEach((c, k) => {
         if (k === kt) return;
-        linePlot(holder, c, d.labels[c] || c, b.label, d.labels[c] || c, xs, [{ label: c, ys: d.timeseries.data[k] }], {
+        let x = xs, series = [{ label: c, ys: d.timeseries.data[k] }];
+        const kf = F && ft >= 0 ? F.columns.indexOf(c) : -1;
+        if (kf >= 0) {
+          const j = uPlot.join([[xs, d.timeseries.data[k]], [F.data[ft].map((v) => v + b.shift), F.data[kf]]]);
+          x = j[0];
+          series = [{ label: c, ys: j[1] }, { label: 'filtered', ys: j[2], color: '#000' }];
+        }
+        linePlot(holder, c, d.labels[c] || c, b.label, d.labels[c] || c, x, series, {
           sync: 'ts',
           markers: (u) => {
             if (driveStart) vline(u, b.shift, '#2ca02c', [6, 4]);

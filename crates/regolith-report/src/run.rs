@@ -41,6 +41,8 @@ pub fn page(dir: &Path, problems: &mut Vec<Problem>) -> (Value, String) {
         "scenario": scenario,
         "summary": summary.map(summary_rows),
         "timeseries": series.map(|t| t.to_json()),
+        // Savitzky-Golay filtered series of the wheel (`[filter]`), drawn over the raw ones.
+        "filtered": table::read(dir, "timeseries_filtered.csv", false, problems).map(|t| t.to_json()),
         "labels": labels,
         // t of timeseries.csv is the time since the drive began; t_sim = t + offset.
         "time_offset": offset,
