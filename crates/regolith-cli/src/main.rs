@@ -36,7 +36,7 @@ enum Command {
     /// Run a scenario (a TOML file or a built-in name) and write its run directory.
     Run {
         /// Scenario file or built-in name (see `regolith scenario list`).
-        #[arg(default_value = "wheel")]
+        #[arg(default_value = regolith_io::scenario::kinds::DEFAULT_BUILTIN)]
         scenario: String,
         /// Run directory (default: runs/<scenario name>). An existing one is replaced only if
         /// it is empty or a previous run directory; a file, a symbolic link or another
@@ -368,9 +368,7 @@ fn report_run(name: &str, scenario: &Scenario, report: &run::RunReport, n: usize
         get("grain_steps_per_second"),
         if n == 1 { "" } else { "s" },
     );
-    if scenario.kind != regolith_io::scenario::Kind::Bed
-        && scenario.kind != regolith_io::scenario::Kind::Custom
-    {
+    if scenario.kind.spec().own_summary {
         print_summary_table(&report.summary);
     }
     outln!("wrote {}", report.dir.display());

@@ -26,13 +26,11 @@ fn built_in_scenarios_build_with_their_documented_grain_counts() {
     let w = column_world(&c).unwrap();
     assert_eq!(w.world.grain_count(), c.generated_count());
     // The built-in texts give the same parameters as the engine's defaults.
-    for (name, kind) in [
-        ("pendulum", Kind::Pendulum),
-        ("projectile", Kind::Projectile),
-        ("column", Kind::Column),
-    ] {
+    for name in ["pendulum", "projectile", "column"] {
+        let kind = Kind::from_name(name).unwrap();
         let s = Scenario::builtin(name, &[]).unwrap();
-        assert_eq!(s.appendage, Some(Appendage::default_of(kind)), "{name}");
+        assert_eq!(s.appendage, Appendage::default_of(kind), "{name}");
+        assert!(s.appendage.is_some(), "{name}");
     }
 }
 

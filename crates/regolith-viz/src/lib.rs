@@ -30,6 +30,7 @@ use frame::{read_frame, Frame};
 use pictures::{ForceKind, Maxima, Norm, Scale};
 use rayon::prelude::*;
 use regolith_io::output::{replace_file, rundir};
+use regolith_io::scenario::kinds::TimeBase;
 use regolith_io::scenario::Kind;
 use regolith_testbeds::observe::chains::{find_chains, ChainGrain, Chains, MAX_ANGLE_DEG};
 use std::path::{Path, PathBuf};
@@ -269,11 +270,9 @@ fn run_kind(dir: &Path) -> Option<Kind> {
 /// phase count their series from its start, the others (and an unknown kind) from the start
 /// of the simulation.
 pub fn series_time_label(kind: Option<Kind>) -> &'static str {
-    match kind {
-        Some(Kind::Wheel) | Some(Kind::Pendulum) => "t since drive start [s]",
-        Some(Kind::Projectile) => "t since drive start (release) [s]",
-        Some(Kind::Column) => "t since drive start (wall removal) [s]",
-        _ => "simulated time [s]",
+    match kind.map(|k| k.spec().time) {
+        Some(TimeBase::Drive(label)) => label,
+        _ => SIMULATED_TIME,
     }
 }
 
@@ -729,10 +728,7 @@ fn render_plots(
 /// settle phase) for kinds with a drive phase, so that they line up with the time series;
 /// else, or in a `chains.csv` without drive times, the simulated time.
 pub fn chain_time(ch: &plot::Table, kind: Option<Kind>) -> (Vec<f64>, &'static str) {
-    let driven = matches!(
-        kind,
-        Some(Kind::Wheel | Kind::Pendulum | Kind::Projectile | Kind::Column)
-    );
+    let driven = kind.is_some_and(Kind::driven);
     match ch.column("t_drive") {
         Some(td) if driven && td.iter().any(|v| v.is_finite()) => (td, series_time_label(kind)),
         _ => (ch.column("t").unwrap_or_default(), SIMULATED_TIME),

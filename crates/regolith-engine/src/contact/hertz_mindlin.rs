@@ -34,6 +34,7 @@ impl ContactLaw for HertzMindlin {
     }
 
     const NAME: &'static str = "hertz_mindlin";
+    const KEYS: &'static str = "young, poisson";
 
     #[inline(always)]
     fn normal<const REL: bool>(

@@ -20,6 +20,7 @@ impl ContactLaw for Linear {
     }
 
     const NAME: &'static str = "linear";
+    const KEYS: &'static str = "kn, kt";
 
     #[inline(always)]
     fn normal<const REL: bool>(

@@ -23,6 +23,8 @@ pub use rolling::Rolling;
 pub trait ContactLaw: Sync + Send + Copy {
     /// Scenario keyword of the law.
     const NAME: &'static str;
+    /// The `material` keys of its parameters, for help texts (`kn, kt`).
+    const KEYS: &'static str;
     /// Normal force magnitude and tangential coefficients.
     ///
     /// `overlap` [m] (>= 0 inside a contact), `vn` = (v_i - v_j) . n_hat [m/s] (positive when
@@ -290,6 +292,9 @@ macro_rules! contact_laws {
         impl Model {
             /// Scenario keyword of each law.
             pub const NAMES: &'static [&'static str] = &[$(<$law>::NAME,)*];
+
+            /// The `material` keys each law of [`Model::NAMES`] reads, in the same order.
+            pub const KEYS: &'static [&'static str] = &[$(<$law>::KEYS,)*];
 
             /// The law named `name`, built from `params`.
             pub fn from_name(name: &str, params: &LawParams) -> Option<Model> {

@@ -1,35 +1,45 @@
-//! Scenario kinds whose parameters are one flat engine struct: `pendulum`
-//! ([`PendulumParams`]), `projectile` ([`ProjectileParams`]) and `column` ([`ColumnParams`]).
+//! Scenario kinds whose keys are one key table over a parameter struct (`pendulum`,
+//! `projectile`, `column`, each in its module of [`super::kinds`]).
 //!
-//! Each kind has a table of [`Field`]s: a dotted key, a comment, and how the key reads and
+//! A kind's table is a list of [`Field`]s: a dotted key, a comment, and how the key reads and
 //! writes its struct field. That one table gives parsing (unknown keys get the closest valid
 //! key), the fully resolved `scenario.toml`, and the commented text of `regolith scenario
-//! print`, so the three cannot drift apart. The kinds' own defaults (rubber disks for the
+//! print`, so the three cannot drift apart. A kind implements [`TableKind`] for its parameter
+//! struct; [`Appendage`] holds any such struct. The kinds' own defaults (rubber disks for the
 //! pendulum, nylon for the projectile, glass for the column) are the structs' `Default`s, not
 //! Table 3.2: they are documented where they are derived, in the engine modules.
 
 use super::keys::levenshtein;
+use super::keywords;
+use super::kinds::{self, Kind};
 use super::structure::{self, describe};
-use super::{Kind, ScenarioError, ScenarioErrors};
+use super::{ScenarioError, ScenarioErrors};
 use crate::output::FrameFormat;
-use regolith_testbeds::column::{self, ColumnParams, ProfileRow};
-use regolith_testbeds::params::{
-    ContactModel, IntegratorKind, Keyword, ParamError, Progress, RunError,
-};
-use regolith_testbeds::pendulum::{self, PendulumParams};
-use regolith_testbeds::projectile::{self, ProjectileParams};
-use regolith_testbeds::shapes::Packing;
+use regolith_engine::state::{StateError, StateReader, StateWriter};
+use regolith_engine::World;
+use regolith_testbeds::params::{Keyword, ParamError, Progress, RunError};
+use std::any::Any;
 use toml::Value;
 
-/// The parameters of one appendage kind.
-#[derive(Clone, Debug, PartialEq)]
-pub enum Appendage {
-    /// `scenario = "pendulum"`.
-    Pendulum(PendulumParams),
-    /// `scenario = "projectile"`.
-    Projectile(ProjectileParams),
-    /// `scenario = "column"`.
-    Column(ColumnParams),
+/// The parameters of one key-table kind (any [`TableKind`]).
+pub struct Appendage(Box<dyn Params>);
+
+impl Clone for Appendage {
+    fn clone(&self) -> Self {
+        Appendage(self.0.clone_box())
+    }
+}
+
+impl PartialEq for Appendage {
+    fn eq(&self, other: &Appendage) -> bool {
+        self.0.eq_dyn(other.0.as_ref())
+    }
+}
+
+impl std::fmt::Debug for Appendage {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        self.0.debug(f)
+    }
 }
 
 /// Frame output of an appendage run (`output.frames`, `output.frame_formats`).
@@ -50,13 +60,10 @@ pub struct FrameOutput {
 }
 
 impl FrameOutput {
-    /// The kind's default: the projectile records its grains' motion every 5 ms (the seed
-    /// shows it at 10 ms intervals, Figure 2.9); the others write no frames unless asked.
+    /// The kind's default ([`TableKind::frames`]).
     pub fn default_for(kind: Kind) -> Self {
-        FrameOutput {
-            frames: if kind == Kind::Projectile { 0.005 } else { 0.0 },
-            ..Default::default()
-        }
+        kind.key_table()
+            .map_or_else(FrameOutput::default, |t| (t.frames)())
     }
 }
 
@@ -74,19 +81,22 @@ impl Default for FrameOutput {
 }
 
 /// One key of a kind: how it reads and writes its parameter struct.
-struct Field<P> {
-    key: &'static str,
-    doc: &'static str,
+pub struct Field<P> {
+    /// Dotted key.
+    pub key: &'static str,
+    /// Comment; placeholders such as `{integrators}` become keyword lists ([`keywords`]).
+    pub doc: &'static str,
     /// The resolved value (an unset optional value gives the one the run will use).
-    get: fn(&P) -> Value,
-    set: fn(&mut P, &Value) -> Result<(), String>,
+    pub get: fn(&P) -> Value,
+    /// Sets the field from a value, or says what is wrong with it.
+    pub set: fn(&mut P, &Value) -> Result<(), String>,
     /// Optional keys whose default is computed from others: `print` leaves them commented so
     /// that a changed key (a sweep over `column.aspect`) still moves them.
-    computed: bool,
+    pub computed: bool,
 }
 
 /// Type errors read like the other kinds' (`expected a number, found a string "a"`).
-fn num(v: &Value) -> Result<f64, String> {
+pub fn num(v: &Value) -> Result<f64, String> {
     match v {
         Value::Float(x) => Ok(*x),
         Value::Integer(i) => Ok(*i as f64),
@@ -94,7 +104,8 @@ fn num(v: &Value) -> Result<f64, String> {
     }
 }
 
-fn count(v: &Value) -> Result<usize, String> {
+/// A whole number >= 0.
+pub fn count(v: &Value) -> Result<usize, String> {
     match v {
         Value::Integer(i) if *i >= 0 => Ok(*i as usize),
         other => Err(format!(
@@ -104,14 +115,21 @@ fn count(v: &Value) -> Result<usize, String> {
     }
 }
 
+/// A boolean.
+pub fn boolean(v: &Value) -> Result<bool, String> {
+    v.as_bool()
+        .ok_or_else(|| format!("expected true or false, found {}", describe(v)))
+}
+
+/// A real-valued key of a struct field.
 macro_rules! real {
     ($key:literal, $doc:literal, $($f:ident).+) => {
-        Field {
+        $crate::scenario::appendage::Field {
             key: $key,
             doc: $doc,
-            get: |p| Value::Float(p.$($f).+),
+            get: |p| ::toml::Value::Float(p.$($f).+),
             set: |p, v| {
-                p.$($f).+ = num(v)?;
+                p.$($f).+ = $crate::scenario::appendage::num(v)?;
                 Ok(())
             },
             computed: false,
@@ -119,14 +137,15 @@ macro_rules! real {
     };
 }
 
+/// An optional real whose default is computed from other keys.
 macro_rules! optional_real {
     ($key:literal, $doc:literal, $($f:ident).+ => $resolved:expr) => {
-        Field {
+        $crate::scenario::appendage::Field {
             key: $key,
             doc: $doc,
-            get: |p| Value::Float($resolved(p)),
+            get: |p| ::toml::Value::Float($resolved(p)),
             set: |p, v| {
-                p.$($f).+ = Some(num(v)?);
+                p.$($f).+ = Some($crate::scenario::appendage::num(v)?);
                 Ok(())
             },
             computed: true,
@@ -136,7 +155,7 @@ macro_rules! optional_real {
 
 /// A keyword key ([`Keyword`]): an unknown text is refused with the allowed list, as the
 /// other kinds refuse theirs (`integrator = "x" is not known; valid: ...`).
-fn keyword<K: Keyword>(v: &Value) -> Result<K, String> {
+pub fn keyword<K: Keyword>(v: &Value) -> Result<K, String> {
     match v.as_str() {
         Some(s) => K::from_name(s)
             .ok_or_else(|| format!("= \"{s}\" is not known; valid: {}", K::NAMES.join(", "))),
@@ -144,14 +163,19 @@ fn keyword<K: Keyword>(v: &Value) -> Result<K, String> {
     }
 }
 
+/// A keyword key of a struct field.
 macro_rules! keyword {
     ($key:literal, $doc:literal, $ty:ty, $($f:ident).+) => {
-        Field {
+        $crate::scenario::appendage::Field {
             key: $key,
             doc: $doc,
-            get: |p| Value::String(p.$($f).+.name().into()),
+            get: |p| {
+                ::toml::Value::String(
+                    <$ty as regolith_testbeds::params::Keyword>::name(p.$($f).+).into(),
+                )
+            },
             set: |p, v| {
-                p.$($f).+ = keyword::<$ty>(v)?;
+                p.$($f).+ = $crate::scenario::appendage::keyword::<$ty>(v)?;
                 Ok(())
             },
             computed: false,
@@ -164,21 +188,42 @@ macro_rules! integrator {
     () => {
         keyword!(
             "integrator",
-            "symplectic_euler | velocity_verlet | forward_euler | gear",
-            IntegratorKind,
+            "{integrators}",
+            regolith_testbeds::params::IntegratorKind,
             integrator
+        )
+    };
+    ($($f:ident).+) => {
+        keyword!(
+            "integrator",
+            "{integrators}",
+            regolith_testbeds::params::IntegratorKind,
+            $($f).+
         )
     };
 }
 
+/// `material.model`, the same key as the other kinds'.
+macro_rules! model {
+    ($($f:ident).+) => {
+        keyword!(
+            "material.model",
+            "contact law: {models}",
+            regolith_testbeds::params::ContactModel,
+            $($f).+
+        )
+    };
+}
+
+/// A whole-number key of a struct field.
 macro_rules! integer {
     ($key:literal, $doc:literal, $($f:ident).+) => {
-        Field {
+        $crate::scenario::appendage::Field {
             key: $key,
             doc: $doc,
-            get: |p| Value::Integer(p.$($f).+ as i64),
+            get: |p| ::toml::Value::Integer(p.$($f).+ as i64),
             set: |p, v| {
-                p.$($f).+ = count(v)? as _;
+                p.$($f).+ = $crate::scenario::appendage::count(v)? as _;
                 Ok(())
             },
             computed: false,
@@ -186,373 +231,133 @@ macro_rules! integer {
     };
 }
 
-fn pendulum_fields() -> Vec<Field<PendulumParams>> {
-    vec![
-        real!(
-            "dt",
-            "time step [s] (0.15 of the critical step of a 3.5 mm disk)",
-            dt
-        ),
-        integrator!(),
-        real!(
-            "settle_time",
-            "bed settles, bar at rest above it [s]",
-            settle_time
-        ),
-        optional_real!(
-            "duration",
-            "drive phase [s] (default: the bar sweeps through the bed and 20% more)",
-            duration => |p: &PendulumParams| p.drive_duration()
-        ),
-        real!("thickness", "disk thickness [m] (4.76 mm sheet)", thickness),
-        real!(
-            "output.interval",
-            "time between rows of timeseries.csv [s]",
-            output_interval
-        ),
-        real!(
-            "observe.high_force",
-            "a grain whose contact-force resultant exceeds this is high-force [N]",
-            high_force
-        ),
-        real!(
-            "pendulum.length",
-            "bar length from the pivot to its tip [m]",
-            length
-        ),
-        real!("pendulum.width", "bar width [m]", width),
-        real!(
-            "pendulum.pivot_height",
-            "pivot above the bed surface [m] (reaches 28 mm deep when vertical)",
-            pivot_height
-        ),
-        real!(
-            "pendulum.omega",
-            "constant angular speed [rad/s] (seed: 8-40 in DEM, 0.409-2.454 in experiments)",
-            omega
-        ),
-        real!(
-            "pendulum.start_angle",
-            "bar angle from the downward vertical at the drive's start [rad]; must clear the bed",
-            start_angle
-        ),
-        real!(
-            "pendulum.bar_thickness",
-            "bar thickness [m] (mass only)",
-            bar_thickness
-        ),
-        real!(
-            "pendulum.bar_density",
-            "bar density [kg/m^3] (aluminium)",
-            bar_density
-        ),
-        optional_real!(
-            "pendulum.circle_radius",
-            "largest circle lining the bar [m] (default: bed.radius)",
-            bar_circle_radius => |p: &PendulumParams| p.bar_circle_radius.unwrap_or(p.grain_radius)
-        ),
-        real!(
-            "bed.length",
-            "box length [m] (the experiment's 40 disks of 14 mm)",
-            bed_length
-        ),
-        real!(
-            "bed.depth",
-            "filled depth [m] (13 rows of 14 mm disks)",
-            bed_depth
-        ),
-        real!(
-            "bed.radius",
-            "grain radius [m] (0.0035: the seed's DEM, half the experiment's 7 mm)",
-            grain_radius
-        ),
-        real!(
-            "material.density",
-            "polyurethane rubber [kg/m^3]",
-            material.density
-        ),
-        keyword!(
-            "material.model",
-            "contact law: linear (kn, kt) | hertz_mindlin (young, poisson)",
-            ContactModel,
-            material.model
-        ),
-        real!(
-            "material.kn",
-            "normal stiffness [N/m]: E* t, E = 3.6 MPa (60A), nu = 0.5",
-            material.kn
-        ),
-        real!(
-            "material.kt",
-            "tangential stiffness [N/m]: Mindlin's 2(1-nu)/(2-nu) K_n",
-            material.kt
-        ),
-        real!(
-            "material.young",
-            "Young's modulus [Pa] (hertz_mindlin): 60A polyurethane",
-            material.young
-        ),
-        real!(
-            "material.poisson",
-            "Poisson's ratio (hertz_mindlin), in (-1, 0.5]: rubber",
-            material.poisson
-        ),
-        real!(
-            "material.restitution",
-            "head-on restitution (60A rebound resilience ~40%)",
-            material.restitution
-        ),
-        real!(
-            "material.friction",
-            "rubber on rubber",
-            material.friction.grain
-        ),
-        real!(
-            "material.body_friction",
-            "rubber on the aluminium bar",
-            material.friction.body
-        ),
-        real!(
-            "walls.friction",
-            "rubber on the acrylic walls",
-            material.friction.wall
-        ),
-    ]
+/// A kind read from one key table: its parameter struct, its keys and how it runs. The
+/// kind's [`kinds::KindSpec`] points at [`table_keys`] of it.
+pub trait TableKind: Clone + std::fmt::Debug + PartialEq + Default + Send + Sync + 'static {
+    /// The kind's keyword, as in its registry entry.
+    const NAME: &'static str;
+    /// Its keys.
+    fn fields() -> Vec<Field<Self>>;
+    /// Checks that need several keys (ranges, consistency).
+    fn check(&self) -> Result<(), ParamError>;
+    /// Time step and `output.interval` [s].
+    fn timing(&self) -> (f64, f64);
+    /// Output intervals beyond `output.interval`: (key, seconds, what is written).
+    fn intervals(&self) -> Vec<(&'static str, f64, &'static str)> {
+        Vec::new()
+    }
+    /// The kind's default frame output.
+    fn frames() -> FrameOutput {
+        FrameOutput::default()
+    }
+    /// A run that goes in pieces, with checkpoints between them; `None`: it runs whole
+    /// ([`TableKind::run`]). `prepare` sees the world once it is built.
+    fn pieces(
+        &self,
+        _prepare: &mut dyn FnMut(&mut World),
+    ) -> Result<Option<Box<dyn Pieces>>, RunError> {
+        Ok(None)
+    }
+    /// The whole run: settle, then the measured phase; `on_sample` sees every sample of both
+    /// phases. The default runs the pieces.
+    fn run(
+        &self,
+        prepare: &mut dyn FnMut(&mut World),
+        on_sample: &mut dyn FnMut(&Progress),
+    ) -> Result<AppendageRun, RunError> {
+        let mut p = self
+            .pieces(prepare)?
+            .expect("a kind without pieces runs whole");
+        while !p.advance(u64::MAX, on_sample)? {}
+        Ok(p.finish())
+    }
 }
 
-fn projectile_fields() -> Vec<Field<ProjectileParams>> {
-    vec![
-        real!("dt", "time step [s]", dt),
-        integrator!(),
-        real!(
-            "settle_time",
-            "bed settles before the release [s]",
-            settle_time
-        ),
-        real!(
-            "duration",
-            "time after the release [s] (the seed shows 0-30 ms)",
-            duration
-        ),
-        real!(
-            "thickness",
-            "disk thickness [m] (4r/3: a disk has the sphere's mass)",
-            thickness
-        ),
-        real!("output.interval", "time between rows [s]", output_interval),
-        Field {
-            key: "bed.packing",
-            doc: "square | hcp (closely packed rectangular bed) | random (poured: settles for settle_time)",
-            get: |p| Value::String(p.packing.name().into()),
-            set: |p, v| match v.as_str() {
-                Some("square") => {
-                    p.packing = Packing::Square;
-                    Ok(())
-                }
-                Some("hcp") => {
-                    p.packing = Packing::Hexagonal;
-                    Ok(())
-                }
-                Some("random") => {
-                    p.packing = Packing::Random;
-                    Ok(())
-                }
-                _ => Err(format!("= {v}: allowed one of square, hcp, random")),
-            },
-            computed: false,
-        },
-        Field {
-            key: "bed.bidisperse",
-            doc: "random packing: radii are radius_min or radius, equally likely (else uniform)",
-            get: |p| Value::Boolean(p.bidisperse),
-            set: |p, v| match v.as_bool() {
-                Some(b) => {
-                    p.bidisperse = b;
-                    Ok(())
-                }
-                None => Err(format!("expected true or false, found {}", describe(v))),
-            },
-            computed: false,
-        },
-        integer!("bed.columns", "grains per row", columns),
-        integer!("bed.rows", "rows (47 x 7 = 329 grains)", rows),
-        real!(
-            "bed.play",
-            "box width beyond the lattice's, half on each side [m]",
-            play
-        ),
-        real!("bed.radius", "grain radius [m] (the largest)", grain_radius),
-        optional_real!(
-            "bed.radius_min",
-            "smallest radius [m]: uniform in [radius_min, radius] (default: monodisperse)",
-            radius_min => |p: &ProjectileParams| p.radius_min.unwrap_or(p.grain_radius)
-        ),
-        integer!("bed.seed", "random seed of the radii", seed),
-        real!("material.density", "nylon grains [kg/m^3]", grain_density),
-        keyword!(
-            "material.model",
-            "contact law: linear (kn, kt) | hertz_mindlin (young, poisson)",
-            ContactModel,
-            model
-        ),
-        real!(
-            "material.kn",
-            "normal stiffness [N/m] (see the projectile module)",
-            kn
-        ),
-        real!("material.kt", "tangential stiffness [N/m]", kt),
-        real!(
-            "material.young",
-            "Young's modulus [Pa] (hertz_mindlin): nylon",
-            young
-        ),
-        real!(
-            "material.poisson",
-            "Poisson's ratio (hertz_mindlin), in (-1, 0.5]: nylon",
-            poisson
-        ),
-        real!("material.restitution", "head-on restitution", restitution),
-        real!("material.friction", "grain-grain friction", friction.grain),
-        real!(
-            "material.body_friction",
-            "grain-projectile friction",
-            friction.body
-        ),
-        real!("walls.friction", "grain-wall friction", friction.wall),
-        real!(
-            "projectile.radius",
-            "steel ball radius [m]",
-            projectile_radius
-        ),
-        real!(
-            "projectile.density",
-            "ball density [kg/m^3] (mass of a sphere)",
-            projectile_density
-        ),
-        Field {
-            key: "projectile.thickness",
-            doc: "ball thickness [m]: a disk of it (2D intruders); 0 or unset: a sphere's mass",
-            get: |p| Value::Float(p.projectile_thickness.unwrap_or(0.0)),
-            set: |p, v| {
-                let t = num(v)?;
-                p.projectile_thickness = (t != 0.0).then_some(t);
-                Ok(())
-            },
-            computed: false,
-        },
-        real!(
-            "projectile.speed",
-            "speed at release, downwards [m/s]",
-            speed
-        ),
-        real!(
-            "projectile.gap",
-            "gap between the ball and the surface at release [m]",
-            gap
-        ),
-        optional_real!(
-            "projectile.x",
-            "release x from the left wall [m] (default: the box's middle)",
-            x => |p: &ProjectileParams| p.x.unwrap_or(0.5 * p.box_width())
-        ),
-        real!(
-            "projectile.drag_from",
-            "drag window: from this depth of the ball's lowest point [m] (summary drag_force)",
-            drag_from
-        ),
-        real!(
-            "projectile.drag_to",
-            "drag window: to this depth [m]",
-            drag_to
-        ),
-    ]
+/// A run of a key-table kind in progress, between two of its pieces.
+pub trait Pieces {
+    /// Its world.
+    fn world_mut(&mut self) -> &mut World;
+    /// Total and done iterations.
+    fn progress(&self) -> (u64, u64);
+    /// Runs up to `n` iterations; true once the run is complete.
+    fn advance(&mut self, n: u64, on: &mut dyn FnMut(&Progress)) -> Result<bool, RunError>;
+    /// Writes its state.
+    fn save_state(&self, w: &mut StateWriter);
+    /// Reads a state [`Pieces::save_state`] wrote.
+    fn load_state(&mut self, r: &mut StateReader) -> Result<(), StateError>;
+    /// What the finished run gave.
+    fn finish(self: Box<Self>) -> AppendageRun;
 }
 
-fn column_fields() -> Vec<Field<ColumnParams>> {
-    vec![
-        real!(
-            "dt",
-            "time step [s] (0.16 of the critical step of the lightest grain)",
-            dt
-        ),
-        integrator!(),
-        optional_real!(
-            "settle_time",
-            "settling before the wall goes [s] (default grows with the column height)",
-            settle_time => |p: &ColumnParams| p.settle()
-        ),
-        optional_real!(
-            "duration",
-            "collapse, at most [s] (default 0.5 + 8 sqrt(a L0 / g)); stops at rest",
-            duration => |p: &ColumnParams| p.collapse_duration()
-        ),
-        real!("thickness", "out-of-plane depth [m]", thickness),
-        real!(
-            "output.interval",
-            "time between rows of timeseries.csv [s]",
-            output_interval
-        ),
-        real!(
-            "output.profile_interval",
-            "time between profiles h(x, t) in profile.csv [s]",
-            profile_interval
-        ),
-        real!("column.aspect", "a = H0 / L0", aspect),
-        real!("column.width", "L0 [m]", width),
-        optional_real!(
-            "column.remove_at",
-            "time the right wall is removed [s] (default settle_time + 0.1)",
-            remove_at => |p: &ColumnParams| p.removal_time()
-        ),
-        real!(
-            "column.rest_fraction",
-            "at rest: kinetic energy below this fraction of its peak ...",
-            rest_fraction
-        ),
-        real!("column.rest_hold", "... for this long [s]", rest_hold),
-        real!(
-            "bed.radius_min",
-            "smallest grain radius [m] (Appendix A)",
-            radius_min
-        ),
-        real!(
-            "bed.radius_max",
-            "largest grain radius [m] (Appendix A)",
-            radius_max
-        ),
-        integer!("bed.seed", "random seed of the fill", seed),
-        real!("material.density", "glass-like grains [kg/m^3]", density),
-        keyword!(
-            "material.model",
-            "contact law: linear (kn, kt) | hertz_mindlin (young, poisson)",
-            ContactModel,
-            model
-        ),
-        real!("material.kn", "normal stiffness [N/m]", kn),
-        real!("material.kt", "tangential stiffness [N/m]", kt),
-        real!(
-            "material.young",
-            "Young's modulus [Pa] (hertz_mindlin): as soft as kn, see the column module",
-            young
-        ),
-        real!(
-            "material.poisson",
-            "Poisson's ratio (hertz_mindlin), in (-1, 0.5]",
-            poisson
-        ),
-        real!("material.restitution", "head-on restitution", restitution),
-        real!("material.friction", "grain-grain friction", friction.grain),
-        real!(
-            "material.rolling_friction",
-            "rolling friction mu_r (0: none)",
-            rolling_friction
-        ),
-        real!(
-            "walls.friction",
-            "grain-wall and floor friction",
-            friction.wall
-        ),
-    ]
+/// The object-safe face of a [`TableKind`], which [`Appendage`] holds.
+trait Params: Send + Sync {
+    fn kind(&self) -> Kind;
+    fn timing(&self) -> (f64, f64);
+    fn intervals(&self) -> Vec<(&'static str, f64, &'static str)>;
+    fn to_toml(&self, out: &FrameOutput, resolved: bool) -> String;
+    fn pieces(
+        &self,
+        prepare: &mut dyn FnMut(&mut World),
+    ) -> Result<Option<Box<dyn Pieces>>, RunError>;
+    fn run(
+        &self,
+        prepare: &mut dyn FnMut(&mut World),
+        on_sample: &mut dyn FnMut(&Progress),
+    ) -> Result<AppendageRun, RunError>;
+    fn clone_box(&self) -> Box<dyn Params>;
+    fn eq_dyn(&self, other: &dyn Params) -> bool;
+    fn as_any(&self) -> &dyn Any;
+    fn debug(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result;
+}
+
+impl<P: TableKind> Params for P {
+    fn kind(&self) -> Kind {
+        Kind::from_name(P::NAME).expect("a table kind is in the registry")
+    }
+    fn timing(&self) -> (f64, f64) {
+        TableKind::timing(self)
+    }
+    fn intervals(&self) -> Vec<(&'static str, f64, &'static str)> {
+        TableKind::intervals(self)
+    }
+    fn to_toml(&self, out: &FrameOutput, resolved: bool) -> String {
+        write_fields(P::NAME, self, &P::fields(), out, resolved)
+    }
+    fn pieces(
+        &self,
+        prepare: &mut dyn FnMut(&mut World),
+    ) -> Result<Option<Box<dyn Pieces>>, RunError> {
+        TableKind::pieces(self, prepare)
+    }
+    fn run(
+        &self,
+        prepare: &mut dyn FnMut(&mut World),
+        on_sample: &mut dyn FnMut(&Progress),
+    ) -> Result<AppendageRun, RunError> {
+        TableKind::run(self, prepare, on_sample)
+    }
+    fn clone_box(&self) -> Box<dyn Params> {
+        Box::new(self.clone())
+    }
+    fn eq_dyn(&self, other: &dyn Params) -> bool {
+        other.as_any().downcast_ref::<P>() == Some(self)
+    }
+    fn as_any(&self) -> &dyn Any {
+        self
+    }
+    fn debug(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        std::fmt::Debug::fmt(self, f)
+    }
+}
+
+/// The registry's description of the keys of kind `P`.
+pub(crate) const fn table_keys<P: TableKind>() -> kinds::TableKeys {
+    kinds::TableKeys {
+        parse: parse::<P>,
+        defaults: || Appendage(Box::new(P::default())),
+        keys: keys::<P>,
+        frames: P::frames,
+    }
 }
 
 /// Keys read by [`parse_with`] itself rather than by a [`Field`].
@@ -602,14 +407,18 @@ fn flatten(
     }
 }
 
-/// Applies every key of `table` to the kind's defaults, then validates.
-fn parse_with<P: Clone>(
-    kind: Kind,
-    table: &toml::Table,
-    fields: &[Field<P>],
-    mut params: P,
-    validate: fn(&P) -> Result<(), ParamError>,
-) -> Result<(P, FrameOutput), ScenarioErrors> {
+/// Parses a key-table kind's table (overrides already applied): every key applied to the
+/// kind's defaults, then its checks.
+fn parse<P: TableKind>(table: &toml::Table) -> Result<(Appendage, FrameOutput), ScenarioErrors> {
+    let (p, out) = parse_params::<P>(table)?;
+    Ok((Appendage(Box::new(p)), out))
+}
+
+/// [`parse`], giving the kind's own struct.
+fn parse_params<P: TableKind>(table: &toml::Table) -> Result<(P, FrameOutput), ScenarioErrors> {
+    let kind = Kind::from_name(P::NAME).expect("a table kind is in the registry");
+    let fields = P::fields();
+    let mut params = P::default();
     let keys: Vec<&'static str> = fields.iter().map(|f| f.key).chain(OUTPUT_KEYS).collect();
     let tables = schema(&keys);
     let borrowed: Vec<(&str, &[&str])> = tables.iter().map(|(t, k)| (*t, &k[..])).collect();
@@ -620,7 +429,7 @@ fn parse_with<P: Clone>(
     let mut flat = Vec::new();
     flatten(&tables, "", table, &mut flat);
     let mut errs = Vec::new();
-    let mut out = FrameOutput::default_for(kind);
+    let mut out = P::frames();
     for (key, v) in flat {
         if key == "scenario" {
             continue;
@@ -638,13 +447,14 @@ fn parse_with<P: Clone>(
         }
         if key == "output.checkpoint" {
             match num(&v) {
-                Ok(x) if x > 0.0 && x.is_finite() && kind == Kind::Column => {
+                Ok(x) if x > 0.0 && x.is_finite() && !kind.spec().resumable => {
                     errs.push(ScenarioError::new(
                         &key,
                         format!(
-                            "= {x}: the {} kind cannot checkpoint yet (bed, custom, wheel, \
-                             pendulum and projectile can); leave it out or set 0",
-                            kind.name()
+                            "= {x}: the {} kind cannot checkpoint yet ({} can); leave it out \
+                             or set 0",
+                            kind.name(),
+                            kinds::resumable_names()
                         ),
                     ))
                 }
@@ -726,14 +536,14 @@ fn parse_with<P: Clone>(
                 &key,
                 format!(
                     "unknown key for scenario = \"{}\"; {}",
-                    kind.name(),
+                    P::NAME,
                     closest(&key, &keys, &tables)
                 ),
             )),
         }
     }
     if errs.is_empty() {
-        if let Err(e) = validate(&params) {
+        if let Err(e) = params.check() {
             errs.push(e.into());
         }
     }
@@ -764,44 +574,10 @@ fn closest(key: &str, all: &[&str], tables: &[(&str, Vec<&str>)]) -> String {
     }
 }
 
-/// Parses an appendage kind's table (overrides already applied).
-pub(crate) fn parse(
-    kind: Kind,
-    table: &toml::Table,
-) -> Result<(Appendage, FrameOutput), ScenarioErrors> {
-    match kind {
-        Kind::Pendulum => parse_with(
-            kind,
-            table,
-            &pendulum_fields(),
-            PendulumParams::default(),
-            PendulumParams::validate,
-        )
-        .map(|(p, o)| (Appendage::Pendulum(p), o)),
-        Kind::Projectile => parse_with(
-            kind,
-            table,
-            &projectile_fields(),
-            ProjectileParams::default(),
-            ProjectileParams::validate,
-        )
-        .map(|(p, o)| (Appendage::Projectile(p), o)),
-        Kind::Column => parse_with(
-            kind,
-            table,
-            &column_fields(),
-            ColumnParams::default(),
-            ColumnParams::validate,
-        )
-        .map(|(p, o)| (Appendage::Column(p), o)),
-        _ => unreachable!("not an appendage kind"),
-    }
-}
-
 /// Writes `[table]` groups of `key = value  # doc` lines; `resolved`: every key explicit,
 /// otherwise computed keys are commented out (the built-in text).
 fn write_fields<P>(
-    kind: Kind,
+    kind: &str,
     p: &P,
     fields: &[Field<P>],
     out: &FrameOutput,
@@ -815,14 +591,15 @@ fn write_fields<P>(
             groups.push((table, vec![line]));
         }
     };
-    push("", format!("scenario = \"{}\"", kind.name()));
+    push("", format!("scenario = \"{kind}\""));
     for f in fields {
         let (table, name) = f.key.rsplit_once('.').unwrap_or(("", f.key));
         let assign = format!("{name} = {}", (f.get)(p));
+        let doc = keywords::expand(f.doc);
         let line = if f.computed && !resolved {
-            format!("# {assign:<30} # {} (computed; set it to fix it)", f.doc)
+            format!("# {assign:<30} # {doc} (computed; set it to fix it)")
         } else {
-            format!("{assign:<32} # {}", f.doc)
+            format!("{assign:<32} # {doc}")
         };
         push(table, line);
         if f.key == "output.interval" {
@@ -902,50 +679,48 @@ pub struct AppendageRun {
     pub rows: Vec<Vec<f64>>,
     /// `summary.json` figures, the documented keys first.
     pub summary: Vec<(&'static str, f64)>,
-    /// `profile.csv` rows (t, x, h) of a column run.
-    pub profile: Option<Vec<ProfileRow>>,
+    /// Further tables of the run directory: file name, columns, rows (a column's
+    /// `profile.csv`).
+    pub tables: Vec<(&'static str, Vec<&'static str>, Vec<Vec<f64>>)>,
+}
+
+/// Every key of kind `P`, for sweeps and `--set` hints.
+fn keys<P: TableKind>() -> Vec<&'static str> {
+    let mut keys: Vec<&'static str> = P::fields().iter().map(|f| f.key).collect();
+    keys.extend(OUTPUT_KEYS);
+    keys
 }
 
 impl Appendage {
-    /// Builds the world and runs it: settle, then the measured phase. `prepare` sees the world
-    /// once it is built, before its first step; `on_sample` sees every sample of both phases
-    /// (progress, frames). Bad parameters give [`RunError::Param`], a failed simulation
-    /// [`RunError::Sim`].
+    /// Builds the world and runs it whole: settle, then the measured phase. `prepare` sees the
+    /// world once it is built, before its first step; `on_sample` sees every sample of both
+    /// phases (progress, frames). Bad parameters give [`RunError::Param`], a failed
+    /// simulation [`RunError::Sim`].
     pub fn run(
         &self,
-        prepare: impl FnOnce(&mut regolith_engine::World),
-        on_sample: impl FnMut(&Progress),
+        prepare: impl FnOnce(&mut World),
+        mut on_sample: impl FnMut(&Progress),
     ) -> Result<AppendageRun, RunError> {
-        Ok(match self {
-            Appendage::Pendulum(p) => {
-                let mut setup = pendulum::pendulum_world(p)?;
-                prepare(&mut setup.world);
-                let r = pendulum::run_pendulum(setup, on_sample)?;
-                AppendageRun {
-                    rows: r.rows.iter().map(|r| r.to_vec()).collect(),
-                    summary: r.summary.entries(),
-                    profile: None,
+        let mut prepare = Some(prepare);
+        self.0.run(
+            &mut |w| {
+                if let Some(p) = prepare.take() {
+                    p(w)
                 }
-            }
-            Appendage::Projectile(p) => {
-                let mut setup = projectile::projectile_world(p)?;
-                prepare(&mut setup.world);
-                let r = projectile::run_projectile(setup, on_sample)?;
-                AppendageRun {
-                    rows: r.rows.iter().map(|r| r.to_vec()).collect(),
-                    summary: r.summary.entries(),
-                    profile: None,
-                }
-            }
-            Appendage::Column(p) => {
-                let mut setup = column::column_world(p)?;
-                prepare(&mut setup.world);
-                let r = column::run_column(setup, on_sample)?;
-                AppendageRun {
-                    rows: r.rows.iter().map(|r| r.to_vec()).collect(),
-                    summary: r.summary.entries(),
-                    profile: Some(r.profile),
-                }
+            },
+            &mut on_sample,
+        )
+    }
+
+    /// A run in pieces (the kinds that checkpoint); `None` for a kind that runs whole.
+    pub fn pieces(
+        &self,
+        prepare: impl FnOnce(&mut World),
+    ) -> Result<Option<Box<dyn Pieces>>, RunError> {
+        let mut prepare = Some(prepare);
+        self.0.pieces(&mut |w| {
+            if let Some(p) = prepare.take() {
+                p(w)
             }
         })
     }
@@ -957,53 +732,38 @@ impl Appendage {
 
     /// Time step and `output.interval` [s].
     pub fn timing(&self) -> (f64, f64) {
-        match self {
-            Appendage::Pendulum(p) => (p.dt, p.output_interval),
-            Appendage::Projectile(p) => (p.dt, p.output_interval),
-            Appendage::Column(p) => (p.dt, p.output_interval),
-        }
+        self.0.timing()
+    }
+
+    /// Output intervals beyond `output.interval`: (key, seconds, what is written).
+    pub fn intervals(&self) -> Vec<(&'static str, f64, &'static str)> {
+        self.0.intervals()
     }
 
     /// Its kind.
     pub fn kind(&self) -> Kind {
-        match self {
-            Appendage::Pendulum(_) => Kind::Pendulum,
-            Appendage::Projectile(_) => Kind::Projectile,
-            Appendage::Column(_) => Kind::Column,
-        }
+        self.0.kind()
     }
 
-    /// The kind's defaults.
-    pub fn default_of(kind: Kind) -> Self {
-        match kind {
-            Kind::Pendulum => Appendage::Pendulum(PendulumParams::default()),
-            Kind::Projectile => Appendage::Projectile(ProjectileParams::default()),
-            Kind::Column => Appendage::Column(ColumnParams::default()),
-            _ => unreachable!("not an appendage kind"),
-        }
+    /// The kind's defaults; `None` for a kind read through the schema.
+    pub fn default_of(kind: Kind) -> Option<Self> {
+        kind.key_table().map(|t| (t.defaults)())
+    }
+
+    /// The parameter struct, when it is a `P`.
+    pub fn params<P: TableKind>(&self) -> Option<&P> {
+        self.0.as_any().downcast_ref()
     }
 
     /// TOML text of every key; `resolved = false` leaves keys whose default is computed from
     /// others commented out.
     pub fn to_toml(&self, out: &FrameOutput, resolved: bool) -> String {
-        let k = self.kind();
-        match self {
-            Appendage::Pendulum(p) => write_fields(k, p, &pendulum_fields(), out, resolved),
-            Appendage::Projectile(p) => write_fields(k, p, &projectile_fields(), out, resolved),
-            Appendage::Column(p) => write_fields(k, p, &column_fields(), out, resolved),
-        }
+        self.0.to_toml(out, resolved)
     }
 
-    /// Every key of the kind, for sweeps and `--set` hints.
+    /// Every key of the kind, for sweeps and `--set` hints (none for a schema kind).
     pub fn keys(kind: Kind) -> Vec<&'static str> {
-        let mut keys: Vec<&'static str> = match kind {
-            Kind::Pendulum => pendulum_fields().iter().map(|f| f.key).collect(),
-            Kind::Projectile => projectile_fields().iter().map(|f| f.key).collect(),
-            Kind::Column => column_fields().iter().map(|f| f.key).collect(),
-            _ => Vec::new(),
-        };
-        keys.extend(OUTPUT_KEYS);
-        keys
+        kind.key_table().map_or_else(Vec::new, |t| (t.keys)())
     }
 }
 
@@ -1040,10 +800,18 @@ mod tests {
         toml::from_str(text).unwrap()
     }
 
+    fn kind(name: &str) -> Kind {
+        Kind::from_name(name).unwrap()
+    }
+
+    fn parse(kind: Kind, t: &toml::Table) -> Result<(Appendage, FrameOutput), ScenarioErrors> {
+        (kind.key_table().unwrap().parse)(t)
+    }
+
     #[test]
     fn every_kind_round_trips_through_its_resolved_text() {
-        for kind in [Kind::Pendulum, Kind::Projectile, Kind::Column] {
-            let a = Appendage::default_of(kind);
+        for kind in Kind::all().filter(|k| k.has_key_table()) {
+            let a = Appendage::default_of(kind).unwrap();
             let out = FrameOutput::default_for(kind);
             for resolved in [true, false] {
                 let text = a.to_toml(&out, resolved);
@@ -1057,16 +825,14 @@ mod tests {
     #[test]
     fn keys_set_their_fields_and_unknown_keys_get_the_closest() {
         let (a, _) = parse(
-            Kind::Pendulum,
+            kind("pendulum"),
             &table("scenario = \"pendulum\"\n[pendulum]\nomega = 20\n"),
         )
         .unwrap();
-        match a {
-            Appendage::Pendulum(p) => assert_eq!(p.omega, 20.0),
-            _ => panic!("kind"),
-        }
+        let p: &regolith_testbeds::pendulum::PendulumParams = a.params().unwrap();
+        assert_eq!(p.omega, 20.0);
         let e = parse(
-            Kind::Column,
+            kind("column"),
             &table("scenario = \"column\"\n[column]\naspekt = 2\n"),
         )
         .unwrap_err()
@@ -1076,7 +842,7 @@ mod tests {
             "{e}"
         );
         let e = parse(
-            Kind::Projectile,
+            kind("projectile"),
             &table("scenario = \"projectile\"\n[bed]\nrows = -3\n"),
         )
         .unwrap_err()
@@ -1086,7 +852,11 @@ mod tests {
 
     #[test]
     fn shapes_and_types_read_like_the_other_kinds() {
-        let err = |text: &str| parse(Kind::Pendulum, &table(text)).unwrap_err().to_string();
+        let err = |text: &str| {
+            parse(kind("pendulum"), &table(text))
+                .unwrap_err()
+                .to_string()
+        };
         assert_eq!(
             err("pendulum = [1, 2]\n"),
             "pendulum: expected a table of keys (length, width, ...), found an array"

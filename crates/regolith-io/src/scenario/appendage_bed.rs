@@ -1,13 +1,10 @@
-//! The pendulum, projectile and column as [`TestBed`]s: each runs its own phases (settle, then
-//! the measured phase) and calls back once per sample; its rows, summary and (column) profile
-//! go to the sink at the end.
+//! The key-table kinds (pendulum, projectile, column, ...) as [`TestBed`]s: each runs its own
+//! phases (settle, then the measured phase) and calls back once per sample; its rows, summary
+//! and further tables (a column's profile) go to the sink at the end.
 
-use super::appendage::{Appendage, AppendageRun};
+use super::appendage::{Appendage, AppendageRun, Pieces};
 use regolith_engine::state::{StateError, StateReader, StateWriter};
-use regolith_testbeds::column::ProfileRow;
 use regolith_testbeds::params::{Phase, Progress, RunError};
-use regolith_testbeds::pendulum::{self, PendulumRunner};
-use regolith_testbeds::projectile::{self, ProjectileRunner};
 use regolith_testbeds::testbed::{not_resumable, rate, Figure, RunFacts, Sink, TestBed};
 
 /// Iterations of a pendulum or projectile run between two checks for a due checkpoint.
@@ -42,90 +39,8 @@ impl Calls {
     }
 }
 
-/// A pendulum or projectile run in progress (the kinds that checkpoint).
-enum Runner {
-    Pendulum(PendulumRunner),
-    Projectile(ProjectileRunner),
-}
-
-impl Runner {
-    /// A fresh run of `appendage`, `prepare` seeing its world first; `None`: a kind that runs
-    /// whole (the column).
-    fn new(
-        appendage: &Appendage,
-        prepare: impl FnOnce(&mut regolith_engine::World),
-    ) -> Result<Option<Runner>, RunError> {
-        Ok(match appendage {
-            Appendage::Pendulum(p) => {
-                let mut setup = pendulum::pendulum_world(p)?;
-                prepare(&mut setup.world);
-                Some(Runner::Pendulum(PendulumRunner::new(setup)))
-            }
-            Appendage::Projectile(p) => {
-                let mut setup = projectile::projectile_world(p)?;
-                prepare(&mut setup.world);
-                Some(Runner::Projectile(ProjectileRunner::new(setup)))
-            }
-            Appendage::Column(_) => None,
-        })
-    }
-
-    fn world_mut(&mut self) -> &mut regolith_engine::World {
-        match self {
-            Runner::Pendulum(r) => &mut r.setup.world,
-            Runner::Projectile(r) => &mut r.setup.world,
-        }
-    }
-
-    fn progress(&self) -> (u64, u64) {
-        match self {
-            Runner::Pendulum(r) => r.progress(),
-            Runner::Projectile(r) => r.progress(),
-        }
-    }
-
-    fn advance(&mut self, n: u64, on: &mut dyn FnMut(&Progress)) -> Result<bool, RunError> {
-        Ok(match self {
-            Runner::Pendulum(r) => r.advance(n, on)?,
-            Runner::Projectile(r) => r.advance(n, on)?,
-        })
-    }
-
-    fn save_state(&self, w: &mut StateWriter) {
-        match self {
-            Runner::Pendulum(r) => r.save_state(w),
-            Runner::Projectile(r) => r.save_state(w),
-        }
-    }
-
-    fn load_state(&mut self, r: &mut StateReader) -> Result<(), StateError> {
-        match self {
-            Runner::Pendulum(p) => p.load_state(r),
-            Runner::Projectile(p) => p.load_state(r),
-        }
-    }
-
-    fn finish(self) -> AppendageRun {
-        match self {
-            Runner::Pendulum(r) => {
-                let r = r.finish();
-                AppendageRun {
-                    rows: r.rows.iter().map(|r| r.to_vec()).collect(),
-                    summary: r.summary.entries(),
-                    profile: None,
-                }
-            }
-            Runner::Projectile(r) => {
-                let r = r.finish();
-                AppendageRun {
-                    rows: r.rows.iter().map(|r| r.to_vec()).collect(),
-                    summary: r.summary.entries(),
-                    profile: None,
-                }
-            }
-        }
-    }
-}
+/// A run in pieces.
+type Runner = Box<dyn Pieces>;
 
 /// An appendage kind ready to run.
 pub struct AppendageBed {
@@ -148,8 +63,8 @@ impl AppendageBed {
         }
     }
 
-    /// A pendulum or projectile run in pieces, with a checkpoint between two when one is
-    /// due; `None` for the column.
+    /// A run in pieces, with a checkpoint between two when one is due; `None` for a kind that
+    /// runs whole.
     fn run_in_pieces(
         &mut self,
         sink: &mut dyn Sink,
@@ -162,7 +77,7 @@ impl AppendageBed {
                 }
                 (runner, calls)
             }
-            None => match Runner::new(&self.appendage, |w| sink.prepare(w))? {
+            None => match self.appendage.pieces(|w| sink.prepare(w))? {
                 Some(r) => (r, Calls::default()),
                 None => return Ok(None),
             },
@@ -170,13 +85,15 @@ impl AppendageBed {
         while !runner.advance(CHUNK, &mut |p| calls.sample(sink, p))? {
             sink.check().map_err(RunError::Output)?;
             let (runner, calls) = (&runner, calls);
-            regolith_testbeds::testbed::checkpoint_if_due(sink, |w| save(runner, calls, w))?;
+            regolith_testbeds::testbed::checkpoint_if_due(sink, |w| {
+                save(runner.as_ref(), calls, w)
+            })?;
         }
         Ok(Some((calls.grains, calls.steps, runner.finish())))
     }
 }
 
-fn save(runner: &Runner, calls: Calls, w: &mut StateWriter) {
+fn save(runner: &dyn Pieces, calls: Calls, w: &mut StateWriter) {
     w.tag("appendage bed");
     w.bool(calls.started);
     w.usize(calls.grains);
@@ -194,11 +111,11 @@ impl TestBed for AppendageBed {
     }
 
     fn resumable(&self) -> bool {
-        !matches!(self.appendage, Appendage::Column(_))
+        self.appendage.kind().spec().resumable
     }
 
     fn resume(&mut self, state: &[u8]) -> Result<(), StateError> {
-        let mut runner = match Runner::new(&self.appendage, |_| {}) {
+        let mut runner = match self.appendage.pieces(|_| {}) {
             Ok(Some(r)) => r,
             Ok(None) => return Err(not_resumable(self.appendage.kind().name())),
             Err(e) => return Err(StateError(e.to_string())),
@@ -233,10 +150,8 @@ impl TestBed for AppendageBed {
         for r in &run.rows {
             sink.row(r).map_err(RunError::Output)?;
         }
-        if let Some(profile) = &run.profile {
-            let rows: Vec<Vec<f64>> = profile.iter().map(|r| vec![r.t, r.x, r.h]).collect();
-            sink.table("profile.csv", &ProfileRow::COLUMNS, &rows)
-                .map_err(RunError::Output)?;
+        for (name, columns, rows) in &run.tables {
+            sink.table(name, columns, rows).map_err(RunError::Output)?;
         }
         self.done = Some((grains, steps, run));
         Ok(())

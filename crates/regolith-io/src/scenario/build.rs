@@ -1,5 +1,6 @@
-//! Building what a resolved [`Scenario`] runs: the registry of kinds ([`Scenario::prepare`]),
-//! the worlds of `bed`, `custom` and `wheel`, their contact material and the time-step check.
+//! Building what a resolved [`Scenario`] runs: [`Scenario::prepare`] (through the registry of
+//! kinds, [`kinds`]), the worlds of the schema kinds, their contact material and the time-step
+//! check.
 
 use super::*;
 
@@ -104,7 +105,7 @@ impl Scenario {
         wheel_params_of(&self.spec)
     }
 
-    /// The kind's test bed, ready to run (the registry of kinds: one arm per kind).
+    /// The kind's test bed, ready to run (its registry entry's `build`).
     pub fn prepare(&self) -> Result<Box<dyn TestBed>, ScenarioErrors> {
         let mut bed = self.prepare_built()?;
         if let Some(path) = &self.spec.start_from {
@@ -133,39 +134,47 @@ impl Scenario {
     }
 
     fn prepare_built(&self) -> Result<Box<dyn TestBed>, ScenarioErrors> {
-        Ok(match self.kind {
-            Kind::Wheel => {
-                let w = self.build_wheel()?;
-                Box::new(WheelBed::new(
-                    w.sim,
-                    w.filter,
-                    w.settle_steps,
-                    w.drive_steps,
-                    w.critical_dt,
-                    w.warnings,
-                ))
-            }
-            Kind::Bed | Kind::Custom => {
-                let b = self.build()?;
-                Box::new(SteppedBed {
-                    kind: self.kind.name(),
-                    world: b.world,
-                    probe: b.probe,
-                    total_steps: b.total_steps,
-                    sample_every: b.sample_every,
-                    dt: self.spec.dt,
-                    critical_dt: b.critical_dt,
-                    warnings: b.warnings,
-                    resumed: false,
-                })
-            }
-            Kind::Pendulum | Kind::Projectile | Kind::Column => Box::new(AppendageBed::new(
-                self.appendage
-                    .clone()
-                    .expect("appendage kinds carry their parameters"),
-                self.interval_warnings(),
-            )),
-        })
+        (self.kind.spec().build)(self)
+    }
+
+    /// The test bed of a kind built by [`Scenario::build`] (`bed`, `custom`): its world
+    /// stepped and sampled, with no phases.
+    pub(crate) fn stepped_bed(&self) -> Result<Box<dyn TestBed>, ScenarioErrors> {
+        let b = self.build()?;
+        Ok(Box::new(SteppedBed {
+            kind: self.kind.name(),
+            world: b.world,
+            probe: b.probe,
+            total_steps: b.total_steps,
+            sample_every: b.sample_every,
+            dt: self.spec.dt,
+            critical_dt: b.critical_dt,
+            warnings: b.warnings,
+            resumed: false,
+        }))
+    }
+
+    /// The test bed of a key-table kind ([`appendage`]).
+    pub(crate) fn table_bed(&self) -> Result<Box<dyn TestBed>, ScenarioErrors> {
+        Ok(Box::new(AppendageBed::new(
+            self.appendage
+                .clone()
+                .expect("key-table kinds carry their parameters"),
+            self.interval_warnings(),
+        )))
+    }
+
+    /// The wheel test bed ([`Scenario::build_wheel`]).
+    pub(crate) fn wheel_bed(&self) -> Result<Box<dyn TestBed>, ScenarioErrors> {
+        let w = self.build_wheel()?;
+        Ok(Box::new(WheelBed::new(
+            w.sim,
+            w.filter,
+            w.settle_steps,
+            w.drive_steps,
+            w.critical_dt,
+            w.warnings,
+        )))
     }
 
     /// Builds the wheel test bed (`wheel` kind): the engine's world with the scenario's
@@ -212,9 +221,10 @@ impl Scenario {
             (None, Some(f)) => f,
             (None, None) => schema::MaterialSection::DEFAULT_WALL_FRICTION,
         };
-        let body = match (self.kind, &self.spec.wheel) {
-            (Kind::Wheel, Some(w)) => w.friction,
-            _ => m
+        // Only the kind that reads `[wheel]` keeps it (the others refuse it).
+        let body = match &self.spec.wheel {
+            Some(w) => w.friction,
+            None => m
                 .body_friction
                 .unwrap_or(schema::MaterialSection::DEFAULT_BODY_FRICTION),
         };
@@ -238,23 +248,46 @@ impl Scenario {
         self.spec.material.density * std::f64::consts::PI * r * r * self.spec.thickness
     }
 
-    /// Centres and radii of the grains the scenario starts with, in id order.
+    /// Centres and radii of the grains the scenario starts with, in id order (none for the
+    /// kinds that build their own worlds).
     pub fn grain_list(&self) -> Vec<([f64; 2], f64, [f64; 2], f64)> {
-        match self.kind {
-            Kind::Pendulum | Kind::Projectile | Kind::Column => Vec::new(),
-            Kind::Bed | Kind::Wheel => {
-                let spec = self.bed_spec();
-                shapes::bed(&spec)
-                    .into_iter()
-                    .map(|(p, r)| (p, r, [0.0; 2], 0.0))
-                    .collect()
-            }
-            Kind::Custom => self
-                .spec
-                .grains
-                .iter()
-                .map(|g| ([g.x, g.y], g.radius, [g.vx, g.vy], g.omega))
-                .collect(),
+        match self.furnish() {
+            Some(f) => (f.grains)(self),
+            None => Vec::new(),
+        }
+    }
+
+    /// How [`Scenario::build`] makes the kind's world, if it does.
+    fn furnish(&self) -> Option<&'static kinds::Furnish> {
+        self.kind.schema_keys().and_then(|s| s.furnish.as_ref())
+    }
+
+    /// The grains of a generated bed, at rest.
+    pub(crate) fn bed_grains(&self) -> Vec<kinds::GrainStart> {
+        shapes::bed(&self.bed_spec())
+            .into_iter()
+            .map(|(p, r)| (p, r, [0.0; 2], 0.0))
+            .collect()
+    }
+
+    /// The grains listed one by one (`[[grains]]`).
+    pub(crate) fn listed_grains(&self) -> Vec<kinds::GrainStart> {
+        self.spec
+            .grains
+            .iter()
+            .map(|g| ([g.x, g.y], g.radius, [g.vx, g.vy], g.omega))
+            .collect()
+    }
+
+    /// The walls (`[[walls]]`) and bodies (`[[bodies]]`) listed one by one.
+    pub(crate) fn add_listed(&self, world: &mut World) {
+        for w in &self.spec.wall_segments {
+            let mut wall = Wall::new(w.from, w.to);
+            wall.remove_at = w.remove_at;
+            world.add_wall(wall);
+        }
+        for (k, b) in self.spec.bodies.iter().enumerate() {
+            world.add_body(self.custom_body(k, b));
         }
     }
 
@@ -274,13 +307,13 @@ impl Scenario {
     /// Builds the world; refuses a dt above the critical step (seed Eq. 2.37).
     pub fn build(&self) -> Result<Built, ScenarioErrors> {
         let s = &self.spec;
-        if self.kind == Kind::Wheel || self.kind.is_appendage() {
+        let Some(furnish) = self.furnish() else {
             return Err(ScenarioError::new(
                 "scenario",
                 "this kind has its own phases: use Scenario::prepare".into(),
             )
             .into());
-        }
+        };
         let mut world = World::new(WorldConfig {
             dt: s.dt,
             gravity: s.gravity,
@@ -297,20 +330,7 @@ impl Scenario {
                 mass: self.grain_mass(radius),
             });
         }
-        match self.kind {
-            Kind::Pendulum | Kind::Projectile | Kind::Column => unreachable!("refused above"),
-            Kind::Bed | Kind::Wheel => self.add_box(&mut world),
-            Kind::Custom => {
-                for w in &s.wall_segments {
-                    let mut wall = Wall::new(w.from, w.to);
-                    wall.remove_at = w.remove_at;
-                    world.add_wall(wall);
-                }
-                for (k, b) in s.bodies.iter().enumerate() {
-                    world.add_body(self.custom_body(k, b));
-                }
-            }
-        }
+        (furnish.rest)(self, &mut world);
         let (critical_dt, warnings) = self.check_dt(&world)?;
         let total = s.settle_time.unwrap_or(0.0) + s.duration.unwrap_or(0.0);
         let total_steps = (total / s.dt).round() as u64;
@@ -362,7 +382,7 @@ impl Scenario {
 
     /// The open box around a bed: analytic segments or fixed circles of the largest grain
     /// radius, overlapping by half a radius so that no grain slips between them.
-    fn add_box(&self, world: &mut World) {
+    pub(crate) fn add_box(&self, world: &mut World) {
         let b = self.spec.bed.as_ref().expect("resolved bed");
         let w = self.spec.walls.as_ref().expect("resolved walls");
         let height = w.height.expect("resolved");

@@ -9,11 +9,14 @@
 //!
 //! Adding a scenario kind: ARCHITECTURE.md "Adding a test bed".
 
+#[macro_use]
 pub mod appendage;
 mod appendage_bed;
 mod build;
 pub mod builtin;
 pub mod keys;
+pub mod keywords;
+pub mod kinds;
 pub mod photoelastic;
 
 pub mod schema;
@@ -23,6 +26,7 @@ mod validate;
 pub use appendage::{Appendage, FrameOutput};
 pub(crate) use build::wheel_params_of;
 pub use build::{Built, WheelBuilt};
+pub use kinds::Kind;
 pub use regolith_testbeds::observe::probe::{Probe, SoilProbe};
 pub use schema::ScenarioFile;
 pub use structure::syntax_error;
@@ -46,74 +50,11 @@ use regolith_testbeds::wheel::{
 };
 use schema::{DofSpec, MotionSpec, ScenarioFile as File};
 
-/// Scenario kinds, named by the first key of a file (`scenario = "bed"`).
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Kind {
-    /// A settling bed in a walled box.
-    Bed,
-    /// Grains, walls and bodies listed explicitly.
-    Custom,
-    /// The lugged wheel test bed (seed chapter 3).
-    Wheel,
-    /// A bar turning about a pivot through a bed (seed 4.3).
-    Pendulum,
-    /// A steel ball shot into a packed bed (seed 2.4.1).
-    Projectile,
-    /// Granular column collapse (seed Appendix A).
-    Column,
-}
-
-/// Keywords of the kinds.
-pub const KIND_NAMES: [&str; 6] = ["bed", "custom", "wheel", "pendulum", "projectile", "column"];
-
 /// Contact-law keywords of `material.model`.
 pub const MODEL_NAMES: &[&str] = regolith_engine::Model::NAMES;
 
 /// `walls.kind` keywords.
 pub const WALL_KIND_NAMES: [&str; 2] = ["segments", "circles"];
-
-impl Kind {
-    /// Whether the kind's keys are one flat engine struct ([`appendage`]).
-    pub fn is_appendage(self) -> bool {
-        matches!(self, Kind::Pendulum | Kind::Projectile | Kind::Column)
-    }
-
-    /// Kind by keyword.
-    pub fn from_name(s: &str) -> Option<Kind> {
-        match s {
-            "bed" => Some(Kind::Bed),
-            "custom" => Some(Kind::Custom),
-            "wheel" => Some(Kind::Wheel),
-            "pendulum" => Some(Kind::Pendulum),
-            "projectile" => Some(Kind::Projectile),
-            "column" => Some(Kind::Column),
-            _ => None,
-        }
-    }
-    /// Columns of the kind's `timeseries.csv`, so that readers (`regolith render`) can check
-    /// a run directory against what its kind writes.
-    pub fn timeseries_columns(self) -> Vec<&'static str> {
-        match self {
-            Kind::Bed | Kind::Custom => SoilProbe.columns(),
-            Kind::Wheel => regolith_testbeds::observe::wheel::COLUMNS.to_vec(),
-            Kind::Pendulum => regolith_testbeds::pendulum::PendulumRow::COLUMNS.to_vec(),
-            Kind::Projectile => regolith_testbeds::projectile::ProjectileRow::COLUMNS.to_vec(),
-            Kind::Column => regolith_testbeds::column::ColumnRow::COLUMNS.to_vec(),
-        }
-    }
-
-    /// Keyword.
-    pub fn name(self) -> &'static str {
-        match self {
-            Kind::Bed => "bed",
-            Kind::Custom => "custom",
-            Kind::Wheel => "wheel",
-            Kind::Pendulum => "pendulum",
-            Kind::Projectile => "projectile",
-            Kind::Column => "column",
-        }
-    }
-}
 
 /// A bad input: the key path (`bed.radius`, `grains[3].x`; empty for whole-file problems)
 /// and what is wrong, with the value and the allowed range.
@@ -186,27 +127,29 @@ pub struct Scenario {
     /// appendage kind only `scenario`, `dt` and `output` are meaningful; the rest is in
     /// `appendage`.
     pub spec: ScenarioFile,
-    /// The parameters of a `pendulum`, `projectile` or `column` scenario.
+    /// The parameters of a key-table kind's scenario ([`appendage`]).
     pub appendage: Option<Appendage>,
 }
 
 impl Scenario {
     /// Remarks on output intervals shorter than dt: like every interval, they are rounded to
     /// a whole number of steps (at least one), so the run writes less often than asked.
-    /// Public for the appendage kinds, whose runs are not built here.
+    /// Public for the key-table kinds, whose runs are not built here.
     pub fn interval_warnings(&self) -> Vec<String> {
         let o = &self.spec.output;
         let dt = self.spec.dt;
-        let profile = match &self.appendage {
-            Some(Appendage::Column(p)) => p.profile_interval,
-            _ => 0.0,
-        };
         let mut w = Vec::new();
+        let own = self
+            .appendage
+            .as_ref()
+            .map_or_else(Vec::new, |a| a.intervals());
         for (key, v, what) in [
             ("output.interval", o.interval, "a time-series row"),
             ("output.frames", o.frames, "a frame"),
-            ("output.profile_interval", profile, "a profile"),
-        ] {
+        ]
+        .into_iter()
+        .chain(own)
+        {
             if v > 0.0 && v < dt && (key != "output.frames" || !o.frame_formats.is_empty()) {
                 w.push(format!(
                     "{key} = {v} s is shorter than dt = {dt} s: {what} is written every step \
@@ -244,12 +187,11 @@ impl Scenario {
         let mut table: toml::Table =
             toml::from_str(text).map_err(|e| structure::syntax_error(text, origin, &e))?;
         keys::apply_sets(&mut table, sets)?;
-        if let Some(kind) = table
+        let kind = table
             .get("scenario")
             .and_then(|v| v.as_str())
-            .and_then(Kind::from_name)
-            .filter(|k| k.is_appendage())
-        {
+            .and_then(Kind::from_name);
+        if let Some(kind) = kind.filter(|k| k.has_key_table()) {
             return Scenario::from_appendage_table(kind, &table);
         }
         let unknown = keys::check_unknown(&table);
@@ -260,14 +202,16 @@ impl Scenario {
         if !misshapen.is_empty() {
             return Err(ScenarioErrors(misshapen));
         }
-        kind_defaults(&mut table);
+        if let Some(schema) = kind.and_then(|k| k.schema_keys()) {
+            (schema.table_defaults)(&mut table);
+        }
         if !table.contains_key("scenario") {
             return Err(ScenarioError::new(
                 "scenario",
                 format!(
                     "missing; a scenario file names its kind in its first key, e.g. \
                      scenario = \"bed\" (one of: {})",
-                    KIND_NAMES.join(", ")
+                    kinds::names().join(", ")
                 ),
             )
             .into());
@@ -298,7 +242,7 @@ impl Scenario {
         Scenario::resolve(file)
     }
 
-    /// An appendage kind's scenario from its table.
+    /// A key-table kind's scenario from its table.
     fn from_appendage_table(kind: Kind, table: &toml::Table) -> Result<Scenario, ScenarioErrors> {
         // `[photoelastic]` is common to every kind; the kind's own keys are the rest.
         let mut table = table.clone();
@@ -307,7 +251,7 @@ impl Scenario {
             None => None,
         };
         let report = take_report(&mut table).map_err(|e| ScenarioErrors(vec![e]))?;
-        let (a, out) = appendage::parse(kind, &table)?;
+        let (a, out) = (kind.key_table().expect("a key-table kind").parse)(&table)?;
         let mut base = toml::Table::new();
         base.insert("scenario".into(), toml::Value::String(kind.name().into()));
         let mut spec: ScenarioFile = toml::Value::Table(base)
@@ -471,25 +415,6 @@ pub fn body_class_of(name: &str) -> Option<ElementClass> {
         "body" => Some(ElementClass::Body),
         "wall" => Some(ElementClass::Wall),
         _ => None,
-    }
-}
-
-/// Time between frames of the wheel kind when a file does not give one [s]: its built-in's
-/// value (frames of 10,700 grains every 0.1 s, the other kinds' default, are large).
-pub const WHEEL_FRAMES: f64 = 0.5;
-
-/// Fills the defaults that differ by kind (the serde schema has one default per key) into a
-/// file's table, so that a minimal `scenario = "wheel"` resolves like the built-in.
-fn kind_defaults(table: &mut toml::Table) {
-    if table.get("scenario").and_then(|v| v.as_str()) != Some("wheel") {
-        return;
-    }
-    let output = table
-        .entry("output")
-        .or_insert_with(|| toml::Value::Table(toml::Table::new()));
-    if let toml::Value::Table(o) = output {
-        o.entry("frames")
-            .or_insert(toml::Value::Float(WHEEL_FRAMES));
     }
 }
 

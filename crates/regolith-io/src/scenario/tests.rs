@@ -41,7 +41,7 @@ fn builtins_are_complete_and_round_trip() {
         let s = Scenario::builtin(name, &[]).unwrap_or_else(|e| panic!("{name}: {e}"));
         let resolved = s.to_toml();
         // Appendage kinds leave their computed keys commented (they follow the others).
-        if !s.kind.is_appendage() {
+        if !s.kind.has_key_table() {
             assert_eq!(
                 paths(text),
                 paths(&resolved),
@@ -49,7 +49,7 @@ fn builtins_are_complete_and_round_trip() {
             );
         }
         let again = Scenario::from_toml(&resolved, "resolved", &[]).unwrap();
-        if s.kind.is_appendage() {
+        if s.kind.has_key_table() {
             // Computed defaults become explicit values: same run, same text.
             assert_eq!(again.to_toml(), resolved, "{name}");
         } else {

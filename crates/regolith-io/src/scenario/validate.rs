@@ -6,8 +6,8 @@ use super::schema::{
     ObserveSection, ScenarioFile, WheelSection, DEFAULT_RADIUS,
 };
 use super::{
-    body_mass_properties, wheel_params_of, Kind, Scenario, ScenarioError, ScenarioErrors,
-    BODY_CLASS_NAMES, DOF_NAMES, KIND_NAMES, MODEL_NAMES, WALL_KIND_NAMES,
+    body_mass_properties, kinds, wheel_params_of, Kind, Scenario, ScenarioError, ScenarioErrors,
+    BODY_CLASS_NAMES, DOF_NAMES, MODEL_NAMES, WALL_KIND_NAMES,
 };
 use crate::output::FrameFormat;
 use regolith_engine::integrate::INTEGRATOR_NAMES;
@@ -22,7 +22,8 @@ pub const OVERLAP_TOLERANCE: f64 = 0.01;
 /// scenario's extent per side), so that a scenario cannot ask for unbounded memory.
 const MAX_GRID_CELLS: f64 = 2e8;
 
-struct Checker {
+/// The errors found so far, and the checks that find them.
+pub struct Checker {
     errs: Vec<ScenarioError>,
 }
 
@@ -95,10 +96,10 @@ impl Checker {
 pub fn resolve(mut f: ScenarioFile) -> Result<Scenario, ScenarioErrors> {
     let mut c = Checker { errs: Vec::new() };
     let Some(kind) = Kind::from_name(&f.scenario) else {
-        c.one_of("scenario", &f.scenario.clone(), &KIND_NAMES);
+        c.one_of("scenario", &f.scenario.clone(), &kinds::names());
         return Err(ScenarioErrors(c.errs));
     };
-    if kind.is_appendage() {
+    let Some(schema) = kind.schema_keys() else {
         c.err(
             "scenario",
             format!(
@@ -107,7 +108,7 @@ pub fn resolve(mut f: ScenarioFile) -> Result<Scenario, ScenarioErrors> {
             ),
         );
         return Err(ScenarioErrors(c.errs));
-    }
+    };
     c.positive("dt", f.dt, "s");
     c.positive("thickness", f.thickness, "m");
     c.finite("gravity[0]", f.gravity[0]);
@@ -156,15 +157,7 @@ pub fn resolve(mut f: ScenarioFile) -> Result<Scenario, ScenarioErrors> {
         &f.output.frame_formats,
     ));
 
-    let (settle, duration) = match kind {
-        Kind::Bed => (1.0, 0.0),
-        Kind::Custom => (0.0, 1.0),
-        Kind::Pendulum | Kind::Projectile | Kind::Column => unreachable!("refused above"),
-        Kind::Wheel => {
-            let p = regolith_testbeds::wheel::WheelParams::default();
-            (p.settle_time, p.duration)
-        }
-    };
+    let (settle, duration) = (schema.timing)();
     let settle = *f.settle_time.get_or_insert(settle);
     let duration = *f.duration.get_or_insert(duration);
     c.non_negative("settle_time", settle, "s");
@@ -179,22 +172,18 @@ pub fn resolve(mut f: ScenarioFile) -> Result<Scenario, ScenarioErrors> {
         );
     }
 
-    if kind != Kind::Wheel {
-        for (key, present) in [
-            ("wheel", f.wheel.is_some()),
-            ("control", f.control.is_some()),
-            ("observe", f.observe.is_some()),
-            ("filter", f.filter.is_some()),
-        ] {
-            c.not_for_kind(key, present, kind, "it belongs to scenario = \"wheel\"");
+    for (table, present) in [
+        ("wheel", f.wheel.is_some()),
+        ("control", f.control.is_some()),
+        ("observe", f.observe.is_some()),
+        ("filter", f.filter.is_some()),
+    ] {
+        if let Some(owner) = kinds::owner_of_table(table).filter(|o| *o != kind) {
+            let hint = format!("it belongs to scenario = \"{}\"", owner.name());
+            c.not_for_kind(table, present, kind, &hint);
         }
     }
-    let min_radius = match kind {
-        Kind::Bed => resolve_bed(&mut c, &mut f),
-        Kind::Custom => resolve_custom(&mut c, &mut f),
-        Kind::Wheel => resolve_wheel(&mut c, &mut f),
-        Kind::Pendulum | Kind::Projectile | Kind::Column => unreachable!("refused above"),
-    };
+    let min_radius = (schema.resolve)(&mut c, &mut f);
     if f.skin.is_none() {
         f.skin = Some(if min_radius.is_finite() && min_radius > 0.0 {
             0.5 * min_radius
@@ -210,10 +199,7 @@ pub fn resolve(mut f: ScenarioFile) -> Result<Scenario, ScenarioErrors> {
         spec: f,
         appendage: None,
     };
-    if let Kind::Custom = s.kind {
-        overlaps(&mut c, &s);
-        grid_size(&mut c, &s);
-    }
+    (schema.check_resolved)(&mut c, &s);
     if c.errs.is_empty() {
         Ok(s)
     } else {
@@ -263,9 +249,9 @@ fn material(c: &mut Checker, m: &mut MaterialSection) {
     }
 }
 
-/// Returns the smallest radius.
-fn resolve_bed(c: &mut Checker, f: &mut ScenarioFile) -> f64 {
-    let k = Kind::Bed;
+/// The `bed` kind's checks; returns the smallest radius.
+pub(crate) fn resolve_bed(c: &mut Checker, f: &mut ScenarioFile) -> f64 {
+    let k = Kind::from_name(&f.scenario).expect("a known kind");
     c.not_for_kind(
         "grains",
         !f.grains.is_empty(),
@@ -300,6 +286,7 @@ fn resolve_bed(c: &mut Checker, f: &mut ScenarioFile) -> f64 {
         c,
         f,
         k,
+        false,
         BedSection::DEFAULT_LENGTH,
         BedSection::DEFAULT_DEPTH,
     );
@@ -321,12 +308,14 @@ fn resolve_bed(c: &mut Checker, f: &mut ScenarioFile) -> f64 {
     rmin
 }
 
-/// The `[bed]` table of a generated bed (`bed` and `wheel` kinds): fills the defaults and
-/// checks the ranges; returns the smallest radius and the depth.
+/// The `[bed]` table of a generated bed: fills the defaults and checks the ranges; returns the
+/// smallest radius and the depth. `fixed_gap`: the kind's lattice gap is fixed (`bed.gap` is
+/// refused).
 fn bed_box(
     c: &mut Checker,
     f: &mut ScenarioFile,
     kind: Kind,
+    fixed_gap: bool,
     default_length: f64,
     default_depth: f64,
 ) -> (f64, f64) {
@@ -335,7 +324,7 @@ fn bed_box(
     let depth = *b.depth.get_or_insert(default_depth);
     c.positive("bed.length", length, "m");
     c.positive("bed.depth", depth, "m");
-    let gap = if kind == Kind::Wheel {
+    let gap = if fixed_gap {
         c.not_for_kind(
             "bed.gap",
             b.gap.is_some(),
@@ -431,9 +420,9 @@ fn bed_box(
     (rmin, depth)
 }
 
-/// Returns the smallest radius.
-fn resolve_wheel(c: &mut Checker, f: &mut ScenarioFile) -> f64 {
-    let k = Kind::Wheel;
+/// The `wheel` kind's checks; returns the smallest radius.
+pub(crate) fn resolve_wheel(c: &mut Checker, f: &mut ScenarioFile) -> f64 {
+    let k = Kind::from_name(&f.scenario).expect("a known kind");
     for (key, present) in [
         ("grains", !f.grains.is_empty()),
         ("bodies", !f.bodies.is_empty()),
@@ -465,7 +454,7 @@ fn resolve_wheel(c: &mut Checker, f: &mut ScenarioFile) -> f64 {
         "the grain-wheel friction is wheel.friction",
     );
     let defaults = regolith_testbeds::wheel::BedParams::default();
-    let (rmin, _) = bed_box(c, f, k, defaults.length, defaults.depth);
+    let (rmin, _) = bed_box(c, f, k, true, defaults.length, defaults.depth);
     let w = f.walls.get_or_insert_with(BoxWalls::default);
     c.non_negative("walls.friction", w.friction, "");
     if w.kind != "segments" {
@@ -525,9 +514,9 @@ fn resolve_wheel(c: &mut Checker, f: &mut ScenarioFile) -> f64 {
     rmin
 }
 
-/// Returns the smallest radius of grains and body circles.
-fn resolve_custom(c: &mut Checker, f: &mut ScenarioFile) -> f64 {
-    let k = Kind::Custom;
+/// The `custom` kind's checks; returns the smallest radius of grains and body circles.
+pub(crate) fn resolve_custom(c: &mut Checker, f: &mut ScenarioFile) -> f64 {
+    let k = Kind::from_name(&f.scenario).expect("a known kind");
     c.not_for_kind("bed", f.bed.is_some(), k, "list [[grains]] instead");
     c.not_for_kind(
         "walls",
@@ -706,6 +695,12 @@ fn dof(c: &mut Checker, key: &str, d: &DofSpec) {
             }
         }
     }
+}
+
+/// Checks of listed grains and bodies as a whole: overlaps and the grid's size.
+pub(crate) fn check_listed(c: &mut Checker, s: &Scenario) {
+    overlaps(c, s);
+    grid_size(c, s);
 }
 
 /// Overlaps reported one by one; the rest are counted in one line.

@@ -236,8 +236,8 @@ impl Session {
         if !self.resumable {
             let kind = self.scenario_kind();
             return Err(SessionError::Input(format!(
-                "the {kind} kind cannot save its state (bed, custom, wheel, pendulum and \
-                 projectile can)"
+                "the {kind} kind cannot save its state ({} can)",
+                crate::scenario::kinds::resumable_names()
             )));
         }
         if self.finished.is_none() {

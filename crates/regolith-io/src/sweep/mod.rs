@@ -383,13 +383,10 @@ fn file_label(v: &Value) -> String {
         .collect()
 }
 
-/// Keys of the `pendulum`, `projectile` and `column` kinds (one key table per kind).
+/// Keys of the kinds read from one key table each.
 fn appendage_keys() -> Vec<&'static str> {
     use crate::scenario::{Appendage, Kind};
-    let mut keys: Vec<&'static str> = [Kind::Pendulum, Kind::Projectile, Kind::Column]
-        .into_iter()
-        .flat_map(Appendage::keys)
-        .collect();
+    let mut keys: Vec<&'static str> = Kind::all().flat_map(Appendage::keys).collect();
     keys.sort_unstable();
     keys.dedup();
     keys

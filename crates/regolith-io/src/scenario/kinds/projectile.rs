@@ -1,0 +1,293 @@
+//! The `projectile` kind: a ball shot into a packed or poured bed (seed 2.4.1), read from one
+//! key table over [`ProjectileParams`].
+
+use super::{Builtin, BuiltinText, KindSpec, TimeBase};
+use crate::scenario::appendage::{
+    boolean, num, table_keys, AppendageRun, Field, FrameOutput, Pieces, TableKind,
+};
+use crate::scenario::Scenario;
+use regolith_engine::state::{StateError, StateReader, StateWriter};
+use regolith_engine::World;
+use regolith_testbeds::params::{ParamError, Progress, RunError};
+use regolith_testbeds::projectile::{self, ProjectileParams, ProjectileRow, ProjectileRunner};
+use regolith_testbeds::shapes::Packing;
+use toml::Value;
+
+pub(super) static KIND: KindSpec = KindSpec {
+    name: "projectile",
+    about: "a ball shot into a packed or poured bed (seed 2.4.1)",
+    keys: super::Keys::Table(table_keys::<ProjectileParams>()),
+    columns: || ProjectileRow::COLUMNS.to_vec(),
+    resumable: true,
+    time: TimeBase::Drive("t since drive start (release) [s]"),
+    own_summary: true,
+    builtins: &[
+        Builtin {
+            name: "projectile",
+            about: "a steel ball shot at 3 m/s into a packed bed of 329 nylon grains (seed 2.4.1)",
+            text: BuiltinText::Defaults(
+                "# regolith built-in scenario `projectile`: the validation case of seed section 2.4.1.\n\
+         # A steel ball falls at projectile.speed into a closely packed bed of 47 x 7 nylon\n\
+         # disks. Outputs: timeseries.csv (ball position, speed, penetration, grain energy),\n\
+         # summary.json (impact_speed, final_speed, penetration).\n",
+            ),
+        },
+        Builtin {
+            name: "impact",
+            about: "a steel disk shot at 3 m/s into ~2,260 poured bidisperse photoelastic disks (2D impact)",
+            text: BuiltinText::Toml(IMPACT),
+        },
+    ],
+    build: Scenario::table_bed,
+};
+
+impl TableKind for ProjectileParams {
+    const NAME: &'static str = "projectile";
+
+    fn fields() -> Vec<Field<Self>> {
+        vec![
+            real!("dt", "time step [s]", dt),
+            integrator!(),
+            real!(
+                "settle_time",
+                "bed settles before the release [s]",
+                settle_time
+            ),
+            real!(
+                "duration",
+                "time after the release [s] (the seed shows 0-30 ms)",
+                duration
+            ),
+            real!(
+                "thickness",
+                "disk thickness [m] (4r/3: a disk has the sphere's mass)",
+                thickness
+            ),
+            real!("output.interval", "time between rows [s]", output_interval),
+            Field {
+                key: "bed.packing",
+                doc: "square | hcp (closely packed rectangular bed) | random (poured: settles for settle_time)",
+                get: |p| Value::String(p.packing.name().into()),
+                set: |p, v| match v.as_str() {
+                    Some("square") => {
+                        p.packing = Packing::Square;
+                        Ok(())
+                    }
+                    Some("hcp") => {
+                        p.packing = Packing::Hexagonal;
+                        Ok(())
+                    }
+                    Some("random") => {
+                        p.packing = Packing::Random;
+                        Ok(())
+                    }
+                    _ => Err(format!("= {v}: allowed one of square, hcp, random")),
+                },
+                computed: false,
+            },
+            Field {
+                key: "bed.bidisperse",
+                doc: "random packing: radii are radius_min or radius, equally likely (else uniform)",
+                get: |p| Value::Boolean(p.bidisperse),
+                set: |p, v| {
+                    p.bidisperse = boolean(v)?;
+                    Ok(())
+                },
+                computed: false,
+            },
+            integer!("bed.columns", "grains per row", columns),
+            integer!("bed.rows", "rows (47 x 7 = 329 grains)", rows),
+            real!(
+                "bed.play",
+                "box width beyond the lattice's, half on each side [m]",
+                play
+            ),
+            real!("bed.radius", "grain radius [m] (the largest)", grain_radius),
+            optional_real!(
+                "bed.radius_min",
+                "smallest radius [m]: uniform in [radius_min, radius] (default: monodisperse)",
+                radius_min => |p: &ProjectileParams| p.radius_min.unwrap_or(p.grain_radius)
+            ),
+            integer!("bed.seed", "random seed of the radii", seed),
+            real!("material.density", "nylon grains [kg/m^3]", grain_density),
+            model!(model),
+            real!(
+                "material.kn",
+                "normal stiffness [N/m] (see the projectile module)",
+                kn
+            ),
+            real!("material.kt", "tangential stiffness [N/m]", kt),
+            real!(
+                "material.young",
+                "Young's modulus [Pa] (hertz_mindlin): nylon",
+                young
+            ),
+            real!(
+                "material.poisson",
+                "Poisson's ratio (hertz_mindlin), in (-1, 0.5]: nylon",
+                poisson
+            ),
+            real!("material.restitution", "head-on restitution", restitution),
+            real!("material.friction", "grain-grain friction", friction.grain),
+            real!(
+                "material.body_friction",
+                "grain-projectile friction",
+                friction.body
+            ),
+            real!("walls.friction", "grain-wall friction", friction.wall),
+            real!(
+                "projectile.radius",
+                "steel ball radius [m]",
+                projectile_radius
+            ),
+            real!(
+                "projectile.density",
+                "ball density [kg/m^3] (mass of a sphere)",
+                projectile_density
+            ),
+            Field {
+                key: "projectile.thickness",
+                doc: "ball thickness [m]: a disk of it (2D intruders); 0 or unset: a sphere's mass",
+                get: |p| Value::Float(p.projectile_thickness.unwrap_or(0.0)),
+                set: |p, v| {
+                    let t = num(v)?;
+                    p.projectile_thickness = (t != 0.0).then_some(t);
+                    Ok(())
+                },
+                computed: false,
+            },
+            real!(
+                "projectile.speed",
+                "speed at release, downwards [m/s]",
+                speed
+            ),
+            real!(
+                "projectile.gap",
+                "gap between the ball and the surface at release [m]",
+                gap
+            ),
+            optional_real!(
+                "projectile.x",
+                "release x from the left wall [m] (default: the box's middle)",
+                x => |p: &ProjectileParams| p.x.unwrap_or(0.5 * p.box_width())
+            ),
+            real!(
+                "projectile.drag_from",
+                "drag window: from this depth of the ball's lowest point [m] (summary drag_force)",
+                drag_from
+            ),
+            real!(
+                "projectile.drag_to",
+                "drag window: to this depth [m]",
+                drag_to
+            ),
+        ]
+    }
+
+    fn check(&self) -> Result<(), ParamError> {
+        self.validate()
+    }
+
+    fn timing(&self) -> (f64, f64) {
+        (self.dt, self.output_interval)
+    }
+
+    /// The ball's fall into the grains is the point: frames every 5 ms (the seed shows it at
+    /// 10 ms intervals, Figure 2.9).
+    fn frames() -> FrameOutput {
+        FrameOutput {
+            frames: 0.005,
+            ..Default::default()
+        }
+    }
+
+    fn pieces(
+        &self,
+        prepare: &mut dyn FnMut(&mut World),
+    ) -> Result<Option<Box<dyn Pieces>>, RunError> {
+        let mut setup = projectile::projectile_world(self)?;
+        prepare(&mut setup.world);
+        Ok(Some(Box::new(ProjectileRunner::new(setup))))
+    }
+}
+
+impl Pieces for ProjectileRunner {
+    fn world_mut(&mut self) -> &mut World {
+        &mut self.setup.world
+    }
+    fn progress(&self) -> (u64, u64) {
+        ProjectileRunner::progress(self)
+    }
+    fn advance(&mut self, n: u64, on: &mut dyn FnMut(&Progress)) -> Result<bool, RunError> {
+        Ok(ProjectileRunner::advance(self, n, on)?)
+    }
+    fn save_state(&self, w: &mut StateWriter) {
+        ProjectileRunner::save_state(self, w)
+    }
+    fn load_state(&mut self, r: &mut StateReader) -> Result<(), StateError> {
+        ProjectileRunner::load_state(self, r)
+    }
+    fn finish(self: Box<Self>) -> AppendageRun {
+        let r = ProjectileRunner::finish(*self);
+        AppendageRun {
+            rows: r.rows.iter().map(|r| r.to_vec()).collect(),
+            summary: r.summary.entries(),
+            tables: Vec::new(),
+        }
+    }
+}
+
+const IMPACT: &str = r#"# regolith built-in scenario `impact`: granular impact on a disordered 2D bed, the set-up of
+# the photoelastic impact experiments (Clark, Petersen & Behringer 2014; Krizou & Clark 2020):
+# a steel disk of the disks' thickness falls at projectile.speed into a poured, settled bed of
+# bidisperse polyurethane disks (radii 2.5 and 3.5 mm, the seed's 60A sheet of section 4.1).
+# The `projectile` built-in is the seed's ordered (lattice) bed, which the ball bounces off.
+# Outputs: timeseries.csv (ball position, speed, penetration, contact force), summary.json
+# (peak_force, peak_time, drag_force and drag_speed over the drag window, penetration).
+scenario = "projectile"
+dt = 0.000015                    # time step [s] (0.15 of sqrt(m/K_n) = 1.0e-4 s of a small disk)
+integrator = "symplectic_euler"  # {integrators}
+settle_time = 0.8                # the poured disks fall and come to rest before the release [s]
+duration = 0.08                  # time after the release [s]
+thickness = 0.00476              # disk thickness [m] (4.76 mm sheet, seed 4.1)
+
+[output]
+interval = 0.0002                # time between rows [s]
+frames = 0.0                     # time between grain frames [s]; 0: none
+frame_formats = ["csv", "vtp"]   # {frame_formats}
+render = false                   # pictures of the run at its end (regolith render)
+photoelastic = false             # photoelastic pictures at its end (regolith photoelastic render)
+
+[bed]
+packing = "random"               # poured: random placement in a box 60 disks wide, 60 tall, then settling
+bidisperse = true                # radii radius_min and radius, equally likely (size ratio 1.4: no crystals)
+columns = 60                     # box width in large-disk diameters
+rows = 60                        # height of the pour in large-disk diameters (settles to ~28)
+play = 0.0                       # no play: the box is the bed's
+radius = 0.0035                  # large disks [m]
+radius_min = 0.0025              # small disks [m]
+seed = 1                         # seed of the placement and the sizes
+
+[material]                       # 60A polyurethane disks (as the pendulum_experiment built-in)
+density = 1200.0                 # polyurethane rubber [kg/m^3] (typical of 60A; not in the seed)
+model = "linear"                 # contact law: {models}
+kn = 11424.0                     # normal stiffness [N/m]: E* t, E = 3.6 MPa (60A), nu = 0.5
+kt = 7616.0                      # tangential stiffness [N/m]: Mindlin's 2(1-nu)/(2-nu) K_n
+young = 3600000.0                # Young's modulus [Pa] (hertz_mindlin): 60A polyurethane
+poisson = 0.5                    # Poisson's ratio (hertz_mindlin): rubber
+restitution = 0.6                # head-on restitution (60A rebound resilience ~40%)
+friction = 0.7                   # rubber on rubber (not in the seed)
+body_friction = 0.5              # rubber on steel (not in the seed)
+
+[walls]
+friction = 0.5                   # rubber on the acrylic walls (not in the seed)
+
+[projectile]
+radius = 0.01                    # intruder radius [m] (20 mm: about three large disks)
+density = 7850.0                 # steel [kg/m^3]
+thickness = 0.00476              # a disk as thick as the grains (mass 11.7 g)
+speed = 3.0                      # speed at release, downwards [m/s]
+gap = 0.0005                     # gap between the intruder and the settled surface at release [m]
+drag_from = 0.007                # drag window: from one large-disk diameter deep [m]
+drag_to = 0.021                  # ... to three [m]
+"#;
