@@ -8,12 +8,27 @@ use regolith_engine::Model;
 use regolith_io::scenario::MODEL_NAMES;
 use regolith_io::scenario::{Appendage, Scenario};
 use regolith_io::scenario::{WallKind, BODY_CLASS_NAMES, DOF_NAMES, WALL_KIND_NAMES};
-use regolith_testbeds::column::column_world;
+use regolith_testbeds::column::{column_world, ColumnParams};
 use regolith_testbeds::control::{ControlMode, CONTROL_MODES};
 use regolith_testbeds::params::{ContactModel, IntegratorKind, Keyword};
-use regolith_testbeds::pendulum::{pendulum_world, run_pendulum, PendulumSummary};
-use regolith_testbeds::projectile::{projectile_world, run_projectile, ProjectileSummary};
+use regolith_testbeds::pendulum::{pendulum_world, run_pendulum, PendulumParams, PendulumSummary};
+use regolith_testbeds::projectile::{
+    projectile_world, run_projectile, ProjectileParams, ProjectileSummary,
+};
 use regolith_testbeds::shapes::{Packing, PACKING_NAMES};
+
+/// The world a key-table kind's parameters build.
+fn world_of(a: &Appendage) -> regolith_engine::World {
+    if let Some(p) = a.params::<PendulumParams>() {
+        return pendulum_world(p).unwrap().world;
+    }
+    if let Some(p) = a.params::<ProjectileParams>() {
+        return projectile_world(p).unwrap().world;
+    }
+    column_world(a.params::<ColumnParams>().expect("a known kind"))
+        .unwrap()
+        .world
+}
 
 fn scenario(name: &str, sets: &[&str]) -> Scenario {
     let sets: Vec<String> = sets.iter().map(|s| s.to_string()).collect();
@@ -30,11 +45,7 @@ fn the_defaults_are_symplectic_euler_and_the_linear_law() {
             "{name}: {text}"
         );
         assert!(text.contains("model = \"linear\""), "{name}: {text}");
-        let world = match s.appendage.as_ref().unwrap() {
-            Appendage::Pendulum(p) => pendulum_world(p).unwrap().world,
-            Appendage::Projectile(p) => projectile_world(p).unwrap().world,
-            Appendage::Column(p) => column_world(p).unwrap().world,
-        };
+        let world = world_of(s.appendage.as_ref().unwrap());
         assert_eq!(world.integrator.name(), "symplectic_euler", "{name}");
         assert!(matches!(world.material.model, Model::Linear(_)), "{name}");
     }
@@ -52,11 +63,7 @@ fn every_keyword_reaches_the_world() {
                         &format!("material.model=\"{}\"", m.name()),
                     ],
                 );
-                let world = match s.appendage.as_ref().unwrap() {
-                    Appendage::Pendulum(p) => pendulum_world(p).unwrap().world,
-                    Appendage::Projectile(p) => projectile_world(p).unwrap().world,
-                    Appendage::Column(p) => column_world(p).unwrap().world,
-                };
+                let world = world_of(s.appendage.as_ref().unwrap());
                 assert_eq!(world.integrator.name(), i.name(), "{name}");
                 assert_eq!(world.material.model.name(), m.name(), "{name}");
             }
@@ -107,9 +114,7 @@ fn pendulum(sets: &[&str]) -> PendulumSummary {
     ];
     all.extend(sets);
     let s = scenario("pendulum", &all);
-    let Some(Appendage::Pendulum(p)) = &s.appendage else {
-        panic!("kind")
-    };
+    let p: &PendulumParams = s.appendage.as_ref().and_then(|a| a.params()).expect("kind");
     run_pendulum(pendulum_world(p).unwrap(), |_| {})
         .unwrap()
         .summary
@@ -161,9 +166,7 @@ fn projectile(sets: &[&str]) -> ProjectileSummary {
     let mut all = vec!["settle_time=0.001", "duration=0.002"];
     all.extend(sets);
     let s = scenario("projectile", &all);
-    let Some(Appendage::Projectile(p)) = &s.appendage else {
-        panic!("kind")
-    };
+    let p: &ProjectileParams = s.appendage.as_ref().and_then(|a| a.params()).expect("kind");
     run_projectile(projectile_world(p).unwrap(), |_| {})
         .unwrap()
         .summary

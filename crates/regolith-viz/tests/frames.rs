@@ -387,13 +387,14 @@ fn drive_times_fill_the_settle_frames_from_the_drive_start() {
 fn plots_name_their_time_base() {
     use regolith_io::scenario::Kind;
     use regolith_viz::{chain_time, plot::Table, series_time_label};
-    for k in [Kind::Wheel, Kind::Pendulum, Kind::Projectile, Kind::Column] {
+    let kind = |n: &str| Kind::from_name(n).unwrap();
+    for k in ["wheel", "pendulum", "projectile", "column"].map(kind) {
         assert!(
             series_time_label(Some(k)).starts_with("t since drive start"),
             "{k:?}"
         );
     }
-    for k in [Some(Kind::Bed), Some(Kind::Custom), None] {
+    for k in [Some(kind("bed")), Some(kind("custom")), None] {
         assert_eq!(series_time_label(k), "simulated time [s]");
     }
     let ch = Table {
@@ -401,11 +402,11 @@ fn plots_name_their_time_base() {
         rows: vec![vec![0.5, -0.7], vec![1.5, 0.3]],
     };
     assert_eq!(
-        chain_time(&ch, Some(Kind::Wheel)),
+        chain_time(&ch, Some(kind("wheel"))),
         (vec![-0.7, 0.3], "t since drive start [s]")
     );
     assert_eq!(
-        chain_time(&ch, Some(Kind::Bed)),
+        chain_time(&ch, Some(kind("bed"))),
         (vec![0.5, 1.5], "simulated time [s]")
     );
     let old = Table {
@@ -413,7 +414,7 @@ fn plots_name_their_time_base() {
         rows: vec![vec![0.5]],
     };
     assert_eq!(
-        chain_time(&old, Some(Kind::Wheel)),
+        chain_time(&old, Some(kind("wheel"))),
         (vec![0.5], "simulated time [s]")
     );
 }

@@ -672,6 +672,9 @@ fn write_fields<P>(
     s
 }
 
+/// A table of a run directory besides `timeseries.csv`: file name, columns, rows.
+pub type ExtraTable = (&'static str, Vec<&'static str>, Vec<Vec<f64>>);
+
 /// A finished appendage run, in the shape the run directory takes.
 #[derive(Clone, Debug, PartialEq)]
 pub struct AppendageRun {
@@ -681,7 +684,7 @@ pub struct AppendageRun {
     pub summary: Vec<(&'static str, f64)>,
     /// Further tables of the run directory: file name, columns, rows (a column's
     /// `profile.csv`).
-    pub tables: Vec<(&'static str, Vec<&'static str>, Vec<Vec<f64>>)>,
+    pub tables: Vec<ExtraTable>,
 }
 
 /// Every key of kind `P`, for sweeps and `--set` hints.

@@ -142,12 +142,12 @@ impl std::fmt::Debug for Kind {
 impl Kind {
     /// Kind by keyword.
     pub fn from_name(s: &str) -> Option<Kind> {
-        KINDS.iter().find(|k| k.name == s).map(|k| Kind(*k))
+        KINDS.iter().find(|k| k.name == s).map(|k| Kind(k))
     }
 
     /// Every kind, in registry order.
     pub fn all() -> impl Iterator<Item = Kind> {
-        KINDS.iter().map(|k| Kind(*k))
+        KINDS.iter().map(|k| Kind(k))
     }
 
     /// Keyword.
