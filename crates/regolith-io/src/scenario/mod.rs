@@ -24,7 +24,6 @@ mod structure;
 mod validate;
 
 pub use appendage::{Appendage, FrameOutput};
-pub(crate) use build::wheel_params_of;
 pub use build::{Built, WheelBuilt};
 pub use kinds::Kind;
 pub use regolith_testbeds::observe::probe::{Probe, SoilProbe};
@@ -32,23 +31,16 @@ pub use schema::ScenarioFile;
 pub use structure::syntax_error;
 
 use appendage_bed::AppendageBed;
-use regolith_engine::bodies::{Body, BodyCircle, Dof, Schedule};
+use regolith_engine::bodies::Dof;
 use regolith_engine::contact::{Damping, Friction, Rolling};
 use regolith_engine::grains::{ElementClass, Grain};
 use regolith_engine::integrate::Integrator;
-use regolith_engine::walls::{self, Wall};
 use regolith_engine::world::{Material, World, WorldConfig};
 use regolith_testbeds::beds::stepped::SteppedBed;
-use regolith_testbeds::beds::wheel::WheelBed;
-use regolith_testbeds::control::ControlMode;
 use regolith_testbeds::filter::SavitzkyGolay;
 use regolith_testbeds::params::{ContactModel, Keyword};
-use regolith_testbeds::shapes::{self, BedSpec, Packing};
 use regolith_testbeds::testbed::TestBed;
-use regolith_testbeds::wheel::{
-    BedParams, ControlParams, WheelMaterial, WheelParams, WheelSim, WheelSpec,
-};
-use schema::{DofSpec, MotionSpec, ScenarioFile as File};
+use regolith_testbeds::wheel::WheelSim;
 
 /// Contact-law keywords of `material.model`.
 pub const MODEL_NAMES: &[&str] = regolith_engine::Model::NAMES;

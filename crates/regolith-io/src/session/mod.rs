@@ -278,11 +278,11 @@ impl Session {
         })))?;
         match rx.recv() {
             Ok(Some(r)) => Ok(r),
-            Ok(None) => Err(SessionError::Input(
-                "the run has finished and this kind keeps no world after its run (the \
-                 pendulum, projectile and column): read the state while it runs"
-                    .into(),
-            )),
+            Ok(None) => Err(SessionError::Input(format!(
+                "the run has finished and this kind keeps no world after its run ({}): read \
+                 the state while it runs",
+                crate::scenario::kinds::worldless_names()
+            ))),
             Err(_) => Err(self.gone()),
         }
     }

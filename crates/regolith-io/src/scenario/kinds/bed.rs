@@ -1,9 +1,19 @@
 //! The `bed` kind: a bed of grains settling in a walled box, read through the shared schema.
 
-use super::{Builtin, BuiltinText, Furnish, Keys, KindSpec, SchemaKeys, TimeBase};
-use crate::scenario::validate;
+use super::{
+    Builtin, BuiltinText, Furnish, GrainStart, Keys, Kind, KindSpec, SchemaKeys, TimeBase,
+};
+use crate::scenario::schema::{BedSection, BoxWalls, MaterialSection, ScenarioFile};
+use crate::scenario::validate::{bed_box, Checker};
+use crate::scenario::{schema, WallKind, WALL_KIND_NAMES};
 use crate::scenario::{Scenario, SoilProbe};
+use regolith_engine::bodies::{Body, BodyCircle};
+use regolith_engine::grains::ElementClass;
+use regolith_engine::walls;
+use regolith_engine::World;
 use regolith_testbeds::observe::probe::Probe;
+use regolith_testbeds::params::Keyword;
+use regolith_testbeds::shapes::{self, BedSpec, Packing};
 
 pub(super) static KIND: KindSpec = KindSpec {
     name: "bed",
@@ -12,7 +22,7 @@ pub(super) static KIND: KindSpec = KindSpec {
         timing: || (1.0, 0.0),
         own_tables: &[],
         table_defaults: |_| {},
-        resolve: validate::resolve_bed,
+        resolve: resolve_bed,
         check_resolved: |_, _| {},
         furnish: Some(Furnish {
             grains: Scenario::bed_grains,
@@ -21,6 +31,7 @@ pub(super) static KIND: KindSpec = KindSpec {
     }),
     columns: || SoilProbe.columns(),
     resumable: true,
+    keeps_world: true,
     time: TimeBase::Simulated,
     own_summary: false,
     builtins: &[Builtin {
@@ -30,6 +41,139 @@ pub(super) static KIND: KindSpec = KindSpec {
     }],
     build: Scenario::stepped_bed,
 };
+
+/// The `bed` kind's checks; returns the smallest radius.
+pub(crate) fn resolve_bed(c: &mut Checker, f: &mut ScenarioFile) -> f64 {
+    let k = Kind::from_name(&f.scenario).expect("a known kind");
+    c.not_for_kind(
+        "grains",
+        !f.grains.is_empty(),
+        k,
+        "use scenario = \"custom\"",
+    );
+    c.not_for_kind(
+        "bodies",
+        !f.bodies.is_empty(),
+        k,
+        "use scenario = \"custom\"",
+    );
+    c.not_for_kind(
+        "walls",
+        !f.wall_segments.is_empty(),
+        k,
+        "a bed's box is the table [walls] (friction, kind, height); [[walls]] segments are \
+         for scenario = \"custom\"",
+    );
+    c.not_for_kind(
+        "material.wall_friction",
+        f.material.wall_friction.is_some(),
+        k,
+        "a bed's box takes walls.friction",
+    );
+    let bf = *f
+        .material
+        .body_friction
+        .get_or_insert(MaterialSection::DEFAULT_BODY_FRICTION);
+    c.non_negative("material.body_friction", bf, "");
+    let (rmin, depth) = bed_box(
+        c,
+        f,
+        k,
+        false,
+        BedSection::DEFAULT_LENGTH,
+        BedSection::DEFAULT_DEPTH,
+    );
+    let w = f.walls.get_or_insert_with(BoxWalls::default);
+    c.non_negative("walls.friction", w.friction, "");
+    c.one_of("walls.kind", &w.kind, &WALL_KIND_NAMES);
+    let h = *w.height.get_or_insert(2.0 * depth);
+    c.positive("walls.height", h, "m");
+    // Grains above the walls spill over and fall away: refuse the box before the run.
+    if c.ok("walls.height") && c.ok("bed.depth") && depth > h {
+        c.err(
+            "bed.depth",
+            format!(
+                "= {depth}: the bed is deeper than its box, walls.height = {h} m; allowed \
+                 bed.depth <= walls.height (raise walls.height or lower bed.depth)"
+            ),
+        );
+    }
+    rmin
+}
+
+impl Scenario {
+    /// The grains of a generated bed, at rest.
+    pub(crate) fn bed_grains(&self) -> Vec<GrainStart> {
+        shapes::bed(&self.bed_spec())
+            .into_iter()
+            .map(|(p, r)| (p, r, [0.0; 2], 0.0))
+            .collect()
+    }
+
+    fn bed_spec(&self) -> BedSpec {
+        let b = self.spec.bed.as_ref().expect("resolved bed");
+        BedSpec {
+            length: b.length.expect("resolved"),
+            depth: b.depth.expect("resolved"),
+            radius_min: b.radius_min.expect("resolved"),
+            radius_max: b.radius_max.expect("resolved"),
+            packing: Packing::from_name(&b.packing).expect("resolved"),
+            gap: b.gap.unwrap_or(schema::BedSection::DEFAULT_GAP),
+            seed: b.seed,
+        }
+    }
+
+    /// The open box around a bed: analytic segments or fixed circles of the largest grain
+    /// radius, overlapping by half a radius so that no grain slips between them.
+    pub(crate) fn add_box(&self, world: &mut World) {
+        let b = self.spec.bed.as_ref().expect("resolved bed");
+        let w = self.spec.walls.as_ref().expect("resolved walls");
+        let height = w.height.expect("resolved");
+        let length = b.length.expect("resolved");
+        if WallKind::from_name(&w.kind).expect("resolved") == WallKind::Segments {
+            for wall in walls::open_box(0.0, length, 0.0, height) {
+                world.add_wall(wall);
+            }
+            return;
+        }
+        let r = b.radius_max.expect("resolved");
+        let step = r;
+        let line = |a: [f64; 2], c: [f64; 2]| -> Vec<[f64; 2]> {
+            let len = ((c[0] - a[0]).powi(2) + (c[1] - a[1]).powi(2)).sqrt();
+            let n = (len / step).ceil() as usize;
+            (0..=n)
+                .map(|k| {
+                    let s = k as f64 / n.max(1) as f64;
+                    [a[0] + s * (c[0] - a[0]), a[1] + s * (c[1] - a[1])]
+                })
+                .collect()
+        };
+        let sides = [
+            ("floor", line([-r, -r], [length + r, -r])),
+            ("left_wall", line([-r, 0.0], [-r, height])),
+            ("right_wall", line([length + r, 0.0], [length + r, height])),
+        ];
+        for (name, pts) in sides {
+            let n = pts.len() as f64;
+            let c = [
+                pts.iter().map(|p| p[0]).sum::<f64>() / n,
+                pts.iter().map(|p| p[1]).sum::<f64>() / n,
+            ];
+            let circles = pts
+                .iter()
+                .map(|p| BodyCircle {
+                    local: [p[0] - c[0], p[1] - c[1]],
+                    radius: r,
+                })
+                .collect();
+            let mass = self.grain_mass(r) * n;
+            let mut body = Body::new(name, c, mass, mass * r * r, circles).fixed();
+            body.class = ElementClass::Wall;
+            body.gravity = false;
+            world.add_body(body);
+        }
+    }
+}
 
 const BED: &str = r#"# regolith built-in scenario `bed`: a bed of grains settling under gravity in an open box.
 # Defaults are seed Table 3.2. Every key is given; run it with `regolith run FILE`.

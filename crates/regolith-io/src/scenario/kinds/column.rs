@@ -14,6 +14,7 @@ pub(super) static KIND: KindSpec = KindSpec {
     keys: super::Keys::Table(table_keys::<ColumnParams>()),
     columns: || ColumnRow::COLUMNS.to_vec(),
     resumable: false,
+    keeps_world: false,
     time: TimeBase::Drive("t since drive start (wall removal) [s]"),
     own_summary: true,
     builtins: &[Builtin {

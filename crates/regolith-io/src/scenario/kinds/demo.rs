@@ -18,6 +18,7 @@ pub(super) static KIND: KindSpec = KindSpec {
     keys: super::Keys::Table(table_keys::<DropParams>()),
     columns: || vec!["t", "y", "vy"],
     resumable: false,
+    keeps_world: false,
     time: TimeBase::Simulated,
     own_summary: true,
     builtins: &[Builtin {

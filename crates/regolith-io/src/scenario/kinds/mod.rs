@@ -47,6 +47,8 @@ pub struct KindSpec {
     pub columns: fn() -> Vec<&'static str>,
     /// Whether it can checkpoint, resume and save its state.
     pub resumable: bool,
+    /// Whether its bed keeps its world after the run (a session reads the final state).
+    pub keeps_world: bool,
     /// What `t` of its time series counts from.
     pub time: TimeBase,
     /// Whether `summary.json` has figures of its own (the CLI prints them as a table).
@@ -200,11 +202,17 @@ pub fn names() -> Vec<&'static str> {
 
 /// The kinds that can checkpoint and save their state, as prose (`a, b and c`).
 pub fn resumable_names() -> String {
-    let n: Vec<&str> = KINDS
-        .iter()
-        .filter(|k| k.resumable)
-        .map(|k| k.name)
-        .collect();
+    names_where(|k| k.resumable)
+}
+
+/// The kinds whose beds keep no world after their run, as prose.
+pub fn worldless_names() -> String {
+    names_where(|k| !k.keeps_world)
+}
+
+/// The kinds for which `pick` holds, as prose (`a, b and c`).
+fn names_where(pick: fn(&KindSpec) -> bool) -> String {
+    let n: Vec<&str> = KINDS.iter().filter(|k| pick(k)).map(|k| k.name).collect();
     match n.split_last() {
         Some((last, rest)) if !rest.is_empty() => format!("{} and {last}", rest.join(", ")),
         Some((last, _)) => last.to_string(),

@@ -15,6 +15,7 @@ pub(super) static KIND: KindSpec = KindSpec {
     keys: super::Keys::Table(table_keys::<PendulumParams>()),
     columns: || PendulumRow::COLUMNS.to_vec(),
     resumable: true,
+    keeps_world: false,
     time: TimeBase::Drive("t since drive start [s]"),
     own_summary: true,
     builtins: &[

@@ -19,6 +19,7 @@ pub(super) static KIND: KindSpec = KindSpec {
     keys: super::Keys::Table(table_keys::<ProjectileParams>()),
     columns: || ProjectileRow::COLUMNS.to_vec(),
     resumable: true,
+    keeps_world: false,
     time: TimeBase::Drive("t since drive start (release) [s]"),
     own_summary: true,
     builtins: &[

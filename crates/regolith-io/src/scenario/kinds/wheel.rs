@@ -1,8 +1,7 @@
 //! The `wheel` kind: the lugged wheel test bed (seed chapter 3), read through the shared
 //! schema (its own tables: `[wheel]`, `[control]`, `[observe]`, `[filter]`).
 
-use super::{Builtin, BuiltinText, Keys, KindSpec, SchemaKeys, TimeBase};
-use crate::scenario::validate;
+use super::{Builtin, BuiltinText, Keys, Kind, KindSpec, SchemaKeys, TimeBase};
 use crate::scenario::Scenario;
 use regolith_testbeds::wheel::WheelParams;
 
@@ -12,6 +11,20 @@ pub(super) const DEFAULT_BUILTIN: &str = "wheel";
 /// Time between frames of the wheel kind when a file does not give one [s]: its built-in's
 /// value (frames of 10,700 grains every 0.1 s, the other kinds' default, are large).
 const WHEEL_FRAMES: f64 = 0.5;
+use crate::scenario::schema::{
+    BoxWalls, ControlSection, FilterSection, ObserveSection, ScenarioFile as File, ScenarioFile,
+    WheelSection,
+};
+use crate::scenario::validate::{bed_box, Checker};
+use crate::scenario::{ScenarioError, ScenarioErrors, WheelBuilt};
+use regolith_engine::integrate::Integrator;
+use regolith_testbeds::beds::wheel::WheelBed;
+use regolith_testbeds::control::{ControlMode, CONTROL_MODES};
+use regolith_testbeds::filter::SavitzkyGolay;
+use regolith_testbeds::params::Keyword;
+use regolith_testbeds::shapes::Packing;
+use regolith_testbeds::testbed::TestBed;
+use regolith_testbeds::wheel::{BedParams, ControlParams, WheelMaterial, WheelSim, WheelSpec};
 
 pub(super) static KIND: KindSpec = KindSpec {
     name: "wheel",
@@ -23,12 +36,13 @@ pub(super) static KIND: KindSpec = KindSpec {
         },
         own_tables: &["wheel", "control", "observe", "filter"],
         table_defaults,
-        resolve: validate::resolve_wheel,
+        resolve: resolve_wheel,
         check_resolved: |_, _| {},
         furnish: None,
     }),
     columns: || regolith_testbeds::observe::wheel::COLUMNS.to_vec(),
     resumable: true,
+    keeps_world: true,
     time: TimeBase::Drive("t since drive start [s]"),
     own_summary: true,
     builtins: &[
@@ -45,6 +59,212 @@ pub(super) static KIND: KindSpec = KindSpec {
     ],
     build: Scenario::wheel_bed,
 };
+
+/// The wheel engine's parameters of a scenario file whose keywords (`bed.packing`,
+/// `control.mode`) are validated.
+pub(crate) fn wheel_params_of(f: &File) -> WheelParams {
+    let d = WheelParams::default();
+    let m = &f.material;
+    let b = f.bed.clone().unwrap_or_default();
+    let w = f.wheel.clone().unwrap_or_default();
+    let c = f.control.clone().unwrap_or_default();
+    let rmin = b.radius_min.or(b.radius).unwrap_or(d.bed.radius);
+    let rmax = b.radius_max.or(b.radius).unwrap_or(rmin);
+    WheelParams {
+        dt: f.dt,
+        duration: f.duration.unwrap_or(d.duration),
+        settle_time: f.settle_time.unwrap_or(d.settle_time),
+        thickness: f.thickness,
+        gravity: f.gravity,
+        output_interval: f.output.interval,
+        material: WheelMaterial {
+            density: m.density,
+            kn: m.kn,
+            kt: m.kt,
+            // Restitution damping replaces these in the world's material (Scenario::material).
+            cn: m.cn.unwrap_or(0.0),
+            ct: m.ct.unwrap_or(0.0),
+            friction: m.friction,
+            wall_friction: f
+                .walls
+                .as_ref()
+                .map_or(d.material.wall_friction, |w| w.friction),
+        },
+        bed: BedParams {
+            length: b.length.unwrap_or(d.bed.length),
+            depth: b.depth.unwrap_or(d.bed.depth),
+            radius: rmin,
+            radius_min: Some(rmin),
+            radius_max: Some(rmax),
+            packing: Packing::from_name(&b.packing).expect("validated"),
+            seed: b.seed,
+        },
+        wheel: WheelSpec {
+            radius: w.radius,
+            lugs: w.lugs,
+            lug_length: w.lug_length,
+            lug_width: w.lug_width,
+            mass: w.mass,
+            inertia: w.inertia,
+            load: w.load,
+            friction: w.friction,
+            x0: w.x0,
+        },
+        control: ControlParams {
+            mode: ControlMode::from_name(&c.mode).expect("validated"),
+            omega: c.omega,
+            slip: c.slip,
+            traction_load: c.traction_load,
+            gain: c.gain,
+            torque: c.torque,
+            hold_height: c.hold_height,
+        },
+        high_force: f.observe.as_ref().map_or(d.high_force, |o| o.high_force),
+    }
+}
+
+/// The `wheel` kind's checks; returns the smallest radius.
+pub(crate) fn resolve_wheel(c: &mut Checker, f: &mut ScenarioFile) -> f64 {
+    let k = Kind::from_name(&f.scenario).expect("a known kind");
+    for (key, present) in [
+        ("grains", !f.grains.is_empty()),
+        ("bodies", !f.bodies.is_empty()),
+    ] {
+        c.not_for_kind(
+            key,
+            present,
+            k,
+            "the wheel test bed generates its grains and its wheel; use scenario = \"custom\"",
+        );
+    }
+    c.not_for_kind(
+        "walls",
+        !f.wall_segments.is_empty(),
+        k,
+        "the wheel bed's box is the table [walls] (friction); [[walls]] segments are for \
+         scenario = \"custom\"",
+    );
+    c.not_for_kind(
+        "material.wall_friction",
+        f.material.wall_friction.is_some(),
+        k,
+        "the box takes walls.friction",
+    );
+    c.not_for_kind(
+        "material.body_friction",
+        f.material.body_friction.is_some(),
+        k,
+        "the grain-wheel friction is wheel.friction",
+    );
+    let defaults = regolith_testbeds::wheel::BedParams::default();
+    let (rmin, _) = bed_box(c, f, k, true, defaults.length, defaults.depth);
+    let w = f.walls.get_or_insert_with(BoxWalls::default);
+    c.non_negative("walls.friction", w.friction, "");
+    if w.kind != "segments" {
+        c.err(
+            "walls.kind",
+            format!(
+                "= \"{}\": the wheel bed's box is made of analytic segments; allowed: segments",
+                w.kind
+            ),
+        );
+    }
+    c.not_for_kind(
+        "walls.height",
+        w.height.is_some(),
+        k,
+        "the box is 2 max(bed.depth, wheel.radius + wheel.lug_length) tall",
+    );
+    let wheel = f.wheel.get_or_insert_with(WheelSection::default);
+    if wheel.inertia.is_none() && wheel.mass.is_finite() && wheel.radius.is_finite() {
+        wheel.inertia = Some(regolith_testbeds::wheel::default_inertia(
+            wheel.mass,
+            wheel.radius,
+        ));
+    }
+    let control = f.control.get_or_insert_with(ControlSection::default);
+    let mode = &control.mode;
+    if ControlMode::from_name(mode).is_none() {
+        // The wording of the wheel's own checks (`= "x": allowed one of ...`).
+        c.err(
+            "control.mode",
+            format!("= \"{mode}\": allowed one of {}", CONTROL_MODES.join(", ")),
+        );
+    } else if control.hold_height && mode != "angular_velocity" {
+        c.err(
+            "control.hold_height",
+            format!(
+                "= true: only with control.mode = \"angular_velocity\" (here \"{mode}\"); slip \
+                 mode leaves the height free under the load, torque mode has no rail"
+            ),
+        );
+    }
+    f.observe.get_or_insert_with(ObserveSection::default);
+    let filter = f.filter.get_or_insert_with(FilterSection::default);
+    if let Err(e) = regolith_testbeds::filter::SavitzkyGolay::new(filter.window, filter.order) {
+        let key = if filter.window < 3 || filter.window.is_multiple_of(2) {
+            "filter.window"
+        } else {
+            "filter.order"
+        };
+        c.err(key, format!("{e}"));
+    }
+    if c.errs.is_empty() {
+        if let Err(e) = wheel_params_of(f).validate() {
+            c.err(&e.key, e.message());
+        }
+    }
+    rmin
+}
+
+impl Scenario {
+    /// The wheel engine's parameters (`wheel` kind).
+    pub fn wheel_params(&self) -> WheelParams {
+        wheel_params_of(&self.spec)
+    }
+
+    /// The wheel test bed ([`Scenario::build_wheel`]).
+    pub(crate) fn wheel_bed(&self) -> Result<Box<dyn TestBed>, ScenarioErrors> {
+        let w = self.build_wheel()?;
+        Ok(Box::new(WheelBed::new(
+            w.sim,
+            w.filter,
+            w.settle_steps,
+            w.drive_steps,
+            w.critical_dt,
+            w.warnings,
+        )))
+    }
+
+    /// Builds the wheel test bed (`wheel` kind): the engine's world with the scenario's
+    /// contact material (so `material.restitution` and `hertz_mindlin` apply to the wheel
+    /// too), integrator and skin.
+    pub fn build_wheel(&self) -> Result<WheelBuilt, ScenarioErrors> {
+        let s = &self.spec;
+        let mut sim = WheelSim::new(self.wheel_params())
+            .map_err(|e| ScenarioError::new(&e.key, e.message()))?;
+        sim.world.material = self.material();
+        sim.world.integrator = Integrator::from_name(&s.integrator).expect("resolved");
+        if let Some(skin) = s.skin {
+            sim.world.neighbors.skin = skin;
+        }
+        let (critical_dt, warnings) = self.check_dt(&sim.world)?;
+        let f = s.filter.clone().unwrap_or_default();
+        let filter = SavitzkyGolay::new(f.window, f.order)
+            .map_err(|e| ScenarioError::new("filter.window", e.to_string()))?;
+        let p = &sim.params;
+        let settle_steps = (p.settle_time / p.dt).round() as u64;
+        let drive_steps = (p.duration / p.dt).round() as u64;
+        Ok(WheelBuilt {
+            sim,
+            filter,
+            settle_steps,
+            drive_steps,
+            critical_dt,
+            warnings: [warnings, self.interval_warnings()].concat(),
+        })
+    }
+}
 
 /// Fills the frame interval, which differs from the schema's default, so that a minimal
 /// `scenario = "wheel"` resolves like the built-in.
