@@ -221,14 +221,8 @@ fn err(key: &str, msg: String) -> ScenarioError {
 }
 
 fn closest_of(key: &str, valid: &[&str]) -> String {
-    use crate::scenario::keys::levenshtein;
-    match valid
-        .iter()
-        .map(|k| (levenshtein(key, k), *k))
-        .min_by_key(|(d, _)| *d)
-        .filter(|(d, _)| *d <= (key.chars().count() / 3).max(2))
-    {
-        Some((_, k)) => format!("did you mean `{k}`?"),
+    match crate::scenario::keys::closest(key, valid.iter().copied()) {
+        Some(k) => format!("did you mean `{k}`?"),
         None => format!("valid: {}", valid.join(", ")),
     }
 }

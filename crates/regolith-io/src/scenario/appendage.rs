@@ -9,7 +9,7 @@
 //! pendulum, nylon for the projectile, glass for the column) are the structs' `Default`s, not
 //! Table 3.2: they are documented where they are derived, in the engine modules.
 
-use super::keys::levenshtein;
+use super::keys::closest as closest_key;
 use super::keywords;
 use super::kinds::{self, Kind};
 use super::structure::{self, describe};
@@ -557,12 +557,7 @@ fn parse_params<P: TableKind>(table: &toml::Table) -> Result<(P, FrameOutput), S
 /// The closest valid key of the kind (a key put in the wrong table is a common slip), else
 /// the valid keys of the unknown key's table.
 fn closest(key: &str, all: &[&str], tables: &[(&str, Vec<&str>)]) -> String {
-    let (d, best) = all
-        .iter()
-        .map(|k| (levenshtein(key, k), *k))
-        .min_by_key(|(d, _)| *d)
-        .expect("fields");
-    if d <= (key.chars().count() / 3).max(2) {
+    if let Some(best) = closest_key(key, all.iter().copied()) {
         format!("did you mean `{best}`?")
     } else {
         let (table, _) = key.split_once('.').unwrap_or(("", key));

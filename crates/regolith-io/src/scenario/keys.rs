@@ -151,6 +151,17 @@ pub fn levenshtein(a: &str, b: &str) -> usize {
     prev[b.len()]
 }
 
+/// The valid key closest to a misspelt `key`, when it is close enough to be a slip (at most a
+/// third of its letters, at least 2, changed): the one suggestion rule of every key message.
+pub fn closest<'a>(key: &str, valid: impl IntoIterator<Item = &'a str>) -> Option<&'a str> {
+    valid
+        .into_iter()
+        .map(|k| (levenshtein(key, k), k))
+        .min_by_key(|(d, _)| *d)
+        .filter(|(d, _)| *d <= (key.chars().count() / 3).max(2))
+        .map(|(_, k)| k)
+}
+
 pub(crate) fn join(prefix: &str, key: &str) -> String {
     if prefix.is_empty() {
         key.to_string()
@@ -186,14 +197,8 @@ fn suggestion(table: &str, key: &str) -> String {
             valid.join(", ")
         );
     }
-    let best = valid
-        .iter()
-        .map(|k| (levenshtein(key, k), *k))
-        .min_by_key(|(d, _)| *d);
-    if let Some((d, k)) = best {
-        if d <= (key.chars().count() / 3).max(2) {
-            return format!("{here}; did you mean `{k}`?");
-        }
+    if let Some(k) = closest(key, valid.iter().copied()) {
+        return format!("{here}; did you mean `{k}`?");
     }
     let elsewhere: Vec<String> = TABLES
         .iter()

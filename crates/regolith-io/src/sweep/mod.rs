@@ -27,7 +27,7 @@
 
 mod ordered;
 
-use crate::scenario::keys::{levenshtein, TABLES};
+use crate::scenario::keys::{closest, TABLES};
 use crate::scenario::{syntax_error, ScenarioError, ScenarioErrors};
 use ordered::Node;
 use toml::Value;
@@ -412,14 +412,6 @@ pub fn scenario_key_paths() -> Vec<String> {
         }
     }
     out
-}
-
-fn closest<'a>(key: &str, valid: impl Iterator<Item = &'a str>) -> Option<&'a str> {
-    valid
-        .map(|k| (levenshtein(key, k), k))
-        .min_by_key(|(d, _)| *d)
-        .filter(|(d, _)| *d <= (key.chars().count() / 3).max(2))
-        .map(|(_, k)| k)
 }
 
 /// A sweep key written under `[vary]` or `[set]`: TOML puts every key after a header into
