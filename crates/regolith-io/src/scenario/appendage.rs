@@ -71,7 +71,7 @@ impl Default for FrameOutput {
     fn default() -> Self {
         FrameOutput {
             frames: 0.0,
-            frame_formats: vec!["csv".into(), "vtp".into()],
+            frame_formats: super::schema::OutputSection::d_formats(),
             render: false,
             photoelastic: false,
             observers: Vec::new(),

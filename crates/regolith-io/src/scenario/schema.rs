@@ -321,7 +321,8 @@ impl OutputSection {
     fn d_frames() -> f64 {
         0.1
     }
-    fn d_formats() -> Vec<String> {
+    /// The default `output.frame_formats` of every kind.
+    pub(crate) fn d_formats() -> Vec<String> {
         vec!["csv".into(), "vtp".into()]
     }
 }

@@ -233,7 +233,7 @@ pub fn builtins() -> impl Iterator<Item = (Kind, &'static Builtin)> {
     Kind::all().flat_map(|k| k.0.builtins.iter().map(move |b| (k, b)))
 }
 
-/// The name every built-in's default run takes (`regolith run` without a scenario).
+/// The built-in that `regolith run` runs when it is given no scenario.
 pub const DEFAULT_BUILTIN: &str = wheel::DEFAULT_BUILTIN;
 
 /// A world's grains as the scenario starts them: centre, radius, velocity, spin.
