@@ -23,14 +23,15 @@ use super::{Scenario, ScenarioErrors};
 use regolith_engine::World;
 use regolith_testbeds::testbed::TestBed;
 
-/// Every scenario kind, in the order messages list them.
+/// Every scenario kind, in the order messages and `regolith scenario list` show them (the
+/// default built-in's kind first).
 static KINDS: &[&KindSpec] = &[
-    &bed::KIND,
-    &custom::KIND,
     &wheel::KIND,
     &pendulum::KIND,
     &projectile::KIND,
     &column::KIND,
+    &bed::KIND,
+    &custom::KIND,
     #[cfg(test)]
     &demo::KIND,
 ];
