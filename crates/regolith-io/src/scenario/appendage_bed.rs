@@ -5,7 +5,7 @@
 use super::appendage::{Appendage, AppendageRun, Pieces};
 use regolith_engine::state::{StateError, StateReader, StateWriter};
 use regolith_testbeds::params::{Phase, Progress, RunError};
-use regolith_testbeds::testbed::{not_resumable, rate, Figure, RunFacts, Sink, TestBed};
+use regolith_testbeds::testbed::{rate, Figure, RunFacts, Sink, TestBed};
 
 /// Iterations of a pendulum or projectile run between two checks for a due checkpoint.
 const CHUNK: u64 = 256;
@@ -117,7 +117,13 @@ impl TestBed for AppendageBed {
     fn resume(&mut self, state: &[u8]) -> Result<(), StateError> {
         let mut runner = match self.appendage.pieces(|_| {}) {
             Ok(Some(r)) => r,
-            Ok(None) => return Err(not_resumable(self.appendage.kind().name())),
+            Ok(None) => {
+                return Err(StateError(format!(
+                    "the {} kind cannot checkpoint or resume ({} can)",
+                    self.appendage.kind().name(),
+                    super::kinds::resumable_names()
+                )))
+            }
             Err(e) => return Err(StateError(e.to_string())),
         };
         let mut r = StateReader::new(state);
