@@ -6,7 +6,7 @@
 # of each are printed, and the ratios of bests and of medians.
 # With BEFORE=/path/to/an/older/regolith, that binary runs in the same interleave too and the
 # ratios after/before are printed (a change's effect on speed, measured in one sitting).
-# Needs `apt-get install -y lammps` and ../shared/bench/lammps/ beside the project.
+# Needs `apt-get install -y lammps` (the LAMMPS inputs are in bench/lammps/).
 set -euo pipefail
 here=$(cd "$(dirname "$0")/.." && pwd)
 NX=${1:-100}; STEPS=${2:-2000}; REPEATS=${3:-5}
@@ -16,7 +16,7 @@ rate() { sed -n 's/^grain_steps_per_second=//p'; }
 before=${BEFORE:-}
 lmp=(); r1=(); r2=(); b1=(); b2=()
 for _ in $(seq "$REPEATS"); do
-  lmp+=("$(bash "$here/../shared/bench/lammps/run.sh" "$NX" "$NX" "$STEPS" hooke | rate)")
+  lmp+=("$(bash "$here/bench/lammps/run.sh" "$NX" "$NX" "$STEPS" hooke | rate)")
   r1+=("$("$reg" bench --grains $((NX * NX)) --steps "$STEPS" --threads 1 | rate)")
   r2+=("$("$reg" bench --grains $((NX * NX)) --steps "$STEPS" --threads 2 | rate)")
   if [ -n "$before" ]; then

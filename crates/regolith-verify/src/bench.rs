@@ -1,4 +1,4 @@
-//! The peer benchmark bed of `../shared/bench/lammps/` (ARCHITECTURE.md "Performance"): nx x ny
+//! The peer benchmark bed of `bench/lammps/` (ARCHITECTURE.md "Performance"): nx x ny
 //! grains of
 //! r = 2 mm on a hexagonal lattice with spacing 2r (1 + 0.001), analytic walls at y = 0, x = 0
 //! and x = (nx - 1) d + d/2 + 2r, Table 3.2 contact parameters, m = 4.02e-3 kg, dt = 1e-4 s.
