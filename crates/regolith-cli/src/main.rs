@@ -5,6 +5,7 @@
 mod interrupt;
 mod calibrate;
 mod compare;
+mod docs;
 mod experiment;
 mod outdir;
 mod photo_solve;
@@ -54,6 +55,9 @@ enum Command {
         /// Continue the killed run of this --out from its last checkpoint (output.checkpoint).
         #[arg(long, value_name = "DIR", conflicts_with_all = ["sets", "out", "scenario"])]
         resume: Option<PathBuf>,
+        /// Run nothing: load and check the scenario and --out, print the resolved plan.
+        #[arg(long, conflicts_with = "resume")]
+        check: bool,
     },
     /// Save the state of a finished run at one moment (start other runs from it).
     State {
@@ -111,6 +115,8 @@ enum Command {
     },
     /// A run or sweep beside imported experiments: compare.png, compare.json, compare.csv.
     Compare(compare::CompareArgs),
+    /// Write the generated reference pages: CLI reference, man pages, shell completions.
+    Docs(docs::DocsArgs),
 }
 
 /// `regolith render` arguments.
@@ -198,8 +204,10 @@ fn dispatch(cli: Cli) -> Result<(), CliError> {
             sets,
             quiet,
             resume,
+            check,
         } => match resume {
             Some(dir) => resume::cmd_resume(&dir, threads, quiet),
+            None if check => run::check(&scenario, out, threads, &sets),
             None => cmd_run(&scenario, out, threads, &sets, quiet),
         },
         Command::State { action } => state::cmd_state(&action),
@@ -223,6 +231,7 @@ fn dispatch(cli: Cli) -> Result<(), CliError> {
         Command::Photoelastic { action } => photoelastic::cmd_photoelastic(&action),
         Command::Experiment { action } => experiment::cmd_experiment(&action),
         Command::Compare(args) => compare::cmd_compare(&args),
+        Command::Docs(args) => docs::cmd_docs(&args),
     }
 }
 

@@ -534,13 +534,17 @@ fn bench_prints_rate_last() {
 }
 
 #[test]
-fn readme_example_runs() {
-    let readme = fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("../../README.md"))
-        .expect("README.md");
-    let start = readme.find("```toml\n").expect("a toml block") + "```toml\n".len();
-    let len = readme[start..].find("```").unwrap();
+fn guide_example_runs() {
+    let docs = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../docs");
+    let page = fs::read_to_string(docs.join("src/scenarios.md")).expect("scenarios.md");
+    let start = page.find("```toml\n").expect("a toml block") + "```toml\n".len();
+    let len = page[start..].find("```").unwrap();
+    let example = &page[start..start + len];
+    // The page's file is also shipped as docs/examples/drop.toml (below its header comment).
+    let shipped = fs::read_to_string(docs.join("examples/drop.toml")).unwrap();
+    assert!(shipped.ends_with(example), "docs/examples/drop.toml differs from the page");
     let d = scratch("readme");
-    fs::write(d.join("example.toml"), &readme[start..start + len]).unwrap();
+    fs::write(d.join("example.toml"), example).unwrap();
     let o = regolith(&["run", "example.toml", "-q", "--set", "duration=0.02"], &d);
     assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
     assert!(d.join("runs/example/frames/000000.csv").exists());
