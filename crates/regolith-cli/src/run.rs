@@ -249,15 +249,15 @@ pub fn check(
 /// The plan of a checked run: what it would build, how long, and what it would write.
 fn print_plan(scenario: &Scenario, name: &str, out: &Path, bed: &mut dyn TestBed) {
     let spec = &scenario.spec;
-    let grains = bed.world_mut().map(|w| w.grain_count());
-    let known = |v: Option<String>| v.unwrap_or_else(|| "known once the run builds it".into());
     outln!("{name}: {} scenario, checked; nothing was run", spec.scenario);
-    outln!("  grains          {}", known(grains.map(|g| g.to_string())));
-    outln!(
-        "  steps           {} of dt = {} s",
-        known(bed.total_steps().map(|s| s.to_string())),
-        spec.dt
-    );
+    // Some kinds build their world, and so know their size, only when the run starts.
+    if let Some(grains) = bed.world_mut().map(|w| w.grain_count()) {
+        outln!("  grains          {grains}");
+    }
+    outln!("  dt              {} s", spec.dt);
+    if let Some(steps) = bed.total_steps() {
+        outln!("  steps           {steps}");
+    }
     outln!("  run directory   {}", out.display());
     outln!("  timeseries.csv  {}", bed.columns().join(","));
     let observers: Vec<&str> = scenario.observers().iter().map(|(n, _)| *n).collect();

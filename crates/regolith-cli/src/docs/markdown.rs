@@ -28,6 +28,7 @@ pub fn cli_reference(root: &Command) -> String {
             );
         }
     });
+    md.push('\n');
     for_each_command(root, &mut |cmd, path| {
         if path.len() > 1 {
             section(&mut md, cmd, path);
@@ -130,7 +131,11 @@ fn spelling(a: &Arg) -> String {
     }
 }
 
+/// The default value, or "required".
 fn default(a: &Arg) -> String {
+    if a.is_required_set() {
+        return "required".into();
+    }
     let d: Vec<String> = a
         .get_default_values()
         .iter()
@@ -157,9 +162,6 @@ fn help(a: &Arg) -> String {
         .collect();
     if !values.is_empty() && !is_flag(a) {
         let _ = write!(h, " One of {}.", values.join(", "));
-    }
-    if a.is_required_set() {
-        h.push_str(" Required.");
     }
     h
 }

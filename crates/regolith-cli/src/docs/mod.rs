@@ -82,11 +82,16 @@ fn check(dir: &Path, pages: &[Page]) -> Result<(), CliError> {
         outln!("{} pages in {} are up to date", pages.len(), dir.display());
         return Ok(());
     }
+    const SHOWN: usize = 5;
+    let more = match stale.len().saturating_sub(SHOWN) {
+        0 => String::new(),
+        n => format!(" and {n} more"),
+    };
     Err(CliError::Runtime(format!(
-        "{} generated pages differ from the code: {}; `regolith docs --out {}` (from a \
+        "{} generated pages differ from the code: {}{more}; `regolith docs --out {}` (from a \
          checkout: `cargo run -p regolith-cli -- docs`) writes them again",
         stale.len(),
-        stale.join(", "),
+        stale[..stale.len().min(SHOWN)].join(", "),
         dir.display()
     )))
 }
