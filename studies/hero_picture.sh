@@ -12,7 +12,8 @@ trap 'rm -rf "$work"' EXIT
 "$reg" run wheel --out "$work/wheel" -q --set settle_time=0.4 --set duration=0.4 \
     --set output.frames=0.4 --set 'output.frame_formats=["vtp", "contacts"]' \
     --set output.render=true --set output.photoelastic=true \
-    --set photoelastic.view=zoom --set photoelastic.px_per_radius=8
+    --set photoelastic.view=zoom --set photoelastic.px_per_radius=10 \
+    --set photoelastic.fsigma=1500
 last=$(find "$work/wheel/forces" -name 'zoom_*.png' | sort | tail -1)
 frame=$(basename "$last" .png)
 frame=${frame#zoom_}
