@@ -94,7 +94,11 @@ fn examples(md: &str) -> Vec<Example> {
 const CHECK_PRELUDE: &str = r#"
 regolith() {
   case "$1" in
-    run) command regolith run --check "${@:2}" > /dev/null ;;
+    run)
+      case " $* " in
+        *" --check "*) command regolith "$@" > /dev/null ;;
+        *) command regolith run --check "${@:2}" > /dev/null ;;
+      esac ;;
     scenario) command regolith "$@" ;;
     sweep)
       case " $* " in
