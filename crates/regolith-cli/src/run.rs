@@ -249,7 +249,10 @@ pub fn check(
 /// The plan of a checked run: what it would build, how long, and what it would write.
 fn print_plan(scenario: &Scenario, name: &str, out: &Path, bed: &mut dyn TestBed) {
     let spec = &scenario.spec;
-    outln!("{name}: {} scenario, checked; nothing was run", spec.scenario);
+    outln!(
+        "{name}: {} scenario, checked; nothing was run",
+        spec.scenario
+    );
     // Some kinds build their world, and so know their size, only when the run starts.
     if let Some(grains) = bed.world_mut().map(|w| w.grain_count()) {
         outln!("  grains          {grains}");
@@ -262,7 +265,10 @@ fn print_plan(scenario: &Scenario, name: &str, out: &Path, bed: &mut dyn TestBed
     outln!("  timeseries.csv  {}", bed.columns().join(","));
     let observers: Vec<&str> = scenario.observers().iter().map(|(n, _)| *n).collect();
     if !observers.is_empty() {
-        outln!("  observers       {} (their columns follow)", observers.join(", "));
+        outln!(
+            "  observers       {} (their columns follow)",
+            observers.join(", ")
+        );
     }
     if let Some(every) = scenario.frame_every() {
         outln!(

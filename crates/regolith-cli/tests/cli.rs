@@ -542,7 +542,10 @@ fn guide_example_runs() {
     let example = &page[start..start + len];
     // The page's file is also shipped as docs/examples/drop.toml (below its header comment).
     let shipped = fs::read_to_string(docs.join("examples/drop.toml")).unwrap();
-    assert!(shipped.ends_with(example), "docs/examples/drop.toml differs from the page");
+    assert!(
+        shipped.ends_with(example),
+        "docs/examples/drop.toml differs from the page"
+    );
     let d = scratch("readme");
     fs::write(d.join("example.toml"), example).unwrap();
     let o = regolith(&["run", "example.toml", "-q", "--set", "duration=0.02"], &d);

@@ -193,9 +193,10 @@ fn every_shell_example_runs() {
 #[test]
 fn readme_names_the_test_command() {
     let md = fs::read_to_string(root().join("README.md")).unwrap();
-    assert!(examples(&md)
-        .iter()
-        .any(|e| e.text.lines().any(|l| l.trim() == "cargo test --profile ci --workspace")));
+    assert!(examples(&md).iter().any(|e| e
+        .text
+        .lines()
+        .any(|l| l.trim() == "cargo test --profile ci --workspace")));
 }
 
 /// The relative targets of Markdown links and images (`[t](path)`, `![a](path)`,

@@ -28,7 +28,11 @@ fn a_changed_or_stale_page_is_named() {
     let o = regolith(&["docs", "--out", "."], &dir);
     assert!(o.status.success(), "{}", stderr(&o));
     assert!(stdout(&o).starts_with("wrote "), "{}", stdout(&o));
-    for page in ["src/cli.md", "man/regolith-run.1", "completions/regolith.bash"] {
+    for page in [
+        "src/cli.md",
+        "man/regolith-run.1",
+        "completions/regolith.bash",
+    ] {
         let text = fs::read_to_string(dir.join(page)).unwrap();
         assert!(text.contains("threads"), "{page} lacks --threads");
     }
@@ -39,7 +43,11 @@ fn a_changed_or_stale_page_is_named() {
         .success());
 
     // One flag's help text changed by hand, and a man page of a command that does not exist.
-    fs::write(dir.join("src/cli.md"), cli.replacen("Worker threads", "Threads", 1)).unwrap();
+    fs::write(
+        dir.join("src/cli.md"),
+        cli.replacen("Worker threads", "Threads", 1),
+    )
+    .unwrap();
     fs::write(dir.join("man/regolith-fly.1"), "").unwrap();
     let o = regolith(&["docs", "--check", "--out", "."], &dir);
     assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
@@ -60,7 +68,15 @@ fn a_changed_or_stale_page_is_named() {
 fn parse_only_accepts_good_and_refuses_bad_command_lines() {
     let dir = scratch_in("docs", "parse");
     let ok = regolith(
-        &["docs", "--parse", "run", "wheel", "--set", "duration=1", "-q"],
+        &[
+            "docs",
+            "--parse",
+            "run",
+            "wheel",
+            "--set",
+            "duration=1",
+            "-q",
+        ],
         &dir,
     );
     assert!(ok.status.success(), "{}", stderr(&ok));

@@ -14,9 +14,15 @@ fn check_prints_the_plan_and_writes_nothing() {
     );
     assert!(o.status.success(), "{}", stderr(&o));
     let out = stdout(&o);
-    assert!(out.contains("pendulum: pendulum scenario, checked; nothing was run"), "{out}");
+    assert!(
+        out.contains("pendulum: pendulum scenario, checked; nothing was run"),
+        "{out}"
+    );
     assert!(out.contains("run directory   runs/pendulum"), "{out}");
-    assert!(out.contains("timeseries.csv  t,angle,omega,torque"), "{out}");
+    assert!(
+        out.contains("timeseries.csv  t,angle,omega,torque"),
+        "{out}"
+    );
     assert!(out.contains("frames          every"), "{out}");
     // The resolved scenario follows, every key explicit, the override applied.
     let toml = out.split("resolved scenario").nth(1).unwrap();
@@ -28,16 +34,28 @@ fn check_prints_the_plan_and_writes_nothing() {
 #[test]
 fn check_refuses_what_the_run_would_refuse() {
     let dir = scratch_in("run-check", "refuse");
-    let bad_key = regolith(&["run", "bed", "--check", "--set", "bed.radius=-0.002"], &dir);
+    let bad_key = regolith(
+        &["run", "bed", "--check", "--set", "bed.radius=-0.002"],
+        &dir,
+    );
     assert_eq!(bad_key.status.code(), Some(2));
-    assert!(stderr(&bad_key).contains("bed.radius"), "{}", stderr(&bad_key));
+    assert!(
+        stderr(&bad_key).contains("bed.radius"),
+        "{}",
+        stderr(&bad_key)
+    );
 
     fs::write(dir.join("file"), "x").unwrap();
     let bad_out = regolith(&["run", "bed", "--check", "--out", "file"], &dir);
     assert_eq!(bad_out.status.code(), Some(2), "{}", stderr(&bad_out));
 
     let bad_threads = regolith(&["run", "bed", "--check", "--threads", "0"], &dir);
-    assert_eq!(bad_threads.status.code(), Some(2), "{}", stderr(&bad_threads));
+    assert_eq!(
+        bad_threads.status.code(),
+        Some(2),
+        "{}",
+        stderr(&bad_threads)
+    );
 
     let with_resume = regolith(&["run", "--check", "--resume", "x"], &dir);
     assert_eq!(with_resume.status.code(), Some(2));

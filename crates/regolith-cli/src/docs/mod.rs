@@ -61,7 +61,10 @@ fn parse_only(words: &[String]) -> Result<(), CliError> {
         Err(e) => {
             let text = e.to_string();
             let first = text.lines().next().unwrap_or("").trim();
-            Err(CliError::Input(format!("`regolith {}`: {first}", words.join(" "))))
+            Err(CliError::Input(format!(
+                "`regolith {}`: {first}",
+                words.join(" ")
+            )))
         }
     }
 }
