@@ -24,7 +24,7 @@ pub fn cli_reference(root: &Command) -> String {
                 "| [`{}`](#{}) | {} |",
                 path.join(" "),
                 path.join("-"),
-                cell(&about(cmd))
+                cell(&prose(&about(cmd)))
             );
         }
     });
@@ -62,7 +62,7 @@ fn section(md: &mut String, cmd: &Command, path: &[String]) {
         .get_long_about()
         .map(|s| s.to_string())
         .unwrap_or_else(|| about(cmd));
-    let _ = writeln!(md, "{long}\n");
+    let _ = writeln!(md, "{}\n", prose(&long));
     let usage = cmd.clone().render_usage().to_string();
     let _ = writeln!(md, "```text\n{}\n```\n", usage.trim());
     let subs: Vec<&Command> = visible_subcommands(cmd).collect();
@@ -90,7 +90,7 @@ fn section(md: &mut String, cmd: &Command, path: &[String]) {
             "| {} | {} | {} |",
             cell(&spelling(a)),
             cell(&default(a)),
-            cell(&help(a))
+            cell(&prose(&help(a)))
         );
     }
     md.push('\n');
@@ -176,4 +176,34 @@ fn cell(s: &str) -> String {
         .collect::<Vec<_>>()
         .join(" ")
         .replace('|', "\\|")
+}
+
+/// Help text as Markdown: `<` and `>` outside code spans escaped, so that `runs/<name>` is not
+/// read as an HTML tag.
+fn prose(s: &str) -> String {
+    s.split('`')
+        .enumerate()
+        .map(|(i, part)| {
+            if i % 2 == 1 {
+                part.to_string()
+            } else {
+                part.replace('<', "&lt;").replace('>', "&gt;")
+            }
+        })
+        .collect::<Vec<_>>()
+        .join("`")
+}
+
+#[cfg(test)]
+mod tests {
+    use super::{cell, prose};
+
+    #[test]
+    fn help_text_is_escaped_outside_code_and_fits_a_cell() {
+        assert_eq!(
+            prose("runs/<name> or `--out <DIR>`"),
+            "runs/&lt;name&gt; or `--out <DIR>`"
+        );
+        assert_eq!(cell("a |\n  b"), "a \\| b");
+    }
 }
