@@ -227,8 +227,8 @@ impl Default for ProjectileParamsView {
             rg: p.grain_radius,
             mass: p.projectile_mass(),
             speed: p.speed,
-            kn: p.kn,
-            e_eff: p.young / (2.0 * (1.0 - p.poisson * p.poisson)),
+            kn: p.material.kn,
+            e_eff: p.material.young / (2.0 * (1.0 - p.material.poisson * p.material.poisson)),
         }
     }
 }

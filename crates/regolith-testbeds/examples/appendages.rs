@@ -128,9 +128,9 @@ fn projectile(args: &[String]) {
         p.settle_time = x;
     }
     if let Some(&x) = list(args, "--kn").first() {
-        p.kn = x;
-        p.kt = 0.75 * x;
-        p.dt = 0.15 * (p.grain_mass() / x).sqrt();
+        p.material.kn = x;
+        p.material.kt = 0.75 * x;
+        p.integrator.dt = 0.15 * (p.grain_mass() / x).sqrt();
     }
     let setup = projectile_world(&p).expect("valid");
     let grains = setup.world.grain_count();
@@ -160,7 +160,7 @@ fn probe() {
     let p = ProjectileParams::default();
     let setup = projectile_world(&p).expect("valid");
     let mut w = World::new(WorldConfig {
-        dt: p.dt,
+        dt: p.integrator.dt,
         gravity: [0.0, 0.0],
         material: setup.world.material,
         integrator: regolith_engine::Integrator::SymplecticEuler,

@@ -44,12 +44,15 @@
 //!
 //! Entry points for the CLI: [`ColumnParams`], [`column_world`], [`run_column`].
 
-use crate::params::{self, ContactModel, IntegratorKind, ParamError, Phase, Progress};
+use crate::material::{IntegratorParams, MaterialParams};
+use crate::params::{self, ContactModel, ParamError, Progress};
+use crate::phased::{Finished, Next, PhasedRun, Phases, Plan};
 use crate::shapes::SplitMix;
-use regolith_engine::contact::{Damping, Friction, Rolling};
+use regolith_engine::contact::Friction;
 use regolith_engine::grains::Grain;
+use regolith_engine::state::{StateError, StateReader, StateWriter};
 use regolith_engine::walls::Wall;
-use regolith_engine::world::{Material, SimError, World, WorldConfig};
+use regolith_engine::world::{SimError, World, WorldConfig};
 
 /// Packing fraction assumed for the settled column when choosing how many grains to fill.
 pub const SETTLED_PACKING: f64 = 0.82;
@@ -72,30 +75,14 @@ pub struct ColumnParams {
     pub radius_max: f64,
     /// `bed.seed` of the fill (1).
     pub seed: u64,
-    /// `material.density` [kg/m^3] (2500).
-    pub density: f64,
     /// `thickness` [m] (0.1).
     pub thickness: f64,
-    /// `material.kn` [N/m] (5e5).
-    pub kn: f64,
-    /// `material.kt` [N/m] (kn / 3).
-    pub kt: f64,
-    /// `material.model`: the contact law ([`ContactModel::LINEAR`]).
-    pub model: ContactModel,
-    /// `material.young` of the Hertz-Mindlin law [Pa] (2.5e9, see the module notes).
-    pub young: f64,
-    /// `material.poisson` of the Hertz-Mindlin law (0.25).
-    pub poisson: f64,
-    /// `integrator` of the grains ([`IntegratorKind::SYMPLECTIC_EULER`]).
-    pub integrator: IntegratorKind,
-    /// `material.restitution` (0.5).
-    pub restitution: f64,
-    /// Friction grain-grain and grain-wall (`material.friction`, `walls.friction`: 0.5, 0.5).
-    pub friction: Friction,
-    /// `material.rolling_friction` mu_r (0.2, see the module notes).
-    pub rolling_friction: f64,
-    /// `dt` [s] (2e-5).
-    pub dt: f64,
+    /// Glass-like grains (see the module notes): density 2500 kg/m^3, linear law with K_n =
+    /// 5e5 N/m and K_t = K_n / 3, E = 2.5 GPa and nu = 0.25 for Hertz-Mindlin, restitution
+    /// 0.5, friction grain-grain and grain-wall 0.5, rolling friction mu_r 0.2.
+    pub material: MaterialParams,
+    /// `integrator` of the grains (symplectic Euler) and `dt` [s] (2e-5).
+    pub integrator: IntegratorParams,
     /// `settle_time` [s]; `None`: [`ColumnParams::default_settle_time`].
     pub settle_time: Option<f64>,
     /// `duration` of the collapse, at most [s]; `None`: 0.5 + 8 sqrt(a L0 / g).
@@ -119,22 +106,23 @@ impl Default for ColumnParams {
             radius_min: 0.0032,
             radius_max: 0.0048,
             seed: 1,
-            density: 2500.0,
             thickness: 0.1,
-            kn: 5e5,
-            kt: 5e5 / 3.0,
-            model: ContactModel::LINEAR,
-            young: 2.5e9,
-            poisson: 0.25,
-            integrator: IntegratorKind::SYMPLECTIC_EULER,
-            restitution: 0.5,
-            friction: Friction {
-                grain: 0.5,
-                wall: 0.5,
-                body: 0.5,
+            material: MaterialParams {
+                density: 2500.0,
+                model: ContactModel::LINEAR,
+                kn: 5e5,
+                kt: 5e5 / 3.0,
+                young: 2.5e9,
+                poisson: 0.25,
+                restitution: 0.5,
+                friction: Friction {
+                    grain: 0.5,
+                    wall: 0.5,
+                    body: 0.5,
+                },
+                rolling_friction: 0.2,
             },
-            rolling_friction: 0.2,
-            dt: 2e-5,
+            integrator: IntegratorParams::symplectic_euler(2e-5),
             settle_time: None,
             duration: None,
             output_interval: 0.005,
@@ -203,28 +191,6 @@ impl ColumnParams {
         2.0 * self.radius_max
     }
 
-    fn grain_mass(&self, r: f64) -> f64 {
-        self.density * std::f64::consts::PI * r * r * self.thickness
-    }
-
-    fn material(&self) -> Material {
-        Material {
-            model: self.model.law(
-                self.kn,
-                self.kt,
-                self.young,
-                self.poisson,
-                Damping::from_restitution(self.restitution),
-            ),
-            friction: self.friction,
-            rolling: if self.rolling_friction > 0.0 {
-                Rolling::with_default_stiffness(self.rolling_friction, self.kn)
-            } else {
-                Rolling::NONE
-            },
-        }
-    }
-
     /// Checks every key; the first problem names its key, value and allowed range.
     pub fn validate(&self) -> Result<(), ParamError> {
         if !(self.aspect.is_finite() && self.aspect > 0.0) {
@@ -270,22 +236,10 @@ impl ColumnParams {
             ("column.width", self.width)
         };
         params::grain_budget(key.0, key.1, (1.0 + FILL_MARGIN) * n, &what)?;
-        params::positive("material.density", self.density)?;
+        params::positive("material.density", self.material.density)?;
         params::positive("thickness", self.thickness)?;
-        params::positive("material.kn", self.kn)?;
-        params::non_negative("material.kt", self.kt)?;
-        params::hertz_material(self.young, self.poisson)?;
-        if !(self.restitution > 0.0 && self.restitution <= 1.0) {
-            return Err(ParamError::new(
-                "material.restitution",
-                self.restitution,
-                "allowed: 0 < restitution <= 1",
-            ));
-        }
-        params::non_negative("material.friction", self.friction.grain)?;
-        params::non_negative("walls.friction", self.friction.wall)?;
-        params::non_negative("material.rolling_friction", self.rolling_friction)?;
-        params::positive("dt", self.dt)?;
+        self.material.validate(None)?;
+        self.integrator.validate()?;
         if let Some(s) = self.settle_time {
             params::non_negative("settle_time", s)?;
         }
@@ -397,10 +351,10 @@ fn walls(p: &ColumnParams, wall_height: f64, remove_at: Option<f64>) -> Vec<Wall
 
 fn new_world(p: &ColumnParams) -> World {
     World::new(WorldConfig {
-        dt: p.dt,
+        dt: p.integrator.dt,
         gravity: [0.0, -9.81],
-        material: p.material(),
-        integrator: p.integrator.integrator(),
+        material: p.material.material(),
+        integrator: p.integrator.kind.integrator(),
         skin: None,
     })
 }
@@ -421,62 +375,42 @@ pub fn column_world(p: &ColumnParams) -> Result<ColumnSetup, ParamError> {
             vel: [0.0; 2],
             omega: 0.0,
             radius: r,
-            mass: p.grain_mass(r),
+            mass: p.material.grain_mass(r, p.thickness),
         });
     }
     for w in walls(p, 1.1 * top, None) {
         world.add_wall(w);
     }
-    crate::params::stable_dt(p.dt, &world)?;
-    let settle_steps = params::steps_of(p.settle(), p.dt);
+    crate::params::stable_dt(p.integrator.dt, &world)?;
+    let settle_steps = params::steps_of(p.settle(), p.integrator.dt);
     Ok(ColumnSetup {
         world,
         settle_steps,
-        remove_step: params::steps_of(p.removal_time(), p.dt).max(settle_steps),
-        collapse_steps: params::steps_of(p.collapse_duration(), p.dt),
-        sample_every: params::steps_of(p.output_interval, p.dt).max(1),
-        profile_every: params::steps_of(p.profile_interval, p.dt).max(1),
+        remove_step: params::steps_of(p.removal_time(), p.integrator.dt).max(settle_steps),
+        collapse_steps: params::steps_of(p.collapse_duration(), p.integrator.dt),
+        sample_every: params::steps_of(p.output_interval, p.integrator.dt).max(1),
+        profile_every: params::steps_of(p.profile_interval, p.integrator.dt).max(1),
         params: p.clone(),
     })
 }
 
-/// One row of the column's `timeseries.csv`.
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
-pub struct ColumnRow {
-    /// Time since the wall's removal [s].
-    pub t: f64,
-    /// Front: 99th percentile of the grains' centre x [m].
-    pub front: f64,
-    /// Highest point of the profile [m].
-    pub height: f64,
-    /// Kinetic energy of the grains, translation and rotation [J].
-    pub kinetic_energy: f64,
-}
-
-impl ColumnRow {
-    /// Column names, in [`ColumnRow::to_vec`] order.
-    pub const COLUMNS: [&'static str; 4] = ["t", "front", "height", "kinetic_energy"];
-
-    /// The row's values.
-    pub fn to_vec(&self) -> Vec<f64> {
-        vec![self.t, self.front, self.height, self.kinetic_energy]
+crate::row! {
+    /// One row of the column's `timeseries.csv`.
+    pub struct ColumnRow("column") {
+        t: "s", "time", "Time since the wall's removal.";
+        front: "m", "front", "Front: the 99th percentile of the grains' centre x.";
+        height: "m", "height", "Highest point of the free-surface profile.";
+        kinetic_energy: "J", "kinetic energy", "Kinetic energy of the grains, translation and rotation.";
     }
 }
 
-/// One row of `profile.csv`: the free surface h at bin centre x and time t.
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
-pub struct ProfileRow {
-    /// Time since the wall's removal [s].
-    pub t: f64,
-    /// Bin centre [m].
-    pub x: f64,
-    /// Surface height [m].
-    pub h: f64,
-}
-
-impl ProfileRow {
-    /// Column names of `profile.csv`.
-    pub const COLUMNS: [&'static str; 3] = ["t", "x", "h"];
+crate::row! {
+    /// One row of `profile.csv`: the free surface h at bin centre x and time t.
+    pub struct ProfileRow("profile") {
+        t: "s", "time", "Time since the wall's removal.";
+        x: "m", "x", "Centre of the profile bin (bins 2 r_max wide from the fixed wall).";
+        h: "m", "surface height", "Highest grain top of the grains whose centre lies in the bin.";
+    }
 }
 
 /// Summary of a column run (the documented keys first).
@@ -608,100 +542,195 @@ fn trimmed(old: &World, p: &ColumnParams, remove_at: f64) -> World {
 /// `profile_interval` from the removal; `on_sample` called at every sample of all phases.
 /// Never prints.
 pub fn run_column(
-    mut setup: ColumnSetup,
-    mut on_sample: impl FnMut(&Progress),
+    setup: ColumnSetup,
+    on_sample: impl FnMut(&Progress),
 ) -> Result<ColumnRun, SimError> {
-    let clock = std::time::Instant::now();
-    let p = setup.params.clone();
-    let total = setup.remove_step + setup.collapse_steps;
-    let every = setup.sample_every;
-    params::settle_until(
-        &mut setup.world,
-        setup.settle_steps,
-        every,
-        total,
-        &mut on_sample,
-    )?;
-    let remove_at = setup.remove_step as f64 * p.dt;
-    let mut world = trimmed(&setup.world, &p, remove_at);
-    params::settle_until(&mut world, setup.remove_step, every, total, &mut on_sample)?;
-    // The wall went at the end of the step that reached remove_at (the world's events).
-    let bin = p.bin_width();
-    let start = world.steps;
-    let mut rows = Vec::new();
-    let mut prof = Vec::new();
-    let initial_height = profile(&world, bin).iter().map(|q| q.1).fold(0.0, f64::max);
-    let (mut peak, mut calm_since): (f64, Option<f64>) = (0.0, None);
-    let hold = p.rest_hold;
-    let mut at_rest = false;
-    let snapshot = |world: &World, t: f64, prof: &mut Vec<ProfileRow>| {
-        for (x, h) in profile(world, bin) {
-            prof.push(ProfileRow { t, x, h });
-        }
-    };
-    for k in 0..=setup.collapse_steps {
-        if k > 0 {
-            world.step()?;
-        }
-        let t = (world.steps - start) as f64 * p.dt;
-        if k % setup.profile_every == 0 {
-            snapshot(&world, t, &mut prof);
-        }
-        if k % every == 0 {
-            let ke = kinetic(&world);
-            peak = peak.max(ke);
-            if ke < p.rest_fraction * peak {
-                calm_since.get_or_insert(t);
-            } else {
-                calm_since = None;
-            }
-            let row = ColumnRow {
-                t,
-                front: front(&world),
-                height: profile(&world, bin).iter().map(|q| q.1).fold(0.0, f64::max),
-                kinetic_energy: ke,
-            };
-            let values = row.to_vec();
-            rows.push(row);
-            on_sample(&Progress {
-                world: &world,
-                phase: Phase::Drive,
-                step: world.steps,
-                total_steps: total,
-                row: Some(&values),
-            });
-            if calm_since.is_some_and(|c| t - c >= hold) {
-                at_rest = true;
-                break;
-            }
+    PhasedRun::<ColumnCollapse>::run_whole(setup, on_sample)
+}
+
+/// The column's part of a [`PhasedRun`]: its set-up, and what the collapse records (profiles,
+/// the rest criterion). Its settle phase has two parts: to the trim, then at rest until the
+/// wall goes. The trim rebuilds the world, so a state saved after it does not load into a
+/// freshly built column: the column does not checkpoint.
+pub struct ColumnCollapse {
+    /// The world and its set-up.
+    pub setup: ColumnSetup,
+    trimmed: bool,
+    initial_height: f64,
+    /// Peak kinetic energy since the removal [J], and since when it has stayed below
+    /// `rest_fraction` of it [s].
+    peak: f64,
+    calm_since: Option<f64>,
+    at_rest: bool,
+    profile: Vec<ProfileRow>,
+}
+
+impl From<ColumnSetup> for ColumnCollapse {
+    fn from(setup: ColumnSetup) -> Self {
+        ColumnCollapse {
+            setup,
+            trimmed: false,
+            initial_height: 0.0,
+            peak: 0.0,
+            calm_since: None,
+            at_rest: false,
+            profile: Vec::new(),
         }
     }
-    let t_end = (world.steps - start) as f64 * p.dt;
-    if prof.last().is_none_or(|r| r.t < t_end) {
-        snapshot(&world, t_end, &mut prof);
+}
+
+impl ColumnCollapse {
+    fn snapshot(&mut self, t: f64) {
+        let bin = self.setup.params.bin_width();
+        for (x, h) in profile(&self.setup.world, bin) {
+            self.profile.push(ProfileRow { t, x, h });
+        }
     }
-    let l_inf = front(&world);
-    let h_inf = profile(&world, bin).iter().map(|q| q.1).fold(0.0, f64::max);
-    let summary = ColumnSummary {
-        aspect: p.aspect,
-        runout_normalized: (l_inf - p.width) / p.width,
-        final_height_normalized: h_inf / p.width,
-        stop_time: if at_rest {
-            calm_since.unwrap_or(f64::NAN)
+
+    fn highest(&self) -> f64 {
+        let bin = self.setup.params.bin_width();
+        let prof = profile(&self.setup.world, bin);
+        prof.iter().map(|q| q.1).fold(0.0, f64::max)
+    }
+}
+
+impl Phases for ColumnCollapse {
+    type Row = ColumnRow;
+    type Run = ColumnRun;
+    const TAG: &'static str = "column";
+
+    fn world(&self) -> &World {
+        &self.setup.world
+    }
+
+    fn world_mut(&mut self) -> &mut World {
+        &mut self.setup.world
+    }
+
+    fn plan(&self) -> Plan {
+        let s = &self.setup;
+        Plan {
+            settle_steps: s.settle_steps,
+            drive_steps: s.collapse_steps,
+            total_steps: s.remove_step + s.collapse_steps,
+            sample_every: s.sample_every,
+            dt: s.params.integrator.dt,
+        }
+    }
+
+    /// The trim, then the rest until the wall goes at the end of the step that reaches
+    /// `remove_at` (the world's events).
+    fn settled(&mut self) -> Next {
+        if self.trimmed {
+            self.initial_height = self.highest();
+            return Next::Drive;
+        }
+        let s = &mut self.setup;
+        let remove_at = s.remove_step as f64 * s.params.integrator.dt;
+        s.world = trimmed(&s.world, &s.params, remove_at);
+        self.trimmed = true;
+        Next::SettleUntil(s.remove_step)
+    }
+
+    fn measure(&mut self, k: u64, t: f64, sampled: bool) -> Option<ColumnRow> {
+        if k % self.setup.profile_every == 0 {
+            self.snapshot(t);
+        }
+        if !sampled {
+            return None;
+        }
+        let world = &self.setup.world;
+        let ke = kinetic(world);
+        self.peak = self.peak.max(ke);
+        if ke < self.setup.params.rest_fraction * self.peak {
+            self.calm_since.get_or_insert(t);
         } else {
-            f64::NAN
-        },
-        at_rest,
-        initial_height,
-        final_front: l_inf,
-        final_height: h_inf,
-        grains: world.grain_count(),
-        steps: world.steps,
-        wall_seconds: clock.elapsed().as_secs_f64(),
-    };
-    Ok(ColumnRun {
-        rows,
-        profile: prof,
-        summary,
-    })
+            self.calm_since = None;
+        }
+        let row = ColumnRow {
+            t,
+            front: front(world),
+            height: self.highest(),
+            kinetic_energy: ke,
+        };
+        let hold = self.setup.params.rest_hold;
+        self.at_rest = self.calm_since.is_some_and(|c| t - c >= hold);
+        Some(row)
+    }
+
+    fn stopped(&self) -> bool {
+        self.at_rest
+    }
+
+    fn finish(mut self, rows: Vec<ColumnRow>, start: Option<u64>, wall: f64) -> ColumnRun {
+        let world = &self.setup.world;
+        let start = start.unwrap_or(world.steps);
+        let t_end = (world.steps - start) as f64 * self.setup.params.integrator.dt;
+        if self.profile.last().is_none_or(|r| r.t < t_end) {
+            self.snapshot(t_end);
+        }
+        let (p, world) = (&self.setup.params, &self.setup.world);
+        let l_inf = front(world);
+        let h_inf = self.highest();
+        let summary = ColumnSummary {
+            aspect: p.aspect,
+            runout_normalized: (l_inf - p.width) / p.width,
+            final_height_normalized: h_inf / p.width,
+            stop_time: if self.at_rest {
+                self.calm_since.unwrap_or(f64::NAN)
+            } else {
+                f64::NAN
+            },
+            at_rest: self.at_rest,
+            initial_height: self.initial_height,
+            final_front: l_inf,
+            final_height: h_inf,
+            grains: world.grain_count(),
+            steps: world.steps,
+            wall_seconds: wall,
+        };
+        ColumnRun {
+            rows,
+            profile: self.profile,
+            summary,
+        }
+    }
+
+    fn save_state(&self, w: &mut StateWriter) {
+        w.bool(self.trimmed);
+        w.bool(self.at_rest);
+        w.bool(self.calm_since.is_some());
+        w.f64n(&[
+            self.initial_height,
+            self.peak,
+            self.calm_since.unwrap_or(0.0),
+        ]);
+        w.usize(self.profile.len());
+        for r in &self.profile {
+            w.f64s(&r.to_vec());
+        }
+    }
+
+    fn load_state(&mut self, r: &mut StateReader) -> Result<(), StateError> {
+        self.trimmed = r.bool()?;
+        self.at_rest = r.bool()?;
+        let calm = r.bool()?;
+        let since;
+        [self.initial_height, self.peak, since] = r.f64n()?;
+        self.calm_since = calm.then_some(since);
+        let n = r.usize()?;
+        self.profile = (0..n)
+            .map(|_| ProfileRow::from_vec(&r.f64s()?))
+            .collect::<Result<_, StateError>>()?;
+        Ok(())
+    }
+}
+
+impl Finished for ColumnRun {
+    fn rows(&self) -> Vec<Vec<f64>> {
+        self.rows.iter().map(|r| r.to_vec()).collect()
+    }
+    fn summary(&self) -> Vec<(&'static str, f64)> {
+        self.summary.entries()
+    }
 }

@@ -149,20 +149,9 @@ pub(crate) fn steps_of(time: f64, dt: f64) -> u64 {
 
 /// The settle phase of a scenario driver: steps `world` until its step count reaches `until`,
 /// telling `on_sample` at every step that is a multiple of `every` (one progress report per
-/// output interval of the whole run, `total_steps` planned).
-pub(crate) fn settle_until(
-    world: &mut World,
-    until: u64,
-    every: u64,
-    total_steps: u64,
-    on_sample: &mut dyn FnMut(&Progress),
-) -> Result<(), SimError> {
-    let mut unlimited = u64::MAX;
-    settle_within(world, until, &mut unlimited, every, total_steps, on_sample).map(|_| ())
-}
-
-/// [`settle_until`] taking at most `budget` steps (counted down): true once `until` is
-/// reached, false when the budget ran out first (a resumable runner continues later).
+/// output interval of the whole run, `total_steps` planned), taking at most `budget` steps
+/// (counted down): true once `until` is reached, false when the budget ran out first (a
+/// resumable runner continues later).
 pub(crate) fn settle_within(
     world: &mut World,
     until: u64,

@@ -17,21 +17,21 @@
 //! bottom left corner. With r = 7 mm that is the experiment's 40 x 13 = 520 grains; with the
 //! default r = 3.5 mm it is 26 rows alternating 81 and 80 grains: 2093 grains.
 //!
-//! Material ([`PendulumMaterial::polyurethane`]): see its documentation for the derivation.
+//! Material ([`polyurethane`]): see its documentation for the derivation.
 //!
 //! Entry points for the CLI: [`PendulumParams`] (every `pendulum.*` key and the bed, material
 //! and run keys, with defaults), [`pendulum_world`] (validate and build) and [`run_pendulum`]
 //! (settle, drive, sample, summarise; a callback per sample).
 
-use crate::params::{
-    self, settle_within, ContactModel, IntegratorKind, ParamError, Phase, Progress,
-};
+use crate::material::{IntegratorParams, MaterialParams};
+use crate::params::{self, ContactModel, ParamError, Progress};
+use crate::phased::{Finished, PhasedRun, Phases, Plan};
 use crate::polygon;
 use regolith_engine::bodies::{Body, BodyId, Schedule};
-use regolith_engine::contact::{Damping, Friction, Rolling};
+use regolith_engine::contact::Friction;
 use regolith_engine::grains::Grain;
 use regolith_engine::state::{StateError, StateReader, StateWriter};
-use regolith_engine::world::{Material, SimError, World, WorldConfig};
+use regolith_engine::world::{SimError, World, WorldConfig};
 
 /// Diameter of the experiment's photoelastic disks [m] (seed 4.3: punched with 14 mm dies).
 pub const EXPERIMENT_GRAIN_DIAMETER: f64 = 0.014;
@@ -43,30 +43,6 @@ pub const EXPERIMENT_BED_LENGTH: f64 = 40.0 * 0.014 + 0.007;
 /// Depth of the experiment's bed [m]: 13 hexagonal rows of 14 mm disks, 2 r + 12 sqrt(3) r.
 pub const EXPERIMENT_BED_DEPTH: f64 = 0.014 + 12.0 * 1.732_050_807_568_877_2 * 0.007;
 
-/// Contact material of the rubber disks (keys `material.{density, model, kn, kt, young,
-/// poisson, restitution, friction}` and `walls.friction`).
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct PendulumMaterial {
-    /// `material.density` of the grains [kg/m^3].
-    pub density: f64,
-    /// `material.model`: the contact law ([`ContactModel::LINEAR`] by default).
-    pub model: ContactModel,
-    /// `material.kn` normal stiffness K_n [N/m].
-    pub kn: f64,
-    /// `material.kt` tangential stiffness K_t [N/m].
-    pub kt: f64,
-    /// `material.young` Young's modulus of the Hertz-Mindlin law [Pa]
-    /// ([`POLYURETHANE_YOUNGS_MODULUS`]).
-    pub young: f64,
-    /// `material.poisson` Poisson's ratio of the Hertz-Mindlin law ([`POLYURETHANE_POISSON`]).
-    pub poisson: f64,
-    /// `material.restitution` of a head-on grain collision (damping derived for the law as
-    /// implemented, [`Damping::from_restitution`]).
-    pub restitution: f64,
-    /// Friction: grain-grain, grain-wall (acrylic panels) and grain-bar (aluminium).
-    pub friction: Friction,
-}
-
 /// Young's modulus of 60A polyurethane rubber [Pa] (Gent's relation between Shore A hardness
 /// and modulus, E = 0.0981 (56 + 7.62336 S) / (0.137505 (254 - 2.54 S)) MPa, at S = 60).
 pub const POLYURETHANE_YOUNGS_MODULUS: f64 = 3.6e6;
@@ -77,59 +53,43 @@ pub const POLYURETHANE_POISSON: f64 = 0.5;
 /// Thickness of the photoelastic disks [m] (seed 4.3: cut from 4.76 mm sheet).
 pub const POLYURETHANE_THICKNESS: f64 = 0.00476;
 
-impl PendulumMaterial {
-    /// Polyurethane rubber of 60A hardness (seed 4.3: 4.76 mm sheet, 60A, 20.7 MPa tensile
-    /// strength). Derivation:
-    /// - density 1200 kg/m^3: cast polyurethane elastomers are 1100-1250 kg/m^3;
-    /// - Young's modulus E = 3.6 MPa ([`POLYURETHANE_YOUNGS_MODULUS`]), Poisson's ratio 0.5;
-    /// - K_n = E* t with the contact modulus of two equal disks E* = E / (2 (1 - nu^2)) = 2.4 MPa
-    ///   and the disk thickness t = 4.76 mm: K_n = 1.14e4 N/m (a 2D line contact has no
-    ///   unique linear stiffness; E* t is its stiffness at an overlap of the order of the
-    ///   contact half-width, and lands next to Table 3.2's 1e4 N/m). A 3.5 mm disk under a
-    ///   26-row column overlaps by about 3 micrometres; the bar at 10 rad/s (tip 1.6 m/s)
-    ///   presses about 0.2 mm, at 40 rad/s about 0.9 mm (25% of r, the stiffness limit);
-    /// - K_t = K_n 2 (1 - nu) / (2 - nu) = (2/3) K_n, Mindlin's ratio of tangential to normal
-    ///   stiffness for nu = 0.5;
-    /// - restitution 0.6: the rebound resilience of 60A polyurethane is about 40%, e =
-    ///   sqrt(0.4) = 0.63;
-    /// - friction: rubber on rubber 0.7, rubber on the acrylic walls 0.5, rubber on the
-    ///   aluminium bar 0.5;
-    /// - the linear law by default; `hertz_mindlin` takes E and nu themselves (the sphere law
-    ///   of the engine: at the overlap of a disk under the 26-row column, 1.6% of r, its
-    ///   stiffness is about 0.13 K_n, so the bar presses deeper).
-    pub fn polyurethane() -> Self {
-        let e_star = POLYURETHANE_YOUNGS_MODULUS / (2.0 * (1.0 - POLYURETHANE_POISSON.powi(2)));
-        let kn = e_star * POLYURETHANE_THICKNESS;
-        let nu = POLYURETHANE_POISSON;
-        PendulumMaterial {
-            density: 1200.0,
-            model: ContactModel::LINEAR,
-            kn,
-            kt: kn * 2.0 * (1.0 - nu) / (2.0 - nu),
-            young: POLYURETHANE_YOUNGS_MODULUS,
-            poisson: nu,
-            restitution: 0.6,
-            friction: Friction {
-                grain: 0.7,
-                wall: 0.5,
-                body: 0.5,
-            },
-        }
-    }
-
-    /// The engine's contact material.
-    pub fn material(&self) -> Material {
-        Material {
-            model: self.model.law(
-                self.kn,
-                self.kt,
-                self.young,
-                self.poisson,
-                Damping::from_restitution(self.restitution),
-            ),
-            friction: self.friction,
-            rolling: Rolling::NONE,
-        }
+/// Polyurethane rubber of 60A hardness (seed 4.3: 4.76 mm sheet, 60A, 20.7 MPa tensile
+/// strength). Derivation:
+/// - density 1200 kg/m^3: cast polyurethane elastomers are 1100-1250 kg/m^3;
+/// - Young's modulus E = 3.6 MPa ([`POLYURETHANE_YOUNGS_MODULUS`]), Poisson's ratio 0.5;
+/// - K_n = E* t with the contact modulus of two equal disks E* = E / (2 (1 - nu^2)) = 2.4 MPa
+///   and the disk thickness t = 4.76 mm: K_n = 1.14e4 N/m (a 2D line contact has no
+///   unique linear stiffness; E* t is its stiffness at an overlap of the order of the
+///   contact half-width, and lands next to Table 3.2's 1e4 N/m). A 3.5 mm disk under a
+///   26-row column overlaps by about 3 micrometres; the bar at 10 rad/s (tip 1.6 m/s)
+///   presses about 0.2 mm, at 40 rad/s about 0.9 mm (25% of r, the stiffness limit);
+/// - K_t = K_n 2 (1 - nu) / (2 - nu) = (2/3) K_n, Mindlin's ratio of tangential to normal
+///   stiffness for nu = 0.5;
+/// - restitution 0.6: the rebound resilience of 60A polyurethane is about 40%, e =
+///   sqrt(0.4) = 0.63;
+/// - friction: rubber on rubber 0.7, rubber on the acrylic walls 0.5, rubber on the
+///   aluminium bar 0.5;
+/// - the linear law by default; `hertz_mindlin` takes E and nu themselves (the sphere law
+///   of the engine: at the overlap of a disk under the 26-row column, 1.6% of r, its
+///   stiffness is about 0.13 K_n, so the bar presses deeper).
+pub fn polyurethane() -> MaterialParams {
+    let e_star = POLYURETHANE_YOUNGS_MODULUS / (2.0 * (1.0 - POLYURETHANE_POISSON.powi(2)));
+    let kn = e_star * POLYURETHANE_THICKNESS;
+    let nu = POLYURETHANE_POISSON;
+    MaterialParams {
+        density: 1200.0,
+        model: ContactModel::LINEAR,
+        kn,
+        kt: kn * 2.0 * (1.0 - nu) / (2.0 - nu),
+        young: POLYURETHANE_YOUNGS_MODULUS,
+        poisson: nu,
+        restitution: 0.6,
+        friction: Friction {
+            grain: 0.7,
+            wall: 0.5,
+            body: 0.5,
+        },
+        rolling_friction: 0.0,
     }
 }
 
@@ -162,13 +122,11 @@ pub struct PendulumParams {
     pub grain_radius: f64,
     /// `thickness` of the grains [m] ([`POLYURETHANE_THICKNESS`]).
     pub thickness: f64,
-    /// Contact material.
-    pub material: PendulumMaterial,
-    /// `integrator` of the grains ([`IntegratorKind::SYMPLECTIC_EULER`]).
-    pub integrator: IntegratorKind,
-    /// `dt` time step [s] (2e-5: 0.15 of the critical step sqrt(m/K_n) = 1.4e-4 s of a 3.5 mm
-    /// disk).
-    pub dt: f64,
+    /// Contact material ([`polyurethane`]; friction with the bar: `material.body_friction`).
+    pub material: MaterialParams,
+    /// `integrator` (symplectic Euler) and `dt` time step [s] (2e-5: 0.15 of the critical
+    /// step sqrt(m/K_n) = 1.4e-4 s of a 3.5 mm disk).
+    pub integrator: IntegratorParams,
     /// `settle_time` before the drive [s] (0.05; the lattice is built in contact, so it only
     /// takes up its weight).
     pub settle_time: f64,
@@ -197,9 +155,8 @@ impl Default for PendulumParams {
             bed_depth: EXPERIMENT_BED_DEPTH,
             grain_radius: 0.5 * 0.5 * EXPERIMENT_GRAIN_DIAMETER,
             thickness: POLYURETHANE_THICKNESS,
-            material: PendulumMaterial::polyurethane(),
-            integrator: IntegratorKind::SYMPLECTIC_EULER,
-            dt: 2e-5,
+            material: polyurethane(),
+            integrator: IntegratorParams::symplectic_euler(2e-5),
             settle_time: 0.05,
             duration: None,
             output_interval: 5e-4,
@@ -245,7 +202,7 @@ impl PendulumParams {
 
     /// Mass of a grain of radius `r` [kg].
     pub fn grain_mass(&self, r: f64) -> f64 {
-        self.material.density * std::f64::consts::PI * r * r * self.thickness
+        self.material.grain_mass(r, self.thickness)
     }
 
     /// Checks every key; the first problem names its key, value and allowed range.
@@ -351,20 +308,8 @@ impl PendulumParams {
         }
         params::positive("thickness", self.thickness)?;
         params::positive("material.density", self.material.density)?;
-        params::positive("material.kn", self.material.kn)?;
-        params::non_negative("material.kt", self.material.kt)?;
-        params::hertz_material(self.material.young, self.material.poisson)?;
-        if !(self.material.restitution > 0.0 && self.material.restitution <= 1.0) {
-            return Err(ParamError::new(
-                "material.restitution",
-                self.material.restitution,
-                "allowed: 0 < restitution <= 1",
-            ));
-        }
-        params::non_negative("material.friction", self.material.friction.grain)?;
-        params::non_negative("walls.friction", self.material.friction.wall)?;
-        params::non_negative("pendulum.friction", self.material.friction.body)?;
-        params::positive("dt", self.dt)?;
+        self.material.validate(Some("pendulum.friction"))?;
+        self.integrator.validate()?;
         params::non_negative("settle_time", self.settle_time)?;
         if let Some(d) = self.duration {
             params::positive("duration", d)?;
@@ -430,10 +375,10 @@ pub struct PendulumSetup {
 pub fn pendulum_world(p: &PendulumParams) -> Result<PendulumSetup, ParamError> {
     p.validate()?;
     let mut world = World::new(WorldConfig {
-        dt: p.dt,
+        dt: p.integrator.dt,
         gravity: [0.0, -9.81],
         material: p.material.material(),
-        integrator: p.integrator.integrator(),
+        integrator: p.integrator.kind.integrator(),
         skin: None,
     });
     let r = p.grain_radius;
@@ -462,7 +407,7 @@ pub fn pendulum_world(p: &PendulumParams) -> Result<PendulumSetup, ParamError> {
     for w in regolith_engine::walls::open_box(0.0, p.bed_length, 0.0, top) {
         world.add_wall(w);
     }
-    crate::params::stable_dt(p.dt, &world)?;
+    crate::params::stable_dt(p.integrator.dt, &world)?;
     // The bar hanging straight down (angle 0), pivot at the middle of its top edge.
     let (hw, l) = (0.5 * p.width, p.length);
     let outline = [
@@ -481,8 +426,8 @@ pub fn pendulum_world(p: &PendulumParams) -> Result<PendulumSetup, ParamError> {
         p.bar_density,
         p.bar_thickness,
     )?;
-    let settle_steps = params::steps_of(p.settle_time, p.dt);
-    let ts = settle_steps as f64 * p.dt;
+    let settle_steps = params::steps_of(p.settle_time, p.integrator.dt);
+    let ts = settle_steps as f64 * p.integrator.dt;
     let omega = Schedule::from_table("pendulum.omega", &[(0.0, 0.0), (ts, 0.0), (ts, p.omega)])?;
     let c = shape.area.centroid;
     let bar = Body::pivoted(
@@ -502,89 +447,31 @@ pub fn pendulum_world(p: &PendulumParams) -> Result<PendulumSetup, ParamError> {
         pivot,
         surface,
         settle_steps,
-        drive_steps: params::steps_of(p.drive_duration(), p.dt),
-        sample_every: params::steps_of(p.output_interval, p.dt).max(1),
+        drive_steps: params::steps_of(p.drive_duration(), p.integrator.dt),
+        sample_every: params::steps_of(p.output_interval, p.integrator.dt).max(1),
         params: p.clone(),
     })
 }
 
-/// One row of the pendulum's `timeseries.csv` (the documented columns).
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
-pub struct PendulumRow {
-    /// Time since the drive started [s].
-    pub t: f64,
-    /// Bar angle from the downward vertical, counter-clockwise [rad].
-    pub angle: f64,
-    /// Bar angular velocity [rad/s].
-    pub omega: f64,
-    /// Driving torque [N m]: the torque the motor must add to keep omega constant against the
-    /// grains, minus the contact torque about the pivot (positive: along omega when the grains
-    /// resist). The bar's weight and inertia are not included (the seed subtracts the torque
-    /// spent before impact, tau_0, likewise).
-    pub torque: f64,
-    /// x of the reaction force: the sum of the grains' contact forces on the bar [N].
-    pub reaction_fx: f64,
-    /// y of the reaction force [N].
-    pub reaction_fy: f64,
-    /// Power the drive spends on the grains, torque x omega [W].
-    pub power: f64,
-    /// Grain-bar contacts carrying force (a grain touching two of the bar's circles counts
-    /// twice).
-    pub contacts: f64,
-    /// Largest single contact force anywhere [N].
-    pub max_contact_force: f64,
-    /// Grains whose contact-force resultant exceeds `observe.high_force`.
-    pub high_force_grains: f64,
-}
-
-impl PendulumRow {
-    /// Column names, in [`PendulumRow::to_vec`] order.
-    pub const COLUMNS: [&'static str; 10] = [
-        "t",
-        "angle",
-        "omega",
-        "torque",
-        "reaction_fx",
-        "reaction_fy",
-        "power",
-        "contacts",
-        "max_contact_force",
-        "high_force_grains",
-    ];
-
-    /// The row's values.
-    pub fn to_vec(&self) -> Vec<f64> {
-        vec![
-            self.t,
-            self.angle,
-            self.omega,
-            self.torque,
-            self.reaction_fx,
-            self.reaction_fy,
-            self.power,
-            self.contacts,
-            self.max_contact_force,
-            self.high_force_grains,
-        ]
-    }
-
-    /// The row of [`PendulumRow::to_vec`]'s values.
-    pub fn from_vec(v: &[f64]) -> Result<Self, StateError> {
-        let v: [f64; 10] = v
-            .try_into()
-            .map_err(|_| StateError(format!("a pendulum row has {} values, not 10", v.len())))?;
-        Ok(PendulumRow {
-            t: v[0],
-            angle: v[1],
-            omega: v[2],
-            torque: v[3],
-            reaction_fx: v[4],
-            reaction_fy: v[5],
-            power: v[6],
-            contacts: v[7],
-            max_contact_force: v[8],
-            high_force_grains: v[9],
-        })
+crate::row! {
+    /// One row of the pendulum's `timeseries.csv` (the documented columns).
+    pub struct PendulumRow("pendulum") {
+        t: "s", "time", "Time since the drive started.";
+        angle: "rad", "angle", "Bar angle from the downward vertical, counter-clockwise.";
+        omega: "rad/s", "angular velocity", "Bar angular velocity.";
+        torque: "N m", "driving torque",
+            "Driving torque: minus the grains' contact torque about the pivot (positive along \
+             omega when the grains resist; the bar's weight and inertia are not included).";
+        reaction_fx: "N", "reaction force x",
+            "x of the reaction force, the sum of the grains' contact forces on the bar.";
+        reaction_fy: "N", "reaction force y", "y of the reaction force.";
+        power: "W", "power", "Power the drive spends on the grains, torque x omega.";
+        contacts: "count", "contacts",
+            "Grain-bar contacts carrying force (a grain touching two of the bar's circles \
+             counts twice).";
+        max_contact_force: "N", "max contact force", "Largest single contact force in the world.";
+        high_force_grains: "count", "high-force grains",
+            "Grains whose contact-force resultant exceeds `observe.high_force`.";
     }
 }
 
@@ -693,26 +580,19 @@ pub fn sample(setup: &PendulumSetup, t: f64) -> PendulumRow {
 /// `on_sample` called at every sample of both phases. Never prints.
 pub fn run_pendulum(
     setup: PendulumSetup,
-    mut on_sample: impl FnMut(&Progress),
+    on_sample: impl FnMut(&Progress),
 ) -> Result<PendulumRun, SimError> {
-    let mut runner = PendulumRunner::new(setup);
-    while !runner.advance(u64::MAX, &mut on_sample)? {}
-    Ok(runner.finish())
+    PendulumRunner::run_whole(setup, on_sample)
 }
 
-/// A pendulum run in progress, advanced in pieces ([`run_pendulum`] runs it whole): what it
-/// keeps between steps is here, so that a checkpoint can save it.
-pub struct PendulumRunner {
+/// A pendulum run in progress, advanced in pieces ([`run_pendulum`] runs it whole).
+pub type PendulumRunner = PhasedRun<PendulumDrive>;
+
+/// The pendulum's part of a [`PhasedRun`]: its set-up and what its summary accumulates over
+/// every step of the drive (a checkpoint saves it).
+pub struct PendulumDrive {
     /// The world and its set-up.
     pub setup: PendulumSetup,
-    clock: std::time::Instant,
-    /// World step at which the settle phase ends.
-    until: u64,
-    /// World step at which the drive started, once it has.
-    start: Option<u64>,
-    /// Next drive iteration (0 takes the first row without stepping).
-    k: u64,
-    rows: Vec<PendulumRow>,
     s: PendulumSummary,
     /// Window sums (torque, force, power) and steps.
     sums: [f64; 3],
@@ -722,17 +602,10 @@ pub struct PendulumRunner {
     pend_n: u64,
 }
 
-impl PendulumRunner {
-    /// A run of `setup` that has not started.
-    pub fn new(setup: PendulumSetup) -> Self {
-        let until = setup.world.steps + setup.settle_steps;
-        PendulumRunner {
+impl From<PendulumSetup> for PendulumDrive {
+    fn from(setup: PendulumSetup) -> Self {
+        PendulumDrive {
             setup,
-            clock: std::time::Instant::now(),
-            until,
-            start: None,
-            k: 0,
-            rows: Vec::new(),
             s: PendulumSummary {
                 impact_time: f64::NAN,
                 peak_torque: f64::NEG_INFINITY,
@@ -744,97 +617,71 @@ impl PendulumRunner {
             pend_n: 0,
         }
     }
+}
 
-    /// Steps of the whole run and steps done so far.
-    pub fn progress(&self) -> (u64, u64) {
-        (
-            self.setup.settle_steps + self.setup.drive_steps,
-            self.setup.world.steps,
-        )
+impl Phases for PendulumDrive {
+    type Row = PendulumRow;
+    type Run = PendulumRun;
+    const TAG: &'static str = "pendulum";
+
+    fn world(&self) -> &World {
+        &self.setup.world
     }
 
-    /// Runs up to `n` iterations (a step each, and the drive's first sample); true once the
-    /// run is complete.
-    pub fn advance(
-        &mut self,
-        n: u64,
-        on_sample: &mut dyn FnMut(&Progress),
-    ) -> Result<bool, SimError> {
-        let total = self.setup.settle_steps + self.setup.drive_steps;
-        let every = self.setup.sample_every;
-        let mut budget = n;
-        if self.start.is_none() {
-            let world = &mut self.setup.world;
-            if !settle_within(world, self.until, &mut budget, every, total, on_sample)? {
-                return Ok(false);
-            }
-            self.start = Some(self.setup.world.steps);
-        }
-        let start = self.start.expect("the drive has started");
-        let dt = self.setup.params.dt;
-        let setup = &mut self.setup;
-        let s = &mut self.s;
-        while self.k <= setup.drive_steps {
-            if budget == 0 {
-                return Ok(false);
-            }
-            budget -= 1;
-            let k = self.k;
-            self.k += 1;
-            if k > 0 {
-                setup.world.step()?;
-            }
-            let t = (setup.world.steps - start) as f64 * dt;
-            let b = &setup.world.bodies[setup.bar.0];
-            let torque = -b.contact_torque_about(setup.pivot);
-            let f = b.contact_force;
-            let touching = f[0] != 0.0 || f[1] != 0.0;
-            if torque > s.peak_torque {
-                s.peak_torque = torque;
-                s.peak_torque_time = t;
-            }
-            if touching && s.impact_time.is_nan() {
-                s.impact_time = t;
-            }
-            if !s.impact_time.is_nan() {
-                self.pend[0] += torque;
-                self.pend[1] += (f[0] * f[0] + f[1] * f[1]).sqrt();
-                self.pend[2] += torque * b.omega;
-                self.pend_n += 1;
-                if touching {
-                    for (a, p) in self.sums.iter_mut().zip(self.pend) {
-                        *a += p;
-                    }
-                    self.n_win += self.pend_n;
-                    (self.pend, self.pend_n) = ([0.0; 3], 0);
-                    s.last_contact_time = t;
-                }
-            }
-            let sampled = k.is_multiple_of(every);
-            if touching || sampled {
-                let row = sample(setup, t);
-                if row.high_force_grains > s.peak_high_force_grains {
-                    s.peak_high_force_grains = row.high_force_grains;
-                    s.peak_high_force_time = t;
-                }
-                if sampled {
-                    let values = row.to_vec();
-                    self.rows.push(row);
-                    on_sample(&Progress {
-                        world: &setup.world,
-                        phase: Phase::Drive,
-                        step: setup.world.steps,
-                        total_steps: total,
-                        row: Some(&values),
-                    });
-                }
-            }
-        }
-        Ok(true)
+    fn world_mut(&mut self) -> &mut World {
+        &mut self.setup.world
     }
 
-    /// The finished run: its rows and summary.
-    pub fn finish(self) -> PendulumRun {
+    fn plan(&self) -> Plan {
+        let s = &self.setup;
+        Plan {
+            settle_steps: s.settle_steps,
+            drive_steps: s.drive_steps,
+            total_steps: s.settle_steps + s.drive_steps,
+            sample_every: s.sample_every,
+            dt: s.params.integrator.dt,
+        }
+    }
+
+    fn measure(&mut self, _k: u64, t: f64, sampled: bool) -> Option<PendulumRow> {
+        let (setup, s) = (&self.setup, &mut self.s);
+        let b = &setup.world.bodies[setup.bar.0];
+        let torque = -b.contact_torque_about(setup.pivot);
+        let f = b.contact_force;
+        let touching = f[0] != 0.0 || f[1] != 0.0;
+        if torque > s.peak_torque {
+            s.peak_torque = torque;
+            s.peak_torque_time = t;
+        }
+        if touching && s.impact_time.is_nan() {
+            s.impact_time = t;
+        }
+        if !s.impact_time.is_nan() {
+            self.pend[0] += torque;
+            self.pend[1] += (f[0] * f[0] + f[1] * f[1]).sqrt();
+            self.pend[2] += torque * b.omega;
+            self.pend_n += 1;
+            if touching {
+                for (a, p) in self.sums.iter_mut().zip(self.pend) {
+                    *a += p;
+                }
+                self.n_win += self.pend_n;
+                (self.pend, self.pend_n) = ([0.0; 3], 0);
+                s.last_contact_time = t;
+            }
+        }
+        if !(touching || sampled) {
+            return None;
+        }
+        let row = sample(setup, t);
+        if row.high_force_grains > s.peak_high_force_grains {
+            s.peak_high_force_grains = row.high_force_grains;
+            s.peak_high_force_time = t;
+        }
+        sampled.then_some(row)
+    }
+
+    fn finish(self, rows: Vec<PendulumRow>, _start: Option<u64>, wall: f64) -> PendulumRun {
         let mut s = self.s;
         if self.n_win > 0 {
             let n = self.n_win as f64;
@@ -844,24 +691,11 @@ impl PendulumRunner {
         }
         s.grains = self.setup.world.grain_count();
         s.steps = self.setup.world.steps;
-        s.wall_seconds = self.clock.elapsed().as_secs_f64();
-        PendulumRun {
-            rows: self.rows,
-            summary: s,
-        }
+        s.wall_seconds = wall;
+        PendulumRun { rows, summary: s }
     }
 
-    /// Writes the run so far (checkpoints).
-    pub fn save_state(&self, w: &mut StateWriter) {
-        w.tag("pendulum");
-        self.setup.world.save_state(w);
-        w.bool(self.start.is_some());
-        w.u64(self.start.unwrap_or(0));
-        w.u64(self.k);
-        w.usize(self.rows.len());
-        for r in &self.rows {
-            w.f64s(&r.to_vec());
-        }
+    fn save_state(&self, w: &mut StateWriter) {
         let s = &self.s;
         w.f64n(&[
             s.impact_time,
@@ -877,19 +711,7 @@ impl PendulumRunner {
         w.u64(self.pend_n);
     }
 
-    /// Reads what [`PendulumRunner::save_state`] wrote into a runner of a set-up freshly
-    /// built from the same parameters.
-    pub fn load_state(&mut self, r: &mut StateReader) -> Result<(), StateError> {
-        r.tag("pendulum")?;
-        self.setup.world.load_state(r)?;
-        let started = r.bool()?;
-        let start = r.u64()?;
-        self.start = started.then_some(start);
-        self.k = r.u64()?;
-        let n = r.usize()?;
-        self.rows = (0..n)
-            .map(|_| PendulumRow::from_vec(&r.f64s()?))
-            .collect::<Result<_, StateError>>()?;
+    fn load_state(&mut self, r: &mut StateReader) -> Result<(), StateError> {
         let s = &mut self.s;
         [
             s.impact_time,
@@ -904,5 +726,14 @@ impl PendulumRunner {
         self.pend = r.f64n()?;
         self.pend_n = r.u64()?;
         Ok(())
+    }
+}
+
+impl Finished for PendulumRun {
+    fn rows(&self) -> Vec<Vec<f64>> {
+        self.rows.iter().map(|r| r.to_vec()).collect()
+    }
+    fn summary(&self) -> Vec<(&'static str, f64)> {
+        self.summary.entries()
     }
 }

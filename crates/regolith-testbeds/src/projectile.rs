@@ -43,16 +43,16 @@
 //!
 //! Entry points for the CLI: [`ProjectileParams`], [`projectile_world`], [`run_projectile`].
 
-use crate::params::{
-    self, settle_within, ContactModel, IntegratorKind, ParamError, Phase, Progress,
-};
+use crate::material::{IntegratorParams, MaterialParams};
+use crate::params::{self, ContactModel, ParamError, Progress};
+use crate::phased::{Finished, Next, PhasedRun, Phases, Plan};
 use crate::shapes::Packing;
 use regolith_engine::bodies::{Body, BodyCircle, BodyId};
-use regolith_engine::contact::{Damping, Friction, Rolling};
+use regolith_engine::contact::Friction;
 use regolith_engine::grains::Grain;
 use regolith_engine::state::{StateError, StateReader, StateWriter};
 use regolith_engine::walls::open_box;
-use regolith_engine::world::{Material, SimError, World, WorldConfig};
+use regolith_engine::world::{SimError, World, WorldConfig};
 
 /// Everything a projectile run needs; `Default` is the set-up described in the module notes.
 #[derive(Clone, Debug, PartialEq)]
@@ -77,8 +77,6 @@ pub struct ProjectileParams {
     /// `bed.bidisperse`: with [`Packing::Random`], radii are `radius_min` or `grain_radius`,
     /// equally likely (false: uniform between them).
     pub bidisperse: bool,
-    /// `material.density` of the grains [kg/m^3] (1140, nylon).
-    pub grain_density: f64,
     /// `thickness` of the grain disks [m] (0.004 = 4r/3: a disk has the sphere's mass).
     pub thickness: f64,
     /// `projectile.radius` [m] (0.005).
@@ -95,24 +93,12 @@ pub struct ProjectileParams {
     pub gap: f64,
     /// `projectile.x` of release, from the left wall [m]; `None`: the middle of the box.
     pub x: Option<f64>,
-    /// `material.kn` [N/m] (7.1e6, see the module notes).
-    pub kn: f64,
-    /// `material.kt` [N/m] (0.75 K_n).
-    pub kt: f64,
-    /// `material.model`: the contact law ([`ContactModel::LINEAR`]).
-    pub model: ContactModel,
-    /// `material.young` of the Hertz-Mindlin law [Pa] (3e9, nylon).
-    pub young: f64,
-    /// `material.poisson` of the Hertz-Mindlin law (0.4, nylon).
-    pub poisson: f64,
-    /// `integrator` of the grains and the ball ([`IntegratorKind::SYMPLECTIC_EULER`]).
-    pub integrator: IntegratorKind,
-    /// `material.restitution` (0.8).
-    pub restitution: f64,
-    /// Friction grain-grain, grain-wall, grain-projectile (0.25, 0.3, 0.3).
-    pub friction: Friction,
-    /// `dt` [s] (8e-7).
-    pub dt: f64,
+    /// Nylon grains (see the module notes): density 1140 kg/m^3, linear law with K_n =
+    /// 7.1e6 N/m and K_t = 0.75 K_n, E = 3 GPa and nu = 0.4 for Hertz-Mindlin, restitution
+    /// 0.8, friction grain-grain, grain-wall, grain-projectile 0.25, 0.3, 0.3.
+    pub material: MaterialParams,
+    /// `integrator` of the grains and the ball (symplectic Euler) and `dt` [s] (8e-7).
+    pub integrator: IntegratorParams,
     /// `settle_time` before the release [s] (0.005: the lattice is built in contact).
     pub settle_time: f64,
     /// `duration` after the release [s] (0.04: the seed shows 0-30 ms).
@@ -139,7 +125,6 @@ impl Default for ProjectileParams {
             radius_min: None,
             seed: 1,
             bidisperse: false,
-            grain_density: 1140.0,
             thickness: 0.004,
             projectile_radius: 0.005,
             projectile_density: 7850.0,
@@ -147,19 +132,22 @@ impl Default for ProjectileParams {
             speed: 3.0,
             gap: 5e-4,
             x: None,
-            kn,
-            kt: kn * 2.0 * (1.0 - 0.4) / (2.0 - 0.4),
-            model: ContactModel::LINEAR,
-            young: 3.0e9,
-            poisson: 0.4,
-            integrator: IntegratorKind::SYMPLECTIC_EULER,
-            restitution: 0.8,
-            friction: Friction {
-                grain: 0.25,
-                wall: 0.3,
-                body: 0.3,
+            material: MaterialParams {
+                density: 1140.0,
+                model: ContactModel::LINEAR,
+                kn,
+                kt: kn * 2.0 * (1.0 - 0.4) / (2.0 - 0.4),
+                young: 3.0e9,
+                poisson: 0.4,
+                restitution: 0.8,
+                friction: Friction {
+                    grain: 0.25,
+                    wall: 0.3,
+                    body: 0.3,
+                },
+                rolling_friction: 0.0,
             },
-            dt: 8e-7,
+            integrator: IntegratorParams::symplectic_euler(8e-7),
             settle_time: 0.005,
             duration: 0.04,
             output_interval: 2e-4,
@@ -231,7 +219,7 @@ impl ProjectileParams {
 
     /// Mass of a grain [kg].
     pub fn grain_mass(&self) -> f64 {
-        self.grain_density * std::f64::consts::PI * self.grain_radius.powi(2) * self.thickness
+        self.material.density * std::f64::consts::PI * self.grain_radius.powi(2) * self.thickness
     }
 
     /// Checks every key; the first problem names its key, value and allowed range.
@@ -275,7 +263,7 @@ impl ProjectileParams {
                 ));
             }
         }
-        params::positive("material.density", self.grain_density)?;
+        params::positive("material.density", self.material.density)?;
         params::positive("thickness", self.thickness)?;
         params::positive("projectile.radius", self.projectile_radius)?;
         if self.projectile_radius >= 0.5 * self.box_width() {
@@ -304,20 +292,8 @@ impl ProjectileParams {
                 ));
             }
         }
-        params::positive("material.kn", self.kn)?;
-        params::non_negative("material.kt", self.kt)?;
-        params::hertz_material(self.young, self.poisson)?;
-        if !(self.restitution > 0.0 && self.restitution <= 1.0) {
-            return Err(ParamError::new(
-                "material.restitution",
-                self.restitution,
-                "allowed: 0 < restitution <= 1",
-            ));
-        }
-        params::non_negative("material.friction", self.friction.grain)?;
-        params::non_negative("walls.friction", self.friction.wall)?;
-        params::non_negative("projectile.friction", self.friction.body)?;
-        params::positive("dt", self.dt)?;
+        self.material.validate(Some("projectile.friction"))?;
+        self.integrator.validate()?;
         params::non_negative("settle_time", self.settle_time)?;
         params::positive("duration", self.duration)?;
         params::positive("output.interval", self.output_interval)?;
@@ -411,20 +387,10 @@ fn poured_bed(p: &ProjectileParams) -> Vec<([f64; 2], f64)> {
 pub fn projectile_world(p: &ProjectileParams) -> Result<ProjectileSetup, ParamError> {
     p.validate()?;
     let mut world = World::new(WorldConfig {
-        dt: p.dt,
+        dt: p.integrator.dt,
         gravity: [0.0, -9.81],
-        material: Material {
-            model: p.model.law(
-                p.kn,
-                p.kt,
-                p.young,
-                p.poisson,
-                Damping::from_restitution(p.restitution),
-            ),
-            friction: p.friction,
-            rolling: Rolling::NONE,
-        },
-        integrator: p.integrator.integrator(),
+        material: p.material.material(),
+        integrator: p.integrator.kind.integrator(),
         skin: None,
     });
     let grains = if p.packing == Packing::Random {
@@ -438,7 +404,7 @@ pub fn projectile_world(p: &ProjectileParams) -> Result<ProjectileSetup, ParamEr
             vel: [0.0; 2],
             omega: 0.0,
             radius,
-            mass: p.grain_density * std::f64::consts::PI * radius * radius * p.thickness,
+            mass: p.material.grain_mass(radius, p.thickness),
         });
     }
     let width = p.box_width();
@@ -446,7 +412,7 @@ pub fn projectile_world(p: &ProjectileParams) -> Result<ProjectileSetup, ParamEr
     for w in open_box(0.0, width, 0.0, 4.0 * surface) {
         world.add_wall(w);
     }
-    crate::params::stable_dt(p.dt, &world)?;
+    crate::params::stable_dt(p.integrator.dt, &world)?;
     let rp = p.projectile_radius;
     let mp = p.projectile_mass();
     let mut ball = Body::new(
@@ -465,81 +431,27 @@ pub fn projectile_world(p: &ProjectileParams) -> Result<ProjectileSetup, ParamEr
         world,
         projectile,
         surface,
-        settle_steps: params::steps_of(p.settle_time, p.dt),
-        drive_steps: params::steps_of(p.duration, p.dt),
-        sample_every: params::steps_of(p.output_interval, p.dt).max(1),
+        settle_steps: params::steps_of(p.settle_time, p.integrator.dt),
+        drive_steps: params::steps_of(p.duration, p.integrator.dt),
+        sample_every: params::steps_of(p.output_interval, p.integrator.dt).max(1),
         params: p.clone(),
     })
 }
 
-/// One row of the projectile's `timeseries.csv`.
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
-pub struct ProjectileRow {
-    /// Time since the release [s].
-    pub t: f64,
-    /// Projectile centre x [m].
-    pub x: f64,
-    /// Projectile centre y [m].
-    pub y: f64,
-    /// Velocity x [m/s].
-    pub vx: f64,
-    /// Velocity y [m/s].
-    pub vy: f64,
-    /// Speed [m/s].
-    pub speed: f64,
-    /// Depth of the projectile's lowest point below the initial surface [m] (negative above).
-    pub penetration: f64,
-    /// Contact force on the projectile, magnitude [N].
-    pub contact_force: f64,
-    /// Kinetic energy (translation and rotation) of the grains [J].
-    pub grain_kinetic_energy: f64,
-}
-
-impl ProjectileRow {
-    /// Column names, in [`ProjectileRow::to_vec`] order.
-    pub const COLUMNS: [&'static str; 9] = [
-        "t",
-        "x",
-        "y",
-        "vx",
-        "vy",
-        "speed",
-        "penetration",
-        "contact_force",
-        "grain_kinetic_energy",
-    ];
-
-    /// The row's values.
-    pub fn to_vec(&self) -> Vec<f64> {
-        vec![
-            self.t,
-            self.x,
-            self.y,
-            self.vx,
-            self.vy,
-            self.speed,
-            self.penetration,
-            self.contact_force,
-            self.grain_kinetic_energy,
-        ]
-    }
-
-    /// The row of [`ProjectileRow::to_vec`]'s values.
-    pub fn from_vec(v: &[f64]) -> Result<Self, StateError> {
-        let v: [f64; 9] = v
-            .try_into()
-            .map_err(|_| StateError(format!("a projectile row has {} values, not 9", v.len())))?;
-        Ok(ProjectileRow {
-            t: v[0],
-            x: v[1],
-            y: v[2],
-            vx: v[3],
-            vy: v[4],
-            speed: v[5],
-            penetration: v[6],
-            contact_force: v[7],
-            grain_kinetic_energy: v[8],
-        })
+crate::row! {
+    /// One row of the projectile's `timeseries.csv`.
+    pub struct ProjectileRow("projectile") {
+        t: "s", "time", "Time since the release.";
+        x: "m", "x", "Projectile centre x.";
+        y: "m", "y", "Projectile centre y.";
+        vx: "m/s", "velocity x", "Projectile velocity x.";
+        vy: "m/s", "velocity y", "Projectile velocity y.";
+        speed: "m/s", "speed", "Projectile speed.";
+        penetration: "m", "penetration",
+            "Depth of the projectile's lowest point below the initial surface (negative above).";
+        contact_force: "N", "contact force", "Magnitude of the contact force on the projectile.";
+        grain_kinetic_energy: "J", "grain kinetic energy",
+            "Kinetic energy of the grains, translation and rotation.";
     }
 }
 
@@ -630,40 +542,26 @@ fn sample(setup: &ProjectileSetup, t: f64) -> ProjectileRow {
 /// `on_sample` called at every sample of both phases. Never prints.
 pub fn run_projectile(
     setup: ProjectileSetup,
-    mut on_sample: impl FnMut(&Progress),
+    on_sample: impl FnMut(&Progress),
 ) -> Result<ProjectileRun, SimError> {
-    let mut runner = ProjectileRunner::new(setup);
-    while !runner.advance(u64::MAX, &mut on_sample)? {}
-    Ok(runner.finish())
+    ProjectileRunner::run_whole(setup, on_sample)
 }
 
-/// A projectile run in progress, advanced in pieces ([`run_projectile`] runs it whole): what
-/// it keeps between steps is here, so that a checkpoint can save it.
-pub struct ProjectileRunner {
+/// A projectile run in progress, advanced in pieces ([`run_projectile`] runs it whole).
+pub type ProjectileRunner = PhasedRun<ProjectileFlight>;
+
+/// The projectile's part of a [`PhasedRun`]: its set-up and what its summary accumulates
+/// over every step of the flight (a checkpoint saves it).
+pub struct ProjectileFlight {
     /// The world and its set-up.
     pub setup: ProjectileSetup,
-    clock: std::time::Instant,
-    /// World step at which the settle phase ends.
-    until: u64,
-    /// World step of the launch, once it happened.
-    start: Option<u64>,
-    /// Next drive iteration (0 takes the first row without stepping).
-    k: u64,
-    rows: Vec<ProjectileRow>,
     s: ProjectileSummary,
 }
 
-impl ProjectileRunner {
-    /// A run of `setup` that has not started.
-    pub fn new(setup: ProjectileSetup) -> Self {
-        let until = setup.world.steps + setup.settle_steps;
-        ProjectileRunner {
+impl From<ProjectileSetup> for ProjectileFlight {
+    fn from(setup: ProjectileSetup) -> Self {
+        ProjectileFlight {
             setup,
-            clock: std::time::Instant::now(),
-            until,
-            start: None,
-            k: 0,
-            rows: Vec::new(),
             s: ProjectileSummary {
                 impact_speed: f64::NAN,
                 impact_time: f64::NAN,
@@ -673,85 +571,34 @@ impl ProjectileRunner {
             },
         }
     }
+}
 
-    /// Steps of the whole run and steps done so far.
-    pub fn progress(&self) -> (u64, u64) {
-        (
-            self.setup.settle_steps + self.setup.drive_steps,
-            self.setup.world.steps,
-        )
+impl Phases for ProjectileFlight {
+    type Row = ProjectileRow;
+    type Run = ProjectileRun;
+    const TAG: &'static str = "projectile";
+
+    fn world(&self) -> &World {
+        &self.setup.world
     }
 
-    /// Runs up to `n` iterations (a step each, and the drive's first sample); true once the
-    /// run is complete.
-    pub fn advance(
-        &mut self,
-        n: u64,
-        on_sample: &mut dyn FnMut(&Progress),
-    ) -> Result<bool, SimError> {
-        let total = self.setup.settle_steps + self.setup.drive_steps;
-        let every = self.setup.sample_every;
-        let mut budget = n;
-        if self.start.is_none() {
-            let world = &mut self.setup.world;
-            if !settle_within(world, self.until, &mut budget, every, total, on_sample)? {
-                return Ok(false);
-            }
-            self.launch();
+    fn world_mut(&mut self) -> &mut World {
+        &mut self.setup.world
+    }
+
+    fn plan(&self) -> Plan {
+        let s = &self.setup;
+        Plan {
+            settle_steps: s.settle_steps,
+            drive_steps: s.drive_steps,
+            total_steps: s.settle_steps + s.drive_steps,
+            sample_every: s.sample_every,
+            dt: s.params.integrator.dt,
         }
-        let start = self.start.expect("launched");
-        let dt = self.setup.params.dt;
-        let setup = &mut self.setup;
-        let s = &mut self.s;
-        while self.k <= setup.drive_steps {
-            if budget == 0 {
-                return Ok(false);
-            }
-            budget -= 1;
-            let k = self.k;
-            self.k += 1;
-            if k > 0 {
-                setup.world.step()?;
-            }
-            let t = (setup.world.steps - start) as f64 * dt;
-            let b = &setup.world.bodies[setup.projectile.0];
-            let depth = setup.surface - (b.pos[1] - setup.params.projectile_radius);
-            s.max_penetration = s.max_penetration.max(depth);
-            let touching = b.contact_force != [0.0, 0.0];
-            if touching && s.impact_speed.is_nan() {
-                s.impact_speed = (b.vel[0].powi(2) + b.vel[1].powi(2)).sqrt();
-                s.impact_time = t;
-            }
-            let [fx, fy] = b.contact_force;
-            let force = (fx * fx + fy * fy).sqrt();
-            if force > s.peak_force {
-                s.peak_force = force;
-                s.peak_time = t;
-            }
-            let p = &setup.params;
-            if (p.drag_from..=p.drag_to).contains(&depth) && b.vel[1] < 0.0 {
-                s.drag_force += force;
-                s.drag_speed += b.vel[0].powi(2) + b.vel[1].powi(2);
-                s.drag_steps += 1.0;
-            }
-            if k.is_multiple_of(every) {
-                let row = sample(setup, t);
-                let values = row.to_vec();
-                self.rows.push(row);
-                on_sample(&Progress {
-                    world: &setup.world,
-                    phase: Phase::Drive,
-                    step: setup.world.steps,
-                    total_steps: total,
-                    row: Some(&values),
-                });
-            }
-        }
-        Ok(true)
     }
 
     /// The launch: the ball gets its speed and its weight (work done on it).
-    fn launch(&mut self) {
+    fn settled(&mut self) -> Next {
         let setup = &mut self.setup;
         if setup.params.packing == Packing::Random {
             // A poured bed's surface is where it settled (the mean of its columns); the ball
@@ -779,14 +626,38 @@ impl ProjectileRunner {
         if let Some(before) = before {
             setup.world.book_work_done_by_hand(&before);
         }
-        self.start = Some(setup.world.steps);
+        Next::Drive
     }
 
-    /// The finished run: its rows and summary.
-    pub fn finish(self) -> ProjectileRun {
+    fn measure(&mut self, _k: u64, t: f64, sampled: bool) -> Option<ProjectileRow> {
+        let (setup, s) = (&self.setup, &mut self.s);
+        let b = &setup.world.bodies[setup.projectile.0];
+        let depth = setup.surface - (b.pos[1] - setup.params.projectile_radius);
+        s.max_penetration = s.max_penetration.max(depth);
+        let touching = b.contact_force != [0.0, 0.0];
+        if touching && s.impact_speed.is_nan() {
+            s.impact_speed = (b.vel[0].powi(2) + b.vel[1].powi(2)).sqrt();
+            s.impact_time = t;
+        }
+        let [fx, fy] = b.contact_force;
+        let force = (fx * fx + fy * fy).sqrt();
+        if force > s.peak_force {
+            s.peak_force = force;
+            s.peak_time = t;
+        }
+        let p = &setup.params;
+        if (p.drag_from..=p.drag_to).contains(&depth) && b.vel[1] < 0.0 {
+            s.drag_force += force;
+            s.drag_speed += b.vel[0].powi(2) + b.vel[1].powi(2);
+            s.drag_steps += 1.0;
+        }
+        sampled.then(|| sample(setup, t))
+    }
+
+    fn finish(self, rows: Vec<ProjectileRow>, start: Option<u64>, wall: f64) -> ProjectileRun {
         let setup = &self.setup;
-        let start = self.start.unwrap_or(setup.world.steps);
-        let dt = setup.params.dt;
+        let start = start.unwrap_or(setup.world.steps);
+        let dt = setup.params.integrator.dt;
         let mut s = self.s;
         let last = sample(setup, (setup.world.steps - start) as f64 * dt);
         s.final_speed = last.speed;
@@ -802,24 +673,11 @@ impl ProjectileRunner {
         }
         s.grains = setup.world.grain_count();
         s.steps = setup.world.steps;
-        s.wall_seconds = self.clock.elapsed().as_secs_f64();
-        ProjectileRun {
-            rows: self.rows,
-            summary: s,
-        }
+        s.wall_seconds = wall;
+        ProjectileRun { rows, summary: s }
     }
 
-    /// Writes the run so far (checkpoints).
-    pub fn save_state(&self, w: &mut StateWriter) {
-        w.tag("projectile");
-        self.setup.world.save_state(w);
-        w.bool(self.start.is_some());
-        w.u64(self.start.unwrap_or(0));
-        w.u64(self.k);
-        w.usize(self.rows.len());
-        for r in &self.rows {
-            w.f64s(&r.to_vec());
-        }
+    fn save_state(&self, w: &mut StateWriter) {
         let s = &self.s;
         w.f64n(&[
             s.impact_speed,
@@ -834,19 +692,7 @@ impl ProjectileRunner {
         ]);
     }
 
-    /// Reads what [`ProjectileRunner::save_state`] wrote into a runner of a set-up freshly
-    /// built from the same parameters.
-    pub fn load_state(&mut self, r: &mut StateReader) -> Result<(), StateError> {
-        r.tag("projectile")?;
-        self.setup.world.load_state(r)?;
-        let started = r.bool()?;
-        let start = r.u64()?;
-        self.start = started.then_some(start);
-        self.k = r.u64()?;
-        let n = r.usize()?;
-        self.rows = (0..n)
-            .map(|_| ProjectileRow::from_vec(&r.f64s()?))
-            .collect::<Result<_, StateError>>()?;
+    fn load_state(&mut self, r: &mut StateReader) -> Result<(), StateError> {
         let s = &mut self.s;
         [
             s.impact_speed,
@@ -860,5 +706,14 @@ impl ProjectileRunner {
             self.setup.surface,
         ] = r.f64n()?;
         Ok(())
+    }
+}
+
+impl Finished for ProjectileRun {
+    fn rows(&self) -> Vec<Vec<f64>> {
+        self.rows.iter().map(|r| r.to_vec()).collect()
+    }
+    fn summary(&self) -> Vec<(&'static str, f64)> {
+        self.summary.entries()
     }
 }

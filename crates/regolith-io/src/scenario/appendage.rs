@@ -166,7 +166,7 @@ macro_rules! integrator {
             "integrator",
             "symplectic_euler | velocity_verlet | forward_euler | gear",
             IntegratorKind,
-            integrator
+            integrator.kind
         )
     };
 }
@@ -191,7 +191,7 @@ fn pendulum_fields() -> Vec<Field<PendulumParams>> {
         real!(
             "dt",
             "time step [s] (0.15 of the critical step of a 3.5 mm disk)",
-            dt
+            integrator.dt
         ),
         integrator!(),
         real!(
@@ -322,7 +322,7 @@ fn pendulum_fields() -> Vec<Field<PendulumParams>> {
 
 fn projectile_fields() -> Vec<Field<ProjectileParams>> {
     vec![
-        real!("dt", "time step [s]", dt),
+        real!("dt", "time step [s]", integrator.dt),
         integrator!(),
         real!(
             "settle_time",
@@ -388,37 +388,37 @@ fn projectile_fields() -> Vec<Field<ProjectileParams>> {
             radius_min => |p: &ProjectileParams| p.radius_min.unwrap_or(p.grain_radius)
         ),
         integer!("bed.seed", "random seed of the radii", seed),
-        real!("material.density", "nylon grains [kg/m^3]", grain_density),
+        real!("material.density", "nylon grains [kg/m^3]", material.density),
         keyword!(
             "material.model",
             "contact law: linear (kn, kt) | hertz_mindlin (young, poisson)",
             ContactModel,
-            model
+            material.model
         ),
         real!(
             "material.kn",
             "normal stiffness [N/m] (see the projectile module)",
-            kn
+            material.kn
         ),
-        real!("material.kt", "tangential stiffness [N/m]", kt),
+        real!("material.kt", "tangential stiffness [N/m]", material.kt),
         real!(
             "material.young",
             "Young's modulus [Pa] (hertz_mindlin): nylon",
-            young
+            material.young
         ),
         real!(
             "material.poisson",
             "Poisson's ratio (hertz_mindlin), in (-1, 0.5]: nylon",
-            poisson
+            material.poisson
         ),
-        real!("material.restitution", "head-on restitution", restitution),
-        real!("material.friction", "grain-grain friction", friction.grain),
+        real!("material.restitution", "head-on restitution", material.restitution),
+        real!("material.friction", "grain-grain friction", material.friction.grain),
         real!(
             "material.body_friction",
             "grain-projectile friction",
-            friction.body
+            material.friction.body
         ),
-        real!("walls.friction", "grain-wall friction", friction.wall),
+        real!("walls.friction", "grain-wall friction", material.friction.wall),
         real!(
             "projectile.radius",
             "steel ball radius [m]",
@@ -473,7 +473,7 @@ fn column_fields() -> Vec<Field<ColumnParams>> {
         real!(
             "dt",
             "time step [s] (0.16 of the critical step of the lightest grain)",
-            dt
+            integrator.dt
         ),
         integrator!(),
         optional_real!(
@@ -521,36 +521,48 @@ fn column_fields() -> Vec<Field<ColumnParams>> {
             radius_max
         ),
         integer!("bed.seed", "random seed of the fill", seed),
-        real!("material.density", "glass-like grains [kg/m^3]", density),
+        real!(
+            "material.density",
+            "glass-like grains [kg/m^3]",
+            material.density
+        ),
         keyword!(
             "material.model",
             "contact law: linear (kn, kt) | hertz_mindlin (young, poisson)",
             ContactModel,
-            model
+            material.model
         ),
-        real!("material.kn", "normal stiffness [N/m]", kn),
-        real!("material.kt", "tangential stiffness [N/m]", kt),
+        real!("material.kn", "normal stiffness [N/m]", material.kn),
+        real!("material.kt", "tangential stiffness [N/m]", material.kt),
         real!(
             "material.young",
             "Young's modulus [Pa] (hertz_mindlin): as soft as kn, see the column module",
-            young
+            material.young
         ),
         real!(
             "material.poisson",
             "Poisson's ratio (hertz_mindlin), in (-1, 0.5]",
-            poisson
+            material.poisson
         ),
-        real!("material.restitution", "head-on restitution", restitution),
-        real!("material.friction", "grain-grain friction", friction.grain),
+        real!(
+            "material.restitution",
+            "head-on restitution",
+            material.restitution
+        ),
+        real!(
+            "material.friction",
+            "grain-grain friction",
+            material.friction.grain
+        ),
         real!(
             "material.rolling_friction",
             "rolling friction mu_r (0: none)",
-            rolling_friction
+            material.rolling_friction
         ),
         real!(
             "walls.friction",
             "grain-wall and floor friction",
-            friction.wall
+            material.friction.wall
         ),
     ]
 }
@@ -958,9 +970,9 @@ impl Appendage {
     /// Time step and `output.interval` [s].
     pub fn timing(&self) -> (f64, f64) {
         match self {
-            Appendage::Pendulum(p) => (p.dt, p.output_interval),
-            Appendage::Projectile(p) => (p.dt, p.output_interval),
-            Appendage::Column(p) => (p.dt, p.output_interval),
+            Appendage::Pendulum(p) => (p.integrator.dt, p.output_interval),
+            Appendage::Projectile(p) => (p.integrator.dt, p.output_interval),
+            Appendage::Column(p) => (p.integrator.dt, p.output_interval),
         }
     }
 

@@ -7,6 +7,7 @@ use regolith_engine::state::{StateError, StateReader, StateWriter};
 use regolith_testbeds::column::ProfileRow;
 use regolith_testbeds::params::{Phase, Progress, RunError};
 use regolith_testbeds::pendulum::{self, PendulumRunner};
+use regolith_testbeds::phased;
 use regolith_testbeds::projectile::{self, ProjectileRunner};
 use regolith_testbeds::testbed::{not_resumable, rate, Figure, RunFacts, Sink, TestBed};
 
@@ -43,87 +44,36 @@ impl Calls {
 }
 
 /// A pendulum or projectile run in progress (the kinds that checkpoint).
-enum Runner {
-    Pendulum(PendulumRunner),
-    Projectile(ProjectileRunner),
+type Runner = Box<dyn phased::Runner>;
+
+/// A fresh run of `appendage`, `prepare` seeing its world first; `None`: a kind that runs
+/// whole (the column).
+fn new_runner(
+    appendage: &Appendage,
+    prepare: impl FnOnce(&mut regolith_engine::World),
+) -> Result<Option<Runner>, RunError> {
+    Ok(match appendage {
+        Appendage::Pendulum(p) => {
+            let mut setup = pendulum::pendulum_world(p)?;
+            prepare(&mut setup.world);
+            Some(Box::new(PendulumRunner::new(setup)))
+        }
+        Appendage::Projectile(p) => {
+            let mut setup = projectile::projectile_world(p)?;
+            prepare(&mut setup.world);
+            Some(Box::new(ProjectileRunner::new(setup)))
+        }
+        Appendage::Column(_) => None,
+    })
 }
 
-impl Runner {
-    /// A fresh run of `appendage`, `prepare` seeing its world first; `None`: a kind that runs
-    /// whole (the column).
-    fn new(
-        appendage: &Appendage,
-        prepare: impl FnOnce(&mut regolith_engine::World),
-    ) -> Result<Option<Runner>, RunError> {
-        Ok(match appendage {
-            Appendage::Pendulum(p) => {
-                let mut setup = pendulum::pendulum_world(p)?;
-                prepare(&mut setup.world);
-                Some(Runner::Pendulum(PendulumRunner::new(setup)))
-            }
-            Appendage::Projectile(p) => {
-                let mut setup = projectile::projectile_world(p)?;
-                prepare(&mut setup.world);
-                Some(Runner::Projectile(ProjectileRunner::new(setup)))
-            }
-            Appendage::Column(_) => None,
-        })
-    }
-
-    fn world_mut(&mut self) -> &mut regolith_engine::World {
-        match self {
-            Runner::Pendulum(r) => &mut r.setup.world,
-            Runner::Projectile(r) => &mut r.setup.world,
-        }
-    }
-
-    fn progress(&self) -> (u64, u64) {
-        match self {
-            Runner::Pendulum(r) => r.progress(),
-            Runner::Projectile(r) => r.progress(),
-        }
-    }
-
-    fn advance(&mut self, n: u64, on: &mut dyn FnMut(&Progress)) -> Result<bool, RunError> {
-        Ok(match self {
-            Runner::Pendulum(r) => r.advance(n, on)?,
-            Runner::Projectile(r) => r.advance(n, on)?,
-        })
-    }
-
-    fn save_state(&self, w: &mut StateWriter) {
-        match self {
-            Runner::Pendulum(r) => r.save_state(w),
-            Runner::Projectile(r) => r.save_state(w),
-        }
-    }
-
-    fn load_state(&mut self, r: &mut StateReader) -> Result<(), StateError> {
-        match self {
-            Runner::Pendulum(p) => p.load_state(r),
-            Runner::Projectile(p) => p.load_state(r),
-        }
-    }
-
-    fn finish(self) -> AppendageRun {
-        match self {
-            Runner::Pendulum(r) => {
-                let r = r.finish();
-                AppendageRun {
-                    rows: r.rows.iter().map(|r| r.to_vec()).collect(),
-                    summary: r.summary.entries(),
-                    profile: None,
-                }
-            }
-            Runner::Projectile(r) => {
-                let r = r.finish();
-                AppendageRun {
-                    rows: r.rows.iter().map(|r| r.to_vec()).collect(),
-                    summary: r.summary.entries(),
-                    profile: None,
-                }
-            }
-        }
+/// The finished run, in the shape the run directory takes.
+fn finish(runner: Runner) -> AppendageRun {
+    let out = runner.finish();
+    AppendageRun {
+        rows: out.rows,
+        summary: out.summary,
+        profile: None,
     }
 }
 
@@ -162,21 +112,21 @@ impl AppendageBed {
                 }
                 (runner, calls)
             }
-            None => match Runner::new(&self.appendage, |w| sink.prepare(w))? {
+            None => match new_runner(&self.appendage, |w| sink.prepare(w))? {
                 Some(r) => (r, Calls::default()),
                 None => return Ok(None),
             },
         };
         while !runner.advance(CHUNK, &mut |p| calls.sample(sink, p))? {
             sink.check().map_err(RunError::Output)?;
-            let (runner, calls) = (&runner, calls);
+            let (runner, calls) = (&*runner, calls);
             regolith_testbeds::testbed::checkpoint_if_due(sink, |w| save(runner, calls, w))?;
         }
-        Ok(Some((calls.grains, calls.steps, runner.finish())))
+        Ok(Some((calls.grains, calls.steps, finish(runner))))
     }
 }
 
-fn save(runner: &Runner, calls: Calls, w: &mut StateWriter) {
+fn save(runner: &dyn phased::Runner, calls: Calls, w: &mut StateWriter) {
     w.tag("appendage bed");
     w.bool(calls.started);
     w.usize(calls.grains);
@@ -198,7 +148,7 @@ impl TestBed for AppendageBed {
     }
 
     fn resume(&mut self, state: &[u8]) -> Result<(), StateError> {
-        let mut runner = match Runner::new(&self.appendage, |_| {}) {
+        let mut runner = match new_runner(&self.appendage, |_| {}) {
             Ok(Some(r)) => r,
             Ok(None) => return Err(not_resumable(self.appendage.kind().name())),
             Err(e) => return Err(StateError(e.to_string())),

@@ -8,6 +8,7 @@
 //! (input - (change of mechanical energy + dissipated), see [`EnergyObserver::residual`]).
 
 use super::probe::Probe;
+use crate::schema::Column;
 use regolith_engine::energy::EnergyBudget;
 use regolith_engine::world::World;
 
@@ -113,17 +114,71 @@ impl EnergyObserver {
     }
 }
 
+/// Columns of the energy observer: `t`, then [`EnergyObserver::values`] in order.
+pub const SCHEMA: &[Column] = &[
+    Column::new("t", "s", "time", "Simulated time."),
+    energy(
+        "energy_kinetic",
+        "kinetic energy",
+        "Kinetic energy of translation of the free grains and free body degrees of freedom.",
+    ),
+    energy(
+        "energy_rotational",
+        "rotational energy",
+        "Rotational kinetic energy of the free grains and free body degrees of freedom.",
+    ),
+    energy(
+        "energy_gravitational",
+        "gravitational energy",
+        "Gravitational potential energy -m g . x, zero at y = 0.",
+    ),
+    energy(
+        "energy_elastic",
+        "elastic energy",
+        "Elastic energy of the contact springs.",
+    ),
+    energy(
+        "energy_dissipated_damping",
+        "dissipated by damping",
+        "Energy dissipated by contact damping since the observer started.",
+    ),
+    energy(
+        "energy_dissipated_friction",
+        "dissipated by friction",
+        "Energy dissipated by friction since the observer started.",
+    ),
+    energy(
+        "energy_work_drives",
+        "work of drives",
+        "Work done by the drives since the observer started.",
+    ),
+    energy(
+        "energy_work_loads",
+        "work of loads",
+        "Work done by applied loads since the observer started.",
+    ),
+    energy(
+        "energy_residual",
+        "energy residual",
+        "Input - (change of mechanical energy + dissipated) since the observer started.",
+    ),
+];
+
+const fn energy(name: &'static str, label: &'static str, meaning: &'static str) -> Column {
+    Column::new(name, "J", label, meaning)
+}
+
 /// Names of [`EnergyObserver::values`].
 pub const COLUMNS: [&str; 9] = [
-    "energy_kinetic",
-    "energy_rotational",
-    "energy_gravitational",
-    "energy_elastic",
-    "energy_dissipated_damping",
-    "energy_dissipated_friction",
-    "energy_work_drives",
-    "energy_work_loads",
-    "energy_residual",
+    SCHEMA[1].name,
+    SCHEMA[2].name,
+    SCHEMA[3].name,
+    SCHEMA[4].name,
+    SCHEMA[5].name,
+    SCHEMA[6].name,
+    SCHEMA[7].name,
+    SCHEMA[8].name,
+    SCHEMA[9].name,
 ];
 
 impl Probe for EnergyObserver {
@@ -165,7 +220,7 @@ impl Probe for EnergyObserver {
     }
 
     fn columns(&self) -> Vec<&'static str> {
-        std::iter::once("t").chain(COLUMNS).collect()
+        crate::schema::names(SCHEMA)
     }
 
     fn sample(&mut self, world: &World) -> Vec<f64> {

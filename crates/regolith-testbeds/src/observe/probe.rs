@@ -1,6 +1,7 @@
 //! Observers of a run (sampling stage, after a step): each scenario kind has one, which names
 //! the `timeseries.csv` columns, gives one row per sample and the figures of `summary.json`.
 
+use crate::schema::{self, Column};
 use regolith_engine::state::{StateError, StateReader, StateWriter};
 use regolith_engine::world::World;
 
@@ -23,19 +24,42 @@ pub trait Probe: Send {
     }
 }
 
+/// Columns of the soil observer, in [`SoilProbe`]'s row order.
+pub const SOIL_SCHEMA: &[Column] = &[
+    Column::new("t", "s", "time", "Simulated time."),
+    Column::new(
+        "kinetic_energy",
+        "J",
+        "kinetic energy",
+        "Kinetic energy of translation of the free grains.",
+    ),
+    Column::new(
+        "rotational_energy",
+        "J",
+        "rotational energy",
+        "Rotational kinetic energy of the free grains.",
+    ),
+    Column::new(
+        "contacts",
+        "count",
+        "contacts",
+        "Contacts carrying force: grain pairs (grain-body circles included) and grain-wall.",
+    ),
+    Column::new(
+        "max_contact_force",
+        "N",
+        "max contact force",
+        "Largest single contact force in the world.",
+    ),
+];
+
 /// The soil observer of `bed` and `custom` scenarios: energies, contacts, the largest force.
 #[derive(Clone, Copy, Debug, Default)]
 pub struct SoilProbe;
 
 impl Probe for SoilProbe {
     fn columns(&self) -> Vec<&'static str> {
-        vec![
-            "t",
-            "kinetic_energy",
-            "rotational_energy",
-            "contacts",
-            "max_contact_force",
-        ]
+        schema::names(SOIL_SCHEMA)
     }
 
     fn sample(&mut self, w: &World) -> Vec<f64> {

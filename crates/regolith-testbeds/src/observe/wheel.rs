@@ -159,124 +159,39 @@ pub fn lowest_point_depth(body: &Body, surface: f64) -> f64 {
     surface - low
 }
 
-/// Columns of the wheel's `timeseries.csv` (README.md), in order.
-pub const COLUMNS: [&str; 19] = [
-    "t",
-    "x",
-    "y",
-    "vx",
-    "vy",
-    "omega",
-    "slip",
-    "sinkage",
-    "gross_traction",
-    "drawbar_pull",
-    "torque_input",
-    "torque_reaction",
-    "power",
-    "max_contact_force",
-    "high_force_grains",
-    "lug_sinkage",
-    "drive_sinkage",
-    "rut_depth",
-    "lug_traction",
-];
-
-/// One sample of the wheel and the soil; fields are the [`COLUMNS`].
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
-pub struct WheelRow {
-    /// Time since the start of the drive phase [s].
-    pub t: f64,
-    /// Wheel centre X_w [m].
-    pub x: f64,
-    /// Wheel centre Y_w [m].
-    pub y: f64,
-    /// Travel speed V_x [m/s].
-    pub vx: f64,
-    /// Vertical speed [m/s].
-    pub vy: f64,
-    /// Angular velocity, forward sense [rad/s].
-    pub omega: f64,
-    /// Slip ratio (Eq. 3.4).
-    pub slip: f64,
-    /// Initial surface height - (Y_w - R) [m].
-    pub sinkage: f64,
-    /// Sum of positive x contact forces (Eq. 3.5) [N].
-    pub gross_traction: f64,
-    /// Sum of x contact forces (Eq. 3.6) [N].
-    pub drawbar_pull: f64,
-    /// Driving torque, forward sense [N m].
-    pub torque_input: f64,
-    /// Contact (reaction) torque tau_R, forward sense [N m].
-    pub torque_reaction: f64,
-    /// tau_R omega (Eq. 3.7) [W].
-    pub power: f64,
-    /// Largest contact force in the world [N].
-    pub max_contact_force: f64,
-    /// Grains whose contact-force resultant exceeds `observe.high_force`.
-    pub high_force_grains: f64,
-    /// Initial surface height - the wheel's lowest point (the lowest lug tip) [m].
-    pub lug_sinkage: f64,
-    /// How far the centre has dropped since the drive started (dynamic, slip sinkage) [m].
-    pub drive_sinkage: f64,
-    /// Rut left behind the wheel ([`rut_depth`]) [m]; NaN until the wheel has cleared its
-    /// start.
-    pub rut_depth: f64,
-    /// The part of `gross_traction` carried by the lugs' circles (the rest by the rim) [N].
-    pub lug_traction: f64,
-}
-
-impl WheelRow {
-    /// Values in [`COLUMNS`] order.
-    pub fn values(&self) -> [f64; 19] {
-        [
-            self.t,
-            self.x,
-            self.y,
-            self.vx,
-            self.vy,
-            self.omega,
-            self.slip,
-            self.sinkage,
-            self.gross_traction,
-            self.drawbar_pull,
-            self.torque_input,
-            self.torque_reaction,
-            self.power,
-            self.max_contact_force,
-            self.high_force_grains,
-            self.lug_sinkage,
-            self.drive_sinkage,
-            self.rut_depth,
-            self.lug_traction,
-        ]
-    }
-
-    /// A row from values in [`COLUMNS`] order.
-    pub fn from_values(v: [f64; 19]) -> Self {
-        WheelRow {
-            t: v[0],
-            x: v[1],
-            y: v[2],
-            vx: v[3],
-            vy: v[4],
-            omega: v[5],
-            slip: v[6],
-            sinkage: v[7],
-            gross_traction: v[8],
-            drawbar_pull: v[9],
-            torque_input: v[10],
-            torque_reaction: v[11],
-            power: v[12],
-            max_contact_force: v[13],
-            high_force_grains: v[14],
-            lug_sinkage: v[15],
-            drive_sinkage: v[16],
-            rut_depth: v[17],
-            lug_traction: v[18],
-        }
+crate::row! {
+    /// One sample of the wheel and the soil: a row of the wheel's `timeseries.csv`.
+    pub struct WheelRow("wheel") {
+        t: "s", "time", "Time since the start of the drive phase.";
+        x: "m", "x", "Wheel centre X_w.";
+        y: "m", "y", "Wheel centre Y_w.";
+        vx: "m/s", "velocity x", "Travel speed V_x of the wheel centre.";
+        vy: "m/s", "velocity y", "Vertical speed of the wheel centre.";
+        omega: "rad/s", "angular velocity", "Angular velocity of the wheel, forward sense.";
+        slip: "-", "slip", "Slip ratio (seed Eq. 3.4).";
+        sinkage: "m", "sinkage", "Initial surface height - (Y_w - R).";
+        gross_traction: "N", "gross traction",
+            "Sum of the positive x contact forces on the wheel (seed Eq. 3.5).";
+        drawbar_pull: "N", "drawbar pull", "Sum of the x contact forces on the wheel (seed Eq. 3.6).";
+        torque_input: "N m", "input torque", "Driving torque, forward sense.";
+        torque_reaction: "N m", "reaction torque", "Contact (reaction) torque tau_R, forward sense.";
+        power: "W", "power", "tau_R omega (seed Eq. 3.7).";
+        max_contact_force: "N", "max contact force", "Largest single contact force in the world.";
+        high_force_grains: "count", "high-force grains",
+            "Grains whose contact-force resultant exceeds `observe.high_force`.";
+        lug_sinkage: "m", "lug sinkage",
+            "Initial surface height - the wheel's lowest point (the lowest lug tip).";
+        drive_sinkage: "m", "drive sinkage",
+            "How far the centre has dropped since the drive started (dynamic, slip sinkage).";
+        rut_depth: "m", "rut depth",
+            "Rut left behind the wheel (`rut_depth`); NaN until the wheel has cleared its start.";
+        lug_traction: "N", "lug traction",
+            "The part of `gross_traction` carried by the lugs' circles (the rest by the rim).";
     }
 }
+
+/// Columns of the wheel's `timeseries.csv` (the names of [`WheelRow::SCHEMA`]).
+pub const COLUMNS: [&str; 19] = WheelRow::COLUMNS;
 
 /// What a wheel sample needs besides the world.
 #[derive(Clone, Copy, Debug, PartialEq)]

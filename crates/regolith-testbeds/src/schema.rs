@@ -1,0 +1,260 @@
+//! The one row schema (ARCHITECTURE.md "Adding a column"): a bed or observer declares each
+//! column of a table it writes once, as a [`Column`] (name, unit, axis label, meaning). The
+//! CSV header, the row's values in order, the row read back from a state file, plot labels
+//! with units and the column reference of the docs ([`catalogue`]) all follow from it.
+//!
+//! A row with named fields is declared with [`row!`], which writes the struct, its
+//! [`Column`] table and the conversions to and from values in table order from one list, so
+//! that a column added there reaches every place at once. An observer whose row is computed
+//! as a whole (`Vec<f64>`) declares a plain `const` table of [`Column`]s instead.
+
+/// The error of a row read back with the wrong number of values (re-exported for [`row!`]).
+pub use regolith_engine::state::StateError;
+
+/// One column of a table (`timeseries.csv`, `profile.csv`, an observer's columns).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Column {
+    /// Name in the CSV header.
+    pub name: &'static str,
+    /// Unit, as plot labels write it (`m/s`, `N m`; `-` for a ratio, `count`).
+    pub unit: &'static str,
+    /// Short axis label (`gross traction`).
+    pub label: &'static str,
+    /// What it is and how it is computed (one sentence, for the column reference).
+    pub meaning: &'static str,
+}
+
+impl Column {
+    /// A column (for `const` tables).
+    pub const fn new(
+        name: &'static str,
+        unit: &'static str,
+        label: &'static str,
+        meaning: &'static str,
+    ) -> Self {
+        Column {
+            name,
+            unit,
+            label,
+            meaning,
+        }
+    }
+
+    /// Axis label with the unit: `gross traction [N]`.
+    pub fn axis_label(&self) -> String {
+        format!("{} [{}]", self.label, self.unit)
+    }
+}
+
+/// Names of `columns`, in order (the CSV header).
+pub fn names(columns: &[Column]) -> Vec<&'static str> {
+    columns.iter().map(|c| c.name).collect()
+}
+
+/// A row type of a table: its schema and its values in schema order (state files keep rows
+/// as these values).
+pub trait Row: Sized + Clone {
+    /// The columns, in value order.
+    const SCHEMA: &'static [Column];
+    /// The row's values, in [`Row::SCHEMA`] order.
+    fn to_vec(&self) -> Vec<f64>;
+    /// The row of values in [`Row::SCHEMA`] order; a wrong count is a corrupt state.
+    fn from_vec(v: &[f64]) -> Result<Self, StateError>;
+}
+
+/// Declares a row struct of `f64` columns from one list: for each field its unit, axis label
+/// and meaning (which is also the field's doc comment). Gives the struct (`Clone, Copy,
+/// Debug, Default, PartialEq`), `SCHEMA` (the [`Column`]s), `COLUMNS` (the names),
+/// `values`/`from_values` (arrays in column order), `to_vec`/`from_vec` and [`Row`].
+///
+/// ```
+/// regolith_testbeds::row! {
+///     /// A row of a demo table.
+///     pub struct DemoRow("demo") {
+///         t: "s", "time", "Time since the start.";
+///         speed: "m/s", "speed", "Speed of the body.";
+///     }
+/// }
+/// assert_eq!(DemoRow::COLUMNS, ["t", "speed"]);
+/// assert_eq!(DemoRow::SCHEMA[1].unit, "m/s");
+/// let r = DemoRow::from_values([1.0, 2.0]);
+/// assert_eq!(r.speed, 2.0);
+/// ```
+#[macro_export]
+macro_rules! row {
+    (
+        $(#[$attr:meta])*
+        pub struct $name:ident($what:literal) {
+            $($field:ident: $unit:literal, $label:literal, $meaning:literal;)+
+        }
+    ) => {
+        $(#[$attr])*
+        #[derive(Clone, Copy, Debug, Default, PartialEq)]
+        pub struct $name {
+            $(#[doc = $meaning] pub $field: f64,)+
+        }
+
+        impl $name {
+            /// The columns, in value order.
+            pub const SCHEMA: [$crate::schema::Column; [$(stringify!($field)),+].len()] = [
+                $($crate::schema::Column::new(stringify!($field), $unit, $label, $meaning),)+
+            ];
+
+            /// Column names, in value order (the CSV header).
+            pub const COLUMNS: [&'static str; [$(stringify!($field)),+].len()] =
+                [$(stringify!($field)),+];
+
+            /// The row's values, in column order.
+            pub fn values(&self) -> [f64; [$(stringify!($field)),+].len()] {
+                [$(self.$field),+]
+            }
+
+            /// The row of values in column order.
+            pub fn from_values(v: [f64; [$(stringify!($field)),+].len()]) -> Self {
+                let [$($field),+] = v;
+                $name { $($field),+ }
+            }
+
+            /// The row's values as a vector.
+            pub fn to_vec(&self) -> Vec<f64> {
+                self.values().to_vec()
+            }
+
+            /// The row of values in column order; a wrong count is a corrupt state.
+            pub fn from_vec(
+                v: &[f64],
+            ) -> Result<Self, $crate::schema::StateError> {
+                let n = Self::COLUMNS.len();
+                let v = v.try_into().map_err(|_| {
+                    $crate::schema::StateError(format!(
+                        "a {} row has {} values, not {n}",
+                        $what,
+                        v.len()
+                    ))
+                })?;
+                Ok(Self::from_values(v))
+            }
+        }
+
+        impl $crate::schema::Row for $name {
+            const SCHEMA: &'static [$crate::schema::Column] = &$name::SCHEMA;
+            fn to_vec(&self) -> Vec<f64> {
+                $name::to_vec(self)
+            }
+            fn from_vec(v: &[f64]) -> Result<Self, $crate::schema::StateError> {
+                $name::from_vec(v)
+            }
+        }
+    };
+}
+
+/// One table a bed or observer writes: who writes it, the file (or, for observers added
+/// with `output.observers`, the prefix of their columns) and its columns.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Table {
+    /// The bed or observer (`wheel`, `pendulum`, `energy`).
+    pub owner: &'static str,
+    /// `timeseries.csv`, `profile.csv`, or `observer` for an added observer's columns.
+    pub file: &'static str,
+    /// The columns, in order.
+    pub columns: &'static [Column],
+}
+
+/// Every table of every bed and observer, with units and meanings (the docs' column
+/// reference; plot labels look columns up here).
+pub fn catalogue() -> Vec<Table> {
+    use crate::{column, observe, pendulum, projectile};
+    let t = |owner, file, columns| Table {
+        owner,
+        file,
+        columns,
+    };
+    vec![
+        t("wheel", "timeseries.csv", &observe::wheel::WheelRow::SCHEMA),
+        t("pendulum", "timeseries.csv", &pendulum::PendulumRow::SCHEMA),
+        t(
+            "projectile",
+            "timeseries.csv",
+            &projectile::ProjectileRow::SCHEMA,
+        ),
+        t("column", "timeseries.csv", &column::ColumnRow::SCHEMA),
+        t("column", "profile.csv", &column::ProfileRow::SCHEMA),
+        t("soil", "timeseries.csv", observe::probe::SOIL_SCHEMA),
+        t("energy", "observer", observe::energy::SCHEMA),
+    ]
+}
+
+/// The first column named `name` in the [`catalogue`] (columns of one name share unit and
+/// label across tables; a test checks it).
+pub fn find(name: &str) -> Option<Column> {
+    catalogue()
+        .into_iter()
+        .flat_map(|t| t.columns.iter().copied())
+        .find(|c| c.name == name)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn same_name_same_unit_and_label() {
+        let all: Vec<(Table, Column)> = catalogue()
+            .into_iter()
+            .flat_map(|t| t.columns.iter().map(move |c| (t, *c)))
+            .collect();
+        for (ta, a) in &all {
+            for (tb, b) in &all {
+                if a.name == b.name {
+                    assert_eq!(
+                        (a.unit, a.label),
+                        (b.unit, b.label),
+                        "{} in {} {} and {} {}",
+                        a.name,
+                        ta.owner,
+                        ta.file,
+                        tb.owner,
+                        tb.file
+                    );
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn every_column_is_described() {
+        for t in catalogue() {
+            assert!(!t.columns.is_empty(), "{}", t.owner);
+            for c in t.columns {
+                assert!(
+                    !c.unit.is_empty() && !c.label.is_empty() && c.meaning.ends_with('.'),
+                    "{} {}: {c:?}",
+                    t.owner,
+                    c.name
+                );
+            }
+            let mut names = names(t.columns);
+            names.sort_unstable();
+            names.dedup();
+            assert_eq!(names.len(), t.columns.len(), "{}: a repeated name", t.owner);
+        }
+    }
+
+    crate::row! {
+        /// A demo row.
+        pub struct Demo("demo") {
+            t: "s", "time", "Time.";
+            v: "m/s", "speed", "Speed.";
+        }
+    }
+
+    #[test]
+    fn a_row_round_trips_and_refuses_a_wrong_count() {
+        let r = Demo { t: 1.5, v: -2.0 };
+        assert_eq!(r.values(), [1.5, -2.0]);
+        assert_eq!(Demo::from_vec(&r.to_vec()).unwrap(), r);
+        let e = Demo::from_vec(&[1.0]).unwrap_err();
+        assert_eq!(e.0, "a demo row has 1 values, not 2");
+        assert_eq!(Demo::SCHEMA[1].axis_label(), "speed [m/s]");
+    }
+}
