@@ -734,3 +734,60 @@ impl Finished for ColumnRun {
         self.summary.entries()
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A column of a dozen grains, settled, rested and collapsed in a few thousand steps.
+    fn small() -> ColumnParams {
+        ColumnParams {
+            aspect: 0.5,
+            width: 0.04,
+            settle_time: Some(0.05),
+            remove_at: Some(0.06),
+            duration: Some(0.05),
+            ..Default::default()
+        }
+    }
+
+    fn without_clock(mut run: ColumnRun) -> ColumnRun {
+        run.summary.wall_seconds = 0.0;
+        run
+    }
+
+    /// The phased run in pieces, its state written and read back into a fresh run between
+    /// pieces while it may (before the trim), gives the whole run's rows, profile, summary
+    /// and samples; the state read back writes the same bytes.
+    #[test]
+    fn a_run_in_pieces_with_state_round_trips_equals_a_whole_run() {
+        let p = small();
+        let mut whole_samples = 0;
+        let whole = run_column(column_world(&p).unwrap(), |_| whole_samples += 1).unwrap();
+        let mut run = PhasedRun::<ColumnCollapse>::new(column_world(&p).unwrap());
+        let (mut samples, mut round_trips) = (0, 0);
+        while !run.advance(97, &mut |_| samples += 1).unwrap() {
+            if run.bed.trimmed {
+                continue;
+            }
+            let mut w = StateWriter::new();
+            run.save_state(&mut w);
+            let bytes = w.into_bytes();
+            let mut fresh = PhasedRun::<ColumnCollapse>::new(column_world(&p).unwrap());
+            let mut r = StateReader::new(&bytes);
+            fresh.load_state(&mut r).unwrap();
+            r.finish().unwrap();
+            let mut again = StateWriter::new();
+            fresh.save_state(&mut again);
+            assert_eq!(again.into_bytes(), bytes);
+            run = fresh;
+            round_trips += 1;
+        }
+        assert!(round_trips > 3, "{round_trips}");
+        assert_eq!(samples, whole_samples);
+        assert!(!whole.rows.is_empty() && !whole.profile.is_empty());
+        // Compared as text: NaN figures (a stop time not reached) are equal there.
+        let text = |r: ColumnRun| format!("{:?}", without_clock(r));
+        assert_eq!(text(run.finish()), text(whole));
+    }
+}

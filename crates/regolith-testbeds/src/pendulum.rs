@@ -634,13 +634,8 @@ impl Phases for PendulumDrive {
 
     fn plan(&self) -> Plan {
         let s = &self.setup;
-        Plan {
-            settle_steps: s.settle_steps,
-            drive_steps: s.drive_steps,
-            total_steps: s.settle_steps + s.drive_steps,
-            sample_every: s.sample_every,
-            dt: s.params.integrator.dt,
-        }
+        let dt = s.params.integrator.dt;
+        Plan::settle_then_drive(s.settle_steps, s.drive_steps, s.sample_every, dt)
     }
 
     fn measure(&mut self, _k: u64, t: f64, sampled: bool) -> Option<PendulumRow> {

@@ -28,6 +28,19 @@ pub struct Plan {
     pub dt: f64,
 }
 
+impl Plan {
+    /// One settle phase of `settle_steps`, then a drive of `drive_steps`.
+    pub fn settle_then_drive(settle_steps: u64, drive_steps: u64, every: u64, dt: f64) -> Self {
+        Plan {
+            settle_steps,
+            drive_steps,
+            total_steps: settle_steps + drive_steps,
+            sample_every: every,
+            dt,
+        }
+    }
+}
+
 /// What follows the end of a settle phase.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Next {

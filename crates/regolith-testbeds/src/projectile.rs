@@ -588,13 +588,8 @@ impl Phases for ProjectileFlight {
 
     fn plan(&self) -> Plan {
         let s = &self.setup;
-        Plan {
-            settle_steps: s.settle_steps,
-            drive_steps: s.drive_steps,
-            total_steps: s.settle_steps + s.drive_steps,
-            sample_every: s.sample_every,
-            dt: s.params.integrator.dt,
-        }
+        let dt = s.params.integrator.dt;
+        Plan::settle_then_drive(s.settle_steps, s.drive_steps, s.sample_every, dt)
     }
 
     /// The launch: the ball gets its speed and its weight (work done on it).

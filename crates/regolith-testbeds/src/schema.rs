@@ -148,11 +148,13 @@ macro_rules! row {
     };
 }
 
-/// One table a bed or observer writes: who writes it, the file (or, for observers added
-/// with `output.observers`, the prefix of their columns) and its columns.
+/// One table a bed or observer writes: who writes it, the file (`observer` for the columns
+/// an observer added with `output.observers` writes into `timeseries.csv` as `NAME.COLUMN`)
+/// and its columns.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct Table {
-    /// The bed or observer (`wheel`, `pendulum`, `energy`).
+    /// The bed (`wheel`, `pendulum`; `bed, custom` for the two that share the soil
+    /// observer's row) or the observer (`energy`).
     pub owner: &'static str,
     /// `timeseries.csv`, `profile.csv`, or `observer` for an added observer's columns.
     pub file: &'static str,
@@ -169,7 +171,7 @@ pub fn catalogue() -> Vec<Table> {
         file,
         columns,
     };
-    vec![
+    let mut tables = vec![
         t("wheel", "timeseries.csv", &observe::wheel::WheelRow::SCHEMA),
         t("pendulum", "timeseries.csv", &pendulum::PendulumRow::SCHEMA),
         t(
@@ -179,9 +181,41 @@ pub fn catalogue() -> Vec<Table> {
         ),
         t("column", "timeseries.csv", &column::ColumnRow::SCHEMA),
         t("column", "profile.csv", &column::ProfileRow::SCHEMA),
-        t("soil", "timeseries.csv", observe::probe::SOIL_SCHEMA),
-        t("energy", "observer", observe::energy::SCHEMA),
-    ]
+        t("bed, custom", "timeseries.csv", observe::probe::SOIL_SCHEMA),
+        t("chains", "chains.csv", observe::chains::SCHEMA),
+    ];
+    let observers = observe::addable_schemas();
+    tables.extend(
+        observers
+            .into_iter()
+            .map(|(name, s)| t(name, "observer", s)),
+    );
+    tables
+}
+
+/// The [`catalogue`] as Markdown: a section per table, a row per column (name, unit,
+/// meaning); `docs/src/columns.md` is this text (a test keeps the two the same).
+pub fn reference() -> String {
+    let mut s = String::from(
+        "# Output columns\n\nEvery column regolith writes into a run's tables, with its unit \
+         and meaning.\nColumns of an observer added with `output.observers = [\"NAME\"]` \
+         follow the bed's in\n`timeseries.csv` as `NAME.COLUMN` (or `COLUMN` when it already \
+         starts with `NAME_`);\nits `t` is not repeated.\n",
+    );
+    for t in catalogue() {
+        let what = if t.file == "observer" {
+            format!("observer `{}`", t.owner)
+        } else {
+            format!("`{}` of {}", t.file, t.owner)
+        };
+        s.push_str(&format!(
+            "\n## {what}\n\n| column | unit | meaning |\n|---|---|---|\n"
+        ));
+        for c in t.columns {
+            s.push_str(&format!("| `{}` | {} | {} |\n", c.name, c.unit, c.meaning));
+        }
+    }
+    s
 }
 
 /// The first column named `name` in the [`catalogue`] (columns of one name share unit and
@@ -238,6 +272,22 @@ mod tests {
             names.dedup();
             assert_eq!(names.len(), t.columns.len(), "{}: a repeated name", t.owner);
         }
+    }
+
+    /// `docs/src/columns.md` is the column reference of the catalogue;
+    /// `REGOLITH_BLESS_COLUMNS=1` rewrites it.
+    #[test]
+    fn the_docs_column_reference_is_the_catalogue() {
+        let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../docs/src/columns.md");
+        if std::env::var_os("REGOLITH_BLESS_COLUMNS").is_some() {
+            std::fs::write(path, reference()).unwrap();
+        }
+        let text = std::fs::read_to_string(path).unwrap_or_default();
+        assert!(
+            text == reference(),
+            "docs/src/columns.md differs from schema::reference(): run \
+             REGOLITH_BLESS_COLUMNS=1 cargo test --profile ci -p regolith-testbeds --lib schema"
+        );
     }
 
     crate::row! {

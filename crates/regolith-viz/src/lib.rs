@@ -394,8 +394,8 @@ fn render_frames(
     // chains.csv: simulated time first, as before; the drive time last, a column added later.
     let times: Vec<(f64, Option<f64>)> = rows.iter().map(|r| (r.1, r.2)).collect();
     let drive = drive_times(&times);
-    let mut csv =
-        String::from("frame,t,grains,chains,mean_length,max_length,fraction_in_chains,t_drive\n");
+    let header = regolith_testbeds::schema::names(regolith_testbeds::observe::chains::SCHEMA);
+    let mut csv = header.join(",") + "\n";
     for ((number, t, _, grains, c), td) in rows.iter().zip(drive) {
         csv.push_str(&format!(
             "{number},{t},{grains},{},{},{},{},{td}\n",

@@ -97,37 +97,16 @@ impl Table {
     }
 }
 
-/// Axis label with units of a known time-series column.
+/// Axis label with units of a column a bed or observer declares
+/// ([`regolith_testbeds::schema::catalogue`]); an added observer's `NAME.COLUMN` is looked up
+/// by its column; an unknown column gets its name with spaces.
 pub fn label_of(column: &str) -> String {
-    let (name, unit) = match column {
-        "t" => ("time", "s"),
-        "x" => ("x", "m"),
-        "y" => ("y", "m"),
-        "vx" => ("velocity x", "m/s"),
-        "vy" => ("velocity y", "m/s"),
-        "omega" => ("angular velocity", "rad/s"),
-        "slip" => ("slip", "-"),
-        "sinkage" => ("sinkage", "m"),
-        "gross_traction" => ("gross traction", "N"),
-        "drawbar_pull" => ("drawbar pull", "N"),
-        "torque_input" => ("input torque", "N m"),
-        "torque_reaction" => ("reaction torque", "N m"),
-        "torque" => ("driving torque", "N m"),
-        "power" => ("power", "W"),
-        "max_contact_force" => ("max contact force", "N"),
-        "high_force_grains" => ("high-force grains", "count"),
-        "angle" => ("angle", "rad"),
-        "reaction_fx" => ("reaction force x", "N"),
-        "reaction_fy" => ("reaction force y", "N"),
-        "contacts" => ("contacts", "count"),
-        "kinetic_energy" => ("kinetic energy", "J"),
-        "chains" => ("force chains", "count"),
-        "mean_length" => ("mean chain length", "grains"),
-        "max_length" => ("longest chain", "grains"),
-        "fraction_in_chains" => ("grains in chains", "fraction"),
-        other => return other.replace('_', " "),
-    };
-    format!("{name} [{unit}]")
+    use regolith_testbeds::schema::find;
+    let known = find(column).or_else(|| column.split_once('.').and_then(|(_, c)| find(c)));
+    match known {
+        Some(c) => c.axis_label(),
+        None => column.replace('_', " "),
+    }
 }
 
 /// One line of a panel.
@@ -399,5 +378,27 @@ mod tests {
         assert_eq!(label_of("sinkage"), "sinkage [m]");
         assert_eq!(label_of("gross_traction"), "gross traction [N]");
         assert_eq!(label_of("something_new"), "something new");
+        // The labels the plots had before the schema, kept.
+        for (column, label) in [
+            ("t", "time [s]"),
+            ("vx", "velocity x [m/s]"),
+            ("omega", "angular velocity [rad/s]"),
+            ("slip", "slip [-]"),
+            ("torque_input", "input torque [N m]"),
+            ("torque", "driving torque [N m]"),
+            ("high_force_grains", "high-force grains [count]"),
+            ("reaction_fy", "reaction force y [N]"),
+            ("contacts", "contacts [count]"),
+            ("kinetic_energy", "kinetic energy [J]"),
+            ("chains", "force chains [count]"),
+            ("mean_length", "mean chain length [grains]"),
+            ("fraction_in_chains", "grains in chains [fraction]"),
+        ] {
+            assert_eq!(label_of(column), label, "{column}");
+        }
+        // Columns the old hand-written table lacked, and an added observer's.
+        assert_eq!(label_of("penetration"), "penetration [m]");
+        assert_eq!(label_of("energy_elastic"), "elastic energy [J]");
+        assert_eq!(label_of("soil.contacts"), "contacts [count]");
     }
 }

@@ -184,7 +184,7 @@ impl TestBed for AppendageBed {
             sink.row(r).map_err(RunError::Output)?;
         }
         if let Some(profile) = &run.profile {
-            let rows: Vec<Vec<f64>> = profile.iter().map(|r| vec![r.t, r.x, r.h]).collect();
+            let rows: Vec<Vec<f64>> = profile.iter().map(|r| r.to_vec()).collect();
             sink.table("profile.csv", &ProfileRow::COLUMNS, &rows)
                 .map_err(RunError::Output)?;
         }

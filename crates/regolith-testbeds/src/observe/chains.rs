@@ -9,7 +9,45 @@
 //! aligned), and a link must be chosen by both grains, so chains are quasi-linear paths as in
 //! Peters et al. A chain is a linked path of at least three grains.
 
+use crate::schema::Column;
 use regolith_engine::world::World;
+
+/// Columns of `chains.csv` (one row per rendered frame, written by regolith-viz).
+pub const SCHEMA: &[Column] = &[
+    Column::new("frame", "-", "frame", "Number of the frame."),
+    Column::new("t", "s", "time", "Simulated time of the frame."),
+    Column::new("grains", "count", "grains", "Free grains in the frame."),
+    Column::new(
+        "chains",
+        "count",
+        "force chains",
+        "Chains: linked paths of at least three highly stressed grains.",
+    ),
+    Column::new(
+        "mean_length",
+        "grains",
+        "mean chain length",
+        "Mean number of grains in a chain.",
+    ),
+    Column::new(
+        "max_length",
+        "grains",
+        "longest chain",
+        "Grains in the longest chain.",
+    ),
+    Column::new(
+        "fraction_in_chains",
+        "fraction",
+        "grains in chains",
+        "Fraction of the free grains that belong to a chain.",
+    ),
+    Column::new(
+        "t_drive",
+        "s",
+        "drive time",
+        "Time since the drive phase started (empty before it).",
+    ),
+];
 
 /// A 2D symmetric stress tensor `[xx, yy, xy]`, compression positive [N/m] (force times
 /// length per area: in 2D, per unit of the out-of-plane thickness).

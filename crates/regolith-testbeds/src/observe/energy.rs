@@ -168,19 +168,6 @@ const fn energy(name: &'static str, label: &'static str, meaning: &'static str) 
     Column::new(name, "J", label, meaning)
 }
 
-/// Names of [`EnergyObserver::values`].
-pub const COLUMNS: [&str; 9] = [
-    SCHEMA[1].name,
-    SCHEMA[2].name,
-    SCHEMA[3].name,
-    SCHEMA[4].name,
-    SCHEMA[5].name,
-    SCHEMA[6].name,
-    SCHEMA[7].name,
-    SCHEMA[8].name,
-    SCHEMA[9].name,
-];
-
 impl Probe for EnergyObserver {
     fn save_state(&self, w: &mut regolith_engine::state::StateWriter) {
         let a = &self.start;
@@ -219,8 +206,8 @@ impl Probe for EnergyObserver {
         *self = EnergyObserver::start(world);
     }
 
-    fn columns(&self) -> Vec<&'static str> {
-        crate::schema::names(SCHEMA)
+    fn schema(&self) -> &'static [Column] {
+        SCHEMA
     }
 
     fn sample(&mut self, world: &World) -> Vec<f64> {
@@ -231,9 +218,9 @@ impl Probe for EnergyObserver {
 
     fn summary(&self, world: &World) -> Vec<(&'static str, f64)> {
         let c = self.closure(world);
-        COLUMNS
+        SCHEMA[1..]
             .iter()
-            .copied()
+            .map(|c| c.name)
             .zip(self.values(world))
             .chain([("energy_residual_relative", c.relative())])
             .collect()

@@ -24,6 +24,14 @@ pub fn addable_names() -> Vec<&'static str> {
     ADDABLE.iter().map(|(n, _)| *n).collect()
 }
 
+/// The columns of every observer a run can add, by name.
+pub fn addable_schemas() -> Vec<(&'static str, &'static [crate::schema::Column])> {
+    ADDABLE
+        .iter()
+        .map(|(n, make)| (*n, make().schema()))
+        .collect()
+}
+
 /// A fresh observer named `name`, if there is one.
 pub fn addable(name: &str) -> Option<(&'static str, Box<dyn Probe>)> {
     ADDABLE

@@ -10,8 +10,13 @@ pub trait Probe: Send {
     /// Called once the world exists, before its first step: switch on what sampling needs
     /// (energy tracking) and remember the start.
     fn attach(&mut self, _world: &mut World) {}
+    /// Its columns, starting with `t`: name, unit, label and meaning (ARCHITECTURE.md
+    /// "Adding a column").
+    fn schema(&self) -> &'static [Column];
     /// Column names of `timeseries.csv`, starting with `t`.
-    fn columns(&self) -> Vec<&'static str>;
+    fn columns(&self) -> Vec<&'static str> {
+        schema::names(self.schema())
+    }
     /// One row (same length as [`Probe::columns`]) of the world's present state.
     fn sample(&mut self, world: &World) -> Vec<f64>;
     /// Figures of the final state for `summary.json`.
@@ -58,8 +63,8 @@ pub const SOIL_SCHEMA: &[Column] = &[
 pub struct SoilProbe;
 
 impl Probe for SoilProbe {
-    fn columns(&self) -> Vec<&'static str> {
-        schema::names(SOIL_SCHEMA)
+    fn schema(&self) -> &'static [Column] {
+        SOIL_SCHEMA
     }
 
     fn sample(&mut self, w: &World) -> Vec<f64> {

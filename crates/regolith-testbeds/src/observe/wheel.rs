@@ -191,7 +191,7 @@ crate::row! {
 }
 
 /// Columns of the wheel's `timeseries.csv` (the names of [`WheelRow::SCHEMA`]).
-pub const COLUMNS: [&str; 19] = WheelRow::COLUMNS;
+pub const COLUMNS: [&str; WheelRow::COLUMNS.len()] = WheelRow::COLUMNS;
 
 /// What a wheel sample needs besides the world.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -384,7 +384,7 @@ pub fn filter_rows(
     order: usize,
 ) -> Result<Vec<WheelRow>, crate::filter::FilterError> {
     let f = crate::filter::SavitzkyGolay::new(window, order)?;
-    let mut out: Vec<[f64; 19]> = rows.iter().map(|r| r.values()).collect();
+    let mut out: Vec<_> = rows.iter().map(|r| r.values()).collect();
     for c in 1..COLUMNS.len() {
         let col: Vec<f64> = rows.iter().map(|r| r.values()[c]).collect();
         for (o, v) in out.iter_mut().zip(f.apply(&col)) {
