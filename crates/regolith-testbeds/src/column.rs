@@ -633,7 +633,7 @@ impl Phases for ColumnCollapse {
     }
 
     fn measure(&mut self, k: u64, t: f64, sampled: bool) -> Option<ColumnRow> {
-        if k % self.setup.profile_every == 0 {
+        if k.is_multiple_of(self.setup.profile_every) {
             self.snapshot(t);
         }
         if !sampled {

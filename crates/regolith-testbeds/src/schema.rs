@@ -116,6 +116,7 @@ macro_rules! row {
             }
 
             /// The row's values as a vector.
+            #[allow(clippy::wrong_self_convention)]
             pub fn to_vec(&self) -> Vec<f64> {
                 self.values().to_vec()
             }
