@@ -183,7 +183,7 @@ pub fn catalogue() -> Vec<Table> {
         t("column", "timeseries.csv", &column::ColumnRow::SCHEMA),
         t("column", "profile.csv", &column::ProfileRow::SCHEMA),
         t("bed, custom", "timeseries.csv", observe::probe::SOIL_SCHEMA),
-        t("chains", "chains.csv", observe::chains::SCHEMA),
+        t("rendered frames", "chains.csv", observe::chains::SCHEMA),
     ];
     let observers = observe::addable_schemas();
     tables.extend(
