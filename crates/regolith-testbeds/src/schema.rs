@@ -3,12 +3,13 @@
 //! CSV header, the row's values in order, the row read back from a state file, plot labels
 //! with units and the column reference of the docs ([`catalogue`]) all follow from it.
 //!
-//! A row with named fields is declared with [`row!`], which writes the struct, its
-//! [`Column`] table and the conversions to and from values in table order from one list, so
-//! that a column added there reaches every place at once. An observer whose row is computed
+//! A row with named fields is declared with [`row!`](crate::row), which writes the struct,
+//! its [`Column`] table and the conversions to and from values in table order from one list,
+//! so that a column added there reaches every place at once. An observer whose row is computed
 //! as a whole (`Vec<f64>`) declares a plain `const` table of [`Column`]s instead.
 
-/// The error of a row read back with the wrong number of values (re-exported for [`row!`]).
+/// The error of a row read back with the wrong number of values (re-exported for
+/// [`row!`](crate::row)).
 pub use regolith_engine::state::StateError;
 
 /// One column of a table (`timeseries.csv`, `profile.csv`, an observer's columns).
