@@ -8,6 +8,7 @@
 //! (input - (change of mechanical energy + dissipated), see [`EnergyObserver::residual`]).
 
 use super::probe::Probe;
+use crate::schema::Column;
 use regolith_engine::energy::EnergyBudget;
 use regolith_engine::world::World;
 
@@ -113,18 +114,59 @@ impl EnergyObserver {
     }
 }
 
-/// Names of [`EnergyObserver::values`].
-pub const COLUMNS: [&str; 9] = [
-    "energy_kinetic",
-    "energy_rotational",
-    "energy_gravitational",
-    "energy_elastic",
-    "energy_dissipated_damping",
-    "energy_dissipated_friction",
-    "energy_work_drives",
-    "energy_work_loads",
-    "energy_residual",
+/// Columns of the energy observer: `t`, then [`EnergyObserver::values`] in order.
+pub const SCHEMA: &[Column] = &[
+    Column::new("t", "s", "time", "Simulated time."),
+    energy(
+        "energy_kinetic",
+        "kinetic energy",
+        "Kinetic energy of translation of the free grains and free body degrees of freedom.",
+    ),
+    energy(
+        "energy_rotational",
+        "rotational energy",
+        "Rotational kinetic energy of the free grains and free body degrees of freedom.",
+    ),
+    energy(
+        "energy_gravitational",
+        "gravitational energy",
+        "Gravitational potential energy -m g . x, zero at y = 0.",
+    ),
+    energy(
+        "energy_elastic",
+        "elastic energy",
+        "Elastic energy of the contact springs.",
+    ),
+    energy(
+        "energy_dissipated_damping",
+        "dissipated by damping",
+        "Energy dissipated by contact damping since the observer started.",
+    ),
+    energy(
+        "energy_dissipated_friction",
+        "dissipated by friction",
+        "Energy dissipated by friction since the observer started.",
+    ),
+    energy(
+        "energy_work_drives",
+        "work of drives",
+        "Work done by the drives since the observer started.",
+    ),
+    energy(
+        "energy_work_loads",
+        "work of loads",
+        "Work done by applied loads since the observer started.",
+    ),
+    energy(
+        "energy_residual",
+        "energy residual",
+        "Input - (change of mechanical energy + dissipated) since the observer started.",
+    ),
 ];
+
+const fn energy(name: &'static str, label: &'static str, meaning: &'static str) -> Column {
+    Column::new(name, "J", label, meaning)
+}
 
 impl Probe for EnergyObserver {
     fn save_state(&self, w: &mut regolith_engine::state::StateWriter) {
@@ -164,8 +206,8 @@ impl Probe for EnergyObserver {
         *self = EnergyObserver::start(world);
     }
 
-    fn columns(&self) -> Vec<&'static str> {
-        std::iter::once("t").chain(COLUMNS).collect()
+    fn schema(&self) -> &'static [Column] {
+        SCHEMA
     }
 
     fn sample(&mut self, world: &World) -> Vec<f64> {
@@ -176,9 +218,9 @@ impl Probe for EnergyObserver {
 
     fn summary(&self, world: &World) -> Vec<(&'static str, f64)> {
         let c = self.closure(world);
-        COLUMNS
+        SCHEMA[1..]
             .iter()
-            .copied()
+            .map(|c| c.name)
             .zip(self.values(world))
             .chain([("energy_residual_relative", c.relative())])
             .collect()
