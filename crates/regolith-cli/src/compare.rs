@@ -5,6 +5,7 @@
 //! written through a staging folder.
 
 use crate::CliError;
+use regolith_formats::{Options, Table};
 use regolith_io::experiment::metrics::{compare, Metrics};
 use regolith_io::experiment::series::Series;
 use regolith_io::output::RunDir;
@@ -116,13 +117,9 @@ fn cases(run: &Path) -> Result<Vec<Case>, CliError> {
         .collect();
     names.sort();
     // Plan order: the last field of summary.csv's rows.
-    if let Ok(text) = std::fs::read_to_string(run.join("summary.csv")) {
-        let order: Vec<&str> = text
-            .lines()
-            .skip(1)
-            .filter_map(|l| l.rsplit(',').next())
-            .collect();
-        names.sort_by_key(|n| order.iter().position(|o| o == n).unwrap_or(usize::MAX));
+    if let Ok(t) = Table::read(&run.join("summary.csv"), Options::HEADER) {
+        let order: Vec<&String> = t.rows.iter().filter_map(|r| r.fields.last()).collect();
+        names.sort_by_key(|n| order.iter().position(|o| *o == n).unwrap_or(usize::MAX));
     }
     if names.is_empty() {
         return Err(input(format!(

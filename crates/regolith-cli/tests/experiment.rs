@@ -171,6 +171,44 @@ fn motor_import_reproduces_eq_4_1_and_averages_repeats() {
     fs::remove_dir_all(&d).unwrap();
 }
 
+/// Issue 31's done-when: a motor log as a spreadsheet in a decimal-comma locale exports it (a
+/// byte-order mark, quoted names, `;` between fields, decimal commas, CRLF) imports to the
+/// same `timeseries.csv` as the plain file.
+#[test]
+fn a_spreadsheet_export_of_a_motor_log_imports_as_the_plain_log() {
+    let d = scratch("spreadsheet");
+    let plain = motor_log(0.4, 7.18, 0.05, 4, true);
+    let mut sheet = String::from("\u{feff}");
+    for (k, line) in plain.lines().enumerate() {
+        let fields: Vec<String> = line
+            .split(',')
+            .map(|f| match k {
+                0 => format!("\"{f}\""),
+                _ => f.replace('.', ","),
+            })
+            .collect();
+        sheet += &fields.join(";");
+        sheet += "\r\n";
+    }
+    assert!(sheet.starts_with("\u{feff}\"time_s\";\"torque_mNm\";"), "{sheet}");
+    fs::write(d.join("plain.csv"), &plain).unwrap();
+    fs::write(d.join("sheet.csv"), &sheet).unwrap();
+    for name in ["plain", "sheet"] {
+        let file = format!("{name}.csv");
+        let o = regolith(
+            &["experiment", "import", "motor", &file, "--out", name, "-q"],
+            &d,
+        );
+        assert!(o.status.success(), "{name}: {}", stderr(&o));
+    }
+    let ts = |n: &str| fs::read_to_string(d.join(n).join("timeseries.csv")).unwrap();
+    assert_eq!(ts("sheet"), ts("plain"));
+    let src = json(&d.join("sheet/source.json"));
+    assert_eq!(src["files"][0]["rows"], 1200);
+    assert_eq!(src["files"][0]["time"]["column"], "time_s");
+    fs::remove_dir_all(&d).unwrap();
+}
+
 #[test]
 fn track_and_photoelastic_imports() {
     let d = scratch("track");
@@ -262,7 +300,18 @@ fn bad_inputs_exit_2_with_one_line_and_leave_nothing() {
     fs::write(d.join("back.csv"), "t [s],torque_mNm\n0,1\n2,2\n1,3\n").unwrap();
     fs::write(d.join("unit.csv"), "t [s],torque [kgf cm]\n0,1\n1,2\n").unwrap();
     fs::write(d.join("tunit.csv"), "t [fortnight],torque_mNm\n0,1\n1,2\n").unwrap();
-    let cases: [(&[&str], &[&str]); 8] = [
+    // Finite as written, not once through the gearbox (0.59 x 128).
+    fs::write(d.join("huge.csv"), "t [s],torque [N m]\n0,1\n1,1e308\n2,1\n").unwrap();
+    fs::write(d.join("inf.csv"), "t [s],torque [N m]\n0,1\n1,inf\n").unwrap();
+    let cases: [(&[&str], &[&str]); 10] = [
+        (
+            &["motor", "huge.csv", "--no-impact"],
+            &["huge.csv line 3: `torque`", "expected a finite number"],
+        ),
+        (
+            &["motor", "inf.csv"],
+            &["inf.csv line 3, column 2", "`inf`: expected a finite number"],
+        ),
         (&["motor", "notime.csv"], &["notime.csv", "no time column"]),
         (&["motor", "back.csv"], &["back.csv", "t [s]", "backwards"]),
         (

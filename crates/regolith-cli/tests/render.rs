@@ -226,7 +226,7 @@ fn render_refuses_a_corrupt_time_series_and_leaves_nothing() {
         ),
         (
             format!("{header}\n{word_row}\n"),
-            "timeseries.csv line 2: t = `abc`: expected a number".into(),
+            "timeseries.csv line 2, column 1: t = `abc`: expected a number".into(),
         ),
     ] {
         fs::write(run.join("timeseries.csv"), &text).unwrap();

@@ -6,6 +6,7 @@
 use crate::render::{Disk, Scene, View};
 use crate::stress::{spread, RimContact};
 use crate::PhotoError;
+use regolith_formats::{Options, Table, Values};
 use regolith_viz::frame::Frame;
 use serde::Serialize;
 use std::path::Path;
@@ -34,68 +35,36 @@ pub fn read_contacts(path: &Path) -> Result<Vec<ContactRow>, PhotoError> {
     parse_contacts(&text).map_err(|m| PhotoError::Input(format!("{}: {m}", path.display())))
 }
 
-/// Parses the text of a contact table.
+/// Parses the text of a contact table (regolith-formats' reader: `body:` names with commas
+/// come quoted).
 pub fn parse_contacts(text: &str) -> Result<Vec<ContactRow>, String> {
-    let mut lines = text.lines();
-    let header: Vec<String> = split_csv(lines.next().ok_or("empty file (no header)")?);
+    let t = Table::parse("", text, Options::HEADER)?;
+    if t.header_line.is_none() {
+        return Err("empty file (no header)".into());
+    }
     let col = |name: &str| {
-        header
-            .iter()
-            .position(|h| h == name)
+        t.position(name)
             .ok_or_else(|| format!("no column `{name}` (not a regolith contact table)"))
     };
     let [kind, i, j, x, y, fx, fy, overlap] =
         ["kind", "i", "j", "x", "y", "fx", "fy", "overlap"].map(col);
     let (kind, i, j, x, y, fx, fy, overlap) = (kind?, i?, j?, x?, y?, fx?, fy?, overlap?);
-    let mut rows = Vec::new();
-    for (n, line) in lines.enumerate() {
-        if line.trim().is_empty() {
-            continue;
-        }
-        let f = split_csv(line);
-        if f.len() != header.len() {
-            return Err(format!(
-                "line {}: {} fields, the header has {} (truncated file?)",
-                n + 2,
-                f.len(),
-                header.len()
-            ));
-        }
-        let num = |k: usize| {
-            f[k].parse::<f64>()
-                .map_err(|_| format!("line {}: `{}` is not a number", n + 2, f[k]))
-        };
-        rows.push(ContactRow {
-            kind: f[kind].clone(),
-            i: f[i].clone(),
-            j: f[j].clone(),
-            point: [num(x)?, num(y)?],
-            force: [num(fx)?, num(fy)?],
-            overlap: num(overlap)?,
-        });
-    }
-    Ok(rows)
-}
-
-/// Fields of one CSV line (double quotes as RFC 4180 writes them).
-pub fn split_csv(line: &str) -> Vec<String> {
-    let mut out = Vec::new();
-    let mut cur = String::new();
-    let mut quoted = false;
-    let mut chars = line.chars().peekable();
-    while let Some(c) = chars.next() {
-        match c {
-            '"' if quoted && chars.peek() == Some(&'"') => {
-                cur.push('"');
-                chars.next();
-            }
-            '"' => quoted = !quoted,
-            ',' if !quoted => out.push(std::mem::take(&mut cur)),
-            _ => cur.push(c),
-        }
-    }
-    out.push(cur);
-    out
+    t.check_width()
+        .map_err(|e| format!("{e} (truncated file?)"))?;
+    t.rows
+        .iter()
+        .map(|row| {
+            let num = |k: usize| t.number(row, k, Values::Finite);
+            Ok(ContactRow {
+                kind: row.fields[kind].clone(),
+                i: row.fields[i].clone(),
+                j: row.fields[j].clone(),
+                point: [num(x)?, num(y)?],
+                force: [num(fx)?, num(fy)?],
+                overlap: num(overlap)?,
+            })
+        })
+        .collect()
 }
 
 /// How a contact's load is spread over the rim.
@@ -367,11 +336,13 @@ mod tests {
     use super::*;
 
     #[test]
-    fn csv_fields_keep_quoted_commas() {
-        assert_eq!(
-            split_csv("grain_body,3,\"body:a,b\",1"),
-            vec!["grain_body", "3", "body:a,b", "1"]
-        );
+    fn quoted_body_names_keep_their_commas() {
+        let rows = parse_contacts(
+            "kind,i,j,x,y,nx,ny,fn,ft,fx,fy,overlap\r\n\
+             grain_body,3,\"body:a,b\",0.01,0,-1,0,2,0.5,-2,-0.5,1e-5\r\n",
+        )
+        .unwrap();
+        assert_eq!((rows[0].j.as_str(), rows[0].overlap), ("body:a,b", 1e-5));
     }
 
     #[test]

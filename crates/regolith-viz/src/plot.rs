@@ -19,52 +19,19 @@ impl Table {
     /// a row whose field count differs from the header's, a value that is not a number. A
     /// corrupt file would otherwise be drawn as plots named after its garbage.
     pub fn read(path: &Path) -> Result<Table, String> {
-        let p = path.display();
-        let text = std::fs::read_to_string(path).map_err(|e| format!("cannot read {p}: {e}"))?;
-        let mut lines = text.lines().enumerate();
-        let header = match lines.next() {
-            Some((_, h)) if !h.trim().is_empty() => h,
-            _ => {
-                return Err(format!(
-                    "{p} is empty (expected a header line of column names)"
-                ))
-            }
-        };
-        let columns: Vec<String> = header.split(',').map(|s| s.trim().to_string()).collect();
-        for (k, c) in columns.iter().enumerate() {
-            if c.is_empty() {
-                return Err(format!(
-                    "{p} line 1: column {} has an empty name (expected a header of column \
-                     names such as t,kinetic_energy,...)",
-                    k + 1
-                ));
-            }
-            if columns[..k].contains(c) {
-                return Err(format!("{p} line 1: column `{c}` appears twice"));
-            }
+        let t = regolith_formats::Table::read(path, regolith_formats::Options::HEADER)?;
+        if t.header_line.is_none() {
+            return Err(format!(
+                "{} is empty (expected a header line of column names)",
+                path.display()
+            ));
         }
-        let mut rows = Vec::new();
-        for (n, l) in lines.filter(|(_, l)| !l.trim().is_empty()) {
-            let fields: Vec<&str> = l.split(',').map(str::trim).collect();
-            if fields.len() != columns.len() {
-                return Err(format!(
-                    "{p} line {}: {} fields, expected {} as in the header",
-                    n + 1,
-                    fields.len(),
-                    columns.len()
-                ));
-            }
-            let row = fields
-                .iter()
-                .zip(&columns)
-                .map(|(v, c)| {
-                    v.parse()
-                        .map_err(|_| format!("{p} line {}: {c} = `{v}`: expected a number", n + 1))
-                })
-                .collect::<Result<Vec<f64>, String>>()?;
-            rows.push(row);
-        }
-        Ok(Table { columns, rows })
+        t.check_names()?;
+        let rows = t.numbers(regolith_formats::Values::Any)?;
+        Ok(Table {
+            columns: t.headers,
+            rows,
+        })
     }
 
     /// Refuses a table that lacks any of `expected` (what its writer puts in the header).

@@ -171,9 +171,15 @@ pub fn import(logs: &[Log], o: &MotorOptions) -> Result<(Series, Value)> {
         let mut columns = vec![tau
             .iter()
             .map(|&x| o.gear.output_torque(x, tau_0))
-            .collect()];
+            .collect::<Vec<f64>>()];
         if let Some(s) = &speed {
             columns.push(s.values.iter().map(|&w| o.gear.output_speed(w)).collect());
+        }
+        // A value finite as logged can overflow through the torque constant or the gearbox.
+        for (name, c) in [&o.torque_name, &"omega".to_string()].iter().zip(&columns) {
+            for (i, &v) in c.iter().enumerate() {
+                log.check_finite(i, &format!("`{name}` (through the gearbox)"), v)?;
+            }
         }
         let impact = index.map(|i| t.values[i]);
         files.push(json!({
@@ -202,6 +208,18 @@ pub fn import(logs: &[Log], o: &MotorOptions) -> Result<(Series, Value)> {
         r.columns.truncate(ncol);
     }
     let avg = average(&runs)?;
+    if let Some(k) = avg
+        .mean
+        .iter()
+        .chain(&avg.std)
+        .position(|c| c.iter().any(|v| v.is_infinite()))
+    {
+        return Err(format!(
+            "the {} of the logs overflows (values near 1e308): expected torques and speeds in \
+             the units their headers name",
+            if k < avg.mean.len() { "mean" } else { "standard deviation" }
+        ));
+    }
     for (f, s) in files.iter_mut().zip(&avg.shifts) {
         f["shift_s"] = json!(s);
     }
@@ -283,6 +301,20 @@ mod tests {
         assert!((src["impact_time"].as_f64().unwrap() - 0.5).abs() < 1e-9);
         assert!((src["peak"]["time"].as_f64().unwrap() - 0.65).abs() < 1e-9);
         assert_eq!(s.columns, ["t", "torque", "torque_std"]);
+    }
+
+    #[test]
+    fn a_torque_not_finite_through_the_gearbox_is_refused_with_its_line() {
+        // 1e308 N m is a finite number; times 0.59 x 128 it is not.
+        let log = Log::parse("big.csv", "t [s],torque [N m]\n0,1\n1,1e308\n2,1\n").unwrap();
+        let mut o = opts();
+        o.impact = ImpactRule::None;
+        let e = import(&[log], &o).unwrap_err();
+        assert!(e.starts_with("big.csv line 3: `torque`") && e.contains("finite"), "{e}");
+        // Through the unit: 1e308 rev is 6.3e308 rad.
+        let log = Log::parse("a.csv", "t [s],torque [N m],angle [rev]\n0,1,-1\n1,1,1e308\n");
+        let e = import(&[log.unwrap()], &o).unwrap_err();
+        assert!(e.starts_with("a.csv line 3: `angle [rev]`"), "{e}");
     }
 
     #[test]

@@ -5,6 +5,7 @@
 use super::average::{average, Run};
 use super::series::Series;
 use super::Result;
+use regolith_formats::{Options, Row, Table, Values};
 use serde_json::{json, Value};
 use std::collections::BTreeMap;
 
@@ -22,46 +23,47 @@ pub const DEFAULT_THRESHOLD: f64 = 0.05;
 /// Default frame interval [s]: the seed's cameras at 1000 fps (section 4.3).
 pub const DEFAULT_FRAME_INTERVAL: f64 = 1e-3;
 
-/// Fields of a CSV with a header, by name.
-fn rows<'a>(file: &str, text: &'a str, need: &[&str]) -> Result<Vec<BTreeMap<String, &'a str>>> {
-    let mut lines = text.lines().filter(|l| !l.trim().is_empty());
-    let header: Vec<String> = lines
-        .next()
-        .ok_or_else(|| format!("{file} is empty"))?
-        .split(',')
-        .map(|s| s.trim().to_string())
-        .collect();
+/// A solve output table with the columns `need` (checked), every record as wide as its header.
+fn table(file: &str, text: &str, need: &[&str]) -> Result<Table> {
+    let t = Table::parse(file, text, Options::HEADER)?;
+    if t.header_line.is_none() {
+        return Err(format!("{file} is empty"));
+    }
     for n in need {
-        if !header.iter().any(|h| h == n) {
+        if t.position(n).is_none() {
             return Err(format!(
                 "{file}: no column `{n}` (expected the output of `regolith photoelastic solve`: {})",
                 need.join(", ")
             ));
         }
     }
-    lines
-        .enumerate()
-        .map(|(n, l)| {
-            let fields: Vec<&str> = l.split(',').map(str::trim).collect();
-            if fields.len() != header.len() {
-                return Err(format!(
-                    "{file} line {}: {} fields, expected {} as in the header",
-                    n + 2,
-                    fields.len(),
-                    header.len()
-                ));
-            }
-            Ok(header.iter().cloned().zip(fields).collect())
-        })
-        .collect()
+    t.check_width()?;
+    Ok(t)
 }
 
-fn num(file: &str, r: &BTreeMap<String, &str>, k: &str) -> Result<f64> {
-    let v = r.get(k).copied().unwrap_or("");
-    v.parse::<f64>()
-        .ok()
-        .filter(|x| x.is_finite())
-        .ok_or_else(|| format!("{file}: column `{k}` = `{v}`: expected a finite number"))
+/// One record of a [`table`], its fields by column name.
+struct Record<'a> {
+    table: &'a Table,
+    row: &'a Row,
+}
+
+impl Record<'_> {
+    /// The field of column `k` (one of the table's `need`).
+    fn get(&self, k: &str) -> &str {
+        self.table
+            .position(k)
+            .map_or("", |i| self.row.fields[i].as_str())
+    }
+
+    /// The field of column `k` as a finite number.
+    fn num(&self, k: &str) -> Result<f64> {
+        let i = self.table.position(k).unwrap_or(self.row.fields.len());
+        self.table.number(self.row, i, Values::Finite)
+    }
+}
+
+fn records(t: &Table) -> impl Iterator<Item = Record<'_>> {
+    t.rows.iter().map(move |row| Record { table: t, row })
 }
 
 /// The series of one solve output: `particles` and `contacts` are the texts of its two files
@@ -85,8 +87,8 @@ pub fn frames(
         ));
     }
     let mut images: Vec<String> = Vec::new();
-    for r in rows(pfile, particles, &["image", "disk"])? {
-        let im = r["image"].to_string();
+    for r in records(&table(pfile, particles, &["image", "disk"])?) {
+        let im = r.get("image").to_string();
         if !images.contains(&im) {
             images.push(im);
         }
@@ -106,7 +108,7 @@ pub fn frames(
     // Contacts neither of whose disks was solved: `photoelastic solve` writes their forces as
     // NaN. They carry no measurement: skipped, and counted in the source.
     let mut unsolved = 0usize;
-    for r in rows(
+    let contacts = table(
         cfile,
         contacts,
         &[
@@ -117,26 +119,31 @@ pub fn frames(
             "normal_force",
             "tangential_force",
         ],
-    )? {
-        let Some(f) = images.iter().position(|i| i == r["image"]) else {
-            return Err(format!("{cfile}: image `{}` is not in {pfile}", r["image"]));
+    )?;
+    for r in records(&contacts) {
+        let Some(f) = images.iter().position(|i| i == r.get("image")) else {
+            return Err(format!(
+                "{cfile} line {}: image `{}` is not in {pfile}",
+                r.row.line,
+                r.get("image")
+            ));
         };
-        let nan = |k: &str| r.get(k).is_some_and(|v| v.eq_ignore_ascii_case("nan"));
+        let nan = |k: &str| r.get(k).eq_ignore_ascii_case("nan");
         if nan("normal_force") && nan("tangential_force") {
             unsolved += 1;
             continue;
         }
         let (beta, n, t) = (
-            num(cfile, &r, "beta")?,
-            num(cfile, &r, "normal_force")?,
-            num(cfile, &r, "tangential_force")?,
+            r.num("beta")?,
+            r.num("normal_force")?,
+            r.num("tangential_force")?,
         );
         max_force[f] = max_force[f].max(n.hypot(t));
         // On disk i: compression along the inward normal, tangential counter-clockwise.
         let (c, s) = (beta.cos(), beta.sin());
         let fi = [-n * c - t * s, -n * s + t * c];
         // A wall or body (`wall`) is not a grain: only its grain side counts.
-        for (disk, sign) in [(r["i"], 1.0), (r["j"], -1.0)] {
+        for (disk, sign) in [(r.get("i"), 1.0), (r.get("j"), -1.0)] {
             if disk == "wall" {
                 continue;
             }

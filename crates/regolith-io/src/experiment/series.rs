@@ -2,6 +2,7 @@
 //! what `compare` reads from run and experiment directories.
 
 use super::Result;
+use regolith_formats::{Options, Table, Values};
 use std::fmt::Write as _;
 
 /// Named columns of equal length.
@@ -52,38 +53,19 @@ impl Series {
         s
     }
 
-    /// Parses CSV text of `file` (plain names, numbers; `NaN` allowed), `t` required.
+    /// Parses CSV text of `file` (regolith-formats' reader; names, then numbers or `NaN`),
+    /// `t` required.
     pub fn parse(file: &str, text: &str) -> Result<Series> {
-        let mut lines = text
-            .lines()
-            .enumerate()
-            .filter(|(_, l)| !l.trim().is_empty());
-        let Some((_, header)) = lines.next() else {
+        let t = Table::parse(file, text, Options::HEADER)?;
+        if t.header_line.is_none() {
             return Err(format!("{file} is empty (expected a header line)"));
-        };
-        let columns: Vec<String> = header.split(',').map(|s| s.trim().to_string()).collect();
-        let mut data = vec![Vec::new(); columns.len()];
-        for (n, l) in lines {
-            let fields: Vec<&str> = l.split(',').map(str::trim).collect();
-            if fields.len() != columns.len() {
-                return Err(format!(
-                    "{file} line {}: {} fields, expected {}",
-                    n + 1,
-                    fields.len(),
-                    columns.len()
-                ));
-            }
-            for (k, v) in fields.iter().enumerate() {
-                let x: f64 = v.parse().map_err(|_| {
-                    format!(
-                        "{file} line {}: {} = `{v}`: expected a number",
-                        n + 1,
-                        columns[k]
-                    )
-                })?;
-                data[k].push(x);
-            }
         }
+        t.check_names()?;
+        let rows = t.numbers(Values::FiniteOrNan)?;
+        let columns = t.headers;
+        let data = (0..columns.len())
+            .map(|k| rows.iter().map(|r| r[k]).collect())
+            .collect();
         let s = Series { columns, data };
         let Some(t) = s.get("t") else {
             return Err(format!("{file}: no `t` column"));
@@ -115,5 +97,7 @@ mod tests {
         assert_eq!(back.get("torque").unwrap()[1], 0.478);
         assert!(back.get("torque").unwrap()[2].is_nan());
         assert!(Series::parse("y.csv", "t,a\n0,1\n0,2\n").is_err());
+        let e = Series::parse("z.csv", "t,a\n0,1\n1,inf\n").unwrap_err();
+        assert_eq!(e, "z.csv line 3, column 2: a = `inf`: expected a finite number");
     }
 }

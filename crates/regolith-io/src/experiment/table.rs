@@ -1,8 +1,9 @@
-//! A measured log: a CSV file with a header row of names (with units), numbers below; `#`
-//! lines are comments. Columns are found by name or by the name a flag gives.
+//! A measured log: a CSV file with a header row of names (with units), finite numbers below;
+//! `#` lines are comments. Columns are found by name or by the name a flag gives.
 
 use super::units::{factor, split_header, Quantity};
 use super::Result;
+use regolith_formats::{Options, Table, Values};
 
 /// A CSV log read into columns.
 #[derive(Clone, Debug, PartialEq)]
@@ -13,6 +14,8 @@ pub struct Log {
     pub headers: Vec<String>,
     /// Rows of values, one per header.
     pub rows: Vec<Vec<f64>>,
+    /// The file's line of each row.
+    pub lines: Vec<usize>,
 }
 
 /// A column taken from a log, in SI units.
@@ -29,48 +32,17 @@ pub struct Column {
 }
 
 impl Log {
-    /// Parses `text` of `file`.
+    /// Parses `text` of `file` (regolith-formats' reader: quoted fields, a byte-order mark,
+    /// CRLF, a `,`, `;` or tab delimiter; `#` comment lines).
     pub fn parse(file: &str, text: &str) -> Result<Log> {
-        // A byte-order mark (spreadsheet exports) is not part of the first name.
-        let text = text.strip_prefix('\u{feff}').unwrap_or(text);
-        let mut lines = text
-            .lines()
-            .enumerate()
-            .filter(|(_, l)| !l.trim().is_empty() && !l.trim_start().starts_with('#'));
-        let Some((_, header)) = lines.next() else {
+        let t = Table::parse(file, text, Options::HEADER.comments(&['#']))?;
+        if t.header_line.is_none() {
             return Err(format!(
                 "{file}: no header line (expected column names such as `t [s]`)"
             ));
-        };
-        let headers: Vec<String> = header.split(',').map(|s| s.trim().to_string()).collect();
-        let mut rows = Vec::new();
-        for (n, l) in lines {
-            let fields: Vec<&str> = l.split(',').map(str::trim).collect();
-            if fields.len() != headers.len() {
-                return Err(format!(
-                    "{file} line {}: {} fields, expected {} as in the header",
-                    n + 1,
-                    fields.len(),
-                    headers.len()
-                ));
-            }
-            let row = fields
-                .iter()
-                .zip(&headers)
-                .map(|(v, h)| {
-                    v.parse::<f64>()
-                        .ok()
-                        .filter(|x| x.is_finite())
-                        .ok_or_else(|| {
-                            format!(
-                                "{file} line {}: column `{h}` = `{v}`: expected a finite number",
-                                n + 1
-                            )
-                        })
-                })
-                .collect::<Result<Vec<f64>>>()?;
-            rows.push(row);
         }
+        t.check_names()?;
+        let rows = t.numbers(Values::Finite)?;
         if rows.len() < 2 {
             return Err(format!(
                 "{file}: {} rows of data, at least 2 needed",
@@ -79,9 +51,24 @@ impl Log {
         }
         Ok(Log {
             file: file.to_string(),
-            headers,
+            headers: t.headers,
+            lines: t.rows.iter().map(|r| r.line).collect(),
             rows,
         })
+    }
+
+    /// Refuses a value that is not finite once converted (`1e308` mN m is finite, times a
+    /// gear ratio is not), naming the line of data row `i` and the column `what`.
+    pub fn check_finite(&self, i: usize, what: &str, value: f64) -> Result<()> {
+        if value.is_finite() {
+            return Ok(());
+        }
+        Err(format!(
+            "{} line {}: {what} = {value} after unit conversion: expected a finite number \
+             (is the unit in the header right?)",
+            self.file,
+            self.lines.get(i).copied().unwrap_or(0)
+        ))
     }
 
     /// Index of the column a flag names (its header or its name without unit), or else the
@@ -120,11 +107,15 @@ impl Log {
         };
         let f = factor(q, &u, px_per_m)
             .map_err(|e| format!("{}: column `{header}`: {e}", self.file))?;
+        let values: Vec<f64> = self.rows.iter().map(|r| r[k] * f).collect();
+        for (i, &v) in values.iter().enumerate() {
+            self.check_finite(i, &format!("`{header}`"), v)?;
+        }
         Ok(Column {
             header,
             unit,
             factor: f,
-            values: self.rows.iter().map(|r| r[k] * f).collect(),
+            values,
         })
     }
 
