@@ -190,7 +190,10 @@ fn a_spreadsheet_export_of_a_motor_log_imports_as_the_plain_log() {
         sheet += &fields.join(";");
         sheet += "\r\n";
     }
-    assert!(sheet.starts_with("\u{feff}\"time_s\";\"torque_mNm\";"), "{sheet}");
+    assert!(
+        sheet.starts_with("\u{feff}\"time_s\";\"torque_mNm\";"),
+        "{sheet}"
+    );
     fs::write(d.join("plain.csv"), &plain).unwrap();
     fs::write(d.join("sheet.csv"), &sheet).unwrap();
     for name in ["plain", "sheet"] {
@@ -301,7 +304,11 @@ fn bad_inputs_exit_2_with_one_line_and_leave_nothing() {
     fs::write(d.join("unit.csv"), "t [s],torque [kgf cm]\n0,1\n1,2\n").unwrap();
     fs::write(d.join("tunit.csv"), "t [fortnight],torque_mNm\n0,1\n1,2\n").unwrap();
     // Finite as written, not once through the gearbox (0.59 x 128).
-    fs::write(d.join("huge.csv"), "t [s],torque [N m]\n0,1\n1,1e308\n2,1\n").unwrap();
+    fs::write(
+        d.join("huge.csv"),
+        "t [s],torque [N m]\n0,1\n1,1e308\n2,1\n",
+    )
+    .unwrap();
     fs::write(d.join("inf.csv"), "t [s],torque [N m]\n0,1\n1,inf\n").unwrap();
     let cases: [(&[&str], &[&str]); 10] = [
         (
@@ -310,7 +317,10 @@ fn bad_inputs_exit_2_with_one_line_and_leave_nothing() {
         ),
         (
             &["motor", "inf.csv"],
-            &["inf.csv line 3, column 2", "`inf`: expected a finite number"],
+            &[
+                "inf.csv line 3, column 2",
+                "`inf`: expected a finite number",
+            ],
         ),
         (&["motor", "notime.csv"], &["notime.csv", "no time column"]),
         (&["motor", "back.csv"], &["back.csv", "t [s]", "backwards"]),

@@ -124,6 +124,9 @@ impl Table {
             .trim(csv::Trim::All)
             .from_reader(text.as_bytes());
         let mut records = Vec::new();
+        // Lines from byte offsets: the reader's own count leaves out the blank lines.
+        let bytes = text.as_bytes();
+        let (mut at, mut line) = (0usize, 1usize);
         for r in reader.records() {
             let r = r.map_err(|e| match e.position() {
                 Some(p) if file.is_empty() => format!("line {}: {e}", p.line()),
@@ -133,8 +136,16 @@ impl Table {
             if r.iter().all(str::is_empty) {
                 continue;
             }
+            // A record's position is where the reader stood: before the line ends and blank
+            // lines it skipped.
+            let mut start = r.position().map_or(at, |p| p.byte() as usize).max(at);
+            while matches!(bytes.get(start), Some(b'\r' | b'\n')) {
+                start += 1;
+            }
+            line += bytes[at..start].iter().filter(|&&b| b == b'\n').count();
+            at = start;
             records.push(Row {
-                line: r.position().map_or(0, |p| p.line() as usize),
+                line,
                 fields: r.iter().map(str::to_string).collect(),
             });
         }
@@ -193,8 +204,11 @@ impl Table {
         Ok(())
     }
 
-    /// Refuses a record whose field count differs from the header's.
+    /// Refuses a record whose field count differs from the header's (any width without one).
     pub fn check_width(&self) -> Result<(), String> {
+        if self.header_line.is_none() {
+            return Ok(());
+        }
         for r in &self.rows {
             if r.fields.len() != self.headers.len() {
                 return Err(format!(
@@ -223,12 +237,8 @@ impl Table {
                 k + 1
             ));
         };
-        let x = parse_number(v, self.delimiter).ok_or_else(|| {
-            format!(
-                "{}: {name}`{v}`: expected a number",
-                self.place(row, k)
-            )
-        })?;
+        let x = parse_number(v, self.delimiter)
+            .ok_or_else(|| format!("{}: {name}`{v}`: expected a number", self.place(row, k)))?;
         match values {
             _ if x.is_finite() => Ok(x),
             Values::FiniteOrNan if x.is_nan() => Ok(x),
@@ -308,10 +318,10 @@ fn sniff(text: &str) -> Delimiter {
     // `;` first: in a line with as many `;` as `,`, the commas are decimal marks (`0;0,5`).
     let order = [Delimiter::Semicolon, Delimiter::Comma, Delimiter::Tab];
     let counts = [counts[1], counts[0], counts[2]];
-    let (best, n) = counts
-        .iter()
-        .enumerate()
-        .fold((0, 0), |(b, n), (k, &c)| if c > n { (k, c) } else { (b, n) });
+    let (best, n) = counts.iter().enumerate().fold(
+        (0, 0),
+        |(b, n), (k, &c)| if c > n { (k, c) } else { (b, n) },
+    );
     if n == 0 {
         Delimiter::Whitespace
     } else {
@@ -360,7 +370,10 @@ mod tests {
         let q = parse("\"a, b\",c\n1,2\n", Options::HEADER);
         assert_eq!(q.headers, ["a, b", "c"]);
         let tab = parse("a\tb\n1\t2\n", Options::HEADER);
-        assert_eq!((tab.delimiter, tab.numbers(Values::Finite).unwrap()), (Delimiter::Tab, vec![vec![1.0, 2.0]]));
+        assert_eq!(
+            (tab.delimiter, tab.numbers(Values::Finite).unwrap()),
+            (Delimiter::Tab, vec![vec![1.0, 2.0]])
+        );
     }
 
     #[test]
@@ -385,7 +398,10 @@ mod tests {
         for bad in ["inf", "NaN", "1e309", "-infinity"] {
             let t = parse(&format!("x,y\n1,2\n3,{bad}\n"), Options::HEADER);
             let e = t.numbers(Values::Finite).unwrap_err();
-            assert!(e.starts_with("f.csv line 3, column 2") && e.contains("finite"), "{e}");
+            assert!(
+                e.starts_with("f.csv line 3, column 2") && e.contains("finite"),
+                "{e}"
+            );
         }
         let nan = parse("x,y\n1,NaN\n", Options::HEADER);
         assert!(nan.numbers(Values::FiniteOrNan).unwrap()[0][1].is_nan());
@@ -420,7 +436,9 @@ mod tests {
 
     #[test]
     fn header_names_are_checked() {
-        let e = parse("garbage,,,\n", Options::HEADER).check_names().unwrap_err();
+        let e = parse("garbage,,,\n", Options::HEADER)
+            .check_names()
+            .unwrap_err();
         assert_eq!(e, "f.csv line 1: column 2 has an empty name");
         let e = parse("t,a,t\n", Options::HEADER).check_names().unwrap_err();
         assert!(e.contains("`t` appears twice"), "{e}");

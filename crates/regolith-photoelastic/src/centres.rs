@@ -164,7 +164,11 @@ fn from_table(text: &str) -> Result<Vec<(String, Centre)>, String> {
                 }),
                 id: match id {
                     Some(k) => Some(whole(num(row, k)?).ok_or_else(|| {
-                        format!("{}: id = {}: expected a whole number >= 0", t.place(row, k), row.fields[k])
+                        format!(
+                            "{}: id = {}: expected a whole number >= 0",
+                            t.place(row, k),
+                            row.fields[k]
+                        )
                     })?),
                     None => None,
                 },
@@ -270,7 +274,10 @@ mod tests {
                   0.000000000000000000e+00\n5.458000000000000114e+02 1.879000000000000057e+02 \
                   7.350000000000000000e+01 1.000000000000000000e+00\n";
         let c = parse_centres(np).unwrap();
-        assert_eq!((c[0].x, c[0].y, c[0].r, c[0].edge), (114.2, 177.2, 51.5, false));
+        assert_eq!(
+            (c[0].x, c[0].y, c[0].r, c[0].edge),
+            (114.2, 177.2, 51.5, false)
+        );
         assert!(c[1].edge);
         let matlab = parse_centres("   1.1420000e+02   1.7720000e+02   5.1500000e+01\n").unwrap();
         assert_eq!(matlab[0].r, 51.5);
@@ -278,7 +285,10 @@ mod tests {
         assert_eq!(commas[0].x, 114.2);
         for bad in ["nan", "inf", "1e999"] {
             let e = parse_centres(&format!("100 100 40 0\n300 {bad} 40 0\n")).unwrap_err();
-            assert!(e.starts_with("line 2, column 2") && e.contains("finite"), "{e}");
+            assert!(
+                e.starts_with("line 2, column 2") && e.contains("finite"),
+                "{e}"
+            );
         }
         let e = parse_centres("x,y,r\n100,100,NaN\n").unwrap_err();
         assert!(e.starts_with("line 2, column 3: r = `NaN`"), "{e}");
@@ -287,23 +297,32 @@ mod tests {
     #[test]
     fn a_disk_listed_twice_or_overlapping_is_refused_naming_both_lines() {
         let e = parse_centres("% c\n100 100 40 0\n300 100 40 0\n100 100 40 0\n").unwrap_err();
-        assert!(e.starts_with("line 2 and line 4 are the same disk twice"), "{e}");
+        assert!(
+            e.starts_with("line 2 and line 4 are the same disk twice"),
+            "{e}"
+        );
         let e = parse_centres("100 100 40 0\n150 100 40 0\n").unwrap_err();
         assert!(e.starts_with("line 1 and line 2 overlap by 30.0 px"), "{e}");
         let json = r#"{"disks":[{"x_px":10,"y_px":10,"r_px":5},{"x_px":10,"y_px":10,"r_px":5}]}"#;
         let e = parse_centres(json).unwrap_err();
         assert!(e.starts_with("disks[0] and disks[1]"), "{e}");
         // Touching disks, and a pixel's overlap of measured radii, are disks in contact.
-        assert_eq!(parse_centres("100 100 40 0\n180 100 40 0\n179 200 40 0\n180 279 40 0\n")
-            .unwrap()
-            .len(), 4);
+        assert_eq!(
+            parse_centres("100 100 40 0\n180 100 40 0\n179 200 40 0\n180 279 40 0\n")
+                .unwrap()
+                .len(),
+            4
+        );
     }
 
     #[test]
     fn a_disk_larger_than_the_image_is_refused() {
         let c = parse_centres("450 400 100000 0\n").unwrap();
         let e = check_inside(&c, 900, 800).unwrap_err();
-        assert!(e.contains("radius 100000 px") && e.contains("at most 400 px"), "{e}");
+        assert!(
+            e.contains("radius 100000 px") && e.contains("at most 400 px"),
+            "{e}"
+        );
         let fits = parse_centres("450 400 400 0\n").unwrap();
         assert!(check_inside(&fits, 900, 800).is_ok());
     }

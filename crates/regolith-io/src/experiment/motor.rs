@@ -217,7 +217,11 @@ pub fn import(logs: &[Log], o: &MotorOptions) -> Result<(Series, Value)> {
         return Err(format!(
             "the {} of the logs overflows (values near 1e308): expected torques and speeds in \
              the units their headers name",
-            if k < avg.mean.len() { "mean" } else { "standard deviation" }
+            if k < avg.mean.len() {
+                "mean"
+            } else {
+                "standard deviation"
+            }
         ));
     }
     for (f, s) in files.iter_mut().zip(&avg.shifts) {
@@ -310,9 +314,15 @@ mod tests {
         let mut o = opts();
         o.impact = ImpactRule::None;
         let e = import(&[log], &o).unwrap_err();
-        assert!(e.starts_with("big.csv line 3: `torque`") && e.contains("finite"), "{e}");
+        assert!(
+            e.starts_with("big.csv line 3: `torque`") && e.contains("finite"),
+            "{e}"
+        );
         // Through the unit: 1e308 rev is 6.3e308 rad.
-        let log = Log::parse("a.csv", "t [s],torque [N m],angle [rev]\n0,1,-1\n1,1,1e308\n");
+        let log = Log::parse(
+            "a.csv",
+            "t [s],torque [N m],angle [rev]\n0,1,-1\n1,1,1e308\n",
+        );
         let e = import(&[log.unwrap()], &o).unwrap_err();
         assert!(e.starts_with("a.csv line 3: `angle [rev]`"), "{e}");
     }

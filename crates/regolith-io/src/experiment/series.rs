@@ -98,6 +98,9 @@ mod tests {
         assert!(back.get("torque").unwrap()[2].is_nan());
         assert!(Series::parse("y.csv", "t,a\n0,1\n0,2\n").is_err());
         let e = Series::parse("z.csv", "t,a\n0,1\n1,inf\n").unwrap_err();
-        assert_eq!(e, "z.csv line 3, column 2: a = `inf`: expected a finite number");
+        assert_eq!(
+            e,
+            "z.csv line 3, column 2: a = `inf`: expected a finite number"
+        );
     }
 }
