@@ -202,6 +202,62 @@ fn fails_with(args: &[&str], d: &Path, needle: &str) {
     assert!(!e.contains("panicked"), "{e}");
 }
 
+/// Issue 36, 1-3: centres as numpy and MATLAB write them are numbers; a non-finite value, a
+/// disk listed twice and a radius larger than the image are refused, naming the line.
+#[test]
+fn centres_in_exponent_notation_read_and_impossible_disks_are_refused() {
+    let d = scratch_in("photoelastic", "centres");
+    let image = data("Step09-0001.jpg");
+    let img = image.to_str().unwrap();
+    let listed = fs::read_to_string(data("step09_centres.txt")).unwrap();
+    // numpy.savetxt's `%.18e`: `1.142000000000000028e+02`.
+    let savetxt = |x: f64| {
+        let s = format!("{x:.18e}");
+        let (m, e) = s.split_once('e').unwrap();
+        let e: i32 = e.parse().unwrap();
+        format!("{m}e{}{:02}", if e < 0 { '-' } else { '+' }, e.abs())
+    };
+    let mut numpy = String::new();
+    for l in listed.lines().filter(|l| !l.starts_with('%')) {
+        let v: Vec<String> = l
+            .split_whitespace()
+            .map(|x| savetxt(x.parse().unwrap()))
+            .collect();
+        numpy += &(v.join(" ") + "\n");
+    }
+    assert!(numpy.starts_with("1.142000000000000028e+02 "), "{numpy}");
+    fs::write(d.join("np.txt"), &numpy).unwrap();
+    let g2 = |file: &str| regolith(&["photoelastic", "g2", img, "--centers", file], &d);
+    let (a, b) = (
+        g2("np.txt"),
+        g2(data("step09_centres.txt").to_str().unwrap()),
+    );
+    assert_eq!(a.status.code(), Some(0), "{}", stderr(&a));
+    assert_eq!(stdout(&a), stdout(&b));
+    let first = numpy.lines().next().unwrap().to_string();
+    for (name, text, needle) in [
+        (
+            "nan.txt",
+            format!("{first}\n300 nan 40 0\n"),
+            "nan.txt: line 2, column 2",
+        ),
+        (
+            "twice.txt",
+            format!("{numpy}{first}\n"),
+            "are the same disk twice",
+        ),
+        (
+            "huge.txt",
+            "450 400 100000 0\n".to_string(),
+            "radius 100000 px",
+        ),
+    ] {
+        fs::write(d.join(name), text).unwrap();
+        fails_with(&["photoelastic", "g2", img, "--centers", name], &d, needle);
+    }
+    let _ = fs::remove_dir_all(&d);
+}
+
 #[test]
 fn bad_input_exits_2_with_one_line_and_leaves_nothing_half_written() {
     let d = scratch_in("photoelastic", "bad");
