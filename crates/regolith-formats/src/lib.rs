@@ -6,6 +6,10 @@
 //!   or whitespace delimiter sniffed from the first line; errors name the file, line and
 //!   column; non-finite values are refused with their line.
 
+//! - [`layout`]: the frame files of a run directory (folder, names, columns), which
+//!   regolith-io writes and regolith-viz and regolith-photoelastic read.
+
+pub mod layout;
 pub mod table;
 
 pub use table::{Delimiter, Header, Options, Row, Table, Values};

@@ -9,6 +9,7 @@ use crate::render::{render, Camera, Colour, Optics, View};
 use crate::scene::{read_contacts, truth_disks, ContactWidth, FrameScene, Truth, ANGLES};
 use crate::stress::Field;
 use crate::PhotoError;
+use regolith_formats::layout;
 use regolith_io::output::replace_file;
 use regolith_io::scenario::photoelastic::{self as keys, PhotoelasticSection};
 use regolith_viz::frame::read_frame;
@@ -120,7 +121,9 @@ pub fn run_frames(dir: &Path) -> Result<Vec<RunFrame>, PhotoError> {
     let frames: Vec<RunFrame> = vtp
         .into_iter()
         .filter_map(|(number, vtp)| {
-            let contacts = dir.join("frames").join(format!("{number:06}_contacts.csv"));
+            let contacts = dir
+                .join(layout::FRAMES_DIR)
+                .join(layout::frame_file(number, layout::CONTACTS_ENDING));
             contacts.is_file().then_some(RunFrame {
                 number,
                 vtp,

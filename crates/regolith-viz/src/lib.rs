@@ -29,6 +29,7 @@ use canvas::Canvas;
 use frame::{read_frame, Frame};
 use pictures::{ForceKind, Maxima, Norm, Scale};
 use rayon::prelude::*;
+use regolith_formats::layout;
 use regolith_io::output::{replace_file, rundir};
 use regolith_io::scenario::Kind;
 use regolith_testbeds::observe::chains::{find_chains, ChainGrain, Chains, MAX_ANGLE_DEG};
@@ -121,13 +122,13 @@ struct FrameResult {
 
 /// The frames of `dir` (`frames/NNNNNN.vtp`), sorted by number.
 pub fn list_frames(dir: &Path) -> Vec<(usize, PathBuf)> {
-    let mut v: Vec<(usize, PathBuf)> = std::fs::read_dir(dir.join("frames"))
+    let mut v: Vec<(usize, PathBuf)> = std::fs::read_dir(dir.join(layout::FRAMES_DIR))
         .map(|rd| {
             rd.filter_map(|e| e.ok())
                 .filter_map(|e| {
                     let p = e.path();
                     let name = p.file_name()?.to_str()?.to_string();
-                    let num = name.strip_suffix(".vtp")?;
+                    let num = name.strip_suffix(layout::VTP_ENDING)?;
                     if num.len() != 6 || !num.bytes().all(|b| b.is_ascii_digit()) {
                         return None;
                     }
@@ -175,7 +176,7 @@ fn check_run_dir(dir: &Path) -> Result<(), VizError> {
             dir.display()
         )));
     }
-    let markers = ["scenario.toml", "timeseries.csv", "summary.json"];
+    let markers = layout::RUN_FILES;
     if !markers.iter().any(|m| dir.join(m).is_file()) {
         return Err(VizError::Input(format!(
             "{} is not a run directory: it has none of {}",
@@ -192,12 +193,16 @@ pub fn render_run(dir: &Path, opts: &RenderOptions) -> Result<RenderReport, VizE
     check_run_dir(dir)?;
     let frames = list_frames(dir);
     if frames.is_empty() && opts.require_frames {
-        let csv = std::fs::read_dir(dir.join("frames"))
+        let csv = std::fs::read_dir(dir.join(layout::FRAMES_DIR))
             .map(|rd| {
                 rd.filter_map(|e| e.ok())
                     .filter(|e| e.path().extension().is_some_and(|x| x == "csv"))
                     // Contact tables are not grain frames.
-                    .filter(|e| !e.file_name().to_string_lossy().ends_with("_contacts.csv"))
+                    .filter(|e| {
+                        !e.file_name()
+                            .to_string_lossy()
+                            .ends_with(layout::CONTACTS_ENDING)
+                    })
                     .count()
             })
             .unwrap_or(0);

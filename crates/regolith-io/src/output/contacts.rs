@@ -19,10 +19,7 @@ use regolith_engine::world::World;
 use std::io;
 use std::path::Path;
 
-/// Columns of a contact frame table.
-pub const CONTACT_COLUMNS: [&str; 12] = [
-    "kind", "i", "j", "x", "y", "nx", "ny", "fn", "ft", "fx", "fy", "overlap",
-];
+pub use regolith_formats::layout::CONTACT_COLUMNS;
 
 /// Writes the contact table of `world` to `path` through a temporary name and a rename.
 pub fn write_frame_contacts(path: &Path, world: &World) -> io::Result<()> {
@@ -110,26 +107,12 @@ mod tests {
         }
     }
 
-    /// Rows of a CSV text as fields (no quoted fields expected but those of `body:` names).
+    /// The header and the rows of a CSV text as fields (read as photoelastic reads them).
     fn rows(text: &str) -> Vec<Vec<String>> {
-        text.lines()
-            .map(|l| {
-                let mut out = vec![String::new()];
-                let mut quoted = false;
-                let mut chars = l.chars().peekable();
-                while let Some(ch) = chars.next() {
-                    match ch {
-                        '"' if quoted && chars.peek() == Some(&'"') => {
-                            chars.next();
-                            out.last_mut().unwrap().push('"');
-                        }
-                        '"' => quoted = !quoted,
-                        ',' if !quoted => out.push(String::new()),
-                        _ => out.last_mut().unwrap().push(ch),
-                    }
-                }
-                out
-            })
+        use regolith_formats::{Options, Table};
+        let t = Table::parse("contacts.csv", text, Options::HEADER).unwrap();
+        std::iter::once(t.headers)
+            .chain(t.rows.into_iter().map(|r| r.fields))
             .collect()
     }
 

@@ -5,19 +5,7 @@ use std::fs::File;
 use std::io::{self, BufWriter, Write};
 use std::path::Path;
 
-/// Columns of a grain frame table, in original-id order.
-pub const FRAME_COLUMNS: [&str; 10] = [
-    "id",
-    "x",
-    "y",
-    "vx",
-    "vy",
-    "omega",
-    "radius",
-    "fx",
-    "fy",
-    "contact_force",
-];
+pub use regolith_formats::layout::FRAME_COLUMNS;
 
 /// A CSV file written row by row.
 pub struct CsvWriter {

@@ -13,6 +13,7 @@
 
 use regolith_engine::state::{StateError, StateReader, StateWriter};
 use regolith_engine::world::World;
+use regolith_formats::layout;
 use std::io;
 use std::path::{Path, PathBuf};
 
@@ -39,7 +40,7 @@ pub const FRAME_FORMATS: &[FrameFormat] = &[
     // The grain table of `csv::write_frame_csv`: 177 B per grain.
     FrameFormat {
         name: "csv",
-        ending: ".csv",
+        ending: layout::GRAIN_TABLE_ENDING,
         bytes_per_grain: 180.0,
         in_pvd: false,
         write: |p, w, _| super::csv::write_frame_csv(p, w),
@@ -47,7 +48,7 @@ pub const FRAME_FORMATS: &[FrameFormat] = &[
     // ParaView PolyData of `vtp` (contacts included): 137 B per grain.
     FrameFormat {
         name: "vtp",
-        ending: ".vtp",
+        ending: layout::VTP_ENDING,
         bytes_per_grain: 140.0,
         in_pvd: true,
         write: super::vtp::write_frame_vtp,
@@ -55,7 +56,7 @@ pub const FRAME_FORMATS: &[FrameFormat] = &[
     // The contact table of `contacts`: 401 B per grain (two contacts per grain).
     FrameFormat {
         name: "contacts",
-        ending: "_contacts.csv",
+        ending: layout::CONTACTS_ENDING,
         bytes_per_grain: 420.0,
         in_pvd: false,
         write: |p, w, _| super::contacts::write_frame_contacts(p, w),
@@ -93,7 +94,7 @@ impl FrameWriter {
     /// Creates `run_dir/frames` for `formats` (unknown keywords are ignored: the scenario
     /// validation refuses them first).
     pub fn new(run_dir: &Path, formats: &[String]) -> io::Result<Self> {
-        let dir = run_dir.join("frames");
+        let dir = run_dir.join(layout::FRAMES_DIR);
         if !dir.is_dir() {
             std::fs::create_dir(&dir)?;
         }
@@ -189,7 +190,7 @@ impl FrameWriter {
         self.steps.push((world.steps, world.time));
         let drive_time = self.drive_time(world.steps);
         for f in &self.formats {
-            let name = format!("{k:06}{}", f.ending);
+            let name = layout::frame_file(k, f.ending);
             let p = self.dir.join(&name);
             (f.write)(&p, world, drive_time).map_err(|e| (p, e))?;
             if f.in_pvd {
