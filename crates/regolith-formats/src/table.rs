@@ -435,6 +435,25 @@ mod tests {
     }
 
     #[test]
+    fn decimal_commas_win_a_tie_for_the_semicolon() {
+        let auto = Options {
+            header: Header::Auto,
+            comments: &[],
+        };
+        let t = parse("0;0,5\n1;-1,25\n", auto);
+        assert_eq!(t.delimiter, Delimiter::Semicolon);
+        assert_eq!(
+            t.numbers(Values::Finite).unwrap(),
+            [[0.0, 0.5], [1.0, -1.25]]
+        );
+        // A comma table's field `0,5` is two fields, never a decimal comma.
+        assert_eq!(
+            parse("a,b\n0,5\n", Options::HEADER).rows[0].fields,
+            ["0", "5"]
+        );
+    }
+
+    #[test]
     fn header_names_are_checked() {
         let e = parse("garbage,,,\n", Options::HEADER)
             .check_names()
