@@ -1,8 +1,10 @@
 //! CSV tables of a run directory as the page's JSON: columns of numbers, or of text where a
 //! column holds names (a sweep's `case`, a calibration's `phase`). Every CSV the report reads
-//! goes through [`read`], so a shared reader can replace this one in one place.
+//! goes through [`read`], on regolith-formats' reader.
 
 use crate::Problem;
+use regolith_formats::table::parse_number;
+use regolith_formats::Options;
 use serde_json::{json, Value};
 use std::path::Path;
 
@@ -38,37 +40,30 @@ impl Table {
     }
 }
 
-/// Parses CSV text (no quoted fields: regolith writes none). A number cell becomes a JSON
-/// number (NaN and infinities `null`), any other a string.
+/// Parses CSV text through regolith-formats' reader (quoted fields such as a sweep's text
+/// values, `#` comment lines). A number cell becomes a JSON number (NaN and infinities
+/// `null`), any other a string.
 pub fn parse(file: &str, text: &str) -> Result<Table, String> {
-    let mut lines = text
-        .lines()
-        .enumerate()
-        .filter(|(_, l)| !l.trim().is_empty() && !l.starts_with('#'));
-    let Some((_, header)) = lines.next() else {
+    let t = regolith_formats::Table::parse("", text, Options::HEADER.comments(&['#']))?;
+    if t.header_line.is_none() {
         return Err(format!("{file} is empty (expected a header line)"));
-    };
-    let columns: Vec<String> = header.split(',').map(|s| s.trim().to_string()).collect();
-    let mut cells = vec![Vec::new(); columns.len()];
-    for (n, line) in lines {
-        let fields: Vec<&str> = line.split(',').map(str::trim).collect();
-        if fields.len() != columns.len() {
-            return Err(format!(
-                "line {}: {} fields, expected {} ({})",
-                n + 1,
-                fields.len(),
-                columns.len(),
-                columns.join(",")
-            ));
-        }
-        for (k, f) in fields.iter().enumerate() {
-            cells[k].push(match f.parse::<f64>() {
-                Ok(x) => json!(x),
-                Err(_) => Value::String(f.to_string()),
-            });
-        }
     }
-    Ok(Table { columns, cells })
+    t.check_width()?;
+    let cells = (0..t.headers.len())
+        .map(|k| {
+            t.rows
+                .iter()
+                .map(|r| match parse_number(&r.fields[k], t.delimiter) {
+                    Some(x) => json!(x),
+                    None => Value::String(r.fields[k].clone()),
+                })
+                .collect()
+        })
+        .collect();
+    Ok(Table {
+        columns: t.headers,
+        cells,
+    })
 }
 
 /// `dir/name` as a table, or a problem (also when absent and `required`).
@@ -103,5 +98,11 @@ mod tests {
         let e = parse("s.csv", "a,b\n1\n").unwrap_err();
         assert!(e.contains("line 2: 1 fields, expected 2"), "{e}");
         assert!(parse("s.csv", "\n").is_err());
+        // A sweep's text value holding a comma comes quoted.
+        let q = parse("s.csv", "mode,y,case\n\"a,b\",1,c1\n").unwrap();
+        assert_eq!(
+            (q.cells[0][0].clone(), q.cells[1][0].clone()),
+            (json!("a,b"), json!(1.0))
+        );
     }
 }
