@@ -19,52 +19,19 @@ impl Table {
     /// a row whose field count differs from the header's, a value that is not a number. A
     /// corrupt file would otherwise be drawn as plots named after its garbage.
     pub fn read(path: &Path) -> Result<Table, String> {
-        let p = path.display();
-        let text = std::fs::read_to_string(path).map_err(|e| format!("cannot read {p}: {e}"))?;
-        let mut lines = text.lines().enumerate();
-        let header = match lines.next() {
-            Some((_, h)) if !h.trim().is_empty() => h,
-            _ => {
-                return Err(format!(
-                    "{p} is empty (expected a header line of column names)"
-                ))
-            }
-        };
-        let columns: Vec<String> = header.split(',').map(|s| s.trim().to_string()).collect();
-        for (k, c) in columns.iter().enumerate() {
-            if c.is_empty() {
-                return Err(format!(
-                    "{p} line 1: column {} has an empty name (expected a header of column \
-                     names such as t,kinetic_energy,...)",
-                    k + 1
-                ));
-            }
-            if columns[..k].contains(c) {
-                return Err(format!("{p} line 1: column `{c}` appears twice"));
-            }
+        let t = regolith_formats::Table::read(path, regolith_formats::Options::HEADER)?;
+        if t.header_line.is_none() {
+            return Err(format!(
+                "{} is empty (expected a header line of column names)",
+                path.display()
+            ));
         }
-        let mut rows = Vec::new();
-        for (n, l) in lines.filter(|(_, l)| !l.trim().is_empty()) {
-            let fields: Vec<&str> = l.split(',').map(str::trim).collect();
-            if fields.len() != columns.len() {
-                return Err(format!(
-                    "{p} line {}: {} fields, expected {} as in the header",
-                    n + 1,
-                    fields.len(),
-                    columns.len()
-                ));
-            }
-            let row = fields
-                .iter()
-                .zip(&columns)
-                .map(|(v, c)| {
-                    v.parse()
-                        .map_err(|_| format!("{p} line {}: {c} = `{v}`: expected a number", n + 1))
-                })
-                .collect::<Result<Vec<f64>, String>>()?;
-            rows.push(row);
-        }
-        Ok(Table { columns, rows })
+        t.check_names()?;
+        let rows = t.numbers(regolith_formats::Values::Any)?;
+        Ok(Table {
+            columns: t.headers,
+            rows,
+        })
     }
 
     /// Refuses a table that lacks any of `expected` (what its writer puts in the header).
@@ -97,37 +64,16 @@ impl Table {
     }
 }
 
-/// Axis label with units of a known time-series column.
+/// Axis label with units of a column a bed or observer declares
+/// ([`regolith_testbeds::schema::catalogue`]); an added observer's `NAME.COLUMN` is looked up
+/// by its column; an unknown column gets its name with spaces.
 pub fn label_of(column: &str) -> String {
-    let (name, unit) = match column {
-        "t" => ("time", "s"),
-        "x" => ("x", "m"),
-        "y" => ("y", "m"),
-        "vx" => ("velocity x", "m/s"),
-        "vy" => ("velocity y", "m/s"),
-        "omega" => ("angular velocity", "rad/s"),
-        "slip" => ("slip", "-"),
-        "sinkage" => ("sinkage", "m"),
-        "gross_traction" => ("gross traction", "N"),
-        "drawbar_pull" => ("drawbar pull", "N"),
-        "torque_input" => ("input torque", "N m"),
-        "torque_reaction" => ("reaction torque", "N m"),
-        "torque" => ("driving torque", "N m"),
-        "power" => ("power", "W"),
-        "max_contact_force" => ("max contact force", "N"),
-        "high_force_grains" => ("high-force grains", "count"),
-        "angle" => ("angle", "rad"),
-        "reaction_fx" => ("reaction force x", "N"),
-        "reaction_fy" => ("reaction force y", "N"),
-        "contacts" => ("contacts", "count"),
-        "kinetic_energy" => ("kinetic energy", "J"),
-        "chains" => ("force chains", "count"),
-        "mean_length" => ("mean chain length", "grains"),
-        "max_length" => ("longest chain", "grains"),
-        "fraction_in_chains" => ("grains in chains", "fraction"),
-        other => return other.replace('_', " "),
-    };
-    format!("{name} [{unit}]")
+    use regolith_testbeds::schema::find;
+    let known = find(column).or_else(|| column.split_once('.').and_then(|(_, c)| find(c)));
+    match known {
+        Some(c) => c.axis_label(),
+        None => column.replace('_', " "),
+    }
 }
 
 /// One line of a panel.
@@ -399,5 +345,27 @@ mod tests {
         assert_eq!(label_of("sinkage"), "sinkage [m]");
         assert_eq!(label_of("gross_traction"), "gross traction [N]");
         assert_eq!(label_of("something_new"), "something new");
+        // The labels the plots had before the schema, kept.
+        for (column, label) in [
+            ("t", "time [s]"),
+            ("vx", "velocity x [m/s]"),
+            ("omega", "angular velocity [rad/s]"),
+            ("slip", "slip [-]"),
+            ("torque_input", "input torque [N m]"),
+            ("torque", "driving torque [N m]"),
+            ("high_force_grains", "high-force grains [count]"),
+            ("reaction_fy", "reaction force y [N]"),
+            ("contacts", "contacts [count]"),
+            ("kinetic_energy", "kinetic energy [J]"),
+            ("chains", "force chains [count]"),
+            ("mean_length", "mean chain length [grains]"),
+            ("fraction_in_chains", "grains in chains [fraction]"),
+        ] {
+            assert_eq!(label_of(column), label, "{column}");
+        }
+        // Columns the old hand-written table lacked, and an added observer's.
+        assert_eq!(label_of("penetration"), "penetration [m]");
+        assert_eq!(label_of("energy_elastic"), "elastic energy [J]");
+        assert_eq!(label_of("soil.contacts"), "contacts [count]");
     }
 }

@@ -15,9 +15,9 @@ use super::kinds::{self, Kind};
 use super::structure::{self, describe};
 use super::{ScenarioError, ScenarioErrors};
 use crate::output::FrameFormat;
-use regolith_engine::state::{StateError, StateReader, StateWriter};
 use regolith_engine::World;
 use regolith_testbeds::params::{Keyword, ParamError, Progress, RunError};
+use regolith_testbeds::phased;
 use std::any::Any;
 use toml::Value;
 
@@ -255,7 +255,7 @@ pub trait TableKind: Clone + std::fmt::Debug + PartialEq + Default + Send + Sync
     fn pieces(
         &self,
         _prepare: &mut dyn FnMut(&mut World),
-    ) -> Result<Option<Box<dyn Pieces>>, RunError> {
+    ) -> Result<Option<Box<dyn phased::Runner>>, RunError> {
         Ok(None)
     }
     /// The whole run: settle, then the measured phase; `on_sample` sees every sample of both
@@ -269,24 +269,8 @@ pub trait TableKind: Clone + std::fmt::Debug + PartialEq + Default + Send + Sync
             .pieces(prepare)?
             .expect("a kind without pieces runs whole");
         while !p.advance(u64::MAX, on_sample)? {}
-        Ok(p.finish())
+        Ok(p.finish().into())
     }
-}
-
-/// A run of a key-table kind in progress, between two of its pieces.
-pub trait Pieces {
-    /// Its world.
-    fn world_mut(&mut self) -> &mut World;
-    /// Total and done iterations.
-    fn progress(&self) -> (u64, u64);
-    /// Runs up to `n` iterations; true once the run is complete.
-    fn advance(&mut self, n: u64, on: &mut dyn FnMut(&Progress)) -> Result<bool, RunError>;
-    /// Writes its state.
-    fn save_state(&self, w: &mut StateWriter);
-    /// Reads a state [`Pieces::save_state`] wrote.
-    fn load_state(&mut self, r: &mut StateReader) -> Result<(), StateError>;
-    /// What the finished run gave.
-    fn finish(self: Box<Self>) -> AppendageRun;
 }
 
 /// The object-safe face of a [`TableKind`], which [`Appendage`] holds.
@@ -298,7 +282,7 @@ trait Params: Send + Sync {
     fn pieces(
         &self,
         prepare: &mut dyn FnMut(&mut World),
-    ) -> Result<Option<Box<dyn Pieces>>, RunError>;
+    ) -> Result<Option<Box<dyn phased::Runner>>, RunError>;
     fn run(
         &self,
         prepare: &mut dyn FnMut(&mut World),
@@ -326,7 +310,7 @@ impl<P: TableKind> Params for P {
     fn pieces(
         &self,
         prepare: &mut dyn FnMut(&mut World),
-    ) -> Result<Option<Box<dyn Pieces>>, RunError> {
+    ) -> Result<Option<Box<dyn phased::Runner>>, RunError> {
         TableKind::pieces(self, prepare)
     }
     fn run(
@@ -682,6 +666,17 @@ pub struct AppendageRun {
     pub tables: Vec<ExtraTable>,
 }
 
+impl From<phased::Output> for AppendageRun {
+    /// A phased run's rows and summary, with no further tables.
+    fn from(out: phased::Output) -> Self {
+        AppendageRun {
+            rows: out.rows,
+            summary: out.summary,
+            tables: Vec::new(),
+        }
+    }
+}
+
 /// Every key of kind `P`, for sweeps and `--set` hints.
 fn keys<P: TableKind>() -> Vec<&'static str> {
     let mut keys: Vec<&'static str> = P::fields().iter().map(|f| f.key).collect();
@@ -714,7 +709,7 @@ impl Appendage {
     pub fn pieces(
         &self,
         prepare: impl FnOnce(&mut World),
-    ) -> Result<Option<Box<dyn Pieces>>, RunError> {
+    ) -> Result<Option<Box<dyn phased::Runner>>, RunError> {
         let mut prepare = Some(prepare);
         self.0.pieces(&mut |w| {
             if let Some(p) = prepare.take() {

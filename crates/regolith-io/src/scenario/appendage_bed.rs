@@ -2,9 +2,10 @@
 //! phases (settle, then the measured phase) and calls back once per sample; its rows, summary
 //! and further tables (a column's profile) go to the sink at the end.
 
-use super::appendage::{Appendage, AppendageRun, Pieces};
+use super::appendage::{Appendage, AppendageRun};
 use regolith_engine::state::{StateError, StateReader, StateWriter};
 use regolith_testbeds::params::{Phase, Progress, RunError};
+use regolith_testbeds::phased;
 use regolith_testbeds::testbed::{rate, Figure, RunFacts, Sink, TestBed};
 
 /// Iterations of a pendulum or projectile run between two checks for a due checkpoint.
@@ -39,8 +40,8 @@ impl Calls {
     }
 }
 
-/// A run in pieces.
-type Runner = Box<dyn Pieces>;
+/// A run in pieces (the kinds that checkpoint).
+type Runner = Box<dyn phased::Runner>;
 
 /// An appendage kind ready to run.
 pub struct AppendageBed {
@@ -89,11 +90,11 @@ impl AppendageBed {
                 save(runner.as_ref(), calls, w)
             })?;
         }
-        Ok(Some((calls.grains, calls.steps, runner.finish())))
+        Ok(Some((calls.grains, calls.steps, runner.finish().into())))
     }
 }
 
-fn save(runner: &dyn Pieces, calls: Calls, w: &mut StateWriter) {
+fn save(runner: &dyn phased::Runner, calls: Calls, w: &mut StateWriter) {
     w.tag("appendage bed");
     w.bool(calls.started);
     w.usize(calls.grains);

@@ -39,9 +39,9 @@ impl TableKind for ColumnParams {
             real!(
                 "dt",
                 "time step [s] (0.16 of the critical step of the lightest grain)",
-                dt
+                integrator.dt
             ),
-            integrator!(),
+            integrator!(integrator.kind),
             optional_real!(
                 "settle_time",
                 "settling before the wall goes [s] (default grows with the column height)",
@@ -87,31 +87,43 @@ impl TableKind for ColumnParams {
                 radius_max
             ),
             integer!("bed.seed", "random seed of the fill", seed),
-            real!("material.density", "glass-like grains [kg/m^3]", density),
-            model!(model),
-            real!("material.kn", "normal stiffness [N/m]", kn),
-            real!("material.kt", "tangential stiffness [N/m]", kt),
+            real!(
+                "material.density",
+                "glass-like grains [kg/m^3]",
+                material.density
+            ),
+            model!(material.model),
+            real!("material.kn", "normal stiffness [N/m]", material.kn),
+            real!("material.kt", "tangential stiffness [N/m]", material.kt),
             real!(
                 "material.young",
                 "Young's modulus [Pa] (hertz_mindlin): as soft as kn, see the column module",
-                young
+                material.young
             ),
             real!(
                 "material.poisson",
                 "Poisson's ratio (hertz_mindlin), in (-1, 0.5]",
-                poisson
+                material.poisson
             ),
-            real!("material.restitution", "head-on restitution", restitution),
-            real!("material.friction", "grain-grain friction", friction.grain),
+            real!(
+                "material.restitution",
+                "head-on restitution",
+                material.restitution
+            ),
+            real!(
+                "material.friction",
+                "grain-grain friction",
+                material.friction.grain
+            ),
             real!(
                 "material.rolling_friction",
                 "rolling friction mu_r (0: none)",
-                rolling_friction
+                material.rolling_friction
             ),
             real!(
                 "walls.friction",
                 "grain-wall and floor friction",
-                friction.wall
+                material.friction.wall
             ),
         ]
     }
@@ -121,7 +133,7 @@ impl TableKind for ColumnParams {
     }
 
     fn timing(&self) -> (f64, f64) {
-        (self.dt, self.output_interval)
+        (self.integrator.dt, self.output_interval)
     }
 
     fn intervals(&self) -> Vec<(&'static str, f64, &'static str)> {
@@ -140,7 +152,7 @@ impl TableKind for ColumnParams {
         let mut setup = column::column_world(self)?;
         prepare(&mut setup.world);
         let r = column::run_column(setup, on_sample)?;
-        let profile = r.profile.iter().map(|r| vec![r.t, r.x, r.h]).collect();
+        let profile = r.profile.iter().map(|r| r.to_vec()).collect();
         Ok(AppendageRun {
             rows: r.rows.iter().map(|r| r.to_vec()).collect(),
             summary: r.summary.entries(),

@@ -2,12 +2,12 @@
 //! key table over [`PendulumParams`].
 
 use super::{Builtin, BuiltinText, KindSpec, TimeBase};
-use crate::scenario::appendage::{table_keys, AppendageRun, Field, Pieces, TableKind};
+use crate::scenario::appendage::{table_keys, Field, TableKind};
 use crate::scenario::Scenario;
-use regolith_engine::state::{StateError, StateReader, StateWriter};
 use regolith_engine::World;
-use regolith_testbeds::params::{ParamError, Progress, RunError};
+use regolith_testbeds::params::{ParamError, RunError};
 use regolith_testbeds::pendulum::{self, PendulumParams, PendulumRow, PendulumRunner};
+use regolith_testbeds::phased;
 
 pub(super) static KIND: KindSpec = KindSpec {
     name: "pendulum",
@@ -46,9 +46,9 @@ impl TableKind for PendulumParams {
             real!(
                 "dt",
                 "time step [s] (0.15 of the critical step of a 3.5 mm disk)",
-                dt
+                integrator.dt
             ),
-            integrator!(),
+            integrator!(integrator.kind),
             real!(
                 "settle_time",
                 "bed settles, bar at rest above it [s]",
@@ -175,42 +175,16 @@ impl TableKind for PendulumParams {
     }
 
     fn timing(&self) -> (f64, f64) {
-        (self.dt, self.output_interval)
+        (self.integrator.dt, self.output_interval)
     }
 
     fn pieces(
         &self,
         prepare: &mut dyn FnMut(&mut World),
-    ) -> Result<Option<Box<dyn Pieces>>, RunError> {
+    ) -> Result<Option<Box<dyn phased::Runner>>, RunError> {
         let mut setup = pendulum::pendulum_world(self)?;
         prepare(&mut setup.world);
         Ok(Some(Box::new(PendulumRunner::new(setup))))
-    }
-}
-
-impl Pieces for PendulumRunner {
-    fn world_mut(&mut self) -> &mut World {
-        &mut self.setup.world
-    }
-    fn progress(&self) -> (u64, u64) {
-        PendulumRunner::progress(self)
-    }
-    fn advance(&mut self, n: u64, on: &mut dyn FnMut(&Progress)) -> Result<bool, RunError> {
-        Ok(PendulumRunner::advance(self, n, on)?)
-    }
-    fn save_state(&self, w: &mut StateWriter) {
-        PendulumRunner::save_state(self, w)
-    }
-    fn load_state(&mut self, r: &mut StateReader) -> Result<(), StateError> {
-        PendulumRunner::load_state(self, r)
-    }
-    fn finish(self: Box<Self>) -> AppendageRun {
-        let r = PendulumRunner::finish(*self);
-        AppendageRun {
-            rows: r.rows.iter().map(|r| r.to_vec()).collect(),
-            summary: r.summary.entries(),
-            tables: Vec::new(),
-        }
     }
 }
 

@@ -2,13 +2,11 @@
 //! key table over [`ProjectileParams`].
 
 use super::{Builtin, BuiltinText, KindSpec, TimeBase};
-use crate::scenario::appendage::{
-    boolean, num, table_keys, AppendageRun, Field, FrameOutput, Pieces, TableKind,
-};
+use crate::scenario::appendage::{boolean, num, table_keys, Field, FrameOutput, TableKind};
 use crate::scenario::Scenario;
-use regolith_engine::state::{StateError, StateReader, StateWriter};
 use regolith_engine::World;
-use regolith_testbeds::params::{ParamError, Progress, RunError};
+use regolith_testbeds::params::{ParamError, RunError};
+use regolith_testbeds::phased;
 use regolith_testbeds::projectile::{self, ProjectileParams, ProjectileRow, ProjectileRunner};
 use regolith_testbeds::shapes::Packing;
 use toml::Value;
@@ -47,8 +45,8 @@ impl TableKind for ProjectileParams {
 
     fn fields() -> Vec<Field<Self>> {
         vec![
-            real!("dt", "time step [s]", dt),
-            integrator!(),
+            real!("dt", "time step [s]", integrator.dt),
+            integrator!(integrator.kind),
             real!(
                 "settle_time",
                 "bed settles before the release [s]",
@@ -110,32 +108,32 @@ impl TableKind for ProjectileParams {
                 radius_min => |p: &ProjectileParams| p.radius_min.unwrap_or(p.grain_radius)
             ),
             integer!("bed.seed", "random seed of the radii", seed),
-            real!("material.density", "nylon grains [kg/m^3]", grain_density),
-            model!(model),
+            real!("material.density", "nylon grains [kg/m^3]", material.density),
+            model!(material.model),
             real!(
                 "material.kn",
                 "normal stiffness [N/m] (see the projectile module)",
-                kn
+                material.kn
             ),
-            real!("material.kt", "tangential stiffness [N/m]", kt),
+            real!("material.kt", "tangential stiffness [N/m]", material.kt),
             real!(
                 "material.young",
                 "Young's modulus [Pa] (hertz_mindlin): nylon",
-                young
+                material.young
             ),
             real!(
                 "material.poisson",
                 "Poisson's ratio (hertz_mindlin), in (-1, 0.5]: nylon",
-                poisson
+                material.poisson
             ),
-            real!("material.restitution", "head-on restitution", restitution),
-            real!("material.friction", "grain-grain friction", friction.grain),
+            real!("material.restitution", "head-on restitution", material.restitution),
+            real!("material.friction", "grain-grain friction", material.friction.grain),
             real!(
                 "material.body_friction",
                 "grain-projectile friction",
-                friction.body
+                material.friction.body
             ),
-            real!("walls.friction", "grain-wall friction", friction.wall),
+            real!("walls.friction", "grain-wall friction", material.friction.wall),
             real!(
                 "projectile.radius",
                 "steel ball radius [m]",
@@ -190,7 +188,7 @@ impl TableKind for ProjectileParams {
     }
 
     fn timing(&self) -> (f64, f64) {
-        (self.dt, self.output_interval)
+        (self.integrator.dt, self.output_interval)
     }
 
     /// The ball's fall into the grains is the point: frames every 5 ms (the seed shows it at
@@ -205,36 +203,10 @@ impl TableKind for ProjectileParams {
     fn pieces(
         &self,
         prepare: &mut dyn FnMut(&mut World),
-    ) -> Result<Option<Box<dyn Pieces>>, RunError> {
+    ) -> Result<Option<Box<dyn phased::Runner>>, RunError> {
         let mut setup = projectile::projectile_world(self)?;
         prepare(&mut setup.world);
         Ok(Some(Box::new(ProjectileRunner::new(setup))))
-    }
-}
-
-impl Pieces for ProjectileRunner {
-    fn world_mut(&mut self) -> &mut World {
-        &mut self.setup.world
-    }
-    fn progress(&self) -> (u64, u64) {
-        ProjectileRunner::progress(self)
-    }
-    fn advance(&mut self, n: u64, on: &mut dyn FnMut(&Progress)) -> Result<bool, RunError> {
-        Ok(ProjectileRunner::advance(self, n, on)?)
-    }
-    fn save_state(&self, w: &mut StateWriter) {
-        ProjectileRunner::save_state(self, w)
-    }
-    fn load_state(&mut self, r: &mut StateReader) -> Result<(), StateError> {
-        ProjectileRunner::load_state(self, r)
-    }
-    fn finish(self: Box<Self>) -> AppendageRun {
-        let r = ProjectileRunner::finish(*self);
-        AppendageRun {
-            rows: r.rows.iter().map(|r| r.to_vec()).collect(),
-            summary: r.summary.entries(),
-            tables: Vec::new(),
-        }
     }
 }
 
