@@ -61,6 +61,21 @@ struct Loaded {
     base_origin: String,
 }
 
+/// A plan's errors, a line each, prefixed with the plan file where they name a key.
+fn plan_errors(origin: &str, e: &regolith_io::scenario::ScenarioErrors) -> CliError {
+    let lines: Vec<String> =
+        e.0.iter()
+            .map(|x| {
+                if x.key.is_empty() {
+                    x.to_string()
+                } else {
+                    format!("{origin}: {x}")
+                }
+            })
+            .collect();
+    CliError::Input(lines.join("\n"))
+}
+
 fn load(args: &CalibrateArgs, command: Command) -> Result<Loaded, CliError> {
     let origin = args.file.display().to_string();
     let text = std::fs::read_to_string(&args.file)
@@ -70,19 +85,8 @@ fn load(args: &CalibrateArgs, command: Command) -> Result<Loaded, CliError> {
         .parent()
         .filter(|p| !p.as_os_str().is_empty())
         .unwrap_or(Path::new("."));
-    let plan = Plan::from_toml(&text, &origin, dir, command).map_err(|e| {
-        let lines: Vec<String> =
-            e.0.iter()
-                .map(|x| {
-                    if x.key.is_empty() {
-                        x.to_string()
-                    } else {
-                        format!("{origin}: {x}")
-                    }
-                })
-                .collect();
-        CliError::Input(lines.join("\n"))
-    })?;
+    let plan =
+        Plan::from_toml(&text, &origin, dir, command).map_err(|e| plan_errors(&origin, &e))?;
     let (base_text, base_origin) = sweep::base_text(&plan.base, dir)?;
     // A file base is named by its absolute path in the generated sweep files.
     let base_ref = if regolith_io::scenario::builtin::text(&plan.base).is_some()
@@ -105,11 +109,23 @@ fn load(args: &CalibrateArgs, command: Command) -> Result<Loaded, CliError> {
     };
     // Every corner value of every parameter must make a valid scenario: a bound outside a
     // key's allowed range fails here, before any run.
+    let mut figures = None;
     for u in [0.0, 1.0] {
         let values: Vec<f64> = loaded.plan.parameters.iter().map(|p| p.value(u)).collect();
-        scenario(&loaded, &values, loaded.plan.seeds[0])
-            .and_then(|s| s.prepare().map(|_| ()).map_err(|e| e.to_string()))
+        let (keys, observers) = scenario(&loaded, &values, loaded.plan.seeds[0])
+            .and_then(|s| {
+                let bed = s.prepare().map_err(|e| e.to_string())?;
+                Ok((bed.summary_keys(), s.spec.output.observers.clone()))
+            })
             .map_err(|e| CliError::Input(format!("{origin}: at the bounds: {e}")))?;
+        figures.get_or_insert((keys, observers));
+    }
+    // Every summary figure the plan names exists, before any run.
+    if let Some((keys, observers)) = figures {
+        loaded
+            .plan
+            .check_figures(&keys, &observers)
+            .map_err(|e| plan_errors(&origin, &e))?;
     }
     Ok(loaded)
 }

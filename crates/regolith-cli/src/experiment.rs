@@ -132,6 +132,121 @@ pub struct ImportArgs {
     pub quiet: bool,
 }
 
+/// `flag = value` must be a finite number inside what `ok` allows (`allowed` says what).
+fn number(flag: &str, v: f64, ok: bool, allowed: &str) -> Result<(), CliError> {
+    if v.is_finite() && ok {
+        Ok(())
+    } else {
+        Err(CliError::Input(format!("{flag} = {v}: allowed {allowed}")))
+    }
+}
+
+/// Every numeric flag checked, whether or not this kind of import (or this log) uses it, so
+/// that a wrong value is never silently ignored.
+fn check_flags(a: &ImportArgs) -> Result<(), CliError> {
+    Gearbox::new(a.gear_ratio, a.efficiency).map_err(CliError::Input)?;
+    if let Some(c) = a.torque_constant {
+        number("--torque-constant", c, c > 0.0, "> 0 [N m/A]")?;
+    }
+    number("--impact-angle", a.impact_angle, true, "a finite angle [rad]")?;
+    number("--k", a.k, a.k > 0.0, "> 0")?;
+    if let Some(b) = a.baseline {
+        number("--baseline", b, b > 0.0, "> 0 [s]")?;
+    }
+    if let Some(p) = a.px_per_m {
+        number("--px-per-m", p, p > 0.0, "> 0")?;
+    }
+    regolith_testbeds::filter::SavitzkyGolay::new(a.sg_window, a.sg_order).map_err(|e| {
+        CliError::Input(format!(
+            "--sg-window = {} / --sg-order = {}: {}",
+            a.sg_window, a.sg_order, e.0
+        ))
+    })?;
+    if let Some(w) = a.omega {
+        number("--omega", w, true, "a finite speed [rad/s]")?;
+    }
+    if let Some(r) = a.radius {
+        number("--radius", r, r > 0.0, "> 0 [m]")?;
+    }
+    number("--threshold", a.threshold, a.threshold >= 0.0, ">= 0 [N]")?;
+    number(
+        "--frame-interval",
+        a.frame_interval,
+        a.frame_interval > 0.0,
+        "> 0 [s]",
+    )
+}
+
+/// The flags given that this import does not use (`how`: the motor import's impact method,
+/// `encoder` or `torque_threshold`), each with why.
+fn unused_flags(a: &ImportArgs, how: Option<&str>) -> Vec<String> {
+    let mut out = Vec::new();
+    let mut unused = |given: bool, flag: &str, why: &str| {
+        if given {
+            out.push(format!("warning: {flag} is not used: {why}"));
+        }
+    };
+    let motor = a.kind == ImportKind::Motor;
+    let track = a.kind == ImportKind::Track;
+    let photo = a.kind == ImportKind::Photoelastic;
+    let kind = match a.kind {
+        ImportKind::Motor => "a motor import",
+        ImportKind::Track => "a track import",
+        ImportKind::Photoelastic => "a photoelastic import",
+    };
+    let not_motor = format!("{kind} has no motor");
+    unused(!motor && a.gear_ratio != SEED_RATIO, "--gear-ratio", &not_motor);
+    unused(!motor && a.efficiency != SEED_EFFICIENCY, "--efficiency", &not_motor);
+    unused(!motor && a.torque_constant.is_some(), "--torque-constant", &not_motor);
+    unused(!motor && a.torque_col.is_some(), "--torque-col", &not_motor);
+    unused(!motor && a.current_col.is_some(), "--current-col", &not_motor);
+    unused(!motor && a.speed_col.is_some(), "--speed-col", &not_motor);
+    unused(!motor && a.angle_col.is_some(), "--angle-col", &not_motor);
+    let no_impact = format!("{kind} finds no impact");
+    let detect = motor && !a.no_impact;
+    let impact_why = if a.no_impact {
+        "--no-impact is given"
+    } else {
+        &no_impact
+    };
+    unused(!detect && a.impact_angle != 0.0, "--impact-angle", impact_why);
+    unused(!detect && a.k != DEFAULT_K, "--k", impact_why);
+    unused(!detect && a.baseline.is_some(), "--baseline", impact_why);
+    let encoder = "the impact comes from the log's encoder angle";
+    unused(how == Some("encoder") && a.k != DEFAULT_K, "--k", encoder);
+    unused(how == Some("encoder") && a.baseline.is_some(), "--baseline", encoder);
+    unused(
+        how == Some("torque_threshold") && a.impact_angle != 0.0,
+        "--impact-angle",
+        "the log has no encoder angle (the impact comes from the torque)",
+    );
+    let not_track = format!("{kind} reads no positions");
+    unused(!track && !a.x_col.is_empty(), "--x-col", &not_track);
+    unused(!track && !a.y_col.is_empty(), "--y-col", &not_track);
+    unused(!track && a.px_per_m.is_some(), "--px-per-m", &not_track);
+    unused(!track && a.sg_window != 11, "--sg-window", &not_track);
+    unused(!track && a.sg_order != 3, "--sg-order", &not_track);
+    unused(!track && a.omega.is_some(), "--omega", &not_track);
+    unused(!track && a.radius.is_some(), "--radius", &not_track);
+    let not_photo = format!("{kind} has no photoelastic frames");
+    unused(
+        !photo && a.threshold != photo::DEFAULT_THRESHOLD,
+        "--threshold",
+        &not_photo,
+    );
+    unused(
+        !photo && a.frame_interval != photo::DEFAULT_FRAME_INTERVAL,
+        "--frame-interval",
+        &not_photo,
+    );
+    unused(
+        photo && a.time_col.is_some(),
+        "--time-col",
+        "the frames' times come from --frame-interval",
+    );
+    out
+}
+
 /// Runs `regolith experiment`.
 pub fn cmd_experiment(action: &ExperimentAction) -> Result<(), CliError> {
     match action {
@@ -254,7 +369,11 @@ fn cmd_import(a: &ImportArgs) -> Result<(), CliError> {
         Path::new("experiments").join(stem)
     });
     crate::outdir::check_experiment_out(&out)?;
+    check_flags(a)?;
     let (series, mut source, bed) = import(a)?;
+    for w in unused_flags(a, source["files"][0]["impact"]["method"].as_str()) {
+        errln!("{w}");
+    }
     source["bed"] = match bed {
         Some(Bed::Pendulum) => "pendulum".into(),
         Some(Bed::Wheel) => "wheel".into(),

@@ -274,6 +274,16 @@ fn render_with(
     opts: &regolith_viz::RenderOptions,
     quiet: bool,
 ) -> Result<(), CliError> {
+    // One render of a run directory at a time (their files would mix).
+    let _lock = if dir.is_dir() {
+        Some(sweep::lock::SweepLock::take_single(
+            dir,
+            ".render.lock",
+            "is rendering this run directory",
+        )?)
+    } else {
+        None
+    };
     let r = regolith_viz::render_run(dir, opts).map_err(|e| match e {
         regolith_viz::VizError::Input(m) => CliError::Input(m),
         regolith_viz::VizError::Runtime(m) => CliError::Runtime(m),

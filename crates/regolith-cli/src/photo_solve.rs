@@ -2,7 +2,7 @@
 //! (regolith-photoelastic `network`), written as particles.csv, contacts.csv, summary.json
 //! and overlay.png.
 
-use crate::photoelastic::{input, load_centres, write_all};
+use crate::photoelastic::{input, load_centres};
 use crate::CliError;
 use regolith_photoelastic::detect::detect_disks;
 use regolith_photoelastic::images::{fringe_plane, png_bytes, read_image};
@@ -211,8 +211,32 @@ fn disks_of(
     Ok(found)
 }
 
-/// Runs `regolith photoelastic solve`.
-pub fn cmd_solve(a: &SolveArgs) -> Result<(), CliError> {
+/// Everything `solve` takes from its flags, checked before any image is read.
+struct Checked {
+    ranges: Vec<(f64, f64)>,
+    which_disk: ShowDisk,
+    wall_g2: f64,
+    body: Option<[f64; 2]>,
+}
+
+/// A directory `regolith photoelastic solve` wrote.
+fn is_solve_dir(dir: &std::path::Path) -> bool {
+    dir.join("particles.csv").is_file() && dir.join("summary.json").is_file()
+}
+
+/// A number flag that must be finite and > 0 where given.
+fn positive(flag: &str, v: Option<f64>, unit: &str) -> Result<(), CliError> {
+    match v {
+        Some(x) if !(x.is_finite() && x > 0.0) => Err(CliError::Input(format!(
+            "{flag} = {x}: allowed a number > 0{unit}"
+        ))),
+        _ => Ok(()),
+    }
+}
+
+/// Every flag, image path and the output directory, before any work (exit 2 on the first
+/// bad one).
+fn check(a: &SolveArgs) -> Result<Checked, CliError> {
     let ranges = a
         .radius_range
         .iter()
@@ -225,6 +249,122 @@ pub fn cmd_solve(a: &SolveArgs) -> Result<(), CliError> {
             a.supersample
         )));
     }
+    let wall_g2 = wall_g2(&a.wall_g2)?;
+    let body = match a.gravity.as_str() {
+        "down" => Some([0.0, 1.0]),
+        "up" => Some([0.0, -1.0]),
+        "off" => None,
+        g => {
+            return Err(CliError::Input(format!(
+                "--gravity = {g}: allowed down, up or off"
+            )))
+        }
+    };
+    if !["auto", "red", "green", "blue", "grey"].contains(&a.channel.as_str()) {
+        return Err(CliError::Input(format!(
+            "--channel = {}: allowed auto, red, green, blue or grey",
+            a.channel
+        )));
+    }
+    positive("--fsigma", a.fsigma, " N/m per fringe")?;
+    positive("--px-per-m", a.px_per_m, "")?;
+    positive("--contact-gap", a.contact_gap, " px")?;
+    if !(a.contact_g2.is_finite() && a.contact_g2 >= 0.0) {
+        return Err(CliError::Input(format!(
+            "--contact-g2 = {}: allowed a number >= 0",
+            a.contact_g2
+        )));
+    }
+    for image in &a.images {
+        if !image.is_file() {
+            return Err(CliError::Input(format!(
+                "{}: no such image file",
+                image.display()
+            )));
+        }
+    }
+    if let Some(c) = &a.centers {
+        if !c.is_file() {
+            return Err(CliError::Input(format!(
+                "--centers = {}: no such file",
+                c.display()
+            )));
+        }
+        // The same centres serve every image: a disk number beyond them is known now.
+        let listed = regolith_photoelastic::centres::read_centres(c).map_err(input)?;
+        check_show_disk(which_disk, listed.len(), &c.display().to_string())?;
+    }
+    regolith_io::output::rundir::check_target(
+        &a.out,
+        is_solve_dir,
+        "a photoelastic solve directory (no particles.csv and summary.json)",
+        "replaced",
+    )
+    .map_err(|why| CliError::Input(format!("--out = {}: {why}", a.out.display())))?;
+    Ok(Checked {
+        ranges,
+        which_disk,
+        wall_g2,
+        body,
+    })
+}
+
+/// `--show-disk N` needs a disk N among the `count` disks of `what`.
+fn check_show_disk(which: ShowDisk, count: usize, what: &str) -> Result<(), CliError> {
+    match which {
+        ShowDisk::Number(n) if n > count => Err(CliError::Input(format!(
+            "--show-disk = {n}: allowed 1 .. {count} ({what} has {count} disks), worst or none"
+        ))),
+        _ => Ok(()),
+    }
+}
+
+/// The radius ranges for a `w` x `h` image: no radius above half its smaller side (a larger
+/// disk cannot lie in the picture, and the search would take minutes). Returns the ranges and
+/// a note for each one clamped.
+fn clamp_ranges(
+    ranges: &[(f64, f64)],
+    w: usize,
+    h: usize,
+) -> Result<(Vec<(f64, f64)>, Vec<String>), CliError> {
+    let top = 0.5 * w.min(h) as f64;
+    let mut notes = Vec::new();
+    let mut out = Vec::new();
+    for &(lo, hi) in ranges {
+        if lo > top {
+            return Err(CliError::Input(format!(
+                "--radius-range = {lo},{hi}: MIN is above {top} px, half the smaller side of \
+                 the {w} x {h} px image"
+            )));
+        }
+        if hi > top {
+            notes.push(format!(
+                "note: --radius-range {lo},{hi} clamped to {lo},{top} (half the smaller side \
+                 of the {w} x {h} px image)"
+            ));
+        }
+        out.push((lo, hi.min(top)));
+    }
+    Ok((out, notes))
+}
+
+/// One image's line of the summary table.
+struct ImageRow {
+    name: String,
+    disks: usize,
+    solved: usize,
+    contacts: usize,
+    noise: f64,
+}
+
+/// Runs `regolith photoelastic solve`.
+pub fn cmd_solve(a: &SolveArgs) -> Result<(), CliError> {
+    let Checked {
+        ranges,
+        which_disk,
+        wall_g2,
+        body,
+    } = check(a)?;
     let mut particles =
         String::from("frame,image,disk,track,id,x_px,y_px,r_px,edge,g2,residual,spread,flags\n");
     // The last frame's disks, their tracks and answers (a sequence: each frame warm-started).
@@ -253,15 +393,35 @@ pub fn cmd_solve(a: &SolveArgs) -> Result<(), CliError> {
     let mut pictured: Vec<Option<usize>> = Vec::new();
     // Per frame, the pixel noise the fits were judged against.
     let mut noise: Vec<f64> = Vec::new();
-    // A bar over the frames (the disks of a frame are solved in parallel).
-    let mut progress = crate::progress::Progress::new(a.images.len() as u64, a.quiet);
+    let mut rows: Vec<ImageRow> = Vec::new();
+    let mut said: Vec<String> = Vec::new();
+    let count = a.images.len();
     for (n, image) in a.images.iter().enumerate() {
         let pic = read_image(image).map_err(input)?;
         let beside = image.with_extension("json");
         let truth: Option<serde_json::Value> = std::fs::read_to_string(&beside)
             .ok()
             .and_then(|t| serde_json::from_str(&t).ok());
+        let (ranges, notes) = clamp_ranges(&ranges, pic.width as usize, pic.height as usize)?;
+        for note in notes {
+            if !a.quiet && !said.contains(&note) {
+                errln!("{note}");
+                said.push(note);
+            }
+        }
+        if !a.quiet && !ranges.is_empty() && a.centers.is_none() {
+            errln!("image {} of {count}: finding disks in {}", n + 1, image.display());
+        }
         let centres = disks_of(image, a, &ranges, &pic, truth.as_ref())?;
+        check_show_disk(which_disk, centres.len(), &image.display().to_string())?;
+        if !a.quiet {
+            errln!(
+                "image {} of {count}: solving {} disks of {}",
+                n + 1,
+                centres.len(),
+                image.display()
+            );
+        }
         let from_truth = |key: &str| truth.as_ref().and_then(|t| t[key].as_f64());
         let fsigma = a
             .fsigma
@@ -292,17 +452,8 @@ pub fn cmd_solve(a: &SolveArgs) -> Result<(), CliError> {
             supersample: a.supersample,
             contact_gap: a.contact_gap.unwrap_or(0.15 * mean_r),
             contact_g2: a.contact_g2,
-            wall_g2: wall_g2(&a.wall_g2)?,
-            body: match a.gravity.as_str() {
-                "down" => Some([0.0, 1.0]),
-                "up" => Some([0.0, -1.0]),
-                "off" => None,
-                g => {
-                    return Err(CliError::Input(format!(
-                        "--gravity = {g}: allowed down, up or off"
-                    )))
-                }
-            },
+            wall_g2,
+            body,
         };
         let pairs = find_contacts(&centres, &plane, w, h, &opts);
         // Each disk follows the last frame's nearest centre within half a radius.
@@ -339,6 +490,8 @@ pub fn cmd_solve(a: &SolveArgs) -> Result<(), CliError> {
         noise.push(net.noise);
         let name = image.display().to_string().replace(',', "_");
         disk_count += centres.len();
+        let solved_before = solved;
+        let contacts_before = contacts.lines().count();
         for (k, (d, nd)) in centres.iter().zip(&net.disks).enumerate() {
             let flag = match (&nd.solution, nd.contacts.len()) {
                 (Some(_), _) => "solved",
@@ -429,12 +582,17 @@ pub fn cmd_solve(a: &SolveArgs) -> Result<(), CliError> {
         if let Some((_, png)) = shown {
             files.push((format!("disk_fit_{n:03}.png"), png));
         }
+        rows.push(ImageRow {
+            name: image.display().to_string(),
+            disks: centres.len(),
+            solved: solved - solved_before,
+            contacts: contacts.lines().count() - contacts_before,
+            noise: net.noise,
+        });
         if !a.independent {
             last = Some((centres, tracks, net));
         }
-        progress.update_now(n as u64 + 1, n as f64);
     }
-    progress.finish();
     let seconds = start.elapsed().as_secs_f64();
     let stat = |v: &mut Vec<f64>, q: f64| -> Option<f64> {
         v.sort_by(|a, b| a.total_cmp(b));
@@ -492,12 +650,65 @@ pub fn cmd_solve(a: &SolveArgs) -> Result<(), CliError> {
     if judged > 0 {
         files.push(("truth.csv".into(), truth_rows.into_bytes()));
     }
-    let refs: Vec<(&str, Vec<u8>)> = files.iter().map(|(n, b)| (n.as_str(), b.clone())).collect();
-    write_all(&a.out, &refs)?;
+    let done = write_dir(&a.out, &files)?;
     if !a.quiet {
-        outln!("{json}");
+        print_table(&rows, &summary);
+        outln!("wrote {}", done.display());
     }
     Ok(())
+}
+
+/// Writes `files` into a staging directory of this process that replaces `out` whole once
+/// complete (two solves into one directory never mix their files).
+fn write_dir(out: &std::path::Path, files: &[(String, Vec<u8>)]) -> Result<PathBuf, CliError> {
+    let runtime = |e: std::io::Error| CliError::Runtime(format!("cannot write {}: {e}", out.display()));
+    let dir = regolith_io::output::rundir::RunDir::create(out).map_err(runtime)?;
+    for (name, bytes) in files {
+        std::fs::write(dir.path().join(name), bytes).map_err(runtime)?;
+    }
+    dir.commit().map_err(runtime)
+}
+
+/// The summary of a solve: a line per image, the totals and the ground truth's scores.
+fn print_table(rows: &[ImageRow], summary: &serde_json::Map<String, serde_json::Value>) {
+    let width = rows.iter().map(|r| r.name.len()).max().unwrap_or(5).max(5);
+    outln!(
+        "{:<width$}  {:>6}  {:>6}  {:>8}  {:>10}",
+        "image",
+        "disks",
+        "solved",
+        "contacts",
+        "noise"
+    );
+    for r in rows {
+        outln!(
+            "{:<width$}  {:>6}  {:>6}  {:>8}  {:>10.3e}",
+            r.name,
+            r.disks,
+            r.solved,
+            r.contacts,
+            r.noise
+        );
+    }
+    let get = |k: &str| summary.get(k).and_then(|v| v.as_f64());
+    let mismatch = get("median_mismatch").map_or("-".into(), |m| format!("{m:.3}"));
+    outln!(
+        "solved {} of {} disks, {} contacts (median mismatch {mismatch}) in {:.2} s",
+        get("solved").unwrap_or(0.0),
+        get("disks").unwrap_or(0.0),
+        get("contacts").unwrap_or(0.0),
+        get("seconds").unwrap_or(0.0)
+    );
+    if let (Some(m), Some(p), Some(j)) = (
+        get("truth_median_error"),
+        get("truth_p90_error"),
+        get("truth_disks_judged"),
+    ) {
+        outln!(
+            "against the ground truth: median error {m:.4}, p90 {p:.4} over {j} disks ({} failed)",
+            get("truth_disks_failed").unwrap_or(0.0)
+        );
+    }
 }
 
 /// The image with the recovered network drawn over it: a line between the centres of each

@@ -147,6 +147,10 @@ pub struct RenderArgs {
     frames: String,
     #[command(flatten)]
     optics: OpticsArgs,
+    /// Directory of the pictures (default: RUN_DIR/photoelastic); replaced whole, so a
+    /// re-render of a few frames into another directory leaves the full set as it is.
+    #[arg(long)]
+    out: Option<PathBuf>,
     /// Worker threads, 1 to 1024 (default: all cores). Pictures are identical for any count.
     #[arg(long)]
     threads: Option<usize>,
@@ -217,7 +221,18 @@ pub fn cmd_photoelastic(action: &PhotoAction) -> Result<(), CliError> {
         PhotoAction::Render(a) => {
             let section = a.optics.apply(&run_section(&a.run_dir)?)?;
             let pool = pool(a.threads)?;
-            pool.install(|| render_dir(&a.run_dir, &a.frames, &section, a.quiet))
+            let out = match &a.out {
+                Some(o) => o.clone(),
+                None => a.run_dir.join("photoelastic"),
+            };
+            regolith_io::output::rundir::check_target(
+                &out,
+                |d| d.join("animation.gif").is_file(),
+                "a photoelastic render (no animation.gif)",
+                "replaced",
+            )
+            .map_err(|why| CliError::Input(format!("--out = {}: {why}", out.display())))?;
+            pool.install(|| render_dir(&a.run_dir, &a.frames, &section, &out, a.quiet))
         }
         PhotoAction::G2(a) => cmd_g2(a),
         PhotoAction::Calibrate(a) => cmd_calibrate(a),
@@ -252,23 +267,31 @@ fn run_section(dir: &Path) -> Result<PhotoelasticSection, CliError> {
     }
 }
 
-/// Renders the frames `frames` of `dir` with `section`; a progress line per tenth.
+/// Renders the frames `frames` of `dir` with `section` into `out`; a progress line per
+/// tenth. One render at a time per output: a second one is refused (exit 2) while the first
+/// holds the lock `.NAME.lock` beside `out`.
 pub fn render_dir(
     dir: &Path,
     frames: &str,
     section: &PhotoelasticSection,
+    out: &Path,
     quiet: bool,
 ) -> Result<(), CliError> {
     let settings = Settings::of_section(section).map_err(input)?;
     let all = run_frames(dir).map_err(input)?;
     let chosen = select_frames(frames, &all).map_err(input)?;
+    let _lock = crate::sweep::lock::SweepLock::take_single(
+        &lock_dir(out)?,
+        &lock_name(out),
+        "is rendering into this directory",
+    )?;
     let mut progress = |done: usize, total: usize| {
         let step = total.div_ceil(10).max(1);
         if !quiet && (done.is_multiple_of(step) || done == total) {
             errln!("photoelastic: {done} of {total} frames rendered");
         }
     };
-    let r = render_run(dir, &all[0], &chosen, &settings, &mut progress).map_err(input)?;
+    let r = render_run(out, &all[0], &chosen, &settings, &mut progress).map_err(input)?;
     if !quiet {
         outln!(
             "rendered {} photoelastic frames of {} x {} px ({:.4e} px/m) into {}: {:.2} s \
@@ -277,12 +300,29 @@ pub fn render_dir(
             r.width,
             r.height,
             r.px_per_m,
-            dir.join("photoelastic").display(),
+            out.display(),
             r.seconds,
             r.seconds / r.frames.max(1) as f64
         );
     }
     Ok(())
+}
+
+/// The folder that holds `out`'s lock (its parent, created if missing).
+pub fn lock_dir(out: &Path) -> Result<PathBuf, CliError> {
+    let parent = match out.parent() {
+        Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
+        _ => PathBuf::from("."),
+    };
+    std::fs::create_dir_all(&parent)
+        .map_err(|e| CliError::Runtime(format!("cannot create {}: {e}", parent.display())))?;
+    Ok(parent)
+}
+
+/// The lock of the output `out`: `.NAME.lock` beside it.
+pub fn lock_name(out: &Path) -> String {
+    let name = out.file_name().map_or("out".into(), |n| n.to_string_lossy().into_owned());
+    format!(".{name}.lock")
 }
 
 /// The contacts to measure on disk `k`: the ground truth's where the centres came from a

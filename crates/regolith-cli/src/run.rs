@@ -219,7 +219,13 @@ fn render_at_end(scenario: &Scenario, dir: &Path, quiet: bool) -> Result<(), Cli
         crate::cmd_render_dir(dir, quiet)?;
     }
     if scenario.spec.output.photoelastic {
-        crate::photoelastic::render_dir(dir, "all", &scenario.photoelastic(), quiet)?;
+        crate::photoelastic::render_dir(
+            dir,
+            "all",
+            &scenario.photoelastic(),
+            &dir.join("photoelastic"),
+            quiet,
+        )?;
     }
     // Last, so that the page shows the pictures drawn above.
     if scenario.spec.output.report {

@@ -40,6 +40,10 @@ pub trait Drive: Send {
     fn set_point(&mut self, name: &str, _value: f64) -> Result<(), String> {
         Err(format!("this drive has no set point `{name}`"))
     }
+    /// The value of set point `name` now (`None`: not one of [`Drive::set_points`]).
+    fn set_point_value(&self, _name: &str) -> Option<f64> {
+        None
+    }
     /// Writes what the drive changes as it runs (a controller's state), for a state file
     /// ([`World::save_state`]); stateless drives write nothing.
     fn save_state(&self, _w: &mut crate::state::StateWriter) {}
@@ -231,6 +235,20 @@ impl World {
     /// The set points of every drive, in registration order ([`Drive::set_points`]).
     pub fn set_points(&self) -> Vec<&'static str> {
         self.drives.iter().flat_map(|d| d.set_points()).collect()
+    }
+
+    /// Each set point of [`World::set_points`] with its value now (NaN where its drive does
+    /// not tell).
+    pub fn set_point_values(&self) -> Vec<(&'static str, f64)> {
+        let mut seen = Vec::new();
+        for d in &self.drives {
+            for name in d.set_points() {
+                if !seen.iter().any(|(n, _)| *n == name) {
+                    seen.push((name, d.set_point_value(name).unwrap_or(f64::NAN)));
+                }
+            }
+        }
+        seen
     }
 
     /// Changes set point `name` of the first drive that has it, from the next step on.

@@ -11,6 +11,7 @@ use crate::stress::Field;
 use crate::PhotoError;
 use regolith_formats::layout;
 use regolith_io::output::replace_file;
+use regolith_io::output::rundir::RunDir;
 use regolith_io::scenario::photoelastic::{self as keys, PhotoelasticSection};
 use regolith_viz::frame::read_frame;
 use regolith_viz::pictures::{bed_bounds, zoom_bounds};
@@ -180,12 +181,13 @@ pub fn select_frames(spec: &str, frames: &[RunFrame]) -> Result<Vec<RunFrame>, P
     Ok(out)
 }
 
-/// Renders `frames` of the run directory `dir` into `dir/photoelastic/`; `progress` hears
-/// (done, total) after each frame. Scale and bounds come from `reference`, the run's first
+/// Renders `frames` of the run directory `dir` into `out` (`dir/photoelastic/` by default),
+/// through a staging directory of this process that replaces `out` whole once complete;
+/// `progress` hears (done, total) after each frame. Scale and bounds come from `reference`, the run's first
 /// frame ([`run_frames`]), so that a frame gives the same picture whichever frames are
 /// rendered with it.
 pub fn render_run(
-    dir: &Path,
+    out: &Path,
     reference: &RunFrame,
     frames: &[RunFrame],
     settings: &Settings,
@@ -214,12 +216,8 @@ pub fn render_run(
              than {MAX_PIXELS:.1e}): lower px_per_m or px_per_radius, or choose a smaller view"
         )));
     }
-    let out = dir.join("photoelastic");
-    let stage = dir.join("photoelastic.partial");
-    if stage.exists() {
-        std::fs::remove_dir_all(&stage).map_err(|e| runtime(&stage, e))?;
-    }
-    std::fs::create_dir_all(&stage).map_err(|e| runtime(&stage, e))?;
+    let staging = RunDir::create(out).map_err(|e| runtime(out, e))?;
+    let stage = staging.path().to_path_buf();
     let mut written = Vec::new();
     let mut gif = Vec::new();
     let size_px = {
@@ -286,10 +284,7 @@ pub fn render_run(
     let anim = stage.join("animation.gif");
     write(&anim, &gif_bytes(&gif, 10)?)?;
     written.push(anim);
-    if out.exists() {
-        std::fs::remove_dir_all(&out).map_err(|e| runtime(&out, e))?;
-    }
-    std::fs::rename(&stage, &out).map_err(|e| runtime(&out, e))?;
+    staging.commit().map_err(|e| runtime(out, e))?;
     let files = written
         .iter()
         .map(|p| out.join(p.file_name().expect("a file name")))

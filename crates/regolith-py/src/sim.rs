@@ -6,7 +6,7 @@ use crate::convert::session_err;
 use crate::scenario::PyScenario;
 use numpy::ndarray::{Array1, Array2};
 use numpy::{IntoPyArray, PyArray1, PyArray2, PyArrayMethods, PyUntypedArrayMethods};
-use pyo3::exceptions::{PyKeyboardInterrupt, PyValueError};
+use pyo3::exceptions::{PyKeyboardInterrupt, PyTypeError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::{PyBytes, PyDict};
 use regolith_engine::{ContactElement, Dof, Schedule, World};
@@ -31,22 +31,29 @@ fn by_id1(w: &World, f: impl Fn(usize) -> f64) -> Vec<f64> {
     w.grains.index_by_id().into_iter().map(f).collect()
 }
 
-/// `n x 2` values as an array, or copied into `out` (checked shape).
+/// `n x 2` values as an array, or copied into `out` (checked type and shape).
 fn pairs<'py>(
     py: Python<'py>,
     v: Vec<[f64; 2]>,
-    out: Option<Bound<'py, PyArray2<f64>>>,
+    out: Option<Bound<'py, PyAny>>,
 ) -> PyResult<Bound<'py, PyArray2<f64>>> {
     let n = v.len();
     match out {
         Some(o) => {
+            let wanted = || format!("out must be a float64 array of shape ({n}, 2)");
+            let o = o
+                .cast_into::<PyArray2<f64>>()
+                .map_err(|e| PyTypeError::new_err(format!("{}; got {}", wanted(), described(e.into_inner().as_any()))))?;
             let shape = o.shape().to_vec();
             if shape != [n, 2] {
                 return Err(PyValueError::new_err(format!(
-                    "out: shape {shape:?}, expected [{n}, 2] (one row per grain)"
+                    "{}; got shape {shape:?} (one row per grain)",
+                    wanted()
                 )));
             }
-            let mut rw = o.readwrite();
+            let mut rw = o
+                .try_readwrite()
+                .map_err(|_| PyValueError::new_err(format!("{}, writeable", wanted())))?;
             let mut a = rw.as_array_mut();
             for (k, p) in v.iter().enumerate() {
                 a[[k, 0]] = p[0];
@@ -63,22 +70,42 @@ fn pairs<'py>(
     }
 }
 
-/// `n` values as an array, or copied into `out`.
+/// What a wrong `out=` is: an array's dtype and shape, else its type.
+fn described(o: &Bound<'_, PyAny>) -> String {
+    match o.cast::<numpy::PyUntypedArray>() {
+        Ok(a) => format!("a {} array of shape {:?}", a.dtype(), a.shape()),
+        Err(_) => format!(
+            "{}",
+            o.get_type()
+                .name()
+                .map_or("an object".to_string(), |n| n.to_string())
+        ),
+    }
+}
+
+/// `n` values as an array, or copied into `out` (checked type and shape).
 fn singles<'py>(
     py: Python<'py>,
     v: Vec<f64>,
-    out: Option<Bound<'py, PyArray1<f64>>>,
+    out: Option<Bound<'py, PyAny>>,
 ) -> PyResult<Bound<'py, PyArray1<f64>>> {
     match out {
         Some(o) => {
             let n = v.len();
+            let wanted = || format!("out must be a float64 array of shape ({n},)");
+            let o = o
+                .cast_into::<PyArray1<f64>>()
+                .map_err(|e| PyTypeError::new_err(format!("{}; got {}", wanted(), described(e.into_inner().as_any()))))?;
             if o.shape() != [n] {
                 return Err(PyValueError::new_err(format!(
-                    "out: shape {:?}, expected [{n}] (one value per grain)",
+                    "{}; got shape {:?} (one value per grain)",
+                    wanted(),
                     o.shape()
                 )));
             }
-            let mut rw = o.readwrite();
+            let mut rw = o
+                .try_readwrite()
+                .map_err(|_| PyValueError::new_err(format!("{}, writeable", wanted())))?;
             let mut a = rw.as_array_mut();
             for (k, x) in v.into_iter().enumerate() {
                 a[k] = x;
@@ -321,7 +348,7 @@ impl PySim {
     fn positions<'py>(
         &self,
         py: Python<'py>,
-        out: Option<Bound<'py, PyArray2<f64>>>,
+        out: Option<Bound<'py, PyAny>>,
     ) -> PyResult<Bound<'py, PyArray2<f64>>> {
         let v = self.world(|w| Ok(by_id(w, |i| [w.grains.x[i], w.grains.y[i]])))?;
         pairs(py, v, out)
@@ -332,7 +359,7 @@ impl PySim {
     fn velocities<'py>(
         &self,
         py: Python<'py>,
-        out: Option<Bound<'py, PyArray2<f64>>>,
+        out: Option<Bound<'py, PyAny>>,
     ) -> PyResult<Bound<'py, PyArray2<f64>>> {
         let v = self.world(|w| Ok(by_id(w, |i| [w.grains.vx[i], w.grains.vy[i]])))?;
         pairs(py, v, out)
@@ -343,7 +370,7 @@ impl PySim {
     fn forces<'py>(
         &self,
         py: Python<'py>,
-        out: Option<Bound<'py, PyArray2<f64>>>,
+        out: Option<Bound<'py, PyAny>>,
     ) -> PyResult<Bound<'py, PyArray2<f64>>> {
         let v = self.world(|w| Ok(by_id(w, |i| [w.grains.fx[i], w.grains.fy[i]])))?;
         pairs(py, v, out)
@@ -354,7 +381,7 @@ impl PySim {
     fn spins<'py>(
         &self,
         py: Python<'py>,
-        out: Option<Bound<'py, PyArray1<f64>>>,
+        out: Option<Bound<'py, PyAny>>,
     ) -> PyResult<Bound<'py, PyArray1<f64>>> {
         let v = self.world(|w| Ok(by_id1(w, |i| w.grains.omega[i])))?;
         singles(py, v, out)
@@ -485,8 +512,8 @@ impl PySim {
     }
 
     /// Set points the drives take now (`omega`, `slip`, `torque`, ...).
-    fn set_points(&self) -> PyResult<Vec<&'static str>> {
-        self.world(|w| Ok(w.set_points()))
+    fn set_points(&self) -> PyResult<Vec<(&'static str, f64)>> {
+        self.world(|w| Ok(w.set_point_values()))
     }
 
     /// Changes a drive's set point from the next step on.

@@ -337,6 +337,22 @@ impl Drive for Control {
         }
     }
 
+    fn set_point_value(&self, name: &str) -> Option<f64> {
+        match (self, name) {
+            (Control::AngularVelocity(c), "omega") => Some(c.omega_target),
+            (Control::AngularVelocity(c), "gain") => Some(c.gain),
+            (Control::AngularVelocity(c), "traction_load") => Some(c.traction_load),
+            (Control::AngularVelocity(c), "load") => Some(c.load),
+            (Control::Slip(c), "omega") => Some(c.omega),
+            (Control::Slip(c), "slip") => Some(c.slip),
+            (Control::Slip(c), "load") => Some(c.load),
+            (Control::Torque(c), "torque") => Some(c.torque),
+            (Control::Torque(c), "traction_load") => Some(c.traction_load),
+            (Control::Torque(c), "load") => Some(c.load),
+            _ => None,
+        }
+    }
+
     /// The phase (which controller) and every field of it, exactly.
     fn save_state(&self, w: &mut StateWriter) {
         match self {
@@ -450,6 +466,9 @@ impl<D: Drive> Drive for Shared<D> {
     }
     fn set_point(&mut self, name: &str, value: f64) -> Result<(), String> {
         self.lock().set_point(name, value)
+    }
+    fn set_point_value(&self, name: &str) -> Option<f64> {
+        self.lock().set_point_value(name)
     }
     fn save_state(&self, w: &mut StateWriter) {
         self.lock().save_state(w);

@@ -27,7 +27,7 @@ pub enum Figure {
 
 /// What the run loop knows and the test bed does not: written into the summary by the bed, so
 /// that each kind keeps the order of its `summary.json` keys.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, Default, PartialEq)]
 pub struct RunFacts {
     /// `--name` of the run (the scenario's name by default).
     pub name: String,
@@ -180,6 +180,15 @@ pub trait TestBed {
     }
     /// The `summary.json` figures of the finished run, in the order they are written.
     fn summary(&self, facts: &RunFacts) -> Vec<(String, Figure)>;
+    /// The names of the figures [`TestBed::summary`] gives once the bed has run, known
+    /// before it runs (a calibration checks the figures it names). Beds whose summary is
+    /// empty until they have run override it.
+    fn summary_keys(&self) -> Vec<String> {
+        self.summary(&RunFacts::default())
+            .into_iter()
+            .map(|(k, _)| k)
+            .collect()
+    }
 }
 
 /// Grain-steps per second of a run of `grains` grains and `steps` steps.

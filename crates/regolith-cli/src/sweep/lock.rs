@@ -4,7 +4,8 @@
 //! work: a whole sweep conflicts with any other lock, a shard with the whole sweep, with the
 //! same shard and with shards of another count. A lock whose process is gone from this host
 //! is stale and taken over; one from another host (a cluster node) cannot be checked and is
-//! respected, with advice on removing it.
+//! respected, with advice on removing it. Renders of a run directory take the same kind of
+//! lock (`SweepLock::take_single`).
 
 use crate::CliError;
 use regolith_io::output::rundir::{forget_unfinished, process_alive, track_unfinished};
@@ -80,13 +81,43 @@ fn overlap(a: Option<(usize, usize)>, b: Option<(usize, usize)>) -> bool {
     }
 }
 
+/// What the refusal says the holder is doing.
+const SWEEPING: &str = "is writing this sweep";
+
 impl SweepLock {
     /// Takes the lock of `out` (which exists) for the whole sweep or for `shard`.
     pub fn take(out: &Path, shard: Option<Shard>) -> Result<SweepLock, CliError> {
         let me = shard.map(|s| (s.index, s.count));
-        let path = out.join(lock_name(shard));
+        let lock = Self::link(out, &lock_name(shard), SWEEPING)?;
+        // Then the other processes' locks that cover the same cases.
+        let io = |e: std::io::Error| {
+            CliError::Runtime(format!("cannot read {}: {e}", out.display()))
+        };
+        for e in fs::read_dir(out).map_err(io)?.flatten() {
+            let name = e.file_name().to_string_lossy().into_owned();
+            let Some(other) = parse_lock_name(&name) else {
+                continue;
+            };
+            if e.path() == lock.path || !overlap(me, other) {
+                continue;
+            }
+            remove_if_stale(&e.path(), SWEEPING)?;
+        }
+        Ok(lock)
+    }
+
+    /// The one writer's lock `name` of the directory `dir` (which exists), for commands
+    /// other than sweeps (renders of a run directory); `doing` completes the refusal's
+    /// "regolith process N ..." (e.g. "is rendering this run directory").
+    pub fn take_single(dir: &Path, name: &str, doing: &'static str) -> Result<SweepLock, CliError> {
+        Self::link(dir, name, doing)
+    }
+
+    /// Creates the lock file `name` in `out` whole, or refuses naming its live holder.
+    fn link(out: &Path, name: &str, doing: &'static str) -> Result<SweepLock, CliError> {
+        let path = out.join(name);
         let Holder { pid, host } = Holder::me();
-        let tmp = out.join(format!("{}.tmp-{pid}", lock_name(shard)));
+        let tmp = out.join(format!("{name}.tmp-{pid}"));
         let shown = path.display().to_string();
         let io =
             |e: std::io::Error| CliError::Runtime(format!("cannot write the lock {shown}: {e}"));
@@ -96,7 +127,7 @@ impl SweepLock {
             match fs::hard_link(&tmp, &path) {
                 Ok(()) => break Ok(()),
                 Err(e) if e.kind() == std::io::ErrorKind::AlreadyExists => {
-                    if let Err(e) = remove_if_stale(&path) {
+                    if let Err(e) = remove_if_stale(&path, doing) {
                         break Err(e);
                     }
                 }
@@ -106,24 +137,12 @@ impl SweepLock {
         let _ = fs::remove_file(&tmp);
         linked?;
         track_unfinished(&path);
-        let lock = SweepLock { path };
-        // Then the other processes' locks that cover the same cases.
-        for e in fs::read_dir(out).map_err(io)?.flatten() {
-            let name = e.file_name().to_string_lossy().into_owned();
-            let Some(other) = parse_lock_name(&name) else {
-                continue;
-            };
-            if e.path() == lock.path || !overlap(me, other) {
-                continue;
-            }
-            remove_if_stale(&e.path())?;
-        }
-        Ok(lock)
+        Ok(SweepLock { path })
     }
 }
 
 /// Removes the lock `path` when its holder is gone; else the refusal naming the holder.
-fn remove_if_stale(path: &Path) -> Result<(), CliError> {
+fn remove_if_stale(path: &Path, doing: &str) -> Result<(), CliError> {
     match fs::read_to_string(path)
         .ok()
         .and_then(|t| Holder::parse(&t))
@@ -132,12 +151,12 @@ fn remove_if_stale(path: &Path) -> Result<(), CliError> {
             let _ = fs::remove_file(path);
             Ok(())
         }
-        other => Err(held(path, other)),
+        other => Err(held(path, other, doing)),
     }
 }
 
 /// The refusal when `path` is held (by `holder`, if its file could be read).
-fn held(path: &Path, holder: Option<Holder>) -> CliError {
+fn held(path: &Path, holder: Option<Holder>, doing: &str) -> CliError {
     let who = match holder {
         Some(h) if h.host.is_empty() || h.host == host_name() => {
             format!("regolith process {}", h.pid)
@@ -145,10 +164,16 @@ fn held(path: &Path, holder: Option<Holder>) -> CliError {
         Some(h) => format!("regolith process {} on host {}", h.pid, h.host),
         None => "another regolith process".into(),
     };
+    let dir = path.parent().unwrap_or(Path::new(".")).display();
+    // A sweep's directory is its --out; a render's is the run directory it was given.
+    let place = if doing == SWEEPING {
+        format!("--out = {dir}")
+    } else {
+        dir.to_string()
+    };
     CliError::Input(format!(
-        "--out = {}: {who} is writing this sweep (lock {}); wait for it to finish, or \
-         choose another --out; if that process is gone, remove the lock file",
-        path.parent().unwrap_or(Path::new(".")).display(),
+        "{place}: {who} {doing} (lock {}); wait for it to finish, or choose another \
+         --out; if that process is gone, remove the lock file",
         path.display()
     ))
 }

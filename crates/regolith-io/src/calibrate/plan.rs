@@ -387,6 +387,9 @@ impl Plan {
         };
         let method = method(&root, parameters.len(), &mut errs);
         let stop = stop(&root, &mut errs);
+        if errs.is_empty() {
+            check_generation_runs(&method, &stop, &parameters, seeds.len(), &mut errs);
+        }
         if !errs.is_empty() {
             return Err(ScenarioErrors(errs));
         }
@@ -400,6 +403,57 @@ impl Plan {
             method,
             stop,
         })
+    }
+}
+
+impl Plan {
+    /// Checks every summary figure the plan names (targets, objective, constraints) against
+    /// `figures`, the figures the base's runs write; `observers` are the observers a run
+    /// adds, whose figures (`NAME.KEY`, `NAME_KEY`) are known only once it runs and are let
+    /// through. Called before any run, so a typo fails with the closest name.
+    pub fn check_figures(&self, figures: &[String], observers: &[String]) -> Result<(), ScenarioErrors> {
+        let valid: Vec<&str> = figures.iter().map(String::as_str).collect();
+        let known = |key: &str| {
+            valid.contains(&key)
+                || observers.iter().any(|o| {
+                    key.strip_prefix(o.as_str())
+                        .is_some_and(|rest| rest.starts_with('.') || rest.starts_with('_'))
+                })
+        };
+        let mut named: Vec<(String, &str)> = Vec::new();
+        match &self.goal {
+            Goal::Fit(targets) => {
+                for (k, t) in targets.iter().enumerate() {
+                    if let Measure::Summary { key, .. } = &t.measure {
+                        named.push((format!("target[{}].summary", k + 1), key));
+                    }
+                }
+            }
+            Goal::Design(o, constraints) => {
+                named.push(("objective.summary".into(), &o.key));
+                for (k, c) in constraints.iter().enumerate() {
+                    named.push((format!("constraint[{}].summary", k + 1), &c.key));
+                }
+            }
+        }
+        let errs: Vec<ScenarioError> = named
+            .into_iter()
+            .filter(|(_, key)| !known(key))
+            .map(|(path, key)| {
+                err(
+                    &path,
+                    format!(
+                        "= \"{key}\" is not a figure of the base's summary.json; {}",
+                        closest_of(key, &valid)
+                    ),
+                )
+            })
+            .collect();
+        if errs.is_empty() {
+            Ok(())
+        } else {
+            Err(ScenarioErrors(errs))
+        }
     }
 }
 
@@ -822,6 +876,95 @@ fn method(root: &Table, n: usize, errs: &mut Vec<ScenarioError>) -> Method {
         m.sigma0 = s;
     }
     m
+}
+
+/// A generation's runs must fit the budget and the sweep's case limit, so that a plan that
+/// could never finish its first generation (or would plan millions of runs) fails before any
+/// run: the screening takes the distinct points of N (d + 2) candidates, a CMA-ES generation
+/// its population, each on every seed.
+fn check_generation_runs(
+    method: &Method,
+    stop: &Stop,
+    parameters: &[Parameter],
+    seeds: usize,
+    errs: &mut Vec<ScenarioError>,
+) {
+    let limit = crate::sweep::MAX_CASES;
+    let d = parameters.len();
+    if method.screening > 0 {
+        let nominal = (method.screening as f64) * (d as f64 + 2.0) * seeds as f64;
+        // The design is built only when it is small enough to plan at all.
+        let need = if nominal <= limit as f64 {
+            distinct_screening_points(method.screening, parameters) * seeds
+        } else {
+            usize::MAX
+        };
+        if need > stop.budget.min(limit) {
+            let (what, cap) = if stop.budget < limit {
+                ("stop.budget", stop.budget)
+            } else {
+                ("the most runs of a generation", limit)
+            };
+            let shown = if need == usize::MAX {
+                format!("{nominal:e}")
+            } else {
+                need.to_string()
+            };
+            errs.push(err(
+                "method.screening",
+                format!(
+                    "= {}: the screening needs N (d + 2) candidates on {seeds} seed(s) = {shown} \
+                     runs (d = {d} parameters), more than {what} = {cap}",
+                    method.screening
+                ),
+            ));
+        }
+    }
+    let population = (method.population as f64) * seeds as f64;
+    // CMA-ES's default population (cmaes.rs) where none is given.
+    let lambda = match method.population {
+        0 => 4 + (3.0 * (d.max(1) as f64).ln()).floor() as usize,
+        p => p,
+    };
+    if method.screening == 0 && population <= limit as f64 && lambda * seeds > stop.budget {
+        errs.push(err(
+            "stop.budget",
+            format!(
+                "= {}: the first generation needs population x seeds = {lambda} x {seeds} = {} \
+                 runs, so nothing would run; give budget >= {}",
+                stop.budget,
+                lambda * seeds,
+                lambda * seeds
+            ),
+        ));
+    }
+    if population > limit as f64 {
+        errs.push(err(
+            "method.population",
+            format!(
+                "= {}: a generation of {population} runs (population x seeds); at most {limit}",
+                method.population
+            ),
+        ));
+    }
+}
+
+/// Distinct parameter points of the Saltelli design of `n` base samples (integer parameters
+/// make some candidates the same point, which is run once).
+fn distinct_screening_points(n: usize, parameters: &[Parameter]) -> usize {
+    let mut points: Vec<Vec<u64>> = super::sobol::saltelli(n, parameters.len())
+        .iter()
+        .map(|u| {
+            parameters
+                .iter()
+                .zip(u)
+                .map(|(p, &x)| p.value(x).to_bits())
+                .collect()
+        })
+        .collect();
+    points.sort_unstable();
+    points.dedup();
+    points.len()
 }
 
 fn stop(root: &Table, errs: &mut Vec<ScenarioError>) -> Stop {

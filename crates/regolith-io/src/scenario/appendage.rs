@@ -919,6 +919,15 @@ pub struct AppendageRun {
 }
 
 impl Appendage {
+    /// The kind's `summary.json` figures with default values: their names, before a run.
+    pub fn default_summary(&self) -> Vec<(&'static str, f64)> {
+        match self {
+            Appendage::Pendulum(_) => pendulum::PendulumSummary::default().entries(),
+            Appendage::Projectile(_) => projectile::ProjectileSummary::default().entries(),
+            Appendage::Column(_) => column::ColumnSummary::default().entries(),
+        }
+    }
+
     /// Builds the world and runs it: settle, then the measured phase. `prepare` sees the world
     /// once it is built, before its first step; `on_sample` sees every sample of both phases
     /// (progress, frames). Bad parameters give [`RunError::Param`], a failed simulation

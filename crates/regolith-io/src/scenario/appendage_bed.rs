@@ -196,6 +196,27 @@ impl TestBed for AppendageBed {
         let Some((grains, steps, run)) = &self.done else {
             return Vec::new();
         };
+        self.figures(*grains, *steps, &run.summary, facts)
+    }
+
+    fn summary_keys(&self) -> Vec<String> {
+        self.figures(0, 0, &self.appendage.default_summary(), &RunFacts::default())
+            .into_iter()
+            .map(|(k, _)| k)
+            .collect()
+    }
+}
+
+impl AppendageBed {
+    /// The summary figures of a run of `grains` and `steps` whose kind's figures are `kind`.
+    fn figures(
+        &self,
+        grains: usize,
+        steps: u64,
+        kind: &[(&'static str, f64)],
+        facts: &RunFacts,
+    ) -> Vec<(String, Figure)> {
+        let (grains, steps) = (&grains, &steps);
         let dt = self.appendage.dt();
         let mut s: Vec<(String, Figure)> = vec![
             (
@@ -206,11 +227,7 @@ impl TestBed for AppendageBed {
             ("steps".into(), Figure::Value(*steps as f64)),
             ("sim_time".into(), Figure::Real(*steps as f64 * dt)),
         ];
-        s.extend(
-            run.summary
-                .iter()
-                .map(|(k, v)| (k.to_string(), Figure::Value(*v))),
-        );
+        s.extend(kind.iter().map(|(k, v)| (k.to_string(), Figure::Value(*v))));
         s.extend([
             ("wall_seconds".into(), Figure::Real(facts.wall_seconds)),
             ("name".into(), Figure::Text(facts.name.clone())),

@@ -264,9 +264,10 @@ class Sim:
         """Sets body `name`'s velocity (prescribed: from now on; free: as a start)."""
         self._native.set_velocity(name, vx, vy, omega)
 
-    def set_points(self) -> list[str]:
-        """The drives' set points now (`omega`, `slip`, `torque`, ...)."""
-        return self._native.set_points()
+    def set_points(self) -> dict[str, float]:
+        """The drives' set points now, each with its value (`{"omega": 2.0, "load": 19.6}`;
+        iterating gives the names, as before)."""
+        return dict(self._native.set_points())
 
     def set_point(self, name: str, value: float) -> None:
         """Changes a drive's set point (the wheel's `omega`, `slip`, ...) from the next step."""

@@ -184,6 +184,37 @@ impl TestBed for WheelBed {
         let Some((settle, run, reached_end)) = &self.done else {
             return Vec::new();
         };
+        self.figures(settle, run, *reached_end, facts)
+    }
+
+    fn summary_keys(&self) -> Vec<String> {
+        let settle = SettleReport {
+            time: 0.0,
+            rested: false,
+            surface: 0.0,
+            wheel_force_y: 0.0,
+        };
+        let run = WheelRun {
+            settle,
+            rows: Vec::new(),
+            summary: Default::default(),
+        };
+        self.figures(&settle, &run, false, &RunFacts::default())
+            .into_iter()
+            .map(|(k, _)| k)
+            .collect()
+    }
+}
+
+impl WheelBed {
+    /// The summary figures of a run that ended so.
+    fn figures(
+        &self,
+        settle: &SettleReport,
+        run: &WheelRun,
+        reached_end: bool,
+        facts: &RunFacts,
+    ) -> Vec<(String, Figure)> {
         let world = &self.sim.world;
         let mut figures = run.summary;
         figures.wall_seconds = facts.wall_seconds;
@@ -209,7 +240,7 @@ impl TestBed for WheelBed {
             real("surface_height", settle.surface),
             real("settle_wheel_force_y", settle.wheel_force_y),
             real("drive_time", world.time - settle.time),
-            ("reached_bed_end".into(), Figure::Flag(*reached_end)),
+            ("reached_bed_end".into(), Figure::Flag(reached_end)),
             ("samples".into(), Figure::Value(run.rows.len() as f64)),
             (
                 "filter_window".into(),
