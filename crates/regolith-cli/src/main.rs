@@ -427,8 +427,11 @@ fn print_summary_table(summary: &serde_json::Map<String, serde_json::Value>) {
 fn cmd_scenario(action: ScenarioAction) -> Result<(), CliError> {
     match action {
         ScenarioAction::List => {
-            for (name, what) in builtin::descriptions() {
-                outln!("{name:<10} {what}");
+            let all = builtin::descriptions();
+            // The descriptions start in one column, past the longest name.
+            let width = all.iter().map(|(n, _)| n.chars().count()).max().unwrap_or(0);
+            for (name, what) in all {
+                outln!("{name:<width$}  {what}");
             }
             Ok(())
         }

@@ -378,6 +378,25 @@ fn printed_builtin_parses_and_runs() {
     fs::remove_dir_all(&d).unwrap();
 }
 
+/// `scenario list`: every description starts in the same column, whatever the names' lengths.
+#[test]
+fn scenario_list_columns_line_up() {
+    let d = scratch("list");
+    let list = regolith(&["scenario", "list"], &d);
+    assert_eq!(list.status.code(), Some(0));
+    let text = stdout(&list);
+    let starts: Vec<usize> = text
+        .lines()
+        .map(|l| {
+            let name = l.split_whitespace().next().unwrap_or("");
+            name.len() + l[name.len()..].chars().take_while(|c| *c == ' ').count()
+        })
+        .collect();
+    assert!(starts.len() > 3, "{text}");
+    assert!(starts.iter().all(|&s| s == starts[0]), "{text}");
+    fs::remove_dir_all(&d).unwrap();
+}
+
 fn summary_without_timing(dir: &Path) -> serde_json::Value {
     let mut v: serde_json::Value =
         serde_json::from_str(&fs::read_to_string(dir.join("summary.json")).unwrap()).unwrap();

@@ -4,7 +4,8 @@
 //! votes are centres; each centre's radius is the commonest distance of the edge pixels that
 //! point at it, and a least-squares circle through those pixels refines centre and radius.
 //! Several radius ranges (size classes) are detected one after the other, and a disk found in
-//! two keeps the better-supported one.
+//! two keeps the better-supported one. A circle is kept only where its rim shows a
+//! transmitted-light edge (brighter inside than outside) round most of it.
 
 use crate::centres::Centre;
 
@@ -218,13 +219,67 @@ fn overlap_limit(a: &Found, b: &Found) -> f64 {
     a.r + b.r - 0.25 * a.r.min(b.r)
 }
 
+/// The share of the rim of `f` (angles where both samples lie in the picture) that shows a
+/// transmitted-light edge: the plane a little inside the rim brighter than a little outside
+/// by `step`. A disk in transmitted light has such an edge nearly all round (less where it
+/// touches a neighbour); a circle of votes in a dark frame or between disks has none.
+fn rim_edge_share(plane: &[f32], w: usize, h: usize, f: &Found, step: f64) -> f64 {
+    let at = |x: f64, y: f64| -> Option<f64> {
+        (x >= 0.0 && y >= 0.0 && (x as usize) < w && (y as usize) < h)
+            .then(|| plane[y as usize * w + x as usize] as f64)
+    };
+    let d = (0.1 * f.r).max(2.0);
+    let (mut edge, mut seen) = (0usize, 0usize);
+    for k in 0..RIM_SAMPLES {
+        let a = 2.0 * std::f64::consts::PI * k as f64 / RIM_SAMPLES as f64;
+        let (c, s) = (a.cos(), a.sin());
+        let inside = at(f.x + (f.r - d) * c, f.y + (f.r - d) * s);
+        let outside = at(f.x + (f.r + d) * c, f.y + (f.r + d) * s);
+        if let (Some(i), Some(o)) = (inside, outside) {
+            seen += 1;
+            edge += usize::from(i - o > step);
+        }
+    }
+    if seen == 0 {
+        return 0.0;
+    }
+    edge as f64 / seen as f64
+}
+
+/// Share of its rim where a disk must show a transmitted-light edge ([`rim_edge_share`]):
+/// the real image's disks show one on 0.82 to 1 of theirs, circles of votes in its dark corner
+/// or inside a larger disk 0.2 to 0.55.
+pub const MIN_RIM_EDGE: f64 = 0.65;
+
+/// Points sampled round a rim by [`rim_edge_share`].
+const RIM_SAMPLES: usize = 90;
+
+/// The contrast that counts as an edge: a tenth of the plane's spread between its 1st and
+/// 99th percentiles (the disks' light against the dark background).
+fn edge_step(plane: &[f32]) -> f64 {
+    if plane.is_empty() {
+        return 0.0;
+    }
+    // Every 7th pixel is enough for the percentiles.
+    let mut v: Vec<f32> = plane.iter().step_by(7).copied().collect();
+    v.sort_by(|a, b| a.total_cmp(b));
+    let q = |p: f64| v[((v.len() - 1) as f64 * p) as usize] as f64;
+    0.1 * (q(0.99) - q(0.01))
+}
+
 /// Disks of `plane` (`w` x `h`) in each of the radius ranges `ranges` [px], as centres; a
 /// disk the border cuts is flagged `edge`. Ordered by row, then column.
 pub fn detect_disks(plane: &[f32], w: usize, h: usize, ranges: &[(f64, f64)]) -> Vec<Centre> {
     let edges = edges(plane, w, h);
+    let step = edge_step(plane);
     let mut all: Vec<Found> = Vec::new();
     for &(rmin, rmax) in ranges {
         for f in detect_range(&edges, w, h, rmin, rmax) {
+            // Votes can gather where no disk is (a dark frame, the gap between disks): a disk
+            // needs its light edge round most of its rim.
+            if rim_edge_share(plane, w, h, &f, step) < MIN_RIM_EDGE {
+                continue;
+            }
             // A disk found in two classes (a concentric ring, a neighbour's arc) keeps the
             // better-supported circle.
             let clash = |g: &Found| (g.x - f.x).hypot(g.y - f.y) < overlap_limit(g, &f);

@@ -104,3 +104,30 @@ fn all_29_disks_of_the_real_image_are_found_in_their_two_size_classes() {
         assert_eq!(near, 1, "{c:?}");
     }
 }
+
+/// A user's first guess of the two size classes, wider than the disks: the same 29 disks, and
+/// none in the dark frame of the cell corner (a circle of votes there has no transmitted-light
+/// edge on its rim: it is no brighter inside than outside).
+#[test]
+fn loose_size_classes_find_the_same_29_disks_and_none_in_the_dark_corner() {
+    let data = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data");
+    let pic = read_image(&data.join("Step09-0001.jpg")).unwrap();
+    let red = channel(&pic, 0);
+    let (w, h) = (pic.width as usize, pic.height as usize);
+    let found = detect_disks(&red, w, h, &[(40.0, 60.0), (62.0, 85.0)]);
+    assert!(
+        !found
+            .iter()
+            .any(|f| (f.x - 83.0).hypot(f.y - 69.0) < 20.0),
+        "a false disk in the corner: {found:?}"
+    );
+    assert_eq!(found.len(), 29, "{found:?}");
+    let listed = read_centres(&data.join("step09_centres.txt")).unwrap();
+    for c in &listed {
+        let near = found
+            .iter()
+            .filter(|f| (f.x - c.x).hypot(f.y - c.y) < 5.0 && (f.r - c.r).abs() < 3.0)
+            .count();
+        assert_eq!(near, 1, "{c:?}");
+    }
+}
