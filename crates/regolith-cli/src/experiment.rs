@@ -148,7 +148,12 @@ fn check_flags(a: &ImportArgs) -> Result<(), CliError> {
     if let Some(c) = a.torque_constant {
         number("--torque-constant", c, c > 0.0, "> 0 [N m/A]")?;
     }
-    number("--impact-angle", a.impact_angle, true, "a finite angle [rad]")?;
+    number(
+        "--impact-angle",
+        a.impact_angle,
+        true,
+        "a finite angle [rad]",
+    )?;
     number("--k", a.k, a.k > 0.0, "> 0")?;
     if let Some(b) = a.baseline {
         number("--baseline", b, b > 0.0, "> 0 [s]")?;
@@ -195,11 +200,27 @@ fn unused_flags(a: &ImportArgs, how: Option<&str>) -> Vec<String> {
         ImportKind::Photoelastic => "a photoelastic import",
     };
     let not_motor = format!("{kind} has no motor");
-    unused(!motor && a.gear_ratio != SEED_RATIO, "--gear-ratio", &not_motor);
-    unused(!motor && a.efficiency != SEED_EFFICIENCY, "--efficiency", &not_motor);
-    unused(!motor && a.torque_constant.is_some(), "--torque-constant", &not_motor);
+    unused(
+        !motor && a.gear_ratio != SEED_RATIO,
+        "--gear-ratio",
+        &not_motor,
+    );
+    unused(
+        !motor && a.efficiency != SEED_EFFICIENCY,
+        "--efficiency",
+        &not_motor,
+    );
+    unused(
+        !motor && a.torque_constant.is_some(),
+        "--torque-constant",
+        &not_motor,
+    );
     unused(!motor && a.torque_col.is_some(), "--torque-col", &not_motor);
-    unused(!motor && a.current_col.is_some(), "--current-col", &not_motor);
+    unused(
+        !motor && a.current_col.is_some(),
+        "--current-col",
+        &not_motor,
+    );
     unused(!motor && a.speed_col.is_some(), "--speed-col", &not_motor);
     unused(!motor && a.angle_col.is_some(), "--angle-col", &not_motor);
     let no_impact = format!("{kind} finds no impact");
@@ -209,12 +230,20 @@ fn unused_flags(a: &ImportArgs, how: Option<&str>) -> Vec<String> {
     } else {
         &no_impact
     };
-    unused(!detect && a.impact_angle != 0.0, "--impact-angle", impact_why);
+    unused(
+        !detect && a.impact_angle != 0.0,
+        "--impact-angle",
+        impact_why,
+    );
     unused(!detect && a.k != DEFAULT_K, "--k", impact_why);
     unused(!detect && a.baseline.is_some(), "--baseline", impact_why);
     let encoder = "the impact comes from the log's encoder angle";
     unused(how == Some("encoder") && a.k != DEFAULT_K, "--k", encoder);
-    unused(how == Some("encoder") && a.baseline.is_some(), "--baseline", encoder);
+    unused(
+        how == Some("encoder") && a.baseline.is_some(),
+        "--baseline",
+        encoder,
+    );
     unused(
         how == Some("torque_threshold") && a.impact_angle != 0.0,
         "--impact-angle",

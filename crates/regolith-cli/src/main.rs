@@ -429,7 +429,11 @@ fn cmd_scenario(action: ScenarioAction) -> Result<(), CliError> {
         ScenarioAction::List => {
             let all = builtin::descriptions();
             // The descriptions start in one column, past the longest name.
-            let width = all.iter().map(|(n, _)| n.chars().count()).max().unwrap_or(0);
+            let width = all
+                .iter()
+                .map(|(n, _)| n.chars().count())
+                .max()
+                .unwrap_or(0);
             for (name, what) in all {
                 outln!("{name:<width$}  {what}");
             }

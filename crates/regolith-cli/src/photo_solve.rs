@@ -410,7 +410,11 @@ pub fn cmd_solve(a: &SolveArgs) -> Result<(), CliError> {
             }
         }
         if !a.quiet && !ranges.is_empty() && a.centers.is_none() {
-            errln!("image {} of {count}: finding disks in {}", n + 1, image.display());
+            errln!(
+                "image {} of {count}: finding disks in {}",
+                n + 1,
+                image.display()
+            );
         }
         let centres = disks_of(image, a, &ranges, &pic, truth.as_ref())?;
         check_show_disk(which_disk, centres.len(), &image.display().to_string())?;
@@ -661,7 +665,8 @@ pub fn cmd_solve(a: &SolveArgs) -> Result<(), CliError> {
 /// Writes `files` into a staging directory of this process that replaces `out` whole once
 /// complete (two solves into one directory never mix their files).
 fn write_dir(out: &std::path::Path, files: &[(String, Vec<u8>)]) -> Result<PathBuf, CliError> {
-    let runtime = |e: std::io::Error| CliError::Runtime(format!("cannot write {}: {e}", out.display()));
+    let runtime =
+        |e: std::io::Error| CliError::Runtime(format!("cannot write {}: {e}", out.display()));
     let dir = regolith_io::output::rundir::RunDir::create(out).map_err(runtime)?;
     for (name, bytes) in files {
         std::fs::write(dir.path().join(name), bytes).map_err(runtime)?;

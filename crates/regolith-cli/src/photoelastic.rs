@@ -321,7 +321,9 @@ pub fn lock_dir(out: &Path) -> Result<PathBuf, CliError> {
 
 /// The lock of the output `out`: `.NAME.lock` beside it.
 pub fn lock_name(out: &Path) -> String {
-    let name = out.file_name().map_or("out".into(), |n| n.to_string_lossy().into_owned());
+    let name = out
+        .file_name()
+        .map_or("out".into(), |n| n.to_string_lossy().into_owned());
     format!(".{name}.lock")
 }
 

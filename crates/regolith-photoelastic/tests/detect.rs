@@ -116,9 +116,7 @@ fn loose_size_classes_find_the_same_29_disks_and_none_in_the_dark_corner() {
     let (w, h) = (pic.width as usize, pic.height as usize);
     let found = detect_disks(&red, w, h, &[(40.0, 60.0), (62.0, 85.0)]);
     assert!(
-        !found
-            .iter()
-            .any(|f| (f.x - 83.0).hypot(f.y - 69.0) < 20.0),
+        !found.iter().any(|f| (f.x - 83.0).hypot(f.y - 69.0) < 20.0),
         "a false disk in the corner: {found:?}"
     );
     assert_eq!(found.len(), 29, "{found:?}");

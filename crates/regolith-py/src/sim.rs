@@ -41,9 +41,13 @@ fn pairs<'py>(
     match out {
         Some(o) => {
             let wanted = || format!("out must be a float64 array of shape ({n}, 2)");
-            let o = o
-                .cast_into::<PyArray2<f64>>()
-                .map_err(|e| PyTypeError::new_err(format!("{}; got {}", wanted(), described(e.into_inner().as_any()))))?;
+            let o = o.cast_into::<PyArray2<f64>>().map_err(|e| {
+                PyTypeError::new_err(format!(
+                    "{}; got {}",
+                    wanted(),
+                    described(e.into_inner().as_any())
+                ))
+            })?;
             let shape = o.shape().to_vec();
             if shape != [n, 2] {
                 return Err(PyValueError::new_err(format!(
@@ -93,9 +97,13 @@ fn singles<'py>(
         Some(o) => {
             let n = v.len();
             let wanted = || format!("out must be a float64 array of shape ({n},)");
-            let o = o
-                .cast_into::<PyArray1<f64>>()
-                .map_err(|e| PyTypeError::new_err(format!("{}; got {}", wanted(), described(e.into_inner().as_any()))))?;
+            let o = o.cast_into::<PyArray1<f64>>().map_err(|e| {
+                PyTypeError::new_err(format!(
+                    "{}; got {}",
+                    wanted(),
+                    described(e.into_inner().as_any())
+                ))
+            })?;
             if o.shape() != [n] {
                 return Err(PyValueError::new_err(format!(
                     "{}; got shape {:?} (one value per grain)",

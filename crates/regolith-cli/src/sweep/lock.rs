@@ -90,9 +90,8 @@ impl SweepLock {
         let me = shard.map(|s| (s.index, s.count));
         let lock = Self::link(out, &lock_name(shard), SWEEPING)?;
         // Then the other processes' locks that cover the same cases.
-        let io = |e: std::io::Error| {
-            CliError::Runtime(format!("cannot read {}: {e}", out.display()))
-        };
+        let io =
+            |e: std::io::Error| CliError::Runtime(format!("cannot read {}: {e}", out.display()));
         for e in fs::read_dir(out).map_err(io)?.flatten() {
             let name = e.file_name().to_string_lossy().into_owned();
             let Some(other) = parse_lock_name(&name) else {

@@ -411,8 +411,17 @@ impl Plan {
     /// `figures`, the figures the base's runs write; `observers` are the observers a run
     /// adds, whose figures (`NAME.KEY`, `NAME_KEY`) are known only once it runs and are let
     /// through. Called before any run, so a typo fails with the closest name.
-    pub fn check_figures(&self, figures: &[String], observers: &[String]) -> Result<(), ScenarioErrors> {
-        let valid: Vec<&str> = figures.iter().map(String::as_str).collect();
+    pub fn check_figures(
+        &self,
+        figures: &[String],
+        observers: &[String],
+    ) -> Result<(), ScenarioErrors> {
+        let mut valid: Vec<&str> = Vec::new();
+        for f in figures {
+            if !valid.contains(&f.as_str()) {
+                valid.push(f);
+            }
+        }
         let known = |key: &str| {
             valid.contains(&key)
                 || observers.iter().any(|o| {

@@ -200,10 +200,15 @@ impl TestBed for AppendageBed {
     }
 
     fn summary_keys(&self) -> Vec<String> {
-        self.figures(0, 0, &self.appendage.default_summary(), &RunFacts::default())
-            .into_iter()
-            .map(|(k, _)| k)
-            .collect()
+        self.figures(
+            0,
+            0,
+            &self.appendage.default_summary(),
+            &RunFacts::default(),
+        )
+        .into_iter()
+        .map(|(k, _)| k)
+        .collect()
     }
 }
 
