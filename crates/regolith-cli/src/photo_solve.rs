@@ -348,6 +348,39 @@ fn clamp_ranges(
     Ok((out, notes))
 }
 
+/// Progress of a solve, in images and disks, on stderr: each stage on a terminal, at most a
+/// line every 5 s otherwise (logs), none with `--quiet`.
+struct Stage {
+    quiet: bool,
+    tty: bool,
+    last: Option<Instant>,
+}
+
+impl Stage {
+    fn new(quiet: bool) -> Stage {
+        use std::io::IsTerminal;
+        Stage {
+            quiet,
+            tty: std::io::stderr().is_terminal(),
+            last: None,
+        }
+    }
+
+    fn say(&mut self, line: String) {
+        let now = Instant::now();
+        let due = match self.last {
+            _ if self.tty => true,
+            None => false,
+            Some(t) => now - t >= std::time::Duration::from_secs(5),
+        };
+        self.last.get_or_insert(now);
+        if !self.quiet && due {
+            self.last = Some(now);
+            errln!("{line}");
+        }
+    }
+}
+
 /// One image's line of the summary table.
 struct ImageRow {
     name: String,
@@ -378,7 +411,9 @@ pub fn cmd_solve(a: &SolveArgs) -> Result<(), CliError> {
         "frame,image,i,j,beta,normal_force,tangential_force,mismatch,residual_i,residual_j\n",
     );
     let mut summary = serde_json::Map::new();
-    let mut files: Vec<(String, Vec<u8>)> = Vec::new();
+    // Files go to this process's staging directory as they are made (a sequence's pictures
+    // are not held in memory), which replaces --out whole at the end.
+    let staging = Staging::create(&a.out)?;
     let start = Instant::now();
     let (mut all_errors, mut judged, mut failed, mut solved) = (Vec::new(), 0, 0, 0);
     let mut mismatches = Vec::new();
@@ -394,6 +429,7 @@ pub fn cmd_solve(a: &SolveArgs) -> Result<(), CliError> {
     // Per frame, the pixel noise the fits were judged against.
     let mut noise: Vec<f64> = Vec::new();
     let mut rows: Vec<ImageRow> = Vec::new();
+    let mut stage = Stage::new(a.quiet);
     let mut said: Vec<String> = Vec::new();
     let count = a.images.len();
     for (n, image) in a.images.iter().enumerate() {
@@ -409,23 +445,15 @@ pub fn cmd_solve(a: &SolveArgs) -> Result<(), CliError> {
                 said.push(note);
             }
         }
-        if !a.quiet && !ranges.is_empty() && a.centers.is_none() {
-            errln!(
+        if !ranges.is_empty() && a.centers.is_none() {
+            stage.say(format!(
                 "image {} of {count}: finding disks in {}",
                 n + 1,
                 image.display()
-            );
+            ));
         }
         let centres = disks_of(image, a, &ranges, &pic, truth.as_ref())?;
         check_show_disk(which_disk, centres.len(), &image.display().to_string())?;
-        if !a.quiet {
-            errln!(
-                "image {} of {count}: solving {} disks of {}",
-                n + 1,
-                centres.len(),
-                image.display()
-            );
-        }
         let from_truth = |key: &str| truth.as_ref().and_then(|t| t[key].as_f64());
         let fsigma = a
             .fsigma
@@ -459,6 +487,13 @@ pub fn cmd_solve(a: &SolveArgs) -> Result<(), CliError> {
             wall_g2,
             body,
         };
+        stage.say(format!(
+            "image {} of {count}: solving {} disks of {} ({} of {disk_count} disks so far solved)",
+            n + 1,
+            centres.len(),
+            image.display(),
+            solved
+        ));
         let pairs = find_contacts(&centres, &plane, w, h, &opts);
         // Each disk follows the last frame's nearest centre within half a radius.
         let followed: Vec<Option<usize>> = centres
@@ -577,14 +612,14 @@ pub fn cmd_solve(a: &SolveArgs) -> Result<(), CliError> {
                 packing.1 += sc.packing_failed;
             }
         }
-        files.push((
-            format!("overlay_{n:03}.png"),
-            overlay(&pic, &centres, &net)?,
-        ));
+        staging.put(
+            &format!("overlay_{n:03}.png"),
+            &overlay(pic, &centres, &net)?,
+        )?;
         let shown = disk_picture(which_disk, &centres, &net, &plane, w, h, &opts)?;
         pictured.push(shown.as_ref().map(|s| s.0));
         if let Some((_, png)) = shown {
-            files.push((format!("disk_fit_{n:03}.png"), png));
+            staging.put(&format!("disk_fit_{n:03}.png"), &png)?;
         }
         rows.push(ImageRow {
             name: image.display().to_string(),
@@ -648,13 +683,13 @@ pub fn cmd_solve(a: &SolveArgs) -> Result<(), CliError> {
     }
     let json = serde_json::to_string_pretty(&serde_json::Value::Object(summary.clone()))
         .unwrap_or_default();
-    files.push(("particles.csv".into(), particles.into_bytes()));
-    files.push(("contacts.csv".into(), contacts.into_bytes()));
-    files.push(("summary.json".into(), json.clone().into_bytes()));
+    staging.put("particles.csv", particles.as_bytes())?;
+    staging.put("contacts.csv", contacts.as_bytes())?;
+    staging.put("summary.json", json.as_bytes())?;
     if judged > 0 {
-        files.push(("truth.csv".into(), truth_rows.into_bytes()));
+        staging.put("truth.csv", truth_rows.as_bytes())?;
     }
-    let done = write_dir(&a.out, &files)?;
+    let done = staging.commit()?;
     if !a.quiet {
         print_table(&rows, &summary);
         outln!("wrote {}", done.display());
@@ -662,16 +697,32 @@ pub fn cmd_solve(a: &SolveArgs) -> Result<(), CliError> {
     Ok(())
 }
 
-/// Writes `files` into a staging directory of this process that replaces `out` whole once
-/// complete (two solves into one directory never mix their files).
-fn write_dir(out: &std::path::Path, files: &[(String, Vec<u8>)]) -> Result<PathBuf, CliError> {
-    let runtime =
-        |e: std::io::Error| CliError::Runtime(format!("cannot write {}: {e}", out.display()));
-    let dir = regolith_io::output::rundir::RunDir::create(out).map_err(runtime)?;
-    for (name, bytes) in files {
-        std::fs::write(dir.path().join(name), bytes).map_err(runtime)?;
+/// The output directory being written: a staging directory of this process that replaces
+/// `--out` whole once complete (two solves into one directory never mix their files; an
+/// error leaves nothing).
+struct Staging {
+    dir: regolith_io::output::rundir::RunDir,
+}
+
+impl Staging {
+    fn create(out: &std::path::Path) -> Result<Staging, CliError> {
+        let dir = regolith_io::output::rundir::RunDir::create(out)
+            .map_err(|e| CliError::Runtime(format!("cannot create {}: {e}", out.display())))?;
+        Ok(Staging { dir })
     }
-    dir.commit().map_err(runtime)
+
+    fn put(&self, name: &str, bytes: &[u8]) -> Result<(), CliError> {
+        let p = self.dir.path().join(name);
+        std::fs::write(&p, bytes)
+            .map_err(|e| CliError::Runtime(format!("cannot write {}: {e}", p.display())))
+    }
+
+    fn commit(self) -> Result<PathBuf, CliError> {
+        let target = self.dir.target().to_path_buf();
+        self.dir
+            .commit()
+            .map_err(|e| CliError::Runtime(format!("cannot write {}: {e}", target.display())))
+    }
 }
 
 /// The summary of a solve: a line per image, the totals and the ground truth's scores.
@@ -719,11 +770,12 @@ fn print_table(rows: &[ImageRow], summary: &serde_json::Map<String, serde_json::
 /// The image with the recovered network drawn over it: a line between the centres of each
 /// contact, as wide as its force (the widest 6 px), white.
 fn overlay(
-    pic: &Picture,
+    pic: Picture,
     centres: &[regolith_photoelastic::centres::Centre],
     net: &regolith_photoelastic::network::Network,
 ) -> Result<Vec<u8>, CliError> {
-    let mut out = pic.clone();
+    // Drawn over the picture itself: a copy of a 100-megapixel picture is 1.2 GB.
+    let mut out = pic;
     let max = net
         .contacts
         .iter()

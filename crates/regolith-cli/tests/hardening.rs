@@ -152,7 +152,6 @@ fn solve_clamps_a_radius_range_to_the_image_and_says_so() {
         e.contains("--radius-range 300,100000 clamped to 300,400"),
         "{e}"
     );
-    assert!(e.contains("image 1 of 1: finding disks"), "{e}");
     assert_eq!(o.status.code(), Some(2), "no disk that large: {e}");
     assert!(e.contains("no disks found"), "{e}");
     fails_with(

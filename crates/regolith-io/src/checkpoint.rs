@@ -125,6 +125,12 @@ impl SavedState {
             bed: r.bytes()?.to_vec(),
         };
         r.finish()?;
+        if !s.time.is_finite() {
+            return Err(StateError(format!(
+                "the saved state's time is {} (not a finite number): the file is corrupt",
+                s.time
+            )));
+        }
         Ok(s)
     }
 }

@@ -31,6 +31,8 @@ pub fn read_image(path: &Path) -> Result<Picture, PhotoError> {
     }
     let img = image::load_from_memory_with_format(&bytes, format)
         .map_err(|e| bad(format!("cannot decode ({e}); is the file truncated?")))?;
+    // The file's bytes are not needed once decoded (a large PNG's are 100 MB and more).
+    drop(bytes);
     Ok(picture_of(img))
 }
 

@@ -119,6 +119,21 @@ def test_contacts_balance_the_weight_of_a_settled_bed():
     assert sim.history()["kinetic_energy"][-1] < 1e-3 * weight * 0.01
 
 
+def test_out_of_another_dtype_or_type_says_what_is_wanted():
+    sim = regolith.Sim(bed())
+    n = len(sim.positions())
+    with pytest.raises(TypeError, match=r"out must be a float64 array of shape \(%d, 2\); got a float32" % n):
+        sim.positions(out=np.zeros((n, 2), dtype=np.float32))
+    with pytest.raises(TypeError, match="out must be a float64 array of shape"):
+        sim.velocities(out=[[0.0, 0.0]] * n)
+    with pytest.raises(TypeError, match=r"out must be a float64 array of shape \(%d,\)" % n):
+        sim.spins(out=np.zeros(n, dtype=np.int64))
+    frozen = np.zeros((n, 2))
+    frozen.flags.writeable = False
+    with pytest.raises(ValueError, match="writeable"):
+        sim.forces(out=frozen)
+
+
 def test_bodies_torque_and_set_points_of_the_wheel():
     sim = regolith.Sim(wheel())
     assert sim.bodies() == ["wheel"]
@@ -130,6 +145,10 @@ def test_bodies_torque_and_set_points_of_the_wheel():
     with pytest.raises(ValueError, match="slip"):
         sim.set_point("slip", 0.2)
     sim.set_point("omega", 4.0)
+    # Each set point with its value now.
+    points = sim.set_points()
+    assert points["omega"] == 4.0 and set(points) >= {"omega", "load"}
+    assert all(isinstance(v, float) for v in points.values())
     sim.step(300)
     # The forward sense is clockwise: omega_f = -omega.
     assert -sim.body("wheel")["omega"] == pytest.approx(4.0, rel=0.1)
