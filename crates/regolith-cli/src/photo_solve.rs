@@ -487,12 +487,16 @@ pub fn cmd_solve(a: &SolveArgs) -> Result<(), CliError> {
             wall_g2,
             body,
         };
+        let so_far = if n > 0 {
+            format!(" ({solved} of {disk_count} disks of the images before solved)")
+        } else {
+            String::new()
+        };
         stage.say(format!(
-            "image {} of {count}: solving {} disks of {} ({} of {disk_count} disks so far solved)",
+            "image {} of {count}: solving {} disks of {}{so_far}",
             n + 1,
             centres.len(),
-            image.display(),
-            solved
+            image.display()
         ));
         let pairs = find_contacts(&centres, &plane, w, h, &opts);
         // Each disk follows the last frame's nearest centre within half a radius.

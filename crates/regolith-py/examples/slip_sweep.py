@@ -5,7 +5,7 @@ Python: one batch of slip-controlled runs on native threads, one plot.
     python examples/slip_sweep.py --settle 0.05 --duration 0.1    # a quick look
 
 Needs matplotlib besides numpy: install the package with its plot extra,
-`pip install "regolith[plot]"` (or `pip install matplotlib`).
+`pip install "./crates/regolith-py[plot]"` (or `pip install matplotlib`).
 """
 
 from __future__ import annotations
