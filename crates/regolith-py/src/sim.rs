@@ -78,12 +78,10 @@ fn pairs<'py>(
 fn described(o: &Bound<'_, PyAny>) -> String {
     match o.cast::<numpy::PyUntypedArray>() {
         Ok(a) => format!("a {} array of shape {:?}", a.dtype(), a.shape()),
-        Err(_) => format!(
-            "{}",
-            o.get_type()
-                .name()
-                .map_or("an object".to_string(), |n| n.to_string())
-        ),
+        Err(_) => o
+            .get_type()
+            .name()
+            .map_or("an object".to_string(), |n| n.to_string()),
     }
 }
 
