@@ -326,7 +326,7 @@ fn clamp_ranges(
     ranges: &[(f64, f64)],
     w: usize,
     h: usize,
-) -> Result<(Vec<(f64, f64)>, Vec<String>), CliError> {
+) -> Result<(Ranges, Vec<String>), CliError> {
     let top = 0.5 * w.min(h) as f64;
     let mut notes = Vec::new();
     let mut out = Vec::new();
@@ -380,6 +380,9 @@ impl Stage {
         }
     }
 }
+
+/// Radius ranges (MIN, MAX) [px], one per size class.
+type Ranges = Vec<(f64, f64)>;
 
 /// One image's line of the summary table.
 struct ImageRow {
