@@ -487,7 +487,7 @@ _regolith() {
             return 0
             ;;
         regolith__subcmd__photoelastic__subcmd__render)
-            opts="-q -h --frames --fsigma --px-per-m --px-per-radius --supersample --blur --vignetting --noise --seed --colour --field --contact-width --view --threads --quiet --help"
+            opts="-q -h --frames --fsigma --px-per-m --px-per-radius --supersample --blur --vignetting --noise --seed --colour --field --contact-width --view --out --threads --quiet --help"
             if [[ ${cur} == -* || ${COMP_CWORD} -eq 3 ]] ; then
                 COMPREPLY=( $(compgen -W "${opts}" -- "${cur}") )
                 return 0
@@ -542,6 +542,10 @@ _regolith() {
                     return 0
                     ;;
                 --view)
+                    COMPREPLY=($(compgen -f "${cur}"))
+                    return 0
+                    ;;
+                --out)
                     COMPREPLY=($(compgen -f "${cur}"))
                     return 0
                     ;;

@@ -112,6 +112,7 @@ complete -c regolith -n "__fish_regolith_using_subcommand photoelastic; and __fi
 complete -c regolith -n "__fish_regolith_using_subcommand photoelastic; and __fish_seen_subcommand_from render" -l field -d 'dark or bright (photoelastic.field)' -r
 complete -c regolith -n "__fish_regolith_using_subcommand photoelastic; and __fish_seen_subcommand_from render" -l contact-width -d 'point or overlap (photoelastic.contact_width)' -r
 complete -c regolith -n "__fish_regolith_using_subcommand photoelastic; and __fish_seen_subcommand_from render" -l view -d 'bed, zoom, or x0,x1,y0,y1 in metres (photoelastic.view)' -r
+complete -c regolith -n "__fish_regolith_using_subcommand photoelastic; and __fish_seen_subcommand_from render" -l out -d 'Directory of the pictures (default: RUN_DIR/photoelastic); replaced whole, so a re-render of a few frames into another directory leaves the full set as it is' -r -F
 complete -c regolith -n "__fish_regolith_using_subcommand photoelastic; and __fish_seen_subcommand_from render" -l threads -d 'Worker threads, 1 to 1024 (default: all cores). Pictures are identical for any count' -r
 complete -c regolith -n "__fish_regolith_using_subcommand photoelastic; and __fish_seen_subcommand_from render" -s q -l quiet -d 'No progress or summary output'
 complete -c regolith -n "__fish_regolith_using_subcommand photoelastic; and __fish_seen_subcommand_from render" -s h -l help -d 'Print help'
