@@ -274,6 +274,16 @@ fn render_with(
     opts: &regolith_viz::RenderOptions,
     quiet: bool,
 ) -> Result<(), CliError> {
+    // One render of a run directory at a time (their files would mix).
+    let _lock = if dir.is_dir() {
+        Some(sweep::lock::SweepLock::take_single(
+            dir,
+            ".render.lock",
+            "is rendering this run directory",
+        )?)
+    } else {
+        None
+    };
     let r = regolith_viz::render_run(dir, opts).map_err(|e| match e {
         regolith_viz::VizError::Input(m) => CliError::Input(m),
         regolith_viz::VizError::Runtime(m) => CliError::Runtime(m),
@@ -415,8 +425,15 @@ fn print_summary_table(summary: &serde_json::Map<String, serde_json::Value>) {
 fn cmd_scenario(action: ScenarioAction) -> Result<(), CliError> {
     match action {
         ScenarioAction::List => {
-            for (name, what) in builtin::descriptions() {
-                outln!("{name:<10} {what}");
+            let all = builtin::descriptions();
+            // The descriptions start in one column, past the longest name.
+            let width = all
+                .iter()
+                .map(|(n, _)| n.chars().count())
+                .max()
+                .unwrap_or(0);
+            for (name, what) in all {
+                outln!("{name:<width$}  {what}");
             }
             Ok(())
         }

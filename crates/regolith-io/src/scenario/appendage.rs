@@ -242,6 +242,9 @@ pub trait TableKind: Clone + std::fmt::Debug + PartialEq + Default + Send + Sync
     fn check(&self) -> Result<(), ParamError>;
     /// Time step and `output.interval` [s].
     fn timing(&self) -> (f64, f64);
+    /// Its own `summary.json` figures with default values: their names, before a run (a
+    /// calibration checks the figures it names).
+    fn default_summary(&self) -> Vec<(&'static str, f64)>;
     /// Output intervals beyond `output.interval`: (key, seconds, what is written).
     fn intervals(&self) -> Vec<(&'static str, f64, &'static str)> {
         Vec::new()
@@ -277,6 +280,7 @@ pub trait TableKind: Clone + std::fmt::Debug + PartialEq + Default + Send + Sync
 trait Params: Send + Sync {
     fn kind(&self) -> Kind;
     fn timing(&self) -> (f64, f64);
+    fn default_summary(&self) -> Vec<(&'static str, f64)>;
     fn intervals(&self) -> Vec<(&'static str, f64, &'static str)>;
     fn to_toml(&self, out: &FrameOutput, resolved: bool) -> String;
     fn pieces(
@@ -300,6 +304,9 @@ impl<P: TableKind> Params for P {
     }
     fn timing(&self) -> (f64, f64) {
         TableKind::timing(self)
+    }
+    fn default_summary(&self) -> Vec<(&'static str, f64)> {
+        TableKind::default_summary(self)
     }
     fn intervals(&self) -> Vec<(&'static str, f64, &'static str)> {
         TableKind::intervals(self)
@@ -685,6 +692,11 @@ fn keys<P: TableKind>() -> Vec<&'static str> {
 }
 
 impl Appendage {
+    /// The kind's `summary.json` figures with default values: their names, before a run.
+    pub fn default_summary(&self) -> Vec<(&'static str, f64)> {
+        self.0.default_summary()
+    }
+
     /// Builds the world and runs it whole: settle, then the measured phase. `prepare` sees the
     /// world once it is built, before its first step; `on_sample` sees every sample of both
     /// phases (progress, frames). Bad parameters give [`RunError::Param`], a failed

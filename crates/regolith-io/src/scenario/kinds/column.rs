@@ -136,6 +136,10 @@ impl TableKind for ColumnParams {
         (self.integrator.dt, self.output_interval)
     }
 
+    fn default_summary(&self) -> Vec<(&'static str, f64)> {
+        column::ColumnSummary::default().entries()
+    }
+
     fn intervals(&self) -> Vec<(&'static str, f64, &'static str)> {
         vec![(
             "output.profile_interval",

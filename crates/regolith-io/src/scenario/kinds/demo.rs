@@ -82,6 +82,10 @@ impl TableKind for DropParams {
         (self.dt, self.output_interval)
     }
 
+    fn default_summary(&self) -> Vec<(&'static str, f64)> {
+        vec![("final_speed", 0.0)]
+    }
+
     fn run(
         &self,
         prepare: &mut dyn FnMut(&mut World),

@@ -178,6 +178,10 @@ impl TableKind for PendulumParams {
         (self.integrator.dt, self.output_interval)
     }
 
+    fn default_summary(&self) -> Vec<(&'static str, f64)> {
+        pendulum::PendulumSummary::default().entries()
+    }
+
     fn pieces(
         &self,
         prepare: &mut dyn FnMut(&mut World),

@@ -191,6 +191,10 @@ impl TableKind for ProjectileParams {
         (self.integrator.dt, self.output_interval)
     }
 
+    fn default_summary(&self) -> Vec<(&'static str, f64)> {
+        projectile::ProjectileSummary::default().entries()
+    }
+
     /// The ball's fall into the grains is the point: frames every 5 ms (the seed shows it at
     /// 10 ms intervals, Figure 2.9).
     fn frames() -> FrameOutput {
