@@ -190,6 +190,9 @@ mod tests {
         let dir = std::env::temp_dir().join(format!("regolith-demo-kind-{}", std::process::id()));
         std::fs::create_dir_all(&dir).unwrap();
         let mut bed = s.prepare().unwrap();
+        // The summary's names are known before the run (calibrations check them).
+        let keys = regolith_testbeds::testbed::TestBed::summary_keys(bed.as_ref());
+        assert!(keys.iter().any(|k| k == "final_speed"), "{keys:?}");
         let frames = FrameSpec {
             every: None,
             formats: &[],
@@ -223,5 +226,8 @@ mod tests {
         let speed = out.summary["final_speed"].as_f64().unwrap();
         assert!((speed - g * dt * n).abs() < 1e-9, "{speed}");
         assert_eq!(out.summary["scenario"], "drop");
+        for k in &keys {
+            assert!(out.summary.get(k).is_some(), "{k} not in the summary");
+        }
     }
 }
