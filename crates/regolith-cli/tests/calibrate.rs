@@ -11,27 +11,6 @@ use std::path::Path;
 use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
 
-/// A tiny column (~60 grains, 0.6 s simulated) fitted on one parameter, two seeds.
-const CAL: &str = r#"base = "column"
-seeds = [1, 2]
-[set]
-"column.width" = 0.05
-duration = 0.3
-settle_time = 0.3
-[[parameter]]
-key = "material.friction"
-min = 0.2
-max = 0.8
-[[target]]
-summary = "runout_normalized"
-value = 3.0
-[method]
-screening = 2
-population = 4
-[stop]
-budget = 22
-"#;
-
 fn ok(o: &std::process::Output) {
     assert_eq!(o.status.code(), Some(0), "{}\n{}", stdout(o), stderr(o));
 }
@@ -56,23 +35,24 @@ fn bad_plans_exit_2_naming_the_key() {
     let d = scratch_in("calibrate", "bad");
     bad(
         &d,
-        &CAL.replace("material.friction", "material.fricton"),
+        &TINY_CALIBRATION.replace("material.friction", "material.fricton"),
         &["material.fricton", "did you mean `material.friction`?"],
     );
     bad(
         &d,
-        &CAL.replace("max = 0.8", "max = 0.1"),
+        &TINY_CALIBRATION.replace("max = 0.8", "max = 0.1"),
         &["material.friction: min = 0.2 >= max = 0.1"],
     );
     bad(
         &d,
-        &CAL.replace("max = 0.8", "max = 0.8\nscale = \"log\"")
+        &TINY_CALIBRATION
+            .replace("max = 0.8", "max = 0.8\nscale = \"log\"")
             .replace("min = 0.2", "min = 0.0"),
         &["material.friction", "log scale needs min > 0"],
     );
     bad(
         &d,
-        &CAL.replace(
+        &TINY_CALIBRATION.replace(
             "[[target]]\nsummary = \"runout_normalized\"\nvalue = 3.0\n",
             "",
         ),
@@ -80,14 +60,14 @@ fn bad_plans_exit_2_naming_the_key() {
     );
     bad(
         &d,
-        &CAL.replace("budget = 22", "budget = 0"),
+        &TINY_CALIBRATION.replace("budget = 22", "budget = 0"),
         &["stop.budget = 0"],
     );
     fs::create_dir_all(d.join("exp")).unwrap();
     fs::write(d.join("exp/timeseries.csv"), "t,front\n0,0.1\n0.1,0.2\n").unwrap();
     bad(
         &d,
-        &CAL.replace(
+        &TINY_CALIBRATION.replace(
             "summary = \"runout_normalized\"\nvalue = 3.0",
             "experiment = \"exp\"\ncolumn = \"fronts\"",
         ),
@@ -99,7 +79,7 @@ fn bad_plans_exit_2_naming_the_key() {
     // A bound outside the key's allowed range fails when the scenario is resolved.
     bad(
         &d,
-        &CAL.replace("min = 0.2", "min = -0.5"),
+        &TINY_CALIBRATION.replace("min = 0.2", "min = -0.5"),
         &["at the bounds", "friction"],
     );
 }
@@ -107,7 +87,7 @@ fn bad_plans_exit_2_naming_the_key() {
 #[test]
 fn a_design_file_takes_an_objective_not_targets() {
     let d = scratch_in("calibrate", "opt_bad");
-    fs::write(d.join("opt.toml"), CAL).unwrap();
+    fs::write(d.join("opt.toml"), TINY_CALIBRATION).unwrap();
     let o = regolith(&["optimize", "opt.toml", "--out", "o"], &d);
     let e = stderr(&o);
     assert_eq!(o.status.code(), Some(2), "{e}");
@@ -123,7 +103,7 @@ fn history(d: &Path, out: &str) -> String {
 #[test]
 fn a_killed_calibration_resumes_to_the_same_history_at_1_and_2_threads() {
     let d = scratch_in("calibrate", "resume");
-    fs::write(d.join("cal.toml"), CAL).unwrap();
+    fs::write(d.join("cal.toml"), TINY_CALIBRATION).unwrap();
     let o = regolith(
         &[
             "calibrate",
@@ -197,7 +177,7 @@ fn a_killed_calibration_resumes_to_the_same_history_at_1_and_2_threads() {
 #[test]
 fn shards_and_collect_give_the_local_history() {
     let d = scratch_in("calibrate", "shards");
-    fs::write(d.join("cal.toml"), CAL).unwrap();
+    fs::write(d.join("cal.toml"), TINY_CALIBRATION).unwrap();
     ok(&regolith(
         &["calibrate", "cal.toml", "--out", "ref", "-q"],
         &d,

@@ -310,26 +310,6 @@ fn renders_take_a_lock_and_a_few_frames_go_to_their_own_out() {
     fs::remove_dir_all(&d).unwrap();
 }
 
-const PLAN: &str = r#"base = "column"
-seeds = [1, 2]
-[set]
-"column.width" = 0.05
-duration = 0.3
-settle_time = 0.3
-[[parameter]]
-key = "material.friction"
-min = 0.2
-max = 0.8
-[[target]]
-summary = "runout_normalized"
-value = 3.0
-[method]
-screening = 2
-population = 4
-[stop]
-budget = 22
-"#;
-
 fn bad_plan(d: &Path, command: &str, plan: &str, want: &[&str]) {
     fs::write(d.join("bad.toml"), plan).unwrap();
     let start = std::time::Instant::now();
@@ -355,7 +335,7 @@ fn a_screening_beyond_the_budget_is_refused_before_any_run() {
     bad_plan(
         &d,
         "calibrate",
-        &PLAN
+        &TINY_CALIBRATION
             .replace("screening = 2", "screening = 100000000")
             .replace("budget = 22", "budget = 1000000000000"),
         &[
@@ -367,14 +347,14 @@ fn a_screening_beyond_the_budget_is_refused_before_any_run() {
     bad_plan(
         &d,
         "calibrate",
-        &PLAN.replace("screening = 2", "screening = 1000"),
+        &TINY_CALIBRATION.replace("screening = 2", "screening = 1000"),
         &["method.screening", "stop.budget = 22"],
     );
     // Without a screening, a budget below the first generation runs nothing: refused.
     bad_plan(
         &d,
         "calibrate",
-        &PLAN
+        &TINY_CALIBRATION
             .replace("screening = 2\n", "")
             .replace("budget = 22", "budget = 5"),
         &["stop.budget = 5", "population x seeds = 4 x 2 = 8"],
@@ -382,7 +362,7 @@ fn a_screening_beyond_the_budget_is_refused_before_any_run() {
     bad_plan(
         &d,
         "calibrate",
-        &PLAN.replace("population = 4", "population = 90000"),
+        &TINY_CALIBRATION.replace("population = 4", "population = 90000"),
         &["method.population"],
     );
     fs::remove_dir_all(&d).unwrap();
@@ -396,7 +376,7 @@ fn unknown_summary_names_are_refused_before_any_run_with_the_closest_name() {
     bad_plan(
         &d,
         "calibrate",
-        &PLAN.replace("runout_normalized", "runout_normalised"),
+        &TINY_CALIBRATION.replace("runout_normalized", "runout_normalised"),
         &[
             "target[1].summary",
             "runout_normalised",

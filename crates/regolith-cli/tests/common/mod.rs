@@ -76,3 +76,24 @@ pub fn cached_python(env_var: &str, venv: &str, imports: &str, packages: &[&str]
     );
     python
 }
+
+/// A tiny column (~60 grains, 0.6 s simulated) fitted on one parameter, two seeds.
+pub const TINY_CALIBRATION: &str = r#"base = "column"
+seeds = [1, 2]
+[set]
+"column.width" = 0.05
+duration = 0.3
+settle_time = 0.3
+[[parameter]]
+key = "material.friction"
+min = 0.2
+max = 0.8
+[[target]]
+summary = "runout_normalized"
+value = 3.0
+[method]
+screening = 2
+population = 4
+[stop]
+budget = 22
+"#;
