@@ -674,14 +674,7 @@ fn parse_params<P: TableKind>(table: &toml::Table) -> Result<(P, FrameOutput), S
                     errs.push(ScenarioError::new(&key, m));
                 }
             }
-            None => errs.push(ScenarioError::new(
-                &key,
-                format!(
-                    "unknown key for scenario = \"{}\"; {}",
-                    P::NAME,
-                    closest(&key, &keys, &tables)
-                ),
-            )),
+            None => errs.push(ScenarioError::new(&key, closest(&key, &keys, &tables))),
         }
     }
     if errs.is_empty() {
@@ -696,18 +689,20 @@ fn parse_params<P: TableKind>(table: &toml::Table) -> Result<(P, FrameOutput), S
     }
 }
 
-/// The closest valid key of the kind (a key put in the wrong table is a common slip), else
-/// the valid keys of the unknown key's table.
+/// The message for an unknown key, in the same words as the other kinds' (`keys.rs`): where
+/// it is unknown, then the closest valid key of the kind (a key put in the wrong table is a
+/// common slip), else the valid keys of its table.
 fn closest(key: &str, all: &[&str], tables: &[(&str, Vec<&str>)]) -> String {
+    let (table, _) = key.rsplit_once('.').unwrap_or(("", key));
+    let here = match table {
+        "" => "unknown top-level key".to_string(),
+        t => format!("unknown key in [{t}]"),
+    };
     if let Some(best) = closest_key(key, all.iter().copied()) {
-        format!("did you mean `{best}`?")
+        format!("{here}; did you mean `{best}`?")
     } else {
-        let (table, _) = key.split_once('.').unwrap_or(("", key));
-        let here = tables.iter().find(|t| t.0 == table).unwrap_or(&tables[0]);
-        match here.0 {
-            "" => format!("valid top-level keys: {}", here.1.join(", ")),
-            t => format!("valid keys in [{t}]: {}", here.1.join(", ")),
-        }
+        let valid = tables.iter().find(|t| t.0 == table).unwrap_or(&tables[0]);
+        format!("{here} (valid: {})", valid.1.join(", "))
     }
 }
 
@@ -1081,6 +1076,6 @@ mod tests {
             err("[output]\nrender = 1\n"),
             "output.render: expected true or false, found the number 1"
         );
-        assert!(err("[pendulum]\nfoo = 1\n").contains("valid keys in [pendulum]: length,"));
+        assert!(err("[pendulum]\nfoo = 1\n").contains("unknown key in [pendulum] (valid: length,"));
     }
 }

@@ -464,3 +464,23 @@ fn sub_dt_output_intervals_warn() {
     let e = err_of("scenario = \"bed\"\n", &["material.friction=-1"]);
     assert!(e.contains("must be >= 0 (allowed"), "{e}");
 }
+
+#[test]
+fn unknown_keys_read_alike_in_every_kind() {
+    // The table kinds (pendulum, projectile, column) word it as the others do.
+    let e = err_of("scenario = \"pendulum\"\n[pendulum]\nomgea = 2.0\n", &[]);
+    assert_eq!(
+        e,
+        "pendulum.omgea: unknown key in [pendulum]; did you mean `pendulum.omega`?"
+    );
+    let e = err_of("scenario = \"wheel\"\n[wheel]\nradious = 0.05\n", &[]);
+    assert!(
+        e.starts_with("wheel.radious: unknown key in [wheel]; did you mean"),
+        "{e}"
+    );
+    let e = err_of("scenario = \"column\"\nzzzzzz = 1\n", &[]);
+    assert!(
+        e.starts_with("zzzzzz: unknown top-level key (valid: "),
+        "{e}"
+    );
+}
