@@ -6,13 +6,16 @@
    scenario (both at one thread, both writing a run directory).
 2. A Python controller called at 1 kHz of simulated time against the same run without one.
 3. run_batch of 4 small cases on 2 workers of one thread against the 4 run one by one.
-Prints the medians and ratios as JSON.
+4. The hexapod with its legs' set points from a Python tripod clock at 1 kHz against the same
+   robot on its built-in clock.
+Prints the medians and ratios as JSON (`--only robot` runs the fourth alone).
 """
 
 from __future__ import annotations
 
 import argparse
 import json
+import math
 import shutil
 import statistics
 import subprocess
@@ -23,6 +26,7 @@ import regolith
 
 WHEEL = {"duration": 1.0, "output.frames": 0.0}
 SMALL = {"settle_time": 0.3}
+ROBOT = {"duration": 0.5, "output.frames": 0.0}
 
 
 def cli_wheel(binary: str, out: str) -> float:
@@ -63,6 +67,30 @@ def py_controlled(every: float | None) -> float:
     return time.perf_counter() - t0
 
 
+def py_robot(every: float | None) -> float:
+    """The hexapod on its own gait (`every` None), or with a Python controller called every
+    `every` seconds that reads the chassis and sets each leg's angle from a tripod clock."""
+    sets = ROBOT if every is None else {**ROBOT, "controller.kind": "none"}
+    sc = regolith.Scenario.builtin("hexapod", sets)
+    t0 = time.perf_counter()
+    sim = regolith.Sim(sc, threads=1)
+    legs = [j["name"] for j in sim.joints() if j["motor"] is not None]
+
+    def controller(s: regolith.Sim) -> None:
+        s.body("chassis")
+        if s.drive_start is not None:
+            t = (s.steps - s.drive_start) * s.dt
+            for k, name in enumerate(legs):
+                s.set_point(name, 2.0 * math.pi * (t + 0.5 * k))
+
+    if every is None:
+        sim.run()
+    else:
+        while not sim.finished:
+            sim.run_until(sim.time + 1.0, controller, every=every)
+    return time.perf_counter() - t0
+
+
 def batch(workers: int) -> float:
     sc = regolith.Scenario.builtin("bed", SMALL)
     params = [[0.3], [0.5], [0.7], [0.9]]
@@ -79,12 +107,18 @@ def main() -> None:
     p = argparse.ArgumentParser()
     p.add_argument("--regolith", required=True)
     p.add_argument("--repeats", type=int, default=3)
+    p.add_argument("--only", choices=["robot"], default=None)
     a = p.parse_args()
     times: dict[str, list[float]] = {k: [] for k in
-        ["cli", "python_steps_1000", "no_controller", "controller_1khz", "one_by_one", "batch_2"]}
+        ["cli", "python_steps_1000", "no_controller", "controller_1khz", "one_by_one", "batch_2",
+         "robot_own_gait", "robot_python_1khz"]}
     tmp = tempfile.mkdtemp()
     try:
         for _ in range(a.repeats):
+            times["robot_own_gait"].append(py_robot(None))
+            times["robot_python_1khz"].append(py_robot(0.001))
+            if a.only == "robot":
+                continue
             times["cli"].append(cli_wheel(a.regolith, f"{tmp}/cli"))
             times["python_steps_1000"].append(py_wheel(f"{tmp}/py"))
             times["no_controller"].append(py_controlled(None))
@@ -93,14 +127,18 @@ def main() -> None:
             times["batch_2"].append(batch(2))
     finally:
         shutil.rmtree(tmp)
-    med = {k: statistics.median(v) for k, v in times.items()}
-    print(json.dumps({
-        "median_seconds": med,
-        "all_seconds": times,
-        "python_over_cli": med["python_steps_1000"] / med["cli"],
-        "controller_over_none": med["controller_1khz"] / med["no_controller"],
-        "batch_over_one_by_one": med["batch_2"] / med["one_by_one"],
-    }, indent=1))
+    med = {k: statistics.median(v) for k, v in times.items() if v}
+    ratios = {
+        "python_over_cli": ("python_steps_1000", "cli"),
+        "controller_over_none": ("controller_1khz", "no_controller"),
+        "batch_over_one_by_one": ("batch_2", "one_by_one"),
+        "robot_python_over_own_gait": ("robot_python_1khz", "robot_own_gait"),
+    }
+    out = {"median_seconds": med, "all_seconds": {k: v for k, v in times.items() if v}}
+    for name, (a_, b_) in ratios.items():
+        if a_ in med and b_ in med:
+            out[name] = med[a_] / med[b_]
+    print(json.dumps(out, indent=1))
 
 
 if __name__ == "__main__":

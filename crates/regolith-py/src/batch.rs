@@ -8,10 +8,13 @@ use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use regolith_io::session::{run_batch as run_cases, BatchCase};
 
+/// A case's result: its column names and rows.
+type Table = (Vec<String>, Vec<Vec<f64>>);
+
 /// Runs one case per row of `params` (`names[k] = params[case][k]`) on `workers` workers of
 /// `threads` threads each; returns (cases, observables, samples), NaN-padded.
 #[pyfunction]
-#[pyo3(signature = (scenario, params, names, observe, workers = None, threads = 1, errors = "raise"))]
+#[pyo3(signature = (scenario, params, names, observe, workers = None, threads = 1, errors = "raise", model = "dem", maps = None, zeta = None))]
 #[allow(clippy::too_many_arguments)]
 pub fn run_batch<'py>(
     py: Python<'py>,
@@ -22,7 +25,20 @@ pub fn run_batch<'py>(
     workers: Option<usize>,
     threads: usize,
     errors: &str,
+    model: &str,
+    maps: Option<&str>,
+    zeta: Option<f64>,
 ) -> PyResult<Bound<'py, PyArray3<f64>>> {
+    let map = match model {
+        "dem" => None,
+        "rft" => Some(crate::rft::map_of(maps, zeta, false)?),
+        m => {
+            return Err(PyValueError::new_err(format!(
+                "model = {m:?}: one of \"dem\" (the DEM) or \"rft\" (the resistive-force \
+                 surrogate, with maps= or zeta=)"
+            )))
+        }
+    };
     let keep_going = match errors {
         "raise" => false,
         "nan" => true,
@@ -60,13 +76,40 @@ pub fn run_batch<'py>(
     let workers = workers.unwrap_or_else(|| {
         std::thread::available_parallelism().map_or(1, |n| n.get()) / threads.max(1)
     });
-    let results = py.detach(|| run_cases(&cases, workers.max(1), threads));
+    let results: Vec<PyResult<Table>> = match &map {
+        None => py
+            .detach(|| run_cases(&cases, workers.max(1), threads))
+            .into_iter()
+            .map(|r| r.map(|(h, _)| (h.columns, h.rows)).map_err(session_err))
+            .collect(),
+        Some(map) => {
+            let jobs = cases
+                .iter()
+                .map(|c| {
+                    Ok((
+                        c.scenario.clone(),
+                        crate::rft::element_of(&c.scenario, None)?,
+                    ))
+                })
+                .collect::<PyResult<Vec<_>>>()?;
+            py.detach(|| crate::rft::predict_cases(&jobs, map, workers))
+                .into_iter()
+                .map(|r| {
+                    r.map(|p| (p.columns.iter().map(|c| c.to_string()).collect(), p.rows))
+                        .map_err(PyValueError::new_err)
+                })
+                .collect()
+        }
+    };
     let mut series = Vec::with_capacity(results.len());
     for (c, r) in results.into_iter().enumerate() {
-        let h = match r {
-            Ok((h, _)) => h,
+        let (columns, rows) = match r {
+            Ok(h) => h,
             Err(e) if keep_going => {
-                let msg = format!("run_batch: case {c} failed, its series are NaN: {e}");
+                let msg = format!(
+                    "run_batch: case {c} failed, its series are NaN: {}",
+                    e.value(py)
+                );
                 PyErr::warn(
                     py,
                     &py.get_type::<pyo3::exceptions::PyRuntimeWarning>(),
@@ -77,7 +120,6 @@ pub fn run_batch<'py>(
                 continue;
             }
             Err(e) => {
-                let e = session_err(e);
                 return Err(PyErr::from_type(
                     e.get_type(py),
                     format!("case {c}: {}", e.value(py)),
@@ -87,15 +129,15 @@ pub fn run_batch<'py>(
         let idx = observe
             .iter()
             .map(|o| {
-                h.columns.iter().position(|c| c == o).ok_or_else(|| {
+                columns.iter().position(|c| c == o).ok_or_else(|| {
                     PyValueError::new_err(format!(
                         "observe: no column {o}; columns: {}",
-                        h.columns.join(", ")
+                        columns.join(", ")
                     ))
                 })
             })
             .collect::<PyResult<Vec<usize>>>()?;
-        series.push((idx, h.rows));
+        series.push((idx, rows));
     }
     let samples = series.iter().map(|(_, r)| r.len()).max().unwrap_or(0);
     let mut out = Array3::from_elem((series.len(), observe.len(), samples), f64::NAN);

@@ -5,6 +5,7 @@
 
 mod batch;
 mod convert;
+mod rft;
 mod scenario;
 mod sim;
 
@@ -16,6 +17,7 @@ fn _regolith(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<scenario::PyScenario>()?;
     m.add_class::<sim::PySim>()?;
     m.add_function(wrap_pyfunction!(batch::run_batch, m)?)?;
+    m.add_function(wrap_pyfunction!(rft::predict_rft, m)?)?;
     m.add_function(wrap_pyfunction!(scenario::builtins, m)?)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     Ok(())

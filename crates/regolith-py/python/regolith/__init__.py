@@ -16,6 +16,7 @@ contacts as one structured array, pickling and batches as arrays.
 from __future__ import annotations
 
 import math
+import os
 from collections.abc import Callable, Sequence
 from typing import Any
 
@@ -24,7 +25,15 @@ import numpy as np
 from . import _regolith
 from ._regolith import Scenario, builtins
 
-__all__ = ["Scenario", "Sim", "builtins", "run_batch", "CONTACT_DTYPE", "__version__"]
+__all__ = [
+    "Scenario",
+    "Sim",
+    "builtins",
+    "run_batch",
+    "predict_rft",
+    "CONTACT_DTYPE",
+    "__version__",
+]
 
 __version__: str = _regolith.__version__
 
@@ -366,6 +375,9 @@ def run_batch(
     workers: int | None = None,
     threads: int = 1,
     errors: str = "raise",
+    model: str = "dem",
+    maps: str | os.PathLike[str] | None = None,
+    zeta: float | None = None,
 ) -> np.ndarray:
     """Runs one case per row of `params` (`names[k] = params[case][k]`, as `Scenario.set`)
     on `workers` native threads of `threads` threads each, the GIL released.
@@ -374,8 +386,47 @@ def run_batch(
     `observe` of each case (cases shorter than the longest are padded with NaN). `errors`:
     "raise" (the first failed case raises) or "nan" (a failed case stays NaN, with a
     RuntimeWarning), for optimisers that should go on.
+
+    `model="rft"` runs the same cases on the resistive-force surrogate instead of the DEM
+    (as `regolith rft predict`: the same columns, a thousandth of the time), with the
+    medium's maps from `maps` (an `rft.toml` of `regolith rft calibrate`) or the generic
+    form scaled by `zeta` [N/m^3]; a design loop screens on it and re-runs the best cases
+    with the DEM.
     """
     return _regolith.run_batch(
-        scenario, params, list(names), list(observe), workers, threads, errors
+        scenario,
+        params,
+        list(names),
+        list(observe),
+        workers,
+        threads,
+        errors,
+        model,
+        None if maps is None else os.fspath(maps),
+        zeta,
     )
+
+
+def predict_rft(
+    scenario: Scenario,
+    maps: str | os.PathLike[str] | None = None,
+    zeta: float | None = None,
+    all: bool = False,
+    element: float | None = None,
+) -> dict[str, Any]:
+    """Predicts `scenario` (a pendulum or a wheel) with resistive force theory, as
+    `regolith rft predict` does: the body along its prescribed or integrated motion in a
+    flat bed, with the DEM run's columns and summary figures.
+
+    The medium's maps come from `maps` (an `rft.toml` of `regolith rft calibrate`; its
+    every-coefficient fit when `all`) or the generic form scaled by `zeta` [N/m^3].
+    `element`: the length of the outline's elements [m] (default: the grain radius).
+    Returns a dict: "columns" (names), "series" (an array of rows x columns, as
+    `timeseries.csv`) and "summary" (the figures of `summary.json`, None where RFT has no
+    value).
+    """
+    columns, series, summary = _regolith.predict_rft(
+        scenario, None if maps is None else os.fspath(maps), zeta, all, element
+    )
+    return {"columns": columns, "series": series, "summary": summary}
 

@@ -6,7 +6,7 @@ from typing import Any, final
 import numpy as np
 import numpy.typing as npt
 
-__all__ = ["Scenario", "Sim", "run_batch", "builtins", "__version__"]
+__all__ = ["Scenario", "Sim", "run_batch", "predict_rft", "builtins", "__version__"]
 
 __version__: str
 
@@ -19,7 +19,17 @@ def run_batch(
     workers: int | None = None,
     threads: int = 1,
     errors: str = "raise",
+    model: str = "dem",
+    maps: str | None = None,
+    zeta: float | None = None,
 ) -> npt.NDArray[np.float64]: ...
+def predict_rft(
+    scenario: Scenario,
+    maps: str | None = None,
+    zeta: float | None = None,
+    all: bool = False,
+    element: float | None = None,
+) -> tuple[list[str], npt.NDArray[np.float64], dict[str, Any]]: ...
 
 @final
 class Scenario:
