@@ -18,7 +18,8 @@
 # than 25% or left unsolved), each disk's errors over its own mean force and, "of packing",
 # over the mean disk force of its picture, and the time per disk. studies/photoelastic_failures.py
 # OUT/solved_R_NOISE tells the failed disks apart: dim, out of balance (accelerating), other. REGOLITH (default: regolith
-# on the PATH) names the binary; THREADS (default 1) the solver's threads.
+# on the PATH) names the binary; THREADS (default 1) the solver's threads; RESULTS_JSON, a file
+# the table's rows are added to as JSON arrays (studies/validation_figures.py reads it).
 set -euo pipefail
 B=${REGOLITH:-regolith}
 OUT=${1:-pe_accuracy}
@@ -61,7 +62,7 @@ for r in $RADII; do
     "$B" photoelastic solve "$set_dir"/*.png --independent --threads "${THREADS:-1}" \
         --out "solved_${r}_${noise}" -q
     python3 - "solved_${r}_${noise}/summary.json" "$r" "$noise" <<'EOF'
-import json, sys
+import json, os, sys
 s = json.load(open(sys.argv[1]))
 n = max(1, s["truth_whole_disks_judged"])
 print("| %s | %s | %d | %.2f%% | %.2f%% | %d (%.1f%%) | %d of %d | %.2f%% | %.2f%% | %d (%.1f%%) | %.1f |" % (
@@ -72,6 +73,16 @@ print("| %s | %s | %d | %.2f%% | %.2f%% | %d (%.1f%%) | %d of %d | %.2f%% | %.2f
     100 * s["truth_whole_median_error_of_packing"], 100 * s["truth_whole_p90_error_of_packing"],
     s["truth_whole_disks_failed_of_packing"], 100 * s["truth_whole_disks_failed_of_packing"] / n,
     1000 * s["seconds_per_disk"]))
+out = os.environ.get("RESULTS_JSON")
+if out:
+    rows = json.load(open(out)) if os.path.exists(out) else []
+    wf, pf = s["truth_whole_disks_failed"], s["truth_whole_disks_failed_of_packing"]
+    rows.append([float(sys.argv[2]), float(sys.argv[3]), s["truth_whole_disks_judged"],
+        100 * s["truth_whole_median_error"], 100 * s["truth_whole_p90_error"],
+        "%d (%r%%)" % (wf, 100 * wf / n), "%d of %d" % (s["truth_disks_failed"], s["truth_disks_judged"]),
+        100 * s["truth_whole_median_error_of_packing"], 100 * s["truth_whole_p90_error_of_packing"],
+        "%d (%r%%)" % (pf, 100 * pf / n), 1000 * s["seconds_per_disk"]])
+    json.dump(rows, open(out, "w"))
 EOF
   done
 done
