@@ -73,7 +73,8 @@ def main():
     os.makedirs(a.work, exist_ok=True)
     work = os.path.abspath(a.work)
     reg = a.regolith if "/" not in a.regolith else os.path.abspath(a.regolith)
-    new = {"command": COMMAND, "cpus": os.cpu_count(),
+    # The machine's load before the runs: timings on a busy machine are low.
+    new = {"command": COMMAND, "cpus": os.cpu_count(), "load_average": os.getloadavg()[0],
            "bench": bench(reg, work, a.repeats), "state": state(reg, work)}
     os.makedirs(os.path.dirname(RESULTS), exist_ok=True)
     with open(RESULTS, "w") as f:
