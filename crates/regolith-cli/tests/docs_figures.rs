@@ -289,7 +289,7 @@ fn check_table(page: &str, md: &str, m: &Marker, v: &Value) -> Vec<String> {
         )];
     }
     let mut out = Vec::new();
-    for ((line, cells), frow) in rows.iter().zip(file_rows) {
+    for (r, ((line, cells), frow)) in rows.iter().zip(file_rows).enumerate() {
         let fcells = frow.as_array().map_or(&[][..], |a| a.as_slice());
         if fcells.len() != cells.len() {
             out.push(format!(
@@ -305,8 +305,22 @@ fn check_table(page: &str, md: &str, m: &Marker, v: &Value) -> Vec<String> {
             let ok =
                 shown.len() == values.len() && shown.iter().zip(&values).all(|(s, v)| same(s, *v));
             if !ok {
+                let as_page = if shown.len() == values.len() {
+                    let w: Vec<String> = shown
+                        .iter()
+                        .zip(&values)
+                        .map(|(s, v)| written_like(*v, s))
+                        .collect();
+                    format!(" (written as the page does: {})", w.join(", "))
+                } else {
+                    String::new()
+                };
                 out.push(format!(
-                    "{page}:{line}: column {} shows `{cell}`, the file has {fcell}",
+                    "{page}:{line}: table `{} {}` row {} column {}: the page shows `{cell}`, \
+                     the file has {fcell}{as_page}",
+                    m.file,
+                    m.key,
+                    r + 1,
                     j + 1
                 ));
             }
@@ -419,7 +433,11 @@ fn a_differing_figure_and_an_unmarked_table_are_named() {
     );
     let table = check_table("p.md", md, &ms[1], &v);
     assert_eq!(table.len(), 1, "{table:?}");
-    assert!(table[0].starts_with("p.md:6: column 2"), "{table:?}");
+    assert!(
+        table[0].starts_with("p.md:6: table `studies/results/x.json rows` row 1 column 2")
+            && table[0].ends_with("(written as the page does: 0.50, 0.25)"),
+        "{table:?}"
+    );
     let good = md.replace("2.45", "2.44").replace("0.26", "0.25");
     let ms = markers(&good);
     assert!(check_fig("p.md", &ms[0], &v).is_empty());
