@@ -6,7 +6,9 @@
 PARTS: stable_dt (regolith validate stable_dt), energy (the energy budget of four shortened
 built-ins), projectile (the Tanaka projectile and its variants), photoelastic (the solver on
 the rendered lattice sets: studies/photoelastic_accuracy.sh), calibration (read from the
-committed reports of studies/calibrate_bed/result/, which `regolith calibrate` writes). With --only, the other parts'
+committed reports of studies/calibrate_bed/result/, which `regolith calibrate` writes),
+wheel_sweeps (studies/lug_length.toml and traction_load.toml: eleven runs of the full wheel,
+the longest part). With --only, the other parts'
 figures already in the results file are kept. Needs only python3 and the regolith binary
 (default: `regolith` on the PATH); runs take a few minutes on two cores.
 """
@@ -14,6 +16,7 @@ figures already in the results file are kept. Needs only python3 and the regolit
 import argparse
 import csv
 import json
+import math
 import os
 import re
 import subprocess
@@ -124,6 +127,37 @@ def photoelastic(reg, work):
         return {"lattice": json.load(f)}
 
 
+# The seed's wheel studies: (study, the varied key); the cases share one settled bed.
+WHEEL_STUDIES = [("lug_length", "wheel.lug_length"), ("traction_load", "control.traction_load")]
+
+
+def wheel_sweeps(reg, work):
+    """The summary of each case of the wheel studies, and the page's tables from it: the
+    performance figures [mm, N, N m] and the sinkage measures [mm] with the lugs' share."""
+    out = {}
+    for study, key in WHEEL_STUDIES:
+        d = os.path.join(work, study)
+        run([reg, "sweep", os.path.join(HERE, f"{study}.toml"), "--jobs", "2", "--out", d,
+             "--quiet"], work)
+        with open(os.path.join(d, "summary.csv")) as f:
+            # Numbers as numbers; an empty cell (a figure the run could not give) as NaN.
+            rows = [{k: float(v or "nan") if re.fullmatch(r"[-+0-9.eE]*|nan|NaN", v) else v
+                     for k, v in r.items()} for r in csv.DictReader(f)]
+        mm = 1000.0
+        out[study] = {
+            "cases": rows,
+            "performance": [[r[key], r["mean_slip"], mm * r["mean_sinkage"],
+                             r["mean_gross_traction"], r["mean_drawbar_pull"], r["mean_torque"],
+                             r["tractive_efficiency"], r["distance"]] for r in rows],
+            "sinkage": [[r[key], r["mean_slip"], mm * r["mean_sinkage"],
+                         mm * r["mean_lug_sinkage"], mm * r["mean_drive_sinkage"],
+                         mm * r["rut_depth"] if math.isfinite(r["rut_depth"]) else "not cleared",
+                         r["mean_lug_traction"] / r["mean_gross_traction"]]
+                        for r in rows],
+        }
+    return out
+
+
 CALIBRATE_BED_TRUTH = {"material.friction": 0.422, "material.kn": 7256.0}
 
 
@@ -152,7 +186,18 @@ def calibration(reg, work):
 
 
 PARTS = {"stable_dt": stable_dt, "energy": energy, "projectile": projectile,
-         "photoelastic": photoelastic, "calibration": calibration}
+         "photoelastic": photoelastic, "calibration": calibration, "wheel_sweeps": wheel_sweeps}
+
+
+def no_nan(v):
+    """JSON has no NaN: a figure a run could not give (NaN) is written as null."""
+    if isinstance(v, float) and not math.isfinite(v):
+        return None
+    if isinstance(v, dict):
+        return {k: no_nan(x) for k, x in v.items()}
+    if isinstance(v, list):
+        return [no_nan(x) for x in v]
+    return v
 
 
 def main():
@@ -176,7 +221,7 @@ def main():
         new[part] = PARTS[part](reg, work)
     os.makedirs(os.path.dirname(RESULTS), exist_ok=True)
     with open(RESULTS, "w") as f:
-        json.dump(new, f, indent=1, sort_keys=True)
+        json.dump(no_nan(new), f, indent=1, sort_keys=True)
         f.write("\n")
     print(f"wrote {os.path.relpath(RESULTS, os.path.dirname(HERE))}")
 

@@ -197,9 +197,12 @@ fn markers(md: &str) -> Vec<Marker> {
     out
 }
 
+/// A table's body rows: each row's line number (1-based) and cells.
+type Rows = Vec<(usize, Vec<String>)>;
+
 /// The Markdown table starting after line `after` (1-based): its body rows' cells and their
 /// line numbers. Blank lines before the table are skipped.
-fn table_after(md: &str, after: usize) -> Vec<(usize, Vec<String>)> {
+fn table_after(md: &str, after: usize) -> Rows {
     let lines: Vec<&str> = md.lines().collect();
     let mut k = after;
     while k < lines.len() && lines[k].trim().is_empty() {
@@ -219,7 +222,7 @@ fn table_after(md: &str, after: usize) -> Vec<(usize, Vec<String>)> {
 }
 
 /// Every table of a page: (line of its header, body rows).
-fn tables(md: &str) -> Vec<(usize, Vec<(usize, Vec<String>)>)> {
+fn tables(md: &str) -> Vec<(usize, Rows)> {
     let lines: Vec<&str> = md.lines().collect();
     let mut out = Vec::new();
     let mut fenced = false;
