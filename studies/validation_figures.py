@@ -10,7 +10,8 @@ committed reports of studies/calibrate_bed/result/, which `regolith calibrate` w
 wheel_sweeps (studies/lug_length.toml and traction_load.toml: eleven runs of the full wheel,
 the longest part). With --only, the other parts'
 figures already in the results file are kept. Needs only python3 and the regolith binary
-(default: `regolith` on the PATH); runs take a few minutes on two cores.
+(default: `regolith` on the PATH). On two cores shared with other work the whole took about
+20 minutes, 15 of them wheel_sweeps.
 """
 
 import argparse
@@ -19,6 +20,7 @@ import json
 import math
 import os
 import re
+import shutil
 import subprocess
 import sys
 
@@ -137,6 +139,7 @@ def wheel_sweeps(reg, work):
     out = {}
     for study, key in WHEEL_STUDIES:
         d = os.path.join(work, study)
+        shutil.rmtree(d, ignore_errors=True)  # a sweep resumes finished cases: start afresh
         run([reg, "sweep", os.path.join(HERE, f"{study}.toml"), "--jobs", "2", "--out", d,
              "--quiet"], work)
         with open(os.path.join(d, "summary.csv")) as f:
@@ -179,7 +182,7 @@ def calibration_report(path):
 
 def calibration(reg, work):
     """Reads the committed reports of the poured-bed twin experiment (no run: `regolith
-    calibrate studies/calibrate_bed.toml --jobs 2` takes about ten minutes on two cores)."""
+    calibrate studies/calibrate_bed.toml --jobs 2`, 135 runs, writes them)."""
     d = os.path.join(HERE, "calibrate_bed", "result")
     return {"same_packings": calibration_report(os.path.join(d, "report.txt")),
             "other_packings": calibration_report(os.path.join(d, "other_packings", "report.txt"))}
