@@ -11,7 +11,7 @@ use crate::CliError;
 use clap::Args;
 use regolith_io::calibrate::loss::{score, RunScore};
 use regolith_io::calibrate::plan::{Command, Goal, Plan};
-use regolith_io::calibrate::profile::{profiles, Verdict};
+use regolith_io::calibrate::profile::{profiles, Profile, Verdict};
 use regolith_io::calibrate::{sweep_toml, Generation, State};
 use regolith_io::experiment::series::Series;
 use regolith_io::output::atomic_write;
@@ -252,21 +252,80 @@ fn write_outputs(l: &Loaded, state: &State, out: &Path) -> Result<String, CliErr
     let Some(best) = state.best() else {
         return Ok("no evaluation yet".into());
     };
-    let (what, sign) = match &l.plan.goal {
-        Goal::Fit(_) => ("loss", 1.0),
-        Goal::Design(o, _) => (o.key.as_str(), if o.maximise { -1.0 } else { 1.0 }),
-    };
     let best_scn = scenario(l, &best.values, l.plan.seeds[0]).map_err(CliError::Runtime)?;
     let p = out.join("best.toml");
     atomic_write(&p, best_scn.to_toml().as_bytes()).map_err(|e| rt("write", &p, e))?;
+    let axis = Axis::of(&l.plan.goal);
+    let profs = profiles(&l.plan, state);
+    write_plots(l, state, &axis, &profs, out)?;
+    let r = report(l, state, best, &axis, &profs, out);
+    let p = out.join("report.txt");
+    atomic_write(&p, r.as_bytes()).map_err(|e| rt("write", &p, e))?;
+    Ok(r)
+}
 
-    // Convergence: log10 of the loss (calibrate) or the objective (optimize).
-    let shown = |e: &regolith_io::calibrate::Eval| match l.plan.goal {
-        Goal::Fit(_) => e.loss.max(1e-300).log10(),
-        Goal::Design(..) if e.violation > 0.0 => f64::NAN,
-        Goal::Design(..) => sign * e.loss,
-    };
-    let values: Vec<f64> = state.history.iter().map(shown).collect();
+/// What the plots and the report show of an evaluation: log10 of the loss (calibrate) or
+/// the objective (optimize, NaN where infeasible).
+struct Axis<'a> {
+    fit: bool,
+    /// The figure's name: `loss` or the objective's key.
+    what: &'a str,
+    /// -1 where the objective is maximised (the loss is its negative).
+    sign: f64,
+}
+
+impl<'a> Axis<'a> {
+    fn of(goal: &'a Goal) -> Self {
+        match goal {
+            Goal::Fit(_) => Axis {
+                fit: true,
+                what: "loss",
+                sign: 1.0,
+            },
+            Goal::Design(o, _) => Axis {
+                fit: false,
+                what: o.key.as_str(),
+                sign: if o.maximise { -1.0 } else { 1.0 },
+            },
+        }
+    }
+
+    fn shown(&self, e: &regolith_io::calibrate::Eval) -> f64 {
+        match self.fit {
+            true => e.loss.max(1e-300).log10(),
+            false if e.violation > 0.0 => f64::NAN,
+            false => self.sign * e.loss,
+        }
+    }
+
+    /// A loss of a profile's envelope as shown.
+    fn loss(&self, v: f64) -> f64 {
+        match self.fit {
+            // f64::max drops a NaN: an empty slice stays a gap.
+            _ if v.is_nan() => f64::NAN,
+            true => v.max(1e-300).log10(),
+            false => self.sign * v,
+        }
+    }
+
+    fn label(&self) -> String {
+        match self.fit {
+            true => "log10 loss".to_string(),
+            false => self.what.replace('_', " "),
+        }
+    }
+}
+
+/// convergence.png (each evaluation and the best so far) and profile.png (each parameter's
+/// evaluations and profile envelope).
+fn write_plots(
+    l: &Loaded,
+    state: &State,
+    axis: &Axis,
+    profs: &[Profile],
+    out: &Path,
+) -> Result<(), CliError> {
+    let values: Vec<f64> = state.history.iter().map(|e| axis.shown(e)).collect();
     let mut best_so_far = Vec::with_capacity(values.len());
     let mut b: Option<&regolith_io::calibrate::Eval> = None;
     for e in &state.history {
@@ -277,27 +336,27 @@ fn write_outputs(l: &Loaded, state: &State, out: &Path) -> Result<String, CliErr
             if x.violation > 0.0 {
                 f64::NAN
             } else {
-                shown(x)
+                axis.shown(x)
             }
         }));
     }
-    let ylabel = match l.plan.goal {
-        Goal::Fit(_) => "log10 loss".to_string(),
-        Goal::Design(..) => what.replace('_', " "),
-    };
     let title = format!(
         "{}: {} evaluations, {} runs",
         l.plan.base,
         state.history.len(),
         state.runs
     );
+    let ylabel = axis.label();
     let png = plot::convergence(&title, &ylabel, &values, &best_so_far)
         .png()
         .map_err(|e| rt("encode", &out.join("convergence.png"), e))?;
     let p = out.join("convergence.png");
     atomic_write(&p, &png).map_err(|e| rt("write", &p, e))?;
-
-    let profs = profiles(&l.plan, state);
+    let ok: Vec<_> = state
+        .history
+        .iter()
+        .filter(|e| e.violation == 0.0)
+        .collect();
     let panels: Vec<plot::ProfilePanel> = profs
         .iter()
         .enumerate()
@@ -307,26 +366,13 @@ fn write_outputs(l: &Loaded, state: &State, out: &Path) -> Result<String, CliErr
                 Verdict::NotIdentifiable => "NOT identifiable",
                 Verdict::Undetermined(_) => "undetermined",
             };
-            let ok: Vec<_> = state
-                .history
-                .iter()
-                .filter(|e| e.violation == 0.0)
-                .collect();
             plot::ProfilePanel {
                 xlabel: format!("{} ({verdict})", pr.key),
                 x: ok.iter().map(|e| e.values[i]).collect(),
-                y: ok.iter().map(|e| shown(e)).collect(),
+                y: ok.iter().map(|e| axis.shown(e)).collect(),
                 envelope: (
                     pr.points.iter().map(|q| q.0).collect(),
-                    pr.points
-                        .iter()
-                        .map(|q| match l.plan.goal {
-                            // f64::max drops a NaN: an empty slice stays a gap.
-                            _ if q.1.is_nan() => f64::NAN,
-                            Goal::Fit(_) => q.1.max(1e-300).log10(),
-                            Goal::Design(..) => sign * q.1,
-                        })
-                        .collect(),
+                    pr.points.iter().map(|q| axis.loss(q.1)).collect(),
                 ),
             }
         })
@@ -335,8 +381,20 @@ fn write_outputs(l: &Loaded, state: &State, out: &Path) -> Result<String, CliErr
         .png()
         .map_err(|e| rt("encode", &out.join("profile.png"), e))?;
     let p = out.join("profile.png");
-    atomic_write(&p, &png).map_err(|e| rt("write", &p, e))?;
+    atomic_write(&p, &png).map_err(|e| rt("write", &p, e))
+}
 
+/// report.txt: the best evaluation, its run, the budget used, the screening and (calibrate)
+/// each parameter's identifiability.
+fn report(
+    l: &Loaded,
+    state: &State,
+    best: &regolith_io::calibrate::Eval,
+    axis: &Axis,
+    profs: &[Profile],
+    out: &Path,
+) -> String {
+    let (what, sign) = (axis.what, axis.sign);
     let mut r = String::new();
     let _ = writeln!(
         r,
@@ -399,7 +457,7 @@ fn write_outputs(l: &Loaded, state: &State, out: &Path) -> Result<String, CliErr
             r,
             "identifiability (profile rise against 3 x the standard error of a mean loss):"
         );
-        for pr in &profs {
+        for pr in profs {
             let v = match &pr.verdict {
                 Verdict::Identified => format!(
                     "identified: the profile rises {:.3e} > 3 x {:.3e}",
@@ -415,9 +473,7 @@ fn write_outputs(l: &Loaded, state: &State, out: &Path) -> Result<String, CliErr
             let _ = writeln!(r, "  {}: {v}", pr.key);
         }
     }
-    let p = out.join("report.txt");
-    atomic_write(&p, r.as_bytes()).map_err(|e| rt("write", &p, e))?;
-    Ok(r)
+    r
 }
 
 /// The case directory of `best` on the first seed, found by its values in its generation's

@@ -5,11 +5,9 @@
 use crate::photoelastic::{input, load_centres};
 use crate::CliError;
 use regolith_photoelastic::detect::detect_disks;
-use regolith_photoelastic::images::{png_bytes, png_of_u8, read_compact, Image};
-use regolith_photoelastic::network::{
-    find_contacts, score, solve_network_from, Network, SolveOptions, Warm,
-};
-use std::fmt::Write as _;
+use regolith_photoelastic::images::{png_bytes, read_compact, Image};
+use regolith_photoelastic::network::{Network, SolveOptions};
+use regolith_photoelastic::sequence::{overlay_png, Frame, FrameCount, Sequence};
 use std::path::PathBuf;
 use std::time::Instant;
 
@@ -386,61 +384,29 @@ type Ranges = Vec<(f64, f64)>;
 /// One image's line of the summary table.
 struct ImageRow {
     name: String,
-    disks: usize,
-    solved: usize,
-    contacts: usize,
-    noise: f64,
+    count: FrameCount,
 }
 
 /// Runs `regolith photoelastic solve`.
 pub fn cmd_solve(a: &SolveArgs) -> Result<(), CliError> {
-    let Checked {
-        ranges,
-        which_disk,
-        wall_g2,
-        body,
-    } = check(a)?;
-    let mut particles =
-        String::from("frame,image,disk,track,id,x_px,y_px,r_px,edge,g2,residual,spread,flags\n");
-    // The last frame's disks, their tracks and answers (a sequence: each frame warm-started).
-    let mut last: Option<(
-        Vec<regolith_photoelastic::centres::Centre>,
-        Vec<usize>,
-        Network,
-    )> = None;
-    let mut next_track = 1usize;
-    let mut contacts = String::from(
-        "frame,image,i,j,beta,normal_force,tangential_force,mismatch,residual_i,residual_j\n",
-    );
-    let mut summary = serde_json::Map::new();
+    let checked = check(a)?;
+    let mut sequence = Sequence::new(a.independent);
     // Files go to this process's staging directory as they are made (a sequence's pictures
     // are not held in memory), which replaces --out whole at the end.
     let staging = Staging::create(&a.out)?;
     let start = Instant::now();
-    let (mut all_errors, mut judged, mut failed, mut solved) = (Vec::new(), 0, 0, 0);
-    let mut mismatches = Vec::new();
-    // Per judged disk, where a ground truth lies beside the image: its worst contact error.
-    let mut truth_rows = String::from("frame,image,disk,id,edge,contacts,worst_error\n");
-    // The same scores over the disks the border does not cut.
-    let mut whole: (Vec<f64>, usize, usize) = (Vec::new(), 0, 0);
-    // Those errors over the packing's mean disk force, and the disks they fail.
-    let mut packing: (Vec<f64>, usize) = (Vec::new(), 0);
-    let mut disk_count = 0;
     // Per frame, the disk pictured beside its fit (null: none).
     let mut pictured: Vec<Option<usize>> = Vec::new();
-    // Per frame, the pixel noise the fits were judged against.
-    let mut noise: Vec<f64> = Vec::new();
     let mut rows: Vec<ImageRow> = Vec::new();
     let mut stage = Stage::new(a.quiet);
     let mut said: Vec<String> = Vec::new();
-    let count = a.images.len();
     for (n, image) in a.images.iter().enumerate() {
         let pic = read_compact(image).map_err(input)?;
-        let beside = image.with_extension("json");
-        let truth: Option<serde_json::Value> = std::fs::read_to_string(&beside)
+        let truth: Option<serde_json::Value> = std::fs::read_to_string(image.with_extension("json"))
             .ok()
             .and_then(|t| serde_json::from_str(&t).ok());
-        let (ranges, notes) = clamp_ranges(&ranges, pic.width as usize, pic.height as usize)?;
+        let (ranges, notes) =
+            clamp_ranges(&checked.ranges, pic.width as usize, pic.height as usize)?;
         for note in notes {
             if !a.quiet && !said.contains(&note) {
                 errln!("{note}");
@@ -449,253 +415,63 @@ pub fn cmd_solve(a: &SolveArgs) -> Result<(), CliError> {
         }
         if !ranges.is_empty() && a.centers.is_none() {
             stage.say(format!(
-                "image {} of {count}: finding disks in {}",
+                "image {} of {}: finding disks in {}",
                 n + 1,
+                a.images.len(),
                 image.display()
             ));
         }
         let centres = disks_of(image, a, &ranges, &pic, truth.as_ref())?;
-        check_show_disk(which_disk, centres.len(), &image.display().to_string())?;
-        let from_truth = |key: &str| truth.as_ref().and_then(|t| t[key].as_f64());
-        let fsigma = a
-            .fsigma
-            .or(truth.as_ref().and_then(|t| t["fsigma"][1].as_f64()))
-            .unwrap_or(140.0);
-        if !(fsigma.is_finite() && fsigma > 0.0) {
-            return Err(CliError::Input(format!(
-                "--fsigma = {fsigma}: allowed > 0 N/m per fringe"
-            )));
-        }
-        let px_per_m = a.px_per_m.or(from_truth("px_per_m")).ok_or_else(|| {
-            CliError::Input(format!(
-                "{}: give --px-per-m (no ground truth beside the image gives the scale)",
-                image.display()
-            ))
-        })?;
-        if !(px_per_m.is_finite() && px_per_m > 0.0) {
-            return Err(CliError::Input(format!(
-                "--px-per-m = {px_per_m}: allowed > 0"
-            )));
-        }
+        check_show_disk(checked.which_disk, centres.len(), &image.display().to_string())?;
+        let opts = options(a, &checked, image, &centres, truth.as_ref())?;
         let plane = pic.fringe_plane(&a.channel).map_err(CliError::Input)?;
         let (w, h) = (pic.width as usize, pic.height as usize);
-        let mean_r = centres.iter().map(|c| c.r).sum::<f64>() / centres.len() as f64;
-        let opts = SolveOptions {
-            fsigma,
-            px_per_m,
-            supersample: a.supersample,
-            contact_gap: a.contact_gap.unwrap_or(0.15 * mean_r),
-            contact_g2: a.contact_g2,
-            wall_g2,
-            body,
-        };
         let so_far = if n > 0 {
-            format!(" ({solved} of {disk_count} disks of the images before solved)")
+            let c = rows.iter().fold((0, 0), |s, r| (s.0 + r.count.solved, s.1 + r.count.disks));
+            format!(" ({} of {} disks of the images before solved)", c.0, c.1)
         } else {
             String::new()
         };
         stage.say(format!(
-            "image {} of {count}: solving {} disks of {}{so_far}",
+            "image {} of {}: solving {} disks of {}{so_far}",
             n + 1,
+            a.images.len(),
             centres.len(),
             image.display()
         ));
-        let pairs = find_contacts(&centres, &plane, w, h, &opts);
-        // Each disk follows the last frame's nearest centre within half a radius.
-        let followed: Vec<Option<usize>> = centres
-            .iter()
-            .map(|c| {
-                let (prev, _, _) = last.as_ref()?;
-                prev.iter()
-                    .enumerate()
-                    .map(|(k, p)| (k, (p.x - c.x).hypot(p.y - c.y)))
-                    .filter(|&(_, d)| d < 0.5 * c.r)
-                    .min_by(|a, b| a.1.total_cmp(&b.1))
-                    .map(|(k, _)| k)
-            })
-            .collect();
-        let warm: Vec<Option<Warm>> = followed
-            .iter()
-            .map(|f| {
-                let (_, _, net) = last.as_ref()?;
-                Warm::of(net, (*f)?)
-            })
-            .collect();
-        let tracks: Vec<usize> = followed
-            .iter()
-            .map(|f| match (f, &last) {
-                (Some(k), Some((_, t, _))) => t[*k],
-                _ => {
-                    next_track += 1;
-                    next_track - 1
-                }
-            })
-            .collect();
-        let net = solve_network_from(&centres, &pairs, &plane, w, h, &opts, &warm);
-        noise.push(net.noise);
-        let name = image.display().to_string().replace(',', "_");
-        disk_count += centres.len();
-        let solved_before = solved;
-        let contacts_before = contacts.lines().count();
-        for (k, (d, nd)) in centres.iter().zip(&net.disks).enumerate() {
-            let flag = match (&nd.solution, nd.contacts.len()) {
-                (Some(_), _) => "solved",
-                (None, 0 | 1) => "too_few_contacts",
-                (None, _) => "fit_failed",
-            };
-            solved += usize::from(nd.solution.is_some());
-            let _ = writeln!(
-                particles,
-                "{n},{name},{},{},{},{:.3},{:.3},{:.3},{},{:.6e},{},{},{flag}",
-                k + 1,
-                tracks[k],
-                d.id.map_or(String::new(), |i| i.to_string()),
-                d.x,
-                d.y,
-                d.r,
-                u8::from(d.edge),
-                nd.g2,
-                nd.solution
-                    .as_ref()
-                    .map_or(String::new(), |s| format!("{:.6e}", s.residual)),
-                nd.solution
-                    .as_ref()
-                    .map_or(String::new(), |s| format!("{:.6e}", s.spread))
-            );
-        }
-        let residual = |d: usize| {
-            net.disks[d]
-                .solution
-                .as_ref()
-                .map_or(String::new(), |s| format!("{:.6e}", s.residual))
-        };
-        for ct in &net.contacts {
-            let label = |d: Option<usize>| match d {
-                Some(d) => centres[d]
-                    .id
-                    .map_or(format!("disk{}", d + 1), |i| i.to_string()),
-                None => "wall".to_string(),
-            };
-            let _ = writeln!(
-                contacts,
-                "{n},{name},{},{},{:.6},{:.6e},{:.6e},{:.6e},{},{}",
-                label(Some(ct.i)),
-                label(ct.j),
-                ct.beta,
-                ct.normal,
-                ct.tangential,
-                ct.mismatch,
-                residual(ct.i),
-                ct.j.map_or(String::new(), residual)
-            );
-            if ct.mismatch.is_finite() {
-                mismatches.push(ct.mismatch);
-            }
-        }
-        if let Some(t) = &truth {
-            if let Some(sc) = score(&net, &centres, t, false) {
-                for (k, worst) in sc.worst.iter().enumerate() {
-                    if !worst.is_nan() {
-                        let _ = writeln!(
-                            truth_rows,
-                            "{n},{name},{},{},{},{},{worst:.6e}",
-                            k + 1,
-                            centres[k].id.map_or(String::new(), |i| i.to_string()),
-                            u8::from(centres[k].edge),
-                            net.disks[k].contacts.len()
-                        );
-                    }
-                }
-                all_errors.extend(sc.errors);
-                judged += sc.judged;
-                failed += sc.failed;
-            }
-            if let Some(sc) = score(&net, &centres, t, true) {
-                whole.0.extend(sc.errors);
-                whole.1 += sc.judged;
-                whole.2 += sc.failed;
-                packing.0.extend(sc.packing_errors);
-                packing.1 += sc.packing_failed;
-            }
-        }
-        let shown = disk_picture(which_disk, &centres, &net, &plane, w, h, &opts)?;
+        let count = sequence.solve(Frame {
+            image: &image.display().to_string(),
+            centres,
+            plane: &plane,
+            width: w,
+            height: h,
+            options: &opts,
+            truth: truth.as_ref(),
+        });
+        let (centres, net) = sequence.latest().expect("a frame was just solved");
+        let shown = disk_picture(checked.which_disk, centres, net, &plane, w, h, &opts)?;
         // The fringe plane is done with before the overlay's copy of the picture is made.
         drop(plane);
         pictured.push(shown.as_ref().map(|s| s.0));
         if let Some((_, png)) = shown {
             staging.put(&format!("disk_fit_{n:03}.png"), &png)?;
         }
-        staging.put(
-            &format!("overlay_{n:03}.png"),
-            &overlay(pic, &centres, &net)?,
-        )?;
+        let over = overlay_png(pic, centres, net).map_err(input)?;
+        staging.put(&format!("overlay_{n:03}.png"), &over)?;
         rows.push(ImageRow {
             name: image.display().to_string(),
-            disks: centres.len(),
-            solved: solved - solved_before,
-            contacts: contacts.lines().count() - contacts_before,
-            noise: net.noise,
+            count,
         });
-        if !a.independent {
-            last = Some((centres, tracks, net));
-        }
     }
     let seconds = start.elapsed().as_secs_f64();
-    let stat = |v: &mut Vec<f64>, q: f64| -> Option<f64> {
-        v.sort_by(|a, b| a.total_cmp(b));
-        (!v.is_empty()).then(|| v[((v.len() - 1) as f64 * q).round() as usize])
-    };
-    summary.insert("images".into(), a.images.len().into());
-    summary.insert("disks".into(), disk_count.into());
-    summary.insert("solved".into(), solved.into());
-    summary.insert("contacts".into(), (contacts.lines().count() - 1).into());
-    summary.insert("median_mismatch".into(), stat(&mut mismatches, 0.5).into());
-    summary.insert("seconds".into(), seconds.into());
-    summary.insert(
-        "seconds_per_disk".into(),
-        (seconds / disk_count.max(1) as f64).into(),
-    );
-    summary.insert("threads".into(), rayon::current_num_threads().into());
-    summary.insert("pictured_disks".into(), pictured.into());
-    summary.insert("noise".into(), noise.into());
-    if judged > 0 {
-        summary.insert(
-            "truth_median_error".into(),
-            stat(&mut all_errors, 0.5).into(),
-        );
-        summary.insert("truth_p90_error".into(), stat(&mut all_errors, 0.9).into());
-        summary.insert("truth_disks_judged".into(), judged.into());
-        summary.insert("truth_disks_failed".into(), failed.into());
-        summary.insert(
-            "truth_whole_median_error".into(),
-            stat(&mut whole.0, 0.5).into(),
-        );
-        summary.insert(
-            "truth_whole_p90_error".into(),
-            stat(&mut whole.0, 0.9).into(),
-        );
-        summary.insert("truth_whole_disks_judged".into(), whole.1.into());
-        summary.insert("truth_whole_disks_failed".into(), whole.2.into());
-        summary.insert(
-            "truth_whole_median_error_of_packing".into(),
-            stat(&mut packing.0, 0.5).into(),
-        );
-        summary.insert(
-            "truth_whole_p90_error_of_packing".into(),
-            stat(&mut packing.0, 0.9).into(),
-        );
-        summary.insert(
-            "truth_whole_disks_failed_of_packing".into(),
-            packing.1.into(),
-        );
-    }
+    let summary = sequence.summary(seconds, rayon::current_num_threads(), &pictured);
     let json = serde_json::to_string_pretty(&serde_json::Value::Object(summary.clone()))
         .unwrap_or_default();
-    staging.put("particles.csv", particles.as_bytes())?;
-    staging.put("contacts.csv", contacts.as_bytes())?;
+    staging.put("particles.csv", &sequence.particles_csv())?;
+    staging.put("contacts.csv", &sequence.contacts_csv())?;
     staging.put("summary.json", json.as_bytes())?;
-    if judged > 0 {
-        staging.put("truth.csv", truth_rows.as_bytes())?;
+    if let Some(truth) = sequence.truth_csv() {
+        staging.put("truth.csv", &truth)?;
     }
     let done = staging.commit()?;
     if !a.quiet {
@@ -703,6 +479,50 @@ pub fn cmd_solve(a: &SolveArgs) -> Result<(), CliError> {
         outln!("wrote {}", done.display());
     }
     Ok(())
+}
+
+/// The solve options of one image: the flags, else the ground truth beside it, else the
+/// defaults (fringe value 140 N/m per fringe; contact gap 0.15 mean radii).
+fn options(
+    a: &SolveArgs,
+    checked: &Checked,
+    image: &std::path::Path,
+    centres: &[regolith_photoelastic::centres::Centre],
+    truth: Option<&serde_json::Value>,
+) -> Result<SolveOptions, CliError> {
+    let fsigma = a
+        .fsigma
+        .or(truth.and_then(|t| t["fsigma"][1].as_f64()))
+        .unwrap_or(140.0);
+    if !(fsigma.is_finite() && fsigma > 0.0) {
+        return Err(CliError::Input(format!(
+            "--fsigma = {fsigma}: allowed > 0 N/m per fringe"
+        )));
+    }
+    let px_per_m = a
+        .px_per_m
+        .or(truth.and_then(|t| t["px_per_m"].as_f64()))
+        .ok_or_else(|| {
+            CliError::Input(format!(
+                "{}: give --px-per-m (no ground truth beside the image gives the scale)",
+                image.display()
+            ))
+        })?;
+    if !(px_per_m.is_finite() && px_per_m > 0.0) {
+        return Err(CliError::Input(format!(
+            "--px-per-m = {px_per_m}: allowed > 0"
+        )));
+    }
+    let mean_r = centres.iter().map(|c| c.r).sum::<f64>() / centres.len() as f64;
+    Ok(SolveOptions {
+        fsigma,
+        px_per_m,
+        supersample: a.supersample,
+        contact_gap: a.contact_gap.unwrap_or(0.15 * mean_r),
+        contact_g2: a.contact_g2,
+        wall_g2: checked.wall_g2,
+        body: checked.body,
+    })
 }
 
 /// The output directory being written: a staging directory of this process that replaces
@@ -748,10 +568,10 @@ fn print_table(rows: &[ImageRow], summary: &serde_json::Map<String, serde_json::
         outln!(
             "{:<width$}  {:>6}  {:>6}  {:>8}  {:>10.3e}",
             r.name,
-            r.disks,
-            r.solved,
-            r.contacts,
-            r.noise
+            r.count.disks,
+            r.count.solved,
+            r.count.contacts,
+            r.count.noise
         );
     }
     let get = |k: &str| summary.get(k).and_then(|v| v.as_f64());
@@ -773,57 +593,4 @@ fn print_table(rows: &[ImageRow], summary: &serde_json::Map<String, serde_json::
             get("truth_disks_failed").unwrap_or(0.0)
         );
     }
-}
-
-/// The image with the recovered network drawn over it: a line between the centres of each
-/// contact, as wide as its force (the widest 6 px), white.
-fn overlay(
-    pic: Image,
-    centres: &[regolith_photoelastic::centres::Centre],
-    net: &regolith_photoelastic::network::Network,
-) -> Result<Vec<u8>, CliError> {
-    // Drawn over the 8-bit values, made from the picture once it is no longer needed (as
-    // values 0..1, a 100-megapixel picture would be 1.2 GB).
-    let (width, height, ch) = (pic.width, pic.height, pic.channels);
-    let mut out = pic.to_u8();
-    drop(pic);
-    let max = net
-        .contacts
-        .iter()
-        .map(|c| c.normal)
-        .filter(|v| v.is_finite())
-        .fold(0.0f64, f64::max)
-        .max(1e-300);
-    let (w, h) = (width as i64, height as i64);
-    for c in &net.contacts {
-        if !(c.normal.is_finite() && c.normal > 0.0) {
-            continue;
-        }
-        let a = &centres[c.i];
-        let b = match c.j {
-            Some(j) => [centres[j].x, centres[j].y],
-            None => [a.x + a.r * (-c.beta).cos(), a.y + a.r * (-c.beta).sin()],
-        };
-        let half = 0.5 + 2.5 * c.normal / max;
-        let len = (b[0] - a.x).hypot(b[1] - a.y).max(1.0);
-        let steps = (2.0 * len) as usize;
-        for s in 0..=steps {
-            let t = s as f64 / steps as f64;
-            let (x, y) = (a.x + t * (b[0] - a.x), a.y + t * (b[1] - a.y));
-            let r = half.ceil() as i64;
-            for dy in -r..=r {
-                for dx in -r..=r {
-                    if ((dx * dx + dy * dy) as f64) > half * half {
-                        continue;
-                    }
-                    let (px, py) = (x as i64 + dx, y as i64 + dy);
-                    if px >= 0 && py >= 0 && px < w && py < h {
-                        let k = (py * w + px) as usize * ch;
-                        out[k..k + ch].iter_mut().for_each(|v| *v = 255);
-                    }
-                }
-            }
-        }
-    }
-    png_of_u8(&out, width, height, ch).map_err(input)
 }

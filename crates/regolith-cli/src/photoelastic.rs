@@ -470,24 +470,7 @@ fn cmd_calibrate(a: &CalibrateArgs) -> Result<(), CliError> {
     if let Some(run) = &a.run {
         return calibrate_run(run, a);
     }
-    if !(a.radius_m.is_finite() && a.radius_m > 0.0) {
-        return Err(CliError::Input(format!(
-            "--radius-m = {}: allowed > 0 m",
-            a.radius_m
-        )));
-    }
-    if !(a.radius_px.is_finite() && (5.0..=1000.0).contains(&a.radius_px)) {
-        return Err(CliError::Input(format!(
-            "--radius-px = {}: allowed 5 .. 1000 px",
-            a.radius_px
-        )));
-    }
-    if a.steps < 3 {
-        return Err(CliError::Input(format!(
-            "--steps = {}: allowed >= 3",
-            a.steps
-        )));
-    }
+    check_disk(a)?;
     let section = a.optics.apply(&PhotoelasticSection::default())?;
     let settings = Settings::of_section(&section).map_err(input)?;
     let fs = settings.optics.fsigma[fringe_channel(settings.optics.colour)];
@@ -515,8 +498,79 @@ fn cmd_calibrate(a: &CalibrateArgs) -> Result<(), CliError> {
         &forces,
     );
     let regime = linear_regime(&points);
+    let (linear_to, line) = match regime {
+        Some((m, l)) => (Some(points[m - 1].force), Some(l)),
+        None => (None, None),
+    };
+    let fit = Fit {
+        fsigma: fs,
+        max,
+        linear_to,
+        line,
+    };
+    write_all(&out, &diametric_files(a, &points, &fit)?)?;
+    match (linear_to, line) {
+        (Some(f), Some(l)) => outln!(
+            "G^2 x r^2 = {:.5} F + {:.5} (R^2 = {:.4}) up to F = {f:.4} N; {} points to {max:.4} N \
+             in {}",
+            l.slope,
+            l.intercept,
+            l.r2,
+            points.len(),
+            out.display()
+        ),
+        _ => outln!(
+            "no linear regime (R^2 >= 0.99 over 3 or more points) up to {max:.4} N; see {}",
+            out.display()
+        ),
+    }
+    Ok(())
+}
+
+/// The disk flags of a diametric calibration.
+fn check_disk(a: &CalibrateArgs) -> Result<(), CliError> {
+    if !(a.radius_m.is_finite() && a.radius_m > 0.0) {
+        return Err(CliError::Input(format!(
+            "--radius-m = {}: allowed > 0 m",
+            a.radius_m
+        )));
+    }
+    if !(a.radius_px.is_finite() && (5.0..=1000.0).contains(&a.radius_px)) {
+        return Err(CliError::Input(format!(
+            "--radius-px = {}: allowed 5 .. 1000 px",
+            a.radius_px
+        )));
+    }
+    if a.steps < 3 {
+        return Err(CliError::Input(format!(
+            "--steps = {}: allowed >= 3",
+            a.steps
+        )));
+    }
+    Ok(())
+}
+
+/// The line fitted to a diametric calibration.
+struct Fit {
+    /// The fringe value of the fringe channel [N/m per fringe].
+    fsigma: f64,
+    /// The largest force [N].
+    max: f64,
+    /// The largest force of the linear regime [N], where there is one.
+    linear_to: Option<f64>,
+    /// The line over that regime.
+    line: Option<regolith_photoelastic::calibrate::Line>,
+}
+
+/// calibration.csv, calibration.json and calibration.png of a diametric calibration.
+fn diametric_files(
+    a: &CalibrateArgs,
+    points: &[regolith_photoelastic::calibrate::Point],
+    fit: &Fit,
+) -> Result<Vec<(&'static str, Vec<u8>)>, CliError> {
+    let (fs, max, linear_to, line) = (fit.fsigma, fit.max, fit.linear_to, fit.line);
     let mut csv = String::from("force,center_fringe_order,g2,g2_per_radius\n");
-    for p in &points {
+    for p in points {
         let order = 8.0 * p.force / (std::f64::consts::PI * 2.0 * a.radius_m * fs);
         let _ = writeln!(
             csv,
@@ -524,10 +578,6 @@ fn cmd_calibrate(a: &CalibrateArgs) -> Result<(), CliError> {
             p.force, p.g2, p.g2_per_radius
         );
     }
-    let (linear_to, line) = match regime {
-        Some((m, l)) => (Some(points[m - 1].force), Some(l)),
-        None => (None, None),
-    };
     let json = serde_json::json!({
         "radius_m": a.radius_m,
         "radius_px": a.radius_px,
@@ -552,35 +602,16 @@ fn cmd_calibrate(a: &CalibrateArgs) -> Result<(), CliError> {
         "G^2 x r^2 [per radius^2]",
     )
     .map_err(CliError::Runtime)?;
-    write_all(
-        &out,
-        &[
-            ("calibration.csv", csv.into_bytes()),
-            (
-                "calibration.json",
-                serde_json::to_string_pretty(&json)
-                    .unwrap_or_default()
-                    .into_bytes(),
-            ),
-            ("calibration.png", png),
-        ],
-    )?;
-    match (linear_to, line) {
-        (Some(f), Some(l)) => outln!(
-            "G^2 x r^2 = {:.5} F + {:.5} (R^2 = {:.4}) up to F = {f:.4} N; {} points to {max:.4} N \
-             in {}",
-            l.slope,
-            l.intercept,
-            l.r2,
-            points.len(),
-            out.display()
+    Ok(vec![
+        ("calibration.csv", csv.into_bytes()),
+        (
+            "calibration.json",
+            serde_json::to_string_pretty(&json)
+                .unwrap_or_default()
+                .into_bytes(),
         ),
-        _ => outln!(
-            "no linear regime (R^2 >= 0.99 over 3 or more points) up to {max:.4} N; see {}",
-            out.display()
-        ),
-    }
-    Ok(())
+        ("calibration.png", png),
+        ])
 }
 
 /// G^2 of every disk of a rendered run against the DEM's force sum.

@@ -145,6 +145,6 @@ pub fn cmd_resume(dir: &Path, threads: Option<usize>, quiet: bool) -> Result<(),
             crate::run::Start::Resume(&c.outputs),
         )
     })?;
-    crate::report_run(&c.name, &scenario, &report, n);
+    crate::run::report_run(&c.name, &scenario, &report, n);
     Ok(())
 }

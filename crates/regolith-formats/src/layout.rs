@@ -5,6 +5,15 @@
 /// The files every run directory holds.
 pub const RUN_FILES: [&str; 3] = ["scenario.toml", "timeseries.csv", "summary.json"];
 
+/// The checkpoint's file name in a run's temporary directory (regolith-io `checkpoint`):
+/// an interrupted run that holds one is kept for `regolith run --resume`.
+pub const CHECKPOINT_FILE: &str = "checkpoint.state";
+
+/// The `output.frame_formats` keywords, in the order messages list them: the scenario checks
+/// read this list, regolith-io's `output::FRAME_FORMATS` gives each its writer (a test there
+/// keeps the two equal).
+pub const FRAME_FORMAT_NAMES: [&str; 3] = ["csv", "vtp", "contacts"];
+
 /// The folder of a run directory that holds its frames.
 pub const FRAMES_DIR: &str = "frames";
 
@@ -41,6 +50,27 @@ pub const FRAME_COLUMNS: [&str; 10] = [
 pub const CONTACT_COLUMNS: [&str; 12] = [
     "kind", "i", "j", "x", "y", "nx", "ny", "fn", "ft", "fx", "fy", "overlap",
 ];
+
+/// What the time column `t` of a kind's series counts.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum TimeBase {
+    /// Simulated time from the start (no phases).
+    Simulated,
+    /// Time since the drive phase started (negative while settling), with the axis label.
+    Drive(&'static str),
+}
+
+/// What a reader of a run directory needs to know of the scenario kind that wrote it (its
+/// `scenario = "..."`): regolith-io's kind registry gives it, regolith-viz reads it.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct RunKind {
+    /// The kind's keyword.
+    pub name: &'static str,
+    /// The columns of its `timeseries.csv`.
+    pub columns: Vec<&'static str>,
+    /// What its series' time counts.
+    pub time: TimeBase,
+}
 
 #[cfg(test)]
 mod tests {

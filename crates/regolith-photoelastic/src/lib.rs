@@ -10,6 +10,7 @@
 //! - [`detect`]: disks by the circular Hough transform;
 //! - [`calibrate`]: the G^2 = a F + b line of diametric loads;
 //! - [`solve`] and [`network`]: contact forces from the fringes, disk by disk and per image;
+//! - [`sequence`]: a sequence of images solved frame by frame, disks tracked, its tables;
 //! - [`noise`]: an image's camera noise, from its disks' pixels;
 //! - [`compare`]: a disk's fit beside its pixels.
 //!
@@ -42,6 +43,7 @@ pub mod noise;
 pub mod render;
 pub mod run;
 pub mod scene;
+pub mod sequence;
 pub mod solve;
 pub mod stress;
 

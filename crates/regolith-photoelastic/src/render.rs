@@ -94,7 +94,7 @@ pub enum Colour {
 
 impl Colour {
     /// Keywords (`photoelastic.colour`), in the order messages list them.
-    pub const NAMES: [&'static str; 3] = regolith_io::scenario::photoelastic::COLOUR_NAMES;
+    pub const NAMES: [&'static str; 3] = regolith_formats::photoelastic::COLOUR_NAMES;
 
     /// Colour mode by keyword.
     pub fn from_name(s: &str) -> Option<Colour> {

@@ -79,7 +79,7 @@ pub enum ContactWidth {
 
 impl ContactWidth {
     /// Keywords (`photoelastic.contact_width`), in the order messages list them.
-    pub const NAMES: [&'static str; 2] = regolith_io::scenario::photoelastic::CONTACT_WIDTH_NAMES;
+    pub const NAMES: [&'static str; 2] = regolith_formats::photoelastic::CONTACT_WIDTH_NAMES;
 
     /// By keyword.
     pub fn from_name(s: &str) -> Option<ContactWidth> {

@@ -129,7 +129,7 @@ pub enum Field {
 
 impl Field {
     /// Keywords (`photoelastic.field`), in the order messages list them.
-    pub const NAMES: [&'static str; 2] = regolith_io::scenario::photoelastic::FIELD_NAMES;
+    pub const NAMES: [&'static str; 2] = regolith_formats::photoelastic::FIELD_NAMES;
 
     /// Field by keyword.
     pub fn from_name(s: &str) -> Option<Field> {

@@ -125,7 +125,7 @@ pub fn write(dir: &Path) -> Result<Written, Error> {
     };
     let html = page::assemble(kind, &title, content, &problems);
     let path = dir.join("report.html");
-    regolith_io::output::rundir::atomic_write(&path, html.as_bytes())
+    regolith_formats::rundir::atomic_write(&path, html.as_bytes())
         .map_err(|e| Error::Write(format!("cannot write {}: {e}", path.display())))?;
     Ok(Written {
         path,

@@ -30,9 +30,8 @@ use frame::{read_frame, Frame};
 use pictures::{ForceKind, Maxima, Norm, Scale};
 use rayon::prelude::*;
 use regolith_formats::layout;
-use regolith_io::output::{replace_file, rundir};
-use regolith_io::scenario::kinds::TimeBase;
-use regolith_io::scenario::Kind;
+use regolith_formats::layout::{RunKind, TimeBase};
+use regolith_formats::rundir::{self, replace_file};
 use regolith_testbeds::observe::chains::{find_chains, ChainGrain, Chains, MAX_ANGLE_DEG};
 use std::path::{Path, PathBuf};
 use std::sync::atomic::Ordering;
@@ -76,6 +75,16 @@ pub struct RenderOptions {
     /// Called with (frames done, frames in all) as each frame's pictures are finished, from
     /// any worker thread (the caller's progress line); `None`: nothing is reported.
     pub progress: Option<fn(usize, usize)>,
+    /// The scenario kind of a name (`scenario = "..."` of a run's `scenario.toml`): which
+    /// columns its `timeseries.csv` must have and what its time counts. The caller passes
+    /// regolith-io's `scenario::kinds::run_kind`; the default knows no kind (only `t` is
+    /// required and the time is simulated time).
+    pub kind_of: fn(&str) -> Option<RunKind>,
+}
+
+/// A [`RenderOptions::kind_of`] that knows no kind.
+pub fn no_kind(_: &str) -> Option<RunKind> {
+    None
 }
 
 impl Default for RenderOptions {
@@ -88,6 +97,7 @@ impl Default for RenderOptions {
             require_frames: true,
             scale: Scale::Run,
             progress: None,
+            kind_of: no_kind,
         }
     }
 }
@@ -219,7 +229,7 @@ pub fn render_run(dir: &Path, opts: &RenderOptions) -> Result<RenderReport, VizE
         )));
     }
     // The time series is checked before any frame is drawn: a corrupt one fails fast.
-    let series = read_series(dir)?;
+    let series = read_series(dir, opts.kind_of)?;
     let mut report = RenderReport {
         frames: frames.len(),
         ..RenderReport::default()
@@ -241,26 +251,26 @@ pub fn render_run(dir: &Path, opts: &RenderOptions) -> Result<RenderReport, VizE
 
 /// `timeseries.csv` of `dir`, when there is one, checked against the columns its scenario
 /// kind writes (`scenario = "..."` in `scenario.toml`; only `t` when that is unknown).
-fn read_series(dir: &Path) -> Result<Option<plot::Table>, VizError> {
+fn read_series(
+    dir: &Path,
+    kind_of: fn(&str) -> Option<RunKind>,
+) -> Result<Option<plot::Table>, VizError> {
     let path = dir.join("timeseries.csv");
     if !path.is_file() {
         return Ok(None);
     }
     let ts = plot::Table::read(&path).map_err(VizError::Input)?;
-    match run_kind(dir) {
-        Some(k) => ts.require(
-            &path,
-            &k.timeseries_columns(),
-            &format!("scenario = \"{}\"", k.name()),
-        ),
+    match run_kind(dir, kind_of) {
+        Some(k) => ts.require(&path, &k.columns, &format!("scenario = \"{}\"", k.name)),
         None => ts.require(&path, &["t"], "a run"),
     }
     .map_err(VizError::Input)?;
     Ok(Some(ts))
 }
 
-/// The scenario kind of the run directory `dir` (`scenario = "..."` in its `scenario.toml`).
-fn run_kind(dir: &Path) -> Option<Kind> {
+/// The scenario kind of the run directory `dir` (`scenario = "..."` in its `scenario.toml`),
+/// as `kind_of` knows it.
+fn run_kind(dir: &Path, kind_of: fn(&str) -> Option<RunKind>) -> Option<RunKind> {
     std::fs::read_to_string(dir.join("scenario.toml"))
         .ok()
         .and_then(|text| {
@@ -269,14 +279,14 @@ fn run_kind(dir: &Path) -> Option<Kind> {
                 .map(|v| v.split('#').next().unwrap_or(v).trim())
                 .map(|v| v.trim_matches('"').to_string())
         })
-        .and_then(|name| Kind::from_name(&name))
+        .and_then(|name| kind_of(&name))
 }
 
-/// Axis label of the time of `timeseries.csv` of a run of `kind`: the kinds with a drive
-/// phase count their series from its start, the others (and an unknown kind) from the start
-/// of the simulation.
-pub fn series_time_label(kind: Option<Kind>) -> &'static str {
-    match kind.map(|k| k.spec().time) {
+/// Axis label of the time of `timeseries.csv` of a run whose kind's time is `time`: the kinds
+/// with a drive phase count their series from its start, the others (and an unknown kind)
+/// from the start of the simulation.
+pub fn series_time_label(time: Option<TimeBase>) -> &'static str {
+    match time {
         Some(TimeBase::Drive(label)) => label,
         _ => SIMULATED_TIME,
     }
@@ -311,7 +321,8 @@ fn render_into(
         .iter()
         .map(|d| d.join("chains.csv"))
         .find(|p| p.is_file());
-    render_plots(dir, series, chains.as_deref(), &plots, &mut report.files)
+    let time = run_kind(dir, opts.kind_of).map(|k| k.time);
+    render_plots(dir, time, series, chains.as_deref(), &plots, &mut report.files)
 }
 
 /// Moves what `stage` holds (forces/, plots/, chains.csv) into `dir`, replacing earlier
@@ -630,17 +641,18 @@ fn encode_mp4(forces: &Path) -> Option<PathBuf> {
     status.success().then_some(out)
 }
 
-/// The time-series figures of `dir` (its checked `series`, the force `chains`) into `plots`.
+/// The time-series figures of `dir` (its checked `series`, the force `chains`; `time`: what
+/// its kind's time counts) into `plots`.
 fn render_plots(
     dir: &Path,
+    time: Option<TimeBase>,
     series: Option<&plot::Table>,
     chains: Option<&Path>,
     plots: &Path,
     files: &mut Vec<PathBuf>,
 ) -> Result<(), VizError> {
-    let kind = run_kind(dir);
     if let Some(ts) = series {
-        let xlabel = series_time_label(kind);
+        let xlabel = series_time_label(time);
         let fp = dir.join("timeseries_filtered.csv");
         let filtered = if fp.is_file() {
             Some(plot::Table::read(&fp).map_err(VizError::Input)?)
@@ -704,7 +716,7 @@ fn render_plots(
     }
     if let Some(chains_path) = chains {
         let ch = plot::Table::read(chains_path).map_err(VizError::Input)?;
-        let (t, xlabel) = chain_time(&ch, kind);
+        let (t, xlabel) = chain_time(&ch, time);
         let panels: Vec<plot::PanelData> =
             ["chains", "fraction_in_chains", "mean_length", "max_length"]
                 .iter()
@@ -733,10 +745,10 @@ fn render_plots(
 /// The time axis of the chain plots and its label: the drive time (`t_drive`, negative in the
 /// settle phase) for kinds with a drive phase, so that they line up with the time series;
 /// else, or in a `chains.csv` without drive times, the simulated time.
-pub fn chain_time(ch: &plot::Table, kind: Option<Kind>) -> (Vec<f64>, &'static str) {
-    let driven = kind.is_some_and(Kind::driven);
+pub fn chain_time(ch: &plot::Table, time: Option<TimeBase>) -> (Vec<f64>, &'static str) {
+    let driven = matches!(time, Some(TimeBase::Drive(_)));
     match ch.column("t_drive") {
-        Some(td) if driven && td.iter().any(|v| v.is_finite()) => (td, series_time_label(kind)),
+        Some(td) if driven && td.iter().any(|v| v.is_finite()) => (td, series_time_label(time)),
         _ => (ch.column("t").unwrap_or_default(), SIMULATED_TIME),
     }
 }

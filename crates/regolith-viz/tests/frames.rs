@@ -387,7 +387,7 @@ fn drive_times_fill_the_settle_frames_from_the_drive_start() {
 fn plots_name_their_time_base() {
     use regolith_io::scenario::Kind;
     use regolith_viz::{chain_time, plot::Table, series_time_label};
-    let kind = |n: &str| Kind::from_name(n).unwrap();
+    let kind = |n: &str| Kind::from_name(n).unwrap().spec().time;
     for k in ["wheel", "pendulum", "projectile", "column"].map(kind) {
         assert!(
             series_time_label(Some(k)).starts_with("t since drive start"),

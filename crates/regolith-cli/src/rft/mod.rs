@@ -4,7 +4,8 @@
 
 mod plot;
 
-use crate::{load, CliError};
+use crate::run::load;
+use crate::CliError;
 use regolith_io::output::{atomic_write, RunDir};
 use regolith_io::scenario::Scenario;
 use regolith_io::sweep::SweepModel;

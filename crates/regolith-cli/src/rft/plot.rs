@@ -77,40 +77,7 @@ pub fn maps_png(c: &Calibration) -> Result<Vec<u8>, String> {
                 Align::Center,
                 Rgb::BLACK,
             );
-            cv.text(
-                "beta",
-                left + 0.5 * pw,
-                top + ph + 16.0,
-                12.0,
-                Align::Center,
-                Rgb::BLACK,
-            );
-            for (k, b) in betas.iter().enumerate() {
-                if k == 0 || k + 1 == betas.len() {
-                    let x = left + (k as f32 + 0.5) * CELL;
-                    cv.text(
-                        &format!("{b:.0}"),
-                        x,
-                        top + ph + 30.0,
-                        10.0,
-                        Align::Center,
-                        Rgb::BLACK,
-                    );
-                }
-            }
-            for (k, g) in gammas.iter().enumerate() {
-                if k == 0 || k + 1 == gammas.len() {
-                    let y = top + (ng - 0.5 - k as f32) * CELL + 4.0;
-                    cv.text(
-                        &format!("{g:.0}"),
-                        left - 4.0,
-                        y,
-                        10.0,
-                        Align::Right,
-                        Rgb::BLACK,
-                    );
-                }
-            }
+            axes(&mut cv, [left, top, pw, ph], &betas, &gammas);
         }
         cv.text(
             &format!("{lo:.3e} .. {hi:.3e} N/m^3"),
@@ -130,4 +97,45 @@ pub fn maps_png(c: &Calibration) -> Result<Vec<u8>, String> {
         Rgb::BLACK,
     );
     cv.png()
+}
+
+/// The beta label under a map at `[left, top, width, height]` and the first and last beta
+/// and gamma values beside it.
+fn axes(cv: &mut Canvas, at: [f32; 4], betas: &[f64], gammas: &[f64]) {
+    let [left, top, pw, ph] = at;
+    let ng = gammas.len().max(1) as f32;
+    cv.text(
+        "beta",
+        left + 0.5 * pw,
+        top + ph + 16.0,
+        12.0,
+        Align::Center,
+        Rgb::BLACK,
+    );
+    for (k, b) in betas.iter().enumerate() {
+        if k == 0 || k + 1 == betas.len() {
+            let x = left + (k as f32 + 0.5) * CELL;
+            cv.text(
+                &format!("{b:.0}"),
+                x,
+                top + ph + 30.0,
+                10.0,
+                Align::Center,
+                Rgb::BLACK,
+            );
+        }
+    }
+    for (k, g) in gammas.iter().enumerate() {
+        if k == 0 || k + 1 == gammas.len() {
+            let y = top + (ng - 0.5 - k as f32) * CELL + 4.0;
+            cv.text(
+                &format!("{g:.0}"),
+                left - 4.0,
+                y,
+                10.0,
+                Align::Right,
+                Rgb::BLACK,
+            );
+        }
+    }
 }

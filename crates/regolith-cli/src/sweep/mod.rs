@@ -12,11 +12,10 @@
 //! - Clusters: `--shard I/N` runs every N-th case (plan positions I-1, I-1+N, ...) and writes
 //!   no summary; `--collect` rebuilds `summary.csv` and the plots from what the shards wrote.
 
+mod batch;
 pub(crate) mod lock;
 mod summary;
 
-use crate::progress::clock;
-use crate::run;
 use crate::CliError;
 use clap::Args;
 use regolith_io::output::rundir::remove_stale;
@@ -26,9 +25,6 @@ use regolith_io::sweep::{Case, Shard, SweepSpec};
 // The charts (and which metrics get one, with what axis label) are regolith-viz's.
 use regolith_viz::sweep_plot as plot;
 use std::path::{Path, PathBuf};
-use std::sync::atomic::{AtomicUsize, Ordering};
-use std::sync::mpsc;
-use std::time::{Duration, Instant};
 use summary::Table;
 
 /// Arguments of `regolith sweep`.
@@ -263,12 +259,6 @@ fn lock_out(out: &Path, shard: Option<Shard>) -> Result<lock::SweepLock, CliErro
     lock::SweepLock::take(out, shard)
 }
 
-/// What a worker reports.
-enum Event {
-    Started(usize),
-    Finished(usize, Duration, Result<(), String>),
-}
-
 /// `regolith sweep`.
 pub fn cmd_sweep(args: &SweepArgs) -> Result<(), CliError> {
     let shard = args
@@ -284,54 +274,29 @@ pub fn cmd_sweep(args: &SweepArgs) -> Result<(), CliError> {
     let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
     let threads = args.threads.unwrap_or(cores);
     let (spec, planned, out) = plan(args)?;
-    // Everything but --list writes into `out`: check it before any case runs.
-    if !args.list {
-        crate::outdir::check_sweep_out(&out)?;
-    }
     let in_shard = |p: &Planned| shard.is_none_or(|s| s.contains(p.case.index));
-
     if args.list {
-        outln!("{}: {}", args.file.display(), spec.describe());
-        for p in &planned {
-            let state = if p.finished() {
-                "finished"
-            } else if in_shard(p) {
-                "to run"
-            } else {
-                "other shard"
-            };
-            outln!("{:>4}  {:<12} {}", p.case.index + 1, state, p.case.name);
-        }
+        print_list(args, &spec, &planned, &in_shard);
         return Ok(());
     }
+    // Everything but --list writes into `out`: check it before any case runs.
+    crate::outdir::check_sweep_out(&out)?;
     if args.collect {
         let _lock = lock_out(&out, None)?;
         copy_sweep_file(&args.file, &out)?;
         return finish_outputs(&spec, &planned, &out);
     }
-
     let todo: Vec<&Planned> = planned
         .iter()
         .filter(|p| in_shard(p) && !p.finished())
         .collect();
-    // Every case to run is checked (its world built) before the first one starts.
-    for p in &todo {
-        p.scenario.prepare().map_err(|e| {
-            CliError::Input(format!(
-                "{}: case `{}`: {}",
-                args.file.display(),
-                p.case.name,
-                e.to_string().replace('\n', "\n  ")
-            ))
-        })?;
-    }
+    check_cases(args, &todo)?;
     let sweep_dir = args.file.parent().unwrap_or(std::path::Path::new(""));
     let rft_map = crate::rft::sweep_map(&spec.model, sweep_dir).map_err(|e| match e {
         CliError::Input(m) | CliError::Runtime(m) => {
             CliError::Input(format!("{}: {m}", args.file.display()))
         }
     })?;
-    let rft_map = &rft_map;
     let _lock = lock_out(&out, shard)?;
     let mine = planned.iter().filter(|p| in_shard(p)).count();
     let jobs = args.jobs.min(threads).min(todo.len()).max(1);
@@ -357,110 +322,20 @@ pub fn cmd_sweep(args: &SweepArgs) -> Result<(), CliError> {
     if shard.is_none() {
         copy_sweep_file(&args.file, &out)?;
     }
-    let pools: Vec<rayon::ThreadPool> = (0..jobs)
-        .map(|_| {
-            rayon::ThreadPoolBuilder::new()
-                .num_threads(per_job)
-                .build()
-                .map_err(|e| CliError::Runtime(format!("cannot start a thread pool: {e}")))
-        })
-        .collect::<Result<_, _>>()?;
-
     let cache = (!args.no_bed_cache)
         .then(regolith_io::bed_cache::BedCache::user)
         .flatten();
-    let cache = cache.as_ref();
-    let next = AtomicUsize::new(0);
-    let mut failures: Vec<String> = Vec::new();
-    let mut summary_error: Option<CliError> = None;
-    let start = Instant::now();
-    std::thread::scope(|s| {
-        let (tx, rx) = mpsc::channel::<Event>();
-        for pool in pools {
-            let tx = tx.clone();
-            let (todo, next) = (&todo, &next);
-            s.spawn(move || loop {
-                let k = next.fetch_add(1, Ordering::SeqCst);
-                let Some(p) = todo.get(k) else {
-                    break;
-                };
-                if let Some(parent) = p.dir.parent() {
-                    remove_stale(parent, &p.case.name);
-                }
-                let _ = tx.send(Event::Started(k));
-                let t0 = Instant::now();
-                let result = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
-                    pool.install(|| match &rft_map {
-                        Some(map) => {
-                            crate::rft::predict_into(&p.scenario, &p.case.name, &p.dir, map, None)
-                                .map(|_| ())
-                        }
-                        None => {
-                            run::execute(&p.scenario, &p.case.name, &p.dir, per_job, true, cache)
-                                .map(|_| ())
-                        }
-                    })
-                }));
-                let result = match result {
-                    Ok(Ok(_)) => Ok(()),
-                    Ok(Err(CliError::Input(m) | CliError::Runtime(m))) => Err(m),
-                    Err(_) => Err("internal error (see above)".into()),
-                };
-                let _ = tx.send(Event::Finished(k, t0.elapsed(), result));
-            });
-        }
-        drop(tx);
-        let mut running: Vec<(usize, Instant)> = Vec::new();
-        let mut walls: Vec<f64> = Vec::new();
-        let mut done = 0usize;
-        for ev in rx {
-            match ev {
-                Event::Started(k) => {
-                    running.push((k, Instant::now()));
-                    if !args.quiet {
-                        errln!(
-                            "[{done}/{}] started {}; {} running, {} left",
-                            todo.len(),
-                            todo[k].case.name,
-                            running.len(),
-                            todo.len() - done - running.len()
-                        );
-                    }
-                }
-                Event::Finished(k, wall, result) => {
-                    running.retain(|(r, _)| *r != k);
-                    done += 1;
-                    let name = &todo[k].case.name;
-                    let what = match result {
-                        Ok(()) => {
-                            walls.push(wall.as_secs_f64());
-                            if shard.is_none() && summary_error.is_none() {
-                                summary_error = write_summary(&spec, &planned, &out).err();
-                            }
-                            format!("{name} finished in {}", clock(wall.as_secs_f64()))
-                        }
-                        Err(m) => {
-                            failures.push(format!("{name}: {m}"));
-                            format!("{name} FAILED: {m}")
-                        }
-                    };
-                    if !args.quiet {
-                        let left = todo.len() - done - running.len();
-                        let eta = eta(&walls, &running, left, jobs);
-                        errln!(
-                            "[{done}/{}] {what}; {} running, {left} left, elapsed {}, ETA {eta}",
-                            todo.len(),
-                            running.len(),
-                            clock(start.elapsed().as_secs_f64()),
-                        );
-                    }
-                }
-            }
-        }
-    });
-    if let Some(e) = summary_error {
-        return Err(e);
+    let failures = batch::Batch {
+        todo: &todo,
+        jobs,
+        per_job,
+        rft_map: rft_map.as_ref(),
+        cache: cache.as_ref(),
+        quiet: args.quiet,
+        // A sharded sweep writes no summary; the whole one rewrites it as each case ends.
+        summary: shard.is_none().then_some((&spec, &planned[..], out.as_path())),
     }
+    .run()?;
     match shard {
         None => finish_outputs(&spec, &planned, &out)?,
         Some(s) => outln!(
@@ -481,16 +356,32 @@ pub fn cmd_sweep(args: &SweepArgs) -> Result<(), CliError> {
     Ok(())
 }
 
-/// Time left: the cases left and the rest of the running ones at the mean case time so far,
-/// spread over the jobs.
-fn eta(walls: &[f64], running: &[(usize, Instant)], left: usize, jobs: usize) -> String {
-    if walls.is_empty() {
-        return "?".into();
+/// `--list`: every case of the plan and whether it is finished, to run or another shard's.
+fn print_list(args: &SweepArgs, spec: &SweepSpec, planned: &[Planned], in_shard: &dyn Fn(&Planned) -> bool) {
+    outln!("{}: {}", args.file.display(), spec.describe());
+    for p in planned {
+        let state = if p.finished() {
+            "finished"
+        } else if in_shard(p) {
+            "to run"
+        } else {
+            "other shard"
+        };
+        outln!("{:>4}  {:<12} {}", p.case.index + 1, state, p.case.name);
     }
-    let mean = walls.iter().sum::<f64>() / walls.len() as f64;
-    let rest: f64 = running
-        .iter()
-        .map(|(_, t)| (mean - t.elapsed().as_secs_f64()).max(0.0))
-        .sum();
-    clock((rest + left as f64 * mean) / jobs as f64)
+}
+
+/// Every case to run is checked (its world built) before the first one starts.
+fn check_cases(args: &SweepArgs, todo: &[&Planned]) -> Result<(), CliError> {
+    for p in todo {
+        p.scenario.prepare().map_err(|e| {
+            CliError::Input(format!(
+                "{}: case `{}`: {}",
+                args.file.display(),
+                p.case.name,
+                e.to_string().replace('\n', "\n  ")
+            ))
+        })?;
+    }
+    Ok(())
 }

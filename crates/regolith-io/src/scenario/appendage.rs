@@ -15,7 +15,7 @@ use super::keywords;
 use super::kinds::{self, Kind};
 use super::structure::{self, describe};
 use super::{ScenarioError, ScenarioErrors};
-use crate::output::FrameFormat;
+use regolith_formats::layout::FRAME_FORMAT_NAMES;
 use regolith_engine::World;
 use regolith_testbeds::params::{Keyword, ParamError, Progress, RunError};
 use regolith_testbeds::phased;
@@ -639,14 +639,14 @@ fn parse_params<P: TableKind>(table: &toml::Table) -> Result<(P, FrameOutput), S
                     out.frame_formats.clear();
                     for (k, item) in items.iter().enumerate() {
                         match item.as_str() {
-                            Some(s) if FrameFormat::from_name(s).is_some() => {
+                            Some(s) if FRAME_FORMAT_NAMES.contains(&s) => {
                                 out.frame_formats.push(s.to_string())
                             }
                             _ => errs.push(ScenarioError::new(
                                 &format!("{key}[{k}]"),
                                 format!(
                                     "= {item}: allowed one of {}",
-                                    FrameFormat::names().join(", ")
+                                    FRAME_FORMAT_NAMES.join(", ")
                                 ),
                             )),
                         }

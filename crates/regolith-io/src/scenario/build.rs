@@ -52,10 +52,10 @@ impl Scenario {
     fn start_from(&self, bed: &mut dyn TestBed, path: &str) -> Result<(), ScenarioError> {
         let bad = |m: String| ScenarioError::new("start_from", format!("= \"{path}\": {m}"));
         let bytes = std::fs::read(path).map_err(|e| bad(format!("cannot read it: {e}")))?;
-        let state = crate::checkpoint::SavedState::decode(&bytes).map_err(|e| bad(e.0))?;
+        let state = super::saved::SavedState::decode(&bytes).map_err(|e| bad(e.0))?;
         let bodies = self.spec.start_from_bodies.unwrap_or(false);
         let differ =
-            crate::checkpoint::contradicting_keys(&self.to_toml(), &state.scenario, bodies);
+            super::saved::contradicting_keys(&self.to_toml(), &state.scenario, bodies);
         if !differ.is_empty() {
             return Err(bad(format!(
                 "its state contradicts this scenario: {}",

@@ -33,7 +33,8 @@ pub fn text(name: &str) -> Option<&'static str> {
                         )
                     }
                 };
-                let photo = super::photoelastic::PhotoelasticSection::default().to_toml();
+                let photo =
+                    super::photoelastic::to_toml(&super::photoelastic::PhotoelasticSection::default());
                 (b.name, format!("{body}\n{photo}"))
             })
             .collect()

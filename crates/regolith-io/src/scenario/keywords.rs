@@ -4,7 +4,7 @@
 //! `{integrators}`; [`expand`] writes it out.
 
 use super::kinds;
-use crate::output::FrameFormat;
+use regolith_formats::layout::FRAME_FORMAT_NAMES;
 use regolith_engine::contact::Model;
 use regolith_engine::integrate::INTEGRATOR_NAMES;
 use regolith_testbeds::control::CONTROL_MODES;
@@ -31,7 +31,7 @@ fn lists() -> Vec<(&'static str, String)> {
         ("{dofs}", super::DOF_NAMES.join(" | ")),
         ("{body_classes}", super::BODY_CLASS_NAMES.join(" | ")),
         ("{modes}", CONTROL_MODES.join(" | ")),
-        ("{frame_formats}", FrameFormat::names().join(" | ")),
+        ("{frame_formats}", FRAME_FORMAT_NAMES.join(" | ")),
         (
             "{observers}",
             regolith_testbeds::observe::addable_names().join(" | "),

@@ -8,6 +8,11 @@
 //! the critical step).
 //!
 //! Adding a scenario kind: ARCHITECTURE.md "Adding a test bed".
+//!
+//! The scenario layer, the lowest of regolith-io: may use regolith-formats,
+//! regolith-testbeds and regolith-engine, never the run loop (`crate::run_loop`), the studies
+//! (`crate::studies`) or experiment analysis (`crate::experiment`); its own tests aside. The
+//! test `tests/layers.rs` enforces it.
 
 #[macro_use]
 pub mod appendage;
@@ -19,6 +24,7 @@ pub mod keyspec;
 pub mod keywords;
 pub mod kinds;
 pub mod photoelastic;
+pub mod saved;
 
 pub mod schema;
 mod structure;
@@ -314,7 +320,7 @@ impl Scenario {
                  reproduces the run.\n{}",
                 a.to_toml(&self.frame_output(), true)
             ) + "\n"
-                + &self.photoelastic().to_toml();
+                + &photoelastic::to_toml(&self.photoelastic());
         }
         let mut v = toml::Value::try_from(&self.spec).expect("scenario serialises");
         if let toml::Value::Table(t) = &mut v {
@@ -337,7 +343,7 @@ impl Scenario {
             out.push('\n');
         }
         out.push('\n');
-        out.push_str(&self.photoelastic().to_toml());
+        out.push_str(&photoelastic::to_toml(&self.photoelastic()));
         out
     }
 

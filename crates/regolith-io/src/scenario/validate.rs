@@ -4,7 +4,7 @@
 use super::keyspec::{self, KeySpec};
 use super::schema::{BedSection, MaterialSection, ScenarioFile, DEFAULT_RADIUS};
 use super::{kinds, Kind, Scenario, ScenarioError, ScenarioErrors, MODEL_NAMES};
-use crate::output::FrameFormat;
+use regolith_formats::layout::FRAME_FORMAT_NAMES;
 use regolith_engine::integrate::INTEGRATOR_NAMES;
 use regolith_testbeds::shapes::PACKING_NAMES;
 
@@ -126,7 +126,7 @@ pub fn resolve(mut f: ScenarioFile) -> Result<Scenario, ScenarioErrors> {
         c.in_range("output.checkpoint", v);
     }
     for (k, label) in f.output.save_state.iter().enumerate() {
-        if crate::checkpoint::SavePoint::parse(label).is_none() {
+        if super::saved::SavePoint::parse(label).is_none() {
             c.err(
                 &format!("output.save_state[{k}]"),
                 format!(
@@ -146,13 +146,13 @@ pub fn resolve(mut f: ScenarioFile) -> Result<Scenario, ScenarioErrors> {
         c.one_of(
             &format!("output.frame_formats[{k}]"),
             fmt,
-            &FrameFormat::names(),
+            &FRAME_FORMAT_NAMES,
         );
     }
     observers(&mut c, &f.output.observers);
     material(&mut c, &mut f.material);
     let photo = f.photoelastic.take().unwrap_or_default();
-    c.errs.extend(photo.check());
+    c.errs.extend(super::photoelastic::errors(&photo));
     f.photoelastic = Some(photo.resolved());
     c.errs.extend(super::photoelastic::check_output(
         f.output.photoelastic,
@@ -380,8 +380,8 @@ pub(crate) fn bed_box(
             },
             format!(
                 "a {} m x {} m bed of radius {rmax} m has {}; at most 1e7 are allowed",
-                crate::output::csv::number_text(length),
-                crate::output::csv::number_text(depth),
+                regolith_testbeds::params::number_text(length),
+                regolith_testbeds::params::number_text(depth),
                 regolith_testbeds::params::grains_text(cells / 4.0)
             ),
         );

@@ -65,14 +65,9 @@ pub struct KindSpec {
     pub build: fn(&Scenario) -> Result<Box<dyn TestBed>, ScenarioErrors>,
 }
 
-/// What the time column `t` of a kind's series counts.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum TimeBase {
-    /// Simulated time from the start (no phases).
-    Simulated,
-    /// Time since the drive phase started (negative while settling), with the axis label.
-    Drive(&'static str),
-}
+// What the time column `t` of a kind's series counts: plain data that regolith-viz reads
+// too, so it lives in regolith-formats.
+pub use regolith_formats::layout::{RunKind, TimeBase};
 
 /// A built-in scenario of a kind.
 pub struct Builtin {
@@ -223,6 +218,21 @@ impl Kind {
     pub fn driven(self) -> bool {
         matches!(self.0.time, TimeBase::Drive(_))
     }
+
+    /// What a reader of a run directory (regolith-viz) needs to know of this kind.
+    pub fn run_kind(self) -> RunKind {
+        RunKind {
+            name: self.name(),
+            columns: self.timeseries_columns(),
+            time: self.0.time,
+        }
+    }
+}
+
+/// [`Kind::run_kind`] of the kind named `name` (`None`: no such kind); what
+/// `regolith_viz::RenderOptions::kind_of` takes.
+pub fn run_kind(name: &str) -> Option<RunKind> {
+    Kind::from_name(name).map(Kind::run_kind)
 }
 
 /// Keywords of every kind, for messages.

@@ -3,7 +3,7 @@
 //! key-table kinds take the same descriptions as [`Key`] rows over their parameter structs
 //! ([`time_step`], [`material`]) with their own defaults and sources.
 
-use crate::output::FrameFormat;
+use regolith_formats::layout::FRAME_FORMAT_NAMES;
 use crate::scenario::appendage::{keyword, num, Field, Key, TableKind};
 use crate::scenario::keyspec::{KeySpec, KeyType, Range, DIMENSIONLESS, NO_UNIT};
 use crate::scenario::MODEL_NAMES;
@@ -98,7 +98,7 @@ pub fn output_specs() -> Vec<KeySpec> {
 
 /// Frame format keywords (for texts that list them).
 pub fn frame_formats() -> Vec<&'static str> {
-    FrameFormat::names()
+    FRAME_FORMAT_NAMES.to_vec()
 }
 
 /// The `material.*` keys and `walls.friction`, with the ranges every kind checks.

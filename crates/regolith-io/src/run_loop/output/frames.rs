@@ -221,3 +221,14 @@ impl FrameWriter {
         super::atomic_write(&p, super::vtp::pvd(&self.vtp_frames).as_bytes()).map_err(|e| (p, e))
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn every_frame_format_keyword_has_one_writer() {
+        // The scenario checks read layout::FRAME_FORMAT_NAMES; the writers are these.
+        assert_eq!(FrameFormat::names(), layout::FRAME_FORMAT_NAMES);
+    }
+}

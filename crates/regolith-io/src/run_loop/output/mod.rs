@@ -8,12 +8,12 @@
 pub mod contacts;
 pub mod csv;
 pub mod frames;
-pub mod json;
-pub mod rundir;
 pub mod vtp;
 
 pub use csv::{write_frame_csv, CsvWriter, FRAME_COLUMNS};
 pub use frames::{FrameFormat, FrameWriter, FRAME_FORMATS};
-pub use json::write_json;
-pub use rundir::{atomic_write, replace_file, RunDir};
+// The run directory and its atomic writes live in regolith-formats (viz, photoelastic and
+// report use them without the rest of this crate); re-exported under their old paths.
+pub use regolith_formats::json::{self, write_json};
+pub use regolith_formats::rundir::{self, atomic_write, replace_file, RunDir};
 pub use vtp::write_frame_vtp;

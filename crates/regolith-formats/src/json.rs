@@ -7,5 +7,5 @@ use std::path::Path;
 pub fn write_json(path: &Path, value: &serde_json::Value) -> io::Result<()> {
     let mut text = serde_json::to_string_pretty(value).map_err(io::Error::other)?;
     text.push('\n');
-    super::atomic_write(path, text.as_bytes())
+    crate::rundir::atomic_write(path, text.as_bytes())
 }

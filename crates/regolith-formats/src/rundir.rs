@@ -33,7 +33,7 @@ pub fn discard_unfinished() -> Vec<PathBuf> {
     let mut list = unfinished();
     let mut kept = Vec::new();
     for p in list.drain(..) {
-        if p.join(crate::checkpoint::CHECKPOINT_FILE).is_file() {
+        if p.join(crate::layout::CHECKPOINT_FILE).is_file() {
             kept.push(final_name(&p));
         } else {
             remove_path(&p);
