@@ -7,8 +7,8 @@
 
 #[macro_use]
 mod interrupt;
-mod calibrate;
 mod bench;
+mod calibrate;
 mod compare;
 mod docs;
 mod experiment;

@@ -402,9 +402,10 @@ pub fn cmd_solve(a: &SolveArgs) -> Result<(), CliError> {
     let mut said: Vec<String> = Vec::new();
     for (n, image) in a.images.iter().enumerate() {
         let pic = read_compact(image).map_err(input)?;
-        let truth: Option<serde_json::Value> = std::fs::read_to_string(image.with_extension("json"))
-            .ok()
-            .and_then(|t| serde_json::from_str(&t).ok());
+        let truth: Option<serde_json::Value> =
+            std::fs::read_to_string(image.with_extension("json"))
+                .ok()
+                .and_then(|t| serde_json::from_str(&t).ok());
         let (ranges, notes) =
             clamp_ranges(&checked.ranges, pic.width as usize, pic.height as usize)?;
         for note in notes {
@@ -422,12 +423,18 @@ pub fn cmd_solve(a: &SolveArgs) -> Result<(), CliError> {
             ));
         }
         let centres = disks_of(image, a, &ranges, &pic, truth.as_ref())?;
-        check_show_disk(checked.which_disk, centres.len(), &image.display().to_string())?;
+        check_show_disk(
+            checked.which_disk,
+            centres.len(),
+            &image.display().to_string(),
+        )?;
         let opts = options(a, &checked, image, &centres, truth.as_ref())?;
         let plane = pic.fringe_plane(&a.channel).map_err(CliError::Input)?;
         let (w, h) = (pic.width as usize, pic.height as usize);
         let so_far = if n > 0 {
-            let c = rows.iter().fold((0, 0), |s, r| (s.0 + r.count.solved, s.1 + r.count.disks));
+            let c = rows
+                .iter()
+                .fold((0, 0), |s, r| (s.0 + r.count.solved, s.1 + r.count.disks));
             format!(" ({} of {} disks of the images before solved)", c.0, c.1)
         } else {
             String::new()

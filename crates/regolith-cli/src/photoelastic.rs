@@ -611,7 +611,7 @@ fn diametric_files(
                 .into_bytes(),
         ),
         ("calibration.png", png),
-        ])
+    ])
 }
 
 /// G^2 of every disk of a rendered run against the DEM's force sum.

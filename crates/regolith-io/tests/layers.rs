@@ -86,8 +86,16 @@ fn the_checker_finds_a_reference_upwards_and_ignores_comments_and_tests() {
         violations("run_loop", "use crate::studies::calibrate;"),
         ["line 1: crate::studies"]
     );
-    assert!(violations("studies", "use crate::run::execute;\nuse crate::experiment::x;").is_empty());
-    assert!(violations("scenario", "/// see [`crate::run`]\nuse crate::scenario::Kind;").is_empty());
+    assert!(violations(
+        "studies",
+        "use crate::run::execute;\nuse crate::experiment::x;"
+    )
+    .is_empty());
+    assert!(violations(
+        "scenario",
+        "/// see [`crate::run`]\nuse crate::scenario::Kind;"
+    )
+    .is_empty());
     assert!(violations("scenario", "#[cfg(test)]\nmod tests { use crate::run::x; }").is_empty());
 }
 
@@ -102,7 +110,9 @@ fn every_layer_uses_only_the_layers_below_it() {
         assert!(!files.is_empty(), "no sources under src/{layer}");
         for f in files {
             // Test modules of their own file.
-            if f.file_name().is_some_and(|n| n == "tests.rs" || n == "key_tests.rs") {
+            if f.file_name()
+                .is_some_and(|n| n == "tests.rs" || n == "key_tests.rs")
+            {
                 continue;
             }
             let text = std::fs::read_to_string(&f).unwrap();

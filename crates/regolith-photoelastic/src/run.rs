@@ -10,9 +10,9 @@ use crate::scene::{read_contacts, truth_disks, ContactWidth, FrameScene, Truth, 
 use crate::stress::Field;
 use crate::PhotoError;
 use regolith_formats::layout;
+use regolith_formats::photoelastic::{self as keys, PhotoelasticSection};
 use regolith_formats::rundir::replace_file;
 use regolith_formats::rundir::RunDir;
-use regolith_formats::photoelastic::{self as keys, PhotoelasticSection};
 use regolith_viz::frame::read_frame;
 use regolith_viz::pictures::{bed_bounds, zoom_bounds};
 use std::path::{Path, PathBuf};

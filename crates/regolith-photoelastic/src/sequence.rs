@@ -179,7 +179,11 @@ impl Sequence {
         let name = image.replace(',', "_");
         let count = FrameCount {
             disks: centres.len(),
-            solved: network.disks.iter().filter(|d| d.solution.is_some()).count(),
+            solved: network
+                .disks
+                .iter()
+                .filter(|d| d.solution.is_some())
+                .count(),
             contacts: network.contacts.len(),
             noise: network.noise,
         };
@@ -377,13 +381,22 @@ impl Sequence {
         m.insert("noise".into(), self.noise.clone().into());
         let s = &mut self.scores;
         if s.judged > 0 {
-            m.insert("truth_median_error".into(), quantile(&mut s.errors, 0.5).into());
-            m.insert("truth_p90_error".into(), quantile(&mut s.errors, 0.9).into());
+            m.insert(
+                "truth_median_error".into(),
+                quantile(&mut s.errors, 0.5).into(),
+            );
+            m.insert(
+                "truth_p90_error".into(),
+                quantile(&mut s.errors, 0.9).into(),
+            );
             m.insert("truth_disks_judged".into(), s.judged.into());
             m.insert("truth_disks_failed".into(), s.failed.into());
             let whole = quantile(&mut s.whole, 0.5);
             m.insert("truth_whole_median_error".into(), whole.into());
-            m.insert("truth_whole_p90_error".into(), quantile(&mut s.whole, 0.9).into());
+            m.insert(
+                "truth_whole_p90_error".into(),
+                quantile(&mut s.whole, 0.9).into(),
+            );
             m.insert("truth_whole_disks_judged".into(), s.whole_judged.into());
             m.insert("truth_whole_disks_failed".into(), s.whole_failed.into());
             let packing = quantile(&mut s.packing, 0.5);
@@ -399,11 +412,7 @@ impl Sequence {
 
 /// The image with the recovered network drawn over it: a line between the centres of each
 /// contact, as wide as its force (the widest 6 px), white.
-pub fn overlay_png(
-    pic: Image,
-    centres: &[Centre],
-    net: &Network,
-) -> Result<Vec<u8>, PhotoError> {
+pub fn overlay_png(pic: Image, centres: &[Centre], net: &Network) -> Result<Vec<u8>, PhotoError> {
     // Drawn over the 8-bit values, made from the picture once it is no longer needed (as
     // values 0..1, a 100-megapixel picture would be 1.2 GB).
     let (width, height, ch) = (pic.width, pic.height, pic.channels);

@@ -322,7 +322,14 @@ fn render_into(
         .map(|d| d.join("chains.csv"))
         .find(|p| p.is_file());
     let time = run_kind(dir, opts.kind_of).map(|k| k.time);
-    render_plots(dir, time, series, chains.as_deref(), &plots, &mut report.files)
+    render_plots(
+        dir,
+        time,
+        series,
+        chains.as_deref(),
+        &plots,
+        &mut report.files,
+    )
 }
 
 /// Moves what `stage` holds (forces/, plots/, chains.csv) into `dir`, replacing earlier

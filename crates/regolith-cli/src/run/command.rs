@@ -1,8 +1,8 @@
 //! `regolith run SCENARIO`: loads the scenario, checks `--out`, runs it on the worker pool
 //! and prints what the run reports.
 
-use regolith_io::bed_cache::BedCache;
 use crate::CliError;
+use regolith_io::bed_cache::BedCache;
 use regolith_io::scenario::{builtin, Scenario};
 use std::path::{Path, PathBuf};
 
@@ -46,7 +46,8 @@ pub fn cmd_run(
     crate::outdir::check_run_out(&out)?;
     let pool = crate::pool(threads)?;
     let n = pool.current_num_threads();
-    let report = pool.install(|| super::execute(&scenario, &name, &out, n, quiet, cache.as_ref()))?;
+    let report =
+        pool.install(|| super::execute(&scenario, &name, &out, n, quiet, cache.as_ref()))?;
     report_run(&name, &scenario, &report, n);
     Ok(())
 }

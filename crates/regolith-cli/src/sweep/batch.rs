@@ -85,10 +85,8 @@ impl Batch<'_> {
     fn run_case(&self, p: &Planned, pool: &rayon::ThreadPool) -> Result<(), String> {
         let result = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
             pool.install(|| match self.rft_map {
-                Some(map) => {
-                    crate::rft::predict_into(&p.scenario, &p.case.name, &p.dir, map, None)
-                        .map(|_| ())
-                }
+                Some(map) => crate::rft::predict_into(&p.scenario, &p.case.name, &p.dir, map, None)
+                    .map(|_| ()),
                 None => crate::run::execute(
                     &p.scenario,
                     &p.case.name,

@@ -333,7 +333,9 @@ pub fn cmd_sweep(args: &SweepArgs) -> Result<(), CliError> {
         cache: cache.as_ref(),
         quiet: args.quiet,
         // A sharded sweep writes no summary; the whole one rewrites it as each case ends.
-        summary: shard.is_none().then_some((&spec, &planned[..], out.as_path())),
+        summary: shard
+            .is_none()
+            .then_some((&spec, &planned[..], out.as_path())),
     }
     .run()?;
     match shard {
@@ -357,7 +359,12 @@ pub fn cmd_sweep(args: &SweepArgs) -> Result<(), CliError> {
 }
 
 /// `--list`: every case of the plan and whether it is finished, to run or another shard's.
-fn print_list(args: &SweepArgs, spec: &SweepSpec, planned: &[Planned], in_shard: &dyn Fn(&Planned) -> bool) {
+fn print_list(
+    args: &SweepArgs,
+    spec: &SweepSpec,
+    planned: &[Planned],
+    in_shard: &dyn Fn(&Planned) -> bool,
+) {
     outln!("{}: {}", args.file.display(), spec.describe());
     for p in planned {
         let state = if p.finished() {

@@ -188,7 +188,10 @@ pub fn cases(run: &Path) -> Result<Vec<Case>> {
         names.sort_by_key(|n| order.iter().position(|o| *o == n).unwrap_or(usize::MAX));
     }
     if names.is_empty() {
-        return Err(format!("{}: the sweep has no finished cases", run.display()));
+        return Err(format!(
+            "{}: the sweep has no finished cases",
+            run.display()
+        ));
     }
     names
         .into_iter()

@@ -8,10 +8,8 @@
 use regolith_engine::state::{self, StateError, StateReader, StateWriter};
 // The saved states a scenario starts from belong to the scenario layer; re-exported here
 // under their old paths.
-pub use crate::scenario::saved::{
-    contradicting_keys, scenario_difference, SavePoint, SavedState,
-};
 pub(crate) use crate::scenario::saved::flat_keys;
+pub use crate::scenario::saved::{contradicting_keys, scenario_difference, SavePoint, SavedState};
 
 /// The checkpoint's file name in the run directory.
 pub use regolith_formats::layout::CHECKPOINT_FILE;

@@ -54,8 +54,7 @@ impl Scenario {
         let bytes = std::fs::read(path).map_err(|e| bad(format!("cannot read it: {e}")))?;
         let state = super::saved::SavedState::decode(&bytes).map_err(|e| bad(e.0))?;
         let bodies = self.spec.start_from_bodies.unwrap_or(false);
-        let differ =
-            super::saved::contradicting_keys(&self.to_toml(), &state.scenario, bodies);
+        let differ = super::saved::contradicting_keys(&self.to_toml(), &state.scenario, bodies);
         if !differ.is_empty() {
             return Err(bad(format!(
                 "its state contradicts this scenario: {}",

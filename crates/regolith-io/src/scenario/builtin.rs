@@ -33,8 +33,9 @@ pub fn text(name: &str) -> Option<&'static str> {
                         )
                     }
                 };
-                let photo =
-                    super::photoelastic::to_toml(&super::photoelastic::PhotoelasticSection::default());
+                let photo = super::photoelastic::to_toml(
+                    &super::photoelastic::PhotoelasticSection::default(),
+                );
                 (b.name, format!("{body}\n{photo}"))
             })
             .collect()

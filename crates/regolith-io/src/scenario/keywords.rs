@@ -4,9 +4,9 @@
 //! `{integrators}`; [`expand`] writes it out.
 
 use super::kinds;
-use regolith_formats::layout::FRAME_FORMAT_NAMES;
 use regolith_engine::contact::Model;
 use regolith_engine::integrate::INTEGRATOR_NAMES;
+use regolith_formats::layout::FRAME_FORMAT_NAMES;
 use regolith_testbeds::control::CONTROL_MODES;
 use regolith_testbeds::shapes::PACKING_NAMES;
 

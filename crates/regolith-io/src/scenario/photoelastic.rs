@@ -17,7 +17,7 @@ pub fn errors(section: &PhotoelasticSection) -> Vec<ScenarioError> {
 
 /// `section` resolved, as TOML with a comment on each key.
 pub fn to_toml(section: &PhotoelasticSection) -> String {
-let s = section;
+    let s = section;
     let f = s.fsigma_rgb();
     let fsigma = if f[0] == f[1] && f[1] == f[2] {
         number(f[0])

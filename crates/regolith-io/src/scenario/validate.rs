@@ -4,8 +4,8 @@
 use super::keyspec::{self, KeySpec};
 use super::schema::{BedSection, MaterialSection, ScenarioFile, DEFAULT_RADIUS};
 use super::{kinds, Kind, Scenario, ScenarioError, ScenarioErrors, MODEL_NAMES};
-use regolith_formats::layout::FRAME_FORMAT_NAMES;
 use regolith_engine::integrate::INTEGRATOR_NAMES;
+use regolith_formats::layout::FRAME_FORMAT_NAMES;
 use regolith_testbeds::shapes::PACKING_NAMES;
 
 /// Grains may overlap each other or a wall by this fraction of the smaller radius at t = 0.

@@ -3,11 +3,11 @@
 //! key-table kinds take the same descriptions as [`Key`] rows over their parameter structs
 //! ([`time_step`], [`material`]) with their own defaults and sources.
 
-use regolith_formats::layout::FRAME_FORMAT_NAMES;
 use crate::scenario::appendage::{keyword, num, Field, Key, TableKind};
 use crate::scenario::keyspec::{KeySpec, KeyType, Range, DIMENSIONLESS, NO_UNIT};
 use crate::scenario::MODEL_NAMES;
 use regolith_engine::integrate::INTEGRATOR_NAMES;
+use regolith_formats::layout::FRAME_FORMAT_NAMES;
 use regolith_testbeds::material::{IntegratorParams, MaterialParams};
 use regolith_testbeds::params::{ContactModel, IntegratorKind, Keyword};
 use toml::Value;
