@@ -4,6 +4,7 @@
 //! keys, defaults, error messages and results are the CLI's.
 
 mod batch;
+mod compare;
 mod convert;
 mod scenario;
 mod sim;
@@ -17,6 +18,7 @@ fn _regolith(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<sim::PySim>()?;
     m.add_function(wrap_pyfunction!(batch::run_batch, m)?)?;
     m.add_function(wrap_pyfunction!(scenario::builtins, m)?)?;
+    m.add_function(wrap_pyfunction!(compare::compare, m)?)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     Ok(())
 }

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import json
 import subprocess
 import threading
 import time
@@ -208,3 +209,29 @@ def test_a_failed_case_of_a_batch_raises_or_stays_nan():
     assert not np.isnan(out[0, 0]).any() and np.isnan(out[1, 0]).all()
     with pytest.raises(ValueError, match="errors"):
         regolith.run_batch(bed(), params, ["dt"], ["t"], errors="ignore")
+
+
+def test_compare_gives_the_figures_of_the_cli_compare_json(cli, tmp_path):
+    run = tmp_path / "run"
+    regolith.Sim(regolith.Scenario.builtin("bed", BED), threads=1).run(out=str(run))
+    # An "experiment" that is the run's own series, scaled by 2: a peak ratio of 1/2.
+    exp = tmp_path / "exp"
+    exp.mkdir()
+    lines = (run / "timeseries.csv").read_text().splitlines()
+    header = lines[0].split(",")
+    k = header.index("kinetic_energy")
+    rows = [line.split(",") for line in lines[1:]]
+    body = "".join(f"{r[0]},{2 * float(r[k])}\n" for r in rows)
+    (exp / "timeseries.csv").write_text("t,kinetic_energy\n" + body)
+    (exp / "source.json").write_text(json.dumps({"kind": "motor", "bed": "bed"}))
+    got = regolith.compare(run, [exp], align="start")
+    m = [x for x in got["metrics"] if x["quantity"] == "kinetic_energy"][0]
+    assert m["peak_ratio"] == pytest.approx(0.5), m
+    out = str(tmp_path / "c")
+    args = [str(cli), "compare", str(run), str(exp), "--align", "start", "--out", out, "-q"]
+    subprocess.run(args, check=True)
+    assert got == json.loads((tmp_path / "c" / "compare.json").read_text())
+    with pytest.raises(ValueError, match="align"):
+        regolith.compare(run, [exp], align="middle")
+    with pytest.raises(ValueError, match="not an experiment directory"):
+        regolith.compare(run, [run])

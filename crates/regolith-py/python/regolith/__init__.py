@@ -22,9 +22,17 @@ from typing import Any
 import numpy as np
 
 from . import _regolith
-from ._regolith import Scenario, builtins
+from ._regolith import Scenario, builtins, compare
 
-__all__ = ["Scenario", "Sim", "builtins", "run_batch", "CONTACT_DTYPE", "__version__"]
+__all__ = [
+    "Scenario",
+    "Sim",
+    "builtins",
+    "compare",
+    "run_batch",
+    "CONTACT_DTYPE",
+    "__version__",
+]
 
 __version__: str = _regolith.__version__
 

@@ -6,11 +6,17 @@ from typing import Any, final
 import numpy as np
 import numpy.typing as npt
 
-__all__ = ["Scenario", "Sim", "run_batch", "builtins", "__version__"]
+__all__ = ["Scenario", "Sim", "run_batch", "builtins", "compare", "__version__"]
 
 __version__: str
 
 def builtins() -> list[str]: ...
+def compare(
+    run_dir: str | PathLike[str],
+    experiments: list[str | PathLike[str]],
+    align: str | None = None,
+    window: tuple[float, float] | None = None,
+) -> dict[str, Any]: ...
 def run_batch(
     scenario: Scenario,
     params: Any,
