@@ -6,8 +6,8 @@
    scenario (both at one thread, both writing a run directory).
 2. A Python controller called at 1 kHz of simulated time against the same run without one.
 3. run_batch of 4 small cases on 2 workers of one thread against the 4 run one by one.
-4. The hexapod with its legs' set points from a Python tripod clock at 1 kHz against the same
-   robot on its built-in clock.
+4. The hexapod with its legs' set points from a Python controller at 1 kHz against the same
+   motion from its built-in controller.
 Prints the medians and ratios as JSON (`--only robot` runs the fourth alone).
 """
 
@@ -68,9 +68,12 @@ def py_controlled(every: float | None) -> float:
 
 
 def py_robot(every: float | None) -> float:
-    """The hexapod on its own gait (`every` None), or with a Python controller called every
-    `every` seconds that reads the chassis and sets each leg's angle from a tripod clock."""
-    sets = ROBOT if every is None else {**ROBOT, "controller.kind": "none"}
+    """The hexapod's legs turned at one revolution a second: by its own `constant` controller
+    (`every` None), or by a Python controller called every `every` seconds that reads the
+    chassis and sets each leg's angle (the same motion, held over each call's interval)."""
+    speed = 2.0 * math.pi
+    gait = {"controller.kind": "constant", "controller.speed": speed}
+    sets = {**ROBOT, **gait} if every is None else {**ROBOT, "controller.kind": "none"}
     sc = regolith.Scenario.builtin("hexapod", sets)
     t0 = time.perf_counter()
     sim = regolith.Sim(sc, threads=1)
@@ -80,8 +83,8 @@ def py_robot(every: float | None) -> float:
         s.body("chassis")
         if s.drive_start is not None:
             t = (s.steps - s.drive_start) * s.dt
-            for k, name in enumerate(legs):
-                s.set_point(name, 2.0 * math.pi * (t + 0.5 * k))
+            for name in legs:
+                s.set_point(name, speed * t)
 
     if every is None:
         sim.run()
@@ -108,7 +111,11 @@ def main() -> None:
     p.add_argument("--regolith", required=True)
     p.add_argument("--repeats", type=int, default=3)
     p.add_argument("--only", choices=["robot"], default=None)
+    p.add_argument("--robot-bed-length", type=float, default=None,
+                   help="the hexapod's bed length [m] (1.8: about 10,000 grains)")
     a = p.parse_args()
+    if a.robot_bed_length is not None:
+        ROBOT["bed.length"] = a.robot_bed_length
     times: dict[str, list[float]] = {k: [] for k in
         ["cli", "python_steps_1000", "no_controller", "controller_1khz", "one_by_one", "batch_2",
          "robot_own_gait", "robot_python_1khz"]}

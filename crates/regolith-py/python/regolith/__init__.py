@@ -23,12 +23,13 @@ from typing import Any
 import numpy as np
 
 from . import _regolith
-from ._regolith import Scenario, builtins
+from ._regolith import Scenario, builtins, compare
 
 __all__ = [
     "Scenario",
     "Sim",
     "builtins",
+    "compare",
     "run_batch",
     "predict_rft",
     "CONTACT_DTYPE",
