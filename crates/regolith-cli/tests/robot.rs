@@ -76,9 +76,9 @@ fn a_loop_is_refused() {
 #[test]
 fn overlapping_links_at_the_start_are_refused() {
     // The rear leg (up) moved onto the front one's hip (down) and jointed there.
-    let text = hexapod_with("position = [-0.08, 0.0]", "position = [0.09, 0.0]").replacen(
-        "at = [-0.08, 0.0]",
-        "at = [0.09, 0.0]",
+    let text = hexapod_with("position = [-0.17, 0.0]", "position = [0.18, 0.0]").replacen(
+        "at = [-0.17, 0.0]",
+        "at = [0.18, 0.0]",
         1,
     );
     assert_refused(
@@ -97,7 +97,7 @@ fn a_negative_mass_is_refused() {
 
 #[test]
 fn an_unreachable_limit_is_refused() {
-    let text = hexapod_with("at = [0.08, 0.0]", "at = [0.08, 0.0]\nlimits = [0.5, 1.0]");
+    let text = hexapod_with("at = [0.17, 0.0]", "at = [0.17, 0.0]\nlimits = [0.5, 1.0]");
     assert_refused("limit", &text, "joints[0].limits", "unreachable");
 }
 

@@ -342,8 +342,10 @@ mod tests {
     #[test]
     fn unjoined_links_may_not_overlap() {
         let mut p = super::super::hexapod();
-        p.robot.links[2].position = [0.09, 0.0];
-        p.robot.joints[1].at = [0.09, 0.0];
+        // The rear leg (up) moved next to the front one's hip (down).
+        let x = p.robot.links[1].position[0] + 0.01;
+        p.robot.links[2].position = [x, 0.0];
+        p.robot.joints[1].at = [x, 0.0];
         let e = robot_world(&p).err().unwrap();
         assert_eq!(e.key, "links[2].position", "{e}");
         assert!(e.allowed.contains("overlaps link \"front_leg\""), "{e}");

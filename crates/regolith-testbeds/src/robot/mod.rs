@@ -127,10 +127,16 @@ fn rect(name: &str, length: f64, width: f64, position: [f64; 2], mass: Option<f6
     }
 }
 
+/// Hip of the `hexapod`'s front leg, on an outrigger beyond the chassis end (x = 0.1) [m]:
+/// a C-leg sweeps a circle of twice its radius (6 cm) about its hip, which must stay clear of
+/// the chassis. In the one grain layer of a 2D model, a leg turning through its body traps
+/// grains between the two and stalls at its torque limit (a 3D leg turns beside the body).
+const HIP: f64 = 0.17;
+
 /// `hexapod`: a sagittal-plane RHex (after the 2D models of SandBot): a 0.2 m chassis of
-/// 1 kg and two C-legs of 3 cm radius, one per tripod, at its front and rear, on the
-/// alternating-tripod clock at 1 Hz (the front leg starts down, the rear one up), on a bed
-/// 8 cm deep (deeper than the legs reach).
+/// 1 kg and two C-legs of 3 cm radius, one per tripod, on outriggers at its front and rear
+/// ([`HIP`]), on the alternating-tripod clock at 1 Hz (the front leg starts down, the rear one
+/// up), on a bed 8 cm deep (deeper than the legs reach).
 pub fn hexapod() -> RobotParams {
     let leg = |name: &str, x: f64, angle: f64| LinkSpec {
         position: [x, 0.0],
@@ -147,23 +153,23 @@ pub fn hexapod() -> RobotParams {
     let robot = RobotSpec {
         links: vec![
             rect("chassis", 0.2, 0.03, [0.0, 0.0], Some(1.0)),
-            leg("front_leg", 0.08, 0.0),
+            leg("front_leg", HIP, 0.0),
             // Tripod 1 starts half a turn from tripod 0, its leg up.
-            leg("rear_leg", -0.08, -std::f64::consts::PI),
+            leg("rear_leg", -HIP, -std::f64::consts::PI),
         ],
         joints: vec![
             revolute(
                 "front_hip",
                 "chassis",
                 "front_leg",
-                [0.08, 0.0],
+                [HIP, 0.0],
                 pd_motor(20.0, 0.2, 10.0, 0, 0.0),
             ),
             revolute(
                 "rear_hip",
                 "chassis",
                 "rear_leg",
-                [-0.08, 0.0],
+                [-HIP, 0.0],
                 pd_motor(20.0, 0.2, 10.0, 1, 0.0),
             ),
         ],
@@ -173,7 +179,7 @@ pub fn hexapod() -> RobotParams {
         stance_angle: 0.6,
         ..ControllerParams::default()
     };
-    base(robot, controller, [0.6, 0.08], 0.2)
+    base(robot, controller, [0.7, 0.08], 0.23)
 }
 
 /// `wheel_leg`: the seed's lugged wheel (Table 3.3: R = 0.1 m, 18 lugs, 0.5 kg) driven at

@@ -35,7 +35,7 @@ pub(super) static KIND: KindSpec = KindSpec {
     builtins: &[
         Builtin {
             name: "hexapod",
-            about: "a sagittal-plane RHex: two C-legs on the alternating-tripod clock at 1 Hz on 3,300 grains",
+            about: "a sagittal-plane RHex: two C-legs on the alternating-tripod clock at 1 Hz on 3,800 grains",
             text: BuiltinText::Toml(builtins::HEXAPOD),
         },
         Builtin {

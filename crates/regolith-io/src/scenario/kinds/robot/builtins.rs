@@ -54,12 +54,14 @@ pub const HEXAPOD: &str = concat!(
     r#"# regolith built-in scenario `hexapod`: a sagittal-plane RHex-like robot in the manner of the
 # 2D models of SandBot (Li, Umbanhowar, Komsuoglu, Koditschek and Goldman 2009): a chassis of
 # 1 kg and two C-legs, one standing for each tripod, driven by the alternating-tripod clock
-# (Saranli, Buehler and Koditschek 2001) at 1 Hz on PD motors, on 3,300 grains of the seed's
-# soil 8 cm deep.
+# (Saranli, Buehler and Koditschek 2001) at 1 Hz on PD motors, on 3,800 grains of the seed's
+# soil 8 cm deep. The hips sit on outriggers beyond the chassis ends, so that a turning leg
+# stays clear of the chassis: in the one grain layer of a 2D model, a leg that sweeps through
+# its body traps grains between the two and stalls.
 # Outputs: timeseries.csv (chassis pose, speed, sinkage, power), joints.csv, legs.csv,
 # summary.json (distance, mean speed, cost of transport, ...).
 "#,
-    common!("0.6", "0.08", "0.2"),
+    common!("0.7", "0.08", "0.23"),
     r#"
 [controller]
 kind = "tripod"                  # none | constant | sinusoid | square | tripod
@@ -86,7 +88,7 @@ shape = "c_leg"
 radius = 0.03                    # mid-line radius [m]
 width = 0.008                    # thickness [m]
 sweep = 3.141592653589793        # half a turn: the tip straight below the hip
-position = [0.08, 0.0]           # the hip
+position = [0.17, 0.0]           # the hip, 7 cm beyond the chassis end
 
 [[links]]
 name = "rear_leg"
@@ -94,7 +96,7 @@ shape = "c_leg"
 radius = 0.03
 width = 0.008
 sweep = 3.141592653589793
-position = [-0.08, 0.0]
+position = [-0.17, 0.0]
 angle = -3.141592653589793       # half a turn: tripod 1 starts up, half a cycle behind
 
 [[joints]]
@@ -102,7 +104,7 @@ name = "front_hip"               # unique name, used by joints and in joints.csv
 kind = "revolute"                # revolute | prismatic | weld
 parent = "chassis"               # a link, or "world"
 child = "front_leg"              # a link
-at = [0.08, 0.0]                 # the joint point in the robot frame [m]
+at = [0.17, 0.0]                 # the joint point in the robot frame [m]
 motor = { mode = "position", kp = 20.0, kd = 0.2, max_effort = 10.0, group = 0 } # mode (position | velocity | torque), gains, max_effort [N m or N], gait group
 
 [[joints]]
@@ -110,7 +112,7 @@ name = "rear_hip"
 kind = "revolute"
 parent = "chassis"
 child = "rear_leg"
-at = [-0.08, 0.0]
+at = [-0.17, 0.0]
 motor = { mode = "position", kp = 20.0, kd = 0.2, max_effort = 10.0, group = 1 }
 "#
 );
