@@ -602,3 +602,37 @@ fn a_resumed_calibration_refuses_a_state_that_does_not_fit_its_plan() {
     );
     fs::remove_dir_all(&d).unwrap();
 }
+
+// Found while writing fuzz/'s `robot` seeds: a robot or pendulum run with no settling
+// (`settle_time = 0`, an allowed value) sampled its contacts before the first step and panicked
+// on the neighbour list's empty index; such a run now starts with no contacts.
+#[test]
+fn runs_with_no_settling_sample_their_start_without_a_panic() {
+    let d = scratch("no-settle");
+    for (kind, duration) in [("hexapod", "0.001"), ("pendulum", "0.001")] {
+        let out = format!("{kind}-run");
+        let o = regolith(
+            &[
+                "run",
+                kind,
+                "-q",
+                "--out",
+                &out,
+                "--set",
+                "settle_time=0",
+                "--set",
+                &format!("duration={duration}"),
+            ],
+            &d,
+        );
+        let e = stderr(&o);
+        assert_eq!(o.status.code(), Some(0), "{kind}: {e}");
+        assert!(!e.contains("panicked"), "{kind}: {e}");
+        let rows = fs::read_to_string(d.join(&out).join("timeseries.csv")).unwrap();
+        assert!(
+            rows.lines().count() >= 2,
+            "{kind}: a header and a row: {rows}"
+        );
+    }
+    fs::remove_dir_all(&d).unwrap();
+}

@@ -826,10 +826,15 @@ impl PairList {
     }
 
     /// The pairs of element `e` in order of partner index, each with whether `e` is its `i`
-    /// (the force in the pair arrays acts on i; j gets the opposite).
+    /// (the force in the pair arrays acts on i; j gets the opposite). An element the list has
+    /// not indexed (a world not stepped yet, as a run with no settling samples) has none.
     pub fn pairs_of(&self, e: usize) -> impl Iterator<Item = (usize, bool)> + '_ {
-        let as_j = &self.slots[self.slot_start[e] as usize..self.slot_start[e + 1] as usize];
-        let own = self.pair_start[e] as usize..self.pair_start[e + 1] as usize;
+        let range = |start: &[u32]| match (start.get(e), start.get(e + 1)) {
+            (Some(&a), Some(&b)) => a as usize..b as usize,
+            _ => 0..0,
+        };
+        let as_j = &self.slots[range(&self.slot_start)];
+        let own = range(&self.pair_start);
         as_j.iter()
             .map(|&k| (k as usize, false))
             .chain(own.map(|k| (k, true)))

@@ -103,3 +103,22 @@ fn a_calibration_state_of_the_wrong_dimension_is_refused() {
     bad.cma.as_mut().unwrap().sigma = f64::NAN;
     assert!(bad.check(&plan).unwrap_err().contains("not finite"));
 }
+
+/// Found by fuzz/ (target `robot`): the `wheel_leg` robot with a chassis of 5.3 m rather than
+/// 0.3 m took 11 s in the target, because the check of each link's lining measured every point
+/// of its outline against every circle (time growing with the square of the link's length: a
+/// 40 m link took about a minute before its refusal). The check now looks at the circles near
+/// each point; the oversized robot is refused at once, naming `robot.x`.
+#[test]
+fn a_robot_with_a_very_long_link_is_refused_at_once() {
+    use regolith_io::scenario::Scenario;
+    let base = Scenario::builtin("wheel_leg", &[]).unwrap().to_toml();
+    let long = base.replacen("length = 0.3", "length = 40.0", 1);
+    assert_ne!(long, base, "the chassis' length is in the resolved file");
+    let start = std::time::Instant::now();
+    let e = Scenario::from_toml(&long, "long.toml", &[]).unwrap_err();
+    let took = start.elapsed().as_secs_f64();
+    assert!(e.to_string().contains("robot.x"), "{e}");
+    assert!(e.to_string().contains("must start inside the bed"), "{e}");
+    assert!(took < 10.0, "refused in {took:.1} s");
+}

@@ -245,6 +245,7 @@ pub fn boundary_distance(outline: &[[f64; 2]], p: [f64; 2]) -> f64 {
 /// `tol` (at least 8 points an edge), each circle at 90 points of its boundary.
 pub fn coverage(circles: &[BodyCircle], outline: &[[f64; 2]], tol: f64) -> (f64, f64) {
     let n = outline.len();
+    let rims = RimIndex::new(circles);
     let mut gap = 0.0f64;
     for k in 0..n {
         let a = outline[k];
@@ -254,12 +255,7 @@ pub fn coverage(circles: &[BodyCircle], outline: &[[f64; 2]], tol: f64) -> (f64,
         for q in 0..m {
             let s = q as f64 / m as f64;
             let p = [a[0] + s * (b[0] - a[0]), a[1] + s * (b[1] - a[1])];
-            let d = circles
-                .iter()
-                .map(|c| norm(sub(p, c.local)) - c.radius)
-                .fold(f64::INFINITY, f64::min)
-                .max(0.0);
-            gap = gap.max(d);
+            gap = gap.max(rims.nearest(p).max(0.0));
         }
     }
     let mut over = 0.0f64;
@@ -276,6 +272,98 @@ pub fn coverage(circles: &[BodyCircle], outline: &[[f64; 2]], tol: f64) -> (f64,
         }
     }
     (gap, over)
+}
+
+/// Circles bucketed on a square grid, so that the distance from a point to the nearest rim
+/// looks at the circles near the point, not at all of them: a long link's outline has as many
+/// sample points as circles per length, and a scan of every circle for each point took minutes.
+struct RimIndex<'a> {
+    circles: &'a [BodyCircle],
+    /// Side of a cell [m].
+    cell: f64,
+    /// Largest radius [m].
+    rmax: f64,
+    /// Circles by cell.
+    cells: std::collections::HashMap<(i64, i64), Vec<usize>>,
+    /// Lowest and highest cell indices along x and y.
+    span: [[i64; 2]; 2],
+}
+
+impl<'a> RimIndex<'a> {
+    fn new(circles: &'a [BodyCircle]) -> Self {
+        let rmax = circles.iter().map(|c| c.radius).fold(0.0f64, f64::max);
+        let mut index = RimIndex {
+            circles,
+            cell: if rmax > 0.0 { 2.0 * rmax } else { 1.0 },
+            rmax,
+            cells: Default::default(),
+            span: [[i64::MAX, i64::MIN]; 2],
+        };
+        for (k, c) in circles.iter().enumerate() {
+            let at = index.cell_of(c.local);
+            for (s, v) in index.span.iter_mut().zip([at.0, at.1]) {
+                *s = [s[0].min(v), s[1].max(v)];
+            }
+            index.cells.entry(at).or_default().push(k);
+        }
+        index
+    }
+
+    fn cell_of(&self, p: [f64; 2]) -> (i64, i64) {
+        let f = |x: f64| (x / self.cell).floor() as i64;
+        (f(p[0]), f(p[1]))
+    }
+
+    /// Smallest `|p - centre| - radius` over the circles (infinite without circles): the same
+    /// minimum as a scan of every circle, taken over rings of cells around `p`'s cell until no
+    /// farther ring can hold a nearer rim; a scan of every circle where the rings would visit
+    /// more cells than there are circles (a point far from all of them).
+    fn nearest(&self, p: [f64; 2]) -> f64 {
+        let scan = || {
+            self.circles
+                .iter()
+                .map(|c| norm(sub(p, c.local)) - c.radius)
+                .fold(f64::INFINITY, f64::min)
+        };
+        let (cx, cy) = self.cell_of(p);
+        let [[x0, x1], [y0, y1]] = self.span;
+        let reach = [cx.saturating_sub(x0), x1.saturating_sub(cx)]
+            .into_iter()
+            .chain([cy.saturating_sub(y0), y1.saturating_sub(cy)])
+            .fold(0i64, |a, d| a.max(d.saturating_abs()));
+        let mut best = f64::INFINITY;
+        let mut visited = 0usize;
+        for ring in 0..=reach {
+            // A circle centred in ring `ring` is at least `ring - 1` cells from `p`.
+            if (ring - 1) as f64 * self.cell - self.rmax > best {
+                return best;
+            }
+            visited += (8 * ring).max(1) as usize;
+            if visited > self.circles.len() {
+                return scan();
+            }
+            for at in ring_cells(cx, cy, ring) {
+                for &k in self.cells.get(&at).into_iter().flatten() {
+                    let c = &self.circles[k];
+                    best = best.min(norm(sub(p, c.local)) - c.radius);
+                }
+            }
+        }
+        best
+    }
+}
+
+/// The cells at Chebyshev distance `ring` from cell `(cx, cy)`, each once.
+fn ring_cells(cx: i64, cy: i64, ring: i64) -> impl Iterator<Item = (i64, i64)> {
+    let at = move |i: i64, j: i64| (cx.wrapping_add(i), cy.wrapping_add(j));
+    let side = (-ring..=ring).flat_map(move |d| [at(d, -ring), at(d, ring)]);
+    let ends = (1 - ring..ring).flat_map(move |d| [at(-ring, d), at(ring, d)]);
+    let all: Vec<(i64, i64)> = if ring == 0 {
+        vec![(cx, cy)]
+    } else {
+        side.chain(ends).collect()
+    };
+    all.into_iter()
 }
 
 /// The outline in counter-clockwise order.
@@ -446,6 +534,40 @@ mod tests {
         let mut rev = r.to_vec();
         rev.reverse();
         assert_eq!(area_properties(&rev).area, p.area);
+    }
+
+    #[test]
+    fn nearest_rim_is_the_minimum_over_every_circle() {
+        // A long bar's lining, circles of two radii, and points on, inside, beside and far
+        // from it: the bucketed search gives the scan's minimum, bit for bit.
+        let bar = [[0.0, 0.0], [3.0, 0.0], [3.0, 0.02], [0.0, 0.02]];
+        let mut circles = line_outline("bar", &bar, 0.002, 5e-4).unwrap();
+        circles.push(BodyCircle {
+            local: [1.5, 0.5],
+            radius: 0.05,
+        });
+        let index = RimIndex::new(&circles);
+        let scan = |p: [f64; 2]| {
+            circles
+                .iter()
+                .map(|c| norm(sub(p, c.local)) - c.radius)
+                .fold(f64::INFINITY, f64::min)
+        };
+        let mut seed = 12345u64;
+        let mut next = || {
+            seed = seed
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (seed >> 11) as f64 / (1u64 << 53) as f64
+        };
+        for _ in 0..2000 {
+            let p = [next() * 4.0 - 0.5, next() * 2.0 - 1.0];
+            assert_eq!(index.nearest(p).to_bits(), scan(p).to_bits(), "{p:?}");
+        }
+        for p in [[0.0, 0.0], [3.0, 0.02], [1e6, -1e6], [-1e300, 1e300]] {
+            assert_eq!(index.nearest(p).to_bits(), scan(p).to_bits(), "{p:?}");
+        }
+        assert_eq!(RimIndex::new(&[]).nearest([0.0, 0.0]), f64::INFINITY);
     }
 
     #[test]
