@@ -10,6 +10,7 @@ fn legged() -> World {
         dt: 1e-5,
         gravity: [0.0, 0.0],
         material: Material {
+            pairs: None,
             model: Model::Linear(Linear {
                 kn: 1e4,
                 kt: 500.0,

@@ -193,6 +193,7 @@ mod tests {
             dt: 1e-5,
             gravity: [0.0, -G],
             material: Material {
+                pairs: None,
                 model: Model::Linear(Linear {
                     kn: KN,
                     kt: 500.0,

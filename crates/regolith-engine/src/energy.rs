@@ -18,8 +18,8 @@
 //! reads the state, so positions and forces are bit-identical with tracking on or off.
 
 use crate::bodies::{Body, Dof};
-use crate::contact::Friction;
-use crate::contact::{ContactKinematics, ContactLaw, Model, Rolling};
+use crate::contact::pairs::{pair_type, PairCoefficients, PairMaterials, PairTable, GRAIN_WALL};
+use crate::contact::{ContactKinematics, ContactLaw, LawVisitor, Rolling};
 use crate::grains::{ElementClass, Grains};
 use crate::neighbor::{PairList, WallContacts};
 use crate::team;
@@ -345,17 +345,24 @@ impl World {
 
     /// Elastic energy of the present contacts, from their overlaps and springs.
     fn elastic_now(&self) -> f64 {
-        match self.material.model {
-            Model::Linear(l) => self.elastic_now_with(&l),
-            Model::HertzMindlin(h) => self.elastic_now_with(&h),
-        }
+        self.material.model.visit(ElasticNow(self))
     }
 
-    fn elastic_now_with<L: ContactLaw>(&self, law: &L) -> f64 {
+    /// The law and friction of each pair type, with the world's law as the type `L` (the
+    /// single law for every type when the material has no per-pair table).
+    fn pair_table<L: ContactLaw>(&self, law: L) -> PairTable<L> {
+        let m = &self.material;
+        let pairs = m
+            .pairs
+            .unwrap_or_else(|| PairMaterials::uniform(m.model, m.friction));
+        PairTable::new(law, &pairs)
+    }
+
+    fn elastic_now_with<L: ContactLaw>(&self, table: &PairTable<L>) -> f64 {
         let g = &self.grains;
         let p = &self.neighbors.pairs;
         if p.slot_start.len() != g.len() + 1 {
-            return self.elastic_unlisted(law);
+            return self.elastic_unlisted(table);
         }
         let roll = self.material.rolling;
         let mut e = 0.0;
@@ -367,16 +374,18 @@ impl World {
             if d > 0.0 {
                 let reff = g.radius[i] * g.radius[j] / rsum;
                 let th = p.spring_r.get(k).copied().unwrap_or(0.0);
-                e += spring_energy(law, &roll, d, reff, p.spring_t[k], th);
+                let law = table.law(p.kind[k]);
+                e += spring_energy(&law, &roll, d, reff, p.spring_t[k], th);
             }
         }
         let wc = &self.neighbors.walls;
+        let law = table.law(GRAIN_WALL);
         for k in 0..wc.grain.len() {
             let (e_i, w) = (wc.grain[k] as usize, &self.walls[wc.wall[k] as usize]);
             let r = g.radius[e_i];
             let d = r - w.distance([g.x[e_i], g.y[e_i]]);
             if w.active && d > 0.0 {
-                e += spring_energy(law, &roll, d, r, wc.spring_t[k], wc.spring_r[k]);
+                e += spring_energy(&law, &roll, d, r, wc.spring_t[k], wc.spring_r[k]);
             }
         }
         e
@@ -385,8 +394,10 @@ impl World {
     /// Before the first step there are no neighbour lists (nor springs): the normal energy of
     /// every overlap, element by element (once, O(n^2)), so that a budget started on
     /// overlapping grains starts from their energy.
-    fn elastic_unlisted<L: ContactLaw>(&self, law: &L) -> f64 {
+    fn elastic_unlisted<L: ContactLaw>(&self, table: &PairTable<L>) -> f64 {
         let g = &self.grains;
+        let split = self.size_split();
+        let wall_law = table.law(GRAIN_WALL);
         let mut e = 0.0;
         // The pairs the neighbour search lists (neighbor.rs): anything with a grain, and a
         // moving body's circles with wall circles; walls touch grains and moving bodies.
@@ -401,12 +412,15 @@ impl World {
                 let (dx, dy) = (g.x[i] - g.x[j], g.y[i] - g.y[j]);
                 let rsum = g.radius[i] + g.radius[j];
                 let d = rsum - (dx * dx + dy * dy).sqrt();
-                e += law.elastic_energy(d, g.radius[i] * g.radius[j] / rsum);
+                let kind = pair_type(g.class[i], g.radius[i], g.class[j], g.radius[j], split);
+                e += table
+                    .law(kind)
+                    .elastic_energy(d, g.radius[i] * g.radius[j] / rsum);
             }
             if i < g.n_free || moving(i) {
                 for w in self.walls.iter().filter(|w| w.active) {
                     let d = g.radius[i] - w.distance([g.x[i], g.y[i]]);
-                    e += law.elastic_energy(d, g.radius[i]);
+                    e += wall_law.elastic_energy(d, g.radius[i]);
                 }
             }
         }
@@ -450,30 +464,32 @@ impl World {
         let Some(mut t) = self.energy.take() else {
             return;
         };
-        let roll = self.material.rolling.enabled();
-        match self.material.model {
-            Model::Linear(l) => self.account_law(&mut t, l, roll),
-            Model::HertzMindlin(h) => self.account_law(&mut t, h, roll),
-        }
+        self.material.model.visit(Account(self, &mut t));
         self.energy = Some(t);
     }
 
-    fn account_law<L: ContactLaw>(&self, t: &mut Tracker, law: L, roll: bool) {
-        match (roll, law.relative_damping()) {
-            (false, false) => self.account::<L, false, false>(t, &law),
-            (false, true) => self.account::<L, false, true>(t, &law),
-            (true, false) => self.account::<L, true, false>(t, &law),
-            (true, true) => self.account::<L, true, true>(t, &law),
+    /// Books the step with the kernel's specialisation (rolling on/off, damping kind).
+    fn account_law<L: ContactLaw>(&self, t: &mut Tracker, law: L) {
+        let table = self.pair_table(law);
+        let roll = self.material.rolling.enabled();
+        match (roll, self.material.relative_damping()) {
+            (false, false) => self.account::<L, false, false>(t, &table),
+            (false, true) => self.account::<L, false, true>(t, &table),
+            (true, false) => self.account::<L, true, false>(t, &table),
+            (true, true) => self.account::<L, true, true>(t, &table),
         }
     }
 
-    fn account<L: ContactLaw, const ROLL: bool, const REL: bool>(&self, t: &mut Tracker, law: &L) {
+    fn account<L: ContactLaw, const ROLL: bool, const REL: bool>(
+        &self,
+        t: &mut Tracker,
+        table: &PairTable<L>,
+    ) {
         let pass = Pass {
             g: &self.grains,
             t,
             dt: self.dt,
             rolling: self.material.rolling,
-            friction: self.material.friction,
         };
         let (pairs, wc, walls) = (
             &self.neighbors.pairs,
@@ -488,10 +504,10 @@ impl World {
         };
         let total = |parts: Vec<Part>| parts.into_iter().fold(Part::default(), Part::add);
         let a = total(team::map_items(chunks(pairs.i.len()), |r| {
-            pass.pairs::<L, ROLL, REL>(law, pairs, r)
+            pass.pairs::<L, ROLL, REL>(table, pairs, r)
         }));
         let b = total(team::map_items(chunks(wc.grain.len()), |r| {
-            pass.walls::<L, ROLL, REL>(law, wc, walls, r)
+            pass.walls::<L, ROLL, REL>(table, wc, walls, r)
         }));
         let (drives, loads) = self.account_bodies(t);
         let sum = a.add(b);
@@ -572,28 +588,22 @@ struct Pass<'a> {
     t: &'a Tracker,
     dt: f64,
     rolling: Rolling,
-    friction: Friction,
 }
 
 impl Pass<'_> {
     /// Element pairs `range`, with the same kinematics as the kernel (kernel::block).
     fn pairs<L: ContactLaw, const ROLL: bool, const REL: bool>(
         &self,
-        law: &L,
+        table: &PairTable<L>,
         p: &PairList,
         range: std::ops::Range<usize>,
     ) -> Part {
-        let Pass {
-            g,
-            t,
-            dt,
-            rolling,
-            friction,
-        } = *self;
+        let Pass { g, t, dt, rolling } = *self;
         let mid = |a: f64, b: f64| 0.5 * (a + b);
         let (mut damping, mut lost, mut elastic, mut mismatched) = (0.0, 0.0, 0.0, 0u64);
         for k in range {
             let (i, j) = (p.i[k] as usize, p.j[k] as usize);
+            let (law, mu) = (&table.law(p.kind[k]), table.mu(p.kind[k]));
             let (ri, rj) = (g.radius[i], g.radius[j]);
             let rsum = ri + rj;
             let reff = ri * rj / rsum;
@@ -607,11 +617,6 @@ impl Pass<'_> {
                 continue;
             }
             let inv = 1.0 / if dist > 1e-300 { dist } else { 1e-300 };
-            let mu = match p.kind[k] {
-                0 => friction.grain,
-                1 => friction.wall,
-                _ => friction.body,
-            };
             let ims = g.inv_mass[i] + g.inv_mass[j];
             let kin = ContactKinematics {
                 n_hat: [dx * inv, dy * inv],
@@ -657,22 +662,16 @@ impl Pass<'_> {
     /// Grain-wall contacts `range`, as in kernel::reduce_and_advance.
     fn walls<L: ContactLaw, const ROLL: bool, const REL: bool>(
         &self,
-        law: &L,
+        table: &PairTable<L>,
         wc: &WallContacts,
         walls: &[Wall],
         range: std::ops::Range<usize>,
     ) -> Part {
-        let Pass {
-            g,
-            t,
-            dt,
-            rolling,
-            friction,
-        } = *self;
+        let Pass { g, t, dt, rolling } = *self;
         let mid = |a: f64, b: f64| 0.5 * (a + b);
         let (mut damping, mut lost, mut drives, mut elastic, mut mismatched) =
             (0.0, 0.0, 0.0, 0.0, 0u64);
-        let wall_mu = friction.wall;
+        let (law, wall_mu) = (&table.law(GRAIN_WALL), table.mu(GRAIN_WALL));
         for k in range {
             let e = wc.grain[k] as usize;
             let wi = wc.wall[k] as usize;
@@ -796,4 +795,24 @@ fn body_energy(b: &Body, g: [f64; 2]) -> (f64, f64, f64) {
         0.0
     };
     (k, r, pe)
+}
+
+/// [`World::elastic_now`] with the world's law as a type.
+struct ElasticNow<'w>(&'w World);
+
+impl LawVisitor for ElasticNow<'_> {
+    type Output = f64;
+    fn visit<L: ContactLaw>(self, law: L) -> f64 {
+        self.0.elastic_now_with(&self.0.pair_table(law))
+    }
+}
+
+/// [`World::account_law`] with the world's law as a type.
+struct Account<'w, 't>(&'w World, &'t mut Tracker);
+
+impl LawVisitor for Account<'_, '_> {
+    type Output = ();
+    fn visit<L: ContactLaw>(self, law: L) {
+        self.0.account_law(self.1, law)
+    }
 }

@@ -4,7 +4,8 @@
 //! list. Neither phase depends on how rayon splits the work, so results are bit-identical for
 //! any thread count. Both run on the stepping thread's [`team`].
 
-use crate::contact::{contact_force, ContactKinematics, ContactLaw, Friction, Rolling};
+use crate::contact::pairs::{PairCoefficients, GRAIN_WALL};
+use crate::contact::{contact_force, ContactKinematics, ContactLaw, Rolling};
 use crate::grains::Grains;
 use crate::neighbor::{split_at_bounds, Motion, PairList, WallContacts};
 use crate::team;
@@ -87,11 +88,12 @@ impl<'a> PairChunk<'a> {
     }
 }
 
-/// Phase 1: forces of all pairs into `p.force` (and `p.roll`), updating the springs. Pairs that do not touch get zero force and their history is cleared.
-pub fn pair_forces<L: ContactLaw, const ROLL: bool, const REL: bool>(
-    law: &L,
+/// Phase 1: forces of all pairs into `p.force` (and `p.roll`), updating the springs. Pairs
+/// that do not touch get zero force and their history is cleared. Each pair's law and friction
+/// are those of its type (`p.kind`) in `coef`.
+pub fn pair_forces<L: ContactLaw, C: PairCoefficients<L>, const ROLL: bool, const REL: bool>(
+    coef: &C,
     rolling: &Rolling,
-    friction: &Friction,
     dt: f64,
     g: &Grains,
     p: &mut PairList,
@@ -103,7 +105,7 @@ pub fn pair_forces<L: ContactLaw, const ROLL: bool, const REL: bool>(
             while c.len() > 0 {
                 let n = c.len().min(BLOCK);
                 let (head, tail) = c.split(n);
-                block::<L, ROLL, REL>(law, rolling, friction, dt, g, head, scratch);
+                block::<L, C, ROLL, REL>(coef, rolling, dt, g, head, scratch);
                 c = tail;
             }
         })
@@ -159,10 +161,9 @@ impl Default for Gathered {
 }
 
 #[inline(always)]
-fn block<L: ContactLaw, const ROLL: bool, const REL: bool>(
-    law: &L,
+fn block<L: ContactLaw, C: PairCoefficients<L>, const ROLL: bool, const REL: bool>(
+    coef: &C,
     rolling: &Rolling,
-    friction: &Friction,
     dt: f64,
     g: &Grains,
     c: PairChunk,
@@ -218,11 +219,8 @@ fn block<L: ContactLaw, const ROLL: bool, const REL: bool>(
         let rsum = ri[q] + rj[q];
         let touching = dist < rsum;
         let inv = 1.0 / if dist > 1e-300 { dist } else { 1e-300 };
-        let mu = match kind[q] {
-            0 => friction.grain,
-            1 => friction.wall,
-            _ => friction.body,
-        };
+        let law = coef.law(kind[q]);
+        let mu = coef.mu(kind[q]);
         let k = ContactKinematics {
             n_hat: [dx[q] * inv, dy[q] * inv],
             overlap: rsum - dist,
@@ -237,7 +235,7 @@ fn block<L: ContactLaw, const ROLL: bool, const REL: bool>(
         };
         let mut s_t = st[q];
         let mut s_r = sr[q];
-        let f = contact_force::<L, ROLL, REL>(law, rolling, &k, dt, &mut s_t, &mut s_r);
+        let f = contact_force::<L, ROLL, REL>(&law, rolling, &k, dt, &mut s_t, &mut s_r);
         st[q] = if touching { s_t } else { 0.0 };
         fx[q] = if touching { f.force[0] } else { 0.0 };
         fy[q] = if touching { f.force[1] } else { 0.0 };
@@ -289,15 +287,19 @@ const ELEMENT_CHUNK: usize = 512;
 /// free grains moved since the last neighbour build. One parallel region per step instead of
 /// four.
 #[allow(clippy::too_many_arguments)]
-pub(crate) fn reduce_and_advance<L: ContactLaw, const ROLL: bool, const REL: bool>(
-    law: &L,
+pub(crate) fn reduce_and_advance<
+    L: ContactLaw,
+    C: PairCoefficients<L>,
+    const ROLL: bool,
+    const REL: bool,
+>(
+    coef: &C,
     rolling: &Rolling,
     dt: f64,
     g: &mut Grains,
     p: &PairList,
     wc: &mut WallContacts,
     walls: &[Wall],
-    wall_mu: f64,
     reference: (&[f64], &[f64]),
     adv: Advance,
 ) -> Motion {
@@ -355,6 +357,7 @@ pub(crate) fn reduce_and_advance<L: ContactLaw, const ROLL: bool, const REL: boo
     let (slot_start, pair_start) = (&p.slot_start[..], &p.pair_start[..]);
     let n_pairs = p_force.len();
     assert!(!ROLL || p_roll.len() == n_pairs);
+    let (wall_law, wall_mu) = (coef.law(GRAIN_WALL), coef.mu(GRAIN_WALL));
     let process = |c: &mut ElementChunk| -> Motion {
         for local in 0..c.x.len() {
             let e = c.first + local;
@@ -424,7 +427,7 @@ pub(crate) fn reduce_and_advance<L: ContactLaw, const ROLL: bool, const REL: boo
                         mu: wall_mu,
                     };
                     let f = contact_force::<L, ROLL, REL>(
-                        law,
+                        &wall_law,
                         rolling,
                         &kin,
                         dt,

@@ -21,6 +21,7 @@
 //!
 //! // The soil of the thesis' Table 3.2: linear spring-dashpot law.
 //! let material = Material {
+//!     pairs: None,
 //!     model: Model::Linear(Linear { kn: 1e4, kt: 500.0, damping: Damping::absolute(8.97, 2.01) }),
 //!     friction: Friction { grain: 0.75, wall: 0.75, body: 0.5 },
 //!     rolling: Rolling::NONE,
@@ -55,6 +56,7 @@
 //! use regolith_engine::WorldConfig;
 //!
 //! let material = Material {
+//!     pairs: None,
 //!     model: Model::Linear(Linear { kn: 1e4, kt: 500.0, damping: Damping::absolute(8.97, 2.01) }),
 //!     friction: Friction { grain: 0.75, wall: 0.75, body: 0.5 },
 //!     rolling: Rolling::NONE,

@@ -8,7 +8,7 @@
 //! rows are placed at offsets fixed by the counts; each element's pairs as j come from a
 //! counting sort by j read in pair order. So nothing depends on thread count.
 
-use crate::contact::Friction;
+use crate::contact::pairs::pair_type;
 use crate::grains::{ElementClass, Grains};
 use crate::team;
 use crate::walls::Wall;
@@ -23,7 +23,8 @@ pub struct PairList {
     pub j: Vec<u32>,
     /// Per element e, the first pair whose `i` is e (len = elements + 1).
     pub pair_start: Vec<u32>,
-    /// Friction class of each pair: 0 grain-grain, 1 grain-wall, 2 grain-body.
+    /// Pair type of each pair ([`crate::contact::pairs`]): 0 grain-grain, 1 grain-wall,
+    /// 2 grain-body, 3 small-large, 4 large-large.
     pub kind: Vec<u8>,
     /// Tangential spring along the current tangent \[m\] (symmetric in i and j).
     pub spring_t: Vec<f64>,
@@ -168,6 +169,9 @@ pub struct Neighbors {
     pub pairs: PairList,
     /// Grain-wall contacts.
     pub walls: WallContacts,
+    /// Grains of radius below this are small in the pair types, the others large (infinite:
+    /// no size classes) \[m\].
+    pub(crate) size_split: f64,
     /// Element positions at the last build (x) [m].
     pub(crate) x_ref: Vec<f64>,
     /// Element positions at the last build (y) [m].
@@ -500,6 +504,7 @@ impl Neighbors {
             rebuilds: 0,
             pairs: PairList::default(),
             walls: WallContacts::default(),
+            size_split: f64::INFINITY,
             x_ref: Vec::new(),
             y_ref: Vec::new(),
             grid: Grid::default(),
@@ -591,7 +596,7 @@ impl Neighbors {
         rows: &mut Rows,
     ) {
         let grid = &self.grid;
-        let skin = self.skin;
+        let (skin, split) = (self.skin, self.size_split);
         rows.clear();
         for i in range {
             let (cx, cy, _) = grid.cell(g.x[i], g.y[i]);
@@ -660,8 +665,9 @@ impl Neighbors {
                 }
             }
             for q in start..rows.j.len() {
+                let j = rows.j[q] as usize;
                 rows.kind
-                    .push(Friction::kind(class_i, g.class[rows.j[q] as usize]));
+                    .push(pair_type(class_i, ri, g.class[j], g.radius[j], split));
             }
             rows.pair_count.push((rows.j.len() - start) as u32);
 

@@ -731,6 +731,7 @@ impl World {
         }
         self.multibody.load_state(r)?;
         r.tag("end of world")?;
+        self.neighbors.size_split = self.size_split();
         Ok(())
     }
 }

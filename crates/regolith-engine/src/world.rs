@@ -5,6 +5,7 @@
 //! stage calls.
 
 use crate::bodies::{Body, BodyId};
+use crate::contact::pairs::{OneLaw, PairCoefficients, PairMaterials, PairTable};
 use crate::contact::{ContactLaw, Friction, LawVisitor, Model, Rolling};
 use crate::grains::{ElementClass, Grain, Grains};
 use crate::integrate::Integrator;
@@ -13,7 +14,8 @@ use crate::neighbor::{Motion, Neighbors};
 use crate::walls::Wall;
 
 /// Contact material shared by all elements (Table 3.2: wall and wheel elements share the
-/// grains' stiffness and damping; only friction differs per pair of classes).
+/// grains' stiffness and damping; only friction differs per pair of classes), or, with
+/// `pairs`, a law and friction per pair type ([`crate::contact::pairs`]).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Material {
     /// Contact law.
@@ -22,6 +24,28 @@ pub struct Material {
     pub friction: Friction,
     /// Rolling resistance.
     pub rolling: Rolling,
+    /// Law and friction per pair type, replacing `model` and `friction` where set (`None`:
+    /// every pair takes `model`, friction by class). Set it before the first step: pair
+    /// types are fixed when the neighbour list is built.
+    pub pairs: Option<PairMaterials>,
+}
+
+impl Material {
+    /// The material with one law and friction by class.
+    pub fn single(model: Model, friction: Friction, rolling: Rolling) -> Self {
+        Material {
+            model,
+            friction,
+            rolling,
+            pairs: None,
+        }
+    }
+
+    /// Whether some contact's damping has a restitution-derived part.
+    pub fn relative_damping(&self) -> bool {
+        self.model.damping().is_relative()
+            || self.pairs.as_ref().is_some_and(|p| p.relative_damping())
+    }
 }
 
 /// Something that sets body inputs once per step, after forces and before integration
@@ -326,6 +350,15 @@ impl World {
             .fold(f64::INFINITY, f64::min)
     }
 
+    /// The radius splitting small from large grains in the pair types (infinite: no size
+    /// classes), from the material's per-pair table and the free grains' radii \[m\].
+    pub(crate) fn size_split(&self) -> f64 {
+        let radii = &self.grains.radius[..self.grains.n_free];
+        self.material
+            .pairs
+            .map_or(f64::INFINITY, |p| p.split_radius(radii))
+    }
+
     /// Number of free grains.
     pub fn grain_count(&self) -> usize {
         self.grains.n_free
@@ -359,6 +392,7 @@ impl World {
             y0 = y0.min(p[1]);
             y1 = y1.max(p[1]);
         }
+        self.neighbors.size_split = self.size_split();
         let span = (x1 - x0).max(y1 - y0).max(0.1);
         self.domain = [
             x0 - 2.0 * span,
@@ -549,47 +583,58 @@ impl World {
         })
     }
 
-    /// Picks the kernel specialised for rolling on/off and damping kind, so that unused terms
-    /// cost nothing in the hot loop.
+    /// Picks the kernel specialised for the per-pair table, rolling on/off and damping kind,
+    /// so that unused terms cost nothing in the hot loop.
     fn forces_for_law<L: ContactLaw>(&mut self, law: L, roll: bool, integrate: bool) -> Motion {
-        match (roll, law.relative_damping()) {
-            (false, false) => self.forces_with::<L, false, false>(law, integrate),
-            (false, true) => self.forces_with::<L, false, true>(law, integrate),
-            (true, false) => self.forces_with::<L, true, false>(law, integrate),
-            (true, true) => self.forces_with::<L, true, true>(law, integrate),
+        let rel = self.material.relative_damping();
+        match self.material.pairs {
+            None => {
+                let one = OneLaw {
+                    law,
+                    friction: self.material.friction,
+                };
+                self.forces_flags(&one, roll, rel, integrate)
+            }
+            Some(pairs) => self.forces_flags(&PairTable::new(law, &pairs), roll, rel, integrate),
         }
     }
 
-    fn forces_with<L: ContactLaw, const ROLL: bool, const REL: bool>(
+    fn forces_flags<L: ContactLaw, C: PairCoefficients<L>>(
         &mut self,
-        law: L,
+        coef: &C,
+        roll: bool,
+        rel: bool,
+        integrate: bool,
+    ) -> Motion {
+        match (roll, rel) {
+            (false, false) => self.forces_with::<L, C, false, false>(coef, integrate),
+            (false, true) => self.forces_with::<L, C, false, true>(coef, integrate),
+            (true, false) => self.forces_with::<L, C, true, false>(coef, integrate),
+            (true, true) => self.forces_with::<L, C, true, true>(coef, integrate),
+        }
+    }
+
+    fn forces_with<L: ContactLaw, C: PairCoefficients<L>, const ROLL: bool, const REL: bool>(
+        &mut self,
+        coef: &C,
         integrate: bool,
     ) -> Motion {
         let dt = self.dt;
         let rolling = self.material.rolling;
         let nb = &mut self.neighbors;
-        let friction = self.material.friction;
-        kernel::pair_forces::<L, ROLL, REL>(
-            &law,
-            &rolling,
-            &friction,
-            dt,
-            &self.grains,
-            &mut nb.pairs,
-        );
+        kernel::pair_forces::<L, C, ROLL, REL>(coef, &rolling, dt, &self.grains, &mut nb.pairs);
         let adv = kernel::Advance {
             integrate,
             gravity: self.gravity,
         };
-        let moved = kernel::reduce_and_advance::<L, ROLL, REL>(
-            &law,
+        let moved = kernel::reduce_and_advance::<L, C, ROLL, REL>(
+            coef,
             &rolling,
             dt,
             &mut self.grains,
             &nb.pairs,
             &mut nb.walls,
             &self.walls,
-            self.material.friction.wall,
             (&nb.x_ref, &nb.y_ref),
             adv,
         );

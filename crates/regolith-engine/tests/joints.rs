@@ -15,6 +15,7 @@ fn world(dt: f64, g: f64) -> World {
         dt,
         gravity: [0.0, -g],
         material: Material {
+            pairs: None,
             model: Model::Linear(Linear {
                 kn: 1e4,
                 kt: 500.0,

@@ -121,6 +121,7 @@ impl Default for ColumnParams {
                     body: 0.5,
                 },
                 rolling_friction: 0.2,
+                pairs: Default::default(),
             },
             integrator: IntegratorParams::symplectic_euler(2e-5),
             settle_time: None,

@@ -35,6 +35,7 @@ pub mod filter;
 pub mod material;
 pub mod observe;
 pub mod outline;
+pub mod pair_materials;
 pub mod params;
 pub mod pendulum;
 pub mod phased;

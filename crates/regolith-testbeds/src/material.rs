@@ -3,8 +3,9 @@
 //! checks and the engine material they give. Each bed embeds these structs with its own
 //! defaults (rubber disks, nylon, glass: derived in the beds' modules).
 
+use crate::pair_materials::PairOverrides;
 use crate::params::{self, ContactModel, IntegratorKind, ParamError};
-use regolith_engine::contact::{Damping, Friction, Rolling};
+use regolith_engine::contact::{Friction, LawParams, Rolling};
 use regolith_engine::world::Material;
 
 /// Contact material of a bed's grains (keys `material.{density, model, kn, kt, young,
@@ -24,27 +25,27 @@ pub struct MaterialParams {
     /// `material.poisson` Poisson's ratio of the Hertz-Mindlin law.
     pub poisson: f64,
     /// `material.restitution` of a head-on grain collision (damping derived for the law as
-    /// implemented, [`Damping::from_restitution`]).
+    /// implemented, [`regolith_engine::contact::ContactLaw::damping_for_restitution`]).
     pub restitution: f64,
     /// Friction grain-grain (`material.friction`), grain-wall (`walls.friction`) and
     /// grain-body (`material.body_friction`).
     pub friction: Friction,
     /// `material.rolling_friction` mu_r (0: none, the pendulum's and projectile's).
     pub rolling_friction: f64,
+    /// `[material.pair.<pair>]` tables (none: one law for every pair).
+    pub pairs: PairOverrides,
 }
 
 impl MaterialParams {
     /// The engine's contact material: the law with damping for the restitution; rolling
     /// resistance of the default stiffness when `rolling_friction` > 0.
     pub fn material(&self) -> Material {
+        let friction = self.friction;
         Material {
-            model: self.model.law(
-                self.kn,
-                self.kt,
-                self.young,
-                self.poisson,
-                Damping::from_restitution(self.restitution),
-            ),
+            pairs: self
+                .pairs
+                .resolve(self.model, &self.law_params(), friction),
+            model: self.model.law(&self.law_params()),
             friction: self.friction,
             rolling: if self.rolling_friction > 0.0 {
                 Rolling::with_default_stiffness(self.rolling_friction, self.kn)
@@ -52,6 +53,17 @@ impl MaterialParams {
                 Rolling::NONE
             },
         }
+    }
+
+    /// The law's values by key: the stiffnesses and moduli (each law reads its own) and the
+    /// damping from the restitution.
+    pub fn law_params(&self) -> LawParams {
+        LawParams::default()
+            .with("kn", self.kn)
+            .with("kt", self.kt)
+            .with("young", self.young)
+            .with("poisson", self.poisson)
+            .with("restitution", self.restitution)
     }
 
     /// Mass of a grain disk of radius `r` and `thickness` \[kg\].

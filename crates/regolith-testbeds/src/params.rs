@@ -202,6 +202,7 @@ pub fn number_text(v: f64) -> String {
 /// Table 3.2 soil contact material with the linear law.
 pub fn table_3_2_material() -> regolith_engine::Material {
     regolith_engine::Material {
+        pairs: None,
         model: regolith_engine::Model::Linear(regolith_engine::Linear {
             kn: 1.0e4,
             kt: 500.0,
@@ -281,24 +282,11 @@ impl ContactModel {
     pub const LINEAR: ContactModel =
         ContactModel(<regolith_engine::Linear as regolith_engine::contact::ContactLaw>::NAME);
 
-    /// The engine's contact law built from the material values it takes (linear: `kn`,
-    /// `kt`; Hertz-Mindlin: `young`, `poisson`, both elements of one material), with `damping`.
-    pub fn law(
-        self,
-        kn: f64,
-        kt: f64,
-        young: f64,
-        poisson: f64,
-        damping: regolith_engine::Damping,
-    ) -> regolith_engine::Model {
-        let params = regolith_engine::contact::LawParams {
-            kn,
-            kt,
-            young,
-            poisson,
-            damping,
-        };
-        regolith_engine::Model::from_name(self.0, &params).expect("a registered contact law")
+    /// The engine's contact law built from the material values by key (each law reads its
+    /// own keys, the damping from `restitution` or `cn`, `ct`; a key not given takes the law's
+    /// default).
+    pub fn law(self, params: &regolith_engine::contact::LawParams) -> regolith_engine::Model {
+        regolith_engine::Model::from_name(self.0, params).expect("a registered contact law")
     }
 }
 

@@ -90,6 +90,7 @@ pub fn polyurethane() -> MaterialParams {
             body: 0.5,
         },
         rolling_friction: 0.0,
+        pairs: Default::default(),
     }
 }
 

@@ -146,6 +146,7 @@ impl Default for ProjectileParams {
                     body: 0.3,
                 },
                 rolling_friction: 0.0,
+                pairs: Default::default(),
             },
             integrator: IntegratorParams::symplectic_euler(8e-7),
             settle_time: 0.005,

@@ -404,6 +404,7 @@ impl WheelParams {
     pub fn contact_material(&self) -> Material {
         let m = &self.material;
         Material {
+            pairs: None,
             model: Model::Linear(Linear {
                 kn: m.kn,
                 kt: m.kt,

@@ -16,6 +16,7 @@ const KN: f64 = 1.0e4;
 
 fn frictionless(damping: Damping) -> Material {
     Material {
+        pairs: None,
         model: Model::Linear(Linear {
             kn: KN,
             kt: 0.5 * KN,

@@ -110,6 +110,7 @@ fn linear(damping: Damping) -> Model {
 
 fn material(model: Model, mu: f64, rolling: Rolling) -> Material {
     Material {
+        pairs: None,
         model,
         friction: Friction {
             grain: mu,

@@ -2,7 +2,27 @@
 //! (seed Eq. 2.14-2.19): F_n = 4/3 E* sqrt(R* d) d, K_n = 2 E* sqrt(R* d), K_t = 8 G* sqrt(R* d).
 //! Damping uses the local stiffness: C = 2 xi sqrt(m_eff K(d)) when given by restitution.
 
-use super::{ContactLaw, Damping, LawParams, NormalResponse};
+use super::{ContactLaw, Damping, LawKey, LawParams, LawRange, NormalResponse};
+
+/// The keys of the Hertz-Mindlin law.
+const KEYS: &[LawKey] = &[
+    LawKey {
+        name: "young",
+        unit: "Pa",
+        default: 1e7,
+        range: LawRange::POSITIVE,
+        meaning: "Young's modulus (hertz_mindlin)",
+        source: "Eq. 2.19",
+    },
+    LawKey {
+        name: "poisson",
+        unit: "dimensionless",
+        default: 0.3,
+        range: LawRange::above_to(-1.0, 0.5),
+        meaning: "Poisson's ratio (hertz_mindlin)",
+        source: "Eq. 2.19",
+    },
+];
 
 /// Hertz-Mindlin contact between elements of one material.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -34,7 +54,7 @@ impl ContactLaw for HertzMindlin {
     }
 
     const NAME: &'static str = "hertz_mindlin";
-    const KEYS: &'static str = "young, poisson";
+    const KEYS: &'static [LawKey] = KEYS;
 
     #[inline(always)]
     fn normal<const REL: bool>(
@@ -80,7 +100,18 @@ impl ContactLaw for HertzMindlin {
         self.damping
     }
 
+    /// Tsuji-type damping on the local stiffness, C = 2 xi sqrt(m_eff K_n(d)), with the
+    /// damping ratio of the clamped oscillator for `e` (a rebound near `e` over the usual
+    /// impact speeds; the test beds' checks measure it).
+    fn damping_for_restitution(e: f64) -> Damping {
+        Damping::from_restitution(e)
+    }
+
     fn from_params(p: &LawParams) -> Self {
-        HertzMindlin::from_material(p.young, p.poisson, p.damping)
+        HertzMindlin::from_material(
+            p.value("young"),
+            p.value("poisson"),
+            p.damping(Self::damping_for_restitution),
+        )
     }
 }

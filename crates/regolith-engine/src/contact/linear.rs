@@ -1,7 +1,27 @@
 //! `linear`: the visco-elastic spring-dashpot law of the seed (Eq. 2.6-2.11), no tension:
 //! F_n = max(0, K_n d_n + C_n d_n'), tangential spring K_t with damping C_t.
 
-use super::{ContactLaw, Damping, LawParams, NormalResponse};
+use super::{ContactLaw, Damping, LawKey, LawParams, LawRange, NormalResponse};
+
+/// The keys of the linear law.
+const KEYS: &[LawKey] = &[
+    LawKey {
+        name: "kn",
+        unit: "N/m",
+        default: 1e4,
+        range: LawRange::POSITIVE,
+        meaning: "normal stiffness K_n (linear law; also sets the rolling stiffness)",
+        source: "Eq. 2.6",
+    },
+    LawKey {
+        name: "kt",
+        unit: "N/m",
+        default: 500.0,
+        range: LawRange::NON_NEGATIVE,
+        meaning: "tangential stiffness K_t (linear law)",
+        source: "Eq. 2.7",
+    },
+];
 
 /// Linear spring-dashpot contact.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -20,7 +40,7 @@ impl ContactLaw for Linear {
     }
 
     const NAME: &'static str = "linear";
-    const KEYS: &'static str = "kn, kt";
+    const KEYS: &'static [LawKey] = KEYS;
 
     #[inline(always)]
     fn normal<const REL: bool>(
@@ -60,11 +80,17 @@ impl ContactLaw for Linear {
         self.damping
     }
 
+    /// Eq. 2.9-2.10: C = 2 xi sqrt(m_eff K) with xi inverted for the clamped oscillator
+    /// ([`super::restitution`]).
+    fn damping_for_restitution(e: f64) -> Damping {
+        Damping::from_restitution(e)
+    }
+
     fn from_params(p: &LawParams) -> Self {
         Linear {
-            kn: p.kn,
-            kt: p.kt,
-            damping: p.damping,
+            kn: p.value("kn"),
+            kt: p.value("kt"),
+            damping: p.damping(Self::damping_for_restitution),
         }
     }
 }

@@ -8,23 +8,30 @@
 //! opposite.
 
 pub mod hertz_mindlin;
+pub mod keys;
 pub mod linear;
+pub mod pairs;
 pub mod restitution;
 pub mod rolling;
 pub mod stability;
 
 pub use hertz_mindlin::HertzMindlin;
+pub use keys::{LawKey, LawParams, LawRange};
 pub use linear::Linear;
+pub use pairs::{PairMaterials, SizeClasses};
 pub use rolling::Rolling;
 
-/// The normal part of a contact law: given the overlap and normal approach it returns the
-/// normal force (no tension) and the stiffness/damping the tangential spring uses at this
-/// overlap. A law states only what it needs; the shared code does the rest.
-pub trait ContactLaw: Sync + Send + Copy {
+/// A contact law in parts: its normal part (force and the stiffness/damping the tangential
+/// spring uses at this overlap), its own restitution-to-damping mapping and its parameter
+/// keys. The tangential spring with Coulomb cap ([`contact_force`]) and the rolling
+/// resistance ([`rolling`]) are shared by every law; the parameters per material pair are
+/// [`pairs`]. A law states only what it needs; the shared code does the rest.
+pub trait ContactLaw: Sync + Send + Copy + 'static {
     /// Scenario keyword of the law.
     const NAME: &'static str;
-    /// The `material` keys of its parameters, for help texts (`kn, kt`).
-    const KEYS: &'static str;
+    /// Its parameters as `material` keys (`kn`, `kt`): the scenario key tables, their range
+    /// checks and the key reference read these ([`keys`]).
+    const KEYS: &'static [LawKey];
     /// Normal force magnitude and tangential coefficients.
     ///
     /// `overlap` \[m\] (>= 0 inside a contact), `vn` = (v_i - v_j) . n_hat [m/s] (positive when
@@ -51,7 +58,10 @@ pub trait ContactLaw: Sync + Send + Copy {
     fn tangential_stiffness_for_dt(&self, reff: f64) -> f64;
     /// The law's damping.
     fn damping(&self) -> Damping;
-    /// The law built from the scenario's parameters.
+    /// The damping that makes a head-on collision rebound with restitution `e` under this
+    /// law (each normal law has its own mapping; [`LawParams::damping`] calls it).
+    fn damping_for_restitution(e: f64) -> Damping;
+    /// The law built from the scenario's parameters (its [`ContactLaw::KEYS`], each present).
     fn from_params(p: &LawParams) -> Self;
 }
 
@@ -253,21 +263,6 @@ pub fn contact_force<L: ContactLaw, const ROLL: bool, const REL: bool>(
     }
 }
 
-/// The parameters a law may be built from (each law takes those it needs).
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct LawParams {
-    /// Normal stiffness K_n [N/m] (linear).
-    pub kn: f64,
-    /// Tangential stiffness K_t [N/m] (linear).
-    pub kt: f64,
-    /// Young's modulus \[Pa\] (Hertz-Mindlin).
-    pub young: f64,
-    /// Poisson ratio (Hertz-Mindlin).
-    pub poisson: f64,
-    /// Damping.
-    pub damping: Damping,
-}
-
 /// Code run with the world's law as a type, so that the kernel is compiled once per law.
 pub trait LawVisitor {
     /// What the visit gives.
@@ -276,8 +271,9 @@ pub trait LawVisitor {
     fn visit<L: ContactLaw>(self, law: L) -> Self::Output;
 }
 
-/// Makes [`Model`] from the list of laws: the variants, their keywords, lookup by keyword and
-/// the dispatch (ARCHITECTURE.md "Adding a contact law").
+/// Makes [`Model`] from the list of laws: the variants, their keywords and keys, lookup by
+/// keyword and the dispatch (ARCHITECTURE.md "Adding a contact law": the law's file plus one
+/// line here).
 macro_rules! contact_laws {
     ($($variant:ident => $law:ty,)*) => {
         /// The contact law of a world.
@@ -294,14 +290,23 @@ macro_rules! contact_laws {
             pub const NAMES: &'static [&'static str] = &[$(<$law>::NAME,)*];
 
             /// The `material` keys each law of [`Model::NAMES`] reads, in the same order.
-            pub const KEYS: &'static [&'static str] = &[$(<$law>::KEYS,)*];
+            pub const KEYS: &'static [&'static [LawKey]] = &[$(<$law>::KEYS,)*];
 
-            /// The law named `name`, built from `params`.
+            /// The law named `name`, built from `params` (a key it does not hold takes the
+            /// key's default).
             pub fn from_name(name: &str, params: &LawParams) -> Option<Model> {
                 $(if name == <$law>::NAME {
-                    return Some(Model::$variant(<$law>::from_params(params)));
+                    let p = params.with_defaults(<$law>::KEYS);
+                    return Some(Model::$variant(<$law>::from_params(&p)));
                 })*
                 None
+            }
+
+            /// The law as type `L`, when it is one (per-pair tables hold one law type).
+            pub fn as_law<L: ContactLaw>(&self) -> Option<L> {
+                match self {
+                    $(Model::$variant(l) => (l as &dyn std::any::Any).downcast_ref::<L>().copied(),)*
+                }
             }
 
             /// Runs `v` with the law as a type.
@@ -356,6 +361,30 @@ impl Model {
     /// Scenario keyword.
     pub fn name(&self) -> &'static str {
         self.visit(Read(|l: &dyn LawProperties| l.name()))
+    }
+
+    /// The law's damping.
+    pub fn damping(&self) -> Damping {
+        self.visit(Read(|l: &dyn LawProperties| l.damping()))
+    }
+
+    /// The keys of the law named `name` (`None`: no such law).
+    pub fn keys_of(name: &str) -> Option<&'static [LawKey]> {
+        Self::NAMES
+            .iter()
+            .position(|n| *n == name)
+            .map(|k| Self::KEYS[k])
+    }
+
+    /// Every law's keys once each, in registry order (a key two laws share is listed once).
+    pub fn all_keys() -> Vec<&'static LawKey> {
+        let mut out: Vec<&'static LawKey> = Vec::new();
+        for key in Self::KEYS.iter().flat_map(|k| k.iter()) {
+            if !out.iter().any(|k| k.name == key.name) {
+                out.push(key);
+            }
+        }
+        out
     }
 
     /// Stiffness used in the critical time step for a contact of effective radius `reff`.

@@ -11,6 +11,7 @@
 //! use regolith_engine::{Linear, Material, Model, Rolling, World, WorldConfig};
 //!
 //! let material = Material {
+//!     pairs: None,
 //!     model: Model::Linear(Linear { kn: 1e4, kt: 500.0, damping: Damping::absolute(8.97, 2.01) }),
 //!     friction: Friction { grain: 0.5, wall: 0.5, body: 0.5 },
 //!     rolling: Rolling::NONE,

@@ -29,6 +29,7 @@ impl Drive for Ramp {
 
 fn world(integrator: &str, energy: bool) -> World {
     let material = Material {
+        pairs: None,
         model: Model::Linear(Linear {
             kn: 1e4,
             kt: 500.0,

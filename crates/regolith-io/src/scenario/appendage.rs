@@ -19,11 +19,24 @@ use crate::output::FrameFormat;
 use regolith_engine::World;
 use regolith_testbeds::params::{Keyword, ParamError, Progress, RunError};
 use regolith_testbeds::phased;
+use regolith_testbeds::pair_materials::PairOverrides;
 use std::any::Any;
 use toml::Value;
 
 /// The parameters of one key-table kind (any [`TableKind`]).
 pub struct Appendage(Box<dyn Params>);
+
+impl Appendage {
+    /// The kind's `[material.pair.<pair>]` tables, to set (`None`: it takes none).
+    pub fn pairs_mut(&mut self) -> Option<&mut PairOverrides> {
+        self.0.pairs_mut()
+    }
+
+    /// The kind's `[material.pair.<pair>]` tables (`None`: it takes none).
+    pub fn pairs(&self) -> Option<PairOverrides> {
+        self.clone().0.pairs_mut().map(|p| *p)
+    }
+}
 
 impl Clone for Appendage {
     fn clone(&self) -> Self {
@@ -380,6 +393,11 @@ pub trait TableKind: Clone + std::fmt::Debug + PartialEq + Default + Send + Sync
     }
     /// Checks that need several keys (ranges, consistency).
     fn check(&self) -> Result<(), ParamError>;
+    /// Its `[material.pair.<pair>]` tables, when its material takes them
+    /// ([`crate::scenario::pairs`]); `None`: it refuses them.
+    fn pairs_mut(&mut self) -> Option<&mut PairOverrides> {
+        None
+    }
     /// Time step and `output.interval` \[s\].
     fn timing(&self) -> (f64, f64);
     /// Its own `summary.json` figures with default values: their names, before a run (a
@@ -419,6 +437,7 @@ pub trait TableKind: Clone + std::fmt::Debug + PartialEq + Default + Send + Sync
 /// The object-safe face of a [`TableKind`], which [`Appendage`] holds.
 trait Params: Send + Sync {
     fn kind(&self) -> Kind;
+    fn pairs_mut(&mut self) -> Option<&mut PairOverrides>;
     fn timing(&self) -> (f64, f64);
     fn default_summary(&self) -> Vec<(&'static str, f64)>;
     fn intervals(&self) -> Vec<(&'static str, f64, &'static str)>;
@@ -441,6 +460,9 @@ trait Params: Send + Sync {
 impl<P: TableKind> Params for P {
     fn kind(&self) -> Kind {
         Kind::from_name(P::NAME).expect("a table kind is in the registry")
+    }
+    fn pairs_mut(&mut self) -> Option<&mut PairOverrides> {
+        TableKind::pairs_mut(self)
     }
     fn timing(&self) -> (f64, f64) {
         TableKind::timing(self)

@@ -99,13 +99,9 @@ impl Scenario {
     /// The contact material.
     pub fn material(&self) -> Material {
         let m = &self.spec.material;
-        let damping = match m.restitution {
-            Some(e) => Damping::from_restitution(e),
-            None => Damping::absolute(m.cn.unwrap_or(0.0), m.ct.unwrap_or(0.0)),
-        };
         let model = ContactModel::from_name(&m.model)
             .expect("resolved")
-            .law(m.kn, m.kt, m.young, m.poisson, damping);
+            .law(&m.law_params());
         let wall = match (&self.spec.walls, m.wall_friction) {
             (Some(w), _) => w.friction,
             (None, Some(f)) => f,
@@ -118,13 +114,16 @@ impl Scenario {
                 .body_friction
                 .unwrap_or(schema::MaterialSection::DEFAULT_BODY_FRICTION),
         };
+        let friction = Friction {
+            grain: m.friction,
+            wall,
+            body,
+        };
+        let law = ContactModel::from_name(&m.model).expect("resolved");
         Material {
+            pairs: m.pairs.resolve(law, &m.law_params(), friction),
             model,
-            friction: Friction {
-                grain: m.friction,
-                wall,
-                body,
-            },
+            friction,
             rolling: if m.rolling_friction > 0.0 {
                 Rolling::with_default_stiffness(m.rolling_friction, m.kn)
             } else {

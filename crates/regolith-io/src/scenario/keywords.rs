@@ -15,7 +15,10 @@ pub fn models() -> String {
     Model::NAMES
         .iter()
         .zip(Model::KEYS)
-        .map(|(n, k)| format!("{n} ({k})"))
+        .map(|(n, k)| {
+            let keys: Vec<&str> = k.iter().map(|k| k.name).collect();
+            format!("{n} ({})", keys.join(", "))
+        })
         .collect::<Vec<_>>()
         .join(" | ")
 }
@@ -26,6 +29,10 @@ fn lists() -> Vec<(&'static str, String)> {
         ("{kinds}", kinds::names().join(" | ")),
         ("{integrators}", INTEGRATOR_NAMES.join(" | ")),
         ("{models}", models()),
+        (
+            "{pairs}",
+            regolith_engine::contact::pairs::PAIR_NAMES.join(" | "),
+        ),
         ("{packings}", PACKING_NAMES.join(" | ")),
         ("{wall_kinds}", super::WALL_KIND_NAMES.join(" | ")),
         ("{dofs}", super::DOF_NAMES.join(" | ")),

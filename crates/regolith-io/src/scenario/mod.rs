@@ -18,6 +18,7 @@ pub mod keys;
 pub mod keyspec;
 pub mod keywords;
 pub mod kinds;
+pub mod pairs;
 pub mod photoelastic;
 
 pub mod schema;
@@ -33,7 +34,7 @@ pub use structure::syntax_error;
 
 use appendage_bed::AppendageBed;
 use regolith_engine::bodies::Dof;
-use regolith_engine::contact::{Damping, Friction, Rolling};
+use regolith_engine::contact::{Friction, Rolling};
 use regolith_engine::grains::{ElementClass, Grain};
 use regolith_engine::integrate::Integrator;
 use regolith_engine::world::{Material, World, WorldConfig};
@@ -180,12 +181,26 @@ impl Scenario {
         let mut table: toml::Table =
             toml::from_str(text).map_err(|e| structure::syntax_error(text, origin, &e))?;
         keys::apply_sets(&mut table, sets)?;
+        let pairs = pairs::take(&mut table)?;
         let kind = table
             .get("scenario")
             .and_then(|v| v.as_str())
             .and_then(Kind::from_name);
         if let Some(kind) = kind.filter(|k| k.has_key_table()) {
-            return Scenario::from_appendage_table(kind, &table);
+            let mut s = Scenario::from_appendage_table(kind, &table)?;
+            let a = s.appendage.as_mut().expect("a key-table kind");
+            return match a.pairs_mut() {
+                Some(p) => {
+                    *p = pairs;
+                    Ok(s)
+                }
+                None if pairs.is_empty() => Ok(s),
+                None => Err(ScenarioError::new(
+                    "material.pair",
+                    format!("the {} kind takes no per-pair material tables", kind.name()),
+                )
+                .into()),
+            };
         }
         let unknown = keys::check_unknown(&table);
         if !unknown.is_empty() {
@@ -216,7 +231,7 @@ impl Scenario {
                 table.insert("wall_segments".into(), w);
             }
         }
-        let file: ScenarioFile = serde_path_to_error::deserialize(toml::Value::Table(table))
+        let mut file: ScenarioFile = serde_path_to_error::deserialize(toml::Value::Table(table))
             .map_err(|e| {
                 let path = e.path().to_string().replace("wall_segments", "walls");
                 // The bare message: toml's Display adds a second line `in <internal path>`.
@@ -232,6 +247,7 @@ impl Scenario {
                 };
                 ScenarioError::new(if path == "." { "" } else { &path }, msg)
             })?;
+        file.material.pairs = pairs;
         Scenario::resolve(file)
     }
 
@@ -313,7 +329,8 @@ impl Scenario {
                 "# Resolved by regolith: every key is explicit; `regolith run` on this file \
                  reproduces the run.\n{}",
                 a.to_toml(&self.frame_output(), true)
-            ) + "\n"
+            ) + &a.pairs().map_or(String::new(), |p| p.to_toml())
+                + "\n"
                 + &self.photoelastic().to_toml();
         }
         let mut v = toml::Value::try_from(&self.spec).expect("scenario serialises");
@@ -336,6 +353,7 @@ impl Scenario {
             out.push_str(l);
             out.push('\n');
         }
+        out.push_str(&self.spec.material.pairs.to_toml());
         out.push('\n');
         out.push_str(&self.photoelastic().to_toml());
         out

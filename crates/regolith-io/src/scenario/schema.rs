@@ -391,9 +391,29 @@ pub struct MaterialSection {
     /// Rolling friction mu_r (0: none).
     #[serde(default)]
     pub rolling_friction: f64,
+    /// `[material.pair.<pair>]` tables, read before the rest ([`super::pairs`]) and written
+    /// after it.
+    #[serde(skip)]
+    pub pairs: regolith_testbeds::pair_materials::PairOverrides,
 }
 
 impl MaterialSection {
+    /// The law's values by key (each law reads its own) and the damping keys given.
+    pub fn law_params(&self) -> regolith_engine::contact::LawParams {
+        let mut p = regolith_engine::contact::LawParams::default()
+            .with("kn", self.kn)
+            .with("kt", self.kt)
+            .with("young", self.young)
+            .with("poisson", self.poisson);
+        let damping = [("restitution", self.restitution), ("cn", self.cn), ("ct", self.ct)];
+        for (key, v) in damping {
+            if let Some(v) = v {
+                p.set(key, v);
+            }
+        }
+        p
+    }
+
     fn d_density() -> f64 {
         3200.0
     }

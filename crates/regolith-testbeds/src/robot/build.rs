@@ -181,6 +181,7 @@ pub struct RobotSetup {
 fn material(p: &RobotParams) -> Material {
     let m = &p.material;
     Material {
+        pairs: None,
         model: Model::Linear(Linear {
             kn: m.kn,
             kt: m.kt,

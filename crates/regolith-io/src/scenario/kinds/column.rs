@@ -35,6 +35,9 @@ pub(super) static KIND: KindSpec = KindSpec {
 
 impl TableKind for ColumnParams {
     const NAME: &'static str = "column";
+    fn pairs_mut(&mut self) -> Option<&mut regolith_testbeds::pair_materials::PairOverrides> {
+        Some(&mut self.material.pairs)
+    }
 
     fn keys() -> Vec<Key<Self>> {
         let mut keys = shared::time_step("0.16 of the critical step of the lightest grain");

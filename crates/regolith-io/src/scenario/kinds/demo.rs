@@ -5,7 +5,7 @@
 use super::{Builtin, BuiltinText, KindSpec, TimeBase};
 use crate::scenario::appendage::{table_keys, AppendageRun, Field, TableKind};
 use crate::scenario::Scenario;
-use regolith_engine::contact::{Damping, Friction, Rolling};
+use regolith_engine::contact::{Friction, LawParams, Rolling};
 use regolith_engine::grains::Grain;
 use regolith_engine::world::{Material, World, WorldConfig};
 use regolith_testbeds::params::{
@@ -91,11 +91,12 @@ impl TableKind for DropParams {
         prepare: &mut dyn FnMut(&mut World),
         on_sample: &mut dyn FnMut(&Progress),
     ) -> Result<AppendageRun, RunError> {
-        let law = ContactModel::default().law(1e4, 500.0, 1e7, 0.3, Damping::absolute(0.0, 0.0));
+        let law = ContactModel::default().law(&LawParams::default().with("kn", 1e4).with("kt", 500.0));
         let mut world = World::new(WorldConfig {
             dt: self.dt,
             gravity: [0.0, -9.81],
             material: Material {
+                pairs: None,
                 model: law,
                 friction: Friction {
                     grain: 0.5,

@@ -42,6 +42,9 @@ pub(super) static KIND: KindSpec = KindSpec {
 
 impl TableKind for PendulumParams {
     const NAME: &'static str = "pendulum";
+    fn pairs_mut(&mut self) -> Option<&mut regolith_testbeds::pair_materials::PairOverrides> {
+        Some(&mut self.material.pairs)
+    }
 
     fn keys() -> Vec<Key<Self>> {
         let mut keys = shared::time_step("0.15 of the critical step of a 3.5 mm disk");

@@ -44,6 +44,9 @@ pub(super) static KIND: KindSpec = KindSpec {
 
 impl TableKind for ProjectileParams {
     const NAME: &'static str = "projectile";
+    fn pairs_mut(&mut self) -> Option<&mut regolith_testbeds::pair_materials::PairOverrides> {
+        Some(&mut self.material.pairs)
+    }
 
     fn keys() -> Vec<Key<Self>> {
         let mut keys = shared::time_step("");

@@ -7,6 +7,7 @@ use crate::output::FrameFormat;
 use crate::scenario::appendage::{keyword, num, Field, Key, TableKind};
 use crate::scenario::keyspec::{KeySpec, KeyType, Range, DIMENSIONLESS, NO_UNIT};
 use crate::scenario::MODEL_NAMES;
+use regolith_engine::contact::Model;
 use regolith_engine::integrate::INTEGRATOR_NAMES;
 use regolith_testbeds::material::{IntegratorParams, MaterialParams};
 use regolith_testbeds::params::{ContactModel, IntegratorKind, Keyword};
@@ -101,10 +102,14 @@ pub fn frame_formats() -> Vec<&'static str> {
     FrameFormat::names()
 }
 
-/// The `material.*` keys and `walls.friction`, with the ranges every kind checks.
+/// The `material.*` keys and `walls.friction`, with the ranges every kind checks; the laws'
+/// own keys come from the engine's law registry ([`Model::all_keys`]).
 pub fn material_specs() -> Vec<KeySpec> {
     let friction = |key, meaning| KeySpec::real(key, DIMENSIONLESS, Range::NON_NEGATIVE, meaning);
-    vec![
+    let laws = Model::all_keys()
+        .into_iter()
+        .map(|k| crate::scenario::pairs::law_key_spec("material", k));
+    let head = [
         KeySpec::real(
             "material.density",
             "kg/m^3",
@@ -112,18 +117,8 @@ pub fn material_specs() -> Vec<KeySpec> {
             "grain density",
         ),
         KeySpec::keyword("material.model", models, "contact law: {models}"),
-        KeySpec::real(
-            "material.kn",
-            "N/m",
-            Range::POSITIVE,
-            "normal stiffness K_n (linear law; also sets the rolling stiffness)",
-        ),
-        KeySpec::real(
-            "material.kt",
-            "N/m",
-            Range::NON_NEGATIVE,
-            "tangential stiffness K_t (linear law)",
-        ),
+    ];
+    head.into_iter().chain(laws).chain([
         KeySpec::real(
             "material.cn",
             "N s/m",
@@ -142,18 +137,6 @@ pub fn material_specs() -> Vec<KeySpec> {
             Range::above_to(0.0, 1.0),
             "head-on coefficient of restitution (sets the damping)",
         ),
-        KeySpec::real(
-            "material.young",
-            "Pa",
-            Range::POSITIVE,
-            "Young's modulus (hertz_mindlin)",
-        ),
-        KeySpec::real(
-            "material.poisson",
-            DIMENSIONLESS,
-            Range::above_to(-1.0, 0.5),
-            "Poisson's ratio (hertz_mindlin)",
-        ),
         friction("material.friction", "grain-grain friction mu_p"),
         friction("material.wall_friction", "grain-wall friction mu_b"),
         friction("material.body_friction", "grain-body friction mu_w"),
@@ -162,7 +145,8 @@ pub fn material_specs() -> Vec<KeySpec> {
             "rolling friction mu_r (0: none)",
         ),
         friction("walls.friction", "grain-wall friction mu_b"),
-    ]
+    ])
+    .collect()
 }
 
 /// The shared description of `key` (a key of [`time_specs`], [`output_specs`] or
@@ -245,6 +229,7 @@ pub fn schema_common() -> Vec<KeySpec> {
             None => s,
         }
     }));
+    k.extend(crate::scenario::pairs::pair_specs());
     k
 }
 
