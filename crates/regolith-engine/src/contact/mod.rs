@@ -7,17 +7,13 @@
 //! `r_i + r_j - |x_i - x_j|`, `t_hat = (-n_y, n_x)`. The force returned acts on i; j gets its
 //! opposite.
 
-pub mod hertz_mindlin;
 pub mod keys;
-pub mod linear;
 pub mod pairs;
 pub mod restitution;
 pub mod rolling;
 pub mod stability;
 
-pub use hertz_mindlin::HertzMindlin;
 pub use keys::{LawKey, LawParams, LawRange};
-pub use linear::Linear;
 pub use pairs::{PairMaterials, SizeClasses};
 pub use rolling::Rolling;
 
@@ -275,27 +271,31 @@ pub trait LawVisitor {
 /// keyword and the dispatch (ARCHITECTURE.md "Adding a contact law": the law's file plus one
 /// line here).
 macro_rules! contact_laws {
-    ($($variant:ident => $law:ty,)*) => {
+    ($($(#[$attr:meta])* $variant:ident => $module:ident :: $law:ident,)*) => {
+        $($(#[$attr])* pub mod $module;)*
+        $($(#[$attr])* pub use $module::$law;)*
+
         /// The contact law of a world.
         #[derive(Clone, Copy, Debug, PartialEq)]
         pub enum Model {
             $(
                 #[doc = concat!("`", stringify!($law), "`.")]
+                $(#[$attr])*
                 $variant($law),
             )*
         }
 
         impl Model {
             /// Scenario keyword of each law.
-            pub const NAMES: &'static [&'static str] = &[$(<$law>::NAME,)*];
+            pub const NAMES: &'static [&'static str] = &[$($(#[$attr])* <$law>::NAME,)*];
 
             /// The `material` keys each law of [`Model::NAMES`] reads, in the same order.
-            pub const KEYS: &'static [&'static [LawKey]] = &[$(<$law>::KEYS,)*];
+            pub const KEYS: &'static [&'static [LawKey]] = &[$($(#[$attr])* <$law>::KEYS,)*];
 
             /// The law named `name`, built from `params` (a key it does not hold takes the
             /// key's default).
             pub fn from_name(name: &str, params: &LawParams) -> Option<Model> {
-                $(if name == <$law>::NAME {
+                $($(#[$attr])* if name == <$law>::NAME {
                     let p = params.with_defaults(<$law>::KEYS);
                     return Some(Model::$variant(<$law>::from_params(&p)));
                 })*
@@ -305,14 +305,14 @@ macro_rules! contact_laws {
             /// The law as type `L`, when it is one (per-pair tables hold one law type).
             pub fn as_law<L: ContactLaw>(&self) -> Option<L> {
                 match self {
-                    $(Model::$variant(l) => (l as &dyn std::any::Any).downcast_ref::<L>().copied(),)*
+                    $($(#[$attr])* Model::$variant(l) => (l as &dyn std::any::Any).downcast_ref::<L>().copied(),)*
                 }
             }
 
             /// Runs `v` with the law as a type.
             pub fn visit<V: LawVisitor>(self, v: V) -> V::Output {
                 match self {
-                    $(Model::$variant(l) => v.visit(l),)*
+                    $($(#[$attr])* Model::$variant(l) => v.visit(l),)*
                 }
             }
         }
@@ -320,8 +320,10 @@ macro_rules! contact_laws {
 }
 
 contact_laws! {
-    Linear => Linear,
-    HertzMindlin => HertzMindlin,
+    Linear => linear::Linear,
+    HertzMindlin => hertz_mindlin::HertzMindlin,
+    #[cfg(test)]
+    Toy => toy::Toy,
 }
 
 /// Reads one property of the law.
