@@ -357,3 +357,31 @@ fn impact_keys_are_refused_naming_the_key_and_the_allowed_values() {
         assert!(lines[0].contains(needle), "{set}: {}", lines[0]);
     }
 }
+
+/// A bad key of a per-pair material table, in a schema kind and a key-table kind, and a
+/// pair table where the kind takes none: exit 2, one line naming the key, value and range.
+#[test]
+fn bad_pair_material_keys_exit_2_with_one_line() {
+    let bed = "scenario = \"bed\"\nsettle_time = 0.01\n";
+    assert_eq!(
+        error_lines("pair_e", bed, &["material.pair.grain_wall.restitution=1.5"]),
+        ["error: material.pair.grain_wall.restitution = 1.5: must be in (0, 1]"]
+    );
+    let pendulum = "scenario = \"pendulum\"\n";
+    assert_eq!(
+        error_lines("pair_mu", pendulum, &["material.pair.grain_body.friction=-0.5"]),
+        ["error: material.pair.grain_body.friction = -0.5: must be >= 0 (allowed: [0, inf))"]
+    );
+    let e = error_lines("pair_name", bed, &["material.pair.grain_wal.friction=0.5"]);
+    assert_eq!(e.len(), 1, "{e:?}");
+    assert!(e[0].contains("unknown pair `grain_wal`"), "{e:?}");
+    let e = error_lines(
+        "pair_robot",
+        "scenario = \"robot\"\n",
+        &["material.pair.grain_wall.friction=0.5"],
+    );
+    assert_eq!(
+        e,
+        ["error: material.pair: the robot kind takes no per-pair material tables"]
+    );
+}

@@ -388,3 +388,74 @@ fn free_body_dropped_on_a_bed_budget_closes() {
     assert!(c.relative() < 0.01, "{c:?}");
     assert_eq!(w.energy_mismatches(), 0);
 }
+
+/// Per-pair materials: a bidisperse bed whose small-large contacts are stiffer and slide
+/// sooner, whose walls take a restitution-derived damping (the grains keep Table 3.2's
+/// absolute one) and whose large-large contacts are rougher. The budget closes as the single
+/// law's does, and the energy pass reproduces every force the kernel applied.
+#[test]
+fn bidisperse_bed_with_pair_materials_budget_closes() {
+    use regolith_engine::contact::pairs::{GRAIN_WALL, LARGE_LARGE, SMALL_LARGE};
+    use regolith_engine::contact::{LawParams, PairMaterials, SizeClasses};
+    let base = table_3_2_material();
+    let law = |p: LawParams| Model::from_name("linear", &p).unwrap();
+    let mut pairs = PairMaterials::uniform(base.model, base.friction);
+    pairs.laws[SMALL_LARGE as usize] = law(
+        LawParams::default()
+            .with("kn", 2e4)
+            .with("kt", 1e3)
+            .with("cn", 8.97)
+            .with("ct", 2.01),
+    );
+    pairs.friction[SMALL_LARGE as usize] = 0.3;
+    pairs.laws[GRAIN_WALL as usize] = law(
+        LawParams::default()
+            .with("kn", 1e4)
+            .with("kt", 500.0)
+            .with("restitution", 0.3),
+    );
+    pairs.friction[LARGE_LARGE as usize] = 0.9;
+    pairs.sizes = SizeClasses::Midway;
+    let mut w = World::new(WorldConfig {
+        dt: 5e-5,
+        gravity: [0.0, -9.81],
+        material: Material {
+            pairs: Some(pairs),
+            ..base
+        },
+        integrator: Integrator::SymplecticEuler,
+        skin: None,
+    });
+    let pitch = 3.0 * R;
+    for row in 0..8 {
+        for k in 0..10 {
+            let jiggle = 0.1 * R * (((row * 7 + k * 3) % 5) as f64 - 2.0);
+            let r = if (row + k) % 2 == 0 { 0.8 * R } else { 1.25 * R };
+            w.add_grain(Grain {
+                pos: [2.0 * R + k as f64 * pitch + jiggle, 2.0 * R + row as f64 * pitch],
+                vel: [0.0; 2],
+                omega: 0.0,
+                radius: r,
+                mass: M * (r / R) * (r / R),
+            });
+        }
+    }
+    for wall in regolith_engine::walls::open_box(0.0, 4.0 * R + 10.0 * pitch, 0.0, 0.2) {
+        w.add_wall(wall);
+    }
+    let obs = EnergyObserver::start(&mut w);
+    w.run(8000).unwrap();
+    let c = obs.closure(&w);
+    let b = w.energy();
+    println!(
+        "bidisperse bed with pair materials: damping {:.4e} J, friction {:.4e} J, residual {:.2e}",
+        b.dissipated_damping,
+        b.dissipated_friction,
+        c.relative()
+    );
+    let kinds = &w.neighbors.pairs.kind;
+    assert!(kinds.contains(&SMALL_LARGE) && kinds.contains(&LARGE_LARGE), "both size pairs met");
+    assert!(b.dissipated_friction > 0.0 && b.dissipated_damping > 0.0);
+    assert!(c.relative() < 0.01, "{c:?}");
+    assert_eq!(w.energy_mismatches(), 0);
+}

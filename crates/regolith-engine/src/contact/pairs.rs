@@ -163,10 +163,10 @@ impl<L: ContactLaw> PairTable<L> {
     pub fn new(default: L, pairs: &PairMaterials) -> Self {
         let mut laws = [default; SLOTS];
         let mut mu = [pairs.friction[GRAIN_BODY as usize]; SLOTS];
-        for k in 0..PAIR_TYPES {
-            laws[k] = pairs.laws[k].as_law::<L>().unwrap_or(default);
-            mu[k] = pairs.friction[k];
+        for (slot, law) in laws.iter_mut().zip(&pairs.laws) {
+            *slot = law.as_law::<L>().unwrap_or(default);
         }
+        mu[..PAIR_TYPES].copy_from_slice(&pairs.friction);
         PairTable { laws, mu }
     }
 }

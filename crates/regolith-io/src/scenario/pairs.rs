@@ -104,9 +104,10 @@ pub fn pair_specs() -> Vec<KeySpec> {
         )
         .default("midway between the smallest and largest grain radius"),
     ];
-    k.extend(shared_pair_specs(prefix));
+    let same = |s: KeySpec| s.default("[material]'s value");
+    k.extend(shared_pair_specs(prefix).into_iter().map(same));
     for key in Model::all_keys() {
-        k.push(law_key_spec(prefix, key));
+        k.push(same(law_key_spec(prefix, key)));
     }
     k
 }

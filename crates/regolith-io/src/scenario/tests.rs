@@ -464,3 +464,34 @@ fn sub_dt_output_intervals_warn() {
     let e = err_of("scenario = \"bed\"\n", &["material.friction=-1"]);
     assert!(e.contains("must be >= 0 (allowed"), "{e}");
 }
+
+#[test]
+fn pair_tables_reach_the_material_and_round_trip() {
+    use regolith_engine::contact::pairs::{GRAIN_WALL, SMALL_LARGE};
+    use regolith_engine::contact::SizeClasses;
+    let text = "scenario = \"bed\"\n[material]\nrestitution = 0.8\n\
+                [material.pair.grain_wall]\nrestitution = 0.3\nfriction = 0.2\n\
+                [material.pair.\"small-large\"]\nkn = 2e4\n[material.pair]\nsplit_radius = 0.0025\n";
+    let s = Scenario::from_toml(text, "t", &[]).unwrap();
+    let pairs = s.material().pairs.expect("a pair table");
+    assert_eq!(pairs.friction[GRAIN_WALL as usize], 0.2);
+    assert_eq!(pairs.sizes, SizeClasses::At(0.0025));
+    let Model::Linear(sl) = pairs.laws[SMALL_LARGE as usize] else {
+        panic!("linear")
+    };
+    assert_eq!(sl.kn, 2e4);
+    let again = Scenario::from_toml(&s.to_toml(), "t", &[]).unwrap();
+    assert_eq!(again, s);
+    // Without tables, nothing changes: no per-pair table at all.
+    let plain = Scenario::from_toml("scenario = \"bed\"\n", "t", &[]).unwrap();
+    assert!(plain.material().pairs.is_none());
+    // A key-table kind carries them as well, and writes them back.
+    let p = Scenario::from_toml(
+        "scenario = \"pendulum\"\n",
+        "t",
+        &["material.pair.grain_body.friction=0.1".into()],
+    )
+    .unwrap();
+    assert!(p.to_toml().contains("[material.pair.\"grain_body\"]\nfriction = 0.1"));
+    assert_eq!(Scenario::from_toml(&p.to_toml(), "t", &[]).unwrap(), p);
+}
