@@ -63,9 +63,11 @@ fn schema_kinds_describe_exactly_the_schema_keys() {
     for kind in user_kinds().filter(|k| !k.has_key_table()) {
         for s in kind.key_specs() {
             let table = s.key.split('.').next().unwrap_or("");
+            // `[photoelastic]` and the pair tables are read outside the schema.
             let known = leaves.iter().any(|l| l == s.key)
                 || s.key == "bodies[].motion"
-                || table == "photoelastic";
+                || table == "photoelastic"
+                || s.key.starts_with("material.pair.");
             assert!(known, "{}: {} is no key of the schema", kind.name(), s.key);
             described.push(s.key.to_string());
         }

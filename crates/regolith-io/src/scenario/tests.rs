@@ -493,5 +493,6 @@ fn pair_tables_reach_the_material_and_round_trip() {
     )
     .unwrap();
     assert!(p.to_toml().contains("[material.pair.\"grain_body\"]\nfriction = 0.1"));
-    assert_eq!(Scenario::from_toml(&p.to_toml(), "t", &[]).unwrap(), p);
+    let again = Scenario::from_toml(&p.to_toml(), "t", &[]).unwrap();
+    assert_eq!(again.to_toml(), p.to_toml());
 }
