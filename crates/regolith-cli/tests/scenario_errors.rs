@@ -369,7 +369,11 @@ fn bad_pair_material_keys_exit_2_with_one_line() {
     );
     let pendulum = "scenario = \"pendulum\"\n";
     assert_eq!(
-        error_lines("pair_mu", pendulum, &["material.pair.grain_body.friction=-0.5"]),
+        error_lines(
+            "pair_mu",
+            pendulum,
+            &["material.pair.grain_body.friction=-0.5"]
+        ),
         ["error: material.pair.grain_body.friction = -0.5: must be >= 0 (allowed: [0, inf))"]
     );
     let e = error_lines("pair_name", bed, &["material.pair.grain_wal.friction=0.5"]);

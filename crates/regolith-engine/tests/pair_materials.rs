@@ -5,7 +5,9 @@
 
 use regolith_engine::contact::pairs::{GRAIN_WALL, LARGE_LARGE, SMALL_LARGE};
 use regolith_engine::contact::{LawParams, PairMaterials, SizeClasses};
-use regolith_engine::{Friction, Grain, Integrator, Material, Model, Rolling, Wall, World, WorldConfig};
+use regolith_engine::{
+    Friction, Grain, Integrator, Material, Model, Rolling, Wall, World, WorldConfig,
+};
 
 const R: f64 = 0.002;
 const M: f64 = 4.0e-3;
@@ -71,20 +73,30 @@ fn pair_rebound(material: Material) -> f64 {
     w.add_grain(grain([-R - 5e-5, 0.0], [0.5, 0.0], R));
     w.add_grain(grain([R + 5e-5, 0.0], [-0.5, 0.0], R));
     w.run(6000).unwrap();
-    let (a, b) = if w.grains.x[0] < w.grains.x[1] { (0, 1) } else { (1, 0) };
+    let (a, b) = if w.grains.x[0] < w.grains.x[1] {
+        (0, 1)
+    } else {
+        (1, 0)
+    };
     (w.grains.vx[b] - w.grains.vx[a]) / 1.0
 }
 
 #[test]
 fn grain_wall_restitution_sets_the_wall_rebound_only() {
-    let (wall, pair) = (wall_rebound(two_restitutions()), pair_rebound(two_restitutions()));
+    let (wall, pair) = (
+        wall_rebound(two_restitutions()),
+        pair_rebound(two_restitutions()),
+    );
     println!("rebound: from the wall {wall:.4} (asked 0.3), grain on grain {pair:.4} (asked 0.8)");
     assert!((wall - 0.3).abs() < 0.005, "wall rebound {wall}");
     assert!((pair - 0.8).abs() < 0.005, "grain rebound {pair}");
     // Without the table the wall takes the grains' restitution.
     let single = Material::single(linear(1e4, Some(0.8)), FRICTIONLESS, Rolling::NONE);
     let plain = wall_rebound(single);
-    assert!((plain - 0.8).abs() < 0.005, "single-law wall rebound {plain}");
+    assert!(
+        (plain - 0.8).abs() < 0.005,
+        "single-law wall rebound {plain}"
+    );
 }
 
 /// Two pushed pairs, small-large and large-large, each pressed together at a fixed overlap and
@@ -148,7 +160,10 @@ fn size_class_friction_sets_each_pairs_coulomb_limit() {
         steps(0.2),
         steps(0.7)
     );
-    let (a, b) = (first_a.expect("small-large slides"), first_b.expect("large-large slides"));
+    let (a, b) = (
+        first_a.expect("small-large slides"),
+        first_b.expect("large-large slides"),
+    );
     assert!(a.abs_diff(steps(0.2)) <= 1, "small-large: {a}");
     assert!(b.abs_diff(steps(0.7)) <= 1, "large-large: {b}");
 }

@@ -42,9 +42,7 @@ impl MaterialParams {
     pub fn material(&self) -> Material {
         let friction = self.friction;
         Material {
-            pairs: self
-                .pairs
-                .resolve(self.model, &self.law_params(), friction),
+            pairs: self.pairs.resolve(self.model, &self.law_params(), friction),
             model: self.model.law(&self.law_params()),
             friction: self.friction,
             rolling: if self.rolling_friction > 0.0 {

@@ -84,7 +84,10 @@ impl PairOverrides {
         }
         if let Some(r) = self.split_radius {
             s.push_str("\n[material.pair]\n");
-            s.push_str(&format!("split_radius = {}\n", crate::params::number_text(r)));
+            s.push_str(&format!(
+                "split_radius = {}\n",
+                crate::params::number_text(r)
+            ));
         }
         for (k, p) in self.pairs.iter().enumerate() {
             let Some(p) = p else { continue };
@@ -178,6 +181,8 @@ mod tests {
         o.split_radius = Some(0.003);
         let t = o.resolve(ContactModel::LINEAR, &base, FRICTION).unwrap();
         assert_eq!(t.sizes, SizeClasses::At(0.003));
-        assert!(o.to_toml().contains("[material.pair.\"small-large\"]\nfriction = 0.1"));
+        assert!(o
+            .to_toml()
+            .contains("[material.pair.\"small-large\"]\nfriction = 0.1"));
     }
 }

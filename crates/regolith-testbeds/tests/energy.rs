@@ -400,20 +400,16 @@ fn bidisperse_bed_with_pair_materials_budget_closes() {
     let base = table_3_2_material();
     let law = |p: LawParams| Model::from_name("linear", &p).unwrap();
     let mut pairs = PairMaterials::uniform(base.model, base.friction);
-    pairs.laws[SMALL_LARGE as usize] = law(
-        LawParams::default()
-            .with("kn", 2e4)
-            .with("kt", 1e3)
-            .with("cn", 8.97)
-            .with("ct", 2.01),
-    );
+    pairs.laws[SMALL_LARGE as usize] = law(LawParams::default()
+        .with("kn", 2e4)
+        .with("kt", 1e3)
+        .with("cn", 8.97)
+        .with("ct", 2.01));
     pairs.friction[SMALL_LARGE as usize] = 0.3;
-    pairs.laws[GRAIN_WALL as usize] = law(
-        LawParams::default()
-            .with("kn", 1e4)
-            .with("kt", 500.0)
-            .with("restitution", 0.3),
-    );
+    pairs.laws[GRAIN_WALL as usize] = law(LawParams::default()
+        .with("kn", 1e4)
+        .with("kt", 500.0)
+        .with("restitution", 0.3));
     pairs.friction[LARGE_LARGE as usize] = 0.9;
     pairs.sizes = SizeClasses::Midway;
     let mut w = World::new(WorldConfig {
@@ -430,9 +426,16 @@ fn bidisperse_bed_with_pair_materials_budget_closes() {
     for row in 0..8 {
         for k in 0..10 {
             let jiggle = 0.1 * R * (((row * 7 + k * 3) % 5) as f64 - 2.0);
-            let r = if (row + k) % 2 == 0 { 0.8 * R } else { 1.25 * R };
+            let r = if (row + k) % 2 == 0 {
+                0.8 * R
+            } else {
+                1.25 * R
+            };
             w.add_grain(Grain {
-                pos: [2.0 * R + k as f64 * pitch + jiggle, 2.0 * R + row as f64 * pitch],
+                pos: [
+                    2.0 * R + k as f64 * pitch + jiggle,
+                    2.0 * R + row as f64 * pitch,
+                ],
                 vel: [0.0; 2],
                 omega: 0.0,
                 radius: r,
@@ -454,7 +457,10 @@ fn bidisperse_bed_with_pair_materials_budget_closes() {
         c.relative()
     );
     let kinds = &w.neighbors.pairs.kind;
-    assert!(kinds.contains(&SMALL_LARGE) && kinds.contains(&LARGE_LARGE), "both size pairs met");
+    assert!(
+        kinds.contains(&SMALL_LARGE) && kinds.contains(&LARGE_LARGE),
+        "both size pairs met"
+    );
     assert!(b.dissipated_friction > 0.0 && b.dissipated_damping > 0.0);
     assert!(c.relative() < 0.01, "{c:?}");
     assert_eq!(w.energy_mismatches(), 0);

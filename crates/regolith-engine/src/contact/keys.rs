@@ -184,7 +184,10 @@ mod tests {
     #[test]
     fn restitution_takes_precedence_over_absolute_damping() {
         let abs = LawParams::default().with("cn", 3.0).with("ct", 1.0);
-        assert_eq!(abs.damping(Damping::from_restitution), Damping::absolute(3.0, 1.0));
+        assert_eq!(
+            abs.damping(Damping::from_restitution),
+            Damping::absolute(3.0, 1.0)
+        );
         let rel = abs.with("restitution", 0.5);
         assert_eq!(
             rel.damping(Damping::from_restitution),
@@ -196,7 +199,11 @@ mod tests {
     fn every_key_default_is_in_its_range() {
         for key in Model::all_keys() {
             assert!(key.range.contains(key.default), "{}", key.name);
-            assert!(!key.meaning.is_empty() && !key.unit.is_empty(), "{}", key.name);
+            assert!(
+                !key.meaning.is_empty() && !key.unit.is_empty(),
+                "{}",
+                key.name
+            );
         }
     }
 }

@@ -218,7 +218,10 @@ mod tests {
         let Model::Linear(l) = linear(1e4) else {
             unreachable!()
         };
-        let one = OneLaw { law: l, friction: f };
+        let one = OneLaw {
+            law: l,
+            friction: f,
+        };
         let table = PairTable::new(l, &PairMaterials::uniform(linear(1e4), f));
         for kind in 0..3u8 {
             assert_eq!(table.law(kind), one.law(kind));

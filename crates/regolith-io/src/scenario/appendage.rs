@@ -17,9 +17,9 @@ use super::structure::{self, describe};
 use super::{ScenarioError, ScenarioErrors};
 use crate::output::FrameFormat;
 use regolith_engine::World;
+use regolith_testbeds::pair_materials::PairOverrides;
 use regolith_testbeds::params::{Keyword, ParamError, Progress, RunError};
 use regolith_testbeds::phased;
-use regolith_testbeds::pair_materials::PairOverrides;
 use std::any::Any;
 use toml::Value;
 

@@ -129,7 +129,10 @@ pub fn take(table: &mut toml::Table) -> Result<PairOverrides, ScenarioErrors> {
     let Value::Table(pairs) = pairs else {
         return Err(ScenarioError::new(
             "material.pair",
-            format!("expected a table of pair tables ({})", PAIR_NAMES.join(", ")),
+            format!(
+                "expected a table of pair tables ({})",
+                PAIR_NAMES.join(", ")
+            ),
         )
         .into());
     };
@@ -248,7 +251,10 @@ mod tests {
         let wall = p.pairs[GRAIN_WALL as usize].unwrap();
         assert_eq!(wall.law.get("restitution"), Some(0.5));
         assert_eq!(wall.friction, Some(0.2));
-        assert_eq!(p.pairs[SMALL_LARGE as usize].unwrap().law.get("kn"), Some(2e4));
+        assert_eq!(
+            p.pairs[SMALL_LARGE as usize].unwrap().law.get("kn"),
+            Some(2e4)
+        );
         // What the resolved file writes reads back the same.
         let again = read(&format!("[material]\n{}", p.to_toml())).unwrap();
         assert_eq!(again, p);
@@ -262,14 +268,22 @@ mod tests {
             "material.pair.grain_wall.restitution = 1.5: must be in (0, 1]"
         );
         let e = read("[material.pair.grain_wall]\nfriction = -1\n").unwrap_err();
-        assert!(e.starts_with("material.pair.grain_wall.friction = -1: must be >= 0"), "{e}");
+        assert!(
+            e.starts_with("material.pair.grain_wall.friction = -1: must be >= 0"),
+            "{e}"
+        );
         let e = read("[material.pair.grain_wal]\nfriction = 1\n").unwrap_err();
         assert!(e.contains("unknown pair `grain_wal`"), "{e}");
         // A Hertz key in a linear material's pair table.
         let e = read("[material.pair.grain_wall]\nyoung = 1e7\n").unwrap_err();
-        assert!(e.contains("not a key of a pair table of the linear law"), "{e}");
-        let e = read("[material]\nmodel = \"hertz_mindlin\"\n[material.pair.grain_body]\npoisson = 0.7\n")
-            .unwrap_err();
+        assert!(
+            e.contains("not a key of a pair table of the linear law"),
+            "{e}"
+        );
+        let e = read(
+            "[material]\nmodel = \"hertz_mindlin\"\n[material.pair.grain_body]\npoisson = 0.7\n",
+        )
+        .unwrap_err();
         assert_eq!(
             e,
             "material.pair.grain_body.poisson = 0.7: must be in (-1, 0.5]"

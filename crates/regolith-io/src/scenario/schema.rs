@@ -405,7 +405,11 @@ impl MaterialSection {
             .with("kt", self.kt)
             .with("young", self.young)
             .with("poisson", self.poisson);
-        let damping = [("restitution", self.restitution), ("cn", self.cn), ("ct", self.ct)];
+        let damping = [
+            ("restitution", self.restitution),
+            ("cn", self.cn),
+            ("ct", self.ct),
+        ];
         for (key, v) in damping {
             if let Some(v) = v {
                 p.set(key, v);

@@ -492,7 +492,9 @@ fn pair_tables_reach_the_material_and_round_trip() {
         &["material.pair.grain_body.friction=0.1".into()],
     )
     .unwrap();
-    assert!(p.to_toml().contains("[material.pair.\"grain_body\"]\nfriction = 0.1"));
+    assert!(p
+        .to_toml()
+        .contains("[material.pair.\"grain_body\"]\nfriction = 0.1"));
     let again = Scenario::from_toml(&p.to_toml(), "t", &[]).unwrap();
     assert_eq!(again.to_toml(), p.to_toml());
 }

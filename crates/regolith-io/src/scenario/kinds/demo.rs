@@ -91,7 +91,8 @@ impl TableKind for DropParams {
         prepare: &mut dyn FnMut(&mut World),
         on_sample: &mut dyn FnMut(&Progress),
     ) -> Result<AppendageRun, RunError> {
-        let law = ContactModel::default().law(&LawParams::default().with("kn", 1e4).with("kt", 500.0));
+        let law =
+            ContactModel::default().law(&LawParams::default().with("kn", 1e4).with("kt", 500.0));
         let mut world = World::new(WorldConfig {
             dt: self.dt,
             gravity: [0.0, -9.81],

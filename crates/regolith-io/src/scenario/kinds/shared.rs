@@ -118,35 +118,37 @@ pub fn material_specs() -> Vec<KeySpec> {
         ),
         KeySpec::keyword("material.model", models, "contact law: {models}"),
     ];
-    head.into_iter().chain(laws).chain([
-        KeySpec::real(
-            "material.cn",
-            "N s/m",
-            Range::NON_NEGATIVE,
-            "normal damping C_n; or restitution instead",
-        ),
-        KeySpec::real(
-            "material.ct",
-            "N s/m",
-            Range::NON_NEGATIVE,
-            "tangential damping C_t",
-        ),
-        KeySpec::real(
-            "material.restitution",
-            DIMENSIONLESS,
-            Range::above_to(0.0, 1.0),
-            "head-on coefficient of restitution (sets the damping)",
-        ),
-        friction("material.friction", "grain-grain friction mu_p"),
-        friction("material.wall_friction", "grain-wall friction mu_b"),
-        friction("material.body_friction", "grain-body friction mu_w"),
-        friction(
-            "material.rolling_friction",
-            "rolling friction mu_r (0: none)",
-        ),
-        friction("walls.friction", "grain-wall friction mu_b"),
-    ])
-    .collect()
+    head.into_iter()
+        .chain(laws)
+        .chain([
+            KeySpec::real(
+                "material.cn",
+                "N s/m",
+                Range::NON_NEGATIVE,
+                "normal damping C_n; or restitution instead",
+            ),
+            KeySpec::real(
+                "material.ct",
+                "N s/m",
+                Range::NON_NEGATIVE,
+                "tangential damping C_t",
+            ),
+            KeySpec::real(
+                "material.restitution",
+                DIMENSIONLESS,
+                Range::above_to(0.0, 1.0),
+                "head-on coefficient of restitution (sets the damping)",
+            ),
+            friction("material.friction", "grain-grain friction mu_p"),
+            friction("material.wall_friction", "grain-wall friction mu_b"),
+            friction("material.body_friction", "grain-body friction mu_w"),
+            friction(
+                "material.rolling_friction",
+                "rolling friction mu_r (0: none)",
+            ),
+            friction("walls.friction", "grain-wall friction mu_b"),
+        ])
+        .collect()
 }
 
 /// The shared description of `key` (a key of [`time_specs`], [`output_specs`] or
