@@ -9,6 +9,7 @@ use super::{ScenarioError, ScenarioErrors};
 use regolith_engine::contact::pairs::PAIR_NAMES;
 use regolith_engine::contact::{LawKey, LawRange, Model};
 use regolith_testbeds::pair_materials::{PairOverride, PairOverrides};
+use regolith_testbeds::params::{ContactModel, Keyword};
 use toml::Value;
 
 /// The key under `material` that holds the pair tables.
@@ -113,7 +114,7 @@ pub fn pair_specs() -> Vec<KeySpec> {
 }
 
 /// Removes `material.pair` from `table` and reads it: the pair tables, each key checked
-/// against the law `material.model` names (`linear` when unset). Absent: no tables.
+/// against the law `material.model` names (the default law when unset). Absent: no tables.
 pub fn take(table: &mut toml::Table) -> Result<PairOverrides, ScenarioErrors> {
     let Some(Value::Table(material)) = table.get_mut("material") else {
         return Ok(PairOverrides::default());
@@ -124,7 +125,7 @@ pub fn take(table: &mut toml::Table) -> Result<PairOverrides, ScenarioErrors> {
     let model = material
         .get("model")
         .and_then(Value::as_str)
-        .unwrap_or("linear")
+        .unwrap_or(ContactModel::default().name())
         .to_string();
     let Value::Table(pairs) = pairs else {
         return Err(ScenarioError::new(
