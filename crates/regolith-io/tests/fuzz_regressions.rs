@@ -118,7 +118,15 @@ fn a_robot_with_a_very_long_link_is_refused_at_once() {
     let start = std::time::Instant::now();
     let e = Scenario::from_toml(&long, "long.toml", &[]).unwrap_err();
     let took = start.elapsed().as_secs_f64();
-    assert!(e.to_string().contains("robot.x"), "{e}");
-    assert!(e.to_string().contains("must start inside the bed"), "{e}");
+    assert!(e.to_string().contains("links[0].shape"), "{e}");
+    assert!(e.to_string().contains("no longer than the bed"), "{e}");
     assert!(took < 10.0, "refused in {took:.1} s");
+    // A C-leg of 20 m (the fuzzer's slow input: its lining took seconds) is refused before
+    // it is lined with circles.
+    let base = Scenario::builtin("hexapod", &[]).unwrap().to_toml();
+    let huge = base.replacen("radius = 0.03,", "radius = 20.0,", 1);
+    assert_ne!(huge, base, "the front leg's radius is in the resolved file");
+    let e = Scenario::from_toml(&huge, "huge.toml", &[]).unwrap_err();
+    assert!(e.to_string().contains("links[1].shape"), "{e}");
+    assert!(e.to_string().contains("no longer than the bed"), "{e}");
 }

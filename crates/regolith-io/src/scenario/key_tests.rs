@@ -169,3 +169,30 @@ fn printed_builtins_comment_every_key_and_load_again() {
         Scenario::from_toml(text, name, &[]).unwrap_or_else(|e| panic!("{name}: {e}"));
     }
 }
+
+#[test]
+fn comments_name_a_unit_once() {
+    // A meaning that carries its unit is not given it a second time.
+    for name in builtin::names() {
+        let s = Scenario::builtin(name, &[]).unwrap();
+        for text in [builtin::text(name).unwrap().to_string(), s.to_toml()] {
+            for line in text.lines() {
+                let Some((_, comment)) = line.split_once('#') else {
+                    continue;
+                };
+                for unit in [
+                    "[s]", "[m]", "[Hz]", "[kg/m^3]", "[N/m]", "[rad]", "[cycles]",
+                ] {
+                    assert!(
+                        !comment.contains(&format!("{unit} {unit}")),
+                        "{name}: {unit} twice in `{line}`"
+                    );
+                }
+                assert!(
+                    !comment.contains("[cycles] (motor group)"),
+                    "{name}: a unit inside a meaning that has one: `{line}`"
+                );
+            }
+        }
+    }
+}

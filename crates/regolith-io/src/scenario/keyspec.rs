@@ -285,6 +285,8 @@ impl KeySpec {
         };
         let unit = match self.unit {
             "" | DIMENSIONLESS | NO_UNIT => return format!("{meaning}{source}"),
+            // A meaning that names its unit already keeps it where it stands.
+            u if meaning.contains(&format!("[{u}]")) => return format!("{meaning}{source}"),
             u => format!(" [{u}]"),
         };
         // The unit after the quantity it measures: before the first `;` or ` (`.

@@ -46,6 +46,7 @@ pub fn link_body(p: &RobotParams, k: usize, l: &LinkSpec) -> Result<LinkBody, Pa
     let (com, area_mass, area_inertia, circles) = match (&l.shape, l.shape.outline(&key, tol)?) {
         (_, Some(outline)) => {
             let world: Vec<[f64; 2]> = outline.iter().map(|&q| place(q)).collect();
+            fits_the_bed(p, &key, &world)?;
             let b = polygon::polygon_body(&key, &l.name, &world, rc, tol, density, p.thickness)?;
             match l.shape.exact_area() {
                 // The formula rather than the chords of its outline (a C-leg's arcs).
@@ -77,6 +78,8 @@ pub fn link_body(p: &RobotParams, k: usize, l: &LinkSpec) -> Result<LinkBody, Pa
             None,
         ) => {
             crate::params::positive(&format!("{key}.radius"), *radius)?;
+            let r = radius + lug_length.max(0.0);
+            fits_the_bed(p, &key, &[[-r, 0.0], [r, 0.0]])?;
             let circles = shapes::lugged_wheel(*radius, *lugs, *lug_length, *lug_width, rc)
                 .into_iter()
                 .map(|c| BodyCircle {
@@ -103,6 +106,28 @@ pub fn link_body(p: &RobotParams, k: usize, l: &LinkSpec) -> Result<LinkBody, Pa
         inertia,
         circles,
     })
+}
+
+/// A link must fit in the bed's length (the robot starts inside it): checked on the outline
+/// before it is lined with circles, which for a link of many metres would take long.
+fn fits_the_bed(p: &RobotParams, key: &str, outline: &[[f64; 2]]) -> Result<(), ParamError> {
+    let (lo, hi) = outline
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), q| {
+            (lo.min(q[0]), hi.max(q[0]))
+        });
+    let length = hi - lo;
+    if length <= p.bed.length {
+        return Ok(());
+    }
+    Err(ParamError::new(
+        key,
+        format!("a link {length:.4} m long"),
+        format!(
+            "a link no longer than the bed (bed.length = {} m), which the robot starts in",
+            p.bed.length
+        ),
+    ))
 }
 
 /// Lowest and highest circle extent of the links, and their x range, in the robot frame.
