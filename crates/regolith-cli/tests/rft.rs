@@ -59,9 +59,17 @@ fn predict_writes_the_dem_kinds_columns() {
 #[test]
 fn predict_refuses_bad_input_with_exit_2() {
     let d = scratch("predict_bad");
-    let cases: [(&[&str], &str); 4] = [
+    let cases: [(&[&str], &str); 6] = [
         (&["rft", "predict", "wheel"], "--zeta or --model"),
         (&["rft", "predict", "wheel", "--zeta", "-1"], "--zeta = -1"),
+        (
+            &["rft", "predict", "wheel", "--zeta", "3e5", "--dt", "0"],
+            "--dt = 0: allowed a finite time step > 0",
+        ),
+        (
+            &["rft", "predict", "wheel", "--zeta", "3e5", "--dt", "-1e-3"],
+            "--dt = -0.001",
+        ),
         (
             &["rft", "predict", "bed", "--zeta", "1e5"],
             "RFT predicts the kinds",

@@ -72,7 +72,7 @@ impl Medium {
             if vn <= 0.0 {
                 continue;
             }
-            let speed = v[0].hypot(v[1]);
+            let speed = (v[0] * v[0] + v[1] * v[1]).sqrt();
             let dir = [v[0] / speed, v[1] / speed];
             let [cb, sb] = e.twice_beta;
             let c2 = cb * c2t - sb * s2t;

@@ -40,6 +40,10 @@ pub struct PredictArgs {
     /// Longest outline element [m] (default: the scenario's grain radius).
     #[arg(long, allow_hyphen_values = true)]
     pub element: Option<f64>,
+    /// Time step [s] (default: RFT's own step, from the element speeds, the free motion's
+    /// stiffness and output.interval; see the guide's RFT page).
+    #[arg(long, allow_hyphen_values = true)]
+    pub dt: Option<f64>,
     /// Override a scenario key, e.g. --set control.slip=0.4 (value read as TOML).
     #[arg(long = "set", value_name = "KEY=VALUE")]
     pub sets: Vec<String>,
@@ -108,13 +112,18 @@ fn cmd_predict(a: &PredictArgs) -> Result<(), CliError> {
         }
         h => h,
     };
+    if let Some(dt) = a.dt.filter(|dt| !(dt.is_finite() && *dt > 0.0)) {
+        return Err(CliError::Input(format!(
+            "--dt = {dt}: allowed a finite time step > 0 [s]"
+        )));
+    }
     let out = a
         .out
         .clone()
         .unwrap_or_else(|| PathBuf::from("runs").join(format!("{name}_rft")));
     crate::outdir::check_run_out(&out)?;
     let started = Instant::now();
-    let (p, dir) = predict_into(&scenario, &name, &out, &map, h)?;
+    let (p, dir) = predict_into_at(&scenario, &name, &out, &map, h, a.dt)?;
     let seconds = started.elapsed().as_secs_f64();
     if !a.quiet {
         outln!(
@@ -141,10 +150,22 @@ pub fn predict_into(
     map: &Map,
     h: Option<f64>,
 ) -> Result<(predict::Prediction, PathBuf), CliError> {
+    predict_into_at(scenario, name, out, map, h, None)
+}
+
+/// [`predict_into`] at the time step `dt` when given (default: RFT's own step).
+fn predict_into_at(
+    scenario: &Scenario,
+    name: &str,
+    out: &Path,
+    map: &Map,
+    h: Option<f64>,
+    dt: Option<f64>,
+) -> Result<(predict::Prediction, PathBuf), CliError> {
     let h = h
         .or_else(|| predict::element_length(scenario))
         .unwrap_or(1e-3);
-    let p = predict::predict(scenario, map, h).map_err(CliError::Input)?;
+    let p = predict::predict_at(scenario, map, h, dt).map_err(CliError::Input)?;
     let io = |e: std::io::Error| CliError::Runtime(format!("{}: {e}", out.display()));
     let rd = RunDir::create(out).map_err(io)?;
     atomic_write(

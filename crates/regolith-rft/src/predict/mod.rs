@@ -4,6 +4,7 @@
 //! for (contacts, grains, the rut) are NaN.
 
 pub mod pendulum;
+pub mod step;
 pub mod wheel;
 
 use crate::map::Map;
@@ -78,15 +79,25 @@ fn pendulum_params(s: &Scenario) -> Option<&PendulumParams> {
     s.appendage.as_ref()?.params::<PendulumParams>()
 }
 
-/// Predicts `scenario` with `map`, elements no longer than `h` [m]; `Err` names the kinds
-/// RFT can predict when `scenario`'s is not one.
+/// Predicts `scenario` with `map`, elements no longer than `h` [m], at RFT's own time step
+/// ([`step`]); `Err` names the kinds RFT can predict when `scenario`'s is not one.
 pub fn predict(scenario: &Scenario, map: &Map, h: f64) -> Result<Prediction, String> {
+    predict_at(scenario, map, h, None)
+}
+
+/// [`predict`] at the time step `dt` [s] when given (`None`: RFT's own step).
+pub fn predict_at(
+    scenario: &Scenario,
+    map: &Map,
+    h: f64,
+    dt: Option<f64>,
+) -> Result<Prediction, String> {
     match scenario.kind.name() {
         "pendulum" => {
             let p = pendulum_params(scenario).ok_or("the pendulum's keys are missing")?;
-            Ok(pendulum::predict(p, map, h))
+            Ok(pendulum::predict_at(p, map, h, dt))
         }
-        "wheel" => Ok(wheel::predict(&scenario.wheel_params(), map, h)),
+        "wheel" => Ok(wheel::predict_at(&scenario.wheel_params(), map, h, dt)),
         other => Err(format!(
             "scenario kind `{other}`: RFT predicts the kinds {}",
             KINDS.join(", ")

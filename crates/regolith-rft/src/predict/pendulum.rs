@@ -1,6 +1,8 @@
 //! RFT along the pendulum's prescribed motion: the bar turning at `pendulum.omega` about its
-//! pivot above the flat surface of the bed, the same rows and summary as the DEM run.
+//! pivot above the flat surface of the bed, the same rows and summary as the DEM run, at
+//! RFT's own step ([`super::step`]).
 
+use super::step::{self, Step};
 use super::steps_of;
 use super::Prediction;
 use crate::body::{Medium, Pose};
@@ -15,9 +17,26 @@ pub fn bar_outline(p: &PendulumParams, h: f64) -> Outline {
     Outline::polygon(&[[-hw, 0.0], [-hw, -l], [hw, -l], [hw, 0.0]], h)
 }
 
-/// Predicts the pendulum run of `p` with `map`, elements no longer than `h` [m].
+/// Predicts the pendulum run of `p` with `map`, elements no longer than `h` [m], at RFT's
+/// own step ([`super::step`]).
 pub fn predict(p: &PendulumParams, map: &Map, h: f64) -> Prediction {
+    predict_at(p, map, h, None)
+}
+
+/// RFT's step for the pendulum of `p`: criterion (a) on the bar's tip speed (the motion is
+/// prescribed: no free degree of freedom).
+pub fn choose_step(p: &PendulumParams, outline: &Outline, h: f64) -> Step {
+    let v_max = p.omega.abs() * step::reach(outline);
+    Step::choose(h, v_max, &[], p.output_interval, p.integrator.dt)
+}
+
+/// [`predict`] at the step `dt` [s] when given, else at RFT's own step.
+pub fn predict_at(p: &PendulumParams, map: &Map, h: f64, dt: Option<f64>) -> Prediction {
     let outline = bar_outline(p, h);
+    let step = match dt {
+        Some(dt) => Step::forced(dt, p.output_interval),
+        None => choose_step(p, &outline, h),
+    };
     let surface = p.surface_height();
     let medium = Medium {
         map: *map,
@@ -25,9 +44,9 @@ pub fn predict(p: &PendulumParams, map: &Map, h: f64) -> Prediction {
         thickness: p.thickness,
     };
     let pivot = [0.5 * p.bed_length, surface + p.pivot_height];
-    let dt = p.integrator.dt;
+    let dt = step.dt;
     let steps = steps_of(p.drive_duration(), dt);
-    let every = steps_of(p.output_interval, dt).max(1);
+    let every = step.every();
     let mut s = PendulumSummary {
         impact_time: f64::NAN,
         peak_torque: f64::NEG_INFINITY,
@@ -130,6 +149,39 @@ impl Window {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The pendulum at its own step agrees with the same prediction at the DEM's step to
+    /// 1% in peak and mean torque at two speeds, its impact time within one step, at a
+    /// step at least five times the DEM's; a faster bar gets a smaller step.
+    #[test]
+    fn own_step_agrees_with_the_dem_step() {
+        let map = Map::generic(3.0e6);
+        for omega in [2.0, 10.0] {
+            let p = PendulumParams {
+                omega,
+                ..Default::default()
+            };
+            let h = p.grain_radius;
+            let own = predict(&p, &map, h);
+            let dem = predict_at(&p, &map, h, Some(p.integrator.dt));
+            let dt = choose_step(&p, &bar_outline(&p, h), h).dt;
+            assert!(dt >= 5.0 * p.integrator.dt, "{omega}: {dt}");
+            for name in ["peak_torque", "mean_torque"] {
+                let e = (own.figure(name) - dem.figure(name)).abs() / dem.figure(name);
+                assert!(e < 0.01, "omega {omega}: {name} off by {e}");
+            }
+            let late = own.figure("impact_time") - dem.figure("impact_time");
+            assert!((0.0..=dt).contains(&late), "{late}");
+        }
+        let step = |omega: f64| {
+            let p = PendulumParams {
+                omega,
+                ..Default::default()
+            };
+            choose_step(&p, &bar_outline(&p, p.grain_radius), p.grain_radius).dt
+        };
+        assert!(step(100.0) < step(10.0), "{} {}", step(100.0), step(10.0));
+    }
 
     #[test]
     fn torque_resists_and_scales_with_zeta() {

@@ -1,7 +1,7 @@
 //! RFT for the lugged wheel: settled under its load `W` on the flat surface, then driven in
 //! its control mode, the hub's free degrees of freedom integrated by symplectic Euler (the
-//! DEM's integrator) at the scenario's `dt` under the RFT load, the same rows and summary as
-//! the DEM run.
+//! DEM's integrator) at RFT's own step ([`super::step`]) under the RFT load, the same rows
+//! and summary as the DEM run.
 //!
 //! The settle phase lasts `settle_time` (the DEM's ends early once the wheel rests).
 //!
@@ -11,6 +11,7 @@
 //! `control.hold_height`); `slip` holds omega and the hub speed `(1 - s) R omega`, y free;
 //! `torque` applies `control.torque`, omega and x free.
 
+use super::step::{self, Step};
 use super::{steps_of, Prediction};
 use crate::body::{Medium, Pose};
 use crate::map::Map;
@@ -78,37 +79,106 @@ impl Hub<'_> {
     }
 }
 
-/// Predicts the wheel run of `p` with `map`, elements no longer than `h` [m].
+/// Predicts the wheel run of `p` with `map`, elements no longer than `h` [m], at RFT's own
+/// step ([`super::step`]).
 pub fn predict(p: &WheelParams, map: &Map, h: f64) -> Prediction {
+    predict_at(p, map, h, None)
+}
+
+/// [`predict`] at the step `dt` [s] when given, else at RFT's own step, made smaller and run
+/// again while the run moves an element farther per step than criterion (a) allows.
+pub fn predict_at(p: &WheelParams, map: &Map, h: f64, dt: Option<f64>) -> Prediction {
     let outline = wheel_outline(p, h);
-    let surface = bed_surface(p);
+    let medium = Medium {
+        map: *map,
+        surface: bed_surface(p),
+        thickness: p.thickness,
+    };
+    let mut step = match dt {
+        Some(dt) => Step::forced(dt, p.output_interval),
+        None => choose_step(p, &medium, &outline, h),
+    };
+    loop {
+        let (prediction, v_max) = run(p, &medium, &outline, &step);
+        if step.speed_ok(v_max) {
+            return prediction;
+        }
+        step = step.for_speed(v_max);
+    }
+}
+
+/// RFT's step for the wheel of `p`: criterion (a) on the fastest of the settle's sinking
+/// ([`step::settle_speed`]) and the prescribed speeds of its control mode (the hub no
+/// faster than the rim's speed `R omega` where x is free), (b) on the hub's free vertical
+/// motion and, in `torque` mode, its rotation.
+pub fn choose_step(p: &WheelParams, medium: &Medium, outline: &Outline, h: f64) -> Step {
+    let c = &p.control;
+    let reach = step::reach(outline);
+    let omega = c.omega.abs();
+    let v_max = match c.mode {
+        ControlMode::AngularVelocity => omega * (p.wheel.radius + reach),
+        ControlMode::Slip => ((1.0 - c.slip) * p.wheel.radius * omega).abs() + omega * reach,
+        ControlMode::Torque => 0.0,
+    }
+    .max(step::settle_speed(
+        medium,
+        outline,
+        p.wheel.load,
+        p.wheel.mass,
+    ));
+    let mut modes = vec![(p.wheel.mass, step::vertical_stiffness(medium, outline))];
+    if c.mode == ControlMode::Torque {
+        let k = step::rotational_stiffness(medium, outline);
+        modes.push((p.wheel.inertia(), k));
+    }
+    Step::choose(h, v_max, &modes, p.output_interval, p.dt)
+}
+
+/// The settle phase: the hub free in y under `load` [N] until it comes to rest, at most
+/// `max_steps`; gives the steps taken. `each` sees the hub's velocity after every step.
+///
+/// The hub rests once its sinking turns to rising: RFT's load is rate-independent and only
+/// resists motion into the medium, so a hub that has stopped sinking carries its load where
+/// it is (the exact motion sticks there). Stepped on, it chatters about zero speed and drifts
+/// by the step's rounding of that stick, a drift per second that shrinks only in proportion
+/// to the step. The test has no speed or time threshold, so it keeps RFT's scaling invariance.
+fn settle(hub: &mut Hub, load: f64, max_steps: u64, mut each: impl FnMut([f64; 2])) -> u64 {
+    for k in 1..=max_steps {
+        hub.step([false, true, false], [0.0, -load, 0.0]);
+        each(hub.pose.vel);
+        if hub.pose.vel[1] >= 0.0 {
+            return k;
+        }
+    }
+    max_steps
+}
+
+/// The run at `step`: the prediction and the fastest element speed it reached [m/s].
+fn run(p: &WheelParams, medium: &Medium, outline: &Outline, step: &Step) -> (Prediction, f64) {
     let w = &p.wheel;
+    let surface = medium.surface;
+    let dt = step.dt;
+    let reach = step::reach(outline);
     let lowest = outline
         .elements
         .iter()
         .map(|e| e.local[1])
         .fold(f64::INFINITY, f64::min);
     let mut hub = Hub {
-        medium: Medium {
-            map: *map,
-            surface,
-            thickness: p.thickness,
-        },
-        outline: &outline,
+        medium: *medium,
+        outline,
         pose: Pose {
             pos: [w.x0, surface - lowest],
             ..Default::default()
         },
         mass: w.mass,
         inertia: w.inertia(),
-        dt: p.dt,
+        dt,
     };
-    // Settle: the hub free in y under W for settle_time (the whole of it: a rest test
-    // with fixed speed and time thresholds would break the scaling invariance of RFT).
-    let settle_steps = steps_of(p.settle_time, p.dt);
-    for _ in 0..settle_steps {
-        hub.step([false, true, false], [0.0, -w.load, 0.0]);
-    }
+    let mut v_max = 0.0f64;
+    let settle_steps = settle(&mut hub, w.load, steps_of(p.settle_time, dt), |v| {
+        v_max = v_max.max(step::element_speed(reach, v, 0.0));
+    });
     hub.pose.vel = [0.0; 2];
     let start = hub.pose.pos;
     let c = &p.control;
@@ -129,8 +199,8 @@ pub fn predict(p: &WheelParams, map: &Map, h: f64) -> Prediction {
         }
         ControlMode::Torque => {}
     }
-    let steps = steps_of(p.duration, p.dt);
-    let every = ((p.output_interval / p.dt).round() as u64).max(1);
+    let steps = steps_of(p.duration, dt);
+    let every = step.every();
     let margin = 10.0 * p.bed.radius_range().1;
     let mut rows: Vec<WheelRow> = Vec::with_capacity((steps / every + 1).min(1 << 20) as usize);
     let mut taken = 0u64;
@@ -139,6 +209,7 @@ pub fn predict(p: &WheelParams, map: &Map, h: f64) -> Prediction {
             break;
         }
         let load = hub.step(free, applied);
+        v_max = v_max.max(step::element_speed(reach, hub.pose.vel, hub.pose.omega));
         taken += 1;
         if k % every == 0 {
             let torque_input = match c.mode {
@@ -151,7 +222,7 @@ pub fn predict(p: &WheelParams, map: &Map, h: f64) -> Prediction {
                 &load,
                 surface,
                 start,
-                k as f64 * p.dt,
+                k as f64 * dt,
                 torque_input,
                 hub.outline,
             ));
@@ -159,12 +230,13 @@ pub fn predict(p: &WheelParams, map: &Map, h: f64) -> Prediction {
     }
     let mut s = WheelSummary::from_rows(&rows, start[0]);
     s.steps = settle_steps + taken;
-    s.sim_time = s.steps as f64 * p.dt;
-    Prediction {
+    s.sim_time = s.steps as f64 * dt;
+    let prediction = Prediction {
         columns: WheelRow::COLUMNS.to_vec(),
         rows: rows.iter().map(|r| r.to_vec()).collect(),
         summary: s.pairs(),
-    }
+    };
+    (prediction, v_max)
 }
 
 /// The row of the hub at `pose` under `load`.
@@ -228,6 +300,90 @@ mod tests {
         p.duration = 0.5;
         p.settle_time = 0.3;
         p
+    }
+
+    /// Relative difference of figure `name` of `a` from `b`.
+    fn rel(a: &Prediction, b: &Prediction, name: &str) -> f64 {
+        (a.figure(name) - b.figure(name)).abs() / b.figure(name).abs()
+    }
+
+    /// The figures RFT's step must keep, and the tolerance it keeps them to.
+    const KEPT: [&str; 3] = ["mean_drawbar_pull", "mean_sinkage", "mean_torque"];
+    const TOLERANCE: f64 = 0.01;
+
+    /// The default wheel at its own step agrees with the same prediction at the DEM's step
+    /// (1e-4 s) to 1% in mean drawbar pull, sinkage and torque, in two control modes and
+    /// with the hub held at its settled height, at a step at least five times the DEM's.
+    #[test]
+    fn own_step_agrees_with_the_dem_step() {
+        let map = Map::generic(3.0e5);
+        let h = WheelParams::default().bed.radius_range().1;
+        for (mode, hold) in [
+            (ControlMode::AngularVelocity, false),
+            (ControlMode::Slip, false),
+            (ControlMode::AngularVelocity, true),
+        ] {
+            let mut p = WheelParams::default();
+            p.control.mode = mode;
+            p.control.hold_height = hold;
+            let own = predict(&p, &map, h);
+            let dem = predict_at(&p, &map, h, Some(p.dt));
+            let dt = own.figure("sim_time") / own.figure("steps");
+            assert!(dt >= 5.0 * p.dt, "{mode:?}: step {dt}");
+            for name in KEPT {
+                let e = rel(&own, &dem, name);
+                assert!(e < TOLERANCE, "{mode:?} hold {hold}: {name} off by {e}");
+            }
+        }
+    }
+
+    /// The comparison above can fail: five times RFT's step (0.005 s) misses the same
+    /// figures by more than the tolerance.
+    #[test]
+    fn a_step_too_coarse_misses_the_dem_step() {
+        let p = WheelParams::default();
+        let (map, h) = (Map::generic(3.0e5), p.bed.radius_range().1);
+        let coarse = predict_at(&p, &map, h, Some(0.005));
+        let dem = predict_at(&p, &map, h, Some(p.dt));
+        let worst = KEPT
+            .iter()
+            .map(|n| rel(&coarse, &dem, n))
+            .fold(0.0, f64::max);
+        assert!(worst > TOLERANCE, "{worst}");
+    }
+
+    /// The step keeps its criteria: the run moves no element more than CFL of `h` per step,
+    /// it resolves the hub's vertical oscillation, divides the output interval, and a faster
+    /// wheel gets a smaller step.
+    #[test]
+    fn the_step_obeys_its_criteria() {
+        let map = Map::generic(3.0e5);
+        let mut steps = Vec::new();
+        for omega in [2.0, 8.0] {
+            let mut p = small();
+            p.control.omega = omega;
+            let h = p.bed.radius_range().1;
+            let outline = wheel_outline(&p, h);
+            let medium = Medium {
+                map,
+                surface: bed_surface(&p),
+                thickness: p.thickness,
+            };
+            let step = choose_step(&p, &medium, &outline, h);
+            let (_, v_max) = run(&p, &medium, &outline, &step);
+            assert!(
+                v_max * step.dt <= step::CFL * h,
+                "{omega}: {v_max} {}",
+                step.dt
+            );
+            let k = step::vertical_stiffness(&medium, &outline);
+            assert!(step.dt <= step::PERIOD_FRACTION * (p.wheel.mass / k).sqrt());
+            let n = p.output_interval / step.dt;
+            assert!((n - n.round()).abs() < 1e-9, "{n}");
+            assert!(step.dt >= p.dt);
+            steps.push(step.dt);
+        }
+        assert!(steps[1] < steps[0], "{steps:?}");
     }
 
     #[test]
