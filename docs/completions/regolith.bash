@@ -716,7 +716,7 @@ _regolith() {
             return 0
             ;;
         regolith__subcmd__rft__subcmd__predict)
-            opts="-q -h --model --all --zeta --element --set --out --quiet --help"
+            opts="-q -h --model --all --zeta --element --dt --set --out --quiet --help"
             if [[ ${cur} == -* || ${COMP_CWORD} -eq 3 ]] ; then
                 COMPREPLY=( $(compgen -W "${opts}" -- "${cur}") )
                 return 0
@@ -731,6 +731,10 @@ _regolith() {
                     return 0
                     ;;
                 --element)
+                    COMPREPLY=($(compgen -f "${cur}"))
+                    return 0
+                    ;;
+                --dt)
                     COMPREPLY=($(compgen -f "${cur}"))
                     return 0
                     ;;

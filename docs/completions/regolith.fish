@@ -205,6 +205,7 @@ complete -c regolith -n "__fish_regolith_using_subcommand rft; and not __fish_se
 complete -c regolith -n "__fish_regolith_using_subcommand rft; and __fish_seen_subcommand_from predict" -l model -d 'The medium\'s maps: an rft.toml written by `regolith rft calibrate`' -r -F
 complete -c regolith -n "__fish_regolith_using_subcommand rft; and __fish_seen_subcommand_from predict" -l zeta -d 'The generic form of Li et al. (2013) with this scale factor [N/m^3]' -r
 complete -c regolith -n "__fish_regolith_using_subcommand rft; and __fish_seen_subcommand_from predict" -l element -d 'Longest outline element [m] (default: the scenario\'s grain radius)' -r
+complete -c regolith -n "__fish_regolith_using_subcommand rft; and __fish_seen_subcommand_from predict" -l dt -d 'Time step [s] (default: RFT\'s own step, from the element speeds, the free motion\'s stiffness and output.interval; see the guide\'s RFT page)' -r
 complete -c regolith -n "__fish_regolith_using_subcommand rft; and __fish_seen_subcommand_from predict" -l set -d 'Override a scenario key, e.g. --set control.slip=0.4 (value read as TOML)' -r
 complete -c regolith -n "__fish_regolith_using_subcommand rft; and __fish_seen_subcommand_from predict" -l out -d 'Run directory (default: runs/<scenario name>_rft)' -r -F
 complete -c regolith -n "__fish_regolith_using_subcommand rft; and __fish_seen_subcommand_from predict" -l all -d 'Use the all-coefficient fit of --model (its [all] table) instead of the scale fit'

@@ -3,7 +3,8 @@
 //! DEM's integrator) at RFT's own step ([`super::step`]) under the RFT load, the same rows
 //! and summary as the DEM run.
 //!
-//! The settle phase lasts `settle_time` (the DEM's ends early once the wheel rests).
+//! The settle phase lasts until the hub comes to rest (its sinking turns to rising), at most
+//! `settle_time` (the DEM's, too, ends early once the wheel rests).
 //!
 //! Control modes as in the DEM (`regolith_testbeds::control`): `angular_velocity` holds
 //! omega at `control.omega` (the torque input is what holds it: minus the medium's torque)
