@@ -190,7 +190,7 @@ pub fn settle_speed(medium: &Medium, outline: &Outline, load: f64, mass: f64) ->
         };
         medium.load(outline, &pose).force[1]
     };
-    if !(load > 0.0) {
+    if load.is_nan() || load <= 0.0 {
         return 0.0;
     }
     let mut hi = reach(outline).max(f64::MIN_POSITIVE);
