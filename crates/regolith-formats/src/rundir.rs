@@ -239,23 +239,29 @@ pub struct RunDir {
     committed: bool,
 }
 
+/// The last component of `target` and the folder it is in (`.` for a bare name).
+fn name_and_parent(target: &Path) -> io::Result<(String, PathBuf)> {
+    let name = target
+        .file_name()
+        .map(|n| n.to_string_lossy().into_owned())
+        .ok_or_else(|| {
+            io::Error::new(
+                io::ErrorKind::InvalidInput,
+                format!("{} is not a directory name", target.display()),
+            )
+        })?;
+    let parent = match target.parent() {
+        Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
+        _ => PathBuf::from("."),
+    };
+    Ok((name, parent))
+}
+
 impl RunDir {
     /// Creates the temporary directory beside `target` (and `target`'s parents), after
     /// removing what dead processes left there ([`remove_stale`]).
     pub fn create(target: &Path) -> io::Result<RunDir> {
-        let name = target
-            .file_name()
-            .map(|n| n.to_string_lossy().into_owned())
-            .ok_or_else(|| {
-                io::Error::new(
-                    io::ErrorKind::InvalidInput,
-                    format!("{} is not a directory name", target.display()),
-                )
-            })?;
-        let parent = match target.parent() {
-            Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
-            _ => PathBuf::from("."),
-        };
+        let (name, parent) = name_and_parent(target)?;
         fs::create_dir_all(&parent)?;
         remove_stale(&parent, &name);
         let tmp = parent.join(format!(".{name}.tmp-{}", std::process::id()));
@@ -277,19 +283,7 @@ impl RunDir {
     /// left (`regolith run --resume`): it is renamed to this process's temporary name and
     /// continues as if this process had created it.
     pub fn adopt(target: &Path, dir: &Path) -> io::Result<RunDir> {
-        let name = target
-            .file_name()
-            .map(|n| n.to_string_lossy().into_owned())
-            .ok_or_else(|| {
-                io::Error::new(
-                    io::ErrorKind::InvalidInput,
-                    format!("{} is not a directory name", target.display()),
-                )
-            })?;
-        let parent = match target.parent() {
-            Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
-            _ => PathBuf::from("."),
-        };
+        let (name, parent) = name_and_parent(target)?;
         let tmp = parent.join(format!(".{name}.tmp-{}", std::process::id()));
         let mut list = unfinished();
         if tmp != dir {

@@ -9,7 +9,7 @@ use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use regolith_io::scenario::Scenario;
-use regolith_rft::calibrate::read_map;
+use regolith_rft::calibrate::read_map_file;
 use regolith_rft::map::Map;
 use regolith_rft::predict::{self, Prediction};
 
@@ -17,12 +17,8 @@ use regolith_rft::predict::{self, Prediction};
 /// `all`), else the generic form scaled by `zeta` [N/m^3].
 pub fn map_of(maps: Option<&str>, zeta: Option<f64>, all: bool) -> PyResult<Map> {
     match (maps, zeta) {
-        (Some(path), _) => {
-            let text = std::fs::read_to_string(path).map_err(|e| {
-                PyValueError::new_err(format!("maps = {path:?}: cannot read it: {e}"))
-            })?;
-            read_map(&text, all).map_err(|e| PyValueError::new_err(format!("maps = {path:?}: {e}")))
-        }
+        (Some(path), _) => read_map_file(std::path::Path::new(path), all)
+            .map_err(|e| PyValueError::new_err(format!("maps = {path:?}: {e}"))),
         (None, Some(z)) if z.is_finite() && z > 0.0 => Ok(Map::generic(z)),
         (None, Some(z)) => Err(PyValueError::new_err(format!(
             "zeta = {z}: allowed a finite scale factor > 0 [N/m^3]"

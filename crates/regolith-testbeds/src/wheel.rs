@@ -209,6 +209,27 @@ pub struct WheelMaterial {
     pub wall_friction: f64,
 }
 
+impl WheelMaterial {
+    /// The engine's material: the linear law with Table 3.2's absolute damping, and
+    /// `body_friction` (mu_w) between grains and bodies (a wheel, a robot's links).
+    pub fn contact_material(&self, body_friction: f64) -> Material {
+        Material {
+            pairs: None,
+            model: Model::Linear(Linear {
+                kn: self.kn,
+                kt: self.kt,
+                damping: Damping::absolute(self.cn, self.ct),
+            }),
+            friction: Friction {
+                grain: self.friction,
+                wall: self.wall_friction,
+                body: body_friction,
+            },
+            rolling: Rolling::NONE,
+        }
+    }
+}
+
 impl Default for WheelMaterial {
     fn default() -> Self {
         WheelMaterial {
@@ -402,21 +423,7 @@ impl WheelParams {
 
     /// The contact material (linear law, absolute damping of Table 3.2).
     pub fn contact_material(&self) -> Material {
-        let m = &self.material;
-        Material {
-            pairs: None,
-            model: Model::Linear(Linear {
-                kn: m.kn,
-                kt: m.kt,
-                damping: Damping::absolute(m.cn, m.ct),
-            }),
-            friction: Friction {
-                grain: m.friction,
-                wall: m.wall_friction,
-                body: self.wheel.friction,
-            },
-            rolling: Rolling::NONE,
-        }
+        self.material.contact_material(self.wheel.friction)
     }
 
     /// Mass of a grain of radius `r` \[kg\].

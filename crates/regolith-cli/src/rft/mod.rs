@@ -83,13 +83,8 @@ pub fn cmd_rft(action: &RftAction) -> Result<(), CliError> {
 /// The map of `--model` or `--zeta`.
 fn map_of(a: &PredictArgs) -> Result<Map, CliError> {
     match (&a.model, a.zeta) {
-        (Some(path), _) => {
-            let text = std::fs::read_to_string(path).map_err(|e| {
-                CliError::Input(format!("--model = {}: cannot read it: {e}", path.display()))
-            })?;
-            calibrate::read_map(&text, a.all)
-                .map_err(|e| CliError::Input(format!("--model = {}: {e}", path.display())))
-        }
+        (Some(path), _) => calibrate::read_map_file(path, a.all)
+            .map_err(|e| CliError::Input(format!("--model = {}: {e}", path.display()))),
         (None, Some(z)) if z.is_finite() && z > 0.0 => Ok(Map::generic(z)),
         (None, Some(z)) => Err(CliError::Input(format!(
             "--zeta = {z}: allowed a finite scale factor > 0 [N/m^3]"

@@ -312,6 +312,13 @@ pub fn rft_toml(c: &Calibration, scenario: &str, plan: &Plan) -> String {
     s
 }
 
+/// Reads the map of the `rft.toml` at `path` ([`read_map`]); `Err` says why, for the caller to
+/// prefix with the key or flag that named the file.
+pub fn read_map_file(path: &std::path::Path, all: bool) -> Result<Map, String> {
+    let text = std::fs::read_to_string(path).map_err(|e| format!("cannot read it: {e}"))?;
+    read_map(&text, all)
+}
+
 /// Reads a map from an `rft.toml`: the top-level map, or the `[all]` fit when `all`.
 pub fn read_map(text: &str, all: bool) -> Result<Map, String> {
     let t: toml::Table = toml::from_str(text).map_err(|e| e.message().to_string())?;

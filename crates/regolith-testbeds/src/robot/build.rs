@@ -10,8 +10,7 @@ use crate::params::ParamError;
 use crate::polygon;
 use crate::shapes;
 use regolith_engine::bodies::{Body, BodyCircle, BodyId};
-use regolith_engine::contact::{Damping, Friction, Linear, Model, Rolling};
-use regolith_engine::world::{Material, World, WorldConfig};
+use regolith_engine::world::{World, WorldConfig};
 use regolith_engine::{walls, Joint, JointId, JointKind, Motor};
 
 /// A link's body before placement: circles about its centre of mass, in the robot frame.
@@ -203,24 +202,6 @@ pub struct RobotSetup {
     pub params: RobotParams,
 }
 
-fn material(p: &RobotParams) -> Material {
-    let m = &p.material;
-    Material {
-        pairs: None,
-        model: Model::Linear(Linear {
-            kn: m.kn,
-            kt: m.kt,
-            damping: Damping::absolute(m.cn, m.ct),
-        }),
-        friction: Friction {
-            grain: m.friction,
-            wall: m.wall_friction,
-            body: p.friction,
-        },
-        rolling: Rolling::NONE,
-    }
-}
-
 /// Adds the bed's grains and walls; returns the bed's top [m].
 fn add_bed(p: &RobotParams, world: &mut World, height: f64) -> f64 {
     let top = p.bed.pour(world, |r| p.grain_mass(r));
@@ -270,7 +251,7 @@ pub fn robot_world(p: &RobotParams) -> Result<RobotSetup, ParamError> {
     let mut world = World::new(WorldConfig {
         dt: p.integrator.dt,
         gravity: [0.0, -9.81],
-        material: material(p),
+        material: p.material.contact_material(p.friction),
         integrator: p.integrator.kind.integrator(),
         skin: None,
     });
