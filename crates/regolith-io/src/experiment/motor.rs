@@ -7,7 +7,7 @@ use super::average::{average, Run};
 use super::gear::Gearbox;
 use super::impact::{from_angle, from_threshold};
 use super::series::Series;
-use super::table::Log;
+use super::table::{Column, Log};
 use super::units::Quantity;
 use super::Result;
 use serde_json::{json, Value};
@@ -87,121 +87,9 @@ pub fn import(logs: &[Log], o: &MotorOptions) -> Result<(Series, Value)> {
     let mut runs = Vec::new();
     let mut files = Vec::new();
     for log in logs {
-        let t = log.time(o.columns.time.as_deref())?;
-        let (tau, used) = match flagged(log, &o.columns.torque, "--torque-col", &TORQUE)? {
-            Some(k) if o.columns.current.is_none() => {
-                let c = log.column(k, Quantity::Torque, None, None)?;
-                (
-                    c.values.clone(),
-                    json!({"torque": c.header, "unit": c.unit, "factor": c.factor}),
-                )
-            }
-            _ => {
-                let Some(k) = flagged(log, &o.columns.current, "--current-col", &CURRENT)? else {
-                    return Err(format!(
-                        "{}: no motor torque or current column (expected e.g. `torque [mN m]` or \
-                         `current [A]`, or name one with --torque-col / --current-col; columns: {})",
-                        log.file,
-                        log.headers.join(", ")
-                    ));
-                };
-                let c = log.column(k, Quantity::Current, None, None)?;
-                let Some(kt) = o.torque_constant else {
-                    return Err(format!(
-                        "{}: column `{}` is a current: give --torque-constant [N m/A] to make it \
-                         a torque",
-                        log.file, c.header
-                    ));
-                };
-                let v = c.values.iter().map(|i| i * kt).collect();
-                (
-                    v,
-                    json!({"current": c.header, "unit": c.unit, "factor": c.factor,
-                           "torque_constant": kt}),
-                )
-            }
-        };
-        let speed = match flagged(log, &o.columns.speed, "--speed-col", &SPEED)? {
-            Some(k) => Some(log.column(k, Quantity::AngularSpeed, None, None)?),
-            None => None,
-        };
-        let angle = match flagged(log, &o.columns.angle, "--angle-col", &ANGLE)? {
-            Some(k) => Some(log.column(k, Quantity::Angle, None, None)?),
-            None => None,
-        };
-        let (index, how) = match (o.impact, &angle) {
-            (ImpactRule::None, _) => (None, json!({"method": "none"})),
-            (ImpactRule::Detect { angle: a, .. }, Some(c)) => {
-                let i = from_angle(&c.values, a).ok_or_else(|| {
-                    format!(
-                        "{}: column `{}` never reaches the impact angle {a} rad (--impact-angle)",
-                        log.file, c.header
-                    )
-                })?;
-                (
-                    Some(i),
-                    json!({"method": "encoder", "column": c.header, "angle_rad": a}),
-                )
-            }
-            (ImpactRule::Detect { k, baseline, .. }, None) => {
-                let (t0, t1) = (t.values[0], t.values[t.values.len() - 1]);
-                let b = baseline.unwrap_or(0.1 * (t1 - t0));
-                if !(b.is_finite() && b > 0.0) {
-                    return Err(format!("--baseline = {b}: allowed > 0 [s]"));
-                }
-                let n = t.values.partition_point(|&x| x < t0 + b);
-                let i = from_threshold(&tau, n, k).map_err(|e| format!("{}: {e}", log.file))?;
-                (
-                    Some(i),
-                    json!({"method": "torque_threshold", "k": k, "baseline_s": b,
-                                 "baseline_samples": n}),
-                )
-            }
-        };
-        let tau_0 = match index {
-            Some(0) => {
-                return Err(format!(
-                    "{}: the impact is at the first sample: no samples before it for tau_0",
-                    log.file
-                ))
-            }
-            Some(i) => tau[..i].iter().sum::<f64>() / i as f64,
-            None => 0.0,
-        };
-        let mut columns = vec![tau
-            .iter()
-            .map(|&x| o.gear.output_torque(x, tau_0))
-            .collect::<Vec<f64>>()];
-        if let Some(s) = &speed {
-            columns.push(s.values.iter().map(|&w| o.gear.output_speed(w)).collect());
-        }
-        // A value finite as logged can overflow through the torque constant or the gearbox.
-        for (name, c) in [&o.torque_name, &"omega".to_string()].iter().zip(&columns) {
-            for (i, &v) in c.iter().enumerate() {
-                log.check_finite(i, &format!("`{name}` (through the gearbox)"), v)?;
-            }
-        }
-        let impact = index.map(|i| t.values[i]);
-        files.push(json!({
-            "file": log.file,
-            "rows": log.rows.len(),
-            "time": {"column": t.header, "unit": t.unit, "factor": t.factor},
-            "motor": used,
-            "speed": speed.as_ref().map(|c| json!({"column": c.header, "unit": c.unit,
-                                                   "factor": c.factor})),
-            "angle": angle.as_ref().map(|c| json!({"column": c.header, "unit": c.unit,
-                                                   "factor": c.factor})),
-            "impact": how,
-            "impact_index": index,
-            "impact_time": impact,
-            "tau_0": tau_0,
-            "motor_peak": tau.iter().cloned().fold(f64::NEG_INFINITY, f64::max),
-        }));
-        runs.push(Run {
-            t: t.values,
-            impact,
-            columns,
-        });
+        let (run, file) = one_run(log, o)?;
+        runs.push(run);
+        files.push(file);
     }
     let ncol = runs.iter().map(|r| r.columns.len()).min().unwrap_or(1);
     for r in &mut runs {
@@ -261,6 +149,132 @@ pub fn import(logs: &[Log], o: &MotorOptions) -> Result<(Series, Value)> {
         "units": {"t": "s", o.torque_name.clone(): "N m", "omega": "rad/s"},
     });
     Ok((series, source))
+}
+
+/// One log as a run on the output shaft (Eq. 4.1), with its entry of `source.json`.
+fn one_run(log: &Log, o: &MotorOptions) -> Result<(Run, Value)> {
+    let t = log.time(o.columns.time.as_deref())?;
+    let (tau, used) = motor_torque(log, o)?;
+    let speed = match flagged(log, &o.columns.speed, "--speed-col", &SPEED)? {
+        Some(k) => Some(log.column(k, Quantity::AngularSpeed, None, None)?),
+        None => None,
+    };
+    let angle = match flagged(log, &o.columns.angle, "--angle-col", &ANGLE)? {
+        Some(k) => Some(log.column(k, Quantity::Angle, None, None)?),
+        None => None,
+    };
+    let (index, how) = impact(log, o.impact, &t.values, &tau, angle.as_ref())?;
+    let tau_0 = match index {
+        Some(0) => {
+            return Err(format!(
+                "{}: the impact is at the first sample: no samples before it for tau_0",
+                log.file
+            ))
+        }
+        Some(i) => tau[..i].iter().sum::<f64>() / i as f64,
+        None => 0.0,
+    };
+    let mut columns = vec![tau
+        .iter()
+        .map(|&x| o.gear.output_torque(x, tau_0))
+        .collect::<Vec<f64>>()];
+    if let Some(s) = &speed {
+        columns.push(s.values.iter().map(|&w| o.gear.output_speed(w)).collect());
+    }
+    // A value finite as logged can overflow through the torque constant or the gearbox.
+    for (name, c) in [&o.torque_name, &"omega".to_string()].iter().zip(&columns) {
+        for (i, &v) in c.iter().enumerate() {
+            log.check_finite(i, &format!("`{name}` (through the gearbox)"), v)?;
+        }
+    }
+    let impact = index.map(|i| t.values[i]);
+    let file = json!({
+        "file": log.file,
+        "rows": log.rows.len(),
+        "time": {"column": t.header, "unit": t.unit, "factor": t.factor},
+        "motor": used,
+        "speed": speed.as_ref().map(|c| json!({"column": c.header, "unit": c.unit,
+                                               "factor": c.factor})),
+        "angle": angle.as_ref().map(|c| json!({"column": c.header, "unit": c.unit,
+                                               "factor": c.factor})),
+        "impact": how,
+        "impact_index": index,
+        "impact_time": impact,
+        "tau_0": tau_0,
+        "motor_peak": tau.iter().cloned().fold(f64::NEG_INFINITY, f64::max),
+    });
+    let run = Run {
+        t: t.values,
+        impact,
+        columns,
+    };
+    Ok((run, file))
+}
+
+/// The motor torque \[N m\], from its own column or from the current times the torque
+/// constant, with what was read for `source.json`.
+fn motor_torque(log: &Log, o: &MotorOptions) -> Result<(Vec<f64>, Value)> {
+    if let Some(k) = flagged(log, &o.columns.torque, "--torque-col", &TORQUE)? {
+        if o.columns.current.is_none() {
+            let c = log.column(k, Quantity::Torque, None, None)?;
+            let used = json!({"torque": c.header, "unit": c.unit, "factor": c.factor});
+            return Ok((c.values, used));
+        }
+    }
+    let Some(k) = flagged(log, &o.columns.current, "--current-col", &CURRENT)? else {
+        return Err(format!(
+            "{}: no motor torque or current column (expected e.g. `torque [mN m]` or \
+             `current [A]`, or name one with --torque-col / --current-col; columns: {})",
+            log.file,
+            log.headers.join(", ")
+        ));
+    };
+    let c = log.column(k, Quantity::Current, None, None)?;
+    let Some(kt) = o.torque_constant else {
+        return Err(format!(
+            "{}: column `{}` is a current: give --torque-constant [N m/A] to make it a torque",
+            log.file, c.header
+        ));
+    };
+    let v = c.values.iter().map(|i| i * kt).collect();
+    let used = json!({"current": c.header, "unit": c.unit, "factor": c.factor,
+                      "torque_constant": kt});
+    Ok((v, used))
+}
+
+/// The sample of the impact by the rule (`None`: no impact), with how it was found.
+fn impact(
+    log: &Log,
+    rule: ImpactRule,
+    t: &[f64],
+    tau: &[f64],
+    angle: Option<&Column>,
+) -> Result<(Option<usize>, Value)> {
+    match (rule, angle) {
+        (ImpactRule::None, _) => Ok((None, json!({"method": "none"}))),
+        (ImpactRule::Detect { angle: a, .. }, Some(c)) => {
+            let i = from_angle(&c.values, a).ok_or_else(|| {
+                format!(
+                    "{}: column `{}` never reaches the impact angle {a} rad (--impact-angle)",
+                    log.file, c.header
+                )
+            })?;
+            let how = json!({"method": "encoder", "column": c.header, "angle_rad": a});
+            Ok((Some(i), how))
+        }
+        (ImpactRule::Detect { k, baseline, .. }, None) => {
+            let (t0, t1) = (t[0], t[t.len() - 1]);
+            let b = baseline.unwrap_or(0.1 * (t1 - t0));
+            if !(b.is_finite() && b > 0.0) {
+                return Err(format!("--baseline = {b}: allowed > 0 [s]"));
+            }
+            let n = t.partition_point(|&x| x < t0 + b);
+            let i = from_threshold(tau, n, k).map_err(|e| format!("{}: {e}", log.file))?;
+            let how = json!({"method": "torque_threshold", "k": k, "baseline_s": b,
+                             "baseline_samples": n});
+            Ok((Some(i), how))
+        }
+    }
 }
 
 #[cfg(test)]

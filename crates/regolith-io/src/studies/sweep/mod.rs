@@ -153,6 +153,185 @@ fn parse_model(table: &toml::Table, errs: &mut Vec<ScenarioError>) -> SweepModel
     SweepModel::Rft { zeta, maps, all }
 }
 
+/// The `[vary]` keys with their value lists, in document order.
+type Vary = Vec<(String, Vec<Value>)>;
+
+/// Top-level keys that a sweep file does not know.
+fn unknown_sweep_keys(table: &toml::Table, errs: &mut Vec<ScenarioError>) {
+    for k in table.keys() {
+        if !SWEEP_KEYS.contains(&k.as_str()) {
+            errs.push(ScenarioError::new(
+                k,
+                format!(
+                    "unknown sweep key; {}",
+                    closest(k, SWEEP_KEYS.iter().copied())
+                        .map(|c| format!("did you mean `{c}`?"))
+                        .unwrap_or_else(|| format!(
+                            "valid keys of a sweep file: {}",
+                            SWEEP_KEYS.join(", ")
+                        ))
+                ),
+            ));
+        }
+    }
+}
+
+/// `base`: a built-in name or a scenario file path.
+fn parse_base(table: &toml::Table, errs: &mut Vec<ScenarioError>) -> String {
+    match table.get("base") {
+        Some(Value::String(s)) if !s.trim().is_empty() => s.clone(),
+        Some(v) => {
+            errs.push(ScenarioError::new(
+                "base",
+                format!("= {v}: expected a built-in scenario name or a scenario file path"),
+            ));
+            String::new()
+        }
+        None => {
+            errs.push(ScenarioError::new(
+                "base",
+                "missing; name the base scenario, e.g. base = \"wheel\" (a built-in name \
+                 or a scenario file path)"
+                    .into(),
+            ));
+            String::new()
+        }
+    }
+}
+
+/// `mode`: grid (every combination) or zip (the lists side by side).
+fn parse_mode(table: &toml::Table, errs: &mut Vec<ScenarioError>) -> Mode {
+    match table.get("mode") {
+        None => Mode::Grid,
+        Some(Value::String(s)) if s == "grid" => Mode::Grid,
+        Some(Value::String(s)) if s == "zip" => Mode::Zip,
+        Some(v) => {
+            errs.push(ScenarioError::new(
+                "mode",
+                format!("= {v} is not known; valid: {}", MODE_NAMES.join(", ")),
+            ));
+            Mode::Grid
+        }
+    }
+}
+
+/// `[vary]`: each key checked against the scenario schema, each value a non-empty list.
+fn parse_vary(doc: &ordered::Document, errs: &mut Vec<ScenarioError>) -> Vary {
+    let mut vary = Vec::new();
+    match doc.get("vary") {
+        None => errs.push(ScenarioError::new(
+            "vary",
+            "missing; a sweep varies at least one key, e.g. [vary] \
+             \"wheel.lug_length\" = [0.005, 0.01]"
+                .into(),
+        )),
+        Some(Node::Table(t)) => {
+            for (key, value) in ordered::flatten(t) {
+                let path = format!("vary.{key}");
+                if SWEEP_KEYS.contains(&key.as_str()) {
+                    errs.push(misplaced(&path, &key));
+                    continue;
+                }
+                if let Err(e) = check_key(&key) {
+                    errs.push(ScenarioError::new(&path, e.message));
+                    continue;
+                }
+                match value {
+                    Value::Array(items) if items.is_empty() => errs.push(ScenarioError::new(
+                        &path,
+                        "= []: empty value list; give at least one value".into(),
+                    )),
+                    Value::Array(items) => vary.push((key, items)),
+                    v => errs.push(ScenarioError::new(
+                        &path,
+                        format!("= {v}: expected a list of values, e.g. [{v}]"),
+                    )),
+                }
+            }
+            if t.is_empty() {
+                errs.push(ScenarioError::new(
+                    "vary",
+                    "is empty; a sweep varies at least one key".into(),
+                ));
+            }
+        }
+        Some(Node::Leaf(v)) => errs.push(ScenarioError::new(
+            "vary",
+            format!("= {v}: expected a table of key = [values]"),
+        )),
+    }
+    vary
+}
+
+/// `[set]`: keys checked as in `[vary]`, none of them varied too.
+fn parse_set(
+    doc: &ordered::Document,
+    vary: &Vary,
+    errs: &mut Vec<ScenarioError>,
+) -> Vec<(String, Value)> {
+    let mut set = Vec::new();
+    match doc.get("set") {
+        None => {}
+        Some(Node::Table(t)) => {
+            for (key, value) in ordered::flatten(t) {
+                let path = format!("set.{key}");
+                if SWEEP_KEYS.contains(&key.as_str()) {
+                    errs.push(misplaced(&path, &key));
+                } else if let Err(e) = check_key(&key) {
+                    errs.push(ScenarioError::new(&path, e.message));
+                } else if vary.iter().any(|(k, _)| *k == key) {
+                    errs.push(ScenarioError::new(
+                        &path,
+                        format!("is also in [vary]; give `{key}` in one of them"),
+                    ));
+                } else {
+                    set.push((key, value));
+                }
+            }
+        }
+        Some(Node::Leaf(v)) => errs.push(ScenarioError::new(
+            "set",
+            format!("= {v}: expected a table of key = value"),
+        )),
+    }
+    set
+}
+
+/// Zip lists of one length, and a plan of at most [`MAX_CASES`] cases.
+fn check_plan(mode: Mode, vary: &Vary, errs: &mut Vec<ScenarioError>) {
+    if mode == Mode::Zip && vary.len() > 1 {
+        let n0 = vary[0].1.len();
+        if vary.iter().any(|(_, v)| v.len() != n0) {
+            let lens: Vec<String> = vary
+                .iter()
+                .map(|(k, v)| format!("{k}: {}", v.len()))
+                .collect();
+            errs.push(ScenarioError::new(
+                "vary",
+                format!(
+                    "mode = \"zip\" needs value lists of one length; got {}",
+                    lens.join(", ")
+                ),
+            ));
+        }
+    }
+    // In f64: the product of the list lengths can overflow usize.
+    let lens = vary.iter().map(|(_, v)| v.len() as f64);
+    let count = match mode {
+        Mode::Grid => lens.product::<f64>(),
+        Mode::Zip => lens.take(1).sum::<f64>(),
+    };
+    if count > MAX_CASES as f64 {
+        errs.push(ScenarioError::new(
+            "vary",
+            format!(
+                "the plan has {count} cases; at most {MAX_CASES} are allowed: split the \
+                 study into smaller sweep files"
+            ),
+        ));
+    }
+}
+
 /// One case of a sweep.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Case {
@@ -171,155 +350,15 @@ impl SweepSpec {
         let table: toml::Table =
             toml::from_str(text).map_err(|e| syntax_error(text, origin, &e))?;
         let mut errs = Vec::new();
-        for k in table.keys() {
-            if !SWEEP_KEYS.contains(&k.as_str()) {
-                errs.push(ScenarioError::new(
-                    k,
-                    format!(
-                        "unknown sweep key; {}",
-                        closest(k, SWEEP_KEYS.iter().copied())
-                            .map(|c| format!("did you mean `{c}`?"))
-                            .unwrap_or_else(|| format!(
-                                "valid keys of a sweep file: {}",
-                                SWEEP_KEYS.join(", ")
-                            ))
-                    ),
-                ));
-            }
-        }
-        let base = match table.get("base") {
-            Some(Value::String(s)) if !s.trim().is_empty() => s.clone(),
-            Some(v) => {
-                errs.push(ScenarioError::new(
-                    "base",
-                    format!("= {v}: expected a built-in scenario name or a scenario file path"),
-                ));
-                String::new()
-            }
-            None => {
-                errs.push(ScenarioError::new(
-                    "base",
-                    "missing; name the base scenario, e.g. base = \"wheel\" (a built-in name \
-                     or a scenario file path)"
-                        .into(),
-                ));
-                String::new()
-            }
-        };
-        let mode = match table.get("mode") {
-            None => Mode::Grid,
-            Some(Value::String(s)) if s == "grid" => Mode::Grid,
-            Some(Value::String(s)) if s == "zip" => Mode::Zip,
-            Some(v) => {
-                errs.push(ScenarioError::new(
-                    "mode",
-                    format!("= {v} is not known; valid: {}", MODE_NAMES.join(", ")),
-                ));
-                Mode::Grid
-            }
-        };
+        unknown_sweep_keys(&table, &mut errs);
+        let base = parse_base(&table, &mut errs);
+        let mode = parse_mode(&table, &mut errs);
         // Second pass in document order (toml::Table sorts its keys).
         let doc: ordered::Document =
             toml::from_str(text).map_err(|e| syntax_error(text, origin, &e))?;
-        let mut vary = Vec::new();
-        match doc.get("vary") {
-            None => errs.push(ScenarioError::new(
-                "vary",
-                "missing; a sweep varies at least one key, e.g. [vary] \
-                 \"wheel.lug_length\" = [0.005, 0.01]"
-                    .into(),
-            )),
-            Some(Node::Table(t)) => {
-                for (key, value) in ordered::flatten(t) {
-                    let path = format!("vary.{key}");
-                    if SWEEP_KEYS.contains(&key.as_str()) {
-                        errs.push(misplaced(&path, &key));
-                        continue;
-                    }
-                    if let Err(e) = check_key(&key) {
-                        errs.push(ScenarioError::new(&path, e.message));
-                        continue;
-                    }
-                    match value {
-                        Value::Array(items) if items.is_empty() => errs.push(ScenarioError::new(
-                            &path,
-                            "= []: empty value list; give at least one value".into(),
-                        )),
-                        Value::Array(items) => vary.push((key, items)),
-                        v => errs.push(ScenarioError::new(
-                            &path,
-                            format!("= {v}: expected a list of values, e.g. [{v}]"),
-                        )),
-                    }
-                }
-                if t.is_empty() {
-                    errs.push(ScenarioError::new(
-                        "vary",
-                        "is empty; a sweep varies at least one key".into(),
-                    ));
-                }
-            }
-            Some(Node::Leaf(v)) => errs.push(ScenarioError::new(
-                "vary",
-                format!("= {v}: expected a table of key = [values]"),
-            )),
-        }
-        let mut set = Vec::new();
-        match doc.get("set") {
-            None => {}
-            Some(Node::Table(t)) => {
-                for (key, value) in ordered::flatten(t) {
-                    let path = format!("set.{key}");
-                    if SWEEP_KEYS.contains(&key.as_str()) {
-                        errs.push(misplaced(&path, &key));
-                    } else if let Err(e) = check_key(&key) {
-                        errs.push(ScenarioError::new(&path, e.message));
-                    } else if vary.iter().any(|(k, _)| *k == key) {
-                        errs.push(ScenarioError::new(
-                            &path,
-                            format!("is also in [vary]; give `{key}` in one of them"),
-                        ));
-                    } else {
-                        set.push((key, value));
-                    }
-                }
-            }
-            Some(Node::Leaf(v)) => errs.push(ScenarioError::new(
-                "set",
-                format!("= {v}: expected a table of key = value"),
-            )),
-        }
-        if mode == Mode::Zip && vary.len() > 1 {
-            let n0 = vary[0].1.len();
-            if vary.iter().any(|(_, v)| v.len() != n0) {
-                let lens: Vec<String> = vary
-                    .iter()
-                    .map(|(k, v)| format!("{k}: {}", v.len()))
-                    .collect();
-                errs.push(ScenarioError::new(
-                    "vary",
-                    format!(
-                        "mode = \"zip\" needs value lists of one length; got {}",
-                        lens.join(", ")
-                    ),
-                ));
-            }
-        }
-        // In f64: the product of the list lengths can overflow usize.
-        let lens = vary.iter().map(|(_, v)| v.len() as f64);
-        let count = match mode {
-            Mode::Grid => lens.product::<f64>(),
-            Mode::Zip => lens.take(1).sum::<f64>(),
-        };
-        if count > MAX_CASES as f64 {
-            errs.push(ScenarioError::new(
-                "vary",
-                format!(
-                    "the plan has {count} cases; at most {MAX_CASES} are allowed: split the \
-                     study into smaller sweep files"
-                ),
-            ));
-        }
+        let vary = parse_vary(&doc, &mut errs);
+        let set = parse_set(&doc, &vary, &mut errs);
+        check_plan(mode, &vary, &mut errs);
         let model = parse_model(&table, &mut errs);
         if !errs.is_empty() {
             return Err(ScenarioErrors(errs));
