@@ -124,7 +124,7 @@ fn energy_budget_closes_within_one_percent_on_bed_pendulum_wheel_and_projectile(
         let header = fs::read_to_string(d.join("run/timeseries.csv")).unwrap();
         let header = header.lines().next().unwrap();
         assert!(
-            header.ends_with(",energy_work_loads,energy_residual"),
+            header.ends_with(",energy_work_loads,energy_residual,energy_work_motors"),
             "{name}: {header}"
         );
         let _ = fs::remove_dir_all(&d);

@@ -2,7 +2,9 @@
 //!
 //! The system is the free grains, the free degrees of freedom of the bodies and the contact
 //! springs, in the gravity field. Its energy changes by the work of prescribed body motion
-//! (`work_drives`) and of applied loads (`work_loads`), and is lost to the contact dashpots
+//! (`work_drives`), of applied loads (`work_loads`) and of joint motors (`work_motors`: the
+//! effort times the joint speed, integrated with the multibody step's own RK4 weights), and is
+//! lost to the joints' viscous damping and limits (booked with the dashpots), to the contact dashpots
 //! (seed Eq. 2.6-2.11), to Coulomb sliding and rolling slip (the work lost when a spring is
 //! capped, Eq. 2.8 and 2.13) and to springs discarded when a contact opens.
 //!
@@ -47,6 +49,9 @@ pub struct EnergyBudget {
     pub work_drives: f64,
     /// Work done by applied forces and torques on free body degrees of freedom \[J\].
     pub work_loads: f64,
+    /// Work done by joint motors on their joint coordinates (torque x relative angular speed,
+    /// force x sliding speed) \[J\].
+    pub work_motors: f64,
 }
 
 impl EnergyBudget {
@@ -62,7 +67,7 @@ impl EnergyBudget {
 
     /// Work done on the system \[J\].
     pub fn input(&self) -> f64 {
-        self.work_drives + self.work_loads
+        self.work_drives + self.work_loads + self.work_motors
     }
 }
 
@@ -89,6 +94,7 @@ pub(crate) struct Tracker {
     friction: f64,
     drives: f64,
     loads: f64,
+    motors: f64,
     /// Contacts whose recomputed force differed from the kernel's (must stay 0).
     pub(crate) mismatched: u64,
 }
@@ -125,6 +131,8 @@ impl Tracker {
         w.opt_f64(self.elastic);
         w.f64n(&[self.damping, self.friction, self.drives, self.loads]);
         w.u64(self.mismatched);
+        w.tag(MOTOR_WORK);
+        w.f64(self.motors);
     }
 
     /// Reads what [`Tracker::save_state`] wrote.
@@ -153,9 +161,18 @@ impl Tracker {
         self.elastic = r.opt_f64()?;
         [self.damping, self.friction, self.drives, self.loads] = r.f64n()?;
         self.mismatched = r.u64()?;
+        // State format 3 has no motor work: its worlds had no motors doing work on the books.
+        self.motors = 0.0;
+        if r.clone().tag(MOTOR_WORK).is_ok() {
+            r.tag(MOTOR_WORK)?;
+            self.motors = r.f64()?;
+        }
         Ok(())
     }
 }
+
+/// Tag of the tracker's motor work in state files (format 4 on).
+const MOTOR_WORK: &str = "motor work";
 
 /// One contact's force split the way the budget needs it, computed exactly as
 /// [`crate::contact::contact_force`] does.
@@ -319,6 +336,7 @@ impl World {
             dissipated_friction: t.map_or(nan, |t| t.friction),
             work_drives: t.map_or(nan, |t| t.drives),
             work_loads: t.map_or(nan, |t| t.loads),
+            work_motors: t.map_or(nan, |t| t.motors),
         }
     }
 
@@ -510,8 +528,10 @@ impl World {
             pass.walls::<L, ROLL, REL>(table, wc, walls, r)
         }));
         let (drives, loads) = self.account_bodies(t);
+        let [motors, passive] = self.joint_work();
         let sum = a.add(b);
-        t.damping += sum.damping;
+        t.damping += sum.damping - passive;
+        t.motors += motors;
         t.friction += sum.lost;
         t.drives += sum.drives + drives;
         t.loads += loads;

@@ -17,8 +17,9 @@ use crate::world::World;
 pub const MAGIC: &[u8; 8] = b"RGLSTATE";
 /// Version of the state format this build writes and reads; bump it whenever the encoding of
 /// any section changes.
-pub const FORMAT_VERSION: u32 = 3;
-/// The oldest state format this build still reads (format 2 has no joint section).
+pub const FORMAT_VERSION: u32 = 4;
+/// The oldest state format this build still reads (format 2 has no joint section, format 3
+/// no motor work in the energy books).
 pub const OLDEST_FORMAT_VERSION: u32 = 2;
 
 /// Why a state could not be read or does not fit.

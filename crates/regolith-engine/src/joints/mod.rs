@@ -180,6 +180,9 @@ pub(crate) struct JointRt {
     pub servo_ref: f64,
     /// What the last step reported.
     pub state: JointState,
+    /// Work done over the last step on the joint coordinate by the motor and by the joint's
+    /// damping and limits [J] (read by the energy budget in the same step; not in states).
+    pub work: [f64; 2],
 }
 
 /// The joints of a world, the trees they make and their live state.
@@ -334,6 +337,14 @@ impl crate::World {
     /// next step on (panics if `id` is not a joint of this world).
     pub fn set_motor_target(&mut self, id: JointId, value: f64) {
         self.multibody.rt[id.0].target = value;
+    }
+
+    /// Work done over the last step by all motors and by the joints' damping and limits [J].
+    pub(crate) fn joint_work(&self) -> [f64; 2] {
+        self.multibody
+            .rt
+            .iter()
+            .fold([0.0; 2], |a, rt| [a[0] + rt.work[0], a[1] + rt.work[1]])
     }
 
     /// The motor set point of joint `id`.

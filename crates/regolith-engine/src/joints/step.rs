@@ -20,12 +20,13 @@ struct Loads<'a> {
     gains: Vec<Gains>,
 }
 
-/// Rate of change of (q, qd) at `s` seconds into the step, with per link the joint reaction
-/// and the motor effort.
+/// Rate of change of (q, qd) at `s` seconds into the step, with per link the joint reaction,
+/// the motor effort and the total effort on its coordinate (motor, damping, limits).
 struct Rate {
     qd: Vec<f64>,
     solved: Solved,
     effort: Vec<f64>,
+    total: Vec<f64>,
 }
 
 impl Loads<'_> {
@@ -34,12 +35,14 @@ impl Loads<'_> {
         let frames = kinematics::forward(tree, self.joints, rt, q, qd);
         let mut tau = vec![0.0; tree.n];
         let mut effort = vec![0.0; tree.links.len()];
+        let mut total = vec![0.0; tree.links.len()];
         for (i, link) in tree.links.iter().enumerate() {
             if let (Some(k), Some(c)) = (link.joint, link.coord) {
-                let [total, m] =
+                let [all, m] =
                     motor::joint_force(&self.joints[k], &rt[k], self.gains[i], q[c], qd[c], s);
-                tau[c] = total;
+                tau[c] = all;
                 effort[i] = m;
+                total[i] = all;
             }
         }
         let solved = dynamics::solve(tree, self.bodies, &frames, &self.loads, &tau)
@@ -48,6 +51,7 @@ impl Loads<'_> {
             qd: qd.to_vec(),
             solved,
             effort,
+            total,
         })
     }
 
@@ -150,7 +154,14 @@ pub(crate) fn step_tree(
         let Some(k) = link.joint else { continue };
         let (qk, qdk) = link.coord.map_or((0.0, 0.0), |c| (q[c], qd[c]));
         let effort = average(&|r| r.effort[i]);
+        // The work over the step by the same quadrature as RK4's update: sum of w_s P_s dt.
+        let work = link.coord.map_or([0.0; 2], |c| {
+            let motor = dt * average(&|r| r.effort[i] * r.qd[c]);
+            let all = dt * average(&|r| r.total[i] * r.qd[c]);
+            [motor, all - motor]
+        });
         let state = &mut rt[k];
+        state.work = work;
         state.q = qk;
         state.qd = qdk;
         state.state = super::JointState {

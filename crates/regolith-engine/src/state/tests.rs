@@ -256,3 +256,30 @@ fn format_2_states_without_a_joint_section_still_load() {
     v1[8..12].copy_from_slice(&1u32.to_le_bytes());
     assert!(open(&v1).unwrap_err().0.contains("version 1"));
 }
+
+#[test]
+fn format_3_states_without_motor_work_still_load() {
+    let mut a = world("symplectic_euler", true);
+    a.run(50).unwrap();
+    let v4 = state_of(&a);
+    // Format 3's energy books end at the mismatch count; format 4 adds the motor work (0
+    // here: the world has no joints) under its own tag.
+    let mut extra = StateWriter::new();
+    extra.tag("motor work");
+    extra.f64(0.0);
+    let extra = extra.into_bytes();
+    let at = v4
+        .windows(extra.len())
+        .position(|w| w == &extra[..])
+        .expect("format 4 writes the motor work");
+    let v3 = [&v4[..at], &v4[at + extra.len()..]].concat();
+    let mut file = seal(&v3);
+    file[8..12].copy_from_slice(&3u32.to_le_bytes());
+    let mut b = world("symplectic_euler", true);
+    b.load_state(&mut StateReader::new(open(&file).unwrap()))
+        .unwrap();
+    a.run(50).unwrap();
+    b.run(50).unwrap();
+    assert_eq!(a.grains.x, b.grains.x);
+    assert_eq!(a.energy(), b.energy());
+}

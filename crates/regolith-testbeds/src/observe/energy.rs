@@ -4,8 +4,10 @@
 //! prefix keeps them apart from the soil probe's grain-only `kinetic_energy`),
 //! `energy_gravitational` (-m g . x, zero at y = 0), `energy_elastic` (contact springs),
 //! `energy_dissipated_damping`, `energy_dissipated_friction`, `energy_work_drives`,
-//! `energy_work_loads` (cumulative since the observer started), and `energy_residual`
-//! (input - (change of mechanical energy + dissipated), see [`EnergyObserver::residual`]).
+//! `energy_work_loads` (cumulative since the observer started), `energy_residual`
+//! (input - (change of mechanical energy + dissipated), see [`EnergyObserver::residual`]) and
+//! `energy_work_motors` (joint motors, cumulative; last, so that the columns before it keep
+//! their places).
 
 use super::probe::Probe;
 use crate::schema::Column;
@@ -21,7 +23,7 @@ pub struct EnergyObserver {
 /// The closure of a budget between two samples \[J\].
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Closure {
-    /// Work done on the system: drives + loads.
+    /// Work done on the system: drives + loads + motors.
     pub input: f64,
     /// Change of kinetic + rotational + gravitational + elastic energy.
     pub stored: f64,
@@ -110,6 +112,7 @@ impl EnergyObserver {
             b.work_drives,
             b.work_loads,
             self.closure(world).residual,
+            b.work_motors,
         ]
     }
 }
@@ -162,6 +165,11 @@ pub const SCHEMA: &[Column] = &[
         "energy residual",
         "Input - (change of mechanical energy + dissipated) since the observer started.",
     ),
+    energy(
+        "energy_work_motors",
+        "work of motors",
+        "Work done by the joint motors since the observer started.",
+    ),
 ];
 
 const fn energy(name: &'static str, label: &'static str, meaning: &'static str) -> Column {
@@ -198,6 +206,8 @@ impl Probe for EnergyObserver {
             dissipated_friction,
             work_drives,
             work_loads,
+            // The observer switches tracking on when it starts, so its motor work starts at 0.
+            work_motors: 0.0,
         };
         Ok(())
     }
