@@ -388,6 +388,8 @@ fn the_seed_studies_parse_and_plan() {
         ("pendulum_speed.toml", 8),
         ("impact_speed.toml", 21),
         ("impact_scaling.toml", 30),
+        ("robot_gait.toml", 12),
+        ("robot_gait_falloff.toml", 12),
     ];
     for (file, n) in expected {
         if file.starts_with("pendulum") && !has_pendulum {
