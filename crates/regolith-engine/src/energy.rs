@@ -3,10 +3,10 @@
 //! The system is the free grains, the free degrees of freedom of the bodies and the contact
 //! springs, in the gravity field. Its energy changes by the work of prescribed body motion
 //! (`work_drives`), of applied loads (`work_loads`) and of joint motors (`work_motors`: the
-//! effort times the joint speed, integrated with the multibody step's own RK4 weights), and is
-//! lost to the joints' viscous damping and limits (booked with the dashpots), to the contact dashpots
-//! (seed Eq. 2.6-2.11), to Coulomb sliding and rolling slip (the work lost when a spring is
-//! capped, Eq. 2.8 and 2.13) and to springs discarded when a contact opens.
+//! effort times the joint speed, integrated with the multibody step's own RK4 weights), and
+//! is lost to the joints' viscous damping and limits (booked with the dashpots), to the
+//! contact dashpots (seed Eq. 2.6-2.11), to Coulomb sliding and rolling slip (the work lost
+//! when a spring is capped, Eq. 2.8 and 2.13) and to springs discarded when a contact opens.
 //!
 //! Why it can close: symplectic Euler changes a grain's kinetic energy over a step by exactly
 //! F . (v_n + v_n+1)/2 dt, so every contact's power is taken with the mid-step velocities and
