@@ -108,6 +108,7 @@ fn read_case(dir: &Path, c: &Case) -> Option<Measured> {
         alpha_x: f("alpha_x")?,
         alpha_z: f("alpha_z")?,
         surface: f("surface")?,
+        depth: f("depth")?,
         grains: f("grains")? as usize,
         steps: f("steps")? as u64,
     })
@@ -121,6 +122,7 @@ fn write_case(dir: &Path, c: &Case, m: &Measured) -> std::io::Result<()> {
         "alpha_x": m.alpha_x,
         "alpha_z": m.alpha_z,
         "surface": m.surface,
+        "depth": m.depth,
         "grains": m.grains,
         "steps": m.steps,
     });

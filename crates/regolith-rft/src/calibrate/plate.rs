@@ -40,10 +40,86 @@ pub struct Measured {
     pub alpha_z: f64,
     /// The settled surface height [m].
     pub surface: f64,
+    /// Depth of the plate's centre below that surface at the middle of its path [m] (the
+    /// plan's `plate.depth`, within the settling around the plate).
+    pub depth: f64,
     /// Grains in the bed.
     pub grains: usize,
     /// Steps taken.
     pub steps: u64,
+}
+
+fn new_world(m: &MediumSpec, plan: &Plan) -> World {
+    let mut world = World::new(WorldConfig {
+        dt: m.dt,
+        gravity: m.gravity,
+        material: m.material,
+        integrator: m.integrator.clone(),
+        skin: None,
+    });
+    for w in walls::open_box(0.0, plan.bed_length, 0.0, 2.0 * plan.bed_depth) {
+        world.add_wall(w);
+    }
+    world
+}
+
+/// The bed of `seed` settled on its own for `run.settle_time`: its grains (position,
+/// radius) and its surface height. The plate is placed below this surface, not below the
+/// built one: a random packing fills about half its box and settles well below its top.
+pub fn settled_bed(
+    m: &MediumSpec,
+    plan: &Plan,
+    seed: u64,
+) -> Result<(Vec<([f64; 2], f64)>, f64), String> {
+    let spec = BedSpec {
+        length: plan.bed_length,
+        depth: plan.bed_depth,
+        radius_min: m.radius.0,
+        radius_max: m.radius.1,
+        packing: plan.packing,
+        gap: 0.0005,
+        seed,
+    };
+    let mut world = new_world(m, plan);
+    for (pos, radius) in shapes::bed(&spec) {
+        world.add_grain(grain(m, pos, radius));
+    }
+    let settle = ((plan.settle_time / m.dt).round() as u64).max(1);
+    for _ in 0..settle {
+        world.step().map_err(|e| e.to_string())?;
+    }
+    let g = &world.grains;
+    let grains = (0..g.n_free)
+        .map(|i| ([g.x[i], g.y[i]], g.radius[i]))
+        .collect();
+    Ok((grains, surface_height(&world, None)))
+}
+
+fn grain(m: &MediumSpec, pos: [f64; 2], radius: f64) -> Grain {
+    Grain {
+        pos,
+        vel: [0.0; 2],
+        omega: 0.0,
+        radius,
+        mass: m.density * std::f64::consts::PI * radius * radius * m.thickness,
+    }
+}
+
+/// The plate's path must lie in the settled bed: its lowest point a few grains above the
+/// floor (the plan's check uses the built depth, which a random packing does not keep).
+fn check_floor(m: &MediumSpec, plan: &Plan, surface: f64) -> Result<(), String> {
+    let lowest = surface - plan.depth - 0.5 * (plan.width + plan.travel);
+    let clear = 4.0 * m.radius.1;
+    if lowest < clear {
+        return Err(format!(
+            "bed.depth = {}: the bed settles to {surface:.4} m, too shallow for the plate's \
+             path; allowed: plate.depth + (plate.width + plate.travel) / 2 < {:.4} m \
+             (settled surface less 4 grain radii), or a deeper bed",
+            plan.bed_depth,
+            surface - clear
+        ));
+    }
+    Ok(())
 }
 
 /// Runs one case: plate at `beta_deg`, pushed along `gamma_deg`, in the bed of `seed`.
@@ -56,26 +132,11 @@ pub fn run_case(
 ) -> Result<Measured, String> {
     let (beta, gamma) = (beta_deg.to_radians(), gamma_deg.to_radians());
     let dir = [gamma.cos(), -gamma.sin()];
-    let mut world = World::new(WorldConfig {
-        dt: m.dt,
-        gravity: m.gravity,
-        material: m.material,
-        integrator: m.integrator.clone(),
-        skin: None,
-    });
-    let spec = BedSpec {
-        length: plan.bed_length,
-        depth: plan.bed_depth,
-        radius_min: m.radius.0,
-        radius_max: m.radius.1,
-        packing: plan.packing,
-        gap: 0.0005,
-        seed,
-    };
-    let grains = shapes::bed(&spec);
-    let top = grains.iter().map(|(p, r)| p[1] + r).fold(0.0, f64::max);
-    // The middle of the path: the bed's middle, plate.depth below the built surface.
-    let mid = [0.5 * plan.bed_length, top - plan.depth];
+    let (grains, settled) = settled_bed(m, plan, seed)?;
+    check_floor(m, plan, settled)?;
+    let mut world = new_world(m, plan);
+    // The middle of the path: the bed's middle, plate.depth below the settled surface.
+    let mid = [0.5 * plan.bed_length, settled - plan.depth];
     let start = [
         mid[0] - 0.5 * plan.travel * dir[0],
         mid[1] - 0.5 * plan.travel * dir[1],
@@ -84,23 +145,14 @@ pub fn run_case(
     let (hw, ht) = (0.5 * plan.width, 0.5 * plan.thickness);
     let mut kept = 0usize;
     for (pos, radius) in grains {
-        // Grains where the plate starts are left out (the bed is poured around it).
+        // Grains where the plate starts are left out (the bed settles again around it).
         let d = [pos[0] - start[0], pos[1] - start[1]];
         let (a, b) = (d[0] * u[0] + d[1] * u[1], d[0] * v[0] + d[1] * v[1]);
         if a.abs() < hw + radius && b.abs() < ht + radius {
             continue;
         }
         kept += 1;
-        world.add_grain(Grain {
-            pos,
-            vel: [0.0; 2],
-            omega: 0.0,
-            radius,
-            mass: m.density * std::f64::consts::PI * radius * radius * m.thickness,
-        });
-    }
-    for w in walls::open_box(0.0, plan.bed_length, 0.0, 2.0 * plan.bed_depth) {
-        world.add_wall(w);
+        world.add_grain(grain(m, pos, radius));
     }
     let at = |x: f64, y: f64| {
         [
@@ -143,8 +195,12 @@ pub fn run_case(
     let drive = ((plan.travel / plan.speed / m.dt).round() as u64).max(4);
     let area = plan.width * m.thickness;
     let (mut sx, mut sz, mut n) = (0.0, 0.0, 0u64);
+    let mut mid_depth = f64::NAN;
     for k in 0..drive {
         world.step().map_err(|e| e.to_string())?;
+        if k == drive / 2 {
+            mid_depth = surface - world.bodies[id.0].pos[1];
+        }
         if k >= drive / 4 && k < 3 * drive / 4 {
             let b = &world.bodies[id.0];
             let depth = surface - b.pos[1];
@@ -160,6 +216,7 @@ pub fn run_case(
         alpha_x: sx / n,
         alpha_z: sz / n,
         surface,
+        depth: mid_depth,
         grains: kept,
         steps: world.steps,
     })
@@ -189,6 +246,21 @@ mod tests {
         )
         .unwrap();
         (medium, plan)
+    }
+
+    /// A random packing fills about half its box and settles far below its built top: the
+    /// plate must still run `plate.depth` below the settled surface, not above it.
+    #[test]
+    fn the_plate_runs_at_its_depth_below_a_settled_random_bed() {
+        let (m, mut plan) = tiny();
+        plan.packing = regolith_testbeds::shapes::Packing::Random;
+        plan.bed_depth = 0.12;
+        plan.settle_time = 0.15;
+        let r = run_case(&m, &plan, 0.0, 90.0, 1).unwrap();
+        assert!(r.surface < 0.8 * plan.bed_depth, "the bed settled: {r:?}");
+        let slack = 2.0 * m.radius.1;
+        assert!((r.depth - plan.depth).abs() < slack, "{r:?}");
+        assert!(r.alpha_z > 0.0, "a submerged plate is resisted: {r:?}");
     }
 
     #[test]
