@@ -1,0 +1,155 @@
+#!/usr/bin/env python3
+"""Tables of studies/rft_validation.sh: RFT against the DEM of the same scenarios.
+
+    python3 studies/rft_validation.py OUT RESULTS T0 T1 T2
+
+OUT is the script's output directory (calibrations cal_*, sweeps pendulum_{dem,scale,all}
+and wheel_{dem,scale,all}, timed runs); RESULTS the JSON file to write (the docs' tables
+cite studies/results/rft_validation.json); T0..T2 the clock around the timed DEM and RFT
+runs of the default wheel. Also writes OUT/results.md, the same tables in Markdown.
+"""
+
+import csv
+import json
+import math
+import os
+import sys
+
+COMMAND = "studies/rft_validation.sh target/release/regolith"
+# The pendulum's torque "at the bottom": the mean within this angle of the vertical [rad],
+# where the bar is deepest and RFT's quasi-static resistance is largest.
+BOTTOM = 0.1
+
+
+def sweep(out, name):
+    """The rows of a sweep's summary.csv, each with its case's timeseries rows."""
+    d = os.path.join(out, name)
+    with open(os.path.join(d, "summary.csv")) as f:
+        rows = list(csv.DictReader(f))
+    for r in rows:
+        with open(os.path.join(d, "cases", r["case"], "timeseries.csv")) as f:
+            r["series"] = [{k: float(v) for k, v in row.items()} for row in csv.DictReader(f)]
+    return rows
+
+
+def err(model, dem):
+    """Relative error of `model` against `dem` [%]."""
+    return 100.0 * (model - dem) / abs(dem) if dem else float("nan")
+
+
+def bottom_torque(series):
+    """Mean torque while the bar is within BOTTOM of the vertical [N m]."""
+    v = [r["torque"] for r in series if abs(r["angle"]) < BOTTOM]
+    return sum(v) / len(v) if v else float("nan")
+
+
+def rms_diff(a, b):
+    """RMS difference of two torque traces on the same rows [N m]."""
+    n = min(len(a), len(b))
+    return math.sqrt(sum((x["torque"] - y["torque"]) ** 2 for x, y in zip(a[:n], b[:n])) / n)
+
+
+def pendulum_table(out):
+    dem, scale, full = (sweep(out, f"pendulum_{m}") for m in ("dem", "scale", "all"))
+    table = []
+    for d, s, a in zip(dem, scale, full):
+        f = lambda r, k: float(r[k])
+        table.append([
+            f(d, "pendulum.omega"),
+            f(d, "peak_torque"),
+            f(s, "peak_torque"),
+            err(f(s, "peak_torque"), f(d, "peak_torque")),
+            err(f(a, "peak_torque"), f(d, "peak_torque")),
+            1e3 * (f(d, "peak_torque_time") - f(d, "impact_time")),
+            1e3 * (f(s, "peak_torque_time") - f(s, "impact_time")),
+            f(d, "mean_torque"),
+            f(s, "mean_torque"),
+            err(f(s, "mean_torque"), f(d, "mean_torque")),
+            err(f(a, "mean_torque"), f(d, "mean_torque")),
+            bottom_torque(d["series"]),
+            bottom_torque(s["series"]),
+            rms_diff(d["series"], s["series"]),
+        ])
+    return table
+
+
+def wheel_table(out):
+    dem, scale, full = (sweep(out, f"wheel_{m}") for m in ("dem", "scale", "all"))
+    table = []
+    for d, s, a in zip(dem, scale, full):
+        f = lambda r, k: float(r[k])
+        table.append([
+            f(d, "control.slip"),
+            f(d, "mean_drawbar_pull"),
+            f(s, "mean_drawbar_pull"),
+            err(f(s, "mean_drawbar_pull"), f(d, "mean_drawbar_pull")),
+            err(f(a, "mean_drawbar_pull"), f(d, "mean_drawbar_pull")),
+            1e3 * f(d, "mean_sinkage"),
+            1e3 * f(s, "mean_sinkage"),
+            err(f(s, "mean_sinkage"), f(d, "mean_sinkage")),
+            err(f(a, "mean_sinkage"), f(d, "mean_sinkage")),
+        ])
+    return table
+
+
+def fits(out):
+    """Per medium: the scale fit's zeta and R^2, the all-coefficient fit's R^2."""
+    table = []
+    for medium in ("pendulum", "wheel"):
+        with open(os.path.join(out, f"cal_{medium}", "rft.toml")) as f:
+            text = f.read()
+        head, _, rest = text.partition("[all]")
+        value = lambda part, key: float(
+            next(l for l in part.splitlines() if l.startswith(key + " ")).split("=")[1].split("#")[0]
+        )
+        table.append([medium, value(head, "zeta"), value(head, "r2"), value(rest, "r2")])
+    return table
+
+
+def markdown(title, header, rows, formats):
+    lines = [f"## {title}", "", "| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
+    for r in rows:
+        lines.append("| " + " | ".join(fmt.format(v) for fmt, v in zip(formats, r)) + " |")
+    return lines + [""]
+
+
+def main():
+    out, results = sys.argv[1], sys.argv[2]
+    t0, t1, t2 = map(float, sys.argv[3:6])
+    data = {
+        "command": COMMAND,
+        "maps": fits(out),
+        "pendulum": pendulum_table(out),
+        "wheel": wheel_table(out),
+        "speed": [[t1 - t0, t2 - t1, (t2 - t1) / (t1 - t0)]],
+    }
+    os.makedirs(os.path.dirname(os.path.abspath(results)), exist_ok=True)
+    with open(results, "w") as f:
+        json.dump(data, f, indent=1)
+        f.write("\n")
+    lines = ["# RFT against the DEM", ""]
+    lines += markdown("Maps", ["medium", "zeta [N/m^3]", "R^2 scale fit", "R^2 all"],
+                      data["maps"], ["{}", "{:.3g}", "{:.2f}", "{:.2f}"])
+    lines += markdown(
+        "Pendulum torque",
+        ["omega", "DEM peak", "RFT peak", "err", "err all", "DEM peak after impact [ms]",
+         "RFT", "DEM mean", "RFT mean", "err", "err all", "DEM bottom", "RFT bottom", "RMS"],
+        data["pendulum"],
+        ["{:g}", "{:.3f}", "{:.3f}", "{:+.0f}%", "{:+.0f}%", "{:.1f}", "{:.1f}", "{:.3f}",
+         "{:.3f}", "{:+.0f}%", "{:+.0f}%", "{:.3f}", "{:.3f}", "{:.3f}"])
+    lines += markdown(
+        "Wheel against slip",
+        ["slip", "DEM pull [N]", "RFT pull", "err", "err all", "DEM sinkage [mm]",
+         "RFT sinkage", "err", "err all"],
+        data["wheel"],
+        ["{:g}", "{:.2f}", "{:.2f}", "{:+.0f}%", "{:+.0f}%", "{:.2f}", "{:.2f}", "{:+.0f}%",
+         "{:+.0f}%"])
+    lines += markdown("Speed", ["DEM [s]", "RFT [s]", "ratio"], data["speed"],
+                      ["{:.1f}", "{:.3f}", "{:.1e}"])
+    with open(os.path.join(out, "results.md"), "w") as f:
+        f.write("\n".join(lines))
+    print("\n".join(lines))
+
+
+if __name__ == "__main__":
+    main()
