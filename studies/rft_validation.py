@@ -59,9 +59,7 @@ def pendulum_table(out):
             f(d, "peak_torque"),
             f(s, "peak_torque"),
             err(f(s, "peak_torque"), f(d, "peak_torque")),
-            err(f(a, "peak_torque"), f(d, "peak_torque")),
             1e3 * (f(d, "peak_torque_time") - f(d, "impact_time")),
-            1e3 * (f(s, "peak_torque_time") - f(s, "impact_time")),
             f(d, "mean_torque"),
             f(s, "mean_torque"),
             err(f(s, "mean_torque"), f(d, "mean_torque")),
@@ -98,7 +96,7 @@ def fits(out):
     for medium in ("pendulum", "wheel"):
         with open(os.path.join(out, f"cal_{medium}", "rft.toml")) as f:
             text = f.read()
-        head, _, rest = text.partition("[all]")
+        head, _, rest = text.partition("\n[all]")
         value = lambda part, key: float(
             next(l for l in part.splitlines() if l.startswith(key + " ")).split("=")[1].split("#")[0]
         )
@@ -106,10 +104,19 @@ def fits(out):
     return table
 
 
+def cell(fmt, v):
+    """`v` formatted, `e` notation as the guide writes it (1.13e6, 7.4e-3)."""
+    text = fmt.format(v)
+    if "e" in text and not isinstance(v, str):
+        mantissa, exp = text.split("e")
+        text = f"{mantissa}e{int(exp)}"
+    return text
+
+
 def markdown(title, header, rows, formats):
     lines = [f"## {title}", "", "| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
     for r in rows:
-        lines.append("| " + " | ".join(fmt.format(v) for fmt, v in zip(formats, r)) + " |")
+        lines.append("| " + " | ".join(cell(fmt, v) for fmt, v in zip(formats, r)) + " |")
     return lines + [""]
 
 
@@ -128,23 +135,24 @@ def main():
         json.dump(data, f, indent=1)
         f.write("\n")
     lines = ["# RFT against the DEM", ""]
-    lines += markdown("Maps", ["medium", "zeta [N/m^3]", "R^2 scale fit", "R^2 all"],
-                      data["maps"], ["{}", "{:.3g}", "{:.2f}", "{:.2f}"])
+    lines += markdown("Maps", ["medium", "zeta [N/m^3]", "R^2, scale fit", "R^2, all coefficients"],
+                      data["maps"], ["{}", "{:.2e}", "{:.2f}", "{:.2f}"])
     lines += markdown(
         "Pendulum torque",
-        ["omega", "DEM peak", "RFT peak", "err", "err all", "DEM peak after impact [ms]",
-         "RFT", "DEM mean", "RFT mean", "err", "err all", "DEM bottom", "RFT bottom", "RMS"],
+        ["omega [rad/s]", "DEM peak [N m]", "RFT peak [N m]", "error", "DEM peak after impact [ms]",
+         "DEM mean [N m]", "RFT mean [N m]", "error", "error, all coefficients",
+         "DEM at the bottom [N m]", "RFT at the bottom [N m]", "RMS difference [N m]"],
         data["pendulum"],
-        ["{:g}", "{:.3f}", "{:.3f}", "{:+.0f}%", "{:+.0f}%", "{:.1f}", "{:.1f}", "{:.3f}",
-         "{:.3f}", "{:+.0f}%", "{:+.0f}%", "{:.3f}", "{:.3f}", "{:.3f}"])
+        ["{:g}", "{:.3f}", "{:.3f}", "{:+.0f}%", "{:.0f}", "{:.3f}", "{:.3f}", "{:+.0f}%",
+         "{:+.0f}%", "{:.3f}", "{:.3f}", "{:.3f}"])
     lines += markdown(
         "Wheel against slip",
-        ["slip", "DEM pull [N]", "RFT pull", "err", "err all", "DEM sinkage [mm]",
-         "RFT sinkage", "err", "err all"],
+        ["slip", "DEM pull [N]", "RFT pull [N]", "error", "error, all coefficients",
+         "DEM sinkage [mm]", "RFT sinkage [mm]", "error", "error, all coefficients"],
         data["wheel"],
         ["{:g}", "{:.2f}", "{:.2f}", "{:+.0f}%", "{:+.0f}%", "{:.2f}", "{:.2f}", "{:+.0f}%",
          "{:+.0f}%"])
-    lines += markdown("Speed", ["DEM [s]", "RFT [s]", "ratio"], data["speed"],
+    lines += markdown("Speed", ["DEM [s]", "RFT [s]", "RFT / DEM"], data["speed"],
                       ["{:.1f}", "{:.3f}", "{:.1e}"])
     with open(os.path.join(out, "results.md"), "w") as f:
         f.write("\n".join(lines))

@@ -65,4 +65,5 @@ t2=$(date +%s.%N)
 
 results=$here/studies/results/rft_validation.json
 [ "$quick" = 1 ] && results=$out/rft_validation.json
+echo "$t0 $t1 $t2" > "$out/times.txt"
 python3 "$here/studies/rft_validation.py" "$out" "$results" "$t0" "$t1" "$t2"

@@ -173,10 +173,17 @@ pub fn rotational_stiffness(medium: &Medium, outline: &Outline) -> f64 {
 
 /// Fastest sinking speed [m/s] of `outline` (at angle 0, its reference point free in y,
 /// `mass` [kg]) let go on the surface under `load` [N]: below the depth `d` where the medium
-/// carries `load` it has gained at most the load's work `load d` (the medium only takes
-/// energy), beyond it the medium slows it down, so the speed is at most
+/// carries `load` ([`carrying_depth`]) it has gained at most the load's work `load d` (the
+/// medium only takes energy), beyond it the medium slows it down, so the speed is at most
 /// `sqrt(2 load d / mass)`.
 pub fn settle_speed(medium: &Medium, outline: &Outline, load: f64, mass: f64) -> f64 {
+    (2.0 * load.max(0.0) * carrying_depth(medium, outline, load) / mass).sqrt()
+}
+
+/// Depth [m] of the lowest element of `outline` (at angle 0) at which the medium carries
+/// `load` [N] against motion into it: where a quasi-static settle under `load` comes to
+/// rest (0 for no load).
+pub fn carrying_depth(medium: &Medium, outline: &Outline, load: f64) -> f64 {
     let lowest = outline
         .elements
         .iter()
@@ -209,7 +216,7 @@ pub fn settle_speed(medium: &Medium, outline: &Outline, load: f64, mass: f64) ->
             lo = mid;
         }
     }
-    (2.0 * load * hi / mass).sqrt()
+    hi
 }
 
 /// Fastest speed of an element of `outline` [m/s] for a reference point moving at `vel`
@@ -315,6 +322,25 @@ mod tests {
         let expect = (2.0 * load * d / mass).sqrt();
         assert!((v - expect).abs() < 1e-6 * expect, "{v} {expect}");
         assert_eq!(settle_speed(&medium(), &o, 0.0, mass), 0.0);
+    }
+
+    #[test]
+    fn carrying_depth_is_where_a_plate_carries_the_load() {
+        // A plate 2 cm wide carries zeta * d * area at depth d of its bottom face.
+        let o = Outline::polygon(
+            &[
+                [-0.01, -0.0005],
+                [0.01, -0.0005],
+                [0.01, 0.0005],
+                [-0.01, 0.0005],
+            ],
+            0.001,
+        );
+        let load = 20.0;
+        let expect = load / (1.0e5 * 0.02 * 0.1);
+        let d = carrying_depth(&medium(), &o, load);
+        assert!((d - expect).abs() < 1e-6 * expect, "{d} {expect}");
+        assert_eq!(carrying_depth(&medium(), &o, 0.0), 0.0);
     }
 
     #[test]

@@ -3,8 +3,8 @@
 //! DEM's integrator) at RFT's own step ([`super::step`]) under the RFT load, the same rows
 //! and summary as the DEM run.
 //!
-//! The settle phase lasts until the hub comes to rest (its sinking turns to rising), at most
-//! `settle_time` (the DEM's, too, ends early once the wheel rests).
+//! The settle puts the hub where the medium carries its load (the DEM's settle, too, ends
+//! once the wheel rests with its contact force within 1% of the load); it takes no steps.
 //!
 //! Control modes as in the DEM (`regolith_testbeds::control`): `angular_velocity` holds
 //! omega at `control.omega` (the torque input is what holds it: minus the medium's torque)
@@ -108,9 +108,9 @@ pub fn predict_at(p: &WheelParams, map: &Map, h: f64, dt: Option<f64>) -> Predic
     }
 }
 
-/// RFT's step for the wheel of `p`: criterion (a) on the fastest of the settle's sinking
-/// ([`step::settle_speed`]) and the prescribed speeds of its control mode (the hub no
-/// faster than the rim's speed `R omega` where x is free), (b) on the hub's free vertical
+/// RFT's step for the wheel of `p`: criterion (a) on the fastest of the hub's sinking under
+/// its load ([`step::settle_speed`]) and the prescribed speeds of its control mode (the hub
+/// no faster than the rim's speed `R omega` where x is free), (b) on the hub's free vertical
 /// motion and, in `torque` mode, its rotation.
 pub fn choose_step(p: &WheelParams, medium: &Medium, outline: &Outline, h: f64) -> Step {
     let c = &p.control;
@@ -133,25 +133,6 @@ pub fn choose_step(p: &WheelParams, medium: &Medium, outline: &Outline, h: f64) 
         modes.push((p.wheel.inertia(), k));
     }
     Step::choose(h, v_max, &modes, p.output_interval, p.dt)
-}
-
-/// The settle phase: the hub free in y under `load` [N] until it comes to rest, at most
-/// `max_steps`; gives the steps taken. `each` sees the hub's velocity after every step.
-///
-/// The hub rests once its sinking turns to rising: RFT's load is rate-independent and only
-/// resists motion into the medium, so a hub that has stopped sinking carries its load where
-/// it is (the exact motion sticks there). Stepped on, it chatters about zero speed and drifts
-/// by the step's rounding of that stick, a drift per second that shrinks only in proportion
-/// to the step. The test has no speed or time threshold, so it keeps RFT's scaling invariance.
-fn settle(hub: &mut Hub, load: f64, max_steps: u64, mut each: impl FnMut([f64; 2])) -> u64 {
-    for k in 1..=max_steps {
-        hub.step([false, true, false], [0.0, -load, 0.0]);
-        each(hub.pose.vel);
-        if hub.pose.vel[1] >= 0.0 {
-            return k;
-        }
-    }
-    max_steps
 }
 
 /// The run at `step`: the prediction and the fastest element speed it reached [m/s].
@@ -177,10 +158,10 @@ fn run(p: &WheelParams, medium: &Medium, outline: &Outline, step: &Step) -> (Pre
         dt,
     };
     let mut v_max = 0.0f64;
-    let settle_steps = settle(&mut hub, w.load, steps_of(p.settle_time, dt), |v| {
-        v_max = v_max.max(step::element_speed(reach, v, 0.0));
-    });
-    hub.pose.vel = [0.0; 2];
+    // The settle: the hub sits where the medium carries its load. RFT is quasi-static: a
+    // hub let go under the load would sink on to where the medium's work balances the
+    // load's, carrying about twice the load there, and stay (RFT resists no rising).
+    hub.pose.pos[1] -= step::carrying_depth(medium, outline, w.load);
     let start = hub.pose.pos;
     let c = &p.control;
     let omega = c.omega;
@@ -230,7 +211,7 @@ fn run(p: &WheelParams, medium: &Medium, outline: &Outline, step: &Step) -> (Pre
         }
     }
     let mut s = WheelSummary::from_rows(&rows, start[0]);
-    s.steps = settle_steps + taken;
+    s.steps = taken;
     s.sim_time = s.steps as f64 * dt;
     let prediction = Prediction {
         columns: WheelRow::COLUMNS.to_vec(),
@@ -314,7 +295,8 @@ mod tests {
 
     /// The default wheel at its own step agrees with the same prediction at the DEM's step
     /// (1e-4 s) to 1% in mean drawbar pull, sinkage and torque, in two control modes and
-    /// with the hub held at its settled height, at a step at least five times the DEM's.
+    /// with the hub held at its settled height, at a step at least twice the DEM's (the
+    /// hub's sinking as the settled wheel starts to turn sets it in `angular_velocity`).
     #[test]
     fn own_step_agrees_with_the_dem_step() {
         let map = Map::generic(3.0e5);
@@ -330,7 +312,7 @@ mod tests {
             let own = predict(&p, &map, h);
             let dem = predict_at(&p, &map, h, Some(p.dt));
             let dt = own.figure("sim_time") / own.figure("steps");
-            assert!(dt >= 5.0 * p.dt, "{mode:?}: step {dt}");
+            assert!(dt >= 2.0 * p.dt, "{mode:?}: step {dt}");
             for name in KEPT {
                 let e = rel(&own, &dem, name);
                 assert!(e < TOLERANCE, "{mode:?} hold {hold}: {name} off by {e}");
@@ -385,6 +367,38 @@ mod tests {
             steps.push(step.dt);
         }
         assert!(steps[1] < steps[0], "{steps:?}");
+    }
+
+    /// The settle ends where the medium carries the load, as the DEM's does (contact force
+    /// within 1% of W): a hub let go under its load sinks on past that depth and stops
+    /// where the medium carries about twice the load.
+    #[test]
+    fn the_settled_wheel_carries_its_load_and_no_more() {
+        let mut p = small();
+        p.control.mode = ControlMode::Slip;
+        // The wheel hardly moves: the first row, one output interval into the drive, is
+        // the settled pose give or take the chatter of a hub at rest in RFT.
+        p.control.omega = 1e-6;
+        let (map, h) = (Map::generic(3.0e5), 0.002);
+        let pred = predict(&p, &map, h);
+        let col = |n: &str| pred.columns.iter().position(|c| *c == n).unwrap();
+        let first = &pred.rows[0];
+        let medium = Medium {
+            map,
+            surface: bed_surface(&p),
+            thickness: p.thickness,
+        };
+        let pose = Pose {
+            pos: [first[col("x")], first[col("y")]],
+            vel: [0.0, -1e-3],
+            ..Default::default()
+        };
+        let carried = medium.load(&wheel_outline(&p, h), &pose).force[1];
+        let w = p.wheel.load;
+        assert!(
+            (carried - w).abs() < 0.1 * w,
+            "{carried} N for a load of {w} N"
+        );
     }
 
     #[test]
