@@ -32,6 +32,17 @@ def stats(v):
     return m, s
 
 
+def finite(v):
+    """`v` with every NaN as None (JSON has no NaN)."""
+    if isinstance(v, float) and math.isnan(v):
+        return None
+    if isinstance(v, (list, tuple)):
+        return [finite(x) for x in v]
+    if isinstance(v, dict):
+        return {k: finite(x) for k, x in v.items()}
+    return v
+
+
 def main():
     out, results = sys.argv[1], sys.argv[2]
     rows, summary = [], []
@@ -51,10 +62,10 @@ def main():
             (ma, sa), (mb, sb) = per["a"][k], per["b"][k]
             pooled = math.sqrt(0.5 * (sa * sa + sb * sb))
             summary.append([model, name, ma, sa, mb, sb, mb - ma,
-                            (mb - ma) / pooled if pooled > 0 else float("nan")])
+                            (mb - ma) / pooled if pooled > 1e-9 * abs(ma) else float("nan")])
     data = {"command": COMMAND, "cases": rows, "summary": summary}
     with open(results, "w") as f:
-        json.dump(data, f, indent=1)
+        json.dump(finite(data), f, indent=1)
         f.write("\n")
     lines = ["| model | wheel | bed.seed | DP / W | z / R | slip |", "|---|---|---|---|---|---|"]
     lines += [f"| {m} | {w} | {s} | {p:.4f} | {z:.4f} | {sl:.3f} |" for m, w, s, p, z, sl in rows]

@@ -9,7 +9,8 @@
 # at slip 0.2; studies/rft_scaling.py writes the dimensionless drawbar pull DP / W and
 # sinkage z / R into studies/results/rft_scaling.json.
 # Usage: studies/rft_scaling.sh [REGOLITH] [OUT]   (default: `regolith`, runs/rft_scaling)
-# On two shared cores about ten minutes, nearly all of it wheel B in the DEM.
+# On two shared cores about ten minutes, nearly all of it wheel B in the DEM. Finished runs
+# are kept: run it again to resume.
 set -euo pipefail
 here=$(cd "$(dirname "$0")/.." && pwd)
 reg=${1:-regolith}
@@ -29,16 +30,22 @@ wheel_b=(bed.length=1.2 bed.depth=0.2 wheel.radius=0.2 wheel.lug_length=0.02
     duration=4.0)
 
 sets() { for kv in "$@"; do printf -- '--set\n%s\n' "$kv"; done; }
+# Runs one case unless its run directory is finished (a stopped study resumes).
+once() { # DIR COMMAND...
+    local dir=$1
+    shift
+    [ -f "$dir/summary.json" ] || "$@" --out "$dir" --quiet
+}
 # RFT's elements scale with the wheel (0.5 mm on A: the default, the grain radius, leaves
 # the 5 mm lugs a few elements and moves DP / W by about 5%).
 for seed in 1 2 3; do
     mapfile -t a < <(sets "${common[@]}" "${wheel_a[@]}" bed.seed=$seed)
     mapfile -t b < <(sets "${common[@]}" "${wheel_b[@]}" bed.seed=$seed)
-    "$reg" rft predict wheel --zeta "$zeta" --element 0.0005 --out "$out/a_rft/seed$seed" \
-        --quiet "${a[@]}"
-    "$reg" rft predict wheel --zeta "$(python3 -c "print($zeta * 0.5)")" --element 0.001 \
-        --out "$out/b_rft/seed$seed" --quiet "${b[@]}"
-    "$reg" run wheel --out "$out/a_dem/seed$seed" --quiet "${a[@]}"
-    "$reg" run wheel --out "$out/b_dem/seed$seed" --quiet "${b[@]}"
+    once "$out/a_rft/seed$seed" "$reg" rft predict wheel --zeta "$zeta" --element 0.0005 \
+        "${a[@]}"
+    once "$out/b_rft/seed$seed" "$reg" rft predict wheel --zeta "$(python3 -c "print($zeta / 2)")" \
+        --element 0.001 "${b[@]}"
+    once "$out/a_dem/seed$seed" "$reg" run wheel "${a[@]}"
+    once "$out/b_dem/seed$seed" "$reg" run wheel "${b[@]}"
 done
 python3 "$here/studies/rft_scaling.py" "$out" "$here/studies/results/rft_scaling.json"

@@ -90,17 +90,33 @@ def wheel_table(out):
     return table
 
 
-def fits(out):
-    """Per medium: the scale fit's zeta and R^2, the all-coefficient fit's R^2."""
+def wheel_shallow_table(out):
+    """The wheel with the maps measured 20 mm deep (scale fit) against the DEM."""
     table = []
-    for medium in ("pendulum", "wheel"):
+    for d, s in zip(sweep(out, "wheel_dem"), sweep(out, "wheel_shallow")):
+        f = lambda r, k: float(r[k])
+        table.append([
+            f(d, "control.slip"),
+            f(s, "mean_drawbar_pull"),
+            err(f(s, "mean_drawbar_pull"), f(d, "mean_drawbar_pull")),
+            1e3 * f(s, "mean_sinkage"),
+            err(f(s, "mean_sinkage"), f(d, "mean_sinkage")),
+        ])
+    return table
+
+
+def fits(out):
+    """Per calibration: the scale fit's zeta and R^2, the all-coefficient fit's R^2."""
+    table = []
+    for medium, depth in (("pendulum", 40), ("wheel", 50), ("wheel_shallow", 20)):
         with open(os.path.join(out, f"cal_{medium}", "rft.toml")) as f:
             text = f.read()
         head, _, rest = text.partition("\n[all]")
         value = lambda part, key: float(
             next(l for l in part.splitlines() if l.startswith(key + " ")).split("=")[1].split("#")[0]
         )
-        table.append([medium, value(head, "zeta"), value(head, "r2"), value(rest, "r2")])
+        name = medium.split("_")[0]
+        table.append([name, depth, value(head, "zeta"), value(head, "r2"), value(rest, "r2")])
     return table
 
 
@@ -110,6 +126,8 @@ def cell(fmt, v):
     if "e" in text and not isinstance(v, str):
         mantissa, exp = text.split("e")
         text = f"{mantissa}e{int(exp)}"
+    if text.startswith("-") and not any(ch in "123456789" for ch in text):
+        text = text[1:]  # -0% reads 0%
     return text
 
 
@@ -120,6 +138,17 @@ def markdown(title, header, rows, formats):
     return lines + [""]
 
 
+def finite(v):
+    """`v` with every NaN as None (JSON has no NaN)."""
+    if isinstance(v, float) and math.isnan(v):
+        return None
+    if isinstance(v, (list, tuple)):
+        return [finite(x) for x in v]
+    if isinstance(v, dict):
+        return {k: finite(x) for k, x in v.items()}
+    return v
+
+
 def main():
     out, results = sys.argv[1], sys.argv[2]
     t0, t1, t2 = map(float, sys.argv[3:6])
@@ -128,15 +157,17 @@ def main():
         "maps": fits(out),
         "pendulum": pendulum_table(out),
         "wheel": wheel_table(out),
+        "wheel_shallow": wheel_shallow_table(out),
         "speed": [[t1 - t0, t2 - t1, (t2 - t1) / (t1 - t0)]],
     }
     os.makedirs(os.path.dirname(os.path.abspath(results)), exist_ok=True)
     with open(results, "w") as f:
-        json.dump(data, f, indent=1)
+        json.dump(finite(data), f, indent=1)
         f.write("\n")
     lines = ["# RFT against the DEM", ""]
-    lines += markdown("Maps", ["medium", "zeta [N/m^3]", "R^2, scale fit", "R^2, all coefficients"],
-                      data["maps"], ["{}", "{:.2e}", "{:.2f}", "{:.2f}"])
+    lines += markdown("Maps", ["medium", "plate depth [mm]", "zeta [N/m^3]", "R^2, scale fit",
+                               "R^2, all coefficients"],
+                      data["maps"], ["{}", "{}", "{:.2e}", "{:.2f}", "{:.2f}"])
     lines += markdown(
         "Pendulum torque",
         ["omega [rad/s]", "DEM peak [N m]", "RFT peak [N m]", "error", "DEM peak after impact [ms]",
@@ -152,6 +183,10 @@ def main():
         data["wheel"],
         ["{:g}", "{:.2f}", "{:.2f}", "{:+.0f}%", "{:+.0f}%", "{:.2f}", "{:.2f}", "{:+.0f}%",
          "{:+.0f}%"])
+    lines += markdown(
+        "Wheel with the maps measured 20 mm deep",
+        ["slip", "RFT pull [N]", "error", "RFT sinkage [mm]", "error"],
+        data["wheel_shallow"], ["{:g}", "{:.2f}", "{:+.0f}%", "{:.2f}", "{:+.0f}%"])
     lines += markdown("Speed", ["DEM [s]", "RFT [s]", "RFT / DEM"], data["speed"],
                       ["{:.1f}", "{:.3f}", "{:.1e}"])
     with open(os.path.join(out, "results.md"), "w") as f:
