@@ -10,8 +10,9 @@
 #  3. times the default wheel with both;
 #  4. studies/rft_validation.py writes OUT/results.md and studies/results/rft_validation.json.
 # Usage: studies/rft_validation.sh [REGOLITH] [OUT]   (default: `regolith`, runs/rft_validation)
-# On two shared cores the whole takes about a quarter of an hour. QUICK=1 runs one speed, two slips
-# and shortened wheel runs, and writes no results file: a first look only.
+# On two shared cores the whole takes about a quarter of an hour; calibrations and sweeps
+# resume where they stopped. QUICK=1 runs one speed, two slips and shortened wheel runs and
+# writes no results file: a first look only.
 set -euo pipefail
 here=$(cd "$(dirname "$0")/.." && pwd)
 reg=${1:-regolith}

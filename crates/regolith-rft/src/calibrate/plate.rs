@@ -63,14 +63,13 @@ fn new_world(m: &MediumSpec, plan: &Plan) -> World {
     world
 }
 
-/// The bed of `seed` settled on its own for `run.settle_time`: its grains (position,
-/// radius) and its surface height. The plate is placed below this surface, not below the
-/// built one: a random packing fills about half its box and settles well below its top.
-pub fn settled_bed(
-    m: &MediumSpec,
-    plan: &Plan,
-    seed: u64,
-) -> Result<(Vec<([f64; 2], f64)>, f64), String> {
+/// Grains as (position, radius) [m].
+pub type Grains = Vec<([f64; 2], f64)>;
+
+/// The bed of `seed` settled on its own for `run.settle_time`: its grains and its surface
+/// height [m]. The plate is placed below this surface, not below the built one: a random
+/// packing fills about half its box and settles well below its top.
+pub fn settled_bed(m: &MediumSpec, plan: &Plan, seed: u64) -> Result<(Grains, f64), String> {
     let spec = BedSpec {
         length: plan.bed_length,
         depth: plan.bed_depth,
