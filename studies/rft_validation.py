@@ -108,14 +108,19 @@ def wheel_shallow_table(out):
 def fits(out):
     """Per calibration: the scale fit's zeta and R^2, the all-coefficient fit's R^2."""
     table = []
-    for medium, depth in (("pendulum", 40), ("wheel", 50), ("wheel_shallow", 20)):
+    calibrations = (
+        ("pendulum", "pendulum", 40),
+        ("wheel", "wheel", 50),
+        ("wheel_shallow", "wheel", 20),
+        ("wheel_random", "wheel, random packings", 50),
+    )
+    for medium, name, depth in calibrations:
         with open(os.path.join(out, f"cal_{medium}", "rft.toml")) as f:
             text = f.read()
         head, _, rest = text.partition("\n[all]")
         value = lambda part, key: float(
             next(l for l in part.splitlines() if l.startswith(key + " ")).split("=")[1].split("#")[0]
         )
-        name = medium.split("_")[0]
         table.append([name, depth, value(head, "zeta"), value(head, "r2"), value(rest, "r2")])
     return table
 

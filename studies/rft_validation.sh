@@ -3,14 +3,15 @@
 #  1. calibrates the RFT maps of the pendulum's and the wheel's media with the DEM
 #     (studies/rft_pendulum_plate.toml, studies/rft_wheel_plate.toml: the scenarios' own
 #     hexagonal lattices), the wheel's also at the depth it works in
-#     (studies/rft_wheel_plate_shallow.toml);
+#     (studies/rft_wheel_plate_shallow.toml) and in random packings of its grains
+#     (studies/rft_wheel_plate_random.toml, maps only);
 #  2. runs the pendulum at 0.818-10 rad/s and the wheel at slips 0.1-0.8 with the DEM and
 #     with RFT (the same sweep files, model = "dem" and "rft", RFT with the scale-only fit
 #     and with every coefficient fitted; the wheel also with the shallow maps);
 #  3. times the default wheel with both;
 #  4. studies/rft_validation.py writes OUT/results.md and studies/results/rft_validation.json.
 # Usage: studies/rft_validation.sh [REGOLITH] [OUT]   (default: `regolith`, runs/rft_validation)
-# On two shared cores the whole takes about a quarter of an hour; calibrations and sweeps
+# On two shared cores the whole takes about 25 minutes; calibrations and sweeps
 # resume where they stopped. QUICK=1 runs one speed, two slips and shortened wheel runs and
 # writes no results file: a first look only.
 set -euo pipefail
@@ -35,6 +36,8 @@ fi
 "$reg" rft calibrate "$here/studies/rft_pendulum_plate.toml" --out "$out/cal_pendulum" --quiet
 "$reg" rft calibrate "$here/studies/rft_wheel_plate.toml" --out "$out/cal_wheel" --quiet
 "$reg" rft calibrate "$here/studies/rft_wheel_plate_shallow.toml" --out "$out/cal_wheel_shallow" \
+    --quiet
+"$reg" rft calibrate "$here/studies/rft_wheel_plate_random.toml" --out "$out/cal_wheel_random" \
     --quiet
 
 sweep_file() { # NAME BASE MODEL MAPS ALL VARY SET
