@@ -142,6 +142,20 @@ fn element(e: &ContactElement) -> (i64, &'static str) {
     }
 }
 
+/// What `Sim.body` reports of a body.
+struct BodyFigures {
+    pos: [f64; 2],
+    angle: f64,
+    vel: [f64; 2],
+    omega: f64,
+    force: [f64; 2],
+    torque: f64,
+    applied_force: [f64; 2],
+    applied_torque: f64,
+    mass: f64,
+    inertia: f64,
+}
+
 impl PySim {
     fn session(&self) -> std::sync::MutexGuard<'_, Session> {
         self.session.lock().unwrap_or_else(|e| e.into_inner())
@@ -497,14 +511,29 @@ impl PySim {
     /// [rad/s], `force` and `torque` (contacts, last step) [N, N m], `applied_force` and
     /// `applied_torque` (drive or `set_*`), `mass` [kg], `inertia` [kg m^2].
     fn body<'py>(&self, py: Python<'py>, name: String) -> PyResult<Bound<'py, PyDict>> {
-        let b = self.world(move |w| Ok(w.bodies[body_index(w, &name)?].clone()))?;
+        // The figures alone: a clone of the body would copy its circles on every call.
+        let b = self.world(move |w| {
+            let b = &w.bodies[body_index(w, &name)?];
+            Ok(BodyFigures {
+                pos: b.pos,
+                angle: b.angle,
+                vel: b.vel,
+                omega: b.omega,
+                force: b.contact_force,
+                torque: b.contact_torque,
+                applied_force: b.applied_force,
+                applied_torque: b.applied_torque,
+                mass: b.mass,
+                inertia: b.inertia,
+            })
+        })?;
         let d = PyDict::new(py);
         d.set_item("pos", (b.pos[0], b.pos[1]))?;
         d.set_item("angle", b.angle)?;
         d.set_item("vel", (b.vel[0], b.vel[1]))?;
         d.set_item("omega", b.omega)?;
-        d.set_item("force", (b.contact_force[0], b.contact_force[1]))?;
-        d.set_item("torque", b.contact_torque)?;
+        d.set_item("force", (b.force[0], b.force[1]))?;
+        d.set_item("torque", b.torque)?;
         d.set_item("applied_force", (b.applied_force[0], b.applied_force[1]))?;
         d.set_item("applied_torque", b.applied_torque)?;
         d.set_item("mass", b.mass)?;

@@ -276,7 +276,7 @@ impl Session {
         self.send(Command::Call(Box::new(move |w| {
             let _ = tx.send(w.map(f));
         })))?;
-        match rx.recv() {
+        match pause::recv_soon(&rx) {
             Ok(Some(r)) => Ok(r),
             Ok(None) => Err(SessionError::Input(format!(
                 "the run has finished and this kind keeps no world after its run ({}): read \

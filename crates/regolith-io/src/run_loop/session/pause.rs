@@ -71,6 +71,29 @@ pub(crate) struct Control {
     pub overrides: Vec<Override>,
 }
 
+/// How long a paused end of a session polls its channel before it sleeps on it. A controller
+/// called at 1 kHz asks a few questions per pause, tens of microseconds apart; a thread that
+/// slept between them would be woken for each (a wake-up costs about as much as the
+/// question). The spin is bounded, so a caller that goes away for long costs at most this.
+pub(crate) const SPIN: std::time::Duration = std::time::Duration::from_micros(200);
+
+/// The next message on `rx`: polled for up to [`SPIN`], then waited for.
+pub(crate) fn recv_soon<T>(rx: &Receiver<T>) -> Result<T, std::sync::mpsc::RecvError> {
+    let start = std::time::Instant::now();
+    loop {
+        match rx.try_recv() {
+            Ok(m) => return Ok(m),
+            Err(std::sync::mpsc::TryRecvError::Disconnected) => {
+                return Err(std::sync::mpsc::RecvError)
+            }
+            Err(std::sync::mpsc::TryRecvError::Empty) if start.elapsed() < SPIN => {
+                std::thread::yield_now()
+            }
+            Err(std::sync::mpsc::TryRecvError::Empty) => return rx.recv(),
+        }
+    }
+}
+
 /// The message a run stopped by its caller ends with.
 pub(crate) const STOPPED: &str = "stopped by its caller";
 
@@ -101,7 +124,7 @@ impl Link {
         }
         let commands = lock(&self.commands);
         loop {
-            match commands.recv() {
+            match recv_soon(&commands) {
                 Ok(Command::Go(target)) => {
                     lock(&self.control).target = target;
                     return Ok(());
