@@ -348,13 +348,13 @@ impl World {
         self.material.model.visit(ElasticNow(self))
     }
 
-    /// The law and friction of each pair type, with the world's law as the type `L` (the
-    /// single law for every type when the material has no per-pair table).
+    /// The law, friction and rolling resistance of each pair type, with the world's law as
+    /// the type `L` (the single law for every type when the material has no per-pair table).
     fn pair_table<L: ContactLaw>(&self, law: L) -> PairTable<L> {
         let m = &self.material;
         let pairs = m
             .pairs
-            .unwrap_or_else(|| PairMaterials::uniform(m.model, m.friction));
+            .unwrap_or_else(|| PairMaterials::uniform(m.model, m.friction, m.rolling));
         PairTable::new(law, &pairs)
     }
 
@@ -364,7 +364,6 @@ impl World {
         if p.slot_start.len() != g.len() + 1 {
             return self.elastic_unlisted(table);
         }
-        let roll = self.material.rolling;
         let mut e = 0.0;
         for k in 0..p.i.len().min(p.spring_t.len()) {
             let (i, j) = (p.i[k] as usize, p.j[k] as usize);
@@ -374,12 +373,12 @@ impl World {
             if d > 0.0 {
                 let reff = g.radius[i] * g.radius[j] / rsum;
                 let th = p.spring_r.get(k).copied().unwrap_or(0.0);
-                let law = table.law(p.kind[k]);
+                let (law, roll) = (table.law(p.kind[k]), table.rolling(p.kind[k]));
                 e += spring_energy(&law, &roll, d, reff, p.spring_t[k], th);
             }
         }
         let wc = &self.neighbors.walls;
-        let law = table.law(GRAIN_WALL);
+        let (law, roll) = (table.law(GRAIN_WALL), table.rolling(GRAIN_WALL));
         for k in 0..wc.grain.len() {
             let (e_i, w) = (wc.grain[k] as usize, &self.walls[wc.wall[k] as usize]);
             let r = g.radius[e_i];
@@ -471,7 +470,7 @@ impl World {
     /// Books the step with the kernel's specialisation (rolling on/off, damping kind).
     fn account_law<L: ContactLaw>(&self, t: &mut Tracker, law: L) {
         let table = self.pair_table(law);
-        let roll = self.material.rolling.enabled();
+        let roll = self.material.rolling_enabled();
         match (roll, self.material.relative_damping()) {
             (false, false) => self.account::<L, false, false>(t, &table),
             (false, true) => self.account::<L, false, true>(t, &table),
@@ -489,7 +488,6 @@ impl World {
             g: &self.grains,
             t,
             dt: self.dt,
-            rolling: self.material.rolling,
         };
         let (pairs, wc, walls) = (
             &self.neighbors.pairs,
@@ -587,7 +585,6 @@ struct Pass<'a> {
     g: &'a Grains,
     t: &'a Tracker,
     dt: f64,
-    rolling: Rolling,
 }
 
 impl Pass<'_> {
@@ -598,12 +595,13 @@ impl Pass<'_> {
         p: &PairList,
         range: std::ops::Range<usize>,
     ) -> Part {
-        let Pass { g, t, dt, rolling } = *self;
+        let Pass { g, t, dt } = *self;
         let mid = |a: f64, b: f64| 0.5 * (a + b);
         let (mut damping, mut lost, mut elastic, mut mismatched) = (0.0, 0.0, 0.0, 0u64);
         for k in range {
             let (i, j) = (p.i[k] as usize, p.j[k] as usize);
             let (law, mu) = (&table.law(p.kind[k]), table.mu(p.kind[k]));
+            let rolling = table.rolling(p.kind[k]);
             let (ri, rj) = (g.radius[i], g.radius[j]);
             let rsum = ri + rj;
             let reff = ri * rj / rsum;
@@ -667,11 +665,12 @@ impl Pass<'_> {
         walls: &[Wall],
         range: std::ops::Range<usize>,
     ) -> Part {
-        let Pass { g, t, dt, rolling } = *self;
+        let Pass { g, t, dt } = *self;
         let mid = |a: f64, b: f64| 0.5 * (a + b);
         let (mut damping, mut lost, mut drives, mut elastic, mut mismatched) =
             (0.0, 0.0, 0.0, 0.0, 0u64);
         let (law, wall_mu) = (&table.law(GRAIN_WALL), table.mu(GRAIN_WALL));
+        let rolling = table.rolling(GRAIN_WALL);
         for k in range {
             let e = wc.grain[k] as usize;
             let wi = wc.wall[k] as usize;

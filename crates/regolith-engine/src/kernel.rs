@@ -5,7 +5,7 @@
 //! any thread count. Both run on the stepping thread's [`team`].
 
 use crate::contact::pairs::{PairCoefficients, GRAIN_WALL};
-use crate::contact::{contact_force, ContactKinematics, ContactLaw, Rolling};
+use crate::contact::{contact_force, ContactKinematics, ContactLaw};
 use crate::grains::Grains;
 use crate::neighbor::{split_at_bounds, Motion, PairList, WallContacts};
 use crate::team;
@@ -89,11 +89,10 @@ impl<'a> PairChunk<'a> {
 }
 
 /// Phase 1: forces of all pairs into `p.force` (and `p.roll`), updating the springs. Pairs
-/// that do not touch get zero force and their history is cleared. Each pair's law and friction
-/// are those of its type (`p.kind`) in `coef`.
+/// that do not touch get zero force and their history is cleared. Each pair's law, friction
+/// and rolling resistance are those of its type (`p.kind`) in `coef`.
 pub fn pair_forces<L: ContactLaw, C: PairCoefficients<L>, const ROLL: bool, const REL: bool>(
     coef: &C,
-    rolling: &Rolling,
     dt: f64,
     g: &Grains,
     p: &mut PairList,
@@ -105,7 +104,7 @@ pub fn pair_forces<L: ContactLaw, C: PairCoefficients<L>, const ROLL: bool, cons
             while c.len() > 0 {
                 let n = c.len().min(BLOCK);
                 let (head, tail) = c.split(n);
-                block::<L, C, ROLL, REL>(coef, rolling, dt, g, head, scratch);
+                block::<L, C, ROLL, REL>(coef, dt, g, head, scratch);
                 c = tail;
             }
         })
@@ -163,7 +162,6 @@ impl Default for Gathered {
 #[inline(always)]
 fn block<L: ContactLaw, C: PairCoefficients<L>, const ROLL: bool, const REL: bool>(
     coef: &C,
-    rolling: &Rolling,
     dt: f64,
     g: &Grains,
     c: PairChunk,
@@ -221,6 +219,7 @@ fn block<L: ContactLaw, C: PairCoefficients<L>, const ROLL: bool, const REL: boo
         let inv = 1.0 / if dist > 1e-300 { dist } else { 1e-300 };
         let law = coef.law(kind[q]);
         let mu = coef.mu(kind[q]);
+        let rolling = coef.rolling(kind[q]);
         let k = ContactKinematics {
             n_hat: [dx[q] * inv, dy[q] * inv],
             overlap: rsum - dist,
@@ -235,7 +234,7 @@ fn block<L: ContactLaw, C: PairCoefficients<L>, const ROLL: bool, const REL: boo
         };
         let mut s_t = st[q];
         let mut s_r = sr[q];
-        let f = contact_force::<L, ROLL, REL>(&law, rolling, &k, dt, &mut s_t, &mut s_r);
+        let f = contact_force::<L, ROLL, REL>(&law, &rolling, &k, dt, &mut s_t, &mut s_r);
         st[q] = if touching { s_t } else { 0.0 };
         fx[q] = if touching { f.force[0] } else { 0.0 };
         fy[q] = if touching { f.force[1] } else { 0.0 };
@@ -294,7 +293,6 @@ pub(crate) fn reduce_and_advance<
     const REL: bool,
 >(
     coef: &C,
-    rolling: &Rolling,
     dt: f64,
     g: &mut Grains,
     p: &PairList,
@@ -358,6 +356,7 @@ pub(crate) fn reduce_and_advance<
     let n_pairs = p_force.len();
     assert!(!ROLL || p_roll.len() == n_pairs);
     let (wall_law, wall_mu) = (coef.law(GRAIN_WALL), coef.mu(GRAIN_WALL));
+    let wall_rolling = coef.rolling(GRAIN_WALL);
     let process = |c: &mut ElementChunk| -> Motion {
         for local in 0..c.x.len() {
             let e = c.first + local;
@@ -428,7 +427,7 @@ pub(crate) fn reduce_and_advance<
                     };
                     let f = contact_force::<L, ROLL, REL>(
                         &wall_law,
-                        rolling,
+                        &wall_rolling,
                         &kin,
                         dt,
                         &mut c.w_spring_t[lk],

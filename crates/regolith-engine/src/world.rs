@@ -24,8 +24,8 @@ pub struct Material {
     pub friction: Friction,
     /// Rolling resistance.
     pub rolling: Rolling,
-    /// Law and friction per pair type, replacing `model` and `friction` where set (`None`:
-    /// every pair takes `model`, friction by class). Set it before the first step: pair
+    /// Law, friction and rolling resistance per pair type, replacing `model`, `friction` and
+    /// `rolling` where set (`None`: every pair takes `model` and `rolling`, friction by class). Set it before the first step: pair
     /// types are fixed when the neighbour list is built.
     pub pairs: Option<PairMaterials>,
 }
@@ -39,6 +39,11 @@ impl Material {
             rolling,
             pairs: None,
         }
+    }
+
+    /// Whether some contact has rolling resistance.
+    pub fn rolling_enabled(&self) -> bool {
+        self.rolling.enabled() || self.pairs.as_ref().is_some_and(|p| p.rolling_enabled())
     }
 
     /// Whether some contact's damping has a restitution-derived part.
@@ -574,7 +579,7 @@ impl World {
     /// The force stage; with `integrate` the free grains also take their symplectic Euler
     /// step. Returns how far the free grains moved since the last build.
     fn forces(&mut self, integrate: bool) -> Motion {
-        let roll = self.material.rolling.enabled();
+        let roll = self.material.rolling_enabled();
         let model = self.material.model;
         model.visit(Forces {
             world: self,
@@ -592,6 +597,7 @@ impl World {
                 let one = OneLaw {
                     law,
                     friction: self.material.friction,
+                    rolling: self.material.rolling,
                 };
                 self.forces_flags(&one, roll, rel, integrate)
             }
@@ -620,16 +626,14 @@ impl World {
         integrate: bool,
     ) -> Motion {
         let dt = self.dt;
-        let rolling = self.material.rolling;
         let nb = &mut self.neighbors;
-        kernel::pair_forces::<L, C, ROLL, REL>(coef, &rolling, dt, &self.grains, &mut nb.pairs);
+        kernel::pair_forces::<L, C, ROLL, REL>(coef, dt, &self.grains, &mut nb.pairs);
         let adv = kernel::Advance {
             integrate,
             gravity: self.gravity,
         };
         let moved = kernel::reduce_and_advance::<L, C, ROLL, REL>(
             coef,
-            &rolling,
             dt,
             &mut self.grains,
             &nb.pairs,

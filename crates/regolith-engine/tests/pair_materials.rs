@@ -48,7 +48,7 @@ fn grain(pos: [f64; 2], vel: [f64; 2], radius: f64) -> Grain {
 
 /// Grain-grain restitution 0.8, grain-wall 0.3 (a per-pair table).
 fn two_restitutions() -> Material {
-    let mut pairs = PairMaterials::uniform(linear(1e4, Some(0.8)), FRICTIONLESS);
+    let mut pairs = PairMaterials::uniform(linear(1e4, Some(0.8)), FRICTIONLESS, Rolling::NONE);
     pairs.laws[GRAIN_WALL as usize] = linear(1e4, Some(0.3));
     Material {
         pairs: Some(pairs),
@@ -115,7 +115,7 @@ fn size_class_friction_sets_each_pairs_coulomb_limit() {
         wall: 0.5,
         body: 0.5,
     };
-    let mut pairs = PairMaterials::uniform(law, friction);
+    let mut pairs = PairMaterials::uniform(law, friction, Rolling::NONE);
     pairs.friction[SMALL_LARGE as usize] = 0.2;
     pairs.friction[LARGE_LARGE as usize] = 0.7;
     pairs.sizes = SizeClasses::Midway;
@@ -210,9 +210,12 @@ fn a_table_that_repeats_the_single_law_changes_no_bit() {
             .collect()
     };
     let single = run(None);
-    assert_eq!(single, run(Some(PairMaterials::uniform(law, friction))));
+    assert_eq!(
+        single,
+        run(Some(PairMaterials::uniform(law, friction, Rolling::NONE)))
+    );
     // And the check can tell: another wall friction changes the bits.
-    let mut other = PairMaterials::uniform(law, friction);
+    let mut other = PairMaterials::uniform(law, friction, Rolling::NONE);
     other.friction[GRAIN_WALL as usize] = 0.1;
     assert_ne!(single, run(Some(other)));
 }

@@ -5,7 +5,7 @@
 
 use crate::pair_materials::PairOverrides;
 use crate::params::{self, ContactModel, IntegratorKind, ParamError};
-use regolith_engine::contact::{Friction, LawParams, Rolling};
+use regolith_engine::contact::{Friction, LawParams};
 use regolith_engine::world::Material;
 
 /// Contact material of a bed's grains (keys `material.{density, model, kn, kt, young,
@@ -41,15 +41,14 @@ impl MaterialParams {
     /// resistance of the default stiffness when `rolling_friction` > 0.
     pub fn material(&self) -> Material {
         let friction = self.friction;
+        let rolling = crate::pair_materials::rolling_of(self.rolling_friction, &self.law_params());
         Material {
-            pairs: self.pairs.resolve(self.model, &self.law_params(), friction),
+            pairs: self
+                .pairs
+                .resolve(self.model, &self.law_params(), friction, rolling),
             model: self.model.law(&self.law_params()),
             friction: self.friction,
-            rolling: if self.rolling_friction > 0.0 {
-                Rolling::with_default_stiffness(self.rolling_friction, self.kn)
-            } else {
-                Rolling::NONE
-            },
+            rolling,
         }
     }
 

@@ -7,19 +7,23 @@ use crate::params::ContactModel;
 use regolith_engine::contact::pairs::{
     PairMaterials, SizeClasses, GRAIN_GRAIN, LARGE_LARGE, PAIR_NAMES, PAIR_TYPES, SMALL_LARGE,
 };
-use regolith_engine::contact::{Friction, LawParams};
+use regolith_engine::contact::{Friction, LawParams, Rolling};
 
 /// The keys that set a law's damping: one of them in a pair table replaces all of the
 /// material's.
 pub const DAMPING_KEYS: [&str; 3] = ["restitution", "cn", "ct"];
 
-/// What one pair table sets: law keys (and damping keys) by name, and the friction.
+/// What one pair table sets: law keys (and damping keys) by name, the friction and the
+/// rolling friction.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct PairOverride {
     /// Law and damping keys given, by name.
     pub law: LawParams,
     /// `friction` of the pair.
     pub friction: Option<f64>,
+    /// `rolling_friction` mu_r of the pair (its rolling stiffness is the default for the
+    /// pair's `kn`, as the material's is for its own).
+    pub rolling_friction: Option<f64>,
 }
 
 /// Every pair table of a scenario, by pair type ([`PAIR_NAMES`] order), and the radius that
@@ -47,24 +51,29 @@ impl PairOverrides {
     }
 
     /// The engine's table: each pair type's law from `base` with its table's keys replacing
-    /// the base's, of law `model`; friction from `friction` by class unless the table sets
-    /// it. `None` when no table is given.
+    /// the base's, of law `model`; friction from `friction` by class and the material's
+    /// `rolling` unless the table sets them. `None` when no table is given.
     pub fn resolve(
         &self,
         model: ContactModel,
         base: &LawParams,
         friction: Friction,
+        rolling: Rolling,
     ) -> Option<PairMaterials> {
         if self.is_empty() {
             return None;
         }
         let default = model.law(base);
-        let mut out = PairMaterials::uniform(default, friction);
+        let mut out = PairMaterials::uniform(default, friction, rolling);
         for (k, p) in self.pairs.iter().enumerate() {
             let Some(p) = p else { continue };
-            out.laws[k] = model.law(&merged(base, &p.law));
+            let params = merged(base, &p.law);
+            out.laws[k] = model.law(&params);
             if let Some(mu) = p.friction {
                 out.friction[k] = mu;
+            }
+            if let Some(mu_r) = p.rolling_friction {
+                out.rolling[k] = rolling_of(mu_r, &params);
             }
         }
         out.sizes = match (self.has_size_classes(), self.split_radius) {
@@ -98,8 +107,28 @@ impl PairOverrides {
             if let Some(mu) = p.friction {
                 s.push_str(&format!("friction = {}\n", crate::params::number_text(mu)));
             }
+            if let Some(mu_r) = p.rolling_friction {
+                let v = crate::params::number_text(mu_r);
+                s.push_str(&format!("rolling_friction = {v}\n"));
+            }
         }
         s
+    }
+}
+
+/// Rolling resistance `mu_r` of the default stiffness for the normal stiffness `kn` of
+/// `params` (the registry's default `kn` when it has none), as a material's own
+/// (`material.rolling_friction`); 0: none.
+pub fn rolling_of(mu_r: f64, params: &LawParams) -> Rolling {
+    if mu_r > 0.0 {
+        let kn = params.get("kn").unwrap_or_else(|| {
+            let mut keys = regolith_engine::Model::all_keys().into_iter();
+            keys.find(|k| k.name == "kn")
+                .map_or(f64::NAN, |k| k.default)
+        });
+        Rolling::with_default_stiffness(mu_r, kn)
+    } else {
+        Rolling::NONE
     }
 }
 
@@ -136,7 +165,7 @@ mod tests {
     fn no_table_resolves_to_nothing() {
         let base = LawParams::default().with("kn", 1e4);
         assert!(PairOverrides::default()
-            .resolve(ContactModel::LINEAR, &base, FRICTION)
+            .resolve(ContactModel::LINEAR, &base, FRICTION, Rolling::NONE)
             .is_none());
     }
 
@@ -149,16 +178,25 @@ mod tests {
             .with("ct", 2.0);
         let mut o = PairOverrides::default();
         o.pairs[GRAIN_WALL as usize] = Some(PairOverride {
-            law: LawParams::default().with("restitution", 0.4),
+            law: LawParams::default()
+                .with("restitution", 0.4)
+                .with("kn", 2e4),
             friction: Some(0.9),
+            rolling_friction: Some(0.1),
         });
+        let rolling = Rolling::with_default_stiffness(0.3, 1e4);
         let t = o
-            .resolve(ContactModel::LINEAR, &base, FRICTION)
+            .resolve(ContactModel::LINEAR, &base, FRICTION, rolling)
             .expect("a table");
+        assert_eq!(t.rolling[GRAIN_GRAIN as usize], rolling);
+        assert_eq!(
+            t.rolling[GRAIN_WALL as usize],
+            Rolling::with_default_stiffness(0.1, 2e4)
+        );
         let Model::Linear(wall) = t.laws[GRAIN_WALL as usize] else {
             panic!("linear")
         };
-        assert_eq!(wall.kn, 1e4);
+        assert_eq!(wall.kn, 2e4);
         assert_eq!(wall.damping, Damping::from_restitution(0.4));
         let Model::Linear(grain) = t.laws[GRAIN_GRAIN as usize] else {
             panic!("linear")
@@ -176,10 +214,14 @@ mod tests {
             friction: Some(0.1),
             ..Default::default()
         });
-        let t = o.resolve(ContactModel::LINEAR, &base, FRICTION).unwrap();
+        let t = o
+            .resolve(ContactModel::LINEAR, &base, FRICTION, Rolling::NONE)
+            .unwrap();
         assert_eq!(t.sizes, SizeClasses::Midway);
         o.split_radius = Some(0.003);
-        let t = o.resolve(ContactModel::LINEAR, &base, FRICTION).unwrap();
+        let t = o
+            .resolve(ContactModel::LINEAR, &base, FRICTION, Rolling::NONE)
+            .unwrap();
         assert_eq!(t.sizes, SizeClasses::At(0.003));
         assert!(o
             .to_toml()

@@ -12,7 +12,7 @@ use crate::control::{self, AngularVelocity, Control, ControlMode, Settle, Shared
 use crate::observe::wheel::{surface_height, WheelProbe, WheelRow, WheelSummary};
 use crate::shapes::{self, BedSpec, Packing};
 use regolith_engine::bodies::{Body, BodyId};
-use regolith_engine::contact::{Damping, Friction, Linear, Model, Rolling};
+use regolith_engine::contact::{Damping, Friction, LawParams, Linear, Model, Rolling};
 use regolith_engine::grains::Grain;
 use regolith_engine::integrate::Integrator;
 use regolith_engine::state::{StateError, StateReader, StateWriter};
@@ -226,6 +226,26 @@ impl WheelMaterial {
                 body: body_friction,
             },
             rolling: Rolling::NONE,
+        }
+    }
+
+    /// [`WheelMaterial::contact_material`] with the per-pair tables `pairs` of the linear law
+    /// (none given: the same material).
+    pub fn contact_material_with(
+        &self,
+        body_friction: f64,
+        pairs: &crate::pair_materials::PairOverrides,
+    ) -> Material {
+        let m = self.contact_material(body_friction);
+        let base = LawParams::default()
+            .with("kn", self.kn)
+            .with("kt", self.kt)
+            .with("cn", self.cn)
+            .with("ct", self.ct);
+        let law = crate::params::ContactModel::LINEAR;
+        Material {
+            pairs: pairs.resolve(law, &base, m.friction, m.rolling),
+            ..m
         }
     }
 }

@@ -399,7 +399,7 @@ fn bidisperse_bed_with_pair_materials_budget_closes() {
     use regolith_engine::contact::{LawParams, PairMaterials, SizeClasses};
     let base = table_3_2_material();
     let law = |p: LawParams| Model::from_name("linear", &p).unwrap();
-    let mut pairs = PairMaterials::uniform(base.model, base.friction);
+    let mut pairs = PairMaterials::uniform(base.model, base.friction, base.rolling);
     pairs.laws[SMALL_LARGE as usize] = law(LawParams::default()
         .with("kn", 2e4)
         .with("kt", 1e3)

@@ -289,6 +289,9 @@ macro_rules! contact_laws {
             /// Scenario keyword of each law.
             pub const NAMES: &'static [&'static str] = &[$($(#[$attr])* <$law>::NAME,)*];
 
+            /// The law a scenario gets when it names none: the first registered.
+            pub const DEFAULT: &'static str = Self::NAMES[0];
+
             /// The `material` keys each law of [`Model::NAMES`] reads, in the same order.
             pub const KEYS: &'static [&'static [LawKey]] = &[$($(#[$attr])* <$law>::KEYS,)*];
 
@@ -322,7 +325,7 @@ macro_rules! contact_laws {
 contact_laws! {
     Linear => linear::Linear,
     HertzMindlin => hertz_mindlin::HertzMindlin,
-    #[cfg(test)]
+    #[cfg(any(test, feature = "toy-law"))]
     Toy => toy::Toy,
 }
 

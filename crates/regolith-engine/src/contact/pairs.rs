@@ -8,7 +8,7 @@
 //! contact and no branch. Without one ([`crate::world::Material::pairs`] = `None`) the kernel
 //! uses [`OneLaw`], the single law of the material, exactly as before per-pair tables existed.
 
-use super::{ContactLaw, Friction, Model};
+use super::{ContactLaw, Friction, Model, Rolling};
 use crate::grains::ElementClass;
 
 /// Grain-grain, or small-small when size classes are on.
@@ -49,7 +49,7 @@ pub enum SizeClasses {
     Midway,
 }
 
-/// Law and friction of each pair type. All laws are of the material's law type (a table of
+/// Law, friction and rolling resistance of each pair type. All laws are of the material's law type (a table of
 /// one type is what the kernel is compiled for); their parameters differ.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct PairMaterials {
@@ -57,16 +57,20 @@ pub struct PairMaterials {
     pub laws: [Model; PAIR_TYPES],
     /// Friction coefficient of each pair type.
     pub friction: [f64; PAIR_TYPES],
+    /// Rolling resistance of each pair type.
+    pub rolling: [Rolling; PAIR_TYPES],
     /// How grains are split into size classes.
     pub sizes: SizeClasses,
 }
 
 impl PairMaterials {
-    /// Every pair type with the material's single law and its friction per class (grain-grain
-    /// friction for the size-class pairs): the table that changes nothing.
-    pub fn uniform(law: Model, friction: Friction) -> Self {
+    /// Every pair type with the material's single law, its friction per class (grain-grain
+    /// friction for the size-class pairs) and its rolling resistance: the table that changes
+    /// nothing.
+    pub fn uniform(law: Model, friction: Friction, rolling: Rolling) -> Self {
         PairMaterials {
             laws: [law; PAIR_TYPES],
+            rolling: [rolling; PAIR_TYPES],
             friction: [
                 friction.grain,
                 friction.wall,
@@ -96,6 +100,11 @@ impl PairMaterials {
         }
     }
 
+    /// Whether any pair type has rolling resistance.
+    pub fn rolling_enabled(&self) -> bool {
+        self.rolling.iter().any(Rolling::enabled)
+    }
+
     /// Whether any law has a restitution-derived damping part.
     pub fn relative_damping(&self) -> bool {
         self.laws.iter().any(|l| l.damping().is_relative())
@@ -116,22 +125,27 @@ pub fn pair_type(a: ElementClass, ra: f64, b: ElementClass, rb: f64, split: f64)
     }
 }
 
-/// What the force kernel reads per contact: the law and friction of its pair type.
+/// What the force kernel reads per contact: the law, friction and rolling resistance of its
+/// pair type.
 pub trait PairCoefficients<L: ContactLaw>: Sync {
     /// Law of pair type `kind`.
     fn law(&self, kind: u8) -> L;
     /// Friction coefficient of pair type `kind`.
     fn mu(&self, kind: u8) -> f64;
+    /// Rolling resistance of pair type `kind`.
+    fn rolling(&self, kind: u8) -> Rolling;
 }
 
-/// The material's single law for every pair, friction by class (the kernel compiles the law
-/// in as constants).
+/// The material's single law and rolling resistance for every pair, friction by class (the
+/// kernel compiles the law in as constants).
 #[derive(Clone, Copy, Debug)]
 pub struct OneLaw<L> {
     /// The law.
     pub law: L,
     /// Friction per class.
     pub friction: Friction,
+    /// Rolling resistance of every pair.
+    pub rolling: Rolling,
 }
 
 impl<L: ContactLaw> PairCoefficients<L> for OneLaw<L> {
@@ -148,13 +162,20 @@ impl<L: ContactLaw> PairCoefficients<L> for OneLaw<L> {
             _ => self.friction.body,
         }
     }
+
+    #[inline(always)]
+    fn rolling(&self, _kind: u8) -> Rolling {
+        self.rolling
+    }
 }
 
-/// Law and friction per pair type, as arrays indexed by the pair's type byte.
+/// Law, friction and rolling resistance per pair type, as arrays indexed by the pair's type
+/// byte.
 #[derive(Clone, Copy, Debug)]
 pub struct PairTable<L> {
     laws: [L; SLOTS],
     mu: [f64; SLOTS],
+    rolling: [Rolling; SLOTS],
 }
 
 impl<L: ContactLaw> PairTable<L> {
@@ -167,7 +188,9 @@ impl<L: ContactLaw> PairTable<L> {
             *slot = law.as_law::<L>().unwrap_or(default);
         }
         mu[..PAIR_TYPES].copy_from_slice(&pairs.friction);
-        PairTable { laws, mu }
+        let mut rolling = [pairs.rolling[GRAIN_BODY as usize]; SLOTS];
+        rolling[..PAIR_TYPES].copy_from_slice(&pairs.rolling);
+        PairTable { laws, mu, rolling }
     }
 }
 
@@ -180,6 +203,11 @@ impl<L: ContactLaw> PairCoefficients<L> for PairTable<L> {
     #[inline(always)]
     fn mu(&self, kind: u8) -> f64 {
         self.mu[kind as usize & MASK]
+    }
+
+    #[inline(always)]
+    fn rolling(&self, kind: u8) -> Rolling {
+        self.rolling[kind as usize & MASK]
     }
 }
 
@@ -218,14 +246,17 @@ mod tests {
         let Model::Linear(l) = linear(1e4) else {
             unreachable!()
         };
+        let rolling = Rolling::with_default_stiffness(0.1, 1e4);
         let one = OneLaw {
             law: l,
             friction: f,
+            rolling,
         };
-        let table = PairTable::new(l, &PairMaterials::uniform(linear(1e4), f));
+        let table = PairTable::new(l, &PairMaterials::uniform(linear(1e4), f, rolling));
         for kind in 0..3u8 {
             assert_eq!(table.law(kind), one.law(kind));
             assert_eq!(table.mu(kind), one.mu(kind));
+            assert_eq!(table.rolling(kind), one.rolling(kind));
         }
     }
 
@@ -236,9 +267,10 @@ mod tests {
             wall: 0.2,
             body: 0.3,
         };
-        let mut pairs = PairMaterials::uniform(linear(1e4), f);
+        let mut pairs = PairMaterials::uniform(linear(1e4), f, Rolling::NONE);
         pairs.laws[SMALL_LARGE as usize] = linear(5e4);
         pairs.friction[LARGE_LARGE as usize] = 0.9;
+        pairs.rolling[GRAIN_WALL as usize] = Rolling::with_default_stiffness(0.3, 1e4);
         let Model::Linear(l) = linear(1e4) else {
             unreachable!()
         };
@@ -247,6 +279,9 @@ mod tests {
         assert_eq!(table.law(GRAIN_GRAIN).kn, 1e4);
         assert_eq!(table.mu(LARGE_LARGE), 0.9);
         assert_eq!(table.mu(GRAIN_WALL), 0.2);
+        assert_eq!(table.rolling(GRAIN_WALL).mu_r, 0.3);
+        assert!(!table.rolling(GRAIN_GRAIN).enabled());
+        assert!(pairs.rolling_enabled());
         assert_eq!(
             PairMaterials {
                 sizes: SizeClasses::Midway,

@@ -3,6 +3,7 @@
 //! check.
 
 use super::*;
+use regolith_testbeds::pair_materials::rolling_of;
 
 /// A world ready to run, with what the run loop needs to sample it.
 pub struct Built {
@@ -119,15 +120,12 @@ impl Scenario {
             body,
         };
         let law = ContactModel::from_name(&m.model).expect("resolved");
+        let rolling = rolling_of(m.rolling_friction, &m.law_params());
         Material {
-            pairs: m.pairs.resolve(law, &m.law_params(), friction),
+            pairs: m.pairs.resolve(law, &m.law_params(), friction, rolling),
             model,
             friction,
-            rolling: if m.rolling_friction > 0.0 {
-                Rolling::with_default_stiffness(m.rolling_friction, m.kn)
-            } else {
-                Rolling::NONE
-            },
+            rolling,
         }
     }
 

@@ -1,7 +1,7 @@
 //! The key tables: complete for every kind, in step with the schema, and the one source of
 //! range messages, type messages, suggestions and printed comments.
 
-use super::keys::TABLES;
+use super::keys::tables;
 use super::keyspec::{KeyType, Range};
 use super::kinds::Kind;
 use super::{builtin, Scenario};
@@ -40,12 +40,12 @@ fn every_key_of_every_kind_has_type_unit_range_and_meaning() {
 
 /// Leaf keys of the schema's tables (`bed.radius`, `grains[].x`).
 fn schema_leaves() -> Vec<String> {
-    let tables: Vec<&str> = TABLES.iter().map(|(t, _)| *t).collect();
+    let names: Vec<&str> = tables().iter().map(|(t, _)| *t).collect();
     let mut out = Vec::new();
-    for (table, keys) in TABLES {
+    for (table, keys) in tables() {
         for k in keys.iter() {
             let path = super::keys::join(table, k);
-            let is_table = tables
+            let is_table = names
                 .iter()
                 .any(|t| *t == path || *t == format!("{path}[]"));
             if !is_table {

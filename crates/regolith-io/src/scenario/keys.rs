@@ -8,7 +8,9 @@ use toml::Value;
 /// marks the entries of an array of tables. Keep in step with the serde structs in
 /// [`super::schema`] (a unit test checks that every key a resolved scenario writes is listed
 /// here) and with the kinds' key descriptions (`specs`: `key_tests.rs` checks both ways).
-pub const TABLES: &[(&str, &[&str])] = &[
+/// `[material]` lists here only its own keys: [`tables`] adds the contact laws' keys from the
+/// engine's registry ([`super::law_keys`]).
+const FIXED_TABLES: &[(&str, &[&str])] = &[
     (
         "",
         &[
@@ -56,13 +58,9 @@ pub const TABLES: &[(&str, &[&str])] = &[
         &[
             "density",
             "model",
-            "kn",
-            "kt",
             "cn",
             "ct",
             "restitution",
-            "young",
-            "poisson",
             "friction",
             "wall_friction",
             "body_friction",
@@ -133,8 +131,34 @@ pub const TABLES: &[(&str, &[&str])] = &[
     ("bodies[].motion", &["vx", "vy", "omega"]),
 ];
 
+/// Valid keys of each table of a schema-kind scenario file, as [`FIXED_TABLES`] with the law
+/// registry's keys in `[material]` after `model`.
+pub fn tables() -> &'static [(&'static str, &'static [&'static str])] {
+    static TABLES: std::sync::OnceLock<Vec<(&'static str, &'static [&'static str])>> =
+        std::sync::OnceLock::new();
+    TABLES.get_or_init(|| {
+        FIXED_TABLES
+            .iter()
+            .map(|&(table, keys)| {
+                if table != "material" {
+                    return (table, keys);
+                }
+                let mut all: Vec<&'static str> = Vec::new();
+                for key in keys {
+                    all.push(key);
+                    if *key == "model" {
+                        all.extend(super::law_keys::names());
+                    }
+                }
+                let all: &'static [&'static str] = Vec::leak(all);
+                (table, all)
+            })
+            .collect()
+    })
+}
+
 fn keys_of(table: &str) -> Option<&'static [&'static str]> {
-    TABLES.iter().find(|(t, _)| *t == table).map(|(_, k)| *k)
+    tables().iter().find(|(t, _)| *t == table).map(|(_, k)| *k)
 }
 
 /// Levenshtein edit distance between two strings.
@@ -202,7 +226,7 @@ fn suggestion(table: &str, key: &str) -> String {
     if let Some(k) = closest(key, valid.iter().copied()) {
         return format!("{here}; did you mean `{k}`?");
     }
-    let elsewhere: Vec<String> = TABLES
+    let elsewhere: Vec<String> = tables()
         .iter()
         .filter(|(t, ks)| *t != table && !t.is_empty() && ks.contains(&key))
         .map(|(t, _)| {
@@ -224,7 +248,7 @@ fn suggestion(table: &str, key: &str) -> String {
     }
 }
 
-/// Checks every key of `root` against [`TABLES`]; returns one error per unknown key.
+/// Checks every key of `root` against [`tables`]; returns one error per unknown key.
 pub fn check_unknown(root: &toml::Table) -> Vec<ScenarioError> {
     let mut errs = Vec::new();
     walk(root, "", "", &mut errs);

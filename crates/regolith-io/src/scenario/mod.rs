@@ -23,6 +23,7 @@ pub mod keys;
 pub mod keyspec;
 pub mod keywords;
 pub mod kinds;
+pub mod law_keys;
 pub mod pairs;
 pub mod photoelastic;
 pub mod saved;
@@ -40,7 +41,7 @@ pub use structure::syntax_error;
 
 use appendage_bed::AppendageBed;
 use regolith_engine::bodies::Dof;
-use regolith_engine::contact::{Friction, Rolling};
+use regolith_engine::contact::Friction;
 use regolith_engine::grains::{ElementClass, Grain};
 use regolith_engine::integrate::Integrator;
 use regolith_engine::world::{Material, World, WorldConfig};
@@ -208,6 +209,7 @@ impl Scenario {
                 .into()),
             };
         }
+        let law = law_keys::take(&mut table)?;
         let unknown = keys::check_unknown(&table);
         if !unknown.is_empty() {
             return Err(ScenarioErrors(unknown));
@@ -253,6 +255,7 @@ impl Scenario {
                 };
                 ScenarioError::new(if path == "." { "" } else { &path }, msg)
             })?;
+        file.material.law = law;
         file.material.pairs = pairs;
         Scenario::resolve(file)
     }
@@ -346,6 +349,9 @@ impl Scenario {
             }
             // Written below with its comments.
             t.remove("photoelastic");
+            if let Some(toml::Value::Table(m)) = t.get_mut("material") {
+                law_keys::write(m, &self.spec.material.law);
+            }
         }
         let body = toml::to_string(&v).expect("scenario serialises");
         // The kind first, as the contract asks.

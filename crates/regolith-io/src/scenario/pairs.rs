@@ -1,7 +1,8 @@
 //! `[material.pair.<pair>]`: contact parameters per material pair, for every kind that builds
 //! its material from `[material]`. Read from the file before the kind's own keys (each kind
 //! then carries the result), checked against the law's keys from the engine's registry:
-//! a pair table takes the chosen law's keys, the damping keys and `friction`.
+//! a pair table takes the chosen law's keys, the damping keys, `friction` and
+//! `rolling_friction`.
 
 use super::appendage::num;
 use super::keyspec::{Bound, KeySpec, KeyType, Range, DIMENSIONLESS, NO_UNIT};
@@ -54,8 +55,8 @@ pub fn law_key_spec(prefix: &str, k: &LawKey) -> KeySpec {
     .source(k.source)
 }
 
-/// The keys a pair table of law `model` takes besides the law's own: the damping and the
-/// friction of the pair.
+/// The keys a pair table takes besides the law's own: the damping, the friction and the
+/// rolling friction of the pair.
 fn shared_pair_specs(prefix: &str) -> Vec<KeySpec> {
     let key = |k: &str| static_key(format!("{prefix}.{k}"));
     vec![
@@ -82,6 +83,12 @@ fn shared_pair_specs(prefix: &str) -> Vec<KeySpec> {
             DIMENSIONLESS,
             Range::NON_NEGATIVE,
             "friction coefficient of the pair",
+        ),
+        KeySpec::real(
+            key("rolling_friction"),
+            DIMENSIONLESS,
+            Range::NON_NEGATIVE,
+            "rolling friction mu_r of the pair (0: none; its rolling stiffness follows its kn)",
         ),
     ]
 }
@@ -209,6 +216,7 @@ fn pair_table(key: &str, v: &Value, model: &str) -> Result<PairOverride, Vec<Sce
         };
         match checked(&full, value, spec) {
             Ok(x) if name == "friction" => p.friction = Some(x),
+            Ok(x) if name == "rolling_friction" => p.rolling_friction = Some(x),
             Ok(x) => {
                 let static_name = spec.key.rsplit('.').next().unwrap_or(spec.key);
                 p.law.set(static_name, x);
@@ -245,13 +253,14 @@ mod tests {
     #[test]
     fn pair_tables_are_read_and_removed() {
         let text = "[material]\nkn = 1e4\n[material.pair.grain_wall]\nrestitution = 0.5\n\
-                    friction = 0.2\n[material.pair.\"small-large\"]\nkn = 2e4\n";
+                    friction = 0.2\nrolling_friction = 0.1\n[material.pair.\"small-large\"]\nkn = 2e4\n";
         let mut t: toml::Table = toml::from_str(text).unwrap();
         let p = take(&mut t).unwrap();
         assert!(!t["material"].as_table().unwrap().contains_key("pair"));
         let wall = p.pairs[GRAIN_WALL as usize].unwrap();
         assert_eq!(wall.law.get("restitution"), Some(0.5));
         assert_eq!(wall.friction, Some(0.2));
+        assert_eq!(wall.rolling_friction, Some(0.1));
         assert_eq!(
             p.pairs[SMALL_LARGE as usize].unwrap().law.get("kn"),
             Some(2e4)

@@ -355,15 +355,9 @@ pub struct MaterialSection {
     /// Grain density [kg/m^3].
     #[serde(default = "MaterialSection::d_density")]
     pub density: f64,
-    /// Contact law keyword (`linear`, `hertz_mindlin`).
+    /// Contact law keyword (one of the engine's registry, `Model::NAMES`).
     #[serde(default = "MaterialSection::d_model")]
     pub model: String,
-    /// Normal stiffness K_n [N/m] (linear law; also sets the rolling stiffness).
-    #[serde(default = "MaterialSection::d_kn")]
-    pub kn: f64,
-    /// Tangential stiffness K_t [N/m] (linear law).
-    #[serde(default = "MaterialSection::d_kt")]
-    pub kt: f64,
     /// Normal damping C_n [N s/m].
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub cn: Option<f64>,
@@ -373,12 +367,6 @@ pub struct MaterialSection {
     /// Restitution coefficient (replaces cn, ct).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub restitution: Option<f64>,
-    /// Young's modulus \[Pa\] (Hertz-Mindlin).
-    #[serde(default = "MaterialSection::d_young")]
-    pub young: f64,
-    /// Poisson ratio (Hertz-Mindlin).
-    #[serde(default = "MaterialSection::d_poisson")]
-    pub poisson: f64,
     /// Grain-grain friction mu_p.
     #[serde(default = "MaterialSection::d_friction")]
     pub friction: f64,
@@ -391,6 +379,11 @@ pub struct MaterialSection {
     /// Rolling friction mu_r (0: none).
     #[serde(default)]
     pub rolling_friction: f64,
+    /// The contact laws' own keys (`kn`, `young`: every key of the engine's law registry),
+    /// read from the file before the rest ([`super::law_keys`]) and written with it; resolved,
+    /// it holds every registered key.
+    #[serde(skip)]
+    pub law: regolith_engine::contact::LawParams,
     /// `[material.pair.<pair>]` tables, read before the rest ([`super::pairs`]) and written
     /// after it.
     #[serde(skip)]
@@ -398,13 +391,15 @@ pub struct MaterialSection {
 }
 
 impl MaterialSection {
-    /// The law's values by key (each law reads its own) and the damping keys given.
+    /// The value of the law key `key`: the file's, or the registry's default.
+    pub fn law_value(&self, key: &str) -> f64 {
+        super::law_keys::value(&self.law, key)
+    }
+
+    /// The laws' values by key (each law reads its own; a key not given is at its registry
+    /// default) and the damping keys given.
     pub fn law_params(&self) -> regolith_engine::contact::LawParams {
-        let mut p = regolith_engine::contact::LawParams::default()
-            .with("kn", self.kn)
-            .with("kt", self.kt)
-            .with("young", self.young)
-            .with("poisson", self.poisson);
+        let mut p = super::law_keys::with_defaults(&self.law);
         let damping = [
             ("restitution", self.restitution),
             ("cn", self.cn),
@@ -422,19 +417,7 @@ impl MaterialSection {
         3200.0
     }
     fn d_model() -> String {
-        "linear".into()
-    }
-    fn d_kn() -> f64 {
-        1e4
-    }
-    fn d_kt() -> f64 {
-        500.0
-    }
-    fn d_young() -> f64 {
-        1e7
-    }
-    fn d_poisson() -> f64 {
-        0.3
+        regolith_engine::Model::DEFAULT.into()
     }
     fn d_friction() -> f64 {
         0.75

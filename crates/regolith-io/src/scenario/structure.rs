@@ -1,11 +1,11 @@
 //! Shape checks before deserialisation, and serde's messages in user terms.
 //!
 //! serde fills a struct from a sequence positionally (`bed = [1, 2]` would set `length` and
-//! `depth` and default the rest), so every key that [`keys::TABLES`] lists as a table is
+//! `depth` and default the rest), so every key that [`keys::tables`] lists as a table is
 //! checked to hold a table before serde sees it. Leaf types are left to serde, whose messages
 //! [`user_message`] rewords (`f64` -> a number, `struct WallSpec` -> a table).
 
-use super::keys::{self, TABLES};
+use super::keys::{self, tables};
 use super::ScenarioError;
 use toml::Value;
 
@@ -43,7 +43,7 @@ pub fn describe(v: &Value) -> String {
     }
 }
 
-/// A schema: each table's path and its keys (`[]` marks arrays of tables), as [`TABLES`].
+/// A schema: each table's path and its keys (`[]` marks arrays of tables), as [`tables`].
 pub type Tables<'a> = [(&'a str, &'a [&'a str])];
 
 /// A table's keys for a message: all of them when few, else the first two and `...`.
@@ -67,7 +67,7 @@ fn has_table(tables: &Tables, schema: &str) -> bool {
 /// tables holds tables; one error per misshapen value. Unknown keys are skipped (they are
 /// reported by [`keys::check_unknown`]).
 pub fn check_shapes(root: &toml::Table) -> Vec<ScenarioError> {
-    check_shapes_in(root, TABLES)
+    check_shapes_in(root, tables())
 }
 
 /// [`check_shapes`] against another schema (the appendage kinds build theirs from their keys).

@@ -85,10 +85,10 @@ fn every_resolved_key_is_in_the_schema() {
                 Some((t, k)) => (t.to_string(), k.to_string()),
                 None => (String::new(), p.clone()),
             };
-            let ok = keys::TABLES
+            let ok = keys::tables()
                 .iter()
                 .any(|(t, ks)| *t == table && ks.contains(&key.as_str()));
-            assert!(ok, "{p} is not in keys::TABLES");
+            assert!(ok, "{p} is not in keys::tables()");
         }
     }
 }

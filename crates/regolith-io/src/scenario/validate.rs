@@ -250,10 +250,8 @@ fn numbers(c: &mut Checker, t: &toml::Table, prefix: &str) {
 fn material(c: &mut Checker, m: &mut MaterialSection) {
     c.in_range("material.density", m.density);
     c.one_of("material.model", &m.model, MODEL_NAMES);
-    c.in_range("material.kn", m.kn);
-    c.in_range("material.kt", m.kt);
-    c.in_range("material.young", m.young);
-    c.in_range("material.poisson", m.poisson);
+    super::law_keys::check(c, &m.law);
+    m.law = super::law_keys::with_defaults(&m.law);
     c.in_range("material.friction", m.friction);
     c.in_range("material.rolling_friction", m.rolling_friction);
     match m.restitution {

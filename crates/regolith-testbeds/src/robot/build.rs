@@ -251,7 +251,7 @@ pub fn robot_world(p: &RobotParams) -> Result<RobotSetup, ParamError> {
     let mut world = World::new(WorldConfig {
         dt: p.integrator.dt,
         gravity: [0.0, -9.81],
-        material: p.material.contact_material(p.friction),
+        material: p.material.contact_material_with(p.friction, &p.pairs),
         integrator: p.integrator.kind.integrator(),
         skin: None,
     });

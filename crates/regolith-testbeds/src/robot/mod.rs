@@ -42,6 +42,8 @@ pub struct RobotParams {
     pub material: WheelMaterial,
     /// `robot.friction`: grain-link friction.
     pub friction: f64,
+    /// `[material.pair.<pair>]` tables (`grain_body`: grains and the robot's links).
+    pub pairs: crate::pair_materials::PairOverrides,
     /// `robot.x`: where the robot frame's origin is placed along the bed [m].
     pub x: f64,
     /// `robot.clearance` between the robot's lowest point and the bed's top at the start [m].
@@ -81,6 +83,7 @@ fn base(robot: RobotSpec, controller: ControllerParams, bed: [f64; 2], x: f64) -
         },
         material: WheelMaterial::default(),
         friction: 0.5,
+        pairs: Default::default(),
         x,
         clearance: 1e-3,
         density: 1000.0,

@@ -117,6 +117,10 @@ fn robot_arrays() -> [Field<RobotParams>; 2] {
 impl TableKind for RobotParams {
     const NAME: &'static str = "robot";
 
+    fn pairs_mut(&mut self) -> Option<&mut regolith_testbeds::pair_materials::PairOverrides> {
+        Some(&mut self.pairs)
+    }
+
     fn keys() -> Vec<Key<Self>> {
         let mut f: Vec<Key<Self>> = vec![
             real!("dt", "time step [s] (Table 3.2)", integrator.dt).like(&shared::spec("dt")),

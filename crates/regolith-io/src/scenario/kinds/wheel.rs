@@ -157,8 +157,8 @@ pub(crate) fn wheel_params_of(f: &File) -> WheelParams {
         output_interval: f.output.interval,
         material: WheelMaterial {
             density: m.density,
-            kn: m.kn,
-            kt: m.kt,
+            kn: m.law_value("kn"),
+            kt: m.law_value("kt"),
             // Restitution damping replaces these in the world's material (Scenario::material).
             cn: m.cn.unwrap_or(0.0),
             ct: m.ct.unwrap_or(0.0),

@@ -27,7 +27,7 @@
 
 mod ordered;
 
-use crate::scenario::keys::{closest, TABLES};
+use crate::scenario::keys::{closest, tables};
 use crate::scenario::{syntax_error, ScenarioError, ScenarioErrors};
 use ordered::Node;
 use toml::Value;
@@ -486,7 +486,7 @@ fn appendage_keys() -> Vec<&'static str> {
 /// Every dotted key path a scenario file can set (tables of arrays left out).
 pub fn scenario_key_paths() -> Vec<String> {
     let mut out: Vec<String> = appendage_keys().iter().map(|k| k.to_string()).collect();
-    for (table, keys) in TABLES {
+    for (table, keys) in tables() {
         if table.contains("[]") {
             continue;
         }
@@ -497,7 +497,7 @@ pub fn scenario_key_paths() -> Vec<String> {
                 format!("{table}.{k}")
             };
             // A key that is itself a table is listed through its own keys.
-            if !TABLES.iter().any(|(t, _)| *t == path) {
+            if !tables().iter().any(|(t, _)| *t == path) {
                 out.push(path);
             }
         }
@@ -529,7 +529,7 @@ pub fn check_key(path: &str) -> Result<(), ScenarioError> {
         if !ok {
             break;
         }
-        let keys = TABLES
+        let keys = tables()
             .iter()
             .find(|(t, _)| *t == table)
             .map(|(_, k)| *k)
@@ -543,7 +543,7 @@ pub fn check_key(path: &str) -> Result<(), ScenarioError> {
         } else {
             format!("{table}.{part}")
         };
-        let is_table = TABLES.iter().any(|(t, _)| *t == sub);
+        let is_table = tables().iter().any(|(t, _)| *t == sub);
         if n + 1 < parts.len() && !is_table {
             ok = false;
         }
