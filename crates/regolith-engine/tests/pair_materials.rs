@@ -219,3 +219,72 @@ fn a_table_that_repeats_the_single_law_changes_no_bit() {
     other.friction[GRAIN_WALL as usize] = 0.1;
     assert_ne!(single, run(Some(other)));
 }
+
+/// Rolling moment on each grain of a spinning grain pressed into a floor wall and of a
+/// spinning grain pressed against another, both at overlap `d` with no friction: spun fast
+/// enough, each moment is at its cap mu_r R_eff F_n (seed Eq. 2.13), F_n = K_n d, with R_eff = r
+/// against the wall and r/2 between equal grains, and mu_r of its own pair type.
+fn rolling_moments(material: Material) -> (f64, f64) {
+    let (d, spin) = (1e-5, 1e5);
+    let mut w = world(material, 1e-5);
+    w.add_grain(Grain {
+        omega: spin,
+        ..grain([0.0, R - d], [0.0; 2], R)
+    });
+    w.add_wall(Wall::new([-0.01, 0.0], [0.01, 0.0]));
+    let x = 0.05;
+    w.add_grain(Grain {
+        omega: spin,
+        ..grain([x, 0.5], [0.0; 2], R)
+    });
+    w.add_grain(grain([x + 2.0 * R - d, 0.5], [0.0; 2], R));
+    w.compute_forces();
+    (w.grains.torque[0].abs(), w.grains.torque[1].abs())
+}
+
+#[test]
+fn grain_wall_rolling_friction_caps_the_wall_moment_only() {
+    let (kn, d) = (1e4, 1e-5);
+    let law = linear(kn, None);
+    let rolling = |mu_r: f64| Rolling::with_default_stiffness(mu_r, kn);
+    let mut pairs = PairMaterials::uniform(law, FRICTIONLESS, rolling(0.05));
+    pairs.rolling[GRAIN_WALL as usize] = rolling(0.3);
+    let per_pair = Material {
+        pairs: Some(pairs),
+        ..Material::single(law, FRICTIONLESS, rolling(0.05))
+    };
+    let (wall, grain) = rolling_moments(per_pair);
+    let cap = |mu_r: f64, reff: f64| mu_r * reff * kn * d;
+    println!(
+        "rolling moment: wall {wall:.4e} (cap {:.4e}), grain {grain:.4e} (cap {:.4e})",
+        cap(0.3, R),
+        cap(0.05, 0.5 * R)
+    );
+    assert!(
+        (wall - cap(0.3, R)).abs() < 1e-9 * cap(0.3, R),
+        "wall {wall}"
+    );
+    assert!(
+        (grain - cap(0.05, 0.5 * R)).abs() < 1e-9 * cap(0.05, 0.5 * R),
+        "grain {grain}"
+    );
+    // Without the table the wall takes the grains' mu_r.
+    let (plain, _) = rolling_moments(Material::single(law, FRICTIONLESS, rolling(0.05)));
+    assert!(
+        (plain - cap(0.05, R)).abs() < 1e-9 * cap(0.05, R),
+        "single {plain}"
+    );
+    // Rolling only on the walls also turns the kernel's rolling term on.
+    let mut walls_only = PairMaterials::uniform(law, FRICTIONLESS, Rolling::NONE);
+    walls_only.rolling[GRAIN_WALL as usize] = rolling(0.3);
+    let m = Material {
+        pairs: Some(walls_only),
+        ..Material::single(law, FRICTIONLESS, Rolling::NONE)
+    };
+    let (wall, grain) = rolling_moments(m);
+    assert!(
+        (wall - cap(0.3, R)).abs() < 1e-9 * cap(0.3, R),
+        "walls only {wall}"
+    );
+    assert_eq!(grain, 0.0);
+}

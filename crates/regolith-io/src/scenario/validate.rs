@@ -175,13 +175,12 @@ pub fn resolve(mut f: ScenarioFile) -> Result<Scenario, ScenarioErrors> {
         );
     }
 
-    for (table, present) in [
-        ("wheel", f.wheel.is_some()),
-        ("control", f.control.is_some()),
-        ("observe", f.observe.is_some()),
-        ("filter", f.filter.is_some()),
-    ] {
-        if let Some(owner) = kinds::owner_of_table(table).filter(|o| *o != kind) {
+    // The tables only another kind reads (the kind registry's `own_tables`), by the names
+    // the file gives them (an absent optional table is not written).
+    let written = toml::Value::try_from(&f).ok();
+    for owner in Kind::all().filter(|o| *o != kind) {
+        for table in owner.schema_keys().map_or(&[][..], |s| s.own_tables) {
+            let present = written.as_ref().and_then(|v| v.get(table)).is_some();
             let hint = format!("it belongs to scenario = \"{}\"", owner.name());
             c.not_for_kind(table, present, kind, &hint);
         }
