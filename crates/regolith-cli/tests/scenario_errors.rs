@@ -379,13 +379,14 @@ fn bad_pair_material_keys_exit_2_with_one_line() {
     let e = error_lines("pair_name", bed, &["material.pair.grain_wal.friction=0.5"]);
     assert_eq!(e.len(), 1, "{e:?}");
     assert!(e[0].contains("unknown pair `grain_wal`"), "{e:?}");
+    // The robot kind checks its pair tables as the others do.
     let e = error_lines(
         "pair_robot",
         "scenario = \"robot\"\n",
-        &["material.pair.grain_wall.friction=0.5"],
+        &["material.pair.grain_body.rolling_friction=-1"],
     );
     assert_eq!(
         e,
-        ["error: material.pair: the robot kind takes no per-pair material tables"]
+        ["error: material.pair.grain_body.rolling_friction = -1: must be >= 0 (allowed: [0, inf))"]
     );
 }
