@@ -291,8 +291,9 @@ impl ContactModel {
 }
 
 impl Default for ContactModel {
+    /// The registry's default law ([`regolith_engine::Model::DEFAULT`]).
     fn default() -> Self {
-        Self::LINEAR
+        ContactModel(regolith_engine::Model::DEFAULT)
     }
 }
 
