@@ -391,7 +391,8 @@ fn free_body_dropped_on_a_bed_budget_closes() {
 
 /// Per-pair materials: a bidisperse bed whose small-large contacts are stiffer and slide
 /// sooner, whose walls take a restitution-derived damping (the grains keep Table 3.2's
-/// absolute one) and whose large-large contacts are rougher. The budget closes as the single
+/// absolute one), whose large-large contacts are rougher and which has rolling resistance on
+/// the walls and between large grains only. The budget closes as the single
 /// law's does, and the energy pass reproduces every force the kernel applied.
 #[test]
 fn bidisperse_bed_with_pair_materials_budget_closes() {
@@ -411,6 +412,9 @@ fn bidisperse_bed_with_pair_materials_budget_closes() {
         .with("kt", 500.0)
         .with("restitution", 0.3));
     pairs.friction[LARGE_LARGE as usize] = 0.9;
+    // Rolling resistance on two pair types only: the energy pass reads each pair's own.
+    pairs.rolling[LARGE_LARGE as usize] = Rolling::with_default_stiffness(0.1, 1e4);
+    pairs.rolling[GRAIN_WALL as usize] = Rolling::with_default_stiffness(0.2, 1e4);
     pairs.sizes = SizeClasses::Midway;
     let mut w = World::new(WorldConfig {
         dt: 5e-5,
