@@ -48,7 +48,7 @@ fn grain(pos: [f64; 2], vel: [f64; 2], radius: f64) -> Grain {
 
 /// Grain-grain restitution 0.8, grain-wall 0.3 (a per-pair table).
 fn two_restitutions() -> Material {
-    let mut pairs = PairMaterials::uniform(linear(1e4, Some(0.8)), FRICTIONLESS);
+    let mut pairs = PairMaterials::uniform(linear(1e4, Some(0.8)), FRICTIONLESS, Rolling::NONE);
     pairs.laws[GRAIN_WALL as usize] = linear(1e4, Some(0.3));
     Material {
         pairs: Some(pairs),
@@ -115,7 +115,7 @@ fn size_class_friction_sets_each_pairs_coulomb_limit() {
         wall: 0.5,
         body: 0.5,
     };
-    let mut pairs = PairMaterials::uniform(law, friction);
+    let mut pairs = PairMaterials::uniform(law, friction, Rolling::NONE);
     pairs.friction[SMALL_LARGE as usize] = 0.2;
     pairs.friction[LARGE_LARGE as usize] = 0.7;
     pairs.sizes = SizeClasses::Midway;
@@ -210,9 +210,81 @@ fn a_table_that_repeats_the_single_law_changes_no_bit() {
             .collect()
     };
     let single = run(None);
-    assert_eq!(single, run(Some(PairMaterials::uniform(law, friction))));
+    assert_eq!(
+        single,
+        run(Some(PairMaterials::uniform(law, friction, Rolling::NONE)))
+    );
     // And the check can tell: another wall friction changes the bits.
-    let mut other = PairMaterials::uniform(law, friction);
+    let mut other = PairMaterials::uniform(law, friction, Rolling::NONE);
     other.friction[GRAIN_WALL as usize] = 0.1;
     assert_ne!(single, run(Some(other)));
+}
+
+/// Rolling moment on each grain of a spinning grain pressed into a floor wall and of a
+/// spinning grain pressed against another, both at overlap `d` with no friction: spun fast
+/// enough, each moment is at its cap mu_r R_eff F_n (seed Eq. 2.13), F_n = K_n d, with R_eff = r
+/// against the wall and r/2 between equal grains, and mu_r of its own pair type.
+fn rolling_moments(material: Material) -> (f64, f64) {
+    let (d, spin) = (1e-5, 1e5);
+    let mut w = world(material, 1e-5);
+    w.add_grain(Grain {
+        omega: spin,
+        ..grain([0.0, R - d], [0.0; 2], R)
+    });
+    w.add_wall(Wall::new([-0.01, 0.0], [0.01, 0.0]));
+    let x = 0.05;
+    w.add_grain(Grain {
+        omega: spin,
+        ..grain([x, 0.5], [0.0; 2], R)
+    });
+    w.add_grain(grain([x + 2.0 * R - d, 0.5], [0.0; 2], R));
+    w.compute_forces();
+    (w.grains.torque[0].abs(), w.grains.torque[1].abs())
+}
+
+#[test]
+fn grain_wall_rolling_friction_caps_the_wall_moment_only() {
+    let (kn, d) = (1e4, 1e-5);
+    let law = linear(kn, None);
+    let rolling = |mu_r: f64| Rolling::with_default_stiffness(mu_r, kn);
+    let mut pairs = PairMaterials::uniform(law, FRICTIONLESS, rolling(0.05));
+    pairs.rolling[GRAIN_WALL as usize] = rolling(0.3);
+    let per_pair = Material {
+        pairs: Some(pairs),
+        ..Material::single(law, FRICTIONLESS, rolling(0.05))
+    };
+    let (wall, grain) = rolling_moments(per_pair);
+    let cap = |mu_r: f64, reff: f64| mu_r * reff * kn * d;
+    println!(
+        "rolling moment: wall {wall:.4e} (cap {:.4e}), grain {grain:.4e} (cap {:.4e})",
+        cap(0.3, R),
+        cap(0.05, 0.5 * R)
+    );
+    assert!(
+        (wall - cap(0.3, R)).abs() < 1e-9 * cap(0.3, R),
+        "wall {wall}"
+    );
+    assert!(
+        (grain - cap(0.05, 0.5 * R)).abs() < 1e-9 * cap(0.05, 0.5 * R),
+        "grain {grain}"
+    );
+    // Without the table the wall takes the grains' mu_r.
+    let (plain, _) = rolling_moments(Material::single(law, FRICTIONLESS, rolling(0.05)));
+    assert!(
+        (plain - cap(0.05, R)).abs() < 1e-9 * cap(0.05, R),
+        "single {plain}"
+    );
+    // Rolling only on the walls also turns the kernel's rolling term on.
+    let mut walls_only = PairMaterials::uniform(law, FRICTIONLESS, Rolling::NONE);
+    walls_only.rolling[GRAIN_WALL as usize] = rolling(0.3);
+    let m = Material {
+        pairs: Some(walls_only),
+        ..Material::single(law, FRICTIONLESS, Rolling::NONE)
+    };
+    let (wall, grain) = rolling_moments(m);
+    assert!(
+        (wall - cap(0.3, R)).abs() < 1e-9 * cap(0.3, R),
+        "walls only {wall}"
+    );
+    assert_eq!(grain, 0.0);
 }
