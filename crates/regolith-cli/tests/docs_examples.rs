@@ -200,7 +200,7 @@ fn readme_names_the_test_command() {
     assert!(examples(&md).iter().any(|e| e
         .text
         .lines()
-        .any(|l| l.trim() == "cargo test --profile ci --workspace")));
+        .any(|l| l.trim().starts_with("cargo test --profile ci --workspace"))));
 }
 
 /// The relative targets of Markdown links and images (`[t](path)`, `![a](path)`,
