@@ -225,13 +225,15 @@ struct ProjectileParamsView {
 impl Default for ProjectileParamsView {
     fn default() -> Self {
         let p = regolith_testbeds::projectile::ProjectileParams::default();
+        let m = &p.material;
+        let nu = m.law_value("poisson");
         ProjectileParamsView {
             rb: p.projectile_radius,
             rg: p.grain_radius,
             mass: p.projectile_mass(),
             speed: p.speed,
-            kn: p.material.kn,
-            e_eff: p.material.young / (2.0 * (1.0 - p.material.poisson * p.material.poisson)),
+            kn: m.law_value("kn"),
+            e_eff: m.law_value("young") / (2.0 * (1.0 - nu * nu)),
         }
     }
 }

@@ -128,8 +128,7 @@ fn projectile(args: &[String]) {
         p.settle_time = x;
     }
     if let Some(&x) = list(args, "--kn").first() {
-        p.material.kn = x;
-        p.material.kt = 0.75 * x;
+        p.material.law.set("kn", x).set("kt", 0.75 * x);
         p.integrator.dt = 0.15 * (p.grain_mass() / x).sqrt();
     }
     let setup = projectile_world(&p).expect("valid");

@@ -48,7 +48,7 @@ use crate::material::{IntegratorParams, MaterialParams};
 use crate::params::{self, ContactModel, ParamError, Progress};
 use crate::phased::{Finished, Next, PhasedRun, Phases, Plan};
 use crate::shapes::SplitMix;
-use regolith_engine::contact::Friction;
+use regolith_engine::contact::{Friction, LawParams};
 use regolith_engine::grains::Grain;
 use regolith_engine::state::{StateError, StateReader, StateWriter};
 use regolith_engine::walls::Wall;
@@ -110,10 +110,11 @@ impl Default for ColumnParams {
             material: MaterialParams {
                 density: 2500.0,
                 model: ContactModel::LINEAR,
-                kn: 5e5,
-                kt: 5e5 / 3.0,
-                young: 2.5e9,
-                poisson: 0.25,
+                law: LawParams::default()
+                    .with("kn", 5e5)
+                    .with("kt", 5e5 / 3.0)
+                    .with("young", 2.5e9)
+                    .with("poisson", 0.25),
                 restitution: 0.5,
                 friction: Friction {
                     grain: 0.5,

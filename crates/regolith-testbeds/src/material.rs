@@ -5,25 +5,22 @@
 
 use crate::pair_materials::PairOverrides;
 use crate::params::{self, ContactModel, IntegratorKind, ParamError};
-use regolith_engine::contact::{Friction, LawParams};
+use regolith_engine::contact::{Friction, LawParams, LawRange, Model};
 use regolith_engine::world::Material;
 
-/// Contact material of a bed's grains (keys `material.{density, model, kn, kt, young,
-/// poisson, restitution, friction, body_friction, rolling_friction}` and `walls.friction`).
+/// Contact material of a bed's grains (keys `material.{density, model, restitution, friction,
+/// body_friction, rolling_friction}`, `walls.friction` and every registered law's own keys,
+/// `material.kn`, `material.young`, ...).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct MaterialParams {
     /// `material.density` of the grains [kg/m^3].
     pub density: f64,
     /// `material.model`: the contact law.
     pub model: ContactModel,
-    /// `material.kn` normal stiffness K_n of the linear law [N/m].
-    pub kn: f64,
-    /// `material.kt` tangential stiffness K_t of the linear law [N/m].
-    pub kt: f64,
-    /// `material.young` Young's modulus of the Hertz-Mindlin law \[Pa\].
-    pub young: f64,
-    /// `material.poisson` Poisson's ratio of the Hertz-Mindlin law.
-    pub poisson: f64,
+    /// The laws' own keys by name (`kn`, `kt` of the linear law, `young`, `poisson` of the
+    /// Hertz-Mindlin law, any key a new law registers): the bed's values; a key not set is at
+    /// its registry default ([`MaterialParams::law_value`]).
+    pub law: LawParams,
     /// `material.restitution` of a head-on grain collision (damping derived for the law as
     /// implemented, [`regolith_engine::contact::ContactLaw::damping_for_restitution`]).
     pub restitution: f64,
@@ -55,12 +52,18 @@ impl MaterialParams {
     /// The law's values by key: the stiffnesses and moduli (each law reads its own) and the
     /// damping from the restitution.
     pub fn law_params(&self) -> LawParams {
-        LawParams::default()
-            .with("kn", self.kn)
-            .with("kt", self.kt)
-            .with("young", self.young)
-            .with("poisson", self.poisson)
-            .with("restitution", self.restitution)
+        self.law.with("restitution", self.restitution)
+    }
+
+    /// The value of the law key `key` (`kn`): the bed's, or the registry's default (NaN: no
+    /// registered law has it).
+    pub fn law_value(&self, key: &str) -> f64 {
+        self.law.get(key).unwrap_or_else(|| {
+            Model::all_keys()
+                .into_iter()
+                .find(|k| k.name == key)
+                .map_or(f64::NAN, |k| k.default)
+        })
     }
 
     /// Mass of a grain disk of radius `r` and `thickness` \[kg\].
@@ -72,9 +75,13 @@ impl MaterialParams {
     /// list it); `body_friction` names the key of the grain-body friction when the bed has a
     /// body. The first problem names its key, value and allowed range.
     pub fn validate(&self, body_friction: Option<&str>) -> Result<(), ParamError> {
-        params::positive("material.kn", self.kn)?;
-        params::non_negative("material.kt", self.kt)?;
-        params::hertz_material(self.young, self.poisson)?;
+        for key in Model::all_keys() {
+            let v = self.law_value(key.name);
+            if !key.range.contains(v) {
+                let name = format!("material.{}", key.name);
+                return Err(ParamError::new(&name, v, allowed(key.name, &key.range)));
+            }
+        }
         if !(self.restitution > 0.0 && self.restitution <= 1.0) {
             return Err(ParamError::new(
                 "material.restitution",
@@ -88,6 +95,24 @@ impl MaterialParams {
             params::non_negative(key, self.friction.body)?;
         }
         params::non_negative("material.rolling_friction", self.rolling_friction)
+    }
+}
+
+/// What `range` allows of the law key `name`, as the other material checks word it.
+fn allowed(name: &str, range: &LawRange) -> String {
+    match (range.min_open, range.max.is_finite()) {
+        (true, false) => format!("allowed: a finite value > {}", range.min),
+        (false, false) => format!("allowed: a finite value >= {}", range.min),
+        _ => {
+            let op = |open| if open { "<" } else { "<=" };
+            format!(
+                "allowed: {} {} {name} {} {}",
+                range.min,
+                op(range.min_open),
+                op(range.max_open),
+                range.max
+            )
+        }
     }
 }
 
@@ -112,5 +137,39 @@ impl IntegratorParams {
     /// Checks `dt` (the stable step is checked once the world exists).
     pub fn validate(&self) -> Result<(), ParamError> {
         params::positive("dt", self.dt)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Every registered law key is checked against the registry's range, by its key path;
+    /// a key the bed does not set is at its default and passes.
+    #[test]
+    fn law_keys_are_checked_against_the_registry() {
+        let m = crate::pendulum::polyurethane();
+        assert_eq!(m.validate(None), Ok(()));
+        let with = |key, v| {
+            let mut bad = m;
+            bad.law.set(key, v);
+            bad.validate(None).unwrap_err().to_string()
+        };
+        assert_eq!(
+            with("kn", -1.0),
+            "material.kn = -1: allowed: a finite value > 0"
+        );
+        assert_eq!(
+            with("kt", f64::NAN),
+            "material.kt = NaN: allowed: a finite value >= 0"
+        );
+        assert_eq!(
+            with("poisson", 0.6),
+            "material.poisson = 0.6: allowed: -1 < poisson <= 0.5"
+        );
+        let mut unset = m;
+        unset.law = LawParams::default();
+        assert_eq!(unset.validate(None), Ok(()));
+        assert_eq!(unset.law_value("kn"), 1e4);
     }
 }

@@ -309,17 +309,3 @@ impl Keyword for ContactModel {
             .map(|n| ContactModel(n))
     }
 }
-
-/// `material.young` > 0 and `material.poisson` in (-1, 0.5] (0.5: incompressible, rubber) of
-/// a Hertz-Mindlin material.
-pub fn hertz_material(young: f64, poisson: f64) -> Result<(), ParamError> {
-    positive("material.young", young)?;
-    if !(poisson > -1.0 && poisson <= 0.5) {
-        return Err(ParamError::new(
-            "material.poisson",
-            poisson,
-            "allowed: -1 < poisson <= 0.5",
-        ));
-    }
-    Ok(())
-}

@@ -28,7 +28,7 @@ use crate::params::{self, ContactModel, ParamError, Progress};
 use crate::phased::{Finished, PhasedRun, Phases, Plan};
 use crate::polygon;
 use regolith_engine::bodies::{Body, BodyId, Schedule};
-use regolith_engine::contact::Friction;
+use regolith_engine::contact::{Friction, LawParams};
 use regolith_engine::grains::Grain;
 use regolith_engine::state::{StateError, StateReader, StateWriter};
 use regolith_engine::world::{SimError, World, WorldConfig};
@@ -79,10 +79,11 @@ pub fn polyurethane() -> MaterialParams {
     MaterialParams {
         density: 1200.0,
         model: ContactModel::LINEAR,
-        kn,
-        kt: kn * 2.0 * (1.0 - nu) / (2.0 - nu),
-        young: POLYURETHANE_YOUNGS_MODULUS,
-        poisson: nu,
+        law: LawParams::default()
+            .with("kn", kn)
+            .with("kt", kn * 2.0 * (1.0 - nu) / (2.0 - nu))
+            .with("young", POLYURETHANE_YOUNGS_MODULUS)
+            .with("poisson", nu),
         restitution: 0.6,
         friction: Friction {
             grain: 0.7,

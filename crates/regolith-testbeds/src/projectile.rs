@@ -48,7 +48,7 @@ use crate::params::{self, ContactModel, ParamError, Progress};
 use crate::phased::{Finished, Next, PhasedRun, Phases, Plan};
 use crate::shapes::Packing;
 use regolith_engine::bodies::{Body, BodyCircle, BodyId};
-use regolith_engine::contact::Friction;
+use regolith_engine::contact::{Friction, LawParams};
 use regolith_engine::grains::Grain;
 use regolith_engine::state::{StateError, StateReader, StateWriter};
 use regolith_engine::walls::open_box;
@@ -135,10 +135,11 @@ impl Default for ProjectileParams {
             material: MaterialParams {
                 density: 1140.0,
                 model: ContactModel::LINEAR,
-                kn,
-                kt: kn * 2.0 * (1.0 - 0.4) / (2.0 - 0.4),
-                young: 3.0e9,
-                poisson: 0.4,
+                law: LawParams::default()
+                    .with("kn", kn)
+                    .with("kt", kn * 2.0 * (1.0 - 0.4) / (2.0 - 0.4))
+                    .with("young", 3.0e9)
+                    .with("poisson", 0.4),
                 restitution: 0.8,
                 friction: Friction {
                     grain: 0.25,

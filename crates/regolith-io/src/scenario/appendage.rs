@@ -100,10 +100,13 @@ pub struct Field<P> {
     pub key: &'static str,
     /// Comment; placeholders such as `{integrators}` become keyword lists ([`keywords`]).
     pub doc: &'static str,
-    /// The resolved value (an unset optional value gives the one the run will use).
-    pub get: fn(&P) -> Value,
-    /// Sets the field from a value, or says what is wrong with it.
-    pub set: fn(&mut P, &Value) -> Result<(), String>,
+    /// The resolved value (an unset optional value gives the one the run will use). It is
+    /// given the key, so that one function serves a family of keys (the laws' own keys,
+    /// [`super::kinds::shared::material`]).
+    pub get: fn(&P, &'static str) -> Value,
+    /// Sets the field from a value (given the key, as `get` is), or says what is wrong with
+    /// it.
+    pub set: fn(&mut P, &'static str, &Value) -> Result<(), String>,
     /// Optional keys whose default is computed from others: `print` leaves them commented so
     /// that a changed key (a sweep over `column.aspect`) still moves them.
     pub computed: bool,
@@ -172,7 +175,7 @@ impl<P> Key<P> {
 
     /// The typed description, with the default read from `defaults`.
     pub fn spec(&self, defaults: &P) -> KeySpec {
-        let value = (self.field.get)(defaults);
+        let value = (self.field.get)(defaults, self.field.key);
         let ty = self.ty.unwrap_or(match value {
             Value::Float(_) => KeyType::Real,
             Value::Integer(_) => KeyType::Integer,
@@ -269,8 +272,8 @@ macro_rules! real {
         $crate::scenario::appendage::Field::<Self> {
             key: $key,
             doc: $doc,
-            get: |p| ::toml::Value::Float(p.$($f).+),
-            set: |p, v| {
+            get: |p, _| ::toml::Value::Float(p.$($f).+),
+            set: |p, _, v| {
                 p.$($f).+ = $crate::scenario::appendage::num(v)?;
                 Ok(())
             },
@@ -285,8 +288,8 @@ macro_rules! optional_real {
         $crate::scenario::appendage::Field::<Self> {
             key: $key,
             doc: $doc,
-            get: |p| ::toml::Value::Float($resolved(p)),
-            set: |p, v| {
+            get: |p, _| ::toml::Value::Float($resolved(p)),
+            set: |p, _, v| {
                 p.$($f).+ = Some($crate::scenario::appendage::num(v)?);
                 Ok(())
             },
@@ -312,12 +315,12 @@ macro_rules! keyword {
         $crate::scenario::appendage::Field::<Self> {
             key: $key,
             doc: $doc,
-            get: |p| {
+            get: |p, _| {
                 ::toml::Value::String(
                     <$ty as regolith_testbeds::params::Keyword>::name(p.$($f).+).into(),
                 )
             },
-            set: |p, v| {
+            set: |p, _, v| {
                 p.$($f).+ = $crate::scenario::appendage::keyword::<$ty>(v)?;
                 Ok(())
             },
@@ -366,8 +369,8 @@ macro_rules! integer {
         $crate::scenario::appendage::Field::<Self> {
             key: $key,
             doc: $doc,
-            get: |p| ::toml::Value::Integer(p.$($f).+ as i64),
-            set: |p, v| {
+            get: |p, _| ::toml::Value::Integer(p.$($f).+ as i64),
+            set: |p, _, v| {
                 p.$($f).+ = $crate::scenario::appendage::count(v)? as _;
                 Ok(())
             },
@@ -690,7 +693,7 @@ fn parse_params<P: TableKind>(table: &toml::Table) -> Result<(P, FrameOutput), S
                     .as_float()
                     .or(v.as_integer().map(|i| i as f64))
                     .and_then(|x| f.range.message(x, f.unit));
-                if let Err(m) = (f.field.set)(&mut params, &v) {
+                if let Err(m) = (f.field.set)(&mut params, f.field.key, &v) {
                     errs.push(ScenarioError::new(&key, m));
                 } else if let Some(m) = range {
                     errs.push(ScenarioError::new(&key, m));
@@ -766,7 +769,7 @@ fn write_fields<P>(
     for key in fields {
         let f = &key.field;
         let (table, name) = f.key.rsplit_once('.').unwrap_or(("", f.key));
-        let assign = format!("{name} = {}", (f.get)(p));
+        let assign = format!("{name} = {}", (f.get)(p, f.key));
         let doc = key.comment();
         let line = if f.computed && !resolved {
             format!("# {assign:<30} # {doc} (computed; set it to fix it)")

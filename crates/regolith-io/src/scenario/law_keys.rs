@@ -153,4 +153,39 @@ mod tests {
             .to_string();
         assert!(e.contains("`k_toy`"), "{e}");
     }
+
+    /// The same `toy` law in a key-table kind (the pendulum): its key at the top of
+    /// `[material]` is read into the bed's material, printed, range-checked and reaches the
+    /// world's law, with no key typed in this crate.
+    #[cfg(feature = "toy-law")]
+    #[test]
+    fn a_new_laws_key_works_in_a_key_table_kind() {
+        use regolith_testbeds::pendulum::PendulumParams;
+        let text = "scenario = \"pendulum\"\n[material]\nmodel = \"toy\"\nk_toy = 3e4\n";
+        let s = Scenario::from_toml(text, "test", &[]).expect("loads");
+        let material = |s: &Scenario| {
+            let p = s
+                .appendage
+                .as_ref()
+                .and_then(|a| a.params::<PendulumParams>());
+            p.expect("a pendulum").material
+        };
+        let m = material(&s).material();
+        assert_eq!(m.model.name(), "toy");
+        assert_eq!(m.model.stiffness_for_dt(1.0), 3e4);
+        let printed = s.to_toml();
+        assert!(printed.contains("k_toy = 30000.0"), "{printed}");
+        let again = Scenario::from_toml(&printed, "resolved", &[]).expect("reloads");
+        assert_eq!(material(&again), material(&s));
+        let bad = "scenario = \"pendulum\"\n[material]\nmodel = \"toy\"\nk_toy = 0\n";
+        let e = Scenario::from_toml(bad, "test", &[])
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("material.k_toy = 0"), "{e}");
+        let typo = "scenario = \"pendulum\"\n[material]\nk_tyo = 3e4\n";
+        let e = Scenario::from_toml(typo, "test", &[])
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("`material.k_toy`"), "{e}");
+    }
 }

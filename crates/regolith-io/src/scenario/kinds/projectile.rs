@@ -67,8 +67,8 @@ impl TableKind for ProjectileParams {
             Field::<Self> {
                 key: "bed.packing",
                 doc: "{packings} (random: poured, settles for settle_time)",
-                get: |p| Value::String(p.packing.name().into()),
-                set: |p, v| match v.as_str().and_then(Packing::from_name) {
+                get: |p, _| Value::String(p.packing.name().into()),
+                set: |p, _, v| match v.as_str().and_then(Packing::from_name) {
                     Some(packing) => {
                         p.packing = packing;
                         Ok(())
@@ -85,8 +85,8 @@ impl TableKind for ProjectileParams {
                 key: "bed.bidisperse",
                 doc:
                     "random packing: radii are radius_min or radius, equally likely (else uniform)",
-                get: |p| Value::Boolean(p.bidisperse),
-                set: |p, v| {
+                get: |p, _| Value::Boolean(p.bidisperse),
+                set: |p, _, v| {
                     p.bidisperse = boolean(v)?;
                     Ok(())
                 },
@@ -147,8 +147,8 @@ impl TableKind for ProjectileParams {
             Field::<Self> {
                 key: "projectile.thickness",
                 doc: "ball thickness: a disk of it (2D intruders); 0 or unset: a sphere's mass",
-                get: |p| Value::Float(p.projectile_thickness.unwrap_or(0.0)),
-                set: |p, v| {
+                get: |p, _| Value::Float(p.projectile_thickness.unwrap_or(0.0)),
+                set: |p, _, v| {
                     let t = num(v)?;
                     p.projectile_thickness = (t != 0.0).then_some(t);
                     Ok(())

@@ -77,8 +77,8 @@ fn bed_packing() -> Field<RobotParams> {
     Field {
         key: "bed.packing",
         doc: "hcp | square | random (poured: settles during settle_time)",
-        get: |p| Value::String(p.bed.packing.name().into()),
-        set: |p, v| {
+        get: |p, _| Value::String(p.bed.packing.name().into()),
+        set: |p, _, v| {
             p.bed.packing = v
                 .as_str()
                 .and_then(Packing::from_name)
@@ -94,8 +94,8 @@ fn robot_arrays() -> [Field<RobotParams>; 2] {
         Field {
             key: "links",
             doc: "[[links]]: name, shape (polygon | svg | c_leg | rect | wheel), mass or density, position, angle",
-            get: |p| spec::links_to(&p.robot.links),
-            set: |p, v| {
+            get: |p, _| spec::links_to(&p.robot.links),
+            set: |p, _, v| {
                 p.robot.links = spec::links_from(v)?;
                 Ok(())
             },
@@ -104,8 +104,8 @@ fn robot_arrays() -> [Field<RobotParams>; 2] {
         Field {
             key: "joints",
             doc: "[[joints]]: name, kind (revolute | prismatic | weld), parent, child, at, limits, motor",
-            get: |p| spec::joints_to(&p.robot.joints),
-            set: |p, v| {
+            get: |p, _| spec::joints_to(&p.robot.joints),
+            set: |p, _, v| {
                 p.robot.joints = spec::joints_from(v)?;
                 Ok(())
             },

@@ -274,8 +274,8 @@ pub fn time_step<P: TableKind + SharedParams>(dt_source: &'static str) -> Vec<Ke
         Field {
             key: "dt",
             doc: specs[0].meaning,
-            get: |p: &P| Value::Float(p.integrator().dt),
-            set: |p: &mut P, v| {
+            get: |p: &P, _| Value::Float(p.integrator().dt),
+            set: |p: &mut P, _, v| {
                 p.integrator_mut().dt = num(v)?;
                 Ok(())
             },
@@ -286,8 +286,8 @@ pub fn time_step<P: TableKind + SharedParams>(dt_source: &'static str) -> Vec<Ke
         Field {
             key: "integrator",
             doc: specs[1].meaning,
-            get: |p: &P| Value::String(p.integrator().kind.name().into()),
-            set: |p: &mut P, v| {
+            get: |p: &P, _| Value::String(p.integrator().kind.name().into()),
+            set: |p: &mut P, _, v| {
                 p.integrator_mut().kind = keyword::<IntegratorKind>(v)?;
                 Ok(())
             },
@@ -300,8 +300,8 @@ pub fn time_step<P: TableKind + SharedParams>(dt_source: &'static str) -> Vec<Ke
 /// A real-valued material key of [`MaterialParams`].
 fn material_real<P: SharedParams>(
     key: &'static str,
-    get: fn(&P) -> Value,
-    set: fn(&mut P, &Value) -> Result<(), String>,
+    get: fn(&P, &'static str) -> Value,
+    set: fn(&mut P, &'static str, &Value) -> Result<(), String>,
 ) -> Key<P> {
     let s = spec(key);
     Field {
@@ -314,10 +314,28 @@ fn material_real<P: SharedParams>(
     .like(&s)
 }
 
+/// The law key `material.<name>` (any registered law's, [`Model::all_keys`]): its value in
+/// [`MaterialParams::law`], its description from the registry.
+fn law_key<P: SharedParams>(name: &str) -> Key<P> {
+    material_real(
+        crate::scenario::pairs::static_key(format!("material.{name}")),
+        |p: &P, key| Value::Float(p.material().law_value(law_name(key))),
+        |p: &mut P, key, v| {
+            p.material_mut().law.set(law_name(key), num(v)?);
+            Ok(())
+        },
+    )
+}
+
+/// The law's name of a `material.<name>` key.
+fn law_name(key: &'static str) -> &'static str {
+    key.strip_prefix("material.").unwrap_or(key)
+}
+
 /// Sets a real field of the material from a value.
 macro_rules! set_material {
     ($($f:ident).+) => {
-        |p: &mut P, v: &Value| {
+        |p: &mut P, _, v: &Value| {
             p.material_mut().$($f).+ = num(v)?;
             Ok(())
         }
@@ -335,68 +353,51 @@ pub fn material<P: TableKind + SharedParams>(
     let mut keys = vec![
         material_real(
             "material.density",
-            |p: &P| Value::Float(p.material().density),
+            |p: &P, _| Value::Float(p.material().density),
             set_material!(density),
         ),
         Field {
             key: "material.model",
             doc: model.meaning,
-            get: |p: &P| Value::String(p.material().model.name().into()),
-            set: |p: &mut P, v| {
+            get: |p: &P, _| Value::String(p.material().model.name().into()),
+            set: |p: &mut P, _, v| {
                 p.material_mut().model = keyword::<ContactModel>(v)?;
                 Ok(())
             },
             computed: false,
         }
         .like(&model),
-        material_real(
-            "material.kn",
-            |p: &P| Value::Float(p.material().kn),
-            set_material!(kn),
-        ),
-        material_real(
-            "material.kt",
-            |p: &P| Value::Float(p.material().kt),
-            set_material!(kt),
-        ),
-        material_real(
-            "material.young",
-            |p: &P| Value::Float(p.material().young),
-            set_material!(young),
-        ),
-        material_real(
-            "material.poisson",
-            |p: &P| Value::Float(p.material().poisson),
-            set_material!(poisson),
-        ),
+    ];
+    keys.extend(Model::all_keys().into_iter().map(|k| law_key(k.name)));
+    keys.extend([
         material_real(
             "material.restitution",
-            |p: &P| Value::Float(p.material().restitution),
+            |p: &P, _| Value::Float(p.material().restitution),
             set_material!(restitution),
         ),
         material_real(
             "material.friction",
-            |p: &P| Value::Float(p.material().friction.grain),
+            |p: &P, _| Value::Float(p.material().friction.grain),
             set_material!(friction.grain),
         ),
-    ];
+    ]);
     if extra.contains(&"material.body_friction") {
         keys.push(material_real(
             "material.body_friction",
-            |p: &P| Value::Float(p.material().friction.body),
+            |p: &P, _| Value::Float(p.material().friction.body),
             set_material!(friction.body),
         ));
     }
     if extra.contains(&"material.rolling_friction") {
         keys.push(material_real(
             "material.rolling_friction",
-            |p: &P| Value::Float(p.material().rolling_friction),
+            |p: &P, _| Value::Float(p.material().rolling_friction),
             set_material!(rolling_friction),
         ));
     }
     keys.push(material_real(
         "walls.friction",
-        |p: &P| Value::Float(p.material().friction.wall),
+        |p: &P, _| Value::Float(p.material().friction.wall),
         set_material!(friction.wall),
     ));
     for k in &mut keys {
