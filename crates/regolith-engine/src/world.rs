@@ -25,8 +25,9 @@ pub struct Material {
     /// Rolling resistance.
     pub rolling: Rolling,
     /// Law, friction and rolling resistance per pair type, replacing `model`, `friction` and
-    /// `rolling` where set (`None`: every pair takes `model` and `rolling`, friction by class). Set it before the first step: pair
-    /// types are fixed when the neighbour list is built.
+    /// `rolling` where set (`None`: every pair takes `model` and `rolling`, friction by
+    /// class). Set it before the first step: pair types are fixed when the neighbour list is
+    /// built.
     pub pairs: Option<PairMaterials>,
 }
 

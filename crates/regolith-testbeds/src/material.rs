@@ -58,12 +58,7 @@ impl MaterialParams {
     /// The value of the law key `key` (`kn`): the bed's, or the registry's default (NaN: no
     /// registered law has it).
     pub fn law_value(&self, key: &str) -> f64 {
-        self.law.get(key).unwrap_or_else(|| {
-            Model::all_keys()
-                .into_iter()
-                .find(|k| k.name == key)
-                .map_or(f64::NAN, |k| k.default)
-        })
+        self.law.value_or_default(key)
     }
 
     /// Mass of a grain disk of radius `r` and `thickness` \[kg\].

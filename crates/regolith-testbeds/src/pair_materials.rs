@@ -121,12 +121,7 @@ impl PairOverrides {
 /// (`material.rolling_friction`); 0: none.
 pub fn rolling_of(mu_r: f64, params: &LawParams) -> Rolling {
     if mu_r > 0.0 {
-        let kn = params.get("kn").unwrap_or_else(|| {
-            let mut keys = regolith_engine::Model::all_keys().into_iter();
-            keys.find(|k| k.name == "kn")
-                .map_or(f64::NAN, |k| k.default)
-        });
-        Rolling::with_default_stiffness(mu_r, kn)
+        Rolling::with_default_stiffness(mu_r, params.value_or_default("kn"))
     } else {
         Rolling::NONE
     }

@@ -135,6 +135,17 @@ impl LawParams {
         self.get(key).unwrap_or(f64::NAN)
     }
 
+    /// The value of `key`, or the law registry's default for it when not set (NaN: no
+    /// registered law has the key).
+    pub fn value_or_default(&self, key: &str) -> f64 {
+        self.get(key).unwrap_or_else(|| {
+            super::Model::all_keys()
+                .into_iter()
+                .find(|k| k.name == key)
+                .map_or(f64::NAN, |k| k.default)
+        })
+    }
+
     /// The values set, in the order they were set.
     pub fn entries(&self) -> &[(&'static str, f64)] {
         &self.entries[..self.len]

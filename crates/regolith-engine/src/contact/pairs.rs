@@ -49,8 +49,8 @@ pub enum SizeClasses {
     Midway,
 }
 
-/// Law, friction and rolling resistance of each pair type. All laws are of the material's law type (a table of
-/// one type is what the kernel is compiled for); their parameters differ.
+/// Law, friction and rolling resistance of each pair type. All laws are of the material's law
+/// type (a table of one type is what the kernel is compiled for); their parameters differ.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct PairMaterials {
     /// Law of each pair type, by index ([`PAIR_NAMES`]).

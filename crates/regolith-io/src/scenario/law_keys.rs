@@ -44,12 +44,7 @@ pub fn take(table: &mut toml::Table) -> Result<LawParams, ScenarioErrors> {
 
 /// The value of `key` in `law`, or the registry's default for it (NaN: no law has it).
 pub fn value(law: &LawParams, key: &str) -> f64 {
-    law.get(key).unwrap_or_else(|| {
-        Model::all_keys()
-            .into_iter()
-            .find(|k| k.name == key)
-            .map_or(f64::NAN, |k| k.default)
-    })
+    law.value_or_default(key)
 }
 
 /// Every registered law key, in registry order, at its value in `law` or its default: the

@@ -129,6 +129,9 @@ fn write_case(dir: &Path, c: &Case, m: &Measured) -> std::io::Result<()> {
     regolith_io::output::write_json(&case_file(dir, c), &v)
 }
 
+/// A seed's settled bed, or why it could not be settled.
+type SettledBed = Result<(plate::Grains, f64), String>;
+
 /// Runs (or reads back) every case of `plan` into `dir`, `jobs` at a time, calling
 /// `progress(done, total)` as cases finish; then fits the maps.
 pub fn run(
@@ -148,6 +151,10 @@ pub fn run(
         .num_threads(jobs.max(1))
         .build()
         .map_err(|e| format!("cannot start the thread pool: {e}"))?;
+    // Each seed's bed is settled once, by the first case that needs it, and shared by the
+    // others (a case read back from disk needs none).
+    let beds: std::collections::HashMap<u64, std::sync::OnceLock<SettledBed>> =
+        cases.iter().map(|c| (c.seed, Default::default())).collect();
     let results: Vec<Result<Done, String>> = pool.install(|| {
         cases
             .par_iter()
@@ -155,7 +162,11 @@ pub fn run(
                 let measured = match read_case(dir, c) {
                     Some(m) => m,
                     None => {
-                        let m = plate::run_case(medium, plan, c.beta_deg, c.gamma_deg, c.seed)
+                        let bed = beds[&c.seed]
+                            .get_or_init(|| plate::settled_bed(medium, plan, c.seed))
+                            .as_ref()
+                            .map_err(|e| format!("case {}: {e}", c.name))?;
+                        let m = plate::run_case_in(medium, plan, c.beta_deg, c.gamma_deg, bed)
                             .map_err(|e| format!("case {}: {e}", c.name))?;
                         write_case(dir, c, &m)
                             .map_err(|e| format!("cannot write case {}: {e}", c.name))?;

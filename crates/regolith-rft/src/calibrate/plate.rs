@@ -129,9 +129,22 @@ pub fn run_case(
     gamma_deg: f64,
     seed: u64,
 ) -> Result<Measured, String> {
+    let bed = settled_bed(m, plan, seed)?;
+    run_case_in(m, plan, beta_deg, gamma_deg, &bed)
+}
+
+/// [`run_case`] in a bed already settled by [`settled_bed`] (the cases of one seed share
+/// it: the settle does not depend on the plate).
+pub fn run_case_in(
+    m: &MediumSpec,
+    plan: &Plan,
+    beta_deg: f64,
+    gamma_deg: f64,
+    bed: &(Grains, f64),
+) -> Result<Measured, String> {
     let (beta, gamma) = (beta_deg.to_radians(), gamma_deg.to_radians());
     let dir = [gamma.cos(), -gamma.sin()];
-    let (grains, settled) = settled_bed(m, plan, seed)?;
+    let (grains, settled) = (&bed.0, bed.1);
     check_floor(m, plan, settled)?;
     let mut world = new_world(m, plan);
     // The middle of the path: the bed's middle, plate.depth below the settled surface.
@@ -143,7 +156,7 @@ pub fn run_case(
     let (u, v) = ([beta.cos(), beta.sin()], [-beta.sin(), beta.cos()]);
     let (hw, ht) = (0.5 * plan.width, 0.5 * plan.thickness);
     let mut kept = 0usize;
-    for (pos, radius) in grains {
+    for &(pos, radius) in grains {
         // Grains where the plate starts are left out (the bed settles again around it).
         let d = [pos[0] - start[0], pos[1] - start[1]];
         let (a, b) = (d[0] * u[0] + d[1] * u[1], d[0] * v[0] + d[1] * v[1]);
