@@ -185,6 +185,18 @@ impl Outline {
         Outline::union(&shapes, h)
     }
 
+    /// The outline turned counter-clockwise by `angle` [rad] about its origin.
+    pub fn turned(&self, angle: f64) -> Self {
+        let (s, c) = angle.sin_cos();
+        let turn = |v: [f64; 2]| [c * v[0] - s * v[1], s * v[0] + c * v[1]];
+        let elements = self
+            .elements
+            .iter()
+            .map(|e| Element::new(turn(e.local), turn(e.normal), e.length, e.part))
+            .collect();
+        Outline { elements }
+    }
+
     /// Total length of the outline [m].
     pub fn perimeter(&self) -> f64 {
         self.elements.iter().map(|e| e.length).sum()
@@ -194,6 +206,27 @@ impl Outline {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_turned_outline_is_the_outline_of_the_turned_shape() {
+        let pts = [[0.0, 0.0], [2.0, 0.0], [2.0, 1.0], [0.0, 1.0]];
+        let a = 0.7f64;
+        let (s, c) = a.sin_cos();
+        let turned: Vec<[f64; 2]> = pts
+            .iter()
+            .map(|p| [c * p[0] - s * p[1], s * p[0] + c * p[1]])
+            .collect();
+        let want = Outline::polygon(&turned, 0.1);
+        let got = Outline::polygon(&pts, 0.1).turned(a);
+        assert_eq!(want.elements.len(), got.elements.len());
+        for (w, g) in want.elements.iter().zip(&got.elements) {
+            for k in 0..2 {
+                assert!((w.local[k] - g.local[k]).abs() < 1e-12);
+                assert!((w.normal[k] - g.normal[k]).abs() < 1e-12);
+                assert!((w.twice_beta[k] - g.twice_beta[k]).abs() < 1e-12);
+            }
+        }
+    }
 
     #[test]
     fn rectangle_outline_faces_out() {

@@ -4,6 +4,7 @@
 //! for (contacts, grains, the rut) are NaN.
 
 pub mod pendulum;
+pub mod robot;
 pub mod step;
 pub mod wheel;
 
@@ -11,10 +12,12 @@ use crate::map::Map;
 use regolith_io::output::{write_json, CsvWriter};
 use regolith_io::scenario::Scenario;
 use regolith_testbeds::pendulum::PendulumParams;
+use regolith_testbeds::phased::Table;
+use regolith_testbeds::robot::RobotParams;
 use std::path::Path;
 
 /// The kinds `predict` knows.
-pub const KINDS: [&str; 2] = ["pendulum", "wheel"];
+pub const KINDS: [&str; 3] = ["pendulum", "wheel", "robot"];
 
 /// A predicted run: `timeseries.csv` rows and `summary.json` figures.
 #[derive(Clone, Debug, PartialEq)]
@@ -25,6 +28,8 @@ pub struct Prediction {
     pub rows: Vec<Vec<f64>>,
     /// Summary figures, in the DEM kind's order.
     pub summary: Vec<(&'static str, f64)>,
+    /// Further tables of the run directory (the robot's `joints.csv`, `legs.csv`).
+    pub tables: Vec<Table>,
 }
 
 impl Prediction {
@@ -44,6 +49,13 @@ impl Prediction {
             csv.row(r)?;
         }
         csv.finish()?;
+        for (file, columns, rows) in &self.tables {
+            let mut csv = CsvWriter::create(&dir.join(file), columns)?;
+            for r in rows {
+                csv.row(r)?;
+            }
+            csv.finish()?;
+        }
         let mut m = serde_json::Map::new();
         m.insert("scenario".into(), name.into());
         m.insert("model".into(), "rft".into());
@@ -71,12 +83,17 @@ pub fn element_length(scenario: &Scenario) -> Option<f64> {
     match scenario.kind.name() {
         "pendulum" => pendulum_params(scenario).map(|p| p.grain_radius),
         "wheel" => Some(scenario.wheel_params().bed.radius_range().1),
+        "robot" => robot_params(scenario).map(|p| p.bed.radius_range().1),
         _ => None,
     }
 }
 
 fn pendulum_params(s: &Scenario) -> Option<&PendulumParams> {
     s.appendage.as_ref()?.params::<PendulumParams>()
+}
+
+fn robot_params(s: &Scenario) -> Option<&RobotParams> {
+    s.appendage.as_ref()?.params::<RobotParams>()
 }
 
 /// Predicts `scenario` with `map`, elements no longer than `h` [m], at RFT's own time step
@@ -98,6 +115,10 @@ pub fn predict_at(
             Ok(pendulum::predict_at(p, map, h, dt))
         }
         "wheel" => Ok(wheel::predict_at(&scenario.wheel_params(), map, h, dt)),
+        "robot" => {
+            let p = robot_params(scenario).ok_or("the robot's keys are missing")?;
+            robot::predict_at(p, map, h, dt)
+        }
         other => Err(format!(
             "scenario kind `{other}`: RFT predicts the kinds {}",
             KINDS.join(", ")

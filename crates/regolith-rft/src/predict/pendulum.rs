@@ -107,6 +107,7 @@ pub fn predict_at(p: &PendulumParams, map: &Map, h: f64, dt: Option<f64>) -> Pre
         columns: PendulumRow::COLUMNS.to_vec(),
         rows,
         summary: s.entries(),
+        tables: Vec::new(),
     }
 }
 

@@ -74,6 +74,11 @@ impl Step {
         }
     }
 
+    /// This step's criteria with the step `dt` [s] (a step that some other rule fixes).
+    pub fn with_dt(&self, dt: f64) -> Self {
+        Step { dt, ..*self }
+    }
+
     /// Whether an element speed of `v` [m/s] keeps criterion (a) at this step.
     pub fn speed_ok(&self, v: f64) -> bool {
         self.forced || self.dt == self.floor || v * self.dt <= CFL * self.h * (1.0 + 1e-12)

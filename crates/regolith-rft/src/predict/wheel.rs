@@ -217,6 +217,7 @@ fn run(p: &WheelParams, medium: &Medium, outline: &Outline, step: &Step) -> (Pre
         columns: WheelRow::COLUMNS.to_vec(),
         rows: rows.iter().map(|r| r.to_vec()).collect(),
         summary: s.pairs(),
+        tables: Vec::new(),
     };
     (prediction, v_max)
 }

@@ -247,17 +247,52 @@ pub fn geometry(p: &RobotParams) -> Result<Geometry, ParamError> {
 /// Validates `p` and builds the world (see the module notes).
 pub fn robot_world(p: &RobotParams) -> Result<RobotSetup, ParamError> {
     let (bodies, _, ys) = geometry(p)?;
-    let links = &p.robot.links;
-    let mut world = World::new(WorldConfig {
+    let mut world = World::new(world_config(p));
+    let height = 2.0 * p.bed.depth + (ys[1] - ys[0]) + p.clearance;
+    let bed_top = add_bed(p, &mut world, height);
+    crate::params::stable_dt(p.integrator.dt, &world)?;
+    add_robot(p, world, &bodies, ys, bed_top)
+}
+
+/// Validates `p` and builds the robot alone, its lowest point `robot.clearance` above
+/// `top` [m], in a world with no grains and no walls: the multibody for a surrogate of the
+/// bed that loads the links from outside (RFT, regolith-rft), the links, joints, motors and
+/// steps exactly as [`robot_world`] builds them.
+pub fn robot_world_without_bed(p: &RobotParams, top: f64) -> Result<RobotSetup, ParamError> {
+    let (bodies, _, ys) = geometry(p)?;
+    add_robot(p, World::new(world_config(p)), &bodies, ys, top)
+}
+
+/// Validates `p` and builds its bed alone, as [`robot_world`] does (grains and walls, no
+/// robot); gives the world and the bed's top as built [m].
+pub fn bed_world(p: &RobotParams) -> Result<(World, f64), ParamError> {
+    let (_, _, ys) = geometry(p)?;
+    let mut world = World::new(world_config(p));
+    let height = 2.0 * p.bed.depth + (ys[1] - ys[0]) + p.clearance;
+    let top = add_bed(p, &mut world, height);
+    Ok((world, top))
+}
+
+fn world_config(p: &RobotParams) -> WorldConfig {
+    WorldConfig {
         dt: p.integrator.dt,
         gravity: [0.0, -9.81],
         material: p.material.contact_material_with(p.friction, &p.pairs),
         integrator: p.integrator.kind.integrator(),
         skin: None,
-    });
-    let height = 2.0 * p.bed.depth + (ys[1] - ys[0]) + p.clearance;
-    let bed_top = add_bed(p, &mut world, height);
-    crate::params::stable_dt(p.integrator.dt, &world)?;
+    }
+}
+
+/// Adds the links of `bodies` (y extent `ys` in the robot frame) placed `robot.clearance`
+/// above `bed_top`, and their joints and motors, to `world`.
+fn add_robot(
+    p: &RobotParams,
+    mut world: World,
+    bodies: &[LinkBody],
+    ys: [f64; 2],
+    bed_top: f64,
+) -> Result<RobotSetup, ParamError> {
+    let links = &p.robot.links;
     let shift = [p.x, bed_top + p.clearance - ys[0]];
     let moved = |q: [f64; 2]| [q[0] + shift[0], q[1] + shift[1]];
     let ids: Vec<BodyId> = bodies

@@ -37,6 +37,9 @@ pub struct RobotDrive {
     legs: Vec<Leg>,
     /// Surface at the drive's start [m] (NaN before).
     surface: f64,
+    /// A surface given in advance instead of measured at the drive's start
+    /// ([`RobotDrive::on_surface`]).
+    given_surface: Option<f64>,
     /// Chassis x at the drive's start [m].
     start_x: f64,
     energy: f64,
@@ -86,6 +89,7 @@ impl From<RobotSetup> for RobotDrive {
             setup,
             legs,
             surface: f64::NAN,
+            given_surface: None,
             start_x: 0.0,
             energy: 0.0,
             max_pitch: 0.0,
@@ -98,6 +102,15 @@ impl From<RobotSetup> for RobotDrive {
 }
 
 impl RobotDrive {
+    /// A drive of `setup` whose heights are measured from a flat surface at `surface` [m]
+    /// rather than from the grains' (a world whose bed is a surrogate, RFT, with no grains).
+    pub fn on_surface(setup: RobotSetup, surface: f64) -> Self {
+        RobotDrive {
+            given_surface: Some(surface),
+            ..Self::from(setup)
+        }
+    }
+
     fn chassis(&self) -> &Body {
         &self.setup.world.bodies[self.setup.links[0].0]
     }
@@ -232,7 +245,9 @@ impl Phases for RobotDrive {
         }
         let r = self.setup.params.bed.radius_range().1;
         let half = 0.5 * (hi - lo) + 8.0 * r;
-        self.surface = surface_height(&self.setup.world, Some((0.5 * (lo + hi), half)));
+        self.surface = self.given_surface.unwrap_or_else(|| {
+            surface_height(&self.setup.world, Some((0.5 * (lo + hi), half)))
+        });
         let x = self.chassis().pos[0];
         self.start_x = x;
         for k in 0..self.legs.len() {
