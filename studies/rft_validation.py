@@ -2,11 +2,13 @@
 """Tables of studies/rft_validation.sh: RFT against the DEM of the same scenarios.
 
     python3 studies/rft_validation.py OUT RESULTS T0 T1 T2
+    python3 studies/rft_validation.py OUT RESULTS robot
 
-OUT is the script's output directory (calibrations cal_*, sweeps pendulum_{dem,scale,all}
-and wheel_{dem,scale,all}, timed runs); RESULTS the JSON file to write (the docs' tables
-cite studies/results/rft_validation.json); T0..T2 the clock around the timed DEM and RFT
-runs of the default wheel. Also writes OUT/results.md, the same tables in Markdown.
+OUT is the script's output directory (calibrations cal_*, sweeps pendulum_{dem,scale,all},
+wheel_{dem,scale,all} and robot_{dem,rft}, timed runs); RESULTS the JSON file to write (the
+docs' tables cite studies/results/rft_validation.json); T0..T2 the clock around the timed
+DEM and RFT runs of the default wheel. `robot` replaces only the robot's rows of RESULTS.
+Also writes OUT/results.md, the same tables in Markdown.
 """
 
 import csv
@@ -105,6 +107,59 @@ def wheel_shallow_table(out):
     return table
 
 
+def robot_table(out):
+    """The hexapod against gait frequency: speed, leg penetration, slip and height, DEM and
+    RFT (scale fit)."""
+    table = []
+    for d, r in zip(sweep(out, "robot_dem"), sweep(out, "robot_rft")):
+        f = lambda row, k: float(row[k])
+        table.append([
+            f(d, "controller.frequency"),
+            1e3 * f(d, "mean_speed"),
+            1e3 * f(r, "mean_speed"),
+            err(f(r, "mean_speed"), f(d, "mean_speed")),
+            1e3 * f(d, "mean_penetration"),
+            1e3 * f(r, "mean_penetration"),
+            f(d, "mean_slip"),
+            f(r, "mean_slip"),
+            1e3 * f(d, "final_height"),
+            1e3 * f(r, "final_height"),
+            f(d, "cost_of_transport"),
+            f(r, "cost_of_transport"),
+        ])
+    return table
+
+
+ROBOT_HEADER = ["f [Hz]", "DEM speed [mm/s]", "RFT speed [mm/s]", "error",
+                "DEM penetration [mm]", "RFT penetration [mm]", "DEM slip", "RFT slip",
+                "DEM height [mm]", "RFT height [mm]", "DEM cost of transport",
+                "RFT cost of transport"]
+ROBOT_FORMATS = ["{:g}", "{:.0f}", "{:.0f}", "{:+.0f}%", "{:.1f}", "{:.1f}", "{:.2f}", "{:.2f}",
+                 "{:.1f}", "{:.1f}", "{:.2f}", "{:.2f}"]
+
+
+def write(results, data):
+    os.makedirs(os.path.dirname(os.path.abspath(results)), exist_ok=True)
+    with open(results, "w") as f:
+        json.dump(finite(data), f, indent=1)
+        f.write("\n")
+
+
+def robot_only(out, results):
+    """Replaces the robot's rows of `results`, keeping every other table."""
+    data = {"command": COMMAND}
+    if os.path.exists(results):
+        with open(results) as f:
+            data = json.load(f)
+    data["robot"] = robot_table(out)
+    write(results, data)
+    lines = markdown("Hexapod against gait frequency", ROBOT_HEADER, data["robot"],
+                     ROBOT_FORMATS)
+    with open(os.path.join(out, "results_robot.md"), "w") as f:
+        f.write("\n".join(lines))
+    print("\n".join(lines))
+
+
 def fits(out):
     """Per calibration: the scale fit's zeta and R^2, the all-coefficient fit's R^2."""
     table = []
@@ -156,6 +211,9 @@ def finite(v):
 
 def main():
     out, results = sys.argv[1], sys.argv[2]
+    if sys.argv[3:] == ["robot"]:
+        robot_only(out, results)
+        return
     t0, t1, t2 = map(float, sys.argv[3:6])
     data = {
         "command": COMMAND,
@@ -164,11 +222,9 @@ def main():
         "wheel": wheel_table(out),
         "wheel_shallow": wheel_shallow_table(out),
         "speed": [[t1 - t0, t2 - t1, (t2 - t1) / (t1 - t0)]],
+        "robot": robot_table(out),
     }
-    os.makedirs(os.path.dirname(os.path.abspath(results)), exist_ok=True)
-    with open(results, "w") as f:
-        json.dump(finite(data), f, indent=1)
-        f.write("\n")
+    write(results, data)
     lines = ["# RFT against the DEM", ""]
     lines += markdown("Maps", ["medium", "plate depth [mm]", "zeta [N/m^3]", "R^2, scale fit",
                                "R^2, all coefficients"],
@@ -194,6 +250,8 @@ def main():
         data["wheel_shallow"], ["{:g}", "{:.2f}", "{:+.0f}%", "{:.2f}", "{:+.0f}%"])
     lines += markdown("Speed", ["DEM [s]", "RFT [s]", "RFT / DEM"], data["speed"],
                       ["{:.1f}", "{:.3f}", "{:.1e}"])
+    lines += markdown("Hexapod against gait frequency", ROBOT_HEADER, data["robot"],
+                      ROBOT_FORMATS)
     with open(os.path.join(out, "results.md"), "w") as f:
         f.write("\n".join(lines))
     print("\n".join(lines))

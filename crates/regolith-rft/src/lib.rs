@@ -6,7 +6,7 @@
 //! - [`outline`]: a body's outline as elements (circles, polygons, the lugged wheel);
 //! - [`body`]: the load (force, torque) on an outline at a pose;
 //! - [`fit`]: the scale factor and all coefficients fitted to measured maps;
-//! - [`predict`]: a scenario's run under RFT (pendulum, wheel);
+//! - [`predict`]: a scenario's run under RFT (pendulum, wheel, robot);
 //! - [`calibrate`]: maps measured with the DEM (a plate pushed through a bed).
 //!
 //! The crate sits beside the CLI on regolith-io (ARCHITECTURE.md "Layers"): it reads

@@ -27,7 +27,7 @@ pub enum RftAction {
 /// `regolith rft predict` arguments.
 #[derive(clap::Args, Debug)]
 pub struct PredictArgs {
-    /// Scenario file or built-in name (kinds: pendulum, wheel).
+    /// Scenario file or built-in name (kinds: pendulum, wheel, robot).
     pub scenario: String,
     /// The medium's maps: an rft.toml written by `regolith rft calibrate`.
     #[arg(long, conflicts_with = "zeta")]

@@ -304,16 +304,20 @@ mod tests {
     /// A robot of one link, a horizontal plate of `mass`, on a vertical rail to the world
     /// driven at `speed` [m/s] (None: no rail, the plate free).
     fn plate(mass: f64, speed: Option<f64>) -> RobotParams {
+        let shape = Shape::Rect {
+            length: LENGTH,
+            width: WIDTH,
+        };
+        on_rail(shape, mass, speed)
+    }
+
+    /// A robot of one link of `shape` and `mass` named "plate", on a vertical rail to the
+    /// world driven at `speed` [m/s] (None: no rail, the link free).
+    fn on_rail(shape: Shape, mass: f64, speed: Option<f64>) -> RobotParams {
         let mut p = regolith_testbeds::robot::two_link_leg();
         p.robot.links = vec![LinkSpec {
             mass: Some(mass),
-            ..LinkSpec::new(
-                "plate",
-                Shape::Rect {
-                    length: LENGTH,
-                    width: WIDTH,
-                },
-            )
+            ..LinkSpec::new("plate", shape)
         }];
         p.robot.joints = match speed {
             None => Vec::new(),
@@ -381,6 +385,41 @@ mod tests {
         let y = column(&pred, "y");
         let travel = pred.rows.last().unwrap()[y] - pred.rows[0][y];
         assert!((travel - speed * p.duration).abs() < 1e-4, "{travel}");
+    }
+
+    /// A custom outline: a wedge (a polygon, tip down) pushed down on a rail carries the sum
+    /// over its two faces of `alpha_z(beta, 90 deg)` times their submerged area times the
+    /// mean depth, once it is under: `2 alpha_z(theta) L (d_tip - b / 2) t`, faces of length
+    /// `L` at `theta` from the horizontal, `b` the wedge's height.
+    #[test]
+    fn a_polygon_wedge_pushed_down_carries_its_faces_rft_force() {
+        let (a, b, mass, speed) = (0.02, 0.01, 0.2, -0.02);
+        let mut p = on_rail(
+            Shape::Polygon(vec![[-a, 0.0], [a, 0.0], [0.0, -b]]),
+            mass,
+            Some(speed),
+        );
+        p.duration = 0.8;
+        let map = Map::generic(ZETA);
+        let pred = predict_at(&p, &map, 0.001, None).unwrap();
+        let joints = &pred.tables.iter().find(|t| t.0 == "joints.csv").unwrap();
+        let effort = joints.1.iter().position(|c| *c == "effort").unwrap();
+        let height = column(&pred, "height");
+        let (face, theta) = (a.hypot(b), b.atan2(a));
+        let alpha_z = map.alpha(theta, std::f64::consts::FRAC_PI_2).1;
+        let mut checked = 0;
+        for (row, joint) in pred.rows.iter().zip(&joints.2) {
+            // The centre of mass is b / 3 above the tip.
+            let tip = 2.0 * b / 3.0 - row[height];
+            if tip < 1.1 * b {
+                continue;
+            }
+            let lift = 2.0 * alpha_z * face * (tip - 0.5 * b) * p.thickness;
+            let got = mass * 9.81 - joint[effort];
+            assert!((got - lift).abs() < 0.01 * lift, "tip {tip}: {got} N, RFT {lift} N");
+            checked += 1;
+        }
+        assert!(checked > 10, "{checked} rows checked");
     }
 
     /// A free plate let go just above the surface sinks until the medium's work equals the
