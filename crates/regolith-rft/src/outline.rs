@@ -216,8 +216,9 @@ mod tests {
             .iter()
             .map(|p| [c * p[0] - s * p[1], s * p[0] + c * p[1]])
             .collect();
-        let want = Outline::polygon(&turned, 0.1);
-        let got = Outline::polygon(&pts, 0.1).turned(a);
+        // An element length that divides no side, so that rounding cuts the sides alike.
+        let want = Outline::polygon(&turned, 0.3);
+        let got = Outline::polygon(&pts, 0.3).turned(a);
         assert_eq!(want.elements.len(), got.elements.len());
         for (w, g) in want.elements.iter().zip(&got.elements) {
             for k in 0..2 {

@@ -8,9 +8,12 @@
 //! for (grain contacts, contact forces) are NaN.
 //!
 //! The free surface is the bed's surface as the DEM measures it at the drive's start
-//! ([`bed_surface`]). The step is RFT's own ([`super::step`]): criterion (a) on the fastest
+//! ([`bed_surface`]). The step is RFT's own ([`choose_step`]): criterion (a) on the fastest
 //! element speed, (b) on every link's vertical and rotational stiffness under RFT and on
-//! every PD motor, (c) and (d) as for the other kinds.
+//! every PD motor, (c) and (d) as for the other kinds. (b) resolves a link's free sinking
+//! only roughly: a plate let go on the surface sinks in half a swing of its one-sided RFT
+//! spring, about 15 steps, and rests some 25% shallower than at fine steps; on a robot whose
+//! position motors set the step (the hexapod) the own step agrees with the DEM's to 1%.
 
 use super::step::{self, Step};
 use super::Prediction;
@@ -55,7 +58,10 @@ pub fn links(p: &RobotParams, h: f64) -> Result<Vec<RftLink>, String> {
         let body: LinkBody = build::link_body(p, k, l).map_err(|e| e.to_string())?;
         let key = format!("links[{k}].shape");
         let tol = polygon::DEFAULT_TOLERANCE.min(0.25 * p.circle_radius_of(l));
-        let outline = match (&l.shape, l.shape.outline(&key, tol).map_err(|e| e.to_string())?) {
+        let outline = match (
+            &l.shape,
+            l.shape.outline(&key, tol).map_err(|e| e.to_string())?,
+        ) {
             (_, Some(points)) => {
                 let (s, c) = l.angle.sin_cos();
                 let local: Vec<[f64; 2]> = points
@@ -85,7 +91,9 @@ pub fn links(p: &RobotParams, h: f64) -> Result<Vec<RftLink>, String> {
                 };
                 Outline::lugged_wheel(*radius, lugs, *lug_length, *lug_width, h).turned(l.angle)
             }
-            (other, None) => return Err(format!("{key}: RFT has no outline for `{}`", other.name())),
+            (other, None) => {
+                return Err(format!("{key}: RFT has no outline for `{}`", other.name()))
+            }
         };
         out.push(RftLink {
             outline,
@@ -98,10 +106,10 @@ pub fn links(p: &RobotParams, h: f64) -> Result<Vec<RftLink>, String> {
 }
 
 /// The free surface [m]: the bed's surface as the DEM measures it at the drive's start
-/// (`surface_height`, the mean of the columns' highest grain tops). A lattice settles by
-/// less than a contact's overlap, so its built bed gives it; a poured (random) bed is
-/// settled on its own with the DEM for `settle_time` first, as the DEM run's bed settles
-/// under the standing robot.
+/// (`surface_height`, the mean of the columns' highest grain tops). A lattice is taken as
+/// built: it settles only by its contacts' overlaps (0.6 mm on the hexapod's 8 cm hcp bed),
+/// where settling it would cost the DEM's seconds; a poured (random) bed, which settles by
+/// centimetres, is settled on its own with the DEM for `settle_time` first.
 pub fn bed_surface(p: &RobotParams) -> Result<f64, String> {
     let (mut world, _) = build::bed_world(p).map_err(|e| e.to_string())?;
     if p.bed.packing == Packing::Random {
@@ -182,9 +190,11 @@ pub fn predict_at(
 /// springs to the step (`SERVO_STEPS` steps a period), so another step would drive them
 /// otherwise than the DEM run does.
 pub fn choose_step(p: &RobotParams, medium: &Medium, links: &[RftLink], h: f64) -> Step {
-    let tuned_to_dt = p.robot.joints.iter().any(|j| {
-        j.limits.is_some() || j.motor.is_some_and(|m| m.mode == MotorMode::Velocity)
-    });
+    let tuned_to_dt = p
+        .robot
+        .joints
+        .iter()
+        .any(|j| j.limits.is_some() || j.motor.is_some_and(|m| m.mode == MotorMode::Velocity));
     if tuned_to_dt {
         return Step::choose(h, 0.0, &[], p.output_interval, p.integrator.dt)
             .with_dt(p.integrator.dt);
@@ -257,8 +267,8 @@ fn run(
     };
     setup.world.set_step_hook(Some(Box::new(loads)));
     let drive = RobotDrive::on_surface(setup, medium.surface);
-    let done: RobotRun =
-        PhasedRun::<RobotDrive>::run_whole(drive, |_| {}).map_err(|e| format!("RFT robot run: {e}"))?;
+    let done: RobotRun = PhasedRun::<RobotDrive>::run_whole(drive, |_| {})
+        .map_err(|e| format!("RFT robot run: {e}"))?;
     let v_max = f64::from_bits(fastest.load(Ordering::Relaxed));
     Ok((prediction_of(&done), v_max))
 }
@@ -416,7 +426,10 @@ mod tests {
             }
             let lift = 2.0 * alpha_z * face * (tip - 0.5 * b) * p.thickness;
             let got = mass * 9.81 - joint[effort];
-            assert!((got - lift).abs() < 0.01 * lift, "tip {tip}: {got} N, RFT {lift} N");
+            assert!(
+                (got - lift).abs() < 0.01 * lift,
+                "tip {tip}: {got} N, RFT {lift} N"
+            );
             checked += 1;
         }
         assert!(checked > 10, "{checked} rows checked");
@@ -450,8 +463,16 @@ mod tests {
             "rests {depth} m deep, expected {expect} m"
         );
         // Hardly tilted or drifted (at rest its elements take turns to lead by rounding).
-        assert!(pred.figure("max_pitch") < 2e-3, "{}", pred.figure("max_pitch"));
-        assert!(pred.figure("distance").abs() < 1e-5, "{}", pred.figure("distance"));
+        assert!(
+            pred.figure("max_pitch") < 2e-3,
+            "{}",
+            pred.figure("max_pitch")
+        );
+        assert!(
+            pred.figure("distance").abs() < 1e-5,
+            "{}",
+            pred.figure("distance")
+        );
     }
 
     /// The hexapod walks forward under RFT, on its legs: the chassis stays above the surface.

@@ -245,9 +245,9 @@ impl Phases for RobotDrive {
         }
         let r = self.setup.params.bed.radius_range().1;
         let half = 0.5 * (hi - lo) + 8.0 * r;
-        self.surface = self.given_surface.unwrap_or_else(|| {
-            surface_height(&self.setup.world, Some((0.5 * (lo + hi), half)))
-        });
+        self.surface = self
+            .given_surface
+            .unwrap_or_else(|| surface_height(&self.setup.world, Some((0.5 * (lo + hi), half))));
         let x = self.chassis().pos[0];
         self.start_x = x;
         for k in 0..self.legs.len() {
