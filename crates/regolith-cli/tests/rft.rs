@@ -56,6 +56,82 @@ fn predict_writes_the_dem_kinds_columns() {
     assert!(s["peak_torque"].as_f64().unwrap() > 0.0);
 }
 
+/// A robot's prediction writes the DEM robot run's files: the same columns of
+/// `timeseries.csv`, `joints.csv` and `legs.csv` and the same summary keys.
+#[test]
+fn predict_writes_the_robot_runs_files() {
+    let d = scratch("predict_robot");
+    let dem = regolith(
+        &[
+            "run",
+            "hexapod",
+            "--out",
+            "dem",
+            "--quiet",
+            "--set",
+            "duration=0.3",
+        ],
+        &d,
+    );
+    assert!(dem.status.success(), "{}", stderr(&dem));
+    let rft = regolith(
+        &[
+            "rft",
+            "predict",
+            "hexapod",
+            "--zeta",
+            "2.6e5",
+            "--out",
+            "rft",
+            "--quiet",
+            "--set",
+            "duration=0.3",
+        ],
+        &d,
+    );
+    assert!(rft.status.success(), "{}", stderr(&rft));
+    for file in ["timeseries.csv", "joints.csv", "legs.csv"] {
+        let header = |run: &str| {
+            let text = fs::read_to_string(d.join(run).join(file)).unwrap();
+            text.lines().next().unwrap().to_string()
+        };
+        assert_eq!(header("rft"), header("dem"), "{file}");
+    }
+    let (s_dem, s_rft) = (summary(&d.join("dem")), summary(&d.join("rft")));
+    assert_eq!(s_rft["model"], "rft");
+    for (key, _) in s_dem.as_object().unwrap() {
+        // What the run harness adds (the wheel's prediction has none of them either).
+        let harness = [
+            "name",
+            "wall_seconds",
+            "threads",
+            "dt",
+            "grain_steps_per_second",
+        ];
+        if !harness.contains(&key.as_str()) {
+            assert!(s_rft.get(key).is_some(), "RFT's summary lacks `{key}`");
+        }
+    }
+    // A bad robot key stops before anything runs, naming it.
+    let o = regolith(
+        &[
+            "rft",
+            "predict",
+            "hexapod",
+            "--zeta",
+            "2.6e5",
+            "--out",
+            "bad",
+            "--set",
+            "robot.x=5.0",
+        ],
+        &d,
+    );
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(stderr(&o).contains("robot.x"), "{}", stderr(&o));
+    assert_eq!(stderr(&o).trim().lines().count(), 1, "{}", stderr(&o));
+}
+
 #[test]
 fn predict_refuses_bad_input_with_exit_2() {
     let d = scratch("predict_bad");
@@ -72,7 +148,7 @@ fn predict_refuses_bad_input_with_exit_2() {
         ),
         (
             &["rft", "predict", "bed", "--zeta", "1e5"],
-            "RFT predicts the kinds",
+            "RFT predicts the kinds pendulum, wheel, robot",
         ),
         (
             &["rft", "predict", "wheel", "--model", "missing.toml"],

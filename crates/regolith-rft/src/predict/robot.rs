@@ -270,11 +270,14 @@ fn run(
     let done: RobotRun = PhasedRun::<RobotDrive>::run_whole(drive, |_| {})
         .map_err(|e| format!("RFT robot run: {e}"))?;
     let v_max = f64::from_bits(fastest.load(Ordering::Relaxed));
-    Ok((prediction_of(&done), v_max))
+    let steps = super::steps_of(p.settle_time, step.dt) + super::steps_of(p.duration, step.dt);
+    Ok((prediction_of(&done, steps, step.dt), v_max))
 }
 
-/// The run's rows, summary and tables, with NaN in the columns of grain contacts.
-fn prediction_of(done: &RobotRun) -> Prediction {
+/// The run's rows, summary and tables, with NaN in the columns of grain contacts; the
+/// summary starts as a DEM run's does, with the grains (0), the steps of both phases and
+/// the time they cover.
+fn prediction_of(done: &RobotRun, steps: u64, dt: f64) -> Prediction {
     use regolith_testbeds::phased::Finished;
     let columns = RobotRow::COLUMNS.to_vec();
     let grains_only: Vec<usize> = ["contacts", "max_contact_force"]
@@ -291,10 +294,16 @@ fn prediction_of(done: &RobotRun) -> Prediction {
             r
         })
         .collect();
+    let mut summary = vec![
+        ("grains", 0.0),
+        ("steps", steps as f64),
+        ("sim_time", steps as f64 * dt),
+    ];
+    summary.extend(done.summary());
     Prediction {
         columns,
         rows,
-        summary: done.summary(),
+        summary,
         tables: done.tables(),
     }
 }
