@@ -415,7 +415,7 @@ def predict_rft(
     all: bool = False,
     element: float | None = None,
 ) -> dict[str, Any]:
-    """Predicts `scenario` (a pendulum or a wheel) with resistive force theory, as
+    """Predicts `scenario` (a pendulum, a wheel or a robot) with resistive force theory, as
     `regolith rft predict` does: the body along its prescribed or integrated motion in a
     flat bed, with the DEM run's columns and summary figures.
 
