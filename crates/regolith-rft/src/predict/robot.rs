@@ -10,9 +10,13 @@
 //! The free surface is the bed's surface as the DEM measures it at the drive's start
 //! ([`bed_surface`]). The step is RFT's own ([`choose_step`]): criterion (a) on the fastest
 //! element speed, (b) on every link's vertical and rotational stiffness under RFT and on
-//! every PD motor, (c) and (d) as for the other kinds. (b) resolves a link's free sinking
-//! only roughly: a plate let go on the surface sinks in half a swing of its one-sided RFT
-//! spring, about 15 steps, and rests some 25% shallower than at fine steps; on a robot whose
+//! every PD motor, (c) and (d) as for the other kinds.
+//!
+//! A body at rest in RFT chatters: on a step that moves it into the medium it gets the
+//! whole yield load, more than stops it, and is thrown back up a little. It climbs slowly
+//! towards the depth where that load is twice its weight, at a rate proportional to the
+//! step: a free plate that sank to the depth its fall gives climbs by about a quarter of
+//! it in 0.4 s at its own step of 1.7e-3 s, by 3% at 1e-4 s. On a walking robot whose
 //! position motors set the step (the hexapod) the own step agrees with the DEM's to 1%.
 
 use super::step::{self, Step};
@@ -446,42 +450,48 @@ mod tests {
 
     /// A free plate let go just above the surface sinks until the medium's work equals the
     /// weight's (RFT only takes energy and resists no rising): `zeta A d^2 / 2 = m g (d + c)`
-    /// with `c` the clearance it falls first, and stays there (about twice the depth where
-    /// the medium would carry its weight: a load let go at once, not lowered).
+    /// with `c` the clearance it falls first (about twice the depth where the medium would
+    /// carry its weight: a load let go at once, not lowered), at RFT's own step; at fine
+    /// steps it stays there (at coarse ones it climbs slowly: see the module notes).
     #[test]
     fn a_free_plate_let_go_sinks_to_where_the_medium_took_its_fall() {
         let mass = 0.1;
-        let p = plate(mass, None);
-        // Fine steps: the fall and the sinking are one half-swing of a one-sided spring,
-        // which RFT's own step resolves only to about 25% (see the module notes).
-        let pred = predict_at(&p, &Map::generic(ZETA), 0.001, Some(1e-5)).unwrap();
+        let mut p = plate(mass, None);
+        // The fall is part of the drive, whose deepest sinkage the summary keeps.
+        p.settle_time = 0.0;
         // The robot starts `clearance` above the surface with its circles, which reach
-        // below the outline's bottom face: the face falls that much farther.
+        // below the outline's bottom face: the face falls that much farther, and the
+        // sinkage (of the lowest circle) is that much deeper than the face's.
         let body = build::link_body(&p, 0, &p.robot.links[0]).unwrap();
         let low = body
             .circles
             .iter()
             .map(|c| c.local[1] - c.radius)
             .fold(f64::INFINITY, f64::min);
-        let c = p.clearance + (-0.5 * WIDTH - low);
+        let below = -0.5 * WIDTH - low;
+        let c = p.clearance + below;
         let (w, k) = (mass * 9.81, ZETA * LENGTH * p.thickness);
         let expect = (w + (w * w + 2.0 * k * w * c).sqrt()) / k;
-        let depth = 0.5 * WIDTH - pred.figure("final_height");
+        let map = Map::generic(ZETA);
+        let own = predict_at(&p, &map, 0.001, None).unwrap();
+        let deepest = own.figure("max_sinkage") - below;
         assert!(
-            (depth - expect).abs() < 0.02 * expect,
-            "rests {depth} m deep, expected {expect} m"
+            (deepest - expect).abs() < 0.02 * expect,
+            "sinks {deepest} m deep, expected {expect} m"
+        );
+        let fine = predict_at(&p, &map, 0.001, Some(1e-5)).unwrap();
+        let rests = 0.5 * WIDTH - fine.figure("final_height");
+        assert!(
+            (rests - expect).abs() < 0.02 * expect,
+            "rests {rests} m deep, expected {expect} m"
         );
         // Hardly tilted or drifted (at rest its elements take turns to lead by rounding).
-        assert!(
-            pred.figure("max_pitch") < 2e-3,
-            "{}",
-            pred.figure("max_pitch")
-        );
-        assert!(
-            pred.figure("distance").abs() < 1e-5,
-            "{}",
-            pred.figure("distance")
-        );
+        for pred in [&own, &fine] {
+            let pitch = pred.figure("max_pitch");
+            assert!(pitch < 5e-3, "{pitch}");
+            let distance = pred.figure("distance");
+            assert!(distance.abs() < 1e-5, "{distance}");
+        }
     }
 
     /// The hexapod walks forward under RFT, on its legs: the chassis stays above the surface.
