@@ -6,10 +6,12 @@
 //! interleaved so a slow spell of a shared machine hits both alike.
 //!
 //! ```text
-//! cargo run --release -p regolith-testbeds --example robot_bed_bench -- [LENGTH] [STEPS] [REPEATS]
+//! cargo run --release -p regolith-testbeds --example robot_bed_bench -- [LENGTH] [STEPS] [REPEATS] [ONLY]
 //! ```
 //! LENGTH is the bed's length in metres (1.8: about 10,000 grains at the built-in's depth of
-//! 8 cm); threads follow `RAYON_NUM_THREADS` (all cores by default).
+//! 8 cm); threads follow `RAYON_NUM_THREADS` (all cores by default). ONLY (`robot` or `bed`)
+//! drives one of the two worlds and leaves the other idle, so that a profiler
+//! (`perf record -g`) sees the drive of that world alone.
 use regolith_engine::{World, WorldConfig};
 use regolith_testbeds::phased::PhasedRun;
 use regolith_testbeds::robot::build::robot_world;
@@ -36,6 +38,16 @@ fn main() {
     let length: f64 = arg(1, 1.8);
     let steps: u64 = arg(2, 1000);
     let repeats: usize = arg(3, 5);
+    let only = std::env::args().nth(4).unwrap_or_default();
+    let (drive_robot, drive_bed) = match only.as_str() {
+        "" => (true, true),
+        "robot" => (true, false),
+        "bed" => (false, true),
+        other => {
+            eprintln!("argument 4 (ONLY): `{other}` is not `robot` or `bed`");
+            std::process::exit(2);
+        }
+    };
     let mut p = hexapod();
     p.bed.length = length;
     p.duration = 1.0 + (steps as f64 * repeats as f64) * p.integrator.dt;
@@ -62,21 +74,38 @@ fn main() {
     let mut robot = PhasedRun::<RobotDrive>::new(setup);
     eprintln!("settling both beds ({grains} grains, {circles} link circles, {settle} steps)...");
     // The settle, and the drive's first row (which takes no step).
-    robot
-        .advance(settle + 1, &mut |_| {})
-        .expect("the robot settles");
-    bed.run(settle).expect("the bed settles");
+    if drive_robot {
+        robot
+            .advance(settle + 1, &mut |_| {})
+            .expect("the robot settles");
+    }
+    if drive_bed {
+        bed.run(settle).expect("the bed settles");
+    }
 
     let rebuilds = |w: &World| w.neighbors.rebuilds;
     let (r0, b0) = (rebuilds(&robot.bed.setup.world), rebuilds(&bed));
     let (mut with_robot, mut alone) = (Vec::new(), Vec::new());
     for _ in 0..repeats {
-        let t = Instant::now();
-        robot.advance(steps, &mut |_| {}).expect("the robot drives");
-        with_robot.push(steps as f64 / t.elapsed().as_secs_f64());
-        let t = Instant::now();
-        bed.run(steps).expect("the bed runs");
-        alone.push(steps as f64 / t.elapsed().as_secs_f64());
+        if drive_robot {
+            let t = Instant::now();
+            robot.advance(steps, &mut |_| {}).expect("the robot drives");
+            with_robot.push(steps as f64 / t.elapsed().as_secs_f64());
+        }
+        if drive_bed {
+            let t = Instant::now();
+            bed.run(steps).expect("the bed runs");
+            alone.push(steps as f64 / t.elapsed().as_secs_f64());
+        }
+    }
+    if !(drive_robot && drive_bed) {
+        let (name, rates) = if drive_robot {
+            ("robot", with_robot)
+        } else {
+            ("bed", alone)
+        };
+        println!("{name}_steps_per_second={rates:?} median={:.1}", median(rates.clone()));
+        return;
     }
     let (r, b) = (median(with_robot.clone()), median(alone.clone()));
     println!("grains={grains} link_circles={circles} steps={steps} repeats={repeats}");
