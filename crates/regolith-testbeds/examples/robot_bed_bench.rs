@@ -29,6 +29,30 @@ fn arg<T: std::str::FromStr>(k: usize, default: T) -> T {
         .unwrap_or(default)
 }
 
+/// CPU time of every thread of this process so far [s] (Linux `schedstat`; `None`
+/// elsewhere). On a shared machine it leaves out the time other processes held the cores;
+/// with more than one thread it counts the team's waits (spinning) as well.
+fn cpu_seconds() -> Option<f64> {
+    let mut ns = 0u64;
+    for task in std::fs::read_dir("/proc/self/task").ok()? {
+        let stat = std::fs::read_to_string(task.ok()?.path().join("schedstat")).ok()?;
+        ns += stat.split_whitespace().next()?.parse::<u64>().ok()?;
+    }
+    Some(ns as f64 * 1e-9)
+}
+
+/// Runs `f` and returns steps per second of wall time and of CPU time (NaN if unknown).
+fn timed(steps: u64, f: impl FnOnce()) -> (f64, f64) {
+    let (t, cpu) = (Instant::now(), cpu_seconds());
+    f();
+    let wall = t.elapsed().as_secs_f64();
+    let cpu = match (cpu, cpu_seconds()) {
+        (Some(a), Some(b)) => b - a,
+        _ => f64::NAN,
+    };
+    (steps as f64 / wall, steps as f64 / cpu)
+}
+
 fn median(mut v: Vec<f64>) -> f64 {
     v.sort_by(f64::total_cmp);
     v[v.len() / 2]
@@ -84,18 +108,23 @@ fn main() {
     }
 
     let rebuilds = |w: &World| w.neighbors.rebuilds;
+    let scans = |w: &World| w.neighbors.candidate_builds;
     let (r0, b0) = (rebuilds(&robot.bed.setup.world), rebuilds(&bed));
+    let (s0, t0) = (scans(&robot.bed.setup.world), scans(&bed));
     let (mut with_robot, mut alone) = (Vec::new(), Vec::new());
+    let (mut robot_cpu, mut bed_cpu) = (Vec::new(), Vec::new());
     for _ in 0..repeats {
         if drive_robot {
-            let t = Instant::now();
-            robot.advance(steps, &mut |_| {}).expect("the robot drives");
-            with_robot.push(steps as f64 / t.elapsed().as_secs_f64());
+            let (wall, cpu) = timed(steps, || {
+                robot.advance(steps, &mut |_| {}).expect("the robot drives");
+            });
+            with_robot.push(wall);
+            robot_cpu.push(cpu);
         }
         if drive_bed {
-            let t = Instant::now();
-            bed.run(steps).expect("the bed runs");
-            alone.push(steps as f64 / t.elapsed().as_secs_f64());
+            let (wall, cpu) = timed(steps, || bed.run(steps).expect("the bed runs"));
+            alone.push(wall);
+            bed_cpu.push(cpu);
         }
     }
     if !(drive_robot && drive_bed) {
@@ -104,16 +133,32 @@ fn main() {
         } else {
             ("bed", alone)
         };
-        println!("{name}_steps_per_second={rates:?} median={:.1}", median(rates.clone()));
+        println!(
+            "{name}_steps_per_second={rates:?} median={:.1}",
+            median(rates.clone())
+        );
+        let (w, r0, s0) = if drive_robot {
+            (&robot.bed.setup.world, r0, s0)
+        } else {
+            (&bed, b0, t0)
+        };
+        println!(
+            "neighbour_rebuilds={} candidate_scans={} (in {} steps)",
+            rebuilds(w) - r0,
+            scans(w) - s0,
+            steps * repeats as u64
+        );
         return;
     }
     let (r, b) = (median(with_robot.clone()), median(alone.clone()));
     println!("grains={grains} link_circles={circles} steps={steps} repeats={repeats}");
     println!(
-        "neighbour_rebuilds: robot={} bed={} (in {} steps each)",
+        "neighbour_rebuilds: robot={} bed={} (in {} steps each); candidate_scans: robot={} bed={}",
         rebuilds(&robot.bed.setup.world) - r0,
         rebuilds(&bed) - b0,
-        steps * repeats as u64
+        steps * repeats as u64,
+        scans(&robot.bed.setup.world) - s0,
+        scans(&bed) - t0
     );
     println!("robot_steps_per_second={with_robot:?}");
     println!("bed_steps_per_second={alone:?}");
@@ -121,5 +166,10 @@ fn main() {
         "median: robot={r:.1} bed={b:.1} ratio={:.3} (best ratio {:.3})",
         r / b,
         with_robot.iter().cloned().fold(0.0, f64::max) / alone.iter().cloned().fold(0.0, f64::max)
+    );
+    let (rc, bc) = (median(robot_cpu), median(bed_cpu));
+    println!(
+        "cpu time median: robot={rc:.1} bed={bc:.1} steps per cpu second, ratio={:.3}",
+        rc / bc
     );
 }
