@@ -19,7 +19,7 @@ use crate::walls::Wall;
 const MARGIN: f64 = 1.0;
 /// The share of half the margin that a slow element may move: the rest covers rounding.
 const MARGIN_USE: f64 = 0.999;
-/// Above one fast element in this many, the candidates are found anew.
+/// Above one fast element in this many (body circles aside), the candidates are found anew.
 const MOST_FAST: usize = 8;
 
 /// One task's candidates: the partners above each of its elements (sorted, with their pair
@@ -141,8 +141,10 @@ impl Candidates {
             let slow = dx * dx + dy * dy < limit2;
             g.class[k] == ElementClass::Body || !slow
         });
-        let n_fast = fast.iter().filter(|&&f| f).count();
-        n_fast * MOST_FAST <= g.len()
+        // Body circles are fast by design; too many fast others make the candidates stale.
+        let bodies = g.class.iter().filter(|&&c| c == ElementClass::Body).count();
+        let n_fast = fast.iter().filter(|&&f| f).count() - bodies;
+        n_fast * MOST_FAST <= g.len() - bodies
     }
 
     /// Finds the candidates of every element from `grid`, whose cells must be at least
