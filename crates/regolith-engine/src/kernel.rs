@@ -463,14 +463,74 @@ pub(crate) fn reduce_and_advance<
                 y[k] += dt * vy[k];
             }
         }
-        let (xr, yr) = (&x_ref[lo..hi], &y_ref[lo..hi]);
-        let mut motion = Motion::NONE;
-        for k in 0..m {
-            motion.add(x[k] - xr[k], y[k] - yr[k]);
-        }
-        motion
+        motion_since(x, y, &x_ref[lo..hi], &y_ref[lo..hi])
     };
     team::map_items(pieces, |mut c| process(&mut c))
         .into_iter()
         .fold(Motion::NONE, Motion::merge)
+}
+
+/// Lanes of [`motion_since`]: independent running extremes, so the loop is vector compares and
+/// blends with no chain between neighbouring grains.
+const LANES: usize = 4;
+
+/// The [`Motion`] of the displacements `(x - x_ref, y - y_ref)`. Each lane takes every
+/// `LANES`-th grain and the lanes merge at the end: extremes do not depend on the order they
+/// are taken in, so this equals the one-by-one [`Motion::add`] loop.
+fn motion_since(x: &[f64], y: &[f64], x_ref: &[f64], y_ref: &[f64]) -> Motion {
+    let m = x.len();
+    assert!(y.len() == m && x_ref.len() == m && y_ref.len() == m);
+    let mut lanes = [Motion::NONE; LANES];
+    let body = m - m % LANES;
+    for k in (0..body).step_by(LANES) {
+        for (l, lane) in lanes.iter_mut().enumerate() {
+            lane.add(x[k + l] - x_ref[k + l], y[k + l] - y_ref[k + l]);
+        }
+    }
+    for k in body..m {
+        lanes[0].add(x[k] - x_ref[k], y[k] - y_ref[k]);
+    }
+    lanes.into_iter().fold(Motion::NONE, Motion::merge)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn one_by_one(x: &[f64], y: &[f64], xr: &[f64], yr: &[f64]) -> Motion {
+        let mut m = Motion::NONE;
+        for k in 0..x.len() {
+            m.add(x[k] - xr[k], y[k] - yr[k]);
+        }
+        m
+    }
+
+    #[test]
+    fn lanes_give_the_motion_of_the_one_by_one_loop() {
+        let mut s = 0x2545_f491_4f6c_dd1d_u64;
+        let mut next = || {
+            s ^= s << 13;
+            s ^= s >> 7;
+            s ^= s << 17;
+            (s >> 11) as f64 / (1u64 << 53) as f64 - 0.5
+        };
+        for n in [0, 1, 3, 4, 5, 17, 64, 1001] {
+            let v: Vec<[f64; 4]> = (0..n).map(|_| [next(), next(), next(), next()]).collect();
+            let col = |c: usize| v.iter().map(|r| r[c]).collect::<Vec<_>>();
+            let (x, y, xr, yr) = (col(0), col(1), col(2), col(3));
+            assert_eq!(
+                motion_since(&x, &y, &xr, &yr),
+                one_by_one(&x, &y, &xr, &yr),
+                "n = {n}"
+            );
+            if n > 2 {
+                // A position that is not finite is seen, wherever it falls among the lanes.
+                for bad in [n - 1, n / 2] {
+                    let mut xb = x.clone();
+                    xb[bad] = f64::NAN;
+                    assert!(!motion_since(&xb, &y, &xr, &yr).is_finite(), "n = {n}");
+                }
+            }
+        }
+    }
 }
