@@ -315,7 +315,7 @@ pub(crate) fn reduce_and_advance<
     let wall_of = |e: usize| wc.start[e] as usize;
     let wbounds: Vec<usize> = bounds.iter().map(|&e| wall_of(e)).collect();
     let (radius, inv_mass, inv_inertia, mass) = (&g.radius, &g.inv_mass, &g.inv_inertia, &g.mass);
-    let (w_grain, w_wall, w_start) = (&wc.grain, &wc.wall, &wc.start);
+    let (w_grain, w_wall) = (&wc.grain, &wc.wall);
     let pieces: Vec<ElementChunk> = {
         let mut xs = split_at_bounds(&mut g.x, &bounds).into_iter();
         let mut ys = split_at_bounds(&mut g.y, &bounds).into_iter();
@@ -357,93 +357,62 @@ pub(crate) fn reduce_and_advance<
     assert!(!ROLL || p_roll.len() == n_pairs);
     let (wall_law, wall_mu) = (coef.law(GRAIN_WALL), coef.mu(GRAIN_WALL));
     let wall_rolling = coef.rolling(GRAIN_WALL);
+    let sums = PairSums {
+        pair_start,
+        slot_start,
+        slots: p_slots,
+        force: p_force,
+        roll: p_roll,
+    };
     let process = |c: &mut ElementChunk| -> Motion {
-        for local in 0..c.x.len() {
-            let e = c.first + local;
-            // As i, the element's pairs are contiguous (pair_start); as j, they are listed in
-            // its slots. Two independent sums in a fixed order: deterministic, and shorter
-            // dependency chains.
-            // Each quantity is summed in the same order as its own scalar sum would be (a
-            // lane each), so the bits are those of separate sums.
-            let (ps, pe) = (pair_start[e] as usize, pair_start[e + 1] as usize);
-            let as_j = &p_slots[slot_start[e] as usize..slot_start[e + 1] as usize];
-            let (mut own, mut roll_i) = ([0.0f64; 3], 0.0);
-            for f in &p_force[ps..pe] {
-                for l in 0..3 {
-                    own[l] += f[l];
-                }
+        let r = c.first..c.first + c.x.len();
+        sums.into::<ROLL>(r.clone(), &radius[r], c.fx, c.fy, c.torque);
+        let walls_end = c.first_wall + c.w_fx.len();
+        for wk in c.first_wall..walls_end {
+            let e = w_grain[wk] as usize;
+            let local = e - c.first;
+            let lk = wk - c.first_wall;
+            let wall = &walls[w_wall[wk] as usize];
+            let pos = [c.x[local], c.y[local]];
+            let cp = wall.closest_point(pos);
+            let (dx, dy) = (pos[0] - cp[0], pos[1] - cp[1]);
+            let dist = (dx * dx + dy * dy).sqrt().max(1e-300);
+            let r = radius[e];
+            let overlap = r - dist;
+            if !wall.active || overlap <= 0.0 {
+                c.w_spring_t[lk] = 0.0;
+                c.w_spring_r[lk] = 0.0;
+                c.w_normal[lk] = 0.0;
+                c.w_fx[lk] = 0.0;
+                c.w_fy[lk] = 0.0;
+                continue;
             }
-            if ROLL {
-                for r in &p_roll[ps..pe] {
-                    roll_i += r;
-                }
-            }
-            let (mut other, mut roll_j) = ([0.0f64; 3], 0.0);
-            for &slot in as_j {
-                let k = slot as usize;
-                assert!(k < n_pairs);
-                // SAFETY: k < n_pairs, the length of every pair array here.
-                let f = unsafe { p_force.get_unchecked(k) };
-                for l in 0..3 {
-                    other[l] += f[l];
-                }
-                if ROLL {
-                    roll_j += unsafe { p_roll.get_unchecked(k) };
-                }
-            }
-            let (mut fx, mut fy) = (own[0] - other[0], own[1] - other[1]);
-            let (lever, roll) = (own[2] + other[2], roll_i - roll_j);
-            let mut tq = -radius[e] * lever + roll;
-            {
-                for wk in w_start[e] as usize..w_start[e + 1] as usize {
-                    let lk = wk - c.first_wall;
-                    let wall = &walls[w_wall[wk] as usize];
-                    debug_assert_eq!(w_grain[wk] as usize, e);
-                    let pos = [c.x[local], c.y[local]];
-                    let cp = wall.closest_point(pos);
-                    let (dx, dy) = (pos[0] - cp[0], pos[1] - cp[1]);
-                    let dist = (dx * dx + dy * dy).sqrt().max(1e-300);
-                    let r = radius[e];
-                    let overlap = r - dist;
-                    if !wall.active || overlap <= 0.0 {
-                        c.w_spring_t[lk] = 0.0;
-                        c.w_spring_r[lk] = 0.0;
-                        c.w_normal[lk] = 0.0;
-                        c.w_fx[lk] = 0.0;
-                        c.w_fy[lk] = 0.0;
-                        continue;
-                    }
-                    let kin = ContactKinematics {
-                        n_hat: [dx / dist, dy / dist],
-                        overlap,
-                        dv: [c.vx[local], c.vy[local]],
-                        spin: c.omega[local] * r,
-                        roll_rate: c.omega[local],
-                        meff: mass[e],
-                        reff: r,
-                        r_i: r,
-                        r_j: 0.0,
-                        mu: wall_mu,
-                    };
-                    let f = contact_force::<L, ROLL, REL>(
-                        &wall_law,
-                        &wall_rolling,
-                        &kin,
-                        dt,
-                        &mut c.w_spring_t[lk],
-                        &mut c.w_spring_r[lk],
-                    );
-                    fx += f.force[0];
-                    fy += f.force[1];
-                    tq += f.torque_i(r);
-                    c.w_normal[lk] = f.normal;
-                    c.w_fx[lk] = f.force[0];
-                    c.w_fy[lk] = f.force[1];
-                }
-            }
-            c.fx[local] = fx;
-            c.fy[local] = fy;
-            c.torque[local] = tq;
+            let kin = ContactKinematics {
+                n_hat: [dx / dist, dy / dist],
+                overlap,
+                dv: [c.vx[local], c.vy[local]],
+                spin: c.omega[local] * r,
+                roll_rate: c.omega[local],
+                meff: mass[e],
+                reff: r,
+                r_i: r,
+                r_j: 0.0,
+                mu: wall_mu,
+            };
+            let f = contact_force::<L, ROLL, REL>(
+                &wall_law,
+                &wall_rolling,
+                &kin,
+                dt,
+                &mut c.w_spring_t[lk],
+                &mut c.w_spring_r[lk],
+            );
+            c.fx[local] += f.force[0];
+            c.fy[local] += f.force[1];
+            c.torque[local] += f.torque_i(r);
+            c.w_normal[lk] = f.normal;
+            c.w_fx[lk] = f.force[0];
+            c.w_fy[lk] = f.force[1];
         }
         // Integration and the displacement check in their own loops over the chunk's free
         // grains: a few streams each instead of twenty, so they run at memory speed (the
@@ -531,6 +500,76 @@ mod tests {
                     assert!(!motion_since(&xb, &y, &xr, &yr).is_finite(), "n = {n}");
                 }
             }
+        }
+    }
+}
+
+/// The pair arrays an element's force sum reads.
+#[derive(Clone, Copy)]
+struct PairSums<'a> {
+    pair_start: &'a [u32],
+    slot_start: &'a [u32],
+    slots: &'a [u32],
+    force: &'a [[f64; 3]],
+    roll: &'a [f64],
+}
+
+impl PairSums<'_> {
+    /// Writes each element of `elements` its summed pair force and torque. As i, the element's
+    /// pairs are contiguous (`pair_start`); as j, they are listed in its slots. Two
+    /// independent sums in a fixed order: deterministic, and shorter dependency chains. Each
+    /// quantity is summed in the order its own scalar sum would take (a lane each), so the
+    /// bits are those of separate sums. A function of its own, so the compiler knows the
+    /// outputs alias none of the inputs.
+    #[inline(never)]
+    fn into<const ROLL: bool>(
+        self,
+        elements: std::ops::Range<usize>,
+        radius: &[f64],
+        fx: &mut [f64],
+        fy: &mut [f64],
+        torque: &mut [f64],
+    ) {
+        let n_pairs = self.force.len();
+        assert!(!ROLL || self.roll.len() == n_pairs);
+        let m = elements.len();
+        assert!(radius.len() == m && fx.len() == m && fy.len() == m && torque.len() == m);
+        let first = elements.start;
+        let (pair_start, slot_start) = (
+            &self.pair_start[first..elements.end + 1],
+            &self.slot_start[first..elements.end + 1],
+        );
+        for local in 0..m {
+            let (ps, pe) = (pair_start[local] as usize, pair_start[local + 1] as usize);
+            let as_j = &self.slots[slot_start[local] as usize..slot_start[local + 1] as usize];
+            let (mut own, mut roll_i) = ([0.0f64; 3], 0.0);
+            for f in &self.force[ps..pe] {
+                for l in 0..3 {
+                    own[l] += f[l];
+                }
+            }
+            if ROLL {
+                for r in &self.roll[ps..pe] {
+                    roll_i += r;
+                }
+            }
+            let (mut other, mut roll_j) = ([0.0f64; 3], 0.0);
+            for &slot in as_j {
+                let k = slot as usize;
+                assert!(k < n_pairs);
+                // SAFETY: k < n_pairs, the length of every pair array here.
+                let f = unsafe { self.force.get_unchecked(k) };
+                for l in 0..3 {
+                    other[l] += f[l];
+                }
+                if ROLL {
+                    roll_j += unsafe { self.roll.get_unchecked(k) };
+                }
+            }
+            fx[local] = own[0] - other[0];
+            fy[local] = own[1] - other[1];
+            let (lever, roll) = (own[2] + other[2], roll_i - roll_j);
+            torque[local] = -radius[local] * lever + roll;
         }
     }
 }
