@@ -10,7 +10,9 @@
 set -euo pipefail
 here=$(cd "$(dirname "$0")/.." && pwd)
 NX=${1:-100}; STEPS=${2:-2000}; REPEATS=${3:-5}
-cargo build --release --quiet --manifest-path "$here/Cargo.toml" -p regolith-cli
+# Built from the repository's folder, so that its .cargo/config.toml (the CPU's vector units)
+# applies wherever the script is started from.
+(cd "$here" && cargo build --release --quiet -p regolith-cli)
 reg="$here/target/release/regolith"
 rate() { sed -n 's/^grain_steps_per_second=//p'; }
 before=${BEFORE:-}

@@ -11,7 +11,7 @@ T=${1:-2}; REPEATS=${2:-3}
 # REGOLITH=path/to/regolith uses that binary instead of building one.
 reg=${REGOLITH:-}
 if [ -z "$reg" ]; then
-    cargo build --release --quiet --manifest-path "$here/Cargo.toml" -p regolith-cli
+    (cd "$here" && cargo build --release --quiet -p regolith-cli)
     reg="${CARGO_TARGET_DIR:-$here/target}/release/regolith"
 fi
 work=$(mktemp -d)
