@@ -449,17 +449,34 @@ const LANES: usize = 4;
 fn motion_since(x: &[f64], y: &[f64], x_ref: &[f64], y_ref: &[f64]) -> Motion {
     let m = x.len();
     assert!(y.len() == m && x_ref.len() == m && y_ref.len() == m);
-    let mut lanes = [Motion::NONE; LANES];
     let body = m - m % LANES;
+    // One array per quantity, a lane each (what `Motion::add` does, unrolled by hand so the
+    // compiler keeps each quantity in one vector register).
+    let mut d2_max = [0.0f64; LANES];
+    let (mut x_lo, mut x_hi) = ([f64::INFINITY; LANES], [f64::NEG_INFINITY; LANES]);
+    let (mut y_lo, mut y_hi) = ([f64::INFINITY; LANES], [f64::NEG_INFINITY; LANES]);
     for k in (0..body).step_by(LANES) {
-        for (l, lane) in lanes.iter_mut().enumerate() {
-            lane.add(x[k + l] - x_ref[k + l], y[k + l] - y_ref[k + l]);
+        for l in 0..LANES {
+            let (dx, dy) = (x[k + l] - x_ref[k + l], y[k + l] - y_ref[k + l]);
+            let d2 = dx * dx + dy * dy;
+            let largest = if d2 > d2_max[l] { d2 } else { d2_max[l] };
+            d2_max[l] = largest + 0.0 * d2;
+            x_lo[l] = if dx < x_lo[l] { dx } else { x_lo[l] };
+            x_hi[l] = if dx > x_hi[l] { dx } else { x_hi[l] };
+            y_lo[l] = if dy < y_lo[l] { dy } else { y_lo[l] };
+            y_hi[l] = if dy > y_hi[l] { dy } else { y_hi[l] };
         }
     }
+    let mut tail = Motion::NONE;
     for k in body..m {
-        lanes[0].add(x[k] - x_ref[k], y[k] - y_ref[k]);
+        tail.add(x[k] - x_ref[k], y[k] - y_ref[k]);
     }
-    lanes.into_iter().fold(Motion::NONE, Motion::merge)
+    (0..LANES)
+        .map(|l| Motion {
+            max_d2: d2_max[l],
+            bounds: [x_lo[l], x_hi[l], y_lo[l], y_hi[l]],
+        })
+        .fold(tail, Motion::merge)
 }
 
 #[cfg(test)]
