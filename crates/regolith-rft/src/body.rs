@@ -95,6 +95,59 @@ impl Medium {
     }
 }
 
+/// A free rigid body's inertia and the acceleration it gets besides RFT's (gravity), for
+/// [`Medium::load_within_yield`].
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Inertia {
+    /// Mass [kg].
+    pub mass: f64,
+    /// Moment of inertia about the outline's origin [kg m^2].
+    pub inertia: f64,
+    /// Acceleration of the step besides RFT's [m/s^2].
+    pub accel: [f64; 2],
+}
+
+impl Medium {
+    /// The load on a free rigid body over a step `dt` [s], as a plastic yield law gives it:
+    /// RFT's load is the yield value, reached only while the body moves. The load is taken
+    /// at the velocity the step would reach without it (so a body at rest that the step
+    /// would push in sees the medium's yield load), and scaled down, when its impulse would
+    /// do more than stop that motion, to the impulse that stops it (the one that takes the
+    /// most kinetic energy): a body at rest then gets only the load that balances it. A body
+    /// moving faster than the load can stop in one step, or a load that does no negative
+    /// work on the motion, is left whole.
+    pub fn load_within_yield(
+        &self,
+        outline: &Outline,
+        pose: &Pose,
+        body: &Inertia,
+        dt: f64,
+    ) -> Load {
+        let ahead = Pose {
+            vel: [
+                pose.vel[0] + body.accel[0] * dt,
+                pose.vel[1] + body.accel[1] * dt,
+            ],
+            ..*pose
+        };
+        let mut load = self.load(outline, &ahead);
+        let [fx, fy] = load.force;
+        let power = fx * ahead.vel[0] + fy * ahead.vel[1] + load.torque * ahead.omega;
+        let weighed = (fx * fx + fy * fy) / body.mass + load.torque.powi(2) / body.inertia;
+        // A load that does no negative work on the motion cannot overshoot stopping it.
+        if power < 0.0 && weighed > 0.0 {
+            let stop = -power / (dt * weighed);
+            if stop < 1.0 {
+                load.force = [fx * stop, fy * stop];
+                load.torque *= stop;
+                load.gross_x *= stop;
+                load.gross_x_parts *= stop;
+            }
+        }
+        load
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -21,10 +21,11 @@
 
 use super::step::{self, Step};
 use super::Prediction;
-use crate::body::{Medium, Pose};
+use crate::body::{Inertia, Medium, Pose};
 use crate::map::Map;
 use crate::outline::Outline;
 use regolith_engine::bodies::Body;
+use regolith_engine::bodies::Dof;
 use regolith_engine::hook::StepHook;
 use regolith_engine::world::World;
 use regolith_engine::MotorMode;
@@ -124,11 +125,18 @@ pub fn bed_surface(p: &RobotParams) -> Result<f64, String> {
 }
 
 /// RFT's loads on the robot's links, applied within each step as the links' applied force
-/// and torque; it keeps the fastest element speed it saw.
+/// and torque; it keeps the fastest element speed it saw. A link no joint holds (a free
+/// rigid body) gets the load within its yield value ([`Medium::load_within_yield`]): at
+/// rest, only what balances its weight. A jointed link gets the load at its velocity: how
+/// much of the tree's momentum it carries is the joint solver's, not known here.
 struct RftLoads {
     medium: Medium,
-    /// Body index, outline and its reach from the centre of mass, per link.
-    links: Vec<(usize, Outline, f64)>,
+    /// Body index, outline, its reach from the centre of mass and whether no joint holds
+    /// it, per link.
+    links: Vec<(usize, Outline, f64, bool)>,
+    /// The world's gravity [m/s^2] and step [s].
+    gravity: [f64; 2],
+    dt: f64,
     /// Fastest element speed so far [m/s] (f64 bits).
     fastest: Arc<AtomicU64>,
 }
@@ -136,7 +144,7 @@ struct RftLoads {
 impl StepHook for RftLoads {
     fn after_drives(&mut self, bodies: &mut [Body]) {
         let mut fastest = f64::from_bits(self.fastest.load(Ordering::Relaxed));
-        for (k, outline, reach) in &self.links {
+        for (k, outline, reach, unjointed) in &self.links {
             let b = &mut bodies[*k];
             let pose = Pose {
                 pos: b.pos,
@@ -144,7 +152,19 @@ impl StepHook for RftLoads {
                 vel: b.vel,
                 omega: b.omega,
             };
-            let load = self.medium.load(outline, &pose);
+            let free = *unjointed && b.motion.iter().all(|d| matches!(d, Dof::Free));
+            let load = if free {
+                let g = if b.gravity { self.gravity } else { [0.0; 2] };
+                let body = Inertia {
+                    mass: b.mass,
+                    inertia: b.inertia,
+                    accel: g,
+                };
+                self.medium
+                    .load_within_yield(outline, &pose, &body, self.dt)
+            } else {
+                self.medium.load(outline, &pose)
+            };
             b.applied_force = load.force;
             b.applied_torque = load.torque;
             fastest = fastest.max(step::element_speed(*reach, b.vel, b.omega));
@@ -259,14 +279,26 @@ fn run(
     let mut setup =
         build::robot_world_without_bed(&at_step, medium.surface).map_err(|e| e.to_string())?;
     let fastest = Arc::new(AtomicU64::new(0f64.to_bits()));
+    let unjointed = |name: &str| {
+        !p.robot
+            .joints
+            .iter()
+            .any(|j| j.child == name || j.parent.as_deref() == Some(name))
+    };
     let loads = RftLoads {
         medium: *medium,
         links: setup
             .links
             .iter()
             .zip(links)
-            .map(|(id, l)| (id.0, l.outline.clone(), step::reach(&l.outline)))
+            .zip(&p.robot.links)
+            .map(|((id, l), spec)| {
+                let reach = step::reach(&l.outline);
+                (id.0, l.outline.clone(), reach, unjointed(&spec.name))
+            })
             .collect(),
+        gravity: setup.world.gravity,
+        dt: step.dt,
         fastest: Arc::clone(&fastest),
     };
     setup.world.set_step_hook(Some(Box::new(loads)));
@@ -451,8 +483,8 @@ mod tests {
     /// A free plate let go just above the surface sinks until the medium's work equals the
     /// weight's (RFT only takes energy and resists no rising): `zeta A d^2 / 2 = m g (d + c)`
     /// with `c` the clearance it falls first (about twice the depth where the medium would
-    /// carry its weight: a load let go at once, not lowered), at RFT's own step; at fine
-    /// steps it stays there (at coarse ones it climbs slowly: see the module notes).
+    /// carry its weight: a load let go at once, not lowered), at RFT's own step, and
+    /// rests there (at its own step too: see the next test).
     #[test]
     fn a_free_plate_let_go_sinks_to_where_the_medium_took_its_fall() {
         let mass = 0.1;
@@ -475,8 +507,10 @@ mod tests {
         let map = Map::generic(ZETA);
         let own = predict_at(&p, &map, 0.001, None).unwrap();
         let deepest = own.figure("max_sinkage") - below;
+        // The lowest circle of a plate tilted by its pitch lies deeper by that much.
+        let tilt = 0.5 * LENGTH * own.figure("max_pitch").sin();
         assert!(
-            (deepest - expect).abs() < 0.02 * expect,
+            (deepest - expect).abs() < 0.02 * expect + tilt,
             "sinks {deepest} m deep, expected {expect} m"
         );
         let fine = predict_at(&p, &map, 0.001, Some(1e-5)).unwrap();
@@ -492,6 +526,31 @@ mod tests {
             let distance = pred.figure("distance");
             assert!(distance.abs() < 1e-5, "{distance}");
         }
+    }
+
+    /// A free plate at rest holds its depth at its own step: the medium gives it only the
+    /// load that balances its weight (a yield law), not its whole yield load, which would
+    /// throw it up a little every step and make it climb at a rate set by the step.
+    #[test]
+    fn a_free_plate_at_rest_holds_its_depth_at_its_own_step() {
+        let mut p = plate(0.1, None);
+        p.settle_time = 0.0;
+        let own = predict_plate(&p);
+        let dt = own.figure("sim_time") / own.figure("steps");
+        assert!(dt > 1e-3, "its own step, {dt} s, is the coarse one");
+        let (t, height) = (column(&own, "t"), column(&own, "height"));
+        let at = |time: f64| {
+            let row = own.rows.iter().find(|r| r[t] >= time - 1e-9).unwrap();
+            0.5 * WIDTH - row[height]
+        };
+        // It has stopped well before 0.1 s (its fall takes a few hundredths of a second).
+        let (early, late) = (at(0.1), at(0.4));
+        assert!(early > 1e-3, "rests {early} m deep");
+        let drift = (late - early).abs();
+        assert!(
+            drift < 0.01 * early,
+            "depth {early} m at 0.1 s, {late} m at 0.4 s"
+        );
     }
 
     /// The hexapod walks forward under RFT, on its legs: the chassis stays above the surface.
