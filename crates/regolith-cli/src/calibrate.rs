@@ -594,8 +594,8 @@ pub fn cmd_calibrate(args: &CalibrateArgs, command: Command) -> Result<(), CliEr
 }
 
 /// The second stage of a plan on the RFT surrogate (`model = "rft"`): the best candidate
-/// run again with the DEM into `OUT/best_dem`, its score beside the surrogate's, appended to
-/// `report.txt`.
+/// run again with the DEM into `OUT/best_dem`, its score (and a design's objective and
+/// constraint figures) beside the surrogate's, appended to `report.txt`.
 fn confirm_on_dem(
     l: &Loaded,
     state: &State,
@@ -620,7 +620,7 @@ fn confirm_on_dem(
     };
     let dem = score(&l.plan.goal, &run.summary, series.as_ref())
         .map_err(|e| CliError::Runtime(format!("{}: {e}", run.dir.display())))?;
-    let line = format!(
+    let mut line = format!(
         "best candidate on the DEM ({}): loss {:.6} (RFT: {:.6}), constraint violation {:.3} \
          (RFT: {:.3})\n",
         run.dir.display(),
@@ -629,10 +629,38 @@ fn confirm_on_dem(
         dem.violation,
         best.violation
     );
+    line.push_str(&design_figures(l, best, out, &run.dir));
     let p = out.join("report.txt");
     let mut text = std::fs::read_to_string(&p).unwrap_or_default();
     text.push_str(&line);
     atomic_write(&p, text.as_bytes()).map_err(|e| rt("write", &p, e))?;
     outln!("{}", line.trim_end());
     Ok(())
+}
+
+/// A design's objective and constraint figures of the DEM run in `dem`, one line each, beside
+/// those of the surrogate's best candidate (empty for a fit).
+fn design_figures(
+    l: &Loaded,
+    best: &regolith_io::calibrate::Eval,
+    out: &Path,
+    dem: &Path,
+) -> String {
+    let Goal::Design(o, cons) = &l.plan.goal else {
+        return String::new();
+    };
+    let read = |dir: &Path| -> serde_json::Value {
+        let text = std::fs::read_to_string(dir.join("summary.json")).unwrap_or_default();
+        serde_json::from_str(&text).unwrap_or_default()
+    };
+    let rft = best_case(l, best, out)
+        .map(|d| read(&d))
+        .unwrap_or_default();
+    let on_dem = read(dem);
+    let mut lines = String::new();
+    for key in std::iter::once(&o.key).chain(cons.iter().map(|c| &c.key)) {
+        let at = |v: &serde_json::Value| v.get(key).cloned().unwrap_or_default();
+        let _ = writeln!(lines, "  {key} = {} (RFT: {})", at(&on_dem), at(&rft));
+    }
+    lines
 }

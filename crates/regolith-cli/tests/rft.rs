@@ -304,3 +304,106 @@ budget = 10
     assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
     assert!(stderr(&o).contains("rft"), "{}", stderr(&o));
 }
+
+/// The column `name` of a sweep's `summary.csv`, one value per case in its order.
+fn summary_column(table: &str, name: &str) -> Vec<f64> {
+    let mut lines = table.lines();
+    let k = lines
+        .next()
+        .unwrap()
+        .split(',')
+        .position(|c| c == name)
+        .unwrap_or_else(|| panic!("no column {name}"));
+    lines
+        .map(|l| l.split(',').nth(k).unwrap().parse().unwrap())
+        .collect()
+}
+
+/// A gait sweep of the hexapod on the surrogate: every case an RFT robot run, and the
+/// faster gait walks faster (the surrogate's trend of the gait study).
+#[test]
+fn robot_sweep_runs_on_the_surrogate() {
+    let d = scratch("robot_sweep");
+    let plan = r#"base = "hexapod"
+mode = "grid"
+model = "rft"
+[rft]
+zeta = 2.6e5
+[vary]
+"controller.frequency" = [1.0, 2.0]
+[set]
+settle_time = 0.1
+duration = 1.0
+"output.frames" = 0
+"#;
+    fs::write(d.join("gait.toml"), plan).unwrap();
+    let o = regolith(&["sweep", "gait.toml", "--out", "s", "--quiet"], &d);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let table = fs::read_to_string(d.join("s/summary.csv")).unwrap();
+    assert_eq!(summary_column(&table, "controller.frequency"), [1.0, 2.0]);
+    assert_eq!(summary_column(&table, "grains"), [0.0, 0.0]);
+    let speed = summary_column(&table, "mean_speed");
+    assert!(speed[0] > 0.0 && speed[1] > 1.5 * speed[0], "{speed:?}");
+    for case in fs::read_dir(d.join("s/cases")).unwrap().flatten() {
+        assert_eq!(summary(&case.path())["model"], "rft");
+        assert!(case.path().join("joints.csv").is_file());
+    }
+}
+
+/// The gait optimize on the surrogate: every candidate an RFT robot run, then the best
+/// re-run on the DEM (a poured bed of grains), the report giving both scores.
+#[test]
+fn robot_optimize_on_the_surrogate_confirms_the_best_on_the_dem() {
+    let d = scratch("robot_optimize");
+    let plan = r#"base = "hexapod"
+model = "rft"
+seeds = [1]
+[rft]
+zeta = 2.6e5
+[set]
+settle_time = 0.05
+duration = 0.3
+"bed.length" = 0.5
+"bed.depth" = 0.03
+"output.frames" = 0
+[[parameter]]
+key = "controller.frequency"
+min = 0.5
+max = 3.0
+[objective]
+summary = "speed_per_power"
+sense = "max"
+[[constraint]]
+summary = "mean_speed"
+min = 0.0
+[method]
+screening = 2
+population = 2
+[stop]
+budget = 4
+"#;
+    fs::write(d.join("opt.toml"), plan).unwrap();
+    let o = regolith(&["optimize", "opt.toml", "--out", "o", "--quiet"], &d);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let gens: Vec<_> = fs::read_dir(d.join("o"))
+        .unwrap()
+        .flatten()
+        .filter(|e| e.file_name().to_string_lossy().starts_with("gen-"))
+        .collect();
+    assert!(!gens.is_empty());
+    for g in gens {
+        for case in fs::read_dir(g.path().join("cases")).unwrap().flatten() {
+            assert_eq!(summary(&case.path())["model"], "rft");
+        }
+    }
+    let dem = summary(&d.join("o/best_dem"));
+    assert!(dem.get("model").is_none());
+    assert!(dem["grains"].as_f64().unwrap() > 100.0);
+    assert!(dem["speed_per_power"].as_f64().unwrap().is_finite());
+    let report = fs::read_to_string(d.join("o/report.txt")).unwrap();
+    assert!(report.contains("best candidate on the DEM"), "{report}");
+    // Both figures of the design, the DEM's beside the surrogate's.
+    let on_dem = format!("speed_per_power = {} (RFT: ", dem["speed_per_power"]);
+    assert!(report.contains(&on_dem), "{report}");
+    assert!(report.contains("mean_speed = "), "{report}");
+}

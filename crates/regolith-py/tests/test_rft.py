@@ -79,3 +79,26 @@ def test_bad_surrogate_arguments_are_named():
         regolith.predict_rft(wheel(), maps="/nonexistent/rft.toml")
     with pytest.raises(ValueError, match="RFT predicts the kinds"):
         regolith.predict_rft(regolith.Scenario.builtin("bed"), zeta=ZETA)
+
+
+def test_robot_batch_on_the_surrogate_is_each_gait_predicted():
+    # The hexapod's gait frequencies as a batch on RFT: each case is its own prediction (the
+    # same rows as predict_rft), and the faster gait goes farther.
+    def hexapod(**sets) -> regolith.Scenario:
+        base = {"settle_time": 0.05, "duration": 0.6, "output.frames": 0}
+        return regolith.Scenario.builtin("hexapod", {**base, **sets})
+
+    gaits = [[1.0], [2.0]]
+    out = regolith.run_batch(
+        hexapod(), gaits, ["controller.frequency"], ["t", "x"], model="rft", zeta=2.6e5
+    )
+    assert out.shape[:2] == (2, 2)
+    travel = []
+    for c, (f,) in enumerate(gaits):
+        p = regolith.predict_rft(hexapod(**{"controller.frequency": f}), zeta=2.6e5)
+        assert p["summary"]["model"] == "rft" and p["summary"]["grains"] == 0
+        k = p["columns"].index("x")
+        n = len(p["series"])
+        np.testing.assert_array_equal(out[c, 1, :n], p["series"][:, k])
+        travel.append(p["series"][-1, k] - p["series"][0, k])
+    assert 0.0 < travel[0] < travel[1], travel
