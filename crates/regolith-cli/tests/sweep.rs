@@ -390,6 +390,7 @@ fn the_seed_studies_parse_and_plan() {
         ("impact_scaling.toml", 30),
         ("robot_gait.toml", 12),
         ("robot_gait_falloff.toml", 12),
+        ("rft_robot_gait.toml", 12),
     ];
     for (file, n) in expected {
         if file.starts_with("pendulum") && !has_pendulum {

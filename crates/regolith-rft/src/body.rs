@@ -192,6 +192,49 @@ mod tests {
         assert!(l.torque.abs() < 1e-9 * expect);
     }
 
+    /// Within the yield value, a plate at rest deep enough to carry more than its weight
+    /// gets exactly its weight's worth over the step; one moving down fast gets the whole
+    /// yield load; one too shallow to carry its weight gets all the medium has.
+    #[test]
+    fn load_within_yield_balances_a_body_at_rest_and_spares_a_moving_one() {
+        let m = medium();
+        let o = plate(0.02, false);
+        let body = Inertia {
+            mass: 0.1,
+            inertia: 1e-5,
+            accel: [0.0, -9.81],
+        };
+        let (dt, weight) = (1e-3, 0.1 * 9.81);
+        let at = |depth: f64, vy: f64| Pose {
+            pos: [0.0, -depth],
+            vel: [0.0, vy],
+            ..Default::default()
+        };
+        let full = |depth: f64| m.load(&o, &at(depth, -1.0)).force[1];
+        // 5 cm deep the yield load is about 10 N, ten times the weight.
+        assert!(full(0.05) > 5.0 * weight);
+        let rest = m.load_within_yield(&o, &at(0.05, 0.0), &body, dt);
+        assert!((rest.force[1] - weight).abs() < 1e-9 * weight, "{rest:?}");
+        assert!(rest.force[0].abs() < 1e-12 && rest.torque.abs() < 1e-12);
+        // Moving down at 1 m/s: the load cannot stop it in a step, and is left whole.
+        let fast = m.load_within_yield(&o, &at(0.05, -1.0), &body, dt);
+        assert_eq!(fast.force, m.load(&o, &at(0.05, -1.0)).force);
+        // 0.1 mm deep the medium carries less than the weight: all of it.
+        let shallow = m.load_within_yield(&o, &at(0.0001, 0.0), &body, dt);
+        assert!(full(0.0001) < weight);
+        assert!((shallow.force[1] - full(0.0001)).abs() < 1e-12);
+        // Rising slowly, its top face leads: the load that would throw it back down is cut
+        // to the one that stops it within the step.
+        let up = m.load_within_yield(&o, &at(0.05, 0.01), &body, dt);
+        let whole = m.load(&o, &at(0.05, 0.01)).force[1];
+        assert!(
+            0.01 + (whole / body.mass + body.accel[1]) * dt < -0.01,
+            "{whole}"
+        );
+        let after = 0.01 + (up.force[1] / body.mass + body.accel[1]) * dt;
+        assert!(after.abs() < 1e-12, "{after} m/s after the step");
+    }
+
     #[test]
     fn force_is_linear_in_depth_for_a_vertical_plate() {
         let m = medium();

@@ -12,12 +12,12 @@
 //! element speed, (b) on every link's vertical and rotational stiffness under RFT and on
 //! every PD motor, (c) and (d) as for the other kinds.
 //!
-//! A body at rest in RFT chatters: on a step that moves it into the medium it gets the
-//! whole yield load, more than stops it, and is thrown back up a little. It climbs slowly
-//! towards the depth where that load is twice its weight, at a rate proportional to the
-//! step: a free plate that sank to the depth its fall gives climbs by about a quarter of
-//! it in 0.4 s at its own step of 1.7e-3 s, by 3% at 1e-4 s. On a walking robot whose
-//! position motors set the step (the hexapod) the own step agrees with the DEM's to 1%.
+//! RFT is a plastic yield law, and a link no joint holds (a free body) gets its load within
+//! the yield value ([`Medium::load_within_yield`]): at rest, only the load that balances
+//! it, so it rests at its depth at any step. A jointed link gets the explicit load at its
+//! velocity (how much of the tree's momentum it carries is the joint solver's): at rest it
+//! can get more than stops it on a step that moves it in, and be thrown up a little. On a walking robot whose position motors set
+//! the step (the hexapod) the own step agrees with the DEM's to 1%.
 
 use super::step::{self, Step};
 use super::Prediction;
