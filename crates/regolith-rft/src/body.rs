@@ -95,6 +95,59 @@ impl Medium {
     }
 }
 
+/// A free rigid body's inertia and the acceleration it gets besides RFT's (gravity), for
+/// [`Medium::load_within_yield`].
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Inertia {
+    /// Mass [kg].
+    pub mass: f64,
+    /// Moment of inertia about the outline's origin [kg m^2].
+    pub inertia: f64,
+    /// Acceleration of the step besides RFT's [m/s^2].
+    pub accel: [f64; 2],
+}
+
+impl Medium {
+    /// The load on a free rigid body over a step `dt` [s], as a plastic yield law gives it:
+    /// RFT's load is the yield value, reached only while the body moves. The load is taken
+    /// at the velocity the step would reach without it (so a body at rest that the step
+    /// would push in sees the medium's yield load), and scaled down, when its impulse would
+    /// do more than stop that motion, to the impulse that stops it (the one that takes the
+    /// most kinetic energy): a body at rest then gets only the load that balances it. A body
+    /// moving faster than the load can stop in one step, or a load that does no negative
+    /// work on the motion, is left whole.
+    pub fn load_within_yield(
+        &self,
+        outline: &Outline,
+        pose: &Pose,
+        body: &Inertia,
+        dt: f64,
+    ) -> Load {
+        let ahead = Pose {
+            vel: [
+                pose.vel[0] + body.accel[0] * dt,
+                pose.vel[1] + body.accel[1] * dt,
+            ],
+            ..*pose
+        };
+        let mut load = self.load(outline, &ahead);
+        let [fx, fy] = load.force;
+        let power = fx * ahead.vel[0] + fy * ahead.vel[1] + load.torque * ahead.omega;
+        let weighed = (fx * fx + fy * fy) / body.mass + load.torque.powi(2) / body.inertia;
+        // A load that does no negative work on the motion cannot overshoot stopping it.
+        if power < 0.0 && weighed > 0.0 {
+            let stop = -power / (dt * weighed);
+            if stop < 1.0 {
+                load.force = [fx * stop, fy * stop];
+                load.torque *= stop;
+                load.gross_x *= stop;
+                load.gross_x_parts *= stop;
+            }
+        }
+        load
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -137,6 +190,49 @@ mod tests {
         assert!((l.force[1] - expect).abs() < 1e-9 * expect, "{l:?}");
         assert!(l.force[0].abs() < 1e-9 * expect);
         assert!(l.torque.abs() < 1e-9 * expect);
+    }
+
+    /// Within the yield value, a plate at rest deep enough to carry more than its weight
+    /// gets exactly its weight's worth over the step; one moving down fast gets the whole
+    /// yield load; one too shallow to carry its weight gets all the medium has.
+    #[test]
+    fn load_within_yield_balances_a_body_at_rest_and_spares_a_moving_one() {
+        let m = medium();
+        let o = plate(0.02, false);
+        let body = Inertia {
+            mass: 0.1,
+            inertia: 1e-5,
+            accel: [0.0, -9.81],
+        };
+        let (dt, weight) = (1e-3, 0.1 * 9.81);
+        let at = |depth: f64, vy: f64| Pose {
+            pos: [0.0, -depth],
+            vel: [0.0, vy],
+            ..Default::default()
+        };
+        let full = |depth: f64| m.load(&o, &at(depth, -1.0)).force[1];
+        // 5 cm deep the yield load is about 10 N, ten times the weight.
+        assert!(full(0.05) > 5.0 * weight);
+        let rest = m.load_within_yield(&o, &at(0.05, 0.0), &body, dt);
+        assert!((rest.force[1] - weight).abs() < 1e-9 * weight, "{rest:?}");
+        assert!(rest.force[0].abs() < 1e-12 && rest.torque.abs() < 1e-12);
+        // Moving down at 1 m/s: the load cannot stop it in a step, and is left whole.
+        let fast = m.load_within_yield(&o, &at(0.05, -1.0), &body, dt);
+        assert_eq!(fast.force, m.load(&o, &at(0.05, -1.0)).force);
+        // 0.1 mm deep the medium carries less than the weight: all of it.
+        let shallow = m.load_within_yield(&o, &at(0.0001, 0.0), &body, dt);
+        assert!(full(0.0001) < weight);
+        assert!((shallow.force[1] - full(0.0001)).abs() < 1e-12);
+        // Rising slowly, its top face leads: the load that would throw it back down is cut
+        // to the one that stops it within the step.
+        let up = m.load_within_yield(&o, &at(0.05, 0.01), &body, dt);
+        let whole = m.load(&o, &at(0.05, 0.01)).force[1];
+        assert!(
+            0.01 + (whole / body.mass + body.accel[1]) * dt < -0.01,
+            "{whole}"
+        );
+        let after = 0.01 + (up.force[1] / body.mass + body.accel[1]) * dt;
+        assert!(after.abs() < 1e-12, "{after} m/s after the step");
     }
 
     #[test]
