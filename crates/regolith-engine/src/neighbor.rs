@@ -7,18 +7,11 @@
 //! element finds its partners above it (sorted), carrying history from its own old list; the
 //! rows are placed at offsets fixed by the counts; each element's pairs as j come from a
 //! counting sort by j read in pair order. So nothing depends on thread count.
-//!
-//! A rebuild tests only the candidates of each element that has barely moved since they
-//! were found, and scans the grid only around the others ([`candidates`]); the lists are
-//! the same as a scan of every element would give.
-
-mod candidates;
 
 use crate::contact::pairs::pair_type;
 use crate::grains::{ElementClass, Grains};
 use crate::team;
 use crate::walls::Wall;
-use candidates::Candidates;
 
 /// Pairs of elements within contact distance plus skin, sorted by (i, j) with i < j, with
 /// their history and the per-pair force outputs of the last evaluation.
@@ -183,14 +176,6 @@ pub struct Neighbors {
     pub(crate) x_ref: Vec<f64>,
     /// Element positions at the last build (y) [m].
     pub(crate) y_ref: Vec<f64>,
-    /// Candidate partners within a wider reach, filtered by each rebuild.
-    candidates: Candidates,
-    /// How many times the candidates were found from the grid (at most `rebuilds`).
-    pub candidate_builds: usize,
-    /// Per element, whether it is fast at this rebuild ([`candidates`]).
-    fast: Vec<bool>,
-    /// The pairs (slow element, fast element above it) of this rebuild, sorted.
-    fast_below: Vec<(u32, u32)>,
     grid: Grid,
     /// The rebuild tasks' rows (scratch).
     rows: Vec<Rows>,
@@ -274,59 +259,6 @@ impl Grid {
         let cy = (((y - self.ymin) * self.inv_cell) as usize).min(self.ncy - 1);
         (cx, cy, cy * self.ncx + cx)
     }
-
-    /// The elements of the 3 x 3 cells around element `i`, one row of cells at a time.
-    fn around(&self, g: &Grains, i: usize) -> impl Iterator<Item = &[u32]> + '_ {
-        let (cx, cy, _) = self.cell(g.x[i], g.y[i]);
-        (cy.saturating_sub(1)..(cy + 2).min(self.ncy)).map(move |yy| {
-            let row = yy * self.ncx;
-            let (c0, c1) = (row + cx.saturating_sub(1), row + (cx + 2).min(self.ncx));
-            &self.cell_elems[self.cell_start[c0] as usize..self.cell_start[c1] as usize]
-        })
-    }
-
-    /// Appends to `out`, sorted, the elements j > i that `accept` and that lie within the
-    /// contact distance of i plus `skin`.
-    fn partners_above(
-        &self,
-        g: &Grains,
-        i: usize,
-        skin: f64,
-        out: &mut Vec<u32>,
-        accept: impl Fn(usize) -> bool,
-    ) {
-        let start = out.len();
-        for cells in self.around(g, i) {
-            for &j in cells {
-                let ju = j as usize;
-                if ju > i && accept(ju) && within(g, i, ju, skin) {
-                    out.push(j);
-                }
-            }
-        }
-        out[start..].sort_unstable();
-    }
-
-    /// Calls `visit` with every element i < f within the contact distance of f plus `skin`.
-    fn partners_below(&self, g: &Grains, f: usize, skin: f64, mut visit: impl FnMut(usize)) {
-        for cells in self.around(g, f) {
-            for &i in cells {
-                let iu = i as usize;
-                if iu < f && within(g, iu, f, skin) {
-                    visit(iu);
-                }
-            }
-        }
-    }
-}
-
-/// Whether elements `lo < hi` lie within their contact distance plus `skin`. Every search
-/// tests a pair with this one expression, in this order, so all agree to the bit.
-#[inline(always)]
-fn within(g: &Grains, lo: usize, hi: usize, skin: f64) -> bool {
-    let (dx, dy) = (g.x[lo] - g.x[hi], g.y[lo] - g.y[hi]);
-    let reach = g.radius[lo] + g.radius[hi] + skin;
-    dx * dx + dy * dy < reach * reach
 }
 
 /// Elements per task of a loop over `n` elements: all of them below `SERIAL_BELOW`, else
@@ -575,10 +507,6 @@ impl Neighbors {
             size_split: f64::INFINITY,
             x_ref: Vec::new(),
             y_ref: Vec::new(),
-            candidates: Candidates::default(),
-            candidate_builds: 0,
-            fast: Vec::new(),
-            fast_below: Vec::new(),
             grid: Grid::default(),
             rows: Vec::new(),
         }
@@ -611,99 +539,102 @@ impl Neighbors {
 
     /// Rebuilds the pair and wall lists, carrying history. May reorder free grains by cell; the
     /// returned order (`order[k]` = old index of new grain k) must then be applied to any
-    /// per-grain state held elsewhere. The slow elements' pairs are filtered from their
-    /// candidates, the fast elements' found in a grid ([`candidates`]).
+    /// per-grain state held elsewhere.
     pub fn rebuild(&mut self, g: &mut Grains, walls: &[Wall]) -> Option<Vec<u32>> {
+        let n = g.len();
         let rmax = g.radius.iter().cloned().fold(0.0f64, f64::max);
+        let cell = (2.0 * rmax + self.skin).max(1e-12);
+        self.grid.rebuild(g, cell);
         let mut order_out = None;
         let mut old_of_new: Option<Vec<u32>> = None;
         let due = self.reorder_every > 0 && self.rebuilds.is_multiple_of(self.reorder_every);
         if due && g.n_free > 1 {
-            let order = self.cell_order(g, rmax);
+            // Free grains in cell order; body circles stay where they are, at the end.
+            let order: Vec<u32> = self
+                .grid
+                .cell_elems
+                .iter()
+                .cloned()
+                .filter(|&e| (e as usize) < g.n_free)
+                .collect();
             if order.iter().enumerate().any(|(k, &o)| k as u32 != o) {
+                let mut new_of_old: Vec<u32> = (0..n as u32).collect();
+                for (k, &o) in order.iter().enumerate() {
+                    new_of_old[o as usize] = k as u32;
+                }
                 g.permute_free(&order);
-                let n = g.len() as u32;
-                old_of_new = Some(order.iter().cloned().chain(g.n_free as u32..n).collect());
+                // Positions are unchanged, so are the cells; renamed, each cell is still in
+                // increasing index (its free grains were numbered in cell order, and body
+                // circles keep the highest indices).
+                for e in self.grid.cell_elems.iter_mut() {
+                    *e = new_of_old[*e as usize];
+                }
+                old_of_new = Some(
+                    order
+                        .iter()
+                        .cloned()
+                        .chain(g.n_free as u32..n as u32)
+                        .collect(),
+                );
                 order_out = Some(order);
-                self.candidates.clear();
             }
         }
-        let (skin, split) = (self.skin, self.size_split);
-        if !self
-            .candidates
-            .classify(g, walls, skin, split, &mut self.fast)
-        {
-            let cell = (2.0 * rmax + candidates::candidate_skin(skin)).max(1e-12);
-            self.grid.rebuild(g, cell);
-            self.candidates.build(&self.grid, g, walls, skin, split);
-            self.candidate_builds += 1;
-            self.candidates
-                .classify(g, walls, skin, split, &mut self.fast);
-        }
-        self.fast_below.clear();
-        if self.fast.iter().any(|&f| f) {
-            self.grid.rebuild(g, (2.0 * rmax + skin).max(1e-12));
-            self.fast_below = candidates::fast_partners_below(&self.grid, g, &self.fast, skin);
-        }
+
         self.build_lists(g, walls, old_of_new.as_deref());
         self.rebuilds += 1;
         order_out
     }
 
-    /// The free grains in the order of their cells of side twice the largest radius plus the
-    /// skin (within a cell, by index); body circles stay where they are, at the end.
-    fn cell_order(&mut self, g: &Grains, rmax: f64) -> Vec<u32> {
-        let cell = (2.0 * rmax + self.skin).max(1e-12);
-        self.grid.rebuild(g, cell);
-        let elems = self.grid.cell_elems.iter().cloned();
-        elems.filter(|&e| (e as usize) < g.n_free).collect()
-    }
-
     /// One task's rows: the pairs (i, j > i) of its elements sorted by j, and their wall
-    /// contacts sorted by wall, with the history carried from the last build. Task `c` of the
-    /// candidates' tasks.
-    fn scan(&self, g: &Grains, walls: &[Wall], history: &History, c: usize, rows: &mut Rows) {
-        let cand = &self.candidates;
-        let range = task_range(c, cand.size, g.len());
-        let task = &cand.tasks[c];
+    /// contacts sorted by wall, with the history carried from the last build.
+    fn scan(
+        &self,
+        g: &Grains,
+        walls: &[Wall],
+        history: &History,
+        range: std::ops::Range<usize>,
+        rows: &mut Rows,
+    ) {
+        let grid = &self.grid;
         let (skin, split) = (self.skin, self.size_split);
-        let below = &self.fast_below;
-        let mut next_below = below.partition_point(|&(i, _)| (i as usize) < range.start);
         rows.clear();
-        for (local, i) in range.enumerate() {
-            let (pair_rows, wall_rows) = task.rows(local);
+        for i in range {
+            let (cx, cy, _) = grid.cell(g.x[i], g.y[i]);
             let (xi, yi, ri) = (g.x[i], g.y[i], g.radius[i]);
             let class_i = g.class[i];
+            let grain_i = class_i == ElementClass::Grain;
+            // A circle of a body that moves under forces (wheel) touches wall circles
+            // (a rigid floor made of fixed circles, seed section 3.1).
             let moving_body_i = class_i == ElementClass::Body && g.inv_mass[i] > 0.0;
+            let wall_i = class_i == ElementClass::Wall;
             let start = rows.j.len();
-            let fast_i = self.fast[i];
-            if fast_i {
-                self.grid
-                    .partners_above(g, i, skin, &mut rows.j, |j| candidates::may_touch(g, i, j));
-            } else {
-                for q in pair_rows {
-                    let j = task.j[q] as usize;
-                    if !self.fast[j] && within(g, i, j, skin) {
-                        rows.j.push(j as u32);
-                        rows.kind.push(task.kind[q]);
+            for yy in cy.saturating_sub(1)..(cy + 2).min(grid.ncy) {
+                let row = yy * grid.ncx;
+                let (c0, c1) = (row + cx.saturating_sub(1), row + (cx + 2).min(grid.ncx));
+                let (s, e) = (grid.cell_start[c0] as usize, grid.cell_start[c1] as usize);
+                for &j in &grid.cell_elems[s..e] {
+                    let ju = j as usize;
+                    if ju <= i {
+                        continue;
+                    }
+                    // Body and wall circles do not touch each other, nor themselves, except
+                    // a moving body's circles and wall circles (a symmetric rule).
+                    let cj = g.class[ju];
+                    if !grain_i && cj != ElementClass::Grain {
+                        let body_wall = (moving_body_i && cj == ElementClass::Wall)
+                            || (wall_i && cj == ElementClass::Body && g.inv_mass[ju] > 0.0);
+                        if !body_wall {
+                            continue;
+                        }
+                    }
+                    let (dx, dy) = (xi - g.x[ju], yi - g.y[ju]);
+                    let reach = ri + g.radius[ju] + skin;
+                    if dx * dx + dy * dy < reach * reach {
+                        rows.j.push(j);
                     }
                 }
             }
-            let first_below = next_below;
-            while next_below < below.len() && below[next_below].0 as usize == i {
-                rows.j.push(below[next_below].1);
-                next_below += 1;
-            }
-            if fast_i || next_below > first_below {
-                // Rows from more than the candidates: sorted, their pair types anew.
-                rows.j[start..].sort_unstable();
-                rows.kind.truncate(start);
-                for q in start..rows.j.len() {
-                    let j = rows.j[q] as usize;
-                    let kind = pair_type(class_i, ri, g.class[j], g.radius[j], split);
-                    rows.kind.push(kind);
-                }
-            }
+            rows.j[start..].sort_unstable();
             let old = history.pairs;
             match (history.valid, history.old_of_new) {
                 (false, _) => {
@@ -733,6 +664,11 @@ impl Neighbors {
                     }
                 }
             }
+            for q in start..rows.j.len() {
+                let j = rows.j[q] as usize;
+                rows.kind
+                    .push(pair_type(class_i, ri, g.class[j], g.radius[j], split));
+            }
             rows.pair_count.push((rows.j.len() - start) as u32);
 
             // Free grains and the circles of bodies that move under forces touch walls.
@@ -746,16 +682,11 @@ impl Neighbors {
                         (old.start[a] as usize, old.start[a + 1] as usize)
                     }
                 };
-                // A fast element tests every wall, a slow one its candidates.
-                let (every, listed) = match fast_i {
-                    true => (0..walls.len() as u32, &task.wall[0..0]),
-                    false => (0..0, &task.wall[wall_rows]),
-                };
-                for w in every.chain(listed.iter().cloned()) {
-                    let wall = &walls[w as usize];
+                for (w, wall) in walls.iter().enumerate() {
                     if !(wall.active && wall.distance([xi, yi]) < ri + skin) {
                         continue;
                     }
+                    let w = w as u32;
                     while at < end && old.wall[at] < w {
                         at += 1;
                     }
@@ -783,8 +714,11 @@ impl Neighbors {
             old_of_new,
         };
         let mut parts = std::mem::take(&mut self.rows);
-        parts.resize_with(self.candidates.tasks.len(), Rows::default);
-        let scan = |(c, rows): (usize, &mut Rows)| self.scan(g, walls, &history, c, rows);
+        let size = task_size(n);
+        parts.resize_with(n.div_ceil(size).max(1), Rows::default);
+        let scan = |(c, rows): (usize, &mut Rows)| {
+            self.scan(g, walls, &history, task_range(c, size, n), rows)
+        };
         team::map_items(parts.iter_mut().enumerate().collect(), scan);
         let (mut elem_bounds, mut pair_bounds, mut wall_bounds) = (vec![0], vec![0], vec![0]);
         for part in &parts {
@@ -1134,85 +1068,6 @@ mod tests {
                 p.spring_r[k],
                 sign * t,
                 "rolling angle of pair {k} (antisymmetric)"
-            );
-        }
-    }
-
-    /// Every wall contact within reach, by testing all of them.
-    fn brute_force_walls(g: &Grains, walls: &[Wall], skin: f64) -> Vec<(u32, u32)> {
-        let mut out = Vec::new();
-        for e in 0..g.len() {
-            let moving_body = g.class[e] == ElementClass::Body && g.inv_mass[e] > 0.0;
-            if e >= g.n_free && !moving_body {
-                continue;
-            }
-            for (w, wall) in walls.iter().enumerate() {
-                if wall.active && wall.distance([g.x[e], g.y[e]]) < g.radius[e] + skin {
-                    out.push((e as u32, w as u32));
-                }
-            }
-        }
-        out
-    }
-
-    #[test]
-    fn lists_from_candidates_are_those_of_a_scan_of_every_element() {
-        let skin = 0.0005;
-        let walls = [
-            Wall::new([-1.0, 0.0], [1.0, 0.0]),
-            Wall::new([0.0, -1.0], [0.0, 1.0]),
-            Wall::new([0.3, -1.0], [0.3, 1.0]),
-        ];
-        for reorder_every in [0, 3] {
-            let mut g = cloud();
-            let mut nb = Neighbors::new(skin);
-            nb.reorder_every = reorder_every;
-            nb.size_split = 0.002;
-            let mut state = 5u64;
-            let mut rnd = || uniform(&mut state) - 0.5;
-            let bodies = g.len() - 20..g.len();
-            for step in 0..60 {
-                // Every element jitters, the body circles travel, a few grains are thrown.
-                for k in 0..g.len() {
-                    g.x[k] += 0.05 * skin * rnd();
-                    g.y[k] += 0.05 * skin * rnd();
-                }
-                for k in bodies.clone() {
-                    g.x[k] += 0.4 * skin;
-                }
-                for t in 0..5 {
-                    let k = (step * 37 + t * 611) % g.n_free;
-                    g.x[k] += 3.0 * skin * rnd();
-                    g.y[k] += 3.0 * skin * rnd();
-                }
-                nb.rebuild(&mut g, &walls);
-                let p = &nb.pairs;
-                let listed: Vec<(u32, u32)> =
-                    p.i.iter().cloned().zip(p.j.iter().cloned()).collect();
-                assert_eq!(listed, brute_force(&g, skin), "pairs at step {step}");
-                for k in 0..p.i.len() {
-                    let (i, j) = (p.i[k] as usize, p.j[k] as usize);
-                    let kind = pair_type(g.class[i], g.radius[i], g.class[j], g.radius[j], 0.002);
-                    assert_eq!(p.kind[k], kind, "pair type of pair {k} at step {step}");
-                }
-                let wc = &nb.walls;
-                let contacts: Vec<(u32, u32)> = wc
-                    .grain
-                    .iter()
-                    .cloned()
-                    .zip(wc.wall.iter().cloned())
-                    .collect();
-                assert_eq!(
-                    contacts,
-                    brute_force_walls(&g, &walls, skin),
-                    "walls at step {step}"
-                );
-            }
-            assert!(
-                nb.candidate_builds < nb.rebuilds / 2,
-                "the candidates must serve most rebuilds: {} scans in {} rebuilds",
-                nb.candidate_builds,
-                nb.rebuilds
             );
         }
     }
