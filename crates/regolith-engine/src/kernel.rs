@@ -351,22 +351,18 @@ pub(crate) fn reduce_and_advance<
             .collect()
     };
     let (x_ref, y_ref) = reference;
-    let (p_force, p_roll, p_slots) = (&p.force[..], &p.roll[..], &p.slots[..]);
-    let (slot_start, pair_start) = (&p.slot_start[..], &p.pair_start[..]);
-    let n_pairs = p_force.len();
-    assert!(!ROLL || p_roll.len() == n_pairs);
     let (wall_law, wall_mu) = (coef.law(GRAIN_WALL), coef.mu(GRAIN_WALL));
     let wall_rolling = coef.rolling(GRAIN_WALL);
     let sums = PairSums {
-        pair_start,
-        slot_start,
-        slots: p_slots,
-        force: p_force,
-        roll: p_roll,
+        pair_start: &p.pair_start,
+        slot_start: &p.slot_start,
+        slots: &p.slots,
+        force: &p.force,
+        roll: &p.roll,
     };
     let process = |c: &mut ElementChunk| -> Motion {
         let r = c.first..c.first + c.x.len();
-        sums.into::<ROLL>(r.clone(), &radius[r], c.fx, c.fy, c.torque);
+        sums.sum_into::<ROLL>(r.clone(), &radius[r], c.fx, c.fy, c.torque);
         let walls_end = c.first_wall + c.w_fx.len();
         for wk in c.first_wall..walls_end {
             let e = w_grain[wk] as usize;
@@ -539,7 +535,7 @@ impl PairSums<'_> {
     /// bits are those of separate sums. A function of its own, so the compiler knows the
     /// outputs alias none of the inputs.
     #[inline(never)]
-    fn into<const ROLL: bool>(
+    fn sum_into<const ROLL: bool>(
         self,
         elements: std::ops::Range<usize>,
         radius: &[f64],

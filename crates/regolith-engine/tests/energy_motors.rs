@@ -2,35 +2,14 @@
 //! kinetic + potential + elastic + dissipated - work in closes for a robot. Each case also
 //! checks that without the motor term the books do not close (the term carries the budget).
 
+mod common;
+
+use common::world;
 use regolith_engine::energy::EnergyBudget;
-use regolith_engine::{Body, BodyCircle, BodyId, Damping, Friction, Grain, Integrator, Joint};
-use regolith_engine::{JointKind, Linear, Material, Model, Motor, MotorMode, Rolling};
-use regolith_engine::{Wall, World, WorldConfig};
+use regolith_engine::{Body, BodyCircle, BodyId, Grain, Joint, JointKind, Motor, MotorMode};
+use regolith_engine::{Wall, World};
 
 const G: f64 = 9.81;
-
-fn world(dt: f64) -> World {
-    World::new(WorldConfig {
-        dt,
-        gravity: [0.0, -G],
-        material: Material {
-            pairs: None,
-            model: Model::Linear(Linear {
-                kn: 1e4,
-                kt: 500.0,
-                damping: Damping::absolute(8.97, 2.01),
-            }),
-            friction: Friction {
-                grain: 0.5,
-                wall: 0.5,
-                body: 0.5,
-            },
-            rolling: Rolling::NONE,
-        },
-        integrator: Integrator::SymplecticEuler,
-        skin: None,
-    })
-}
 
 fn body(
     w: &mut World,
@@ -83,7 +62,7 @@ fn a_pendulum_raised_by_a_position_motor_is_paid_for_by_the_motor() {
     // No contacts: the budget is the bodies' energy, the motor's work and the joint damping
     // (booked as dissipated), all integrated by the same RK4 step, so it closes to round-off
     // and the RK4 error of the quadrature (O(dt^4) over the run): 1e-9 is ample at dt = 1e-4.
-    let mut w = world(1e-4);
+    let mut w = world(1e-4, G);
     let bob = body(&mut w, "bob", [0.0, -0.5], 1.0, 0.01, &[([0.0, 0.0], 0.01)]);
     let mut j = Joint::new(
         "pivot",
@@ -127,7 +106,7 @@ fn a_motor_lifting_grains_on_a_platform_closes_the_books() {
     // integrators' own first-order error (measured 1.3e-4 at dt = 1e-5, 6.4e-5 at half that
     // dt); 1e-3 is a tenth of the 1 % the observer tests allow a bed, and the books without
     // the motor term miss by the whole lift.
-    let mut w = world(1e-5);
+    let mut w = world(1e-5, G);
     let (r, m) = (0.002, 4.02e-3);
     for k in 0..3 {
         let y = 0.01 + r + 2.0 * r * k as f64;
@@ -184,7 +163,7 @@ fn a_wheel_spun_against_floor_friction_on_a_free_chassis_closes_the_books() {
     // power is taken with mid-step velocities while the tree steps by RK4 with the contact
     // loads held: a first-order residual (measured 1.3e-4 at dt = 1e-4, 6.1e-5 at half that
     // dt), held to 1e-3, a tenth of the 1 % the observer tests allow a bed.
-    let mut w = world(1e-4);
+    let mut w = world(1e-4, G);
     w.add_wall(Wall::new([-1.0, 0.0], [1.0, 0.0]));
     let wheel = body(
         &mut w,

@@ -2,36 +2,15 @@
 //! periods, a double pendulum's energy, motors, a hanging chain's reactions, prismatic and
 //! weld joints, checkpoints, momentum of a floating chassis, and the input checks.
 
+mod common;
+
+use common::world;
 use regolith_engine::state::{StateReader, StateWriter};
-use regolith_engine::WorldConfig;
-use regolith_engine::{Body, BodyCircle, BodyId, Damping, Friction, Integrator, Joint, JointId};
-use regolith_engine::{JointKind, Linear, Material, Model, Motor, MotorMode, Rolling, World};
+use regolith_engine::World;
+use regolith_engine::{Body, BodyCircle, BodyId, Joint, JointId, JointKind, Motor, MotorMode};
 use std::f64::consts::PI;
 
 const G: f64 = 9.81;
-
-fn world(dt: f64, g: f64) -> World {
-    World::new(WorldConfig {
-        dt,
-        gravity: [0.0, -g],
-        material: Material {
-            pairs: None,
-            model: Model::Linear(Linear {
-                kn: 1e4,
-                kt: 500.0,
-                damping: Damping::absolute(8.97, 2.01),
-            }),
-            friction: Friction {
-                grain: 0.5,
-                wall: 0.5,
-                body: 0.5,
-            },
-            rolling: Rolling::NONE,
-        },
-        integrator: Integrator::SymplecticEuler,
-        skin: None,
-    })
-}
 
 /// A body of one small circle at `pos`.
 fn link(w: &mut World, name: &str, pos: [f64; 2], mass: f64, inertia: f64) -> BodyId {

@@ -163,9 +163,14 @@ impl Outline {
 
     /// The seed's lugged wheel about its hub: a rim circle of `radius` and `lugs` rectangles
     /// `lug_length` long (radially, beyond the rim) and `lug_width` wide, the first along +x,
-    /// as `regolith_testbeds::shapes::lugged_wheel` places their circles. Part 0 is the rim,
-    /// parts 1.. the lugs.
+    /// as `regolith_testbeds::shapes::lugged_wheel` places their circles (and, as it does,
+    /// none when they have no length or no width). Part 0 is the rim, parts 1.. the lugs.
     pub fn lugged_wheel(radius: f64, lugs: usize, lug_length: f64, lug_width: f64, h: f64) -> Self {
+        let lugs = if lug_length > 0.0 && lug_width > 0.0 {
+            lugs
+        } else {
+            0
+        };
         let mut shapes = vec![Shape::Circle([0.0, 0.0], radius)];
         // Each lug reaches into the rim, so that its inner edge is covered.
         let inner = radius - lug_width.max(h);

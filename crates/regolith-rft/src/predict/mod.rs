@@ -41,15 +41,12 @@ impl Prediction {
             .map_or(f64::NAN, |(_, v)| *v)
     }
 
-    /// Writes `timeseries.csv` and `summary.json` (`scenario`, `model = "rft"`, `zeta`, then
+    /// Writes `timeseries.csv`, the further tables and `summary.json` (`scenario`, `model = "rft"`, `zeta`, then
     /// the figures) into `dir`.
     pub fn write(&self, dir: &Path, name: &str, map: &Map) -> std::io::Result<()> {
-        let mut csv = CsvWriter::create(&dir.join("timeseries.csv"), &self.columns)?;
-        for r in &self.rows {
-            csv.row(r)?;
-        }
-        csv.finish()?;
-        for (file, columns, rows) in &self.tables {
+        let timeseries = ("timeseries.csv", &self.columns, &self.rows);
+        let tables = self.tables.iter().map(|(f, c, r)| (*f, c, r));
+        for (file, columns, rows) in std::iter::once(timeseries).chain(tables) {
             let mut csv = CsvWriter::create(&dir.join(file), columns)?;
             for r in rows {
                 csv.row(r)?;

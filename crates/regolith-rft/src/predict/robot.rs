@@ -16,8 +16,9 @@
 //! the yield value ([`Medium::load_within_yield`]): at rest, only the load that balances
 //! it, so it rests at its depth at any step. A jointed link gets the explicit load at its
 //! velocity (how much of the tree's momentum it carries is the joint solver's): at rest it
-//! can get more than stops it on a step that moves it in, and be thrown up a little. On a walking robot whose position motors set
-//! the step (the hexapod) the own step agrees with the DEM's to 1%.
+//! can get more than stops it on a step that moves it in, and be thrown up a little. On a
+//! walking robot whose position motors set the step (the hexapod) the own step agrees with
+//! the DEM's to 1%.
 
 use super::step::{self, Step};
 use super::Prediction;
@@ -88,14 +89,7 @@ pub fn links(p: &RobotParams, h: f64) -> Result<Vec<RftLink>, String> {
                     lug_width,
                 },
                 None,
-            ) => {
-                let lugs = if *lug_length > 0.0 && *lug_width > 0.0 {
-                    *lugs
-                } else {
-                    0
-                };
-                Outline::lugged_wheel(*radius, lugs, *lug_length, *lug_width, h).turned(l.angle)
-            }
+            ) => Outline::lugged_wheel(*radius, *lugs, *lug_length, *lug_width, h).turned(l.angle),
             (other, None) => {
                 return Err(format!("{key}: RFT has no outline for `{}`", other.name()))
             }

@@ -26,12 +26,7 @@ use regolith_testbeds::wheel::WheelParams;
 /// The wheel's outline about its hub, elements no longer than `h` [m].
 pub fn wheel_outline(p: &WheelParams, h: f64) -> Outline {
     let w = &p.wheel;
-    let lugs = if w.lug_length > 0.0 && w.lug_width > 0.0 {
-        w.lugs as usize
-    } else {
-        0
-    };
-    Outline::lugged_wheel(w.radius, lugs, w.lug_length, w.lug_width, h)
+    Outline::lugged_wheel(w.radius, w.lugs as usize, w.lug_length, w.lug_width, h)
 }
 
 /// The free surface [m]: the built bed's surface as the DEM measures its settled one

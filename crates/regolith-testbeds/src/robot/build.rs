@@ -247,9 +247,7 @@ pub fn geometry(p: &RobotParams) -> Result<Geometry, ParamError> {
 /// Validates `p` and builds the world (see the module notes).
 pub fn robot_world(p: &RobotParams) -> Result<RobotSetup, ParamError> {
     let (bodies, _, ys) = geometry(p)?;
-    let mut world = World::new(world_config(p));
-    let height = 2.0 * p.bed.depth + (ys[1] - ys[0]) + p.clearance;
-    let bed_top = add_bed(p, &mut world, height);
+    let (world, bed_top) = world_with_bed(p, ys);
     crate::params::stable_dt(p.integrator.dt, &world)?;
     add_robot(p, world, &bodies, ys, bed_top)
 }
@@ -267,10 +265,16 @@ pub fn robot_world_without_bed(p: &RobotParams, top: f64) -> Result<RobotSetup, 
 /// robot); gives the world and the bed's top as built [m].
 pub fn bed_world(p: &RobotParams) -> Result<(World, f64), ParamError> {
     let (_, _, ys) = geometry(p)?;
+    Ok(world_with_bed(p, ys))
+}
+
+/// A world of `p`'s bed, its box tall enough for a robot of y extent `ys`; gives the bed's
+/// top as built [m].
+fn world_with_bed(p: &RobotParams, ys: [f64; 2]) -> (World, f64) {
     let mut world = World::new(world_config(p));
     let height = 2.0 * p.bed.depth + (ys[1] - ys[0]) + p.clearance;
     let top = add_bed(p, &mut world, height);
-    Ok((world, top))
+    (world, top)
 }
 
 fn world_config(p: &RobotParams) -> WorldConfig {
