@@ -6,12 +6,12 @@
 
 use crate::contact::pairs::{PairCoefficients, GRAIN_WALL};
 use crate::contact::{contact_force, ContactKinematics, ContactLaw};
+use crate::gather::{gather, Gathered, Packed, BLOCK};
 use crate::grains::Grains;
 use crate::neighbor::{split_at_bounds, Motion, PairList, WallContacts};
 use crate::team;
 use crate::walls::Wall;
 
-const BLOCK: usize = 64;
 const CHUNK: usize = 2048;
 
 /// Mutable per-pair arrays of one chunk of pairs.
@@ -95,8 +95,11 @@ pub fn pair_forces<L: ContactLaw, C: PairCoefficients<L>, const ROLL: bool, cons
     coef: &C,
     dt: f64,
     g: &Grains,
+    packed: &mut Packed,
     p: &mut PairList,
 ) {
+    packed.prepare(g);
+    let packed = &*packed;
     let m = p.i.len();
     p.roll.resize(if ROLL { m } else { 0 }, 0.0);
     let run = |mut c: PairChunk| {
@@ -104,7 +107,7 @@ pub fn pair_forces<L: ContactLaw, C: PairCoefficients<L>, const ROLL: bool, cons
             while c.len() > 0 {
                 let n = c.len().min(BLOCK);
                 let (head, tail) = c.split(n);
-                block::<L, C, ROLL, REL>(coef, dt, g, head, scratch);
+                block::<L, C, ROLL, REL>(coef, dt, g, packed, head, scratch);
                 c = tail;
             }
         })
@@ -121,54 +124,18 @@ thread_local! {
     static SCRATCH: std::cell::RefCell<Gathered> = std::cell::RefCell::new(Gathered::default());
 }
 
-/// One block's gathered grain state, in small contiguous arrays the arithmetic loop reads.
-struct Gathered {
-    dx: [f64; BLOCK],
-    dy: [f64; BLOCK],
-    dvx: [f64; BLOCK],
-    dvy: [f64; BLOCK],
-    ri: [f64; BLOCK],
-    rj: [f64; BLOCK],
-    wi: [f64; BLOCK],
-    wj: [f64; BLOCK],
-    ims: [f64; BLOCK],
-    /// The block's results, one array per quantity (the arithmetic loop's stores stay
-    /// vector stores), interleaved into the pair list after it.
-    fx: [f64; BLOCK],
-    fy: [f64; BLOCK],
-    lever: [f64; BLOCK],
-}
-
-impl Default for Gathered {
-    fn default() -> Self {
-        let z = [0.0; BLOCK];
-        Gathered {
-            dx: z,
-            dy: z,
-            dvx: z,
-            dvy: z,
-            ri: z,
-            rj: z,
-            wi: z,
-            wj: z,
-            ims: z,
-            fx: z,
-            fy: z,
-            lever: z,
-        }
-    }
-}
-
 #[inline(always)]
 fn block<L: ContactLaw, C: PairCoefficients<L>, const ROLL: bool, const REL: bool>(
     coef: &C,
     dt: f64,
     g: &Grains,
+    packed: &Packed,
     c: PairChunk,
     scratch: &mut Gathered,
 ) {
     let n = c.len();
     assert!(n <= BLOCK);
+    gather::<REL>(g, packed, &c.i[..n], &c.j[..n], scratch);
     let Gathered {
         dx,
         dy,
@@ -183,31 +150,6 @@ fn block<L: ContactLaw, C: PairCoefficients<L>, const ROLL: bool, const REL: boo
         fy,
         lever,
     } = scratch;
-    let len = g.x.len();
-    assert!(g.y.len() == len && g.vx.len() == len && g.vy.len() == len);
-    assert!(g.radius.len() == len && g.omega.len() == len && g.inv_mass.len() == len);
-    // Local slices: their pointers stay in registers instead of being reloaded from `g`.
-    let (gx, gy, gvx, gvy) = (&g.x[..len], &g.y[..len], &g.vx[..len], &g.vy[..len]);
-    let (gr, gw, gim) = (&g.radius[..len], &g.omega[..len], &g.inv_mass[..len]);
-    let (ci, cj) = (&c.i[..n], &c.j[..n]);
-    for q in 0..n {
-        let (i, j) = (ci[q] as usize, cj[q] as usize);
-        assert!(i < len && j < len);
-        // SAFETY: i and j were checked against `len`, the length of every slice above.
-        unsafe {
-            dx[q] = gx.get_unchecked(i) - gx.get_unchecked(j);
-            dy[q] = gy.get_unchecked(i) - gy.get_unchecked(j);
-            dvx[q] = gvx.get_unchecked(i) - gvx.get_unchecked(j);
-            dvy[q] = gvy.get_unchecked(i) - gvy.get_unchecked(j);
-            ri[q] = *gr.get_unchecked(i);
-            rj[q] = *gr.get_unchecked(j);
-            wi[q] = *gw.get_unchecked(i);
-            wj[q] = *gw.get_unchecked(j);
-            if REL {
-                ims[q] = gim.get_unchecked(i) + gim.get_unchecked(j);
-            }
-        }
-    }
     let (st, sr, kind) = (&mut c.spring_t[..n], &mut c.spring_r[..n], &c.kind[..n]);
     let (fx, fy, lever) = (&mut fx[..n], &mut fy[..n], &mut lever[..n]);
     let roll = &mut c.roll[..if ROLL { n } else { 0 }];

@@ -102,6 +102,7 @@ pub mod contacts;
 mod diagnose;
 pub mod energy;
 pub mod error;
+mod gather;
 pub mod grains;
 pub mod hook;
 pub mod integrate;

@@ -9,6 +9,7 @@
 //! counting sort by j read in pair order. So nothing depends on thread count.
 
 use crate::contact::pairs::pair_type;
+use crate::gather::Packed;
 use crate::grains::{ElementClass, Grains};
 use crate::team;
 use crate::walls::Wall;
@@ -179,6 +180,8 @@ pub struct Neighbors {
     grid: Grid,
     /// The rebuild tasks' rows (scratch).
     rows: Vec<Rows>,
+    /// The pair kernel's packed copy of the grain state (scratch, refilled every step).
+    pub(crate) packed: Packed,
 }
 
 /// Elements binned into square cells by counting sort.
@@ -509,6 +512,7 @@ impl Neighbors {
             y_ref: Vec::new(),
             grid: Grid::default(),
             rows: Vec::new(),
+            packed: Packed::default(),
         }
     }
 

@@ -628,7 +628,13 @@ impl World {
     ) -> Motion {
         let dt = self.dt;
         let nb = &mut self.neighbors;
-        kernel::pair_forces::<L, C, ROLL, REL>(coef, dt, &self.grains, &mut nb.pairs);
+        kernel::pair_forces::<L, C, ROLL, REL>(
+            coef,
+            dt,
+            &self.grains,
+            &mut nb.packed,
+            &mut nb.pairs,
+        );
         let adv = kernel::Advance {
             integrate,
             gravity: self.gravity,
