@@ -65,6 +65,8 @@ pub(crate) struct Line {
 #[derive(Clone, Debug, Default)]
 pub(crate) struct Packed {
     lines: Vec<Line>,
+    /// Whether `lines` holds the current state and the gather reads it.
+    active: bool,
 }
 
 /// Whether this build gathers from [`Packed`] with vector loads.
@@ -73,11 +75,19 @@ const VECTOR: bool = cfg!(all(target_arch = "x86_64", target_feature = "avx"));
 /// Elements per task of the pack pass.
 const PACK_TASK: usize = 4096;
 
+/// The most elements packed: their lines (16 MiB) stay in a server's last-level cache. Above
+/// it the pack pass is memory traffic that costs more than the vector gather saves (measured
+/// on a bed of 10^6 grains), so larger worlds gather from the grain arrays.
+const PACK_MAX: usize = 1 << 18;
+
 impl Packed {
-    /// Copies the grain state into the packed lanes, if this build's gather reads them.
+    /// Copies the grain state into the packed lines, if the gather is to read them.
     pub(crate) fn prepare(&mut self, g: &Grains) {
-        if VECTOR {
+        self.active = VECTOR && g.x.len() <= PACK_MAX;
+        if self.active {
             self.pack(g);
+        } else {
+            self.lines = Vec::new();
         }
     }
 
@@ -112,20 +122,15 @@ pub(crate) fn gather<const REL: bool>(
     out: &mut Gathered,
 ) {
     #[cfg(all(target_arch = "x86_64", target_feature = "avx"))]
-    {
-        let _ = g;
-        gather_packed::<REL>(packed, ci, cj, out);
+    if packed.active {
+        return gather_packed::<REL>(packed, ci, cj, out);
     }
-    #[cfg(not(all(target_arch = "x86_64", target_feature = "avx")))]
-    {
-        let _ = packed;
-        gather_soa::<REL>(g, ci, cj, out);
-    }
+    let _ = packed;
+    gather_soa::<REL>(g, ci, cj, out);
 }
 
 /// The gather straight from the grain arrays, one scalar load per quantity: the gather of
-/// builds without AVX, and the reference the vector gather is tested against.
-#[cfg_attr(all(target_arch = "x86_64", target_feature = "avx"), allow(dead_code))]
+/// builds without AVX and of large worlds.
 #[inline(always)]
 pub(crate) fn gather_soa<const REL: bool>(g: &Grains, ci: &[u32], cj: &[u32], out: &mut Gathered) {
     let n = ci.len();
@@ -296,6 +301,10 @@ mod tests {
         let g = grains(301);
         let mut packed = Packed::default();
         packed.prepare(&g);
+        assert_eq!(
+            packed.active, VECTOR,
+            "small worlds use the vector gather where built"
+        );
         let mut state = 12345u64;
         let mut next = || {
             state = state
@@ -318,5 +327,20 @@ mod tests {
                 assert_ne!(columns(&a, n, true), columns(&b, n, true));
             }
         }
+    }
+
+    /// Above the cache budget nothing is packed, and the gather still gives the same bits.
+    #[test]
+    fn large_worlds_gather_from_the_grain_arrays() {
+        let g = grains(PACK_MAX + 1);
+        let mut packed = Packed::default();
+        packed.prepare(&grains(8));
+        packed.prepare(&g);
+        assert!(!packed.active && packed.lines.is_empty());
+        let (ci, cj) = ([0, PACK_MAX as u32, 7, 3, 9], [PACK_MAX as u32, 1, 2, 5, 4]);
+        let (mut a, mut b) = (Gathered::default(), Gathered::default());
+        gather::<false>(&g, &packed, &ci, &cj, &mut a);
+        gather_soa::<false>(&g, &ci, &cj, &mut b);
+        assert_eq!(columns(&a, 5, false), columns(&b, 5, false));
     }
 }
