@@ -10,7 +10,7 @@ use pyo3::exceptions::{PyKeyboardInterrupt, PyTypeError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::{PyBytes, PyDict};
 use regolith_engine::{ContactElement, Dof, Schedule, World};
-use regolith_io::session::{Session, SessionOptions};
+use regolith_io::session::{BodyView, Session, SessionOptions};
 use std::path::PathBuf;
 use std::sync::Mutex;
 
@@ -140,20 +140,6 @@ fn element(e: &ContactElement) -> (i64, &'static str) {
         ContactElement::Wall(k) => (*k as i64, "wall"),
         ContactElement::Body(k) => (*k as i64, "body"),
     }
-}
-
-/// What `Sim.body` reports of a body.
-struct BodyFigures {
-    pos: [f64; 2],
-    angle: f64,
-    vel: [f64; 2],
-    omega: f64,
-    force: [f64; 2],
-    torque: f64,
-    applied_force: [f64; 2],
-    applied_torque: f64,
-    mass: f64,
-    inertia: f64,
 }
 
 impl PySim {
@@ -322,7 +308,7 @@ impl PySim {
     /// World step at which the drive phase started (`None` before).
     #[getter]
     fn drive_start(&self) -> Option<u64> {
-        self.session().history().drive_start
+        self.session().drive_start()
     }
 
     /// Remarks from building the bed (dt close to the stable bound).
@@ -511,22 +497,13 @@ impl PySim {
     /// [rad/s], `force` and `torque` (contacts, last step) [N, N m], `applied_force` and
     /// `applied_torque` (drive or `set_*`), `mass` [kg], `inertia` [kg m^2].
     fn body<'py>(&self, py: Python<'py>, name: String) -> PyResult<Bound<'py, PyDict>> {
-        // The figures alone: a clone of the body would copy its circles on every call.
-        let b = self.world(move |w| {
-            let b = &w.bodies[body_index(w, &name)?];
-            Ok(BodyFigures {
-                pos: b.pos,
-                angle: b.angle,
-                vel: b.vel,
-                omega: b.omega,
-                force: b.contact_force,
-                torque: b.contact_torque,
-                applied_force: b.applied_force,
-                applied_torque: b.applied_torque,
-                mass: b.mass,
-                inertia: b.inertia,
-            })
-        })?;
+        // From the view of the pause when it has the body (no call into the run's thread);
+        // else from the world, which names the bodies there are.
+        let seen = self.session().view().and_then(|v| v.body(&name).cloned());
+        let b = match seen {
+            Some(b) => b,
+            None => self.world(move |w| Ok(BodyView::of(&w.bodies[body_index(w, &name)?])))?,
+        };
         let d = PyDict::new(py);
         d.set_item("pos", (b.pos[0], b.pos[1]))?;
         d.set_item("angle", b.angle)?;
@@ -594,7 +571,7 @@ impl PySim {
 
     /// Changes a drive's set point from the next step on.
     fn set_point(&self, name: String, value: f64) -> PyResult<()> {
-        self.world(move |w| w.set_point(&name, value))
+        self.session().set_point(&name, value).map_err(session_err)
     }
 
     fn __repr__(&self) -> String {

@@ -7,9 +7,11 @@
 mod batch;
 mod pause;
 mod record;
+mod view;
 
 pub use batch::{run_batch, BatchCase, CaseResult};
 pub use record::History;
+pub use view::{BodyView, View};
 
 use crate::checkpoint::{contradicting_keys, SavedState};
 use crate::output::{atomic_write, write_json, RunDir};
@@ -144,6 +146,7 @@ impl Session {
                 time: 0.0,
                 dt: scenario.spec.dt,
                 state: None,
+                view: None,
             },
             finished: None,
             scenario: text,
@@ -200,6 +203,12 @@ impl Session {
     /// The history's column names (without copying its rows).
     pub fn columns(&self) -> Vec<String> {
         lock(&self.history).columns.clone()
+    }
+
+    /// The world step at which the drive phase started, once it has (without copying the
+    /// history's rows: a controller may ask at every call).
+    pub fn drive_start(&self) -> Option<u64> {
+        lock(&self.history).drive_start
     }
 
     /// Steps on until `steps` world steps are done or the run ends; `interrupted` is polled
@@ -274,10 +283,14 @@ impl Session {
     ) -> Result<R, SessionError> {
         let (tx, rx) = channel();
         self.send(Command::Call(Box::new(move |w| {
-            let _ = tx.send(w.map(f));
+            // `f` may have changed what the view shows: a fresh one goes with the answer.
+            let _ = tx.send(w.map(|w| (f(w), View::of(w))));
         })))?;
         match pause::recv_soon(&rx) {
-            Ok(Some(r)) => Ok(r),
+            Ok(Some((r, view))) => {
+                self.at.view = Some(view);
+                Ok(r)
+            }
             Ok(None) => Err(SessionError::Input(format!(
                 "the run has finished and this kind keeps no world after its run ({}): read \
                  the state while it runs",
@@ -285,6 +298,34 @@ impl Session {
             ))),
             Err(_) => Err(self.gone()),
         }
+    }
+
+    /// The world as it is now, without a call into the run's thread: taken at the last pause
+    /// and after every [`Session::with_world`]; `None` once the run has finished (unless a
+    /// call has read its world since).
+    pub fn view(&self) -> Option<&View> {
+        self.at.view.as_ref()
+    }
+
+    /// Changes set point `name` from the next step on ([`World::set_point`]). A finite
+    /// target of a motorised joint ([`View::joint_points`]) cannot be refused, so it goes
+    /// without waiting for an answer (the run's thread takes it before anything asked
+    /// later); any other set point waits for its drive's answer, and its refusal is the
+    /// error.
+    pub fn set_point(&mut self, name: &str, value: f64) -> Result<(), SessionError> {
+        let owned = name.to_string();
+        let sure = value.is_finite() && self.view().is_some_and(|v| v.joint_points.contains(&name));
+        if !sure {
+            return self
+                .with_world(move |w| w.set_point(&owned, value))?
+                .map_err(SessionError::Input);
+        }
+        self.send(Command::Call(Box::new(move |w| {
+            if let Some(w) = w {
+                let done = w.set_point(&owned, value);
+                debug_assert!(done.is_ok(), "{done:?}");
+            }
+        })))
     }
 
     /// Applies `torque` [N m] to body `body` every step from now on, in place of what its
@@ -368,6 +409,7 @@ impl Session {
                             .and_then(|v| v.as_u64())
                             .unwrap_or(self.at.steps);
                     }
+                    self.at.view = None;
                     self.finished = Some(r);
                     return Ok(());
                 }
@@ -378,6 +420,7 @@ impl Session {
                     }
                 }
                 Err(RecvTimeoutError::Disconnected) => {
+                    self.at.view = None;
                     let e = self.gone();
                     self.finished.get_or_insert(Err(e.clone()));
                     return Err(e);

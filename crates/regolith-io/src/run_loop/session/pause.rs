@@ -4,6 +4,7 @@
 //! step on.
 
 use super::record::{History, Recorder};
+use super::view::View;
 use regolith_engine::bodies::Body;
 use regolith_engine::{StepHook, World};
 use regolith_testbeds::testbed::Sink;
@@ -31,6 +32,8 @@ pub(crate) struct Pause {
     pub dt: f64,
     /// The bed's state at this moment, when [`Command::WantState`] asked for it.
     pub state: Option<Vec<u8>>,
+    /// What the world shows at this moment (`None`: no world to show).
+    pub view: Option<View>,
 }
 
 /// What the worker tells the caller.
@@ -118,6 +121,7 @@ impl Link {
             time: world.time,
             dt: world.dt,
             state,
+            view: Some(View::of(world)),
         };
         if self.replies.send(Reply::Paused(pause)).is_err() {
             return self.stop();

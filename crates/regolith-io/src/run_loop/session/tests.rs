@@ -234,3 +234,84 @@ fn a_session_writes_the_run_directory_of_the_cli() {
     assert!(out.join("scenario.toml").is_file() && out.join("summary.json").is_file());
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+/// The hexapod with velocity servos on its hips under `controller.kind = kind`, briefly.
+fn velocity_hexapod(kind: &str) -> Scenario {
+    let text = crate::scenario::builtin::text("hexapod").unwrap();
+    let pd = r#"mode = "position", kp = 20.0, kd = 0.2,"#;
+    assert_eq!(text.matches(pd).count(), 2, "the hexapod's PD hips");
+    let text = text.replace(pd, r#"mode = "velocity","#);
+    let sets: Vec<String> = [
+        "settle_time=0.01",
+        "duration=0.02",
+        "output.interval=0.001",
+        "controller.speed=6.0",
+        "controller.direction=-1.0",
+    ]
+    .iter()
+    .map(|s| s.to_string())
+    .chain([format!("controller.kind=\"{kind}\"")])
+    .collect();
+    Scenario::from_toml(&text, "hexapod", &sets).unwrap()
+}
+
+#[test]
+fn a_controller_reading_the_view_and_posting_set_points_is_the_built_in_gait() {
+    let (own, _) = whole(&velocity_hexapod("constant"), 1);
+    let mut run = Session::start(&velocity_hexapod("none"), opts(1)).unwrap();
+    let bad = run.set_point("front_hip", f64::NAN).unwrap_err();
+    assert!(bad.to_string().contains("finite"), "{bad}");
+    let settle_end = 100;
+    let mut posted = 0;
+    while run.finished().is_none() {
+        let view = run.view().expect("a paused run shows its world");
+        assert!(view.body("chassis").is_some());
+        let legs = ["front_hip", "rear_hip"];
+        assert!(legs.iter().all(|l| view.joint_points.contains(l)));
+        if run.steps() >= settle_end {
+            for leg in legs {
+                run.set_point(leg, -6.0).unwrap();
+                posted += 1;
+            }
+        }
+        let next = run.steps() + 10;
+        run.run_to(next, &mut never).unwrap();
+    }
+    assert!(posted > 10 && own.rows.len() > 10, "{posted} set points");
+    assert_eq!(same(&run.history()), same(&own), "the same rows to the bit");
+    assert!(
+        run.view().is_none(),
+        "finished: the last pause's view is gone"
+    );
+}
+
+#[test]
+fn the_view_is_the_world_at_each_pause_and_after_each_call() {
+    let s = scenario("wheel", &WHEEL);
+    let mut run = Session::start(&s, opts(1)).unwrap();
+    let bodies = |w: &mut World| w.bodies.iter().map(BodyView::of).collect::<Vec<_>>();
+    for _ in 0..6 {
+        let next = run.steps() + 97;
+        run.run_to(next, &mut never).unwrap();
+        let seen = run.view().unwrap().clone();
+        assert_eq!(seen.bodies, run.with_world(bodies).unwrap());
+        assert!(seen.joint_points.is_empty(), "{:?}", seen.joint_points);
+    }
+    run.with_world(|w| w.bodies[0].omega = 3.5).unwrap();
+    assert_eq!(
+        run.view().unwrap().bodies[0].omega,
+        3.5,
+        "a call's change shows"
+    );
+    // The drive's set points are not the joints': they wait for the drive's answer.
+    while run.drive_start().is_none() {
+        let next = run.steps() + 50;
+        run.run_to(next, &mut never).unwrap();
+    }
+    let bad = run.set_point("gain", -1.0).unwrap_err();
+    assert!(bad.to_string().contains("> 0"), "{bad}");
+    assert!(run.set_point("no_such", 1.0).is_err());
+    run.set_point("omega", 1.5).unwrap();
+    let omega = run.with_world(|w| w.set_point_values()).unwrap();
+    assert!(omega.contains(&("omega", 1.5)), "{omega:?}");
+}
