@@ -94,7 +94,7 @@ def robot_scenario(kind: str, mode: str) -> regolith.Scenario:
 CLOCK_FIGURES = {"wall_seconds", "grain_steps_per_second", "name"}
 
 
-def py_robot(row: str) -> tuple[float, dict, dict[str, float]]:
+def py_robot(row: str) -> tuple[float, float, dict, dict[str, float]]:
     """One run of the hexapod, its legs turned at one revolution a second, per `row`:
 
     - `own_gait`: velocity motors, the built-in `constant` controller, `Sim.run()`: no call
@@ -103,19 +103,21 @@ def py_robot(row: str) -> tuple[float, dict, dict[str, float]]:
       controller called every 1 ms of simulated time through `run_until(..., every=0.001)`
       that reads the chassis (`body`) and sets both legs' speed (`set_point`) from the end of
       the settle on: what the built-in controller sets, so the engine does the same work to
-      the bit (main checks the summaries agree) and the difference is the crossings' cost;
+      the bit (the bench checks that the summaries agree) and the difference is the crossings' cost;
     - `setpoints_1khz`: the PD position motors of the file under `none`, the controller
       setting each leg's angle `speed t`, held over its 1 ms (the set-point path of a
       position gait; a different motion from the built-in gait's angle set every step, so
       it is timed alone, not compared).
 
-    Returns the wall time, the summary without its clock figures, and what the controller's
-    own calls took (seconds, summed over the run; absent for `own_gait`).
+    Returns the wall time, the CPU time of the process (all its threads: on a busy machine
+    steadier than the wall time, though it leaves out waits for a core), the summary without
+    its clock figures, and what the controller's own calls took (seconds, summed over the
+    run; absent for `own_gait`).
     """
     velocity = row != "setpoints_1khz"
     sc = robot_scenario("constant" if row == "own_gait" else "none",
                         "velocity" if velocity else "position")
-    t0 = time.perf_counter()
+    t0, cpu0 = time.perf_counter(), time.process_time()
     sim = regolith.Sim(sc, threads=1)
     legs = [j["name"] for j in sim.joints() if j["motor"] is not None]
     settle_end = round(ROBOT["settle_time"] / sim.dt)
@@ -142,9 +144,9 @@ def py_robot(row: str) -> tuple[float, dict, dict[str, float]]:
         while not sim.finished:
             sim.run_until(sim.time + 1.0, controller, every=0.001)
         summary = sim.summary()
-    wall = time.perf_counter() - t0
+    wall, cpu = time.perf_counter() - t0, time.process_time() - cpu0
     figures = {k: v for k, v in summary.items() if k not in CLOCK_FIGURES}
-    return wall, figures, (parts if row != "own_gait" else {})
+    return wall, cpu, figures, (parts if row != "own_gait" else {})
 
 
 def batch(workers: int) -> float:
@@ -162,10 +164,12 @@ def batch(workers: int) -> float:
 def robot_rows(times: dict[str, list[float]], parts: list[dict[str, float]]) -> None:
     """One interleaved repeat of the three robot rows; stops if the Python-driven run is not
     the built-in run to the bit."""
-    wall, own, _ = py_robot("own_gait")
+    wall, cpu, own, _ = py_robot("own_gait")
     times["robot_own_gait"].append(wall)
-    wall, py, p = py_robot("python_1khz")
+    times["robot_own_gait_cpu"].append(cpu)
+    wall, cpu, py, p = py_robot("python_1khz")
     times["robot_python_1khz"].append(wall)
+    times["robot_python_1khz_cpu"].append(cpu)
     if py != own:
         differ = sorted(k for k in own.keys() | py.keys() if own.get(k) != py.get(k))
         raise SystemExit(f"robot_python_1khz is not the built-in run: {', '.join(differ)}")
@@ -195,7 +199,8 @@ def main() -> None:
         ROBOT["bed.length"] = a.robot_bed_length
     times: dict[str, list[float]] = {k: [] for k in
         ["cli", "python_steps_1000", "no_controller", "controller_1khz", "one_by_one", "batch_2",
-         "robot_own_gait", "robot_python_1khz", "robot_setpoints_1khz"]}
+         "robot_own_gait", "robot_python_1khz", "robot_setpoints_1khz", "robot_own_gait_cpu",
+         "robot_python_1khz_cpu"]}
     parts: list[dict[str, float]] = []
     tmp = tempfile.mkdtemp()
     try:
@@ -217,6 +222,7 @@ def main() -> None:
         "controller_over_none": ("controller_1khz", "no_controller"),
         "batch_over_one_by_one": ("batch_2", "one_by_one"),
         "robot_python_over_own_gait": ("robot_python_1khz", "robot_own_gait"),
+        "robot_python_over_own_gait_cpu": ("robot_python_1khz_cpu", "robot_own_gait_cpu"),
     }
     out = {"median_seconds": med, "all_seconds": {k: v for k, v in times.items() if v}}
     for name, (a_, b_) in ratios.items():

@@ -95,6 +95,9 @@ pub struct Session {
     warnings: Vec<String>,
     /// Whether the bed can save its state ([`TestBed::resumable`]).
     resumable: bool,
+    /// Joint targets set since the last message to the run's thread
+    /// ([`Session::set_point`]): they go ahead of the next one, in one message.
+    pending: Vec<(String, f64)>,
 }
 
 /// Poll interval of a caller waiting for a run (to notice Ctrl-C).
@@ -152,6 +155,7 @@ impl Session {
             scenario: text,
             warnings: Vec::new(),
             resumable: false,
+            pending: Vec::new(),
         };
         s.wait(&mut || false)?;
         for (resumable, w) in facts_rx.try_iter() {
@@ -308,24 +312,19 @@ impl Session {
     }
 
     /// Changes set point `name` from the next step on ([`World::set_point`]). A finite
-    /// target of a motorised joint ([`View::joint_points`]) cannot be refused, so it goes
-    /// without waiting for an answer (the run's thread takes it before anything asked
-    /// later); any other set point waits for its drive's answer, and its refusal is the
-    /// error.
+    /// target of a motorised joint ([`View::joint_points`]) cannot be refused, so it waits
+    /// for no answer: it goes ahead of the next message to the run's thread (a step or a
+    /// question sees it); any other set point waits for its drive's answer, and its refusal
+    /// is the error.
     pub fn set_point(&mut self, name: &str, value: f64) -> Result<(), SessionError> {
-        let owned = name.to_string();
         let sure = value.is_finite() && self.view().is_some_and(|v| v.joint_points.contains(&name));
-        if !sure {
-            return self
-                .with_world(move |w| w.set_point(&owned, value))?
-                .map_err(SessionError::Input);
+        if sure {
+            self.pending.push((name.to_string(), value));
+            return Ok(());
         }
-        self.send(Command::Call(Box::new(move |w| {
-            if let Some(w) = w {
-                let done = w.set_point(&owned, value);
-                debug_assert!(done.is_ok(), "{done:?}");
-            }
-        })))
+        let name = name.to_string();
+        self.with_world(move |w| w.set_point(&name, value))?
+            .map_err(SessionError::Input)
     }
 
     /// Applies `torque` [N m] to body `body` every step from now on, in place of what its
@@ -380,7 +379,22 @@ impl Session {
         }
     }
 
-    fn send(&self, c: Command) -> Result<(), SessionError> {
+    /// Sends `c` to the run's thread, the joint targets set since the last message first.
+    fn send(&mut self, c: Command) -> Result<(), SessionError> {
+        if !self.pending.is_empty() {
+            let targets = std::mem::take(&mut self.pending);
+            self.post(Command::Call(Box::new(move |w| {
+                let Some(w) = w else { return };
+                for (name, value) in &targets {
+                    let done = w.set_point(name, *value);
+                    debug_assert!(done.is_ok(), "{name} = {value}: {done:?}");
+                }
+            })))?;
+        }
+        self.post(c)
+    }
+
+    fn post(&self, c: Command) -> Result<(), SessionError> {
         self.commands
             .as_ref()
             .and_then(|tx| tx.send(c).ok())

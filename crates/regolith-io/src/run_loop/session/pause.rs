@@ -74,10 +74,10 @@ pub(crate) struct Control {
     pub overrides: Vec<Override>,
 }
 
-/// How long a paused end of a session polls its channel before it sleeps on it. A controller
-/// called at 1 kHz asks a few questions per pause, tens of microseconds apart; a thread that
-/// slept between them would be woken for each (a wake-up costs about as much as the
-/// question). The spin is bounded, so a caller that goes away for long costs at most this.
+/// How long an end of a session that has just been asked something (or has just asked) polls
+/// its channel before it sleeps on it. A caller asks its questions tens of microseconds apart;
+/// a thread that slept between them would be woken for each (a wake-up costs about as much as
+/// the question). The spin is bounded, so a caller that goes away for long costs at most this.
 pub(crate) const SPIN: std::time::Duration = std::time::Duration::from_micros(200);
 
 /// The next message on `rx`: polled for up to [`SPIN`], then waited for.
@@ -127,8 +127,17 @@ impl Link {
             return self.stop();
         }
         let commands = lock(&self.commands);
+        // The caller has yet to wake up and decide (tens of microseconds or more): the
+        // core is its meanwhile. Once it asks, it is awake and may soon ask again.
+        let mut asked = false;
         loop {
-            match recv_soon(&commands) {
+            let next = if asked {
+                recv_soon(&commands)
+            } else {
+                commands.recv()
+            };
+            asked = true;
+            match next {
                 Ok(Command::Go(target)) => {
                     lock(&self.control).target = target;
                     return Ok(());

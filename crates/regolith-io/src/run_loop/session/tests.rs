@@ -261,6 +261,17 @@ fn a_controller_reading_the_view_and_posting_set_points_is_the_built_in_gait() {
     let mut run = Session::start(&velocity_hexapod("none"), opts(1)).unwrap();
     let bad = run.set_point("front_hip", f64::NAN).unwrap_err();
     assert!(bad.to_string().contains("finite"), "{bad}");
+    // A kept target is there for the next question, and the last one set wins.
+    run.set_point("front_hip", 1.25).unwrap();
+    let now = run.with_world(|w| w.set_point_values()).unwrap();
+    assert!(now.contains(&("front_hip", 1.25)), "{now:?}");
+    run.set_point("front_hip", 2.5).unwrap();
+    run.set_point("front_hip", 0.0).unwrap();
+    let now = run.with_world(|w| w.set_point_values()).unwrap();
+    assert!(
+        now.contains(&("front_hip", 0.0)),
+        "back at the start's: {now:?}"
+    );
     let settle_end = 100;
     let mut posted = 0;
     while run.finished().is_none() {
