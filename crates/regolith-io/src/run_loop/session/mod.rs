@@ -290,7 +290,7 @@ impl Session {
             // `f` may have changed what the view shows: a fresh one goes with the answer.
             let _ = tx.send(w.map(|w| (f(w), View::of(w))));
         })))?;
-        match pause::recv_soon(&rx) {
+        match pause::recv_soon(&rx, pause::SPIN) {
             Ok(Some((r, view))) => {
                 self.at.view = Some(view);
                 Ok(r)

@@ -10,6 +10,7 @@ use regolith_engine::{StepHook, World};
 use regolith_testbeds::testbed::Sink;
 use std::sync::mpsc::{Receiver, Sender};
 use std::sync::{Arc, Mutex, MutexGuard};
+use std::time::Duration;
 
 /// A request run on the worker's world (`None`: the finished bed keeps none).
 pub(crate) type WorldCall = Box<dyn FnOnce(Option<&mut World>) + Send>;
@@ -78,10 +79,19 @@ pub(crate) struct Control {
 /// its channel before it sleeps on it. A caller asks its questions tens of microseconds apart;
 /// a thread that slept between them would be woken for each (a wake-up costs about as much as
 /// the question). The spin is bounded, so a caller that goes away for long costs at most this.
-pub(crate) const SPIN: std::time::Duration = std::time::Duration::from_micros(200);
+pub(crate) const SPIN: Duration = Duration::from_micros(200);
 
-/// The next message on `rx`: polled for up to [`SPIN`], then waited for.
-pub(crate) fn recv_soon<T>(rx: &Receiver<T>) -> Result<T, std::sync::mpsc::RecvError> {
+/// How long a worker that has just paused polls for its caller's first message: long enough
+/// for a caller on an idle core to wake up and run a short controller (about 10-20 us), short
+/// enough that on a busy machine the polling worker does not hold for long the core its
+/// caller waits for.
+pub(crate) const FIRST_SPIN: Duration = Duration::from_micros(50);
+
+/// The next message on `rx`: polled for up to `spin`, then waited for.
+pub(crate) fn recv_soon<T>(
+    rx: &Receiver<T>,
+    spin: Duration,
+) -> Result<T, std::sync::mpsc::RecvError> {
     let start = std::time::Instant::now();
     loop {
         match rx.try_recv() {
@@ -89,7 +99,7 @@ pub(crate) fn recv_soon<T>(rx: &Receiver<T>) -> Result<T, std::sync::mpsc::RecvE
             Err(std::sync::mpsc::TryRecvError::Disconnected) => {
                 return Err(std::sync::mpsc::RecvError)
             }
-            Err(std::sync::mpsc::TryRecvError::Empty) if start.elapsed() < SPIN => {
+            Err(std::sync::mpsc::TryRecvError::Empty) if start.elapsed() < spin => {
                 std::thread::yield_now()
             }
             Err(std::sync::mpsc::TryRecvError::Empty) => return rx.recv(),
@@ -127,16 +137,11 @@ impl Link {
             return self.stop();
         }
         let commands = lock(&self.commands);
-        // The caller has yet to wake up and decide (tens of microseconds or more): the
-        // core is its meanwhile. Once it asks, it is awake and may soon ask again.
-        let mut asked = false;
+        // The caller has yet to wake up and decide; once it asks, it may soon ask again.
+        let mut spin = FIRST_SPIN;
         loop {
-            let next = if asked {
-                recv_soon(&commands)
-            } else {
-                commands.recv()
-            };
-            asked = true;
+            let next = recv_soon(&commands, spin);
+            spin = SPIN;
             match next {
                 Ok(Command::Go(target)) => {
                     lock(&self.control).target = target;
