@@ -7,9 +7,11 @@
 mod batch;
 mod pause;
 mod record;
+mod view;
 
 pub use batch::{run_batch, BatchCase, CaseResult};
 pub use record::History;
+pub use view::{BodyView, View};
 
 use crate::checkpoint::{contradicting_keys, SavedState};
 use crate::output::{atomic_write, write_json, RunDir};
@@ -93,6 +95,9 @@ pub struct Session {
     warnings: Vec<String>,
     /// Whether the bed can save its state ([`TestBed::resumable`]).
     resumable: bool,
+    /// Joint targets set since the last message to the run's thread
+    /// ([`Session::set_point`]): they go ahead of the next one, in one message.
+    pending: Vec<(String, f64)>,
 }
 
 /// Poll interval of a caller waiting for a run (to notice Ctrl-C).
@@ -144,11 +149,13 @@ impl Session {
                 time: 0.0,
                 dt: scenario.spec.dt,
                 state: None,
+                view: None,
             },
             finished: None,
             scenario: text,
             warnings: Vec::new(),
             resumable: false,
+            pending: Vec::new(),
         };
         s.wait(&mut || false)?;
         for (resumable, w) in facts_rx.try_iter() {
@@ -200,6 +207,12 @@ impl Session {
     /// The history's column names (without copying its rows).
     pub fn columns(&self) -> Vec<String> {
         lock(&self.history).columns.clone()
+    }
+
+    /// The world step at which the drive phase started, once it has (without copying the
+    /// history's rows: a controller may ask at every call).
+    pub fn drive_start(&self) -> Option<u64> {
+        lock(&self.history).drive_start
     }
 
     /// Steps on until `steps` world steps are done or the run ends; `interrupted` is polled
@@ -274,10 +287,14 @@ impl Session {
     ) -> Result<R, SessionError> {
         let (tx, rx) = channel();
         self.send(Command::Call(Box::new(move |w| {
-            let _ = tx.send(w.map(f));
+            // `f` may have changed what the view shows: a fresh one goes with the answer.
+            let _ = tx.send(w.map(|w| (f(w), View::of(w))));
         })))?;
-        match pause::recv_soon(&rx) {
-            Ok(Some(r)) => Ok(r),
+        match pause::recv_soon(&rx, pause::SPIN) {
+            Ok(Some((r, view))) => {
+                self.at.view = Some(view);
+                Ok(r)
+            }
             Ok(None) => Err(SessionError::Input(format!(
                 "the run has finished and this kind keeps no world after its run ({}): read \
                  the state while it runs",
@@ -285,6 +302,29 @@ impl Session {
             ))),
             Err(_) => Err(self.gone()),
         }
+    }
+
+    /// The world as it is now, without a call into the run's thread: taken at the last pause
+    /// and after every [`Session::with_world`]; `None` once the run has finished (unless a
+    /// call has read its world since).
+    pub fn view(&self) -> Option<&View> {
+        self.at.view.as_ref()
+    }
+
+    /// Changes set point `name` from the next step on ([`World::set_point`]). A finite
+    /// target of a motorised joint ([`View::joint_points`]) cannot be refused, so it waits
+    /// for no answer: it goes ahead of the next message to the run's thread (a step or a
+    /// question sees it); any other set point waits for its drive's answer, and its refusal
+    /// is the error.
+    pub fn set_point(&mut self, name: &str, value: f64) -> Result<(), SessionError> {
+        let sure = value.is_finite() && self.view().is_some_and(|v| v.joint_points.contains(&name));
+        if sure {
+            self.pending.push((name.to_string(), value));
+            return Ok(());
+        }
+        let name = name.to_string();
+        self.with_world(move |w| w.set_point(&name, value))?
+            .map_err(SessionError::Input)
     }
 
     /// Applies `torque` [N m] to body `body` every step from now on, in place of what its
@@ -339,7 +379,22 @@ impl Session {
         }
     }
 
-    fn send(&self, c: Command) -> Result<(), SessionError> {
+    /// Sends `c` to the run's thread, the joint targets set since the last message first.
+    fn send(&mut self, c: Command) -> Result<(), SessionError> {
+        if !self.pending.is_empty() {
+            let targets = std::mem::take(&mut self.pending);
+            self.post(Command::Call(Box::new(move |w| {
+                let Some(w) = w else { return };
+                for (name, value) in &targets {
+                    let done = w.set_point(name, *value);
+                    debug_assert!(done.is_ok(), "{name} = {value}: {done:?}");
+                }
+            })))?;
+        }
+        self.post(c)
+    }
+
+    fn post(&self, c: Command) -> Result<(), SessionError> {
         self.commands
             .as_ref()
             .and_then(|tx| tx.send(c).ok())
@@ -368,6 +423,7 @@ impl Session {
                             .and_then(|v| v.as_u64())
                             .unwrap_or(self.at.steps);
                     }
+                    self.at.view = None;
                     self.finished = Some(r);
                     return Ok(());
                 }
@@ -378,6 +434,7 @@ impl Session {
                     }
                 }
                 Err(RecvTimeoutError::Disconnected) => {
+                    self.at.view = None;
                     let e = self.gone();
                     self.finished.get_or_insert(Err(e.clone()));
                     return Err(e);

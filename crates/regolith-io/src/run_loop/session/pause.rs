@@ -4,11 +4,13 @@
 //! step on.
 
 use super::record::{History, Recorder};
+use super::view::View;
 use regolith_engine::bodies::Body;
 use regolith_engine::{StepHook, World};
 use regolith_testbeds::testbed::Sink;
 use std::sync::mpsc::{Receiver, Sender};
 use std::sync::{Arc, Mutex, MutexGuard};
+use std::time::Duration;
 
 /// A request run on the worker's world (`None`: the finished bed keeps none).
 pub(crate) type WorldCall = Box<dyn FnOnce(Option<&mut World>) + Send>;
@@ -31,6 +33,8 @@ pub(crate) struct Pause {
     pub dt: f64,
     /// The bed's state at this moment, when [`Command::WantState`] asked for it.
     pub state: Option<Vec<u8>>,
+    /// What the world shows at this moment (`None`: no world to show).
+    pub view: Option<View>,
 }
 
 /// What the worker tells the caller.
@@ -71,14 +75,23 @@ pub(crate) struct Control {
     pub overrides: Vec<Override>,
 }
 
-/// How long a paused end of a session polls its channel before it sleeps on it. A controller
-/// called at 1 kHz asks a few questions per pause, tens of microseconds apart; a thread that
-/// slept between them would be woken for each (a wake-up costs about as much as the
-/// question). The spin is bounded, so a caller that goes away for long costs at most this.
-pub(crate) const SPIN: std::time::Duration = std::time::Duration::from_micros(200);
+/// How long an end of a session that has just been asked something (or has just asked) polls
+/// its channel before it sleeps on it. A caller asks its questions tens of microseconds apart;
+/// a thread that slept between them would be woken for each (a wake-up costs about as much as
+/// the question). The spin is bounded, so a caller that goes away for long costs at most this.
+pub(crate) const SPIN: Duration = Duration::from_micros(200);
 
-/// The next message on `rx`: polled for up to [`SPIN`], then waited for.
-pub(crate) fn recv_soon<T>(rx: &Receiver<T>) -> Result<T, std::sync::mpsc::RecvError> {
+/// How long a worker that has just paused polls for its caller's first message: long enough
+/// for a caller on an idle core to wake up and run a short controller (about 10-20 us), short
+/// enough that on a busy machine the polling worker does not hold for long the core its
+/// caller waits for.
+pub(crate) const FIRST_SPIN: Duration = Duration::from_micros(50);
+
+/// The next message on `rx`: polled for up to `spin`, then waited for.
+pub(crate) fn recv_soon<T>(
+    rx: &Receiver<T>,
+    spin: Duration,
+) -> Result<T, std::sync::mpsc::RecvError> {
     let start = std::time::Instant::now();
     loop {
         match rx.try_recv() {
@@ -86,7 +99,7 @@ pub(crate) fn recv_soon<T>(rx: &Receiver<T>) -> Result<T, std::sync::mpsc::RecvE
             Err(std::sync::mpsc::TryRecvError::Disconnected) => {
                 return Err(std::sync::mpsc::RecvError)
             }
-            Err(std::sync::mpsc::TryRecvError::Empty) if start.elapsed() < SPIN => {
+            Err(std::sync::mpsc::TryRecvError::Empty) if start.elapsed() < spin => {
                 std::thread::yield_now()
             }
             Err(std::sync::mpsc::TryRecvError::Empty) => return rx.recv(),
@@ -118,13 +131,18 @@ impl Link {
             time: world.time,
             dt: world.dt,
             state,
+            view: Some(View::of(world)),
         };
         if self.replies.send(Reply::Paused(pause)).is_err() {
             return self.stop();
         }
         let commands = lock(&self.commands);
+        // The caller has yet to wake up and decide; once it asks, it may soon ask again.
+        let mut spin = FIRST_SPIN;
         loop {
-            match recv_soon(&commands) {
+            let next = recv_soon(&commands, spin);
+            spin = SPIN;
+            match next {
                 Ok(Command::Go(target)) => {
                     lock(&self.control).target = target;
                     return Ok(());
