@@ -201,27 +201,31 @@ const SERIAL_BELOW: usize = 4096;
 const TASK: usize = 512;
 
 impl Grid {
-    /// Bins every element; within a cell the elements are in increasing index. The buffers
-    /// of the last build are reused.
-    fn rebuild(&mut self, g: &Grains, cell: f64) {
+    /// Bins every element into cells of side `2 r_max + skin`; within a cell the elements are
+    /// in increasing index. The buffers of the last build are reused.
+    fn rebuild(&mut self, g: &Grains, skin: f64) {
         let n = g.len();
+        // The bounding box and the largest radius in one parallel pass (the radius was a
+        // serial pass of its own; maxima do not depend on the order they are taken in).
         let range_box = |r: std::ops::Range<usize>| {
             let mut b = [
                 f64::INFINITY,
                 f64::INFINITY,
                 f64::NEG_INFINITY,
                 f64::NEG_INFINITY,
+                0.0f64,
             ];
             for k in r {
                 b[0] = b[0].min(g.x[k]);
                 b[1] = b[1].min(g.y[k]);
                 b[2] = b[2].max(g.x[k]);
                 b[3] = b[3].max(g.y[k]);
+                b[4] = b[4].max(g.radius[k]);
             }
             b
         };
-        let [xmin, ymin, xmax, ymax] = if n == 0 {
-            [0.0; 4]
+        let [xmin, ymin, xmax, ymax, rmax] = if n == 0 {
+            [0.0; 5]
         } else {
             map_ranges(n, range_box)
                 .into_iter()
@@ -231,10 +235,12 @@ impl Grid {
                         a[1].min(b[1]),
                         a[2].max(b[2]),
                         a[3].max(b[3]),
+                        a[4].max(b[4]),
                     ]
                 })
-                .unwrap_or([0.0; 4])
+                .unwrap_or([0.0; 5])
         };
+        let cell = (2.0 * rmax + skin).max(1e-12);
         let inv_cell = 1.0 / cell;
         let ncx = ((xmax - xmin) * inv_cell) as usize + 1;
         let ncy = ((ymax - ymin) * inv_cell) as usize + 1;
@@ -242,10 +248,11 @@ impl Grid {
             (xmin, ymin, inv_cell, ncx, ncy);
         let mut cell_of = std::mem::take(&mut self.cell_of);
         cell_of.resize(n, 0);
-        fill_ranges(&mut cell_of, |k| self.cell(g.x[k], g.y[k]).2 as u32);
+        let runs = fill_keys(&mut cell_of, |k| self.cell(g.x[k], g.y[k]).2 as u32);
         self.cell_elems.resize(n, 0);
         counting_sort(
             &cell_of,
+            &runs,
             ncx * ncy,
             &mut self.cell_elems,
             &mut self.cell_start,
@@ -276,6 +283,24 @@ fn task_range(c: usize, size: usize, n: usize) -> std::ops::Range<usize> {
     c * size..((c + 1) * size).min(n)
 }
 
+/// The first free grain not strictly inside `domain` (`[x0, x1, y0, y1]`), if any. A
+/// parallel scan without branches, run before every rebuild; only a range that holds such a
+/// grain is searched for the first.
+pub(crate) fn first_outside(g: &Grains, domain: [f64; 4]) -> Option<usize> {
+    let [x0, x1, y0, y1] = domain;
+    let (x, y) = (&g.x[..g.n_free], &g.y[..g.n_free]);
+    let outside = |k: usize| !((x[k] > x0) & (x[k] < x1) & (y[k] > y0) & (y[k] < y1));
+    let first = |r: std::ops::Range<usize>| {
+        let any = r.clone().fold(false, |a, k| a | outside(k));
+        if any {
+            r.into_iter().find(|&k| outside(k))
+        } else {
+            None
+        }
+    };
+    map_ranges(g.n_free, first).into_iter().flatten().next()
+}
+
 /// Runs `f` on consecutive ranges of `0..n`, in parallel for large `n`, and returns the
 /// per-range results in order.
 fn map_ranges<T: Send>(n: usize, f: impl Fn(std::ops::Range<usize>) -> T + Sync) -> Vec<T> {
@@ -283,24 +308,69 @@ fn map_ranges<T: Send>(n: usize, f: impl Fn(std::ops::Range<usize>) -> T + Sync)
     team::map(n.div_ceil(size).max(1), |c| f(task_range(c, size, n)))
 }
 
-/// Sets `out[k] = f(k)`, in parallel for long `out`.
-fn fill_ranges<T: Send>(out: &mut [T], f: impl Fn(usize) -> T + Sync) {
+/// Sets `out[k] = f(k)`, in parallel for long `out`; returns each task's run of keys.
+fn fill_keys(out: &mut [u32], f: impl Fn(usize) -> u32 + Sync) -> Vec<KeyRun> {
     let size = task_size(out.len());
-    let run = |(c, part): (usize, &mut [T])| {
+    let run = |(c, part): (usize, &mut [u32])| {
         for (q, v) in part.iter_mut().enumerate() {
             *v = f(c * size + q);
         }
+        KeyRun::of(c * size, part)
     };
-    team::map_items(out.chunks_mut(size).enumerate().collect(), run);
+    team::map_items(out.chunks_mut(size).enumerate().collect(), run)
+}
+
+/// A run of consecutive keys of a counting sort and the range their values lie in, so that
+/// a thread counting some buckets skips the runs that hold none of its keys. Neighbours
+/// have nearby indices and cells, so most runs concern one thread only.
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct KeyRun {
+    /// The run's keys are `keys[first..end]`.
+    first: usize,
+    end: usize,
+    /// Smallest and largest key of the run (empty run: `lo > hi`).
+    lo: u32,
+    hi: u32,
+}
+
+impl KeyRun {
+    /// The run of `keys`, which start at index `first`.
+    fn of(first: usize, keys: &[u32]) -> KeyRun {
+        let (mut lo, mut hi) = (u32::MAX, 0);
+        for &k in keys {
+            lo = lo.min(k);
+            hi = hi.max(k);
+        }
+        KeyRun {
+            first,
+            end: first + keys.len(),
+            lo,
+            hi,
+        }
+    }
+
+    /// Whether some key of the run may lie in `buckets`.
+    fn meets(&self, buckets: &std::ops::Range<usize>) -> bool {
+        self.lo <= self.hi
+            && (self.hi as usize) >= buckets.start
+            && (self.lo as usize) < buckets.end
+    }
 }
 
 /// Stable counting sort: `out` gets the indices of `keys` grouped by key, in increasing
 /// index within a key; `starts` gets where each key's group starts (len = `buckets + 1`). The
 /// result is unique, so it is the same however the work is split. Above `SERIAL_BELOW` keys
-/// each thread owns a range of buckets: it reads all the keys and counts, then places, only
+/// each thread owns a range of buckets: it reads the keys and counts, then places, only
 /// those in its range, so every thread writes its own part of `starts` and of `out` (no
-/// shared cache lines, no locks).
-fn counting_sort(keys: &[u32], buckets: usize, out: &mut [u32], starts: &mut Vec<u32>) {
+/// shared cache lines, no locks). `runs` cut `keys` into consecutive runs, in order; a thread
+/// reads only the runs that may hold keys of its range (one run of all keys reads them all).
+fn counting_sort(
+    keys: &[u32],
+    runs: &[KeyRun],
+    buckets: usize,
+    out: &mut [u32],
+    starts: &mut Vec<u32>,
+) {
     let m = keys.len();
     assert_eq!(out.len(), m);
     starts.clear();
@@ -312,12 +382,21 @@ fn counting_sort(keys: &[u32], buckets: usize, out: &mut [u32], starts: &mut Vec
     };
     let bounds: Vec<usize> = (0..=threads).map(|t| t * buckets / threads).collect();
     // Phase 1: each range's counts, and its total.
+    debug_assert!(runs.windows(2).all(|w| w[0].end == w[1].first));
+    debug_assert!(runs.first().map_or(0, |r| r.first) == 0);
+    debug_assert!(runs.last().map_or(0, |r| r.end) == m);
+    let mine = |t: usize| {
+        let range = bounds[t]..bounds[t + 1];
+        runs.iter().filter(move |r| r.meets(&range))
+    };
     let count = |(t, counts): (usize, &mut [u32])| -> usize {
         let b0 = bounds[t];
-        for &key in keys {
-            let local = (key as usize).wrapping_sub(b0);
-            if local < counts.len() {
-                counts[local] += 1;
+        for run in mine(t) {
+            for &key in &keys[run.first..run.end] {
+                let local = (key as usize).wrapping_sub(b0);
+                if local < counts.len() {
+                    counts[local] += 1;
+                }
             }
         }
         counts.iter().map(|&c| c as usize).sum()
@@ -341,11 +420,13 @@ fn counting_sort(keys: &[u32], buckets: usize, out: &mut [u32], starts: &mut Vec
             acc += c;
         }
         // Each start serves as its group's cursor, then is shifted back by one group.
-        for (k, &key) in keys.iter().enumerate() {
-            let local = (key as usize).wrapping_sub(b0);
-            if local < starts.len() {
-                out[(starts[local] - base as u32) as usize] = k as u32;
-                starts[local] += 1;
+        for run in mine(t) {
+            for (q, &key) in keys[run.first..run.end].iter().enumerate() {
+                let local = (key as usize).wrapping_sub(b0);
+                if local < starts.len() {
+                    out[(starts[local] - base as u32) as usize] = (run.first + q) as u32;
+                    starts[local] += 1;
+                }
             }
         }
         // A range of no buckets (no elements at all) has nothing to shift.
@@ -468,7 +549,8 @@ struct Placement<'a> {
 }
 
 impl Placement<'_> {
-    fn copy(self, g: &Grains) {
+    /// Copies the rows into place; returns the run of their partners (`j`).
+    fn copy(self, g: &Grains) -> KeyRun {
         let rows = self.rows;
         row_starts(self.pair_base, &rows.pair_count, self.pair_start);
         self.j.copy_from_slice(&rows.j);
@@ -484,6 +566,7 @@ impl Placement<'_> {
         let last = self.first + rows.pair_count.len();
         self.x_ref.copy_from_slice(&g.x[self.first..last]);
         self.y_ref.copy_from_slice(&g.y[self.first..last]);
+        KeyRun::of(self.pair_base, &rows.j)
     }
 }
 
@@ -542,9 +625,7 @@ impl Neighbors {
     /// per-grain state held elsewhere.
     pub fn rebuild(&mut self, g: &mut Grains, walls: &[Wall]) -> Option<Vec<u32>> {
         let n = g.len();
-        let rmax = g.radius.iter().cloned().fold(0.0f64, f64::max);
-        let cell = (2.0 * rmax + self.skin).max(1e-12);
-        self.grid.rebuild(g, cell);
+        self.grid.rebuild(g, self.skin);
         let mut order_out = None;
         let mut old_of_new: Option<Vec<u32>> = None;
         let due = self.reorder_every > 0 && self.rebuilds.is_multiple_of(self.reorder_every);
@@ -758,7 +839,7 @@ impl Neighbors {
         wc.start[n] = mw as u32;
         self.x_ref.resize(n, 0.0);
         self.y_ref.resize(n, 0.0);
-        {
+        let j_runs = {
             let mut ps = split_at_bounds(&mut p.pair_start[..n], &elem_bounds).into_iter();
             let mut is = split_at_bounds(&mut p.i, &pair_bounds).into_iter();
             let mut js = split_at_bounds(&mut p.j, &pair_bounds).into_iter();
@@ -795,11 +876,11 @@ impl Neighbors {
                     y_ref: ys.next().unwrap_or_default(),
                 })
                 .collect();
-            team::map_items(copies, |c| c.copy(g));
-        }
+            team::map_items(copies, |c| c.copy(g))
+        };
         // Each element's pairs as j, ordered by i: the pair indices sorted by j (stable, so in
         // increasing i within an element).
-        counting_sort(&p.j, n, &mut p.slots, &mut p.slot_start);
+        counting_sort(&p.j, &j_runs, n, &mut p.slots, &mut p.slot_start);
         self.pairs = p;
         self.walls = wc;
         self.rows = parts;
@@ -967,8 +1048,76 @@ mod tests {
     fn counting_sort_of_nothing_into_no_buckets() {
         // A world of walls alone has no elements: its pair slots sort into zero buckets.
         let (mut out, mut starts) = (Vec::new(), vec![5; 3]);
-        counting_sort(&[], 0, &mut out, &mut starts);
+        counting_sort(&[], &[KeyRun::of(0, &[])], 0, &mut out, &mut starts);
         assert_eq!(starts, vec![0]);
+    }
+
+    #[test]
+    fn counting_sort_reading_only_its_runs_sorts_every_key() {
+        let mut state = 11u64;
+        // Keys near their index, as neighbours' are, and now and then one far above (the
+        // partners that are body circles): most runs concern one thread's buckets only.
+        let n = 9_000usize;
+        let keys: Vec<u32> = (0..30_000)
+            .map(|k| {
+                let far = uniform(&mut state) < 0.01;
+                let near = k / 4 + (uniform(&mut state) * 40.0) as usize;
+                (if far { n - 1 } else { near.min(n - 1) }) as u32
+            })
+            .collect();
+        let mut want: Vec<u32> = (0..keys.len() as u32).collect();
+        want.sort_by_key(|&k| keys[k as usize]);
+        let runs: Vec<KeyRun> = keys
+            .chunks(37)
+            .enumerate()
+            .map(|(c, part)| KeyRun::of(37 * c, part))
+            .collect();
+        for threads in [1, 2, 3, 8] {
+            let pool = rayon::ThreadPoolBuilder::new()
+                .num_threads(threads)
+                .build()
+                .unwrap();
+            let (mut out, mut starts) = (vec![0; keys.len()], Vec::new());
+            pool.install(|| counting_sort(&keys, &runs, n, &mut out, &mut starts));
+            assert_eq!(out, want, "{threads} threads");
+            assert_eq!(starts[n] as usize, keys.len());
+        }
+    }
+
+    #[test]
+    fn first_outside_finds_the_first_grain_out_of_the_domain() {
+        // More grains than SERIAL_BELOW, so that the scan runs in parallel tasks.
+        let mut g = Grains::default();
+        let mut state = 5u64;
+        for _ in 0..10_000 {
+            let p = [
+                0.1 + 0.8 * uniform(&mut state),
+                0.1 + 0.8 * uniform(&mut state),
+            ];
+            g.push(p, [0.0; 2], 0.0, 0.001, 1.0, 1.0, 1.0, ElementClass::Grain);
+        }
+        let domain = [0.0, 1.0, 0.0, 1.0];
+        let serial = |g: &Grains| {
+            (0..g.n_free).find(|&k| {
+                !(g.x[k] > domain[0]
+                    && g.x[k] < domain[1]
+                    && g.y[k] > domain[2]
+                    && g.y[k] < domain[3])
+            })
+        };
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(2)
+            .build()
+            .unwrap();
+        assert_eq!(pool.install(|| first_outside(&g, domain)), serial(&g));
+        let n = g.n_free;
+        for (k, x, y) in [(n - 1, 2.0, 0.5), (n / 2, 0.5, -1.0), (7, f64::NAN, 0.5)] {
+            g.x[k] = x;
+            g.y[k] = y;
+            let found = pool.install(|| first_outside(&g, domain));
+            assert_eq!(found, Some(k));
+            assert_eq!(found, serial(&g));
+        }
     }
 
     #[test]
@@ -987,7 +1136,8 @@ mod tests {
                 .unwrap();
             // Buffers left over from another sort are reused.
             let (mut out, mut starts) = (vec![9; keys.len()], vec![5; 3]);
-            pool.install(|| counting_sort(&keys, 701, &mut out, &mut starts));
+            let whole = [KeyRun::of(0, &keys)];
+            pool.install(|| counting_sort(&keys, &whole, 701, &mut out, &mut starts));
             assert_eq!(starts.len(), 702);
             assert_eq!(out, want, "{threads} threads");
             for b in 0..701 {

@@ -531,10 +531,7 @@ impl World {
             return Ok(());
         }
         let g = &self.grains;
-        let [x0, x1, y0, y1] = self.domain;
-        let outside =
-            (0..g.n_free).find(|&k| !(g.x[k] > x0 && g.x[k] < x1 && g.y[k] > y0 && g.y[k] < y1));
-        if let Some(k) = outside {
+        if let Some(k) = crate::neighbor::first_outside(g, self.domain) {
             let what = format!(
                 "grain left the domain far beyond its walls (at x = {:.4e}, y = {:.4e} m, {})",
                 g.x[k],
