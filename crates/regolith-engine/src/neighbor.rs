@@ -380,7 +380,7 @@ fn counting_sort(
     } else {
         team::threads().clamp(1, buckets.max(1))
     };
-    let bounds: Vec<usize> = (0..=threads).map(|t| t * buckets / threads).collect();
+    let bounds = bucket_bounds(runs, buckets, threads);
     // Phase 1: each range's counts, and its total.
     debug_assert!(runs.windows(2).all(|w| w[0].end == w[1].first));
     debug_assert!(runs.first().map_or(0, |r| r.first) == 0);
@@ -438,6 +438,27 @@ fn counting_sort(
     let outs = split_at_bounds(out, &out_bounds);
     team::map_items(parts.into_iter().zip(outs).enumerate().collect(), place);
     starts[buckets] = m as u32;
+}
+
+/// Where each thread's range of buckets starts (`threads + 1` bounds, the first 0, the last
+/// `buckets`). With a few runs per thread, at the smallest key of the run that starts each
+/// thread's share of the runs: runs in roughly increasing keys (elements in cell order)
+/// then give each thread about as many keys, where equal ranges of cells would give one
+/// thread the bed and the other the empty cells above it. Any bounds sort the same.
+fn bucket_bounds(runs: &[KeyRun], buckets: usize, threads: usize) -> Vec<usize> {
+    let even = |t: usize| t * buckets / threads;
+    let by_runs = runs.len() >= 2 * threads;
+    let mut bounds = vec![0; threads + 1];
+    for t in 1..threads {
+        let at = if by_runs {
+            (runs[t * runs.len() / threads].lo as usize).min(buckets)
+        } else {
+            even(t)
+        };
+        bounds[t] = at.max(bounds[t - 1]);
+    }
+    bounds[threads] = buckets;
+    bounds
 }
 
 /// The lists of the last build, read for the history of the next one. After a reorder they
@@ -1065,23 +1086,53 @@ mod tests {
                 (if far { n - 1 } else { near.min(n - 1) }) as u32
             })
             .collect();
-        let mut want: Vec<u32> = (0..keys.len() as u32).collect();
-        want.sort_by_key(|&k| keys[k as usize]);
-        let runs: Vec<KeyRun> = keys
-            .chunks(37)
-            .enumerate()
-            .map(|(c, part)| KeyRun::of(37 * c, part))
-            .collect();
-        for threads in [1, 2, 3, 8] {
-            let pool = rayon::ThreadPoolBuilder::new()
-                .num_threads(threads)
-                .build()
-                .unwrap();
-            let (mut out, mut starts) = (vec![0; keys.len()], Vec::new());
-            pool.install(|| counting_sort(&keys, &runs, n, &mut out, &mut starts));
-            assert_eq!(out, want, "{threads} threads");
-            assert_eq!(starts[n] as usize, keys.len());
+        // Runs in increasing keys split the buckets by runs; reversed, the bounds pile up.
+        let reversed: Vec<u32> = keys.iter().rev().cloned().collect();
+        for keys in [keys, reversed] {
+            let mut want: Vec<u32> = (0..keys.len() as u32).collect();
+            want.sort_by_key(|&k| keys[k as usize]);
+            let runs: Vec<KeyRun> = keys
+                .chunks(37)
+                .enumerate()
+                .map(|(c, part)| KeyRun::of(37 * c, part))
+                .collect();
+            for threads in [1, 2, 3, 8] {
+                let pool = rayon::ThreadPoolBuilder::new()
+                    .num_threads(threads)
+                    .build()
+                    .unwrap();
+                let (mut out, mut starts) = (vec![0; keys.len()], Vec::new());
+                pool.install(|| counting_sort(&keys, &runs, n, &mut out, &mut starts));
+                assert_eq!(out, want, "{threads} threads");
+                assert_eq!(starts[n] as usize, keys.len());
+            }
         }
+    }
+
+    #[test]
+    fn bucket_bounds_follow_the_runs_and_stay_in_order() {
+        let run = |first: usize, lo: u32, hi: u32| KeyRun {
+            first,
+            end: first + 10,
+            lo,
+            hi,
+        };
+        // Keys in the lower tenth of the buckets (a bed below empty cells): split at the
+        // middle run, not at the middle bucket.
+        let runs: Vec<KeyRun> = (0..8)
+            .map(|k| run(10 * k, 10 * k as u32, 10 * k as u32 + 9))
+            .collect();
+        assert_eq!(bucket_bounds(&runs, 800, 2), vec![0, 40, 800]);
+        // Few runs: equal ranges of buckets.
+        assert_eq!(bucket_bounds(&runs[..3], 800, 2), vec![0, 400, 800]);
+        // Runs in decreasing keys, and an empty run: bounds never decrease nor pass the end.
+        let mut down: Vec<KeyRun> = runs.iter().rev().cloned().collect();
+        down[5] = KeyRun::of(50, &[]);
+        let b = bucket_bounds(&down, 800, 4);
+        assert!(
+            b.windows(2).all(|w| w[0] <= w[1]) && b[0] == 0 && b[4] == 800,
+            "{b:?}"
+        );
     }
 
     #[test]
