@@ -52,7 +52,7 @@ def state(reg, work):
     d = os.path.join(work, "wheel_state")
     p = run([reg, "run", "wheel", "--out", d, "--set", "settle_time=0.05", "--set",
              "duration=0.2", "--set", 'output.save_state=["end"]', "--set",
-             "output.checkpoint=0.5", "--set", "output.frames=0"], work)
+             "output.checkpoint=0.1", "--set", "output.frames=0"], work)
     with open(os.path.join(d, "summary.json")) as f:
         grains = json.load(f)["grains"]
     size = os.path.getsize(os.path.join(d, "end.state"))
