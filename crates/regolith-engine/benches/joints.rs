@@ -2,30 +2,13 @@
 //! legs (9 bodies, 11 coordinates), hips on velocity motors, no grains and no gravity, so the
 //! time is the joint step's (compare with a bed's step to see its share).
 use criterion::{criterion_group, criterion_main, Criterion};
-use regolith_engine::{Body, BodyCircle, Damping, Friction, Integrator, Joint, JointKind};
-use regolith_engine::{Linear, Material, Model, Motor, MotorMode, Rolling, World, WorldConfig};
+use regolith_engine::{Body, BodyCircle, Joint, JointKind, Motor, MotorMode, World};
+
+#[path = "../tests/common/mod.rs"]
+mod common;
 
 fn legged() -> World {
-    let mut w = World::new(WorldConfig {
-        dt: 1e-5,
-        gravity: [0.0, 0.0],
-        material: Material {
-            pairs: None,
-            model: Model::Linear(Linear {
-                kn: 1e4,
-                kt: 500.0,
-                damping: Damping::absolute(8.97, 2.01),
-            }),
-            friction: Friction {
-                grain: 0.5,
-                wall: 0.5,
-                body: 0.5,
-            },
-            rolling: Rolling::NONE,
-        },
-        integrator: Integrator::SymplecticEuler,
-        skin: None,
-    });
+    let mut w = common::world(1e-5, 0.0);
     let circle = || {
         vec![BodyCircle {
             local: [0.0, 0.0],

@@ -698,28 +698,17 @@ impl Pass<'_> {
             let r = g.radius[e];
             let d_new = r - wall.distance([g.x[e], g.y[e]]);
             let was_active = t.wall_active[wi];
-            let pos = [t.x[e], t.y[e]];
-            let cp = wall.closest_point(pos);
-            let (dx, dy) = (pos[0] - cp[0], pos[1] - cp[1]);
-            let dist = (dx * dx + dy * dy).sqrt().max(1e-300);
-            let overlap = r - dist;
-            if !was_active || overlap <= 0.0 {
+            let (pos, vel) = ([t.x[e], t.y[e]], [t.vx[e], t.vy[e]]);
+            let touching = if was_active {
+                wall.grain_contact(pos, vel, t.omega[e], r, g.mass[e], wall_mu)
+            } else {
+                None
+            };
+            let Some(kin) = touching else {
                 if wall.active {
                     elastic += law.elastic_energy(d_new, r);
                 }
                 continue;
-            }
-            let kin = ContactKinematics {
-                n_hat: [dx / dist, dy / dist],
-                overlap,
-                dv: [t.vx[e], t.vy[e]],
-                spin: t.omega[e] * r,
-                roll_rate: t.omega[e],
-                meff: g.mass[e],
-                reff: r,
-                r_i: r,
-                r_j: 0.0,
-                mu: wall_mu,
             };
             let th_old = if ROLL { t.wall_spring_r[k] } else { 0.0 };
             let s = split::<L, ROLL, REL>(law, &rolling, &kin, dt, t.wall_spring_t[k], th_old);

@@ -312,30 +312,20 @@ pub(crate) fn reduce_and_advance<
             let lk = wk - c.first_wall;
             let wall = &walls[w_wall[wk] as usize];
             let pos = [c.x[local], c.y[local]];
-            let cp = wall.closest_point(pos);
-            let (dx, dy) = (pos[0] - cp[0], pos[1] - cp[1]);
-            let dist = (dx * dx + dy * dy).sqrt().max(1e-300);
+            let (vel, omega) = ([c.vx[local], c.vy[local]], c.omega[local]);
             let r = radius[e];
-            let overlap = r - dist;
-            if !wall.active || overlap <= 0.0 {
+            let touching = if wall.active {
+                wall.grain_contact(pos, vel, omega, r, mass[e], wall_mu)
+            } else {
+                None
+            };
+            let Some(kin) = touching else {
                 c.w_spring_t[lk] = 0.0;
                 c.w_spring_r[lk] = 0.0;
                 c.w_normal[lk] = 0.0;
                 c.w_fx[lk] = 0.0;
                 c.w_fy[lk] = 0.0;
                 continue;
-            }
-            let kin = ContactKinematics {
-                n_hat: [dx / dist, dy / dist],
-                overlap,
-                dv: [c.vx[local], c.vy[local]],
-                spin: c.omega[local] * r,
-                roll_rate: c.omega[local],
-                meff: mass[e],
-                reff: r,
-                r_i: r,
-                r_j: 0.0,
-                mu: wall_mu,
             };
             let f = contact_force::<L, ROLL, REL>(
                 &wall_law,

@@ -1,6 +1,8 @@
 //! Analytic wall segments (force stage): lines that grains touch with the same contact law as
 //! grain pairs, like LAMMPS `fix wall/gran`. A segment's ends act as rounded corners.
 
+use crate::contact::ContactKinematics;
+
 /// A straight wall from `a` to `b`. Grains may touch either side.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Wall {
@@ -39,6 +41,37 @@ impl Wall {
             0.0
         };
         [self.a[0] + s * ab[0], self.a[1] + s * ab[1]]
+    }
+
+    /// The contact of a grain (radius `r`, mass `mass`, at `pos` with velocity `vel` and spin
+    /// `omega`) with the segment, as the force kernel sees it; `None` where they do not
+    /// overlap. One definition for the force stage and the energy audit, which must agree.
+    #[inline(always)]
+    pub(crate) fn grain_contact(
+        &self,
+        pos: [f64; 2],
+        vel: [f64; 2],
+        omega: f64,
+        r: f64,
+        mass: f64,
+        mu: f64,
+    ) -> Option<ContactKinematics> {
+        let cp = self.closest_point(pos);
+        let (dx, dy) = (pos[0] - cp[0], pos[1] - cp[1]);
+        let dist = (dx * dx + dy * dy).sqrt().max(1e-300);
+        let overlap = r - dist;
+        (overlap > 0.0).then_some(ContactKinematics {
+            n_hat: [dx / dist, dy / dist],
+            overlap,
+            dv: vel,
+            spin: omega * r,
+            roll_rate: omega,
+            meff: mass,
+            reff: r,
+            r_i: r,
+            r_j: 0.0,
+            mu,
+        })
     }
 
     /// Distance from `p` to the segment \[m\].
